@@ -1,0 +1,450 @@
+//! Excitation–activation dynamics (thesis 3.2.4, Eq. 3-10; chapter 4, Eq. 4-1).
+//!
+//! Excitation `e(t)` (the square root of EMG intensity, normalised to [0, 1])
+//! drives the active state `a(t)` through a first-order transfer function.
+//! The thesis uses Zajac's (1989) form, [`ZajacActivation`], with the constants
+//! of Table 3-3.
+
+use crate::error::Result;
+use crate::num::lit;
+use crate::series::{
+    check_buffer, check_each, check_input, check_parameter, check_positive_parameter, check_same_len,
+    check_sample_interval, check_unit_interval,
+};
+use num_traits::Float;
+
+/// First-order excitation → activation dynamics.
+///
+/// Object-safe: a `Box<dyn ActivationDynamics<f64>>` can be chosen at run time.
+/// Excitation and activation are normalised to [0, 1]; time is in seconds.
+pub trait ActivationDynamics<T: Float> {
+    /// da/dt at activation `activation` and excitation `excitation`, in 1/s.
+    fn derivative(&self, activation: T, excitation: T) -> T;
+
+    /// Activation after `dt` seconds with `excitation` held constant over the step
+    /// (zero-order hold). Implementations integrate exactly where they can.
+    fn step(&self, activation: T, excitation: T, dt: T) -> T;
+}
+
+impl<T: Float, A: ActivationDynamics<T> + ?Sized> ActivationDynamics<T> for &A {
+    #[inline]
+    fn derivative(&self, activation: T, excitation: T) -> T {
+        (**self).derivative(activation, excitation)
+    }
+    #[inline]
+    fn step(&self, activation: T, excitation: T, dt: T) -> T {
+        (**self).step(activation, excitation, dt)
+    }
+}
+
+impl<T: Float, A: ActivationDynamics<T> + ?Sized> ActivationDynamics<T> for Box<A> {
+    #[inline]
+    fn derivative(&self, activation: T, excitation: T) -> T {
+        (**self).derivative(activation, excitation)
+    }
+    #[inline]
+    fn step(&self, activation: T, excitation: T, dt: T) -> T {
+        (**self).step(activation, excitation, dt)
+    }
+}
+
+/// Zajac (1989) activation dynamics, thesis Eq. 3-10 (and Eq. 4-1):
+///
+/// da/dt = [e − (β + (1 − β) e) a] / τ
+///
+/// `τ` is the activation time constant (s) and `β` the ratio of the activation
+/// to the deactivation time constant, so deactivation runs with τ/β.
+///
+/// For excitation held over a step the equation is linear in `a`, and
+/// [`step`](ActivationDynamics::step) integrates it exactly:
+/// a ← a∞ + (a − a∞) exp(−k Δt), with k = (β + (1 − β) e)/τ and
+/// a∞ = e/(β + (1 − β) e). The step is unconditionally stable and keeps
+/// a ∈ [0, 1] for any Δt > 0.
+///
+/// # Example
+/// ```
+/// use musculotendon::activation::{ActivationDynamics, ZajacActivation};
+/// let fast = ZajacActivation::<f64>::fast(); // τ = 25 ms, β = 0.6 (Table 3-3)
+/// // Steady state at half excitation: 0.5 / (0.6 + 0.4 · 0.5) = 0.625.
+/// let a = fast.step(0.0, 0.5, 10.0);
+/// assert!((a - 0.625).abs() < 1e-12);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ZajacActivation<T> {
+    time_constant: T,
+    beta: T,
+    inv_time_constant: T,
+}
+
+impl<T: Float> ZajacActivation<T> {
+    /// Builds the dynamics from τ (s) and β.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) when τ ≤ 0 or
+    /// not finite, or β outside (0, 1].
+    pub fn new(time_constant: T, beta: T) -> Result<Self> {
+        check_positive_parameter("time_constant", time_constant)?;
+        check_parameter("beta", beta, "in (0, 1]", |b| b > T::zero() && b <= T::one())?;
+        Ok(Self { time_constant, beta, inv_time_constant: T::one() / time_constant })
+    }
+
+    /// Fast motor units: τ = 25 ms, β = 0.6 (Table 3-3, "Fast Excitation").
+    pub fn fast() -> Self {
+        Self::preset(0.025)
+    }
+
+    /// Slow motor units: τ = 45 ms, β = 0.6 (Table 3-3, "Slow Excitation").
+    pub fn slow() -> Self {
+        Self::preset(0.045)
+    }
+
+    /// Whole muscle, driven by total EMG intensity: τ = 35 ms (mean of slow and
+    /// fast), β = 0.6 (Table 3-3, "Total Excitation").
+    pub fn total() -> Self {
+        Self::preset(0.035)
+    }
+
+    fn preset(tau: f64) -> Self {
+        let time_constant = lit::<T>(tau);
+        Self { time_constant, beta: lit(0.6), inv_time_constant: T::one() / time_constant }
+    }
+
+    /// Activation time constant τ, in s.
+    pub fn time_constant(&self) -> T {
+        self.time_constant
+    }
+
+    /// Ratio β of the activation to the deactivation time constant.
+    pub fn beta(&self) -> T {
+        self.beta
+    }
+
+    /// Deactivation time constant τ/β, in s.
+    pub fn deactivation_time_constant(&self) -> T {
+        self.time_constant / self.beta
+    }
+
+    /// Steady-state activation for a constant excitation: e / (β + (1 − β) e).
+    #[inline]
+    pub fn steady_state(&self, excitation: T) -> T {
+        excitation / (self.beta + (T::one() - self.beta) * excitation)
+    }
+}
+
+impl<T: Float> ActivationDynamics<T> for ZajacActivation<T> {
+    #[inline]
+    fn derivative(&self, activation: T, excitation: T) -> T {
+        (excitation - (self.beta + (T::one() - self.beta) * excitation) * activation) * self.inv_time_constant
+    }
+
+    #[inline]
+    fn step(&self, activation: T, excitation: T, dt: T) -> T {
+        let rate_scale = self.beta + (T::one() - self.beta) * excitation;
+        let target = excitation / rate_scale;
+        let decay = (-(rate_scale * self.inv_time_constant) * dt).exp();
+        target + (activation - target) * decay
+    }
+}
+
+/// Turns an excitation series into an activation series (Eq. 3-10), returned as a new vector.
+///
+/// Sample `i` is at time `i · sample_interval`. `activation[0] = initial_activation`,
+/// and each later sample is one [`step`](ActivationDynamics::step) from the one
+/// before, with `excitation[i]` held over `[tᵢ, tᵢ₊₁)`.
+///
+/// # Errors
+/// Empty series, excitation samples outside [0, 1] or not finite (named by index),
+/// `initial_activation` outside [0, 1], and a non-positive `sample_interval`.
+///
+/// # Example
+/// ```
+/// use musculotendon::activation::{activation_from_excitation, ZajacActivation};
+/// let excitation = vec![1.0; 200];                      // a step of full excitation
+/// let a = activation_from_excitation(&ZajacActivation::total(), &excitation, 0.001, 0.0)?;
+/// // After one time constant (35 ms) activation has risen by 1 − 1/e of the way to 1.
+/// assert!((a[35] - (1.0 - (-1.0f64).exp())).abs() < 1e-9);
+/// # Ok::<(), musculotendon::Error>(())
+/// ```
+pub fn activation_from_excitation<T: Float, A: ActivationDynamics<T> + ?Sized>(
+    dynamics: &A,
+    excitation: &[T],
+    sample_interval: T,
+    initial_activation: T,
+) -> Result<Vec<T>> {
+    let mut out = vec![T::zero(); excitation.len()];
+    activation_from_excitation_into(dynamics, excitation, sample_interval, initial_activation, &mut out)?;
+    Ok(out)
+}
+
+/// As [`activation_from_excitation`], writing into a caller-owned buffer of the
+/// same length as `excitation`.
+///
+/// # Errors
+/// As [`activation_from_excitation`], plus a wrongly sized `out`.
+pub fn activation_from_excitation_into<T: Float, A: ActivationDynamics<T> + ?Sized>(
+    dynamics: &A,
+    excitation: &[T],
+    sample_interval: T,
+    initial_activation: T,
+    out: &mut [T],
+) -> Result<()> {
+    check_sample_interval(sample_interval)?;
+    crate::series::check_nonempty("excitation", excitation)?;
+    check_unit_interval("excitation", excitation)?;
+    check_input("initial_activation", initial_activation, "in [0, 1]", |a| a >= T::zero() && a <= T::one())?;
+    check_buffer("out", out, excitation.len())?;
+    integrate(dynamics, excitation, sample_interval, initial_activation, out);
+    Ok(())
+}
+
+/// Activation over one full period of a periodic excitation (a crank cycle),
+/// started from its periodic steady state: the activation at the end of the
+/// cycle equals the activation at its start.
+///
+/// The steady state is found by repeating the cycle, each repetition starting
+/// from where the last ended (a contraction for any dissipative dynamics), until
+/// the start value changes by less than `tolerance`, at most `max_cycles` times.
+///
+/// # Errors
+/// As [`activation_from_excitation`]; a `tolerance` that is not positive; and
+/// [`Error::NoConvergence`](crate::Error::NoConvergence) when `max_cycles`
+/// repetitions do not reach the tolerance.
+///
+/// # Example
+/// ```
+/// use musculotendon::activation::{periodic_activation, ActivationDynamics, ZajacActivation};
+/// let n = 400;
+/// let dt = 0.75 / n as f64; // one crank cycle at 80 r.p.m.
+/// let e: Vec<f64> = (0..n).map(|i| if i < n / 2 { 0.8 } else { 0.05 }).collect();
+/// let dyn_total = ZajacActivation::total();
+/// let a = periodic_activation(&dyn_total, &e, dt, 1e-12, 100)?;
+/// // Stepping once more from the end comes back to the start.
+/// assert!((dyn_total.step(a[n - 1], e[n - 1], dt) - a[0]).abs() < 1e-10);
+/// # Ok::<(), musculotendon::Error>(())
+/// ```
+pub fn periodic_activation<T: Float, A: ActivationDynamics<T> + ?Sized>(
+    dynamics: &A,
+    excitation: &[T],
+    sample_interval: T,
+    tolerance: T,
+    max_cycles: usize,
+) -> Result<Vec<T>> {
+    check_sample_interval(sample_interval)?;
+    crate::series::check_nonempty("excitation", excitation)?;
+    check_unit_interval("excitation", excitation)?;
+    check_positive_parameter("tolerance", tolerance)?;
+    let n = excitation.len();
+    let mut out = vec![T::zero(); n];
+    let mut start = T::zero();
+    let mut change = T::infinity();
+    for _ in 0..max_cycles {
+        integrate(dynamics, excitation, sample_interval, start, &mut out);
+        let next = dynamics.step(out[n - 1], excitation[n - 1], sample_interval);
+        change = (next - start).abs();
+        start = next;
+        if change <= tolerance {
+            integrate(dynamics, excitation, sample_interval, start, &mut out);
+            return Ok(out);
+        }
+    }
+    Err(crate::Error::NoConvergence {
+        procedure: "periodic activation steady state",
+        iterations: max_cycles,
+        residual: crate::num::report(change),
+    })
+}
+
+/// The thesis's amplitude scaling of slow and fast activations (section 3.2.4):
+/// "the activation level of the summed slow and fast motor units was scaled in
+/// amplitude to equal the total activation during the maximum-effort pedalling
+/// trials".
+///
+/// Returns the factor k = max(â_total) / max(â_slow + â_fast) over the
+/// reference (maximum-effort) trial. Multiply the slow and fast activations of
+/// every trial of that muscle by k before driving the two-element model.
+///
+/// # Errors
+/// Empty or unequal-length series, samples that are negative or not finite
+/// (named by index), and a reference whose total or summed slow + fast peak is
+/// zero ([`Error::NonPositivePeak`](crate::Error::NonPositivePeak)).
+///
+/// # Example
+/// ```
+/// use musculotendon::activation::summed_activation_scale;
+/// let slow = [0.1, 0.3, 0.2];
+/// let fast = [0.1, 0.2, 0.4];
+/// let total = [0.2, 0.9, 0.5];
+/// // Peak of slow + fast is 0.6 (the last sample); peak total is 0.9.
+/// assert!((summed_activation_scale(&slow, &fast, &total)? - 1.5f64).abs() < 1e-12);
+/// # Ok::<(), musculotendon::Error>(())
+/// ```
+pub fn summed_activation_scale<T: Float>(
+    reference_slow: &[T],
+    reference_fast: &[T],
+    reference_total: &[T],
+) -> Result<T> {
+    crate::series::check_nonempty("reference_total", reference_total)?;
+    check_same_len("reference_slow", reference_slow, "reference_total", reference_total)?;
+    check_same_len("reference_fast", reference_fast, "reference_total", reference_total)?;
+    for (name, series) in [
+        ("reference_slow", reference_slow),
+        ("reference_fast", reference_fast),
+        ("reference_total", reference_total),
+    ] {
+        check_each(name, series, "[0, ∞)", |a| a >= T::zero())?;
+    }
+    let summed_peak = reference_slow.iter().zip(reference_fast).map(|(&s, &f)| s + f).fold(T::zero(), T::max);
+    let total_peak = reference_total.iter().copied().fold(T::zero(), T::max);
+    for (series, peak) in [("reference_slow + reference_fast", summed_peak), ("reference_total", total_peak)]
+    {
+        if peak <= T::zero() {
+            return Err(crate::Error::NonPositivePeak { series, value: crate::num::report(peak) });
+        }
+    }
+    Ok(total_peak / summed_peak)
+}
+
+/// The unchecked loop behind the series functions.
+#[inline]
+fn integrate<T: Float, A: ActivationDynamics<T> + ?Sized>(
+    dynamics: &A,
+    excitation: &[T],
+    dt: T,
+    initial: T,
+    out: &mut [T],
+) {
+    let mut a = initial;
+    for (o, &e) in out.iter_mut().zip(excitation) {
+        *o = a;
+        a = dynamics.step(a, e, dt);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Error;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn table_3_3_presets() {
+        let f = ZajacActivation::<f64>::fast();
+        let s = ZajacActivation::<f64>::slow();
+        let t = ZajacActivation::<f64>::total();
+        assert_relative_eq!(f.time_constant(), 0.025);
+        assert_relative_eq!(s.time_constant(), 0.045);
+        assert_relative_eq!(t.time_constant(), 0.035);
+        for p in [f, s, t] {
+            assert_relative_eq!(p.beta(), 0.6);
+        }
+        // Total τ is the mean of slow and fast (thesis 3.2.4).
+        assert_relative_eq!(
+            t.time_constant(),
+            0.5 * (f.time_constant() + s.time_constant()),
+            epsilon = 1e-15
+        );
+        assert_relative_eq!(t.deactivation_time_constant(), 0.035 / 0.6, epsilon = 1e-15);
+    }
+
+    #[test]
+    fn derivative_matches_eq_3_10_by_hand() {
+        // τ = 35 ms, β = 0.6, e = 0.5, a = 0.2:
+        // da/dt = (0.5 − (0.6 + 0.4·0.5)·0.2)/0.035 = (0.5 − 0.16)/0.035 = 9.714285…
+        let z = ZajacActivation::<f64>::total();
+        assert_relative_eq!(z.derivative(0.2, 0.5), 0.34 / 0.035, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn exact_step_by_hand() {
+        // From a = 0 with e = 1: k = 1/τ, a∞ = 1 → a(Δt) = 1 − exp(−Δt/τ).
+        let z = ZajacActivation::<f64>::fast();
+        assert_relative_eq!(z.step(0.0, 1.0, 0.025), 1.0 - (-1.0f64).exp(), epsilon = 1e-14);
+        // From a = 1 with e = 0: k = β/τ, a∞ = 0 → a(Δt) = exp(−β Δt/τ).
+        assert_relative_eq!(z.step(1.0, 0.0, 0.025), (-0.6f64).exp(), epsilon = 1e-14);
+    }
+
+    #[test]
+    fn steady_states_from_equations_md() {
+        let z = ZajacActivation::<f64>::slow();
+        assert_relative_eq!(z.steady_state(1.0), 1.0);
+        assert_relative_eq!(z.steady_state(0.5), 0.625, epsilon = 1e-15);
+        assert_relative_eq!(z.steady_state(0.0), 0.0);
+    }
+
+    #[test]
+    fn constructor_rejects_invalid_parameters() {
+        for (tau, beta) in [(0.0, 0.6), (-0.01, 0.6), (f64::NAN, 0.6), (f64::INFINITY, 0.6)] {
+            assert!(matches!(
+                ZajacActivation::new(tau, beta),
+                Err(Error::InvalidParameter { name: "time_constant", .. })
+            ));
+        }
+        for beta in [0.0, -0.1, 1.0001, f64::NAN] {
+            assert!(matches!(
+                ZajacActivation::new(0.03, beta),
+                Err(Error::InvalidParameter { name: "beta", .. })
+            ));
+        }
+        assert!(ZajacActivation::new(0.03, 1.0).is_ok());
+    }
+
+    #[test]
+    fn series_rejects_bad_excitation() {
+        let z = ZajacActivation::<f64>::total();
+        assert!(matches!(
+            activation_from_excitation(&z, &[0.1, 1.2, 0.3], 0.001, 0.0),
+            Err(Error::OutOfRange { series: "excitation", index: 1, .. })
+        ));
+        assert!(matches!(
+            activation_from_excitation(&z, &[0.1, -0.01], 0.001, 0.0),
+            Err(Error::OutOfRange { index: 1, .. })
+        ));
+        assert!(matches!(
+            activation_from_excitation(&z, &[0.1, f64::NAN], 0.001, 0.0),
+            Err(Error::NonFinite { index: 1, .. })
+        ));
+        assert!(matches!(
+            activation_from_excitation(&z, &[0.1], 0.001, 1.5),
+            Err(Error::InvalidInput { name: "initial_activation", .. })
+        ));
+        assert!(matches!(
+            activation_from_excitation(&z, &[0.1], 0.0, 0.0),
+            Err(Error::InvalidTimeStep { .. })
+        ));
+        assert!(matches!(
+            activation_from_excitation::<f64, _>(&z, &[], 0.001, 0.0),
+            Err(Error::EmptySeries { .. })
+        ));
+    }
+
+    #[test]
+    fn periodic_reports_non_convergence() {
+        let z = ZajacActivation::<f64>::total();
+        let e = vec![0.5; 10];
+        assert!(matches!(periodic_activation(&z, &e, 0.001, 1e-14, 1), Err(Error::NoConvergence { .. })));
+    }
+
+    #[test]
+    fn summed_scale_rejects_degenerate_references() {
+        assert!(matches!(
+            summed_activation_scale(&[0.0f64, 0.0], &[0.0, 0.0], &[0.1, 0.2]),
+            Err(Error::NonPositivePeak { .. })
+        ));
+        assert!(matches!(
+            summed_activation_scale(&[0.1f64], &[0.1, 0.2], &[0.1]),
+            Err(Error::LengthMismatch { series: "reference_fast", .. })
+        ));
+        assert!(matches!(
+            summed_activation_scale(&[0.1f64, -0.2], &[0.1, 0.2], &[0.1, 0.3]),
+            Err(Error::OutOfRange { series: "reference_slow", index: 1, .. })
+        ));
+        assert!(matches!(summed_activation_scale::<f64>(&[], &[], &[]), Err(Error::EmptySeries { .. })));
+    }
+
+    #[test]
+    fn dynamics_are_object_safe() {
+        let boxed: Box<dyn ActivationDynamics<f64>> = Box::new(ZajacActivation::fast());
+        let a = activation_from_excitation(&boxed, &[1.0, 1.0], 0.01, 0.0).unwrap();
+        assert_relative_eq!(a[1], 1.0 - (-0.4f64).exp(), epsilon = 1e-14);
+    }
+}

@@ -1,0 +1,152 @@
+//! The crate's one error type.
+//!
+//! Every function a user can feed bad input returns [`Result`]. Errors about a
+//! series name the series and, where one sample is at fault, its index, so a
+//! researcher can find the offending frame in their own data.
+
+/// Result alias used throughout the crate.
+pub type Result<T> = core::result::Result<T, Error>;
+
+/// Everything that can go wrong in `musculotendon`.
+///
+/// Values are reported as `f64` whatever the float type of the computation, so
+/// the error type does not depend on it.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A model parameter is outside its valid range (τ ≤ 0, β outside (0, 1],
+    /// v0 ≤ 0, α ≤ 0, F_max ≤ 0, …).
+    #[error("invalid parameter `{name}` = {value}: must be {expected}")]
+    InvalidParameter {
+        /// Parameter name as it appears in the API.
+        name: &'static str,
+        /// The value that was passed.
+        value: f64,
+        /// The valid range, in words.
+        expected: &'static str,
+    },
+
+    /// A single input value (not part of a series) is outside its valid range.
+    #[error("invalid input `{name}` = {value}: must be {expected}")]
+    InvalidInput {
+        /// Argument or field name as it appears in the API.
+        name: &'static str,
+        /// The value that was passed.
+        value: f64,
+        /// The valid range, in words.
+        expected: &'static str,
+    },
+
+    /// A series holds no samples.
+    #[error("series `{series}` is empty")]
+    EmptySeries {
+        /// Name of the series.
+        series: &'static str,
+    },
+
+    /// A series is too short for the operation (e.g. a derivative needs two samples).
+    #[error("series `{series}` has {found} samples; at least {needed} are needed")]
+    SeriesTooShort {
+        /// Name of the series.
+        series: &'static str,
+        /// Samples needed.
+        needed: usize,
+        /// Samples found.
+        found: usize,
+    },
+
+    /// Two series that must be sampled together have different lengths.
+    #[error("series `{series}` has {found} samples but `{reference}` has {expected}")]
+    LengthMismatch {
+        /// Name of the series with the unexpected length.
+        series: &'static str,
+        /// Name of the series it is compared with.
+        reference: &'static str,
+        /// Length of `reference`.
+        expected: usize,
+        /// Length of `series`.
+        found: usize,
+    },
+
+    /// A sample of a series is NaN or infinite.
+    #[error("sample {index} of `{series}` is not finite ({value})")]
+    NonFinite {
+        /// Name of the series.
+        series: &'static str,
+        /// Index of the offending sample.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+
+    /// A sample of a series is finite but outside the range the model accepts
+    /// (a non-positive length, pennation outside [0, π/2), activation outside [0, 1]).
+    #[error("sample {index} of `{series}` = {value} is outside {expected}")]
+    OutOfRange {
+        /// Name of the series.
+        series: &'static str,
+        /// Index of the offending sample.
+        index: usize,
+        /// Its value.
+        value: f64,
+        /// The valid range, in words.
+        expected: &'static str,
+    },
+
+    /// The sample interval is zero, negative or not finite.
+    #[error("sample interval must be positive and finite, got {value} s")]
+    InvalidTimeStep {
+        /// The interval that was passed, in s.
+        value: f64,
+    },
+
+    /// A series is constant where the metric divides by its variance (Pearson's r, r²).
+    #[error("series `{series}` has zero variance, so {metric} is undefined")]
+    ZeroVariance {
+        /// Name of the series.
+        series: &'static str,
+        /// The metric that could not be computed.
+        metric: &'static str,
+    },
+
+    /// A series whose peak is used as a scale has a peak of zero (or below).
+    #[error("series `{series}` has a non-positive peak ({value}); it cannot be used as a scale")]
+    NonPositivePeak {
+        /// Name of the series.
+        series: &'static str,
+        /// The peak that was found.
+        value: f64,
+    },
+
+    /// A caller-owned output buffer has the wrong length.
+    #[error("output buffer `{buffer}` has {found} elements; {expected} are needed")]
+    BufferLength {
+        /// Name of the buffer argument.
+        buffer: &'static str,
+        /// Elements needed.
+        expected: usize,
+        /// Elements found.
+        found: usize,
+    },
+
+    /// A geometry cannot produce a valid state for the given input
+    /// (e.g. a fascicle shorter than the muscle's thickness).
+    #[error("infeasible geometry: {reason} (input {value})")]
+    InfeasibleGeometry {
+        /// What makes the state infeasible.
+        reason: &'static str,
+        /// The input that led to it.
+        value: f64,
+    },
+
+    /// An iterative procedure did not reach its tolerance within its iteration limit.
+    #[error("{procedure} did not converge in {iterations} iterations (residual {residual})")]
+    NoConvergence {
+        /// What was being solved.
+        procedure: &'static str,
+        /// Iterations performed.
+        iterations: usize,
+        /// Residual at the last iterate.
+        residual: f64,
+    },
+}

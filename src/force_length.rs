@@ -1,0 +1,280 @@
+//! Force-length relationships of the fascicle (thesis 3.2.1, Eq. 3-4 to 3-6; Figure 3-1 C).
+//!
+//! Both the active curve F̂_a(l_f) and the passive curve F̂_p(l_f) implement
+//! [`ForceLength`]: a map from normalised fascicle length l̂ = l_f / l_0 to
+//! force normalised by the maximum isometric force.
+
+use crate::error::Result;
+use crate::num::lit;
+use crate::series::{check_parameter, check_positive_parameter};
+use num_traits::Float;
+
+/// A normalised force-length curve: force / F_max as a function of
+/// `normalized_length` = l_f / l_0 (dimensionless, > 0).
+///
+/// Object-safe, so `Box<dyn ForceLength<f64>>` works where the curve is chosen
+/// at run time.
+pub trait ForceLength<T: Float> {
+    /// Normalised force at `normalized_length` = l_f / l_0.
+    fn force(&self, normalized_length: T) -> T;
+}
+
+impl<T: Float, F: ForceLength<T> + ?Sized> ForceLength<T> for &F {
+    #[inline]
+    fn force(&self, normalized_length: T) -> T {
+        (**self).force(normalized_length)
+    }
+}
+
+impl<T: Float, F: ForceLength<T> + ?Sized> ForceLength<T> for Box<F> {
+    #[inline]
+    fn force(&self, normalized_length: T) -> T {
+        (**self).force(normalized_length)
+    }
+}
+
+/// Otten's (1987) active force-length curve, thesis Eq. 3-4:
+///
+/// F̂_a(l̂) = exp(−|(l̂^b − 1) / s|^a)
+///
+/// with skewness `b` = 0.6, width `s` = 0.3 and roundness `a` = 2.3 by default.
+/// (The printed Eq. 3-4 is garbled by the PDF conversion; this is Otten's form
+/// with the printed digits, see `docs/equations.md`.) F̂_a(1) = 1 is the maximum.
+///
+/// # Example
+/// ```
+/// use musculotendon::force_length::{ForceLength, OttenForceLength};
+/// let fl = OttenForceLength::<f64>::default();
+/// assert_eq!(fl.force(1.0), 1.0);
+/// assert!((fl.force(0.5) - 0.263).abs() < 1e-3);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OttenForceLength<T> {
+    skewness: T,
+    width: T,
+    roundness: T,
+    inv_width: T,
+}
+
+impl<T: Float> OttenForceLength<T> {
+    /// Builds the curve from skewness `b`, width `s` and roundness `a` (thesis names).
+    ///
+    /// # Errors
+    /// Any parameter not finite or ≤ 0.
+    pub fn new(skewness: T, width: T, roundness: T) -> Result<Self> {
+        check_positive_parameter("skewness", skewness)?;
+        check_positive_parameter("width", width)?;
+        check_positive_parameter("roundness", roundness)?;
+        Ok(Self { skewness, width, roundness, inv_width: T::one() / width })
+    }
+
+    /// The thesis's curve: b = 0.6, s = 0.3, a = 2.3 (Eq. 3-4).
+    pub fn thesis() -> Self {
+        let width = lit::<T>(0.3);
+        Self { skewness: lit(0.6), width, roundness: lit(2.3), inv_width: T::one() / width }
+    }
+
+    /// Skewness `b`: the exponent on the normalised length.
+    pub fn skewness(&self) -> T {
+        self.skewness
+    }
+
+    /// Width `s`.
+    pub fn width(&self) -> T {
+        self.width
+    }
+
+    /// Roundness `a`: the outer exponent.
+    pub fn roundness(&self) -> T {
+        self.roundness
+    }
+}
+
+impl<T: Float> Default for OttenForceLength<T> {
+    fn default() -> Self {
+        Self::thesis()
+    }
+}
+
+impl<T: Float> ForceLength<T> for OttenForceLength<T> {
+    #[inline]
+    fn force(&self, normalized_length: T) -> T {
+        let x = ((normalized_length.powf(self.skewness) - T::one()) * self.inv_width).abs();
+        (-x.powf(self.roundness)).exp()
+    }
+}
+
+/// A Gaussian active force-length curve, F̂_a(l̂) = exp(−(l̂ − 1)² / γ).
+///
+/// Not used in the thesis; it is the form of Thelen (2003, γ = 0.45, the
+/// [`thelen2003`](Self::thelen2003) preset) and shows that any curve is one
+/// struct implementing [`ForceLength`]. F̂_a(1) = 1 is the maximum.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GaussianForceLength<T> {
+    shape_factor: T,
+    inv_shape_factor: T,
+}
+
+impl<T: Float> GaussianForceLength<T> {
+    /// Builds the curve from its shape factor γ (the variance-like width, > 0).
+    ///
+    /// # Errors
+    /// γ not finite or ≤ 0.
+    pub fn new(shape_factor: T) -> Result<Self> {
+        check_positive_parameter("shape_factor", shape_factor)?;
+        Ok(Self { shape_factor, inv_shape_factor: T::one() / shape_factor })
+    }
+
+    /// Thelen (2003): γ = 0.45.
+    pub fn thelen2003() -> Self {
+        let shape_factor = lit::<T>(0.45);
+        Self { shape_factor, inv_shape_factor: T::one() / shape_factor }
+    }
+
+    /// The shape factor γ.
+    pub fn shape_factor(&self) -> T {
+        self.shape_factor
+    }
+}
+
+impl<T: Float> ForceLength<T> for GaussianForceLength<T> {
+    #[inline]
+    fn force(&self, normalized_length: T) -> T {
+        let d = normalized_length - T::one();
+        (-(d * d) * self.inv_shape_factor).exp()
+    }
+}
+
+/// The thesis's quadratic passive force-length curve, Eq. 3-5 and 3-6:
+///
+/// F̂_p(l̂) = 2.64 l̂² − 5.30 l̂ + 2.66 for l̂ > 1, and 0 for l̂ ≤ 1.
+///
+/// The printed quadratic has roots at l̂ = 1 and l̂ ≈ 1.0076 and dips to about
+/// −4 × 10⁻⁵ between them; a passive element cannot push, so the curve is
+/// clamped at 0 there. It is therefore 0 up to l̂ ≈ 1.0076 and strictly
+/// increasing beyond. [`new`](Self::new) takes other coefficients with the same
+/// rule (0 at and below l̂ = 1, clamped at 0 above).
+///
+/// # Example
+/// ```
+/// use musculotendon::force_length::{ForceLength, QuadraticPassiveForceLength};
+/// let fp = QuadraticPassiveForceLength::<f64>::thesis();
+/// assert_eq!(fp.force(0.9), 0.0);
+/// assert!((fp.force(1.5) - 0.65).abs() < 1e-12);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct QuadraticPassiveForceLength<T> {
+    quadratic: T,
+    linear: T,
+    constant: T,
+}
+
+impl<T: Float> QuadraticPassiveForceLength<T> {
+    /// Builds F̂_p(l̂) = max(0, c₂ l̂² + c₁ l̂ + c₀) for l̂ > 1, 0 otherwise.
+    ///
+    /// # Errors
+    /// Non-finite coefficients, or c₂ < 0 (the curve must stiffen with stretch).
+    pub fn new(quadratic: T, linear: T, constant: T) -> Result<Self> {
+        check_parameter("quadratic", quadratic, "finite and ≥ 0", |c| c >= T::zero())?;
+        check_parameter("linear", linear, "finite", |_| true)?;
+        check_parameter("constant", constant, "finite", |_| true)?;
+        Ok(Self { quadratic, linear, constant })
+    }
+
+    /// The thesis's coefficients 2.64, −5.30, 2.66 (Eq. 3-5).
+    pub fn thesis() -> Self {
+        Self { quadratic: lit(2.64), linear: lit(-5.30), constant: lit(2.66) }
+    }
+
+    /// The coefficients (c₂, c₁, c₀).
+    pub fn coefficients(&self) -> (T, T, T) {
+        (self.quadratic, self.linear, self.constant)
+    }
+}
+
+impl<T: Float> Default for QuadraticPassiveForceLength<T> {
+    fn default() -> Self {
+        Self::thesis()
+    }
+}
+
+impl<T: Float> ForceLength<T> for QuadraticPassiveForceLength<T> {
+    #[inline]
+    fn force(&self, normalized_length: T) -> T {
+        let x = normalized_length;
+        let q = (self.quadratic * x + self.linear) * x + self.constant;
+        if x > T::one() { q.max(T::zero()) } else { T::zero() }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Error;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn otten_hand_values_eq_3_4() {
+        let fl = OttenForceLength::<f64>::thesis();
+        assert_relative_eq!(fl.force(1.0), 1.0);
+        // 0.5^0.6 = 0.659754; (0.659754 − 1)/0.3 = −1.134153; |·|^2.3 = 1.335…; exp(−1.335…) = 0.2630…
+        let expected_half = (-((1.0 - 0.5f64.powf(0.6)) / 0.3).powf(2.3)).exp();
+        assert_relative_eq!(fl.force(0.5), expected_half, epsilon = 1e-15);
+        assert_relative_eq!(fl.force(0.5), 0.263, epsilon = 5e-4);
+        assert_relative_eq!(fl.force(1.5), 0.440, epsilon = 5e-4);
+    }
+
+    #[test]
+    fn passive_hand_values_eq_3_5() {
+        let fp = QuadraticPassiveForceLength::<f64>::thesis();
+        assert_eq!(fp.force(1.0), 0.0);
+        assert_eq!(fp.force(0.7), 0.0);
+        // Inside the dip (between the roots 1 and ≈1.0076) the clamp gives 0.
+        assert_eq!(fp.force(1.004), 0.0);
+        assert_relative_eq!(fp.force(1.5), 2.64 * 2.25 - 5.30 * 1.5 + 2.66, epsilon = 1e-12);
+        assert_relative_eq!(fp.force(1.5), 0.65, epsilon = 1e-12);
+        assert_relative_eq!(fp.force(1.2), 2.64 * 1.44 - 5.30 * 1.2 + 2.66, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn gaussian_hand_values() {
+        let g = GaussianForceLength::<f64>::thelen2003();
+        assert_relative_eq!(g.force(1.0), 1.0);
+        assert_relative_eq!(g.force(1.3), (-0.09f64 / 0.45).exp(), epsilon = 1e-15);
+        assert_relative_eq!(g.force(0.7), g.force(1.3), epsilon = 1e-15);
+    }
+
+    #[test]
+    fn constructors_reject_invalid_parameters() {
+        assert!(matches!(
+            OttenForceLength::new(0.0, 0.3, 2.3),
+            Err(Error::InvalidParameter { name: "skewness", .. })
+        ));
+        assert!(matches!(
+            OttenForceLength::new(0.6, -0.3, 2.3),
+            Err(Error::InvalidParameter { name: "width", .. })
+        ));
+        assert!(matches!(
+            OttenForceLength::new(0.6, 0.3, f64::NAN),
+            Err(Error::InvalidParameter { name: "roundness", .. })
+        ));
+        assert!(matches!(GaussianForceLength::new(0.0f64), Err(Error::InvalidParameter { .. })));
+        assert!(matches!(
+            QuadraticPassiveForceLength::new(-1.0, 0.0, 0.0f64),
+            Err(Error::InvalidParameter { name: "quadratic", .. })
+        ));
+        assert!(matches!(
+            QuadraticPassiveForceLength::new(1.0, f64::INFINITY, 0.0),
+            Err(Error::InvalidParameter { name: "linear", .. })
+        ));
+    }
+
+    #[test]
+    fn curves_are_object_safe() {
+        let curves: Vec<Box<dyn ForceLength<f64>>> =
+            vec![Box::new(OttenForceLength::thesis()), Box::new(GaussianForceLength::thelen2003())];
+        for c in &curves {
+            assert_relative_eq!(c.force(1.0), 1.0);
+        }
+    }
+}

@@ -1,0 +1,119 @@
+//! # musculotendon
+//!
+//! Hill-type muscle-tendon models driven by measured data: ultrasound fascicle
+//! lengths and pennation angles, EMG-derived activations, tendon lengths.
+//! The crate implements, as reusable components, the models and methods of
+//! the PhD thesis of T. Dick on the gastrocnemii and Achilles tendon during cycling
+//! (Simon Fraser University): the one-element and two-element (slow/fast)
+//! Hill models of chapter 3, and the metrics they are scored with.
+//!
+//! ## Ten lines: drive the thesis's one-element MG model and score it
+//!
+//! ```
+//! use musculotendon::prelude::*;
+//!
+//! // Medial gastrocnemius, Table 3-1 subject 1: F_max = 1179 N; l0 = 55 mm (assumed).
+//! let mg = OneElementMuscle::thesis(MuscleParameters::new(1179.0, 0.055)?);
+//! // One synthetic crank cycle at 80 r.p.m., 100 samples (0.75 s).
+//! let n = 100;
+//! let dt = 0.75 / n as f64;
+//! let phase = |i: usize| 2.0 * std::f64::consts::PI * i as f64 / n as f64;
+//! let length: Vec<f64> = (0..n).map(|i| 0.055 * (1.0 + 0.08 * phase(i).sin())).collect();
+//! let pennation = vec![0.35; n];
+//! let excitation: Vec<f64> = (0..n).map(|i| 0.4 * (1.0 + phase(i).cos()) / 2.0).collect();
+//! let activation = periodic_activation(&ZajacActivation::total(), &excitation, dt, 1e-12, 100)?;
+//! let force = mg.force_series(&OneElementTrial {
+//!     fascicle_length: &length, pennation: &pennation, activation: &activation,
+//!     sample_interval: dt, boundary: Boundary::Periodic,
+//! })?;
+//! // Score against a reference force (here a scaled copy, so r² = 1).
+//! let reference: Vec<f64> = force.iter().map(|f| 0.9 * f).collect();
+//! let score = Comparison::new(&force, &reference, mg.parameters().max_isometric_force())?;
+//! assert!((score.r_squared - 1.0).abs() < 1e-9);
+//! # Ok::<(), musculotendon::Error>(())
+//! ```
+//!
+//! ## Conventions (stated once, here)
+//!
+//! - **SI units at the API**: lengths in m, time in s, force in N, stiffness in
+//!   N/m, stress in Pa, angles in rad. The thesis quotes mm, N/mm, ms and
+//!   degrees; presets convert.
+//! - **Normalised quantities say so**: `normalized_length` = l_f / l_0 and
+//!   `normalized_velocity` = v_f / l_0 (in l_0 per second, equivalent to strain
+//!   rate); curve outputs are force / F_max. l_0 is
+//!   [`MuscleParameters::normalizing_length`](muscle::MuscleParameters::normalizing_length).
+//! - **Shortening velocity is negative**, lengthening positive (thesis 3.2.1).
+//!   The maximum intrinsic speed v0 is given positive and used as −v0.
+//! - **Pennation** β is in [0, π/2); the muscle force along the line of action
+//!   is the fascicle force times cos β.
+//! - **Activation and excitation** are normalised to [0, 1].
+//! - **Series** are equally sampled, sample `i` at time `i · sample_interval`.
+//!   A periodic series (one crank cycle) must not repeat its first sample at the end.
+//! - **Strain** in the thesis (Eq. 1-1) is ε = (l − l0)/l, dividing by the
+//!   current length, not the conventional (l − l0)/l0; the crate uses
+//!   normalised lengths l/l0 instead and says which wherever strain appears.
+//!
+//! ## Errors and the hot path
+//!
+//! Constructors validate parameters and return [`Result`]; functions over a
+//! whole trial validate lengths, finiteness and ranges once and name the
+//! offending series and sample in an [`Error`]. After that the evaluation loop
+//! neither checks nor allocates. Nothing a user passes in panics.
+//!
+//! ## Map
+//!
+//! | module | thesis | what |
+//! |---|---|---|
+//! | [`activation`] | 3.2.4, Eq. 3-10 / 4-1, Table 3-3 | excitation → activation |
+//! | [`force_length`] | 3.2.1, Eq. 3-4 to 3-6 | active and passive force-length curves |
+//! | [`force_velocity`] | 3.2.1, Eq. 3-7, 3-8 | force-velocity curves |
+//! | [`tendon`] | 2.2.5, Eq. 2-1 / 3-11 | tendon force-length |
+//! | [`geometry`] | 1.4, chapter 4 | pennation models |
+//! | [`muscle`] | 1.4, 3.2.1, Eq. 1-4, 3-1 to 3-3 | one- and two-element Hill muscles |
+//! | [`validation`] | 3.2.6 | r², RMSE and friends |
+//! | [`series`] | 3.2.1, 4.2.2 | derivatives of sampled series, validation |
+//!
+//! `docs/equations.md` in the repository maps every thesis equation to the item
+//! that implements it.
+
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod activation;
+pub mod error;
+pub mod force_length;
+pub mod force_velocity;
+pub mod geometry;
+pub mod muscle;
+mod num;
+pub mod series;
+pub mod tendon;
+pub mod validation;
+
+pub use activation::ActivationDynamics;
+pub use error::{Error, Result};
+pub use force_length::ForceLength;
+pub use force_velocity::ForceVelocity;
+pub use geometry::Geometry;
+pub use tendon::Tendon;
+
+/// The items most programs need, for `use musculotendon::prelude::*`.
+pub mod prelude {
+    pub use crate::activation::{
+        ActivationDynamics, ZajacActivation, activation_from_excitation, periodic_activation,
+        summed_activation_scale,
+    };
+    pub use crate::error::{Error, Result};
+    pub use crate::force_length::{
+        ForceLength, GaussianForceLength, OttenForceLength, QuadraticPassiveForceLength,
+    };
+    pub use crate::force_velocity::{ForceVelocity, HillForceVelocity};
+    pub use crate::geometry::{FixedPennation, Geometry};
+    pub use crate::muscle::{
+        MuscleForce, MuscleParameters, OneElementMuscle, OneElementState, OneElementTrial, TwoElementForce,
+        TwoElementMuscle, TwoElementState, TwoElementTrial,
+    };
+    pub use crate::series::{Boundary, derivative};
+    pub use crate::tendon::{PiecewiseLinearTendon, Tendon};
+    pub use crate::validation::{Comparison, r_squared, rmse};
+}

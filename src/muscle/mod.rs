@@ -1,0 +1,85 @@
+//! Hill-type muscles: the one-element (Eq. 3-1) and two-element slow/fast (Eq. 3-2)
+//! models of thesis chapter 3, and their parameters (Eq. 3-3).
+//!
+//! A muscle is a struct of components (force-length, passive, force-velocity)
+//! plus [`MuscleParameters`]; its force is a pure function of a state. Two ways in:
+//!
+//! - one state: [`OneElementMuscle::force`] / [`TwoElementMuscle::force`] take a
+//!   named-field state, validate it and return the active, passive and
+//!   along-tendon parts;
+//! - a whole trial: [`OneElementMuscle::force_series_into`] and friends take
+//!   equally sampled fascicle length, pennation and activation series, derive
+//!   fascicle velocity from length (central differences, optionally periodic
+//!   for one crank cycle), validate everything once and then run a loop that
+//!   neither checks nor allocates.
+
+mod one_element;
+mod parameters;
+mod two_element;
+
+pub use one_element::{MuscleForce, OneElementMuscle, OneElementState, OneElementTrial};
+pub use parameters::{MuscleParameters, THESIS_SPECIFIC_TENSION, max_isometric_force_from_volume};
+pub use two_element::{
+    THESIS_FAST_SCALE, TwoElementForce, TwoElementMuscle, TwoElementState, TwoElementTrial,
+};
+
+use crate::error::Result;
+use crate::num::half_pi;
+use crate::series::{
+    Boundary, central_difference, check_buffer, check_input, check_min_len, check_pennations,
+    check_positive_lengths, check_same_len, check_sample_interval,
+};
+use num_traits::Float;
+
+/// Validates the kinematic part of a single state.
+fn check_state_kinematics<T: Float>(fascicle_length: T, fascicle_velocity: T, pennation: T) -> Result<()> {
+    check_input("fascicle_length", fascicle_length, "finite and > 0 m", |l| l > T::zero())?;
+    check_input("fascicle_velocity", fascicle_velocity, "finite", |_| true)?;
+    check_input("pennation", pennation, "in [0, π/2) rad", |b| b >= T::zero() && b < half_pi())
+}
+
+fn check_state_activation<T: Float>(name: &'static str, activation: T) -> Result<()> {
+    check_input(name, activation, "in [0, 1]", |a| a >= T::zero() && a <= T::one())
+}
+
+/// Validates the kinematic series of a trial (shared by both muscles).
+fn check_trial_kinematics<T: Float>(
+    fascicle_length: &[T],
+    pennation: &[T],
+    sample_interval: T,
+    boundary: Boundary,
+) -> Result<()> {
+    check_sample_interval(sample_interval)?;
+    check_min_len("fascicle_length", fascicle_length, boundary.min_samples())?;
+    check_same_len("pennation", pennation, "fascicle_length", fascicle_length)?;
+    check_positive_lengths("fascicle_length", fascicle_length)?;
+    check_pennations("pennation", pennation)
+}
+
+/// The unchecked trial loop shared by both muscles.
+///
+/// For each sample it hands `fascicle_force(i, l̂, v̂)` the normalised length and
+/// velocity and writes F_max · fascicle_force · cos β into `out`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn run_trial<T: Float>(
+    parameters: &MuscleParameters<T>,
+    fascicle_length: &[T],
+    pennation: &[T],
+    sample_interval: T,
+    boundary: Boundary,
+    out: &mut [T],
+    fascicle_force: impl Fn(usize, T, T) -> T,
+) -> Result<()> {
+    check_buffer("out", out, fascicle_length.len())?;
+    let inv_l0 = T::one() / parameters.normalizing_length();
+    let two = T::one() + T::one();
+    // Velocity normalised by l0 straight from the length differences.
+    let velocity_scale = inv_l0 / (two * sample_interval);
+    let f_max = parameters.max_isometric_force();
+    for (i, (o, (&l, &beta))) in out.iter_mut().zip(fascicle_length.iter().zip(pennation)).enumerate() {
+        let v_hat = central_difference(fascicle_length, i, velocity_scale, boundary);
+        *o = f_max * fascicle_force(i, l * inv_l0, v_hat) * beta.cos();
+    }
+    Ok(())
+}

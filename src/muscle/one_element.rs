@@ -1,0 +1,209 @@
+//! The one-element Hill-type muscle, thesis Eq. 1-4 / Eq. 3-1.
+
+use super::{
+    MuscleParameters, check_state_activation, check_state_kinematics, check_trial_kinematics, run_trial,
+};
+use crate::error::Result;
+use crate::force_length::{ForceLength, OttenForceLength, QuadraticPassiveForceLength};
+use crate::force_velocity::{ForceVelocity, HillForceVelocity};
+use crate::series::{Boundary, check_same_len, check_unit_interval};
+use num_traits::Float;
+
+/// The state a one-element muscle's force depends on. SI units; shortening negative.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OneElementState<T> {
+    /// Fascicle length l_f, in m (> 0).
+    pub fascicle_length: T,
+    /// Fascicle velocity dl_f/dt, in m/s (shortening < 0).
+    pub fascicle_velocity: T,
+    /// Pennation angle β, in rad, in [0, π/2).
+    pub pennation: T,
+    /// Normalised activation â, in [0, 1].
+    pub activation: T,
+}
+
+/// A one-element muscle's force at one state, split into its parts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MuscleForce<T> {
+    /// Active fascicle force F_max â F̂_a(l) F̂_a(v), in N, along the fascicle.
+    pub active: T,
+    /// Passive fascicle force F_max F̂_p(l), in N, along the fascicle.
+    pub passive: T,
+    /// Muscle force along the line of action, F_m = (active + passive) cos β, in N (Eq. 3-1).
+    pub along_tendon: T,
+}
+
+impl<T: Float> MuscleForce<T> {
+    /// Total fascicle force, active + passive, in N.
+    pub fn fascicle(&self) -> T {
+        self.active + self.passive
+    }
+}
+
+/// A whole trial for a one-element muscle: equally sampled series, one sample
+/// every `sample_interval` seconds.
+#[derive(Debug, Clone, Copy)]
+pub struct OneElementTrial<'a, T> {
+    /// Fascicle length l_f, in m. Fascicle velocity is derived from it.
+    pub fascicle_length: &'a [T],
+    /// Pennation angle β, in rad (measured, or from a [`Geometry`](crate::Geometry)).
+    pub pennation: &'a [T],
+    /// Normalised activation â, in [0, 1].
+    pub activation: &'a [T],
+    /// Sample interval Δt, in s.
+    pub sample_interval: T,
+    /// How the velocity derivative treats the ends: [`Boundary::Periodic`] for one full crank cycle.
+    pub boundary: Boundary,
+}
+
+/// The traditional one-element Hill-type muscle, thesis Eq. 3-1 (and Eq. 1-4):
+///
+/// F_m = F_max [â F̂_a(l̂) F̂_a(v̂) + F̂_p(l̂)] cos β
+///
+/// with l̂ = l_f / l_0 and v̂ = v_f / l_0. Generic over its active force-length
+/// curve `FL`, passive curve `FP` and force-velocity curve `FV`;
+/// [`OneElementMuscle::thesis`] builds the thesis's homogeneous model (Otten
+/// curve, quadratic passive curve, v0 = 7.5 l_0/s, α = 0.235).
+///
+/// # Example
+/// ```
+/// use musculotendon::muscle::{MuscleParameters, OneElementMuscle, OneElementState};
+/// let mg = OneElementMuscle::thesis(MuscleParameters::new(1179.0, 0.055)?);
+/// let f = mg.force(&OneElementState {
+///     fascicle_length: 0.055, fascicle_velocity: 0.0, pennation: 0.0, activation: 1.0,
+/// })?;
+/// assert!((f.along_tendon - 1179.0f64).abs() < 1e-9); // F_max at l0, v = 0, β = 0
+/// # Ok::<(), musculotendon::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct OneElementMuscle<T, FL, FP, FV> {
+    parameters: MuscleParameters<T>,
+    active_force_length: FL,
+    passive_force_length: FP,
+    force_velocity: FV,
+}
+
+impl<T: Float>
+    OneElementMuscle<T, OttenForceLength<T>, QuadraticPassiveForceLength<T>, HillForceVelocity<T>>
+{
+    /// The thesis's one-element model (3.2.1) for a muscle with `parameters`.
+    pub fn thesis(parameters: MuscleParameters<T>) -> Self {
+        Self::new(
+            parameters,
+            OttenForceLength::thesis(),
+            QuadraticPassiveForceLength::thesis(),
+            HillForceVelocity::one_element(),
+        )
+    }
+}
+
+impl<T, FL, FP, FV> OneElementMuscle<T, FL, FP, FV>
+where
+    T: Float,
+    FL: ForceLength<T>,
+    FP: ForceLength<T>,
+    FV: ForceVelocity<T>,
+{
+    /// Composes a muscle from its parameters and components (each validated when built).
+    pub fn new(
+        parameters: MuscleParameters<T>,
+        active_force_length: FL,
+        passive_force_length: FP,
+        force_velocity: FV,
+    ) -> Self {
+        Self { parameters, active_force_length, passive_force_length, force_velocity }
+    }
+
+    /// The muscle's parameters.
+    pub fn parameters(&self) -> &MuscleParameters<T> {
+        &self.parameters
+    }
+
+    /// The active force-length curve F̂_a(l̂).
+    pub fn active_force_length(&self) -> &FL {
+        &self.active_force_length
+    }
+
+    /// The passive force-length curve F̂_p(l̂).
+    pub fn passive_force_length(&self) -> &FP {
+        &self.passive_force_length
+    }
+
+    /// The force-velocity curve F̂_a(v̂).
+    pub fn force_velocity(&self) -> &FV {
+        &self.force_velocity
+    }
+
+    /// Normalised fascicle force â F̂_a(l̂) F̂_a(v̂) + F̂_p(l̂) (the bracket of Eq. 3-1;
+    /// Eq. 4-5), split into (active, passive). Unchecked.
+    #[inline(always)]
+    fn normalized_parts(&self, normalized_length: T, normalized_velocity: T, activation: T) -> (T, T) {
+        let active = activation
+            * self.active_force_length.force(normalized_length)
+            * self.force_velocity.force(normalized_velocity);
+        (active, self.passive_force_length.force(normalized_length))
+    }
+
+    /// Force at one state (Eq. 3-1), with its active, passive and along-tendon parts.
+    ///
+    /// # Errors
+    /// Fascicle length ≤ 0, pennation outside [0, π/2), activation outside [0, 1],
+    /// or any value not finite.
+    pub fn force(&self, state: &OneElementState<T>) -> Result<MuscleForce<T>> {
+        check_state_kinematics(state.fascicle_length, state.fascicle_velocity, state.pennation)?;
+        check_state_activation("activation", state.activation)?;
+        let inv_l0 = T::one() / self.parameters.normalizing_length();
+        let (active, passive) = self.normalized_parts(
+            state.fascicle_length * inv_l0,
+            state.fascicle_velocity * inv_l0,
+            state.activation,
+        );
+        let f_max = self.parameters.max_isometric_force();
+        let (active, passive) = (f_max * active, f_max * passive);
+        Ok(MuscleForce { active, passive, along_tendon: (active + passive) * state.pennation.cos() })
+    }
+
+    /// Force along the line of action (Eq. 3-1), in N, for every sample of a trial,
+    /// written into `out` (same length as the series).
+    ///
+    /// Fascicle velocity is the time derivative of `trial.fascicle_length`
+    /// ([`series::derivative`](crate::series::derivative) with `trial.boundary`).
+    ///
+    /// # Errors
+    /// Series empty, too short for the derivative, or of unequal length; any
+    /// sample not finite or out of range (named by series and index); a
+    /// non-positive sample interval; a wrongly sized `out`.
+    pub fn force_series_into(&self, trial: &OneElementTrial<'_, T>, out: &mut [T]) -> Result<()> {
+        check_trial_kinematics(
+            trial.fascicle_length,
+            trial.pennation,
+            trial.sample_interval,
+            trial.boundary,
+        )?;
+        check_same_len("activation", trial.activation, "fascicle_length", trial.fascicle_length)?;
+        check_unit_interval("activation", trial.activation)?;
+        let activation = trial.activation;
+        run_trial(
+            &self.parameters,
+            trial.fascicle_length,
+            trial.pennation,
+            trial.sample_interval,
+            trial.boundary,
+            out,
+            |i, l_hat, v_hat| {
+                let (active, passive) = self.normalized_parts(l_hat, v_hat, activation[i]);
+                active + passive
+            },
+        )
+    }
+
+    /// As [`force_series_into`](Self::force_series_into), returning a new vector.
+    ///
+    /// # Errors
+    /// As [`force_series_into`](Self::force_series_into).
+    pub fn force_series(&self, trial: &OneElementTrial<'_, T>) -> Result<Vec<T>> {
+        let mut out = vec![T::zero(); trial.fascicle_length.len()];
+        self.force_series_into(trial, &mut out)?;
+        Ok(out)
+    }
+}

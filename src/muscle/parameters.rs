@@ -1,0 +1,138 @@
+//! Muscle-level parameters (thesis 3.2.1, Eq. 3-3).
+
+use crate::error::Result;
+use crate::num::lit;
+use crate::series::check_positive_parameter;
+use num_traits::Float;
+
+/// Maximum isometric muscle stress σ0 the thesis uses: 225 kPa (Eq. 3-3), in Pa.
+pub const THESIS_SPECIFIC_TENSION: f64 = 225_000.0;
+
+/// The two numbers that scale a normalised Hill model to a particular muscle.
+///
+/// - `max_isometric_force` F_max (N) scales normalised fascicle force to muscle force (Eq. 3-1, 3-2);
+/// - `normalizing_length` l_0 (m) normalises fascicle length and velocity. The
+///   thesis normalises by the fascicle slack length l_{0,f}, the fascicle length at
+///   tendon slack length (3.2.1); other studies use the optimal fibre length.
+///
+/// # Example
+/// ```
+/// use musculotendon::muscle::MuscleParameters;
+/// // Eq. 3-3: F_max = V / l_opt · σ0; 100 cm³ over 5 cm at 225 kPa = 450 N.
+/// let p = MuscleParameters::from_volume(1e-4, 0.05, 0.05, 225e3)?;
+/// assert!((p.max_isometric_force() - 450.0f64).abs() < 1e-9);
+/// # Ok::<(), musculotendon::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MuscleParameters<T> {
+    max_isometric_force: T,
+    normalizing_length: T,
+}
+
+impl<T: Float> MuscleParameters<T> {
+    /// From F_max (N) and the normalising fascicle length l_0 (m).
+    ///
+    /// # Errors
+    /// Either value not finite or ≤ 0.
+    pub fn new(max_isometric_force: T, normalizing_length: T) -> Result<Self> {
+        check_positive_parameter("max_isometric_force", max_isometric_force)?;
+        check_positive_parameter("normalizing_length", normalizing_length)?;
+        Ok(Self { max_isometric_force, normalizing_length })
+    }
+
+    /// Eq. 3-3: F_max = (V_m / l_f,opt) σ0, from muscle volume V_m (m³), optimal
+    /// fibre length l_f,opt (m) and maximum isometric stress σ0 (Pa; the thesis's
+    /// 225 kPa is [`THESIS_SPECIFIC_TENSION`]), with `normalizing_length` l_0 (m).
+    ///
+    /// # Errors
+    /// Any argument not finite or ≤ 0.
+    pub fn from_volume(
+        volume: T,
+        optimal_fibre_length: T,
+        normalizing_length: T,
+        specific_tension: T,
+    ) -> Result<Self> {
+        Self::new(
+            max_isometric_force_from_volume(volume, optimal_fibre_length, specific_tension)?,
+            normalizing_length,
+        )
+    }
+
+    /// Eq. 3-3 with σ0 = 225 kPa and l_0 = l_f,opt.
+    ///
+    /// # Errors
+    /// Any argument not finite or ≤ 0.
+    pub fn from_volume_thesis(volume: T, optimal_fibre_length: T) -> Result<Self> {
+        Self::from_volume(volume, optimal_fibre_length, optimal_fibre_length, lit(THESIS_SPECIFIC_TENSION))
+    }
+
+    /// Maximum isometric force F_max, in N.
+    pub fn max_isometric_force(&self) -> T {
+        self.max_isometric_force
+    }
+
+    /// Normalising fascicle length l_0, in m.
+    pub fn normalizing_length(&self) -> T {
+        self.normalizing_length
+    }
+}
+
+/// Eq. 3-3: F_max = (V_m / l_f,opt) σ0, in N, from volume (m³), optimal fibre
+/// length (m) and maximum isometric stress (Pa).
+///
+/// # Errors
+/// Any argument not finite or ≤ 0.
+pub fn max_isometric_force_from_volume<T: Float>(
+    volume: T,
+    optimal_fibre_length: T,
+    specific_tension: T,
+) -> Result<T> {
+    check_positive_parameter("volume", volume)?;
+    check_positive_parameter("optimal_fibre_length", optimal_fibre_length)?;
+    check_positive_parameter("specific_tension", specific_tension)?;
+    Ok(volume / optimal_fibre_length * specific_tension)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Error;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn eq_3_3_by_hand() {
+        assert_relative_eq!(
+            max_isometric_force_from_volume(1e-4, 0.05, 225e3).unwrap(),
+            450.0,
+            epsilon = 1e-9
+        );
+        // MG-sized: 250 cm³ over 55 mm at 225 kPa = 1022.7 N (Table 3-1 range).
+        let p = MuscleParameters::from_volume_thesis(250e-6f64, 0.055).unwrap();
+        assert_relative_eq!(p.max_isometric_force(), 250e-6 / 0.055 * 225e3, epsilon = 1e-9);
+        assert_eq!(p.normalizing_length(), 0.055);
+    }
+
+    #[test]
+    fn rejects_invalid_parameters() {
+        assert!(matches!(
+            MuscleParameters::new(0.0f64, 0.05),
+            Err(Error::InvalidParameter { name: "max_isometric_force", .. })
+        ));
+        assert!(matches!(
+            MuscleParameters::new(-100.0f64, 0.05),
+            Err(Error::InvalidParameter { name: "max_isometric_force", .. })
+        ));
+        assert!(matches!(
+            MuscleParameters::new(100.0f64, 0.0),
+            Err(Error::InvalidParameter { name: "normalizing_length", .. })
+        ));
+        assert!(matches!(
+            MuscleParameters::from_volume(1e-4f64, 0.05, 0.05, -1.0),
+            Err(Error::InvalidParameter { name: "specific_tension", .. })
+        ));
+        assert!(matches!(
+            max_isometric_force_from_volume(f64::NAN, 0.05, 225e3),
+            Err(Error::InvalidParameter { name: "volume", .. })
+        ));
+    }
+}

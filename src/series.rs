@@ -1,0 +1,301 @@
+//! Whole-trial series: validation helpers and time derivatives.
+//!
+//! A trial is a set of equally sampled series (one sample every `sample_interval`
+//! seconds). Functions that take a trial check it once, here, and name the
+//! offending series and sample; the evaluation loops after that neither check
+//! nor allocate.
+//!
+//! Velocities are time derivatives of sampled lengths (thesis 3.2.1 drives the
+//! models with fascicle velocity derived from fascicle length; 4.2.2 computes
+//! belly and fascicle velocities the same way).
+
+use crate::error::{Error, Result};
+use crate::num::{half_pi, lit, report};
+use num_traits::Float;
+
+/// How a derivative treats the two ends of a series.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Boundary {
+    /// The series is an open record: central differences inside, second-order
+    /// one-sided differences at the first and last sample (first-order when the
+    /// series has only two samples).
+    #[default]
+    Open,
+    /// The series is exactly one period (a full crank cycle): sample `n` would
+    /// equal sample `0`, so central differences wrap around. The last sample
+    /// must **not** repeat the first (sample crank angles 0, Δθ, …, 360° − Δθ).
+    Periodic,
+}
+
+impl Boundary {
+    /// Fewest samples a derivative with this boundary needs.
+    pub const fn min_samples(self) -> usize {
+        match self {
+            Boundary::Open => 2,
+            Boundary::Periodic => 3,
+        }
+    }
+}
+
+/// Time derivative of an equally sampled series, returned as a new vector.
+///
+/// Central differences `(x[i+1] − x[i−1]) / (2 Δt)` inside; the ends follow
+/// `boundary`. Units: those of `values` per second.
+///
+/// # Errors
+/// Empty or too-short series, non-finite samples (with their index), and a
+/// non-positive or non-finite `sample_interval`.
+///
+/// # Example
+/// ```
+/// use musculotendon::series::{derivative, Boundary};
+/// // x = 2 t sampled every 0.1 s has derivative 2 everywhere.
+/// let x = [0.0, 0.2, 0.4, 0.6];
+/// let v = derivative(&x, 0.1, Boundary::Open)?;
+/// for vi in v { assert!((vi - 2.0f64).abs() < 1e-12); }
+/// # Ok::<(), musculotendon::Error>(())
+/// ```
+pub fn derivative<T: Float>(values: &[T], sample_interval: T, boundary: Boundary) -> Result<Vec<T>> {
+    let mut out = vec![T::zero(); values.len()];
+    derivative_into(values, sample_interval, boundary, &mut out)?;
+    Ok(out)
+}
+
+/// Time derivative of an equally sampled series, written into `out`
+/// (same length as `values`). See [`derivative`].
+///
+/// # Errors
+/// As [`derivative`], plus [`Error::BufferLength`] when `out` has the wrong length.
+pub fn derivative_into<T: Float>(
+    values: &[T],
+    sample_interval: T,
+    boundary: Boundary,
+    out: &mut [T],
+) -> Result<()> {
+    check_sample_interval(sample_interval)?;
+    check_min_len("values", values, boundary.min_samples())?;
+    check_finite("values", values)?;
+    check_buffer("out", out, values.len())?;
+    let inv_two_dt = T::one() / (lit::<T>(2.0) * sample_interval);
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = central_difference(values, i, inv_two_dt, boundary);
+    }
+    Ok(())
+}
+
+/// Derivative at sample `i` of a series already validated for `boundary`
+/// (`values.len() >= boundary.min_samples()`), with `inv_two_dt = 1 / (2 Δt)`.
+///
+/// This is the unchecked kernel the trial loops call per sample.
+#[inline(always)]
+pub(crate) fn central_difference<T: Float>(values: &[T], i: usize, inv_two_dt: T, boundary: Boundary) -> T {
+    let n = values.len();
+    debug_assert!(n >= boundary.min_samples() && i < n);
+    if i > 0 && i + 1 < n {
+        return (values[i + 1] - values[i - 1]) * inv_two_dt;
+    }
+    match boundary {
+        Boundary::Periodic => {
+            let (next, prev) = if i == 0 { (values[1], values[n - 1]) } else { (values[0], values[n - 2]) };
+            (next - prev) * inv_two_dt
+        }
+        Boundary::Open if n == 2 => (values[1] - values[0]) * (inv_two_dt + inv_two_dt),
+        Boundary::Open => {
+            let three: T = lit(3.0);
+            let four: T = lit(4.0);
+            if i == 0 {
+                (-three * values[0] + four * values[1] - values[2]) * inv_two_dt
+            } else {
+                (three * values[n - 1] - four * values[n - 2] + values[n - 3]) * inv_two_dt
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Validation helpers (crate-wide). Each names the series and the sample.
+// ---------------------------------------------------------------------------
+
+pub(crate) fn check_sample_interval<T: Float>(dt: T) -> Result<()> {
+    if dt.is_finite() && dt > T::zero() { Ok(()) } else { Err(Error::InvalidTimeStep { value: report(dt) }) }
+}
+
+pub(crate) fn check_nonempty<T>(series: &'static str, values: &[T]) -> Result<()> {
+    if values.is_empty() { Err(Error::EmptySeries { series }) } else { Ok(()) }
+}
+
+pub(crate) fn check_min_len<T>(series: &'static str, values: &[T], needed: usize) -> Result<()> {
+    check_nonempty(series, values)?;
+    if values.len() < needed {
+        Err(Error::SeriesTooShort { series, needed, found: values.len() })
+    } else {
+        Ok(())
+    }
+}
+
+pub(crate) fn check_same_len<T, U>(
+    series: &'static str,
+    values: &[T],
+    reference: &'static str,
+    reference_values: &[U],
+) -> Result<()> {
+    if values.len() == reference_values.len() {
+        Ok(())
+    } else {
+        Err(Error::LengthMismatch {
+            series,
+            reference,
+            expected: reference_values.len(),
+            found: values.len(),
+        })
+    }
+}
+
+pub(crate) fn check_buffer<T>(buffer: &'static str, out: &[T], expected: usize) -> Result<()> {
+    if out.len() == expected {
+        Ok(())
+    } else {
+        Err(Error::BufferLength { buffer, expected, found: out.len() })
+    }
+}
+
+pub(crate) fn check_finite<T: Float>(series: &'static str, values: &[T]) -> Result<()> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(index) => Err(Error::NonFinite { series, index, value: report(values[index]) }),
+    }
+}
+
+/// Checks every sample is finite and satisfies `ok`, else names the first offender.
+pub(crate) fn check_each<T: Float>(
+    series: &'static str,
+    values: &[T],
+    expected: &'static str,
+    ok: impl Fn(T) -> bool,
+) -> Result<()> {
+    for (index, &v) in values.iter().enumerate() {
+        if !v.is_finite() {
+            return Err(Error::NonFinite { series, index, value: report(v) });
+        }
+        if !ok(v) {
+            return Err(Error::OutOfRange { series, index, value: report(v), expected });
+        }
+    }
+    Ok(())
+}
+
+pub(crate) fn check_positive_lengths<T: Float>(series: &'static str, values: &[T]) -> Result<()> {
+    check_each(series, values, "(0, ∞) m", |v| v > T::zero())
+}
+
+pub(crate) fn check_pennations<T: Float>(series: &'static str, values: &[T]) -> Result<()> {
+    let limit = half_pi::<T>();
+    check_each(series, values, "[0, π/2) rad", |v| v >= T::zero() && v < limit)
+}
+
+pub(crate) fn check_unit_interval<T: Float>(series: &'static str, values: &[T]) -> Result<()> {
+    check_each(series, values, "[0, 1]", |v| v >= T::zero() && v <= T::one())
+}
+
+/// Validates one scalar input against a predicate.
+pub(crate) fn check_input<T: Float>(
+    name: &'static str,
+    value: T,
+    expected: &'static str,
+    ok: impl Fn(T) -> bool,
+) -> Result<()> {
+    if value.is_finite() && ok(value) {
+        Ok(())
+    } else {
+        Err(Error::InvalidInput { name, value: report(value), expected })
+    }
+}
+
+/// Validates one model parameter against a predicate.
+pub(crate) fn check_parameter<T: Float>(
+    name: &'static str,
+    value: T,
+    expected: &'static str,
+    ok: impl Fn(T) -> bool,
+) -> Result<()> {
+    if value.is_finite() && ok(value) {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter { name, value: report(value), expected })
+    }
+}
+
+/// A parameter that must be finite and strictly positive.
+pub(crate) fn check_positive_parameter<T: Float>(name: &'static str, value: T) -> Result<()> {
+    check_parameter(name, value, "finite and > 0", |v| v > T::zero())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn open_derivative_is_exact_for_quadratics() {
+        // x = t², dx/dt = 2t; second-order one-sided ends are exact for quadratics.
+        let dt = 0.1;
+        let x: Vec<f64> = (0..6).map(|i| (i as f64 * dt).powi(2)).collect();
+        let v = derivative(&x, dt, Boundary::Open).unwrap();
+        for (i, vi) in v.iter().enumerate() {
+            assert_relative_eq!(*vi, 2.0 * i as f64 * dt, epsilon = 1e-12);
+        }
+    }
+
+    #[test]
+    fn two_sample_open_derivative_is_the_forward_difference() {
+        let v = derivative(&[1.0f64, 1.5], 0.25, Boundary::Open).unwrap();
+        assert_relative_eq!(v[0], 2.0, epsilon = 1e-12);
+        assert_relative_eq!(v[1], 2.0, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn periodic_derivative_wraps_around() {
+        // sin over one period, 64 samples, last sample not repeating the first.
+        let n = 64;
+        let period = 2.0f64;
+        let dt = period / n as f64;
+        let w = 2.0 * std::f64::consts::PI / period;
+        let x: Vec<f64> = (0..n).map(|i| (w * i as f64 * dt).sin()).collect();
+        let v = derivative(&x, dt, Boundary::Periodic).unwrap();
+        // Central differences of sin(wt) give w cos(wt) · sin(w dt)/(w dt).
+        let damping = (w * dt).sin() / (w * dt);
+        for (i, vi) in v.iter().enumerate() {
+            assert_relative_eq!(*vi, w * (w * i as f64 * dt).cos() * damping, epsilon = 1e-12);
+        }
+    }
+
+    #[test]
+    fn derivative_rejects_bad_input() {
+        assert_eq!(derivative::<f64>(&[], 0.1, Boundary::Open), Err(Error::EmptySeries { series: "values" }));
+        assert!(matches!(
+            derivative(&[1.0f64], 0.1, Boundary::Open),
+            Err(Error::SeriesTooShort { needed: 2, found: 1, .. })
+        ));
+        assert!(matches!(
+            derivative(&[1.0f64, 2.0], 0.1, Boundary::Periodic),
+            Err(Error::SeriesTooShort { needed: 3, .. })
+        ));
+        assert!(matches!(
+            derivative(&[1.0f64, f64::NAN, 2.0], 0.1, Boundary::Open),
+            Err(Error::NonFinite { index: 1, .. })
+        ));
+        assert!(matches!(
+            derivative(&[1.0f64, 2.0], 0.0, Boundary::Open),
+            Err(Error::InvalidTimeStep { .. })
+        ));
+        assert!(matches!(
+            derivative(&[1.0f64, 2.0], -0.1, Boundary::Open),
+            Err(Error::InvalidTimeStep { .. })
+        ));
+        let mut out = [0.0f64; 3];
+        assert!(matches!(
+            derivative_into(&[1.0f64, 2.0], 0.1, Boundary::Open, &mut out),
+            Err(Error::BufferLength { expected: 2, found: 3, .. })
+        ));
+    }
+}

@@ -1,0 +1,222 @@
+//! Tendon (series elastic element) force-length relationships (thesis Eq. 2-1, Eq. 3-11).
+//!
+//! Lengths in m, forces in N, stiffnesses in N/m. (The thesis quotes stiffness
+//! in N/mm: 40 N/mm = 40 000 N/m.)
+
+use crate::error::Result;
+use crate::num::lit;
+use crate::series::{check_input, check_positive_parameter};
+use num_traits::Float;
+
+/// A tendon: force transmitted at a given length, and its stiffness.
+///
+/// Object-safe.
+pub trait Tendon<T: Float> {
+    /// Tendon force, in N, at tendon length `length` (m).
+    fn force(&self, length: T) -> T;
+
+    /// Tendon stiffness dF/dl, in N/m, at tendon length `length` (m).
+    fn stiffness(&self, length: T) -> T;
+}
+
+impl<T: Float, D: Tendon<T> + ?Sized> Tendon<T> for &D {
+    #[inline]
+    fn force(&self, length: T) -> T {
+        (**self).force(length)
+    }
+    #[inline]
+    fn stiffness(&self, length: T) -> T {
+        (**self).stiffness(length)
+    }
+}
+
+impl<T: Float, D: Tendon<T> + ?Sized> Tendon<T> for Box<D> {
+    #[inline]
+    fn force(&self, length: T) -> T {
+        (**self).force(length)
+    }
+    #[inline]
+    fn stiffness(&self, length: T) -> T {
+        (**self).stiffness(length)
+    }
+}
+
+/// Toe stiffness the thesis uses for every subject: 40 N/mm (Eq. 2-1), in N/m.
+pub const THESIS_TOE_STIFFNESS: f64 = 40_000.0;
+
+/// Strain at the end of the toe region: 1.03 % of slack length (Eq. 2-1).
+pub const THESIS_TOE_STRAIN: f64 = 0.0103;
+
+/// The thesis's piecewise-linear Achilles tendon, Eq. 2-1 / Eq. 3-11:
+///
+/// - F = 0 for l ≤ l_0 (slack);
+/// - F = k_toe (l − l_0) for l_0 < l ≤ (1 + ε_toe) l_0 (toe region);
+/// - F = k_lin (l − (1 + ε_toe) l_0) + k_toe ε_toe l_0 above (linear region),
+///
+/// with ε_toe = 0.0103 and k_toe = 40 N/mm by default. The curve is continuous
+/// at both breaks.
+///
+/// # Example
+/// ```
+/// use musculotendon::tendon::{PiecewiseLinearTendon, Tendon};
+/// // Table 2-1, subject 1: slack 180.0 mm, linear stiffness 203.0 N/mm.
+/// let at = PiecewiseLinearTendon::<f64>::with_thesis_toe(0.1800, 203_000.0)?;
+/// assert!((at.toe_end_length() - 0.18185).abs() < 1e-5);    // Table 2-1: 181.9 mm
+/// let f = at.force(0.185);
+/// assert!((at.length_at_force(f)? - 0.185).abs() < 1e-12);
+/// # Ok::<(), musculotendon::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PiecewiseLinearTendon<T> {
+    slack_length: T,
+    linear_stiffness: T,
+    toe_stiffness: T,
+    toe_strain: T,
+    toe_end_length: T,
+    toe_end_force: T,
+}
+
+impl<T: Float> PiecewiseLinearTendon<T> {
+    /// Builds the tendon from slack length l_0 (m), linear-region stiffness
+    /// k_lin (N/m), toe-region stiffness k_toe (N/m) and toe-region strain ε_toe.
+    ///
+    /// # Errors
+    /// Any argument not finite or ≤ 0.
+    pub fn new(slack_length: T, linear_stiffness: T, toe_stiffness: T, toe_strain: T) -> Result<Self> {
+        check_positive_parameter("slack_length", slack_length)?;
+        check_positive_parameter("linear_stiffness", linear_stiffness)?;
+        check_positive_parameter("toe_stiffness", toe_stiffness)?;
+        check_positive_parameter("toe_strain", toe_strain)?;
+        let toe_end_length = slack_length * (T::one() + toe_strain);
+        let toe_end_force = toe_stiffness * toe_strain * slack_length;
+        Ok(Self { slack_length, linear_stiffness, toe_stiffness, toe_strain, toe_end_length, toe_end_force })
+    }
+
+    /// The thesis's tendon with k_toe = 40 N/mm and ε_toe = 0.0103.
+    ///
+    /// # Errors
+    /// As [`new`](Self::new).
+    pub fn with_thesis_toe(slack_length: T, linear_stiffness: T) -> Result<Self> {
+        Self::new(slack_length, linear_stiffness, lit(THESIS_TOE_STIFFNESS), lit(THESIS_TOE_STRAIN))
+    }
+
+    /// Slack length l_0, in m.
+    pub fn slack_length(&self) -> T {
+        self.slack_length
+    }
+
+    /// Linear-region stiffness, in N/m.
+    pub fn linear_stiffness(&self) -> T {
+        self.linear_stiffness
+    }
+
+    /// Toe-region stiffness, in N/m.
+    pub fn toe_stiffness(&self) -> T {
+        self.toe_stiffness
+    }
+
+    /// Toe-region strain ε_toe.
+    pub fn toe_strain(&self) -> T {
+        self.toe_strain
+    }
+
+    /// Length at which the linear region starts, (1 + ε_toe) l_0, in m
+    /// (Table 2-1, "AT Length (linear)").
+    pub fn toe_end_length(&self) -> T {
+        self.toe_end_length
+    }
+
+    /// Force at the end of the toe region, k_toe ε_toe l_0, in N.
+    pub fn toe_end_force(&self) -> T {
+        self.toe_end_force
+    }
+
+    /// The inverse of [`force`](Tendon::force): the tendon length (m) that
+    /// transmits `force` (N). Zero force returns the slack length.
+    ///
+    /// # Errors
+    /// `force` negative or not finite.
+    pub fn length_at_force(&self, force: T) -> Result<T> {
+        check_input("force", force, "finite and ≥ 0 N", |f| f >= T::zero())?;
+        Ok(if force <= self.toe_end_force {
+            self.slack_length + force / self.toe_stiffness
+        } else {
+            self.toe_end_length + (force - self.toe_end_force) / self.linear_stiffness
+        })
+    }
+}
+
+impl<T: Float> Tendon<T> for PiecewiseLinearTendon<T> {
+    #[inline]
+    fn force(&self, length: T) -> T {
+        if length <= self.slack_length {
+            T::zero()
+        } else if length <= self.toe_end_length {
+            self.toe_stiffness * (length - self.slack_length)
+        } else {
+            self.linear_stiffness * (length - self.toe_end_length) + self.toe_end_force
+        }
+    }
+
+    #[inline]
+    fn stiffness(&self, length: T) -> T {
+        if length <= self.slack_length {
+            T::zero()
+        } else if length <= self.toe_end_length {
+            self.toe_stiffness
+        } else {
+            self.linear_stiffness
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Error;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn hand_values_eq_2_1() {
+        // Slack 195.1 mm (Table 2-1 mean), k_lin = 165 N/mm (group mean).
+        let at = PiecewiseLinearTendon::with_thesis_toe(0.1951, 165_000.0).unwrap();
+        assert_eq!(at.force(0.19), 0.0);
+        assert_eq!(at.force(0.1951), 0.0);
+        // Toe region: 1 mm of stretch at 40 N/mm = 40 N.
+        assert_relative_eq!(at.force(0.1961), 40.0, epsilon = 1e-9);
+        // End of toe: 40 000 · 0.0103 · 0.1951 = 80.3812 N.
+        assert_relative_eq!(at.toe_end_force(), 80.3812, epsilon = 1e-9);
+        // 2 mm past the toe end at 165 N/mm adds 330 N.
+        assert_relative_eq!(at.force(at.toe_end_length() + 0.002), 330.0 + 80.3812, epsilon = 1e-8);
+        assert_eq!(at.stiffness(0.1), 0.0);
+        assert_eq!(at.stiffness(0.1955), 40_000.0);
+        assert_eq!(at.stiffness(0.2), 165_000.0);
+    }
+
+    #[test]
+    fn table_2_1_linear_lengths_are_1_0103_slack() {
+        // (slack, linear) in mm from Table 2-1, isometric columns.
+        for (slack, linear) in
+            [(180.0, 181.9), (218.5, 220.8), (172.9, 174.7), (225.3, 227.6), (164.6, 166.3)]
+        {
+            let at = PiecewiseLinearTendon::with_thesis_toe(slack * 1e-3, 165_000.0).unwrap();
+            assert_relative_eq!(at.toe_end_length() * 1e3, linear, epsilon = 0.051);
+        }
+    }
+
+    #[test]
+    fn inverse_and_rejections() {
+        let at = PiecewiseLinearTendon::with_thesis_toe(0.2f64, 150_000.0).unwrap();
+        assert_eq!(at.length_at_force(0.0).unwrap(), 0.2);
+        assert_relative_eq!(at.length_at_force(40.0).unwrap(), 0.201, epsilon = 1e-12);
+        assert!(matches!(at.length_at_force(-1.0), Err(Error::InvalidInput { name: "force", .. })));
+        assert!(matches!(
+            PiecewiseLinearTendon::with_thesis_toe(0.0f64, 1.0),
+            Err(Error::InvalidParameter { name: "slack_length", .. })
+        ));
+        assert!(matches!(
+            PiecewiseLinearTendon::new(0.2f64, 1.0, 1.0, -0.01),
+            Err(Error::InvalidParameter { name: "toe_strain", .. })
+        ));
+    }
+}
