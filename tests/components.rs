@@ -1,0 +1,138 @@
+//! Invariants of the component curves (Eq. 3-4 to 3-8, 2-1), for f64 and f32.
+
+use approx::assert_relative_eq;
+use musculotendon::force_length::{
+    ForceLength, GaussianForceLength, OttenForceLength, QuadraticPassiveForceLength,
+};
+use musculotendon::force_velocity::{ForceVelocity, HillForceVelocity};
+use musculotendon::tendon::{PiecewiseLinearTendon, Tendon};
+use proptest::prelude::*;
+
+/// The root of the thesis's passive quadratic above 1 (2.64 x² − 5.30 x + 2.66 = 0).
+const PASSIVE_ONSET: f64 = (5.30 + 0.02) / 5.28;
+
+macro_rules! curve_invariants {
+    ($modname:ident, $t:ty, $tol:expr) => {
+        mod $modname {
+            use super::*;
+            type F = $t;
+
+            proptest! {
+                // Eq. 3-4: F_a(1) = 1 is the maximum of the Otten curve, for any valid parameters.
+                #[test]
+                fn otten_peaks_at_one(x in 0.2f64..2.5, b in 0.2f64..2.0, s in 0.1f64..1.0, a in 0.5f64..4.0) {
+                    let fl = OttenForceLength::<F>::new(b as F, s as F, a as F).unwrap();
+                    let v = fl.force(x as F);
+                    prop_assert!(v <= fl.force(1.0) + $tol);
+                    prop_assert!((0.0..=1.0).contains(&v));
+                }
+
+                // Otten rises below l0 and falls above it.
+                #[test]
+                fn otten_unimodal(x in 0.2f64..2.5, dx in 1e-3f64..0.2) {
+                    let fl = OttenForceLength::<F>::thesis();
+                    let (lo, hi) = (fl.force(x as F), fl.force((x + dx) as F));
+                    if x + dx <= 1.0 { prop_assert!(hi >= lo - $tol); }
+                    if x >= 1.0 { prop_assert!(hi <= lo + $tol); }
+                }
+
+                #[test]
+                fn gaussian_peaks_at_one(x in 0.2f64..2.5, g in 0.05f64..2.0) {
+                    let fl = GaussianForceLength::<F>::new(g as F).unwrap();
+                    prop_assert!(fl.force(x as F) <= 1.0);
+                    prop_assert_eq!(fl.force(1.0), 1.0);
+                }
+
+                // Eq. 3-5/3-6: F_p = 0 at and below l0; non-decreasing above; strictly
+                // increasing past the quadratic's second root.
+                #[test]
+                fn passive_zero_below_and_increasing_above(x in 0.2f64..2.5, dx in 1e-3f64..0.3) {
+                    let fp = QuadraticPassiveForceLength::<F>::thesis();
+                    if x <= 1.0 { prop_assert_eq!(fp.force(x as F), 0.0); }
+                    prop_assert!(fp.force(x as F) >= 0.0);
+                    prop_assert!(fp.force((x + dx) as F) >= fp.force(x as F));
+                    if x > PASSIVE_ONSET + 1e-3 { prop_assert!(fp.force((x + dx) as F) > fp.force(x as F)); }
+                }
+
+                // Eq. 3-7/3-8: continuous at 0 with value 1; decreasing in shortening; 0 at −v0;
+                // increasing in lengthening and bounded by the eccentric plateau.
+                #[test]
+                fn force_velocity_shape(v0 in 1.0f64..20.0, alpha in 0.05f64..1.0, u in 0.0f64..1.0, w in 1e-3f64..0.5) {
+                    let fv = HillForceVelocity::<F>::new(v0 as F, alpha as F).unwrap();
+                    let plateau = fv.eccentric_plateau();
+                    prop_assert_eq!(fv.force(0.0), 1.0);
+                    prop_assert!(fv.force(-(v0 as F)).abs() <= $tol);
+                    // Shortening: v = −u v0, and a faster one.
+                    let v = -(u * v0);
+                    let faster = v - w * v0;
+                    prop_assert!(fv.force(faster as F) <= fv.force(v as F) + $tol);
+                    prop_assert!(fv.force(v as F) >= 0.0 && fv.force(v as F) <= 1.0 + $tol);
+                    // Lengthening.
+                    let e = u * v0 * 5.0;
+                    let more = e + w * v0;
+                    prop_assert!(fv.force(more as F) >= fv.force(e as F) - $tol);
+                    prop_assert!(fv.force(e as F) >= 1.0 - $tol && fv.force(e as F) <= plateau + $tol);
+                }
+
+                // Continuity of F_v at 0: a tiny step either way changes F by at most slope × step.
+                #[test]
+                fn force_velocity_continuous_at_zero(v0 in 1.0f64..20.0, alpha in 0.05f64..1.0, h in 1e-7f64..1e-5) {
+                    let fv = HillForceVelocity::<F>::new(v0 as F, alpha as F).unwrap();
+                    let slope = (1.0 + 7.56 / alpha) / v0; // larger of the two one-sided slopes, bounds both
+                    prop_assert!((fv.force(h as F) - 1.0).abs() as f64 <= slope * h * 1.01 + $tol as f64);
+                    prop_assert!((fv.force(-h as F) - 1.0).abs() as f64 <= slope * h * 1.01 + $tol as f64);
+                }
+
+                // Eq. 2-1: the tendon curve is continuous and non-decreasing, and
+                // `length_at_force` inverts it above slack.
+                #[test]
+                fn tendon_monotone_and_invertible(slack in 0.15f64..0.25, k in 5e4f64..3e5, s in 0.9f64..1.05, ds in 1e-5f64..0.01) {
+                    let at = PiecewiseLinearTendon::<F>::with_thesis_toe(slack as F, k as F).unwrap();
+                    let l = (slack * s) as F;
+                    let l2 = (slack * (s + ds)) as F;
+                    prop_assert!(at.force(l2) >= at.force(l));
+                    if l > at.slack_length() {
+                        let back = at.length_at_force(at.force(l)).unwrap();
+                        prop_assert!(((back - l) / l).abs() <= $tol * 10.0);
+                    }
+                }
+            }
+
+            #[test]
+            fn tendon_continuous_at_both_breaks() {
+                let at = PiecewiseLinearTendon::<F>::with_thesis_toe(0.2, 165_000.0).unwrap();
+                for b in [at.slack_length(), at.toe_end_length()] {
+                    let below = at.force(b * (1.0 - 1e-6));
+                    let above = at.force(b * (1.0 + 1e-6));
+                    // Over a 2e-6 relative step the force can change by at most k_lin · 2e-6 · b.
+                    assert!((above - below).abs() <= 165_000.0 * 2e-6 * b * 1.01 + 1e-3);
+                }
+            }
+
+            #[test]
+            fn fv_limits_by_hand() {
+                let fv = HillForceVelocity::<F>::one_element();
+                assert_relative_eq!(fv.force(-7.5), 0.0, epsilon = $tol);
+                assert_relative_eq!(fv.force(1e7), 1.5 - 0.5 * 0.235 / 7.56, epsilon = 1e-4);
+            }
+        }
+    };
+}
+
+curve_invariants!(f64_curves, f64, 1e-12);
+curve_invariants!(f32_curves, f32, 1e-5);
+
+#[test]
+fn f32_matches_f64_on_the_thesis_curves() {
+    let (fl64, fl32) = (OttenForceLength::<f64>::thesis(), OttenForceLength::<f32>::thesis());
+    let (fp64, fp32) =
+        (QuadraticPassiveForceLength::<f64>::thesis(), QuadraticPassiveForceLength::<f32>::thesis());
+    let (fv64, fv32) = (HillForceVelocity::<f64>::slow(), HillForceVelocity::<f32>::slow());
+    for i in 0..200 {
+        let x = 0.4 + i as f64 * 0.007;
+        let v = -6.0 + i as f64 * 0.06;
+        assert_relative_eq!(fl32.force(x as f32) as f64, fl64.force(x), epsilon = 2e-6);
+        assert_relative_eq!(fp32.force(x as f32) as f64, fp64.force(x), epsilon = 2e-5);
+        assert_relative_eq!(fv32.force(v as f32) as f64, fv64.force(v), epsilon = 2e-6);
+    }
+}
