@@ -110,8 +110,9 @@ pub mod prelude {
     pub use crate::force_velocity::{ForceVelocity, HillForceVelocity};
     pub use crate::geometry::{FixedPennation, Geometry};
     pub use crate::muscle::{
-        MuscleForce, MuscleParameters, OneElementMuscle, OneElementState, OneElementTrial, TwoElementForce,
-        TwoElementMuscle, TwoElementState, TwoElementTrial,
+        MuscleForce, MuscleParameters, OneElementMuscle, OneElementState, OneElementTrial,
+        ThesisOneElementMuscle, ThesisTwoElementMuscle, TwoElementForce, TwoElementMuscle, TwoElementState,
+        TwoElementTrial,
     };
     pub use crate::series::{Boundary, derivative};
     pub use crate::tendon::{PiecewiseLinearTendon, Tendon};

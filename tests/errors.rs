@@ -1,6 +1,7 @@
 //! Every kind of bad input a user can pass returns an error naming what is wrong
 //! (deliverable 6 of the foundation issue). None of these calls panics.
 
+use musculotendon::muscle::ThesisOneElementMuscle;
 use musculotendon::prelude::*;
 use musculotendon::series::derivative;
 use musculotendon::validation::{pearson_r, r_squared};
@@ -11,8 +12,7 @@ fn good() -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     (vec![0.05; N], vec![0.3; N], vec![0.5; N])
 }
 
-fn one()
--> OneElementMuscle<f64, OttenForceLength<f64>, QuadraticPassiveForceLength<f64>, HillForceVelocity<f64>> {
+fn one() -> ThesisOneElementMuscle<f64> {
     OneElementMuscle::thesis(MuscleParameters::new(1000.0, 0.05).unwrap())
 }
 

@@ -120,22 +120,31 @@ macro_rules! reduction {
 reduction!(two_element_reduces_to_one_element_f64, f64, 1e-12);
 reduction!(two_element_reduces_to_one_element_f32, f32, 1e-5);
 
-/// A synthetic crank cycle: fascicle length, pennation, activations.
-fn cycle(n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+/// A synthetic crank cycle of `n` samples.
+struct Cycle {
+    length: Vec<f64>,
+    pennation: Vec<f64>,
+    total: Vec<f64>,
+    slow: Vec<f64>,
+    fast: Vec<f64>,
+}
+
+fn cycle(n: usize) -> Cycle {
     let ph = |i: usize| 2.0 * std::f64::consts::PI * i as f64 / n as f64;
-    let length = (0..n).map(|i| L0 * (1.05 + 0.12 * ph(i).sin())).collect();
-    let pennation = (0..n).map(|i| 0.35 - 0.05 * ph(i).sin()).collect();
-    let total = (0..n).map(|i| 0.5 * (1.0 + ph(i).cos()) * 0.7).collect();
-    let slow = (0..n).map(|i| 0.25 * (1.0 + ph(i).cos())).collect();
-    let fast = (0..n).map(|i| 0.1 * (1.0 + (ph(i) - 0.3).cos())).collect();
-    (length, pennation, total, slow, fast)
+    Cycle {
+        length: (0..n).map(|i| L0 * (1.05 + 0.12 * ph(i).sin())).collect(),
+        pennation: (0..n).map(|i| 0.35 - 0.05 * ph(i).sin()).collect(),
+        total: (0..n).map(|i| 0.5 * (1.0 + ph(i).cos()) * 0.7).collect(),
+        slow: (0..n).map(|i| 0.25 * (1.0 + ph(i).cos())).collect(),
+        fast: (0..n).map(|i| 0.1 * (1.0 + (ph(i) - 0.3).cos())).collect(),
+    }
 }
 
 #[test]
 fn one_element_trial_equals_state_by_state_evaluation() {
     let n = 360;
     let dt = 0.75 / n as f64;
-    let (length, pennation, activation, _, _) = cycle(n);
+    let Cycle { length, pennation, total: activation, .. } = cycle(n);
     let mg = OneElementMuscle::thesis(params());
     for boundary in [Boundary::Open, Boundary::Periodic] {
         let trial = OneElementTrial {
@@ -168,7 +177,7 @@ fn one_element_trial_equals_state_by_state_evaluation() {
 fn two_element_trial_equals_state_by_state_evaluation() {
     let n = 200;
     let dt = 0.5 / n as f64;
-    let (length, pennation, _, slow, fast) = cycle(n);
+    let Cycle { length, pennation, slow, fast, .. } = cycle(n);
     let mg = TwoElementMuscle::thesis(params());
     let trial = TwoElementTrial {
         fascicle_length: &length,
@@ -198,7 +207,7 @@ fn two_element_trial_equals_state_by_state_evaluation() {
 fn periodic_and_open_differ_only_at_the_ends() {
     let n = 100;
     let dt = 0.01;
-    let (length, pennation, activation, _, _) = cycle(n);
+    let Cycle { length, pennation, total: activation, .. } = cycle(n);
     let mg = OneElementMuscle::thesis(params());
     let run = |boundary| {
         mg.force_series(&OneElementTrial {
@@ -237,7 +246,7 @@ fn components_can_be_chosen_at_run_time() {
 fn f32_trial_tracks_f64() {
     let n = 120;
     let dt = 0.5 / n as f64;
-    let (length, pennation, activation, _, _) = cycle(n);
+    let Cycle { length, pennation, total: activation, .. } = cycle(n);
     let to32 = |x: &[f64]| x.iter().map(|&v| v as f32).collect::<Vec<f32>>();
     let (l32, p32, a32) = (to32(&length), to32(&pennation), to32(&activation));
     let m64 = OneElementMuscle::thesis(params());

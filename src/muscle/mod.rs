@@ -24,12 +24,29 @@ pub use two_element::{
 };
 
 use crate::error::Result;
+use crate::force_length::{OttenForceLength, QuadraticPassiveForceLength};
+use crate::force_velocity::HillForceVelocity;
 use crate::num::half_pi;
 use crate::series::{
     Boundary, central_difference, check_buffer, check_input, check_min_len, check_pennations,
     check_positive_lengths, check_same_len, check_sample_interval,
 };
 use num_traits::Float;
+
+/// The thesis's one-element muscle type (3.2.1): Otten active curve (Eq. 3-4),
+/// quadratic passive curve (Eq. 3-5/3-6), Hill force-velocity (Eq. 3-7/3-8).
+/// Built by [`OneElementMuscle::thesis`].
+pub type ThesisOneElementMuscle<T> =
+    OneElementMuscle<T, OttenForceLength<T>, QuadraticPassiveForceLength<T>, HillForceVelocity<T>>;
+
+/// The thesis's two-element muscle type (3.2.1, Eq. 3-2), built by [`TwoElementMuscle::thesis`].
+pub type ThesisTwoElementMuscle<T> = TwoElementMuscle<
+    T,
+    OttenForceLength<T>,
+    QuadraticPassiveForceLength<T>,
+    HillForceVelocity<T>,
+    HillForceVelocity<T>,
+>;
 
 /// Validates the kinematic part of a single state.
 fn check_state_kinematics<T: Float>(fascicle_length: T, fascicle_velocity: T, pennation: T) -> Result<()> {
