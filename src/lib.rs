@@ -97,6 +97,11 @@ pub use force_velocity::ForceVelocity;
 pub use geometry::Geometry;
 pub use tendon::Tendon;
 
+/// The README's example, compiled and run as a doc test so it stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
+
 /// The items most programs need, for `use musculotendon::prelude::*`.
 pub mod prelude {
     pub use crate::activation::{

@@ -4,9 +4,10 @@ use num_traits::Float;
 
 /// Converts an `f64` literal to the working float type.
 ///
-/// For `f32` and `f64` the conversion always succeeds; a custom `Float` type
-/// that cannot represent the literal gets NaN, which every validating
-/// constructor rejects, so the failure cannot pass silently.
+/// For `f32` and `f64` the conversion cannot fail. A custom `Float` type that
+/// cannot represent the literal gets NaN rather than a panic: validating
+/// constructors reject it, and a preset built from it yields NaN forces,
+/// which no metric accepts.
 #[inline(always)]
 pub(crate) fn lit<T: Float>(x: f64) -> T {
     T::from(x).unwrap_or_else(T::nan)
