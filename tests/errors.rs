@@ -190,7 +190,7 @@ fn invalid_parameters() {
     bad(MuscleParameters::new(0.0, 0.05).map(drop), "max_isometric_force");
     bad(MuscleParameters::new(-1.0, 0.05).map(drop), "max_isometric_force");
     bad(MuscleParameters::new(1000.0, -0.05).map(drop), "normalizing_length");
-    bad(MuscleParameters::from_volume(0.0, 0.05, 0.05, 225e3).map(drop), "volume");
+    bad(MuscleParameters::from_volume(0.0, 0.05).map(drop), "volume");
     bad(OttenForceLength::new(0.6, 0.0, 2.3).map(drop), "width");
     let p = MuscleParameters::new(1000.0, 0.05).unwrap();
     bad(

@@ -19,8 +19,11 @@ pub const THESIS_SPECIFIC_TENSION: f64 = 225_000.0;
 /// ```
 /// use musculotendon::muscle::MuscleParameters;
 /// // Eq. 3-3: F_max = V / l_opt · σ0; 100 cm³ over 5 cm at 225 kPa = 450 N.
-/// let p = MuscleParameters::from_volume(1e-4, 0.05, 0.05, 225e3)?;
+/// let p = MuscleParameters::from_volume(1e-4, 0.05)?;
 /// assert!((p.max_isometric_force() - 450.0f64).abs() < 1e-9);
+/// // Normalise by a fascicle slack length of 52 mm instead of l_opt.
+/// let p = p.with_normalizing_length(0.052)?;
+/// assert_eq!(p.normalizing_length(), 0.052);
 /// # Ok::<(), musculotendon::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,30 +43,35 @@ impl<T: Float> MuscleParameters<T> {
         Ok(Self { max_isometric_force, normalizing_length })
     }
 
-    /// Eq. 3-3: F_max = (V_m / l_f,opt) σ0, from muscle volume V_m (m³), optimal
-    /// fibre length l_f,opt (m) and maximum isometric stress σ0 (Pa; the thesis's
-    /// 225 kPa is [`THESIS_SPECIFIC_TENSION`]), with `normalizing_length` l_0 (m).
+    /// Eq. 3-3 with the thesis's σ0 = 225 kPa: F_max = (V_m / l_f,opt) σ0, from
+    /// muscle volume V_m (m³) and optimal fibre length l_f,opt (m). The
+    /// normalising length is l_f,opt; change it with
+    /// [`with_normalizing_length`](Self::with_normalizing_length).
+    ///
+    /// # Errors
+    /// Either argument not finite or ≤ 0.
+    pub fn from_volume(volume: T, optimal_fibre_length: T) -> Result<Self> {
+        Self::from_volume_and_stress(volume, optimal_fibre_length, lit(THESIS_SPECIFIC_TENSION))
+    }
+
+    /// Eq. 3-3 with a given maximum isometric stress σ0 (Pa).
     ///
     /// # Errors
     /// Any argument not finite or ≤ 0.
-    pub fn from_volume(
-        volume: T,
-        optimal_fibre_length: T,
-        normalizing_length: T,
-        specific_tension: T,
-    ) -> Result<Self> {
+    pub fn from_volume_and_stress(volume: T, optimal_fibre_length: T, specific_tension: T) -> Result<Self> {
         Self::new(
             max_isometric_force_from_volume(volume, optimal_fibre_length, specific_tension)?,
-            normalizing_length,
+            optimal_fibre_length,
         )
     }
 
-    /// Eq. 3-3 with σ0 = 225 kPa and l_0 = l_f,opt.
+    /// The same F_max with another normalising length l_0 (m), e.g. the thesis's
+    /// fascicle slack length l_{0,f} (3.2.1).
     ///
     /// # Errors
-    /// Any argument not finite or ≤ 0.
-    pub fn from_volume_thesis(volume: T, optimal_fibre_length: T) -> Result<Self> {
-        Self::from_volume(volume, optimal_fibre_length, optimal_fibre_length, lit(THESIS_SPECIFIC_TENSION))
+    /// `normalizing_length` not finite or ≤ 0.
+    pub fn with_normalizing_length(self, normalizing_length: T) -> Result<Self> {
+        Self::new(self.max_isometric_force, normalizing_length)
     }
 
     /// Maximum isometric force F_max, in N.
@@ -107,7 +115,7 @@ mod tests {
             epsilon = 1e-9
         );
         // MG-sized: 250 cm³ over 55 mm at 225 kPa = 1022.7 N (Table 3-1 range).
-        let p = MuscleParameters::from_volume_thesis(250e-6f64, 0.055).unwrap();
+        let p = MuscleParameters::from_volume(250e-6f64, 0.055).unwrap();
         assert_relative_eq!(p.max_isometric_force(), 250e-6 / 0.055 * 225e3, epsilon = 1e-9);
         assert_eq!(p.normalizing_length(), 0.055);
     }
@@ -127,8 +135,12 @@ mod tests {
             Err(Error::InvalidParameter { name: "normalizing_length", .. })
         ));
         assert!(matches!(
-            MuscleParameters::from_volume(1e-4f64, 0.05, 0.05, -1.0),
+            MuscleParameters::from_volume_and_stress(1e-4f64, 0.05, -1.0),
             Err(Error::InvalidParameter { name: "specific_tension", .. })
+        ));
+        assert!(matches!(
+            MuscleParameters::from_volume(1e-4f64, 0.05).unwrap().with_normalizing_length(-0.01),
+            Err(Error::InvalidParameter { name: "normalizing_length", .. })
         ));
         assert!(matches!(
             max_isometric_force_from_volume(f64::NAN, 0.05, 225e3),
