@@ -203,7 +203,8 @@ pub fn activation_from_excitation_into<T: Float, A: ActivationDynamics<T> + ?Siz
 ///
 /// The steady state is found by repeating the cycle, each repetition starting
 /// from where the last ended (a contraction for any dissipative dynamics), until
-/// the start value changes by less than `tolerance`, at most `max_cycles` times.
+/// the start value changes by less than `tolerance` (or by less than a few ulps
+/// of the float type, whichever is larger), at most `max_cycles` times.
 ///
 /// # Errors
 /// As [`activation_from_excitation`]; a `tolerance` that is not positive; and
@@ -242,7 +243,9 @@ pub fn periodic_activation<T: Float, A: ActivationDynamics<T> + ?Sized>(
         let next = dynamics.step(out[n - 1], excitation[n - 1], sample_interval);
         change = (next - start).abs();
         start = next;
-        if change <= tolerance {
+        // A tolerance below the float's resolution cannot be met by a rounding map; stop there too.
+        let resolution = T::epsilon() * lit(8.0) * start.abs().max(T::one());
+        if change <= tolerance.max(resolution) {
             integrate(dynamics, excitation, sample_interval, start, &mut out);
             return Ok(out);
         }
@@ -415,6 +418,14 @@ mod tests {
             activation_from_excitation::<f64, _>(&z, &[], 0.001, 0.0),
             Err(Error::EmptySeries { .. })
         ));
+    }
+
+    #[test]
+    fn periodic_converges_in_f32_with_a_tight_tolerance() {
+        let z = ZajacActivation::<f32>::slow();
+        let e: Vec<f32> = (0..200).map(|i| if i < 80 { 0.9 } else { 0.1 }).collect();
+        let a = periodic_activation(&z, &e, 0.003, 1e-12, 100).unwrap();
+        assert!((z.step(a[199], e[199], 0.003) - a[0]).abs() < 1e-6);
     }
 
     #[test]
