@@ -1,16 +1,18 @@
 //! Baseline of the model-evaluation hot loop: one- and two-element force
-//! (Eq. 3-1, 3-2) over a 100 000-sample trial, including the velocity
-//! derivative and the per-trial validation.
+//! (Eq. 3-1, 3-2) and activation dynamics (Eq. 3-10) over a 100 000-sample
+//! trial, including the velocity derivative and the per-trial validation.
 //!
 //! Criterion reports the time for the whole trial and, through the element
-//! throughput, samples per second; time per sample = trial time / 100 000.
+//! throughput, samples per second: ns per sample = 1000 / (Melem/s).
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use musculotendon::prelude::*;
+use num_traits::Float;
 use std::hint::black_box;
 
 const SAMPLES: usize = 100_000;
 const L0: f64 = 0.055;
+const F_MAX: f64 = 1179.0;
 
 struct Trial<T> {
     length: Vec<T>,
@@ -21,59 +23,53 @@ struct Trial<T> {
     dt: T,
 }
 
+fn c<T: Float>(x: f64) -> T {
+    T::from(x).unwrap()
+}
+
 /// Ten crank cycles at 80 r.p.m. sampled at 13.3 kHz, in physiological ranges.
-fn trial<T: num_traits::Float>() -> Trial<T> {
-    let c = |x: f64| T::from(x).unwrap();
+fn trial<T: Float>() -> Trial<T> {
     let period = 0.75;
     let dt = 10.0 * period / SAMPLES as f64;
     let phase = |i: usize| 2.0 * std::f64::consts::PI * (i as f64 * dt) / period;
+    let series = |f: &dyn Fn(f64) -> f64| (0..SAMPLES).map(|i| c(f(phase(i)))).collect::<Vec<T>>();
     Trial {
-        length: (0..SAMPLES).map(|i| c(L0 * (1.05 + 0.15 * phase(i).sin()))).collect(),
-        pennation: (0..SAMPLES).map(|i| c(0.35 - 0.06 * phase(i).sin())).collect(),
-        total: (0..SAMPLES).map(|i| c(0.3 * (1.0 + phase(i).cos()))).collect(),
-        slow: (0..SAMPLES).map(|i| c(0.2 * (1.0 + phase(i).cos()))).collect(),
-        fast: (0..SAMPLES).map(|i| c(0.1 * (1.0 + (phase(i) - 0.4).cos()))).collect(),
+        length: series(&|p| L0 * (1.05 + 0.15 * p.sin())),
+        pennation: series(&|p| 0.35 - 0.06 * p.sin()),
+        total: series(&|p| 0.3 * (1.0 + p.cos())),
+        slow: series(&|p| 0.2 * (1.0 + p.cos())),
+        fast: series(&|p| 0.1 * (1.0 + (p - 0.4).cos())),
         dt: c(dt),
     }
+}
+
+fn bench_one_element<T: Float>(
+    c_: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    name: &str,
+) {
+    let t = trial::<T>();
+    let mg = OneElementMuscle::thesis(MuscleParameters::new(c::<T>(F_MAX), c(L0)).unwrap());
+    let mut out = vec![T::zero(); SAMPLES];
+    c_.bench_function(BenchmarkId::new(name, SAMPLES), |b| {
+        b.iter(|| {
+            let trial = OneElementTrial {
+                fascicle_length: black_box(&t.length),
+                pennation: &t.pennation,
+                activation: &t.total,
+                sample_interval: t.dt,
+                boundary: Boundary::Open,
+            };
+            mg.force_series_into(&trial, &mut out).unwrap();
+            black_box(&out);
+        })
+    });
 }
 
 fn one_element(c: &mut Criterion) {
     let mut group = c.benchmark_group("one_element_force");
     group.throughput(Throughput::Elements(SAMPLES as u64));
-
-    let t = trial::<f64>();
-    let mg = OneElementMuscle::thesis(MuscleParameters::new(1179.0, L0).unwrap());
-    let mut out = vec![0.0f64; SAMPLES];
-    group.bench_function(BenchmarkId::new("f64", SAMPLES), |b| {
-        b.iter(|| {
-            let trial = OneElementTrial {
-                fascicle_length: black_box(&t.length),
-                pennation: &t.pennation,
-                activation: &t.total,
-                sample_interval: t.dt,
-                boundary: Boundary::Open,
-            };
-            mg.force_series_into(&trial, &mut out).unwrap();
-            black_box(&out);
-        })
-    });
-
-    let t = trial::<f32>();
-    let mg = OneElementMuscle::thesis(MuscleParameters::new(1179.0f32, L0 as f32).unwrap());
-    let mut out = vec![0.0f32; SAMPLES];
-    group.bench_function(BenchmarkId::new("f32", SAMPLES), |b| {
-        b.iter(|| {
-            let trial = OneElementTrial {
-                fascicle_length: black_box(&t.length),
-                pennation: &t.pennation,
-                activation: &t.total,
-                sample_interval: t.dt,
-                boundary: Boundary::Open,
-            };
-            mg.force_series_into(&trial, &mut out).unwrap();
-            black_box(&out);
-        })
-    });
+    bench_one_element::<f64>(&mut group, "f64");
+    bench_one_element::<f32>(&mut group, "f32");
     group.finish();
 }
 
@@ -81,7 +77,7 @@ fn two_element(c: &mut Criterion) {
     let mut group = c.benchmark_group("two_element_force");
     group.throughput(Throughput::Elements(SAMPLES as u64));
     let t = trial::<f64>();
-    let mg = TwoElementMuscle::thesis(MuscleParameters::new(1179.0, L0).unwrap());
+    let mg = TwoElementMuscle::thesis(MuscleParameters::new(F_MAX, L0).unwrap());
     let mut out = vec![0.0f64; SAMPLES];
     group.bench_function(BenchmarkId::new("f64", SAMPLES), |b| {
         b.iter(|| {

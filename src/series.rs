@@ -197,18 +197,14 @@ pub(crate) fn check_unit_interval<T: Float>(series: &'static str, values: &[T]) 
     check_each(series, values, "[0, 1]", |v| v >= T::zero() && v <= T::one())
 }
 
-/// Validates one scalar input against a predicate.
+/// Validates one scalar input (an argument or state field) against a predicate.
 pub(crate) fn check_input<T: Float>(
     name: &'static str,
     value: T,
     expected: &'static str,
     ok: impl Fn(T) -> bool,
 ) -> Result<()> {
-    if value.is_finite() && ok(value) {
-        Ok(())
-    } else {
-        Err(Error::InvalidInput { name, value: report(value), expected })
-    }
+    check_scalar(value, ok).map_err(|value| Error::InvalidInput { name, value, expected })
 }
 
 /// Validates one model parameter against a predicate.
@@ -218,11 +214,12 @@ pub(crate) fn check_parameter<T: Float>(
     expected: &'static str,
     ok: impl Fn(T) -> bool,
 ) -> Result<()> {
-    if value.is_finite() && ok(value) {
-        Ok(())
-    } else {
-        Err(Error::InvalidParameter { name, value: report(value), expected })
-    }
+    check_scalar(value, ok).map_err(|value| Error::InvalidParameter { name, value, expected })
+}
+
+/// `Ok` when `value` is finite and satisfies `ok`; else the value to report.
+fn check_scalar<T: Float>(value: T, ok: impl Fn(T) -> bool) -> core::result::Result<(), f64> {
+    if value.is_finite() && ok(value) { Ok(()) } else { Err(report(value)) }
 }
 
 /// A parameter that must be finite and strictly positive.
