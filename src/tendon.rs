@@ -206,7 +206,8 @@ mod tests {
 
     #[test]
     fn tendon_is_object_safe() {
-        let at: Box<dyn Tendon<f64>> = Box::new(PiecewiseLinearTendon::with_thesis_toe(0.2, 150_000.0).unwrap());
+        let at: Box<dyn Tendon<f64>> =
+            Box::new(PiecewiseLinearTendon::with_thesis_toe(0.2, 150_000.0).unwrap());
         assert_relative_eq!(at.force(0.201), 40.0, epsilon = 1e-9);
         assert_eq!(at.stiffness(0.201), 40_000.0);
     }
