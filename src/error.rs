@@ -129,14 +129,37 @@ pub enum Error {
         found: usize,
     },
 
-    /// A geometry cannot produce a valid state for the given input
-    /// (e.g. a fascicle shorter than the muscle's thickness).
-    #[error("infeasible geometry: {reason} (input {value})")]
+    /// A geometry admits no valid state at a sample: the belly is shorter than
+    /// the aponeurosis, cos β would exceed 1, pennation would reach π/2, or no
+    /// fascicle length satisfies the model's constraint (Eq. 4-3, 4-7, 4-12).
+    #[error("infeasible geometry at sample {sample}: {reason} (value {value})")]
     InfeasibleGeometry {
+        /// Index of the sample.
+        sample: usize,
         /// What makes the state infeasible.
         reason: &'static str,
-        /// The input that led to it.
+        /// The quantity that shows it (a length in m, or an angle in rad), as named in `reason`.
         value: f64,
+    },
+
+    /// The per-sample geometry solver bracketed a root but did not meet its
+    /// tolerance within its iteration limit (or met it only at a discontinuity
+    /// of the force model, leaving a large residual).
+    #[error(
+        "geometry solve at sample {sample} did not converge in {iterations} iterations \
+         (residual {residual}, fascicle length bracket [{lower}, {upper}] m)"
+    )]
+    SolverNoConvergence {
+        /// Index of the sample.
+        sample: usize,
+        /// Iterations performed.
+        iterations: usize,
+        /// |residual| of Eq. 4-12 at the best iterate.
+        residual: f64,
+        /// Lower end of the final bracket, in m.
+        lower: f64,
+        /// Upper end of the final bracket, in m.
+        upper: f64,
     },
 
     /// An iterative procedure did not reach its tolerance within its iteration limit.

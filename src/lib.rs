@@ -68,7 +68,7 @@
 //! | [`force_length`] | 3.2.1, Eq. 3-4 to 3-6 | active and passive force-length curves |
 //! | [`force_velocity`] | 3.2.1, Eq. 3-7, 3-8 | force-velocity curves |
 //! | [`tendon`] | 2.2.5, Eq. 2-1 / 3-11 | tendon force-length |
-//! | [`geometry`] | 1.4, chapter 4 | pennation models |
+//! | [`geometry`] | chapter 4, Eq. 4-2 to 4-12, Table 4-1 | 1D/2D/3D geometric models, trial solver, (C_apo, n) sweep |
 //! | [`muscle`] | 1.4, 3.2.1, Eq. 1-4, 3-1 to 3-3 | one- and two-element Hill muscles |
 //! | [`validation`] | 3.2.6 | r², RMSE and friends |
 //! | [`series`] | 3.2.1, 4.2.2 | derivatives of sampled series, validation |
@@ -113,7 +113,10 @@ pub mod prelude {
         ForceLength, GaussianForceLength, OttenForceLength, QuadraticPassiveForceLength,
     };
     pub use crate::force_velocity::{ForceVelocity, HillForceVelocity};
-    pub use crate::geometry::{FixedPennation, Geometry};
+    pub use crate::geometry::{
+        ConstantArea, ConstantThickness, ConstantVolume, FixedPennation, Geometry, GeometryTrial,
+        SolverSettings, solve_trial,
+    };
     pub use crate::muscle::{
         MuscleForce, MuscleParameters, OneElementMuscle, OneElementState, OneElementTrial,
         ThesisOneElementMuscle, ThesisTwoElementMuscle, TwoElementForce, TwoElementMuscle, TwoElementState,

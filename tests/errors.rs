@@ -205,6 +205,7 @@ fn invalid_parameters() {
         .map(drop),
         "fast_scale",
     );
-    bad(FixedPennation::new(-0.2).map(drop), "angle");
+    bad(ConstantVolume::new(0.05, 1.2).map(drop), "shape_factor");
+    bad(ConstantArea::new(-0.05).map(drop), "compliance");
     bad(PiecewiseLinearTendon::with_thesis_toe(0.2, 0.0).map(drop), "linear_stiffness");
 }

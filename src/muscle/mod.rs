@@ -33,6 +33,39 @@ use crate::series::{
 };
 use num_traits::Float;
 
+/// A fascicle force model driven by one activation: what the geometry solvers
+/// of chapter 4 need (Eq. 4-5). Object-safe; [`OneElementMuscle`] implements it.
+pub trait FascicleForce<T: Float> {
+    /// F_max and the normalising length l_0.
+    fn parameters(&self) -> &MuscleParameters<T>;
+
+    /// Normalised fascicle force F̂_f = â F̂_a(l̂) F̂_a(v̂) + F̂_p(l̂) (Eq. 4-5) at
+    /// normalised length l̂ = l_f/l_0, normalised velocity v̂ = v_f/l_0 and activation â.
+    fn normalized_fascicle_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T;
+}
+
+impl<T: Float, M: FascicleForce<T> + ?Sized> FascicleForce<T> for &M {
+    #[inline]
+    fn parameters(&self) -> &MuscleParameters<T> {
+        (**self).parameters()
+    }
+    #[inline]
+    fn normalized_fascicle_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T {
+        (**self).normalized_fascicle_force(normalized_length, normalized_velocity, activation)
+    }
+}
+
+impl<T: Float, M: FascicleForce<T> + ?Sized> FascicleForce<T> for Box<M> {
+    #[inline]
+    fn parameters(&self) -> &MuscleParameters<T> {
+        (**self).parameters()
+    }
+    #[inline]
+    fn normalized_fascicle_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T {
+        (**self).normalized_fascicle_force(normalized_length, normalized_velocity, activation)
+    }
+}
+
 /// The thesis's one-element muscle type (3.2.1): Otten active curve (Eq. 3-4),
 /// quadratic passive curve (Eq. 3-5/3-6), Hill force-velocity (Eq. 3-7/3-8).
 /// Built by [`OneElementMuscle::thesis`].

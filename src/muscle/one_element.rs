@@ -97,6 +97,24 @@ impl<T: Float>
     }
 }
 
+impl<T, FL, FP, FV> super::FascicleForce<T> for OneElementMuscle<T, FL, FP, FV>
+where
+    T: Float,
+    FL: ForceLength<T>,
+    FP: ForceLength<T>,
+    FV: ForceVelocity<T>,
+{
+    #[inline]
+    fn parameters(&self) -> &MuscleParameters<T> {
+        &self.parameters
+    }
+
+    #[inline]
+    fn normalized_fascicle_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T {
+        OneElementMuscle::normalized_fascicle_force(self, normalized_length, normalized_velocity, activation)
+    }
+}
+
 impl<T, FL, FP, FV> OneElementMuscle<T, FL, FP, FV>
 where
     T: Float,
@@ -142,6 +160,20 @@ where
             * self.active_force_length.force(normalized_length)
             * self.force_velocity.force(normalized_velocity);
         (active, self.passive_force_length.force(normalized_length))
+    }
+
+    /// Normalised fascicle force F̂_f = â F̂_a(l̂) F̂_a(v̂) + F̂_p(l̂) (Eq. 4-5; the
+    /// bracket of Eq. 3-1), from normalised length and velocity. Unchecked: the
+    /// caller passes l̂ > 0 and â in [0, 1].
+    #[inline]
+    pub fn normalized_fascicle_force(
+        &self,
+        normalized_length: T,
+        normalized_velocity: T,
+        activation: T,
+    ) -> T {
+        let (active, passive) = self.normalized_parts(normalized_length, normalized_velocity, activation);
+        active + passive
     }
 
     /// Force at one state (Eq. 3-1), with its active, passive and along-tendon parts.
@@ -190,10 +222,7 @@ where
             trial.sample_interval,
             trial.boundary,
             out,
-            |i, l_hat, v_hat| {
-                let (active, passive) = self.normalized_parts(l_hat, v_hat, activation[i]);
-                active + passive
-            },
+            |i, l_hat, v_hat| self.normalized_fascicle_force(l_hat, v_hat, activation[i]),
         )
     }
 

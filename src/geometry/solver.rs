@@ -1,0 +1,310 @@
+//! The per-sample solver of Eq. 4-12: a bracket search from the previous
+//! sample's solution, then Brent's method (bisection safeguarded by secant and
+//! inverse quadratic interpolation), which cannot diverge.
+//!
+//! Unknown: the fascicle length l_f. With d = l_b − l_apo,i > 0 and
+//! F = F̂_f(l_f), the belly relation l_b = l_apo,i (1 + C F cos β) + l_f cos β
+//! (Eq. 4-2 corrected, with Eq. 4-6/4-11) gives
+//!
+//! cos β = d / (l_f + l_apo,i C F),
+//!
+//! and Eq. 4-12 becomes one equation,
+//!
+//! R(l_f) = (l_f / l_f,i)^(1−n) sin β (1 + C F cos β) − sin β_i = 0.
+//!
+//! Where cos β would exceed 1 (fascicle too short to span the belly) R is
+//! continued by its value at β = 0, −sin β_i < 0, so R is continuous on
+//! (0, ∞), negative towards 0 and positive for long fascicles: a root can
+//! always be bracketed for n < 1, and every root found has 0 < β < π/2.
+
+use super::{StepProblem, StepSolution};
+use crate::error::{Error, Result};
+use crate::num::{lit, report};
+use crate::series::check_parameter;
+use num_traits::Float;
+
+/// Tolerances and limits of the geometry solver.
+///
+/// The defaults: fascicle length to 64 machine epsilons relative to l_f,i
+/// (1.4e-14 for f64, 7.6e-6 for f32), residual of Eq. 4-12 below √ε
+/// (1.5e-8 for f64, 3.5e-4 for f32), 100 Brent iterations and 60 bracket
+/// expansions (each doubling the search step).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverSettings<T> {
+    tolerance: T,
+    residual_tolerance: T,
+    max_iterations: usize,
+    max_bracket_steps: usize,
+}
+
+impl<T: Float> Default for SolverSettings<T> {
+    fn default() -> Self {
+        Self {
+            tolerance: T::epsilon() * lit(64.0),
+            residual_tolerance: T::epsilon().sqrt(),
+            max_iterations: 100,
+            max_bracket_steps: 60,
+        }
+    }
+}
+
+impl<T: Float> SolverSettings<T> {
+    /// Custom settings: `tolerance` on fascicle length relative to l_f,i,
+    /// `residual_tolerance` on |R|, and the iteration limits.
+    ///
+    /// # Errors
+    /// A tolerance not finite or ≤ 0; a limit of 0.
+    pub fn new(
+        tolerance: T,
+        residual_tolerance: T,
+        max_iterations: usize,
+        max_bracket_steps: usize,
+    ) -> Result<Self> {
+        check_parameter("tolerance", tolerance, "finite and > 0", |t| t > T::zero())?;
+        check_parameter("residual_tolerance", residual_tolerance, "finite and > 0", |t| t > T::zero())?;
+        for (name, n) in [("max_iterations", max_iterations), ("max_bracket_steps", max_bracket_steps)] {
+            if n == 0 {
+                return Err(Error::InvalidParameter { name, value: 0.0, expected: "at least 1" });
+            }
+        }
+        Ok(Self { tolerance, residual_tolerance, max_iterations, max_bracket_steps })
+    }
+
+    /// Tolerance on fascicle length, relative to l_f,i.
+    pub fn tolerance(&self) -> T {
+        self.tolerance
+    }
+
+    /// Tolerance on |R| of Eq. 4-12.
+    pub fn residual_tolerance(&self) -> T {
+        self.residual_tolerance
+    }
+
+    /// Limit on Brent iterations.
+    pub fn max_iterations(&self) -> usize {
+        self.max_iterations
+    }
+
+    /// Limit on bracket expansions.
+    pub fn max_bracket_steps(&self) -> usize {
+        self.max_bracket_steps
+    }
+}
+
+/// Eq. 4-12 at one sample.
+struct Residual<'a, T> {
+    span: T,
+    aponeurosis: T,
+    inv_fascicle_initial: T,
+    sin_initial: T,
+    compliance: T,
+    exponent: T,
+    force: &'a dyn Fn(T) -> T,
+}
+
+impl<T: Float> Residual<'_, T> {
+    /// (R, cos β) at fascicle length `l`; R is NaN where the force model is not finite.
+    #[inline]
+    fn eval(&self, l: T) -> (T, T) {
+        let f = (self.force)(l);
+        let cos = self.span / (l + self.aponeurosis * self.compliance * f);
+        if !f.is_finite() {
+            return (T::nan(), cos);
+        }
+        if !(cos < T::one() && cos > T::zero()) {
+            // Too short to span the belly (or a negative force pushing the
+            // aponeurosis shorter than the span): continued by R at β = 0.
+            return (-self.sin_initial, T::one());
+        }
+        let sin = (T::one() - cos * cos).sqrt();
+        let ratio = l * self.inv_fascicle_initial;
+        let stretch = if self.exponent == T::one() { ratio } else { ratio.powf(self.exponent) };
+        (stretch * sin * (T::one() + self.compliance * f * cos) - self.sin_initial, cos)
+    }
+}
+
+fn non_finite_force(sample: usize, at: f64) -> Error {
+    Error::InfeasibleGeometry {
+        sample,
+        reason: "the fascicle force model returned a non-finite value at fascicle length",
+        value: at,
+    }
+}
+
+/// Solves Eq. 4-12 with compliance C and shape factor n for one sample
+/// (`span` = l_b − l_apo,i > 0, checked by the caller).
+pub(super) fn solve_eq_4_12<T: Float>(
+    problem: &StepProblem<'_, T>,
+    span: T,
+    compliance: T,
+    shape_factor: T,
+) -> Result<StepSolution<T>> {
+    let initial = problem.initial;
+    let settings = problem.settings;
+    let sample = problem.sample;
+    let residual = Residual {
+        span,
+        aponeurosis: initial.aponeurosis_length(),
+        inv_fascicle_initial: T::one() / initial.fascicle_length(),
+        sin_initial: initial.sin_pennation(),
+        compliance,
+        exponent: T::one() - shape_factor,
+        force: problem.fascicle_force,
+    };
+    let r = |l: T| residual.eval(l).0;
+
+    // --- Bracket: expand from the warm start until R changes sign. ---
+    let x0 = if problem.warm_start > T::zero() && problem.warm_start.is_finite() {
+        problem.warm_start
+    } else {
+        initial.fascicle_length()
+    };
+    let mut evaluations = 1;
+    let r0 = r(x0);
+    if r0.is_nan() {
+        return Err(non_finite_force(sample, report(x0)));
+    }
+    if r0 == T::zero() {
+        return Ok(finish(&residual, x0, evaluations, T::zero()));
+    }
+    let mut step = x0 * lit(1e-3);
+    let (mut lo, mut hi, mut r_lo, mut r_hi) = (x0, x0, r0, r0);
+    let mut bracketed = false;
+    for _ in 0..settings.max_bracket_steps() {
+        evaluations += 1;
+        if r0 < T::zero() {
+            lo = hi;
+            r_lo = r_hi;
+            hi = lo + step;
+            r_hi = r(hi);
+            if r_hi.is_nan() {
+                return Err(non_finite_force(sample, report(hi)));
+            }
+            if r_hi >= T::zero() {
+                bracketed = true;
+                break;
+            }
+        } else {
+            hi = lo;
+            r_hi = r_lo;
+            // Never step to or below zero: halve towards it instead.
+            lo = if hi - step > T::zero() { hi - step } else { hi * lit(0.5) };
+            r_lo = r(lo);
+            if r_lo.is_nan() {
+                return Err(non_finite_force(sample, report(lo)));
+            }
+            if r_lo <= T::zero() {
+                bracketed = true;
+                break;
+            }
+        }
+        step = step + step;
+    }
+    if !bracketed {
+        return Err(Error::InfeasibleGeometry {
+            sample,
+            reason: "no fascicle length satisfies the geometry constraint (Eq. 4-12) in the searched range; last tried",
+            value: report(if r0 < T::zero() { hi } else { lo }),
+        });
+    }
+    if r_lo == T::zero() {
+        return Ok(finish(&residual, lo, evaluations, T::zero()));
+    }
+    if r_hi == T::zero() {
+        return Ok(finish(&residual, hi, evaluations, T::zero()));
+    }
+
+    // --- Brent's method on [lo, hi] (Brent 1973, ch. 4). ---
+    let x_tol = settings.tolerance() * initial.fascicle_length();
+    let two: T = lit(2.0);
+    let half: T = lit(0.5);
+    let three: T = lit(3.0);
+    let (mut a, mut b, mut fa, mut fb) = (lo, hi, r_lo, r_hi);
+    let (mut c, mut fc) = (a, fa);
+    let mut d = b - a;
+    let mut e = d;
+    for _ in 0..settings.max_iterations() {
+        if (fb > T::zero()) == (fc > T::zero()) {
+            c = a;
+            fc = fa;
+            d = b - a;
+            e = d;
+        }
+        if fc.abs() < fb.abs() {
+            a = b;
+            b = c;
+            c = a;
+            fa = fb;
+            fb = fc;
+            fc = fa;
+        }
+        let tol = two * T::epsilon() * b.abs() + half * x_tol;
+        let m = half * (c - b);
+        if m.abs() <= tol || fb == T::zero() {
+            let res = fb.abs();
+            if res <= settings.residual_tolerance() {
+                return Ok(finish(&residual, b, evaluations, res));
+            }
+            // Converged in l_f onto a point where R jumps: a discontinuous force model.
+            return Err(no_convergence(sample, evaluations, res, b.min(c), b.max(c)));
+        }
+        if e.abs() >= tol && fa.abs() > fb.abs() {
+            let s = fb / fa;
+            let (mut p, mut q);
+            if a == c {
+                p = two * m * s;
+                q = T::one() - s;
+            } else {
+                let qa = fa / fc;
+                let rb = fb / fc;
+                p = s * (two * m * qa * (qa - rb) - (b - a) * (rb - T::one()));
+                q = (qa - T::one()) * (rb - T::one()) * (s - T::one());
+            }
+            if p > T::zero() {
+                q = -q;
+            } else {
+                p = -p;
+            }
+            if two * p < (three * m * q - (tol * q).abs()).min((e * q).abs()) {
+                e = d;
+                d = p / q;
+            } else {
+                d = m;
+                e = d;
+            }
+        } else {
+            d = m;
+            e = d;
+        }
+        a = b;
+        fa = fb;
+        b = if d.abs() > tol {
+            b + d
+        } else if m > T::zero() {
+            b + tol
+        } else {
+            b - tol
+        };
+        fb = r(b);
+        evaluations += 1;
+        if fb.is_nan() {
+            return Err(non_finite_force(sample, report(b)));
+        }
+    }
+    Err(no_convergence(sample, evaluations, fb.abs(), b.min(c), b.max(c)))
+}
+
+fn no_convergence<T: Float>(sample: usize, iterations: usize, residual: T, lower: T, upper: T) -> Error {
+    Error::SolverNoConvergence {
+        sample,
+        iterations,
+        residual: report(residual),
+        lower: report(lower),
+        upper: report(upper),
+    }
+}
+
+fn finish<T: Float>(residual: &Residual<'_, T>, l: T, iterations: usize, res: T) -> StepSolution<T> {
+    let (_, cos) = residual.eval(l);
+    StepSolution { fascicle_length: l, pennation: cos.acos(), iterations, residual: res }
+}

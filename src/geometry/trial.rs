@@ -1,0 +1,321 @@
+//! Running a geometric model over a whole trial (thesis 4.2.3–4.2.4), and gearing (4.2.2).
+
+use super::{Geometry, InitialState, SolverSettings, StepProblem};
+use crate::error::{Error, Result};
+use crate::muscle::FascicleForce;
+use crate::num::report;
+use crate::series::{
+    Boundary, check_input, check_min_len, check_positive_lengths, check_same_len, check_sample_interval,
+    check_unit_interval, derivative_into,
+};
+use num_traits::Float;
+
+/// A trial for a geometric model: belly length and activation, equally sampled,
+/// and the initial state at sample `start`.
+#[derive(Debug, Clone, Copy)]
+pub struct GeometryTrial<'a, T> {
+    /// Belly length l_b, in m (the thesis: MTU length from a scaled model minus
+    /// ultrasound tendon length).
+    pub belly_length: &'a [T],
+    /// Normalised activation â, in [0, 1].
+    pub activation: &'a [T],
+    /// Sample interval Δt, in s.
+    pub sample_interval: T,
+    /// [`Boundary::Periodic`] for one crank cycle: the run starts at `start` and
+    /// wraps around. [`Boundary::Open`] requires `start == 0`.
+    pub boundary: Boundary,
+    /// Index of the sample at which the initial state holds (the thesis: 270° of the crank cycle).
+    pub start: usize,
+    /// l_f,i, in m, at sample `start`.
+    pub initial_fascicle_length: T,
+    /// β_i, in rad, in (0, π/2), at sample `start`.
+    pub initial_pennation: T,
+}
+
+/// Everything a geometric model predicts over a trial, one entry per sample
+/// (structure of arrays; index as the trial's series).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeometryOutput<T> {
+    /// Fascicle length l_f, in m.
+    pub fascicle_length: Vec<T>,
+    /// Pennation β, in rad.
+    pub pennation: Vec<T>,
+    /// Fascicle velocity v_f = dl_f/dt (central differences with the trial's boundary), in m/s.
+    pub fascicle_velocity: Vec<T>,
+    /// Aponeurosis length l_apo = l_b − l_f cos β, in m.
+    pub aponeurosis_length: Vec<T>,
+    /// Muscle thickness l_f sin β, in m.
+    pub muscle_thickness: Vec<T>,
+    /// Fascicle thickness ratio l_ft/l_ft,i = (l_apo/l_apo,i)(sin β / sin β_i) (Eq. 4-10/4-11).
+    pub fascicle_thickness_ratio: Vec<T>,
+    /// Fascicle width ratio l_fw/l_fw,i, from constant fascicle volume (Eq. 4-8).
+    pub fascicle_width_ratio: Vec<T>,
+    /// Normalised fascicle force F̂_f (Eq. 4-5) used by the solve.
+    pub normalized_fascicle_force: Vec<T>,
+    /// Force along the line of action F_max F̂_f cos β, in N.
+    pub force_along_line_of_action: Vec<T>,
+    /// Belly velocity v_b = dl_b/dt (central differences), in m/s.
+    pub belly_velocity: Vec<T>,
+    /// Gearing v_b / v_f; `None` where v_f is exactly 0 (a turning point).
+    pub gearing: Vec<Option<T>>,
+    /// Solver diagnostics: constraint evaluations per sample (0 for a closed form or the start sample).
+    pub iterations: Vec<usize>,
+    /// Solver diagnostics: |residual| of the constraint per sample.
+    pub residual: Vec<T>,
+}
+
+impl<T> Default for GeometryOutput<T> {
+    fn default() -> Self {
+        Self {
+            fascicle_length: Vec::new(),
+            pennation: Vec::new(),
+            fascicle_velocity: Vec::new(),
+            aponeurosis_length: Vec::new(),
+            muscle_thickness: Vec::new(),
+            fascicle_thickness_ratio: Vec::new(),
+            fascicle_width_ratio: Vec::new(),
+            normalized_fascicle_force: Vec::new(),
+            force_along_line_of_action: Vec::new(),
+            belly_velocity: Vec::new(),
+            gearing: Vec::new(),
+            iterations: Vec::new(),
+            residual: Vec::new(),
+        }
+    }
+}
+
+impl<T: Float> GeometryOutput<T> {
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.fascicle_length.len()
+    }
+
+    /// Whether the output holds no samples.
+    pub fn is_empty(&self) -> bool {
+        self.fascicle_length.is_empty()
+    }
+
+    fn resize(&mut self, n: usize) {
+        for v in [
+            &mut self.fascicle_length,
+            &mut self.pennation,
+            &mut self.fascicle_velocity,
+            &mut self.aponeurosis_length,
+            &mut self.muscle_thickness,
+            &mut self.fascicle_thickness_ratio,
+            &mut self.fascicle_width_ratio,
+            &mut self.normalized_fascicle_force,
+            &mut self.force_along_line_of_action,
+            &mut self.belly_velocity,
+            &mut self.residual,
+        ] {
+            v.resize(n, T::zero());
+        }
+        self.gearing.resize(n, None);
+        self.iterations.resize(n, 0);
+    }
+
+    /// Predicted gearing at the time of maximum belly shortening velocity (4.2.2).
+    ///
+    /// # Errors
+    /// As [`gearing_at_max_belly_shortening`].
+    pub fn gearing_at_max_belly_shortening(&self) -> Result<Gearing<T>> {
+        gearing_at_max_belly_shortening(&self.belly_velocity, &self.fascicle_velocity)
+    }
+}
+
+/// Runs geometric model `geometry` with fascicle force model `muscle` over a
+/// trial: at every sample, the fascicle length and pennation that satisfy the
+/// model at the measured belly length, with the fascicle force (Eq. 4-5) at
+/// that sample's activation and at the backward-difference fascicle velocity
+/// (l_f − l_f,prev)/Δt. The sample `start` holds the initial state; the run
+/// proceeds forward from it (wrapping around for a periodic trial), each solve
+/// warm-started from the sample before.
+///
+/// # Errors
+/// Empty, too short, mismatched or non-finite series, belly lengths ≤ 0 and
+/// activations outside [0, 1] (named by index); Δt ≤ 0; `start` out of range,
+/// or ≠ 0 for an open trial; an invalid initial state; and per sample
+/// [`Error::InfeasibleGeometry`] or [`Error::SolverNoConvergence`] naming the sample.
+pub fn solve_trial<T, G, M>(
+    geometry: &G,
+    muscle: &M,
+    trial: &GeometryTrial<'_, T>,
+    settings: &SolverSettings<T>,
+) -> Result<GeometryOutput<T>>
+where
+    T: Float,
+    G: Geometry<T> + ?Sized,
+    M: FascicleForce<T> + ?Sized,
+{
+    let mut out = GeometryOutput::default();
+    solve_trial_into(geometry, muscle, trial, settings, &mut out)?;
+    Ok(out)
+}
+
+/// As [`solve_trial`], writing into `out` (resized to the trial; its capacity is
+/// reused, so a sweep allocates once).
+///
+/// # Errors
+/// As [`solve_trial`].
+pub fn solve_trial_into<T, G, M>(
+    geometry: &G,
+    muscle: &M,
+    trial: &GeometryTrial<'_, T>,
+    settings: &SolverSettings<T>,
+    out: &mut GeometryOutput<T>,
+) -> Result<()>
+where
+    T: Float,
+    G: Geometry<T> + ?Sized,
+    M: FascicleForce<T> + ?Sized,
+{
+    let n = trial.belly_length.len();
+    check_sample_interval(trial.sample_interval)?;
+    check_min_len("belly_length", trial.belly_length, trial.boundary.min_samples())?;
+    check_same_len("activation", trial.activation, "belly_length", trial.belly_length)?;
+    check_positive_lengths("belly_length", trial.belly_length)?;
+    check_unit_interval("activation", trial.activation)?;
+    let start = trial.start;
+    if start >= n || (trial.boundary == Boundary::Open && start != 0) {
+        return Err(Error::InvalidInput {
+            name: "start",
+            value: start as f64,
+            expected: "an index into the series (and 0 for an open trial)",
+        });
+    }
+    let initial =
+        InitialState::new(trial.initial_fascicle_length, trial.initial_pennation, trial.belly_length[start])?;
+    out.resize(n);
+
+    let parameters = muscle.parameters();
+    let inv_l0 = T::one() / parameters.normalizing_length();
+    let inv_dt = T::one() / trial.sample_interval;
+    let f_max = parameters.max_isometric_force();
+
+    // The start sample is the initial state; its force uses zero velocity.
+    out.fascicle_length[start] = initial.fascicle_length();
+    out.pennation[start] = initial.pennation();
+    out.iterations[start] = 0;
+    out.residual[start] = T::zero();
+    out.normalized_fascicle_force[start] = muscle.normalized_fascicle_force(
+        initial.fascicle_length() * inv_l0,
+        T::zero(),
+        trial.activation[start],
+    );
+
+    let mut previous = start;
+    for k in (start + 1..n).chain(0..start) {
+        let l_prev = out.fascicle_length[previous];
+        let activation = trial.activation[k];
+        let force =
+            |l: T| muscle.normalized_fascicle_force(l * inv_l0, (l - l_prev) * inv_dt * inv_l0, activation);
+        let step = geometry.solve(&StepProblem {
+            sample: k,
+            initial: &initial,
+            belly_length: trial.belly_length[k],
+            fascicle_force: &force,
+            warm_start: l_prev,
+            settings,
+        })?;
+        check_step(k, step.fascicle_length, step.pennation)?;
+        out.fascicle_length[k] = step.fascicle_length;
+        out.pennation[k] = step.pennation;
+        out.iterations[k] = step.iterations;
+        out.residual[k] = step.residual;
+        out.normalized_fascicle_force[k] = force(step.fascicle_length);
+        previous = k;
+    }
+
+    let inv_apo_i = T::one() / initial.aponeurosis_length();
+    let inv_sin_i = T::one() / initial.sin_pennation();
+    let l_f_i = initial.fascicle_length();
+    for k in 0..n {
+        let (l, (sin, cos)) = (out.fascicle_length[k], out.pennation[k].sin_cos());
+        let apo = trial.belly_length[k] - l * cos;
+        let thickness_ratio = apo * inv_apo_i * sin * inv_sin_i;
+        out.aponeurosis_length[k] = apo;
+        out.muscle_thickness[k] = l * sin;
+        out.fascicle_thickness_ratio[k] = thickness_ratio;
+        out.fascicle_width_ratio[k] = l_f_i / (l * thickness_ratio);
+        out.force_along_line_of_action[k] = f_max * out.normalized_fascicle_force[k] * cos;
+    }
+    derivative_into(&out.fascicle_length, trial.sample_interval, trial.boundary, &mut out.fascicle_velocity)?;
+    derivative_into(trial.belly_length, trial.sample_interval, trial.boundary, &mut out.belly_velocity)?;
+    for k in 0..n {
+        let v_f = out.fascicle_velocity[k];
+        out.gearing[k] = if v_f == T::zero() { None } else { Some(out.belly_velocity[k] / v_f) };
+    }
+    Ok(())
+}
+
+/// A user's [`Geometry`] may return anything: reject what would poison the series.
+fn check_step<T: Float>(sample: usize, fascicle_length: T, pennation: T) -> Result<()> {
+    if !(fascicle_length.is_finite() && fascicle_length > T::zero()) {
+        return Err(Error::InfeasibleGeometry {
+            sample,
+            reason: "the geometry returned a fascicle length that is not finite and positive",
+            value: report(fascicle_length),
+        });
+    }
+    if !(pennation.is_finite() && pennation > T::zero() && pennation < crate::num::half_pi()) {
+        return Err(Error::InfeasibleGeometry {
+            sample,
+            reason: "the geometry returned a pennation outside (0, π/2) rad",
+            value: report(pennation),
+        });
+    }
+    Ok(())
+}
+
+/// Gearing at one instant: belly velocity over fascicle velocity.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Gearing<T> {
+    /// Sample index of the maximum belly shortening velocity.
+    pub index: usize,
+    /// Belly velocity there, in m/s (negative: shortening).
+    pub belly_velocity: T,
+    /// Fascicle velocity there, in m/s.
+    pub fascicle_velocity: T,
+    /// Gearing v_b / v_f.
+    pub value: T,
+}
+
+/// Gearing v_b/v_f at the time of maximum belly shortening velocity (the most
+/// negative v_b), as the thesis reports it (4.2.2). Use the same velocities
+/// for measured and predicted gearing; the difference measured − predicted
+/// is Figure 4-8 E.
+///
+/// # Errors
+/// Empty, mismatched or non-finite series; a belly that never shortens
+/// (no negative velocity); a fascicle velocity of exactly 0 at that instant.
+///
+/// # Example
+/// ```
+/// use musculotendon::geometry::gearing_at_max_belly_shortening;
+/// let v_belly = [0.01, -0.20, -0.12, 0.05];
+/// let v_fascicle = [0.01, -0.16, -0.10, 0.04];
+/// let g = gearing_at_max_belly_shortening(&v_belly, &v_fascicle)?;
+/// assert_eq!(g.index, 1);
+/// assert!((g.value - 1.25f64).abs() < 1e-12);
+/// # Ok::<(), musculotendon::Error>(())
+/// ```
+pub fn gearing_at_max_belly_shortening<T: Float>(
+    belly_velocity: &[T],
+    fascicle_velocity: &[T],
+) -> Result<Gearing<T>> {
+    crate::series::check_nonempty("belly_velocity", belly_velocity)?;
+    check_same_len("fascicle_velocity", fascicle_velocity, "belly_velocity", belly_velocity)?;
+    crate::series::check_finite("belly_velocity", belly_velocity)?;
+    crate::series::check_finite("fascicle_velocity", fascicle_velocity)?;
+    let (index, &v_b) = belly_velocity
+        .iter()
+        .enumerate()
+        .fold((0, &belly_velocity[0]), |best, (i, v)| if *v < *best.1 { (i, v) } else { best });
+    check_input("belly_velocity", v_b, "negative somewhere (the belly must shorten)", |v| v < T::zero())?;
+    let v_f = fascicle_velocity[index];
+    check_input("fascicle_velocity", v_f, "non-zero at the time of maximum belly shortening", |v| {
+        v != T::zero()
+    })?;
+    Ok(Gearing { index, belly_velocity: v_b, fascicle_velocity: v_f, value: v_b / v_f })
+}
