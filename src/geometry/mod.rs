@@ -62,6 +62,7 @@ pub struct InitialState<T> {
     aponeurosis_length: T,
     sin_pennation: T,
     cos_pennation: T,
+    normalized_fascicle_force: T,
 }
 
 impl<T: Float> InitialState<T> {
@@ -89,7 +90,31 @@ impl<T: Float> InitialState<T> {
             aponeurosis_length,
             sin_pennation,
             cos_pennation,
+            normalized_fascicle_force: T::zero(),
         })
+    }
+
+    /// The same state carrying normalised fascicle force F̂_i (Eq. 4-5): the load
+    /// under which l_apo,i was measured. The thesis takes the initial state
+    /// "before the muscle was active", F̂_i = 0 (the default). Where passive
+    /// force or residual activation load the aponeurosis at the initial state,
+    /// the force-coupled models treat l_apo,i as stretched by
+    /// K_i = 1 + C_apo F̂_i cos β_i, so that the initial state satisfies them
+    /// (see `docs/equations.md`); [`solve_trial`] sets F̂_i from the force model
+    /// at zero velocity.
+    ///
+    /// # Errors
+    /// F̂_i negative or not finite.
+    pub fn with_fascicle_force(self, normalized_fascicle_force: T) -> Result<Self> {
+        check_input("initial_fascicle_force", normalized_fascicle_force, "finite and ≥ 0", |f| {
+            f >= T::zero()
+        })?;
+        Ok(Self { normalized_fascicle_force, ..self })
+    }
+
+    /// F̂_i, the normalised fascicle force at the initial state (0 unless set).
+    pub fn normalized_fascicle_force(&self) -> T {
+        self.normalized_fascicle_force
     }
 
     /// l_f,i, in m.

@@ -16,9 +16,10 @@ pub const MIN_SHAPE_FACTOR: f64 = -1.0;
 /// shortens, and Eq. 4-12 may have no root or two.
 pub const MAX_SHAPE_FACTOR: f64 = 1.0;
 
-/// The belly-minus-aponeurosis span l_b − l_apo,i, which must be positive.
-fn span<T: Float>(problem: &StepProblem<'_, T>) -> Result<T> {
-    let d = problem.belly_length - problem.initial.aponeurosis_length();
+/// The belly-minus-aponeurosis span l_b − l_apo, which must be positive
+/// (`aponeurosis` is the unloaded aponeurosis length).
+pub(super) fn span<T: Float>(problem: &StepProblem<'_, T>, aponeurosis: T) -> Result<T> {
+    let d = problem.belly_length - aponeurosis;
     if d > T::zero() && problem.belly_length.is_finite() {
         Ok(d)
     } else {
@@ -43,7 +44,7 @@ pub struct ConstantThickness;
 impl<T: Float> Geometry<T> for ConstantThickness {
     #[inline]
     fn solve(&self, problem: &StepProblem<'_, T>) -> Result<StepSolution<T>> {
-        let d = span(problem)?;
+        let d = span(problem, problem.initial.aponeurosis_length())?;
         let t = problem.initial.thickness();
         Ok(StepSolution {
             fascicle_length: d.hypot(t),
@@ -108,7 +109,7 @@ impl<T: Float> ConstantArea<T> {
 impl<T: Float> Geometry<T> for ConstantArea<T> {
     #[inline]
     fn solve(&self, problem: &StepProblem<'_, T>) -> Result<StepSolution<T>> {
-        solve_eq_4_12(problem, span(problem)?, self.compliance, T::zero())
+        solve_eq_4_12(problem, self.compliance, T::zero())
     }
 }
 
@@ -155,7 +156,7 @@ impl<T: Float> ConstantVolume<T> {
 impl<T: Float> Geometry<T> for ConstantVolume<T> {
     #[inline]
     fn solve(&self, problem: &StepProblem<'_, T>) -> Result<StepSolution<T>> {
-        solve_eq_4_12(problem, span(problem)?, self.compliance, self.shape_factor)
+        solve_eq_4_12(problem, self.compliance, self.shape_factor)
     }
 }
 
@@ -167,7 +168,7 @@ pub struct FixedPennation;
 impl<T: Float> Geometry<T> for FixedPennation {
     #[inline]
     fn solve(&self, problem: &StepProblem<'_, T>) -> Result<StepSolution<T>> {
-        let d = span(problem)?;
+        let d = span(problem, problem.initial.aponeurosis_length())?;
         let initial: &InitialState<T> = problem.initial;
         Ok(StepSolution {
             fascicle_length: d / initial.cos_pennation(),

@@ -16,6 +16,11 @@
 //! continued by its value at β = 0, −sin β_i < 0, so R is continuous on
 //! (0, ∞), negative towards 0 and positive for long fascicles: a root can
 //! always be bracketed for n < 1, and every root found has 0 < β < π/2.
+//!
+//! When the initial state carries a fascicle force F̂_i, l_apo,i is the
+//! aponeurosis stretched by K_i = 1 + C F̂_i cos β_i: the unloaded length
+//! l_apo,i/K_i replaces l_apo,i above and sin β_i K_i replaces sin β_i, which
+//! makes the initial state a solution. For F̂_i = 0 these are Eq. 4-12 as printed.
 
 use super::{StepProblem, StepSolution};
 use crate::error::{Error, Result};
@@ -91,7 +96,8 @@ impl<T: Float> SolverSettings<T> {
     }
 }
 
-/// Eq. 4-12 at one sample.
+/// Eq. 4-12 at one sample. `aponeurosis` is the unloaded aponeurosis length and
+/// `sin_initial` the constraint's constant sin β_i K_i.
 struct Residual<'a, T> {
     span: T,
     aponeurosis: T,
@@ -131,22 +137,26 @@ fn non_finite_force(sample: usize, at: f64) -> Error {
     }
 }
 
-/// Solves Eq. 4-12 with compliance C and shape factor n for one sample
-/// (`span` = l_b − l_apo,i > 0, checked by the caller).
+/// Solves Eq. 4-12 with compliance C and shape factor n for one sample.
 pub(super) fn solve_eq_4_12<T: Float>(
     problem: &StepProblem<'_, T>,
-    span: T,
     compliance: T,
     shape_factor: T,
 ) -> Result<StepSolution<T>> {
     let initial = problem.initial;
     let settings = problem.settings;
     let sample = problem.sample;
+    // The initial aponeurosis carries the initial load F̂_i: unload it, and the
+    // constraint's constant becomes sin β_i K_i (both exact for F̂_i = 0).
+    let initial_stretch =
+        T::one() + compliance * initial.normalized_fascicle_force() * initial.cos_pennation();
+    let unloaded_aponeurosis = initial.aponeurosis_length() / initial_stretch;
+    let span = super::models::span(problem, unloaded_aponeurosis)?;
     let residual = Residual {
         span,
-        aponeurosis: initial.aponeurosis_length(),
+        aponeurosis: unloaded_aponeurosis,
         inv_fascicle_initial: T::one() / initial.fascicle_length(),
-        sin_initial: initial.sin_pennation(),
+        sin_initial: initial.sin_pennation() * initial_stretch,
         compliance,
         exponent: T::one() - shape_factor,
         force: problem.fascicle_force,

@@ -132,6 +132,11 @@ impl<T: Float> GeometryOutput<T> {
 /// proceeds forward from it (wrapping around for a periodic trial), each solve
 /// warm-started from the sample before.
 ///
+/// The initial state's aponeurosis is taken as loaded by the fascicle force
+/// there at zero velocity ([`InitialState::with_fascicle_force`]); for an
+/// unloaded initial state, as the thesis chooses it, this is Eq. 4-6 to 4-12
+/// exactly. The integration in time is backward Euler: first order in Δt.
+///
 /// # Errors
 /// Empty, too short, mismatched or non-finite series, belly lengths ≤ 0 and
 /// activations outside [0, 1] (named by index); Δt ≤ 0; `start` out of range,
@@ -184,25 +189,26 @@ where
             expected: "an index into the series (and 0 for an open trial)",
         });
     }
-    let initial =
-        InitialState::new(trial.initial_fascicle_length, trial.initial_pennation, trial.belly_length[start])?;
-    out.resize(n);
-
     let parameters = muscle.parameters();
     let inv_l0 = T::one() / parameters.normalizing_length();
     let inv_dt = T::one() / trial.sample_interval;
     let f_max = parameters.max_isometric_force();
 
-    // The start sample is the initial state; its force uses zero velocity.
+    // The start sample is the initial state, loaded by its fascicle force at zero velocity.
+    let initial_force = muscle.normalized_fascicle_force(
+        trial.initial_fascicle_length * inv_l0,
+        T::zero(),
+        trial.activation[start],
+    );
+    let initial =
+        InitialState::new(trial.initial_fascicle_length, trial.initial_pennation, trial.belly_length[start])?
+            .with_fascicle_force(initial_force)?;
+    out.resize(n);
     out.fascicle_length[start] = initial.fascicle_length();
     out.pennation[start] = initial.pennation();
     out.iterations[start] = 0;
     out.residual[start] = T::zero();
-    out.normalized_fascicle_force[start] = muscle.normalized_fascicle_force(
-        initial.fascicle_length() * inv_l0,
-        T::zero(),
-        trial.activation[start],
-    );
+    out.normalized_fascicle_force[start] = initial_force;
 
     let mut previous = start;
     for k in (start + 1..n).chain(0..start) {

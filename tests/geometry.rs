@@ -1,0 +1,440 @@
+//! Geometric muscle models of chapter 4 (Eq. 4-2 to 4-12, Table 4-1) over a
+//! realistic synthetic pedal cycle: conservation laws, reductions 3D → 2D → 1D,
+//! gearing, convergence in Δt, feasibility and errors.
+
+use approx::assert_relative_eq;
+use musculotendon::geometry::{
+    ConstantArea, ConstantThickness, ConstantVolume, FixedPennation, Geometry, GeometryOutput, GeometryTrial,
+    MeasuredTrial, SolverSettings, gearing_at_max_belly_shortening, shape_change, solve_trial, sweep,
+};
+use musculotendon::muscle::{MuscleParameters, ThesisOneElementMuscle};
+use musculotendon::prelude::*;
+use proptest::prelude::*;
+use std::f64::consts::PI;
+
+const L0: f64 = 0.05; // normalising fascicle length, m
+const LF_I: f64 = 0.055; // initial fascicle length at 270°, m
+const BETA_I_DEG: f64 = 18.0;
+const BELLY_MEAN: f64 = 0.25; // m
+
+/// A synthetic MG pedal cycle (80 r.p.m.): belly length shortening through the
+/// downstroke, activation bursting at ~120° of crank angle. `n` samples, start at 270°.
+struct Cycle {
+    belly: Vec<f64>,
+    activation: Vec<f64>,
+    dt: f64,
+    start: usize,
+}
+
+fn cycle(n: usize, amplitude: f64, peak_activation: f64) -> Cycle {
+    let period = 0.75;
+    let theta = |i: usize| 2.0 * PI * i as f64 / n as f64;
+    let belly = (0..n).map(|i| BELLY_MEAN + amplitude * (theta(i) - 30f64.to_radians()).cos()).collect();
+    let activation = (0..n)
+        .map(|i| {
+            let d = theta(i) - 120f64.to_radians();
+            0.02 + (peak_activation - 0.02) * (0.5 * (1.0 + d.cos())).powi(4)
+        })
+        .collect();
+    Cycle { belly, activation, dt: period / n as f64, start: n * 3 / 4 }
+}
+
+fn muscle() -> ThesisOneElementMuscle<f64> {
+    OneElementMuscle::thesis(MuscleParameters::new(1000.0, L0).unwrap())
+}
+
+fn trial(c: &Cycle) -> GeometryTrial<'_, f64> {
+    GeometryTrial {
+        belly_length: &c.belly,
+        activation: &c.activation,
+        sample_interval: c.dt,
+        boundary: Boundary::Periodic,
+        start: c.start,
+        initial_fascicle_length: LF_I,
+        initial_pennation: BETA_I_DEG.to_radians(),
+    }
+}
+
+fn run<G: Geometry<f64>>(g: &G, c: &Cycle) -> GeometryOutput<f64> {
+    solve_trial(g, &muscle(), &trial(c), &SolverSettings::default()).unwrap()
+}
+
+fn aponeurosis_initial(c: &Cycle) -> f64 {
+    c.belly[c.start] - LF_I * BETA_I_DEG.to_radians().cos()
+}
+
+#[test]
+fn one_d_keeps_thickness() {
+    let c = cycle(360, 0.015, 0.45);
+    let out = run(&ConstantThickness, &c);
+    let t = LF_I * BETA_I_DEG.to_radians().sin();
+    for k in 0..out.len() {
+        assert_relative_eq!(out.fascicle_length[k] * out.pennation[k].sin(), t, max_relative = 1e-10);
+        assert_relative_eq!(out.muscle_thickness[k], t, max_relative = 1e-10);
+        assert_relative_eq!(out.aponeurosis_length[k], aponeurosis_initial(&c), max_relative = 1e-10);
+    }
+    assert_eq!(out.fascicle_length[c.start], LF_I);
+}
+
+#[test]
+fn two_d_keeps_area_and_stretches_the_aponeurosis_by_eq_4_6() {
+    let c = cycle(360, 0.015, 0.45);
+    let compliance = 0.05;
+    let out = run(&ConstantArea::new(compliance).unwrap(), &c);
+    let apo_i = aponeurosis_initial(&c);
+    let area = LF_I * BETA_I_DEG.to_radians().sin() * apo_i;
+    let mut max_stretch: f64 = 0.0;
+    for k in 0..out.len() {
+        let (l, b, apo) = (out.fascicle_length[k], out.pennation[k], out.aponeurosis_length[k]);
+        assert_relative_eq!(l * b.sin() * apo, area, max_relative = 1e-10);
+        // Eq. 4-6: l_apo/l_apo,i = (1 + C_apo F̂_f cos β) / K_i, with K_i the initial state's own stretch.
+        let k_i = 1.0 + compliance * out.normalized_fascicle_force[c.start] * BETA_I_DEG.to_radians().cos();
+        let expected = (1.0 + compliance * out.normalized_fascicle_force[k] * b.cos()) / k_i;
+        assert_relative_eq!(apo / apo_i, expected, max_relative = 1e-10);
+        max_stretch = max_stretch.max(apo / apo_i - 1.0);
+        assert!(out.residual[k] <= SolverSettings::<f64>::default().residual_tolerance());
+    }
+    // The aponeurosis really stretched under load (the test is not vacuous).
+    assert!(max_stretch > 0.005, "max stretch {max_stretch}");
+}
+
+#[test]
+fn three_d_keeps_fascicle_volume() {
+    let c = cycle(360, 0.015, 0.45);
+    for (compliance, n) in [(0.05, 0.5), (0.1, 0.25), (0.0, 0.5), (0.15, -0.2), (0.05, 0.9)] {
+        let out = run(&ConstantVolume::new(compliance, n).unwrap(), &c);
+        for k in 0..out.len() {
+            let stretch = out.fascicle_length[k] / LF_I;
+            // Thickness ratio from the geometry (Eq. 4-10/4-11), width ratio from Eq. 4-9.
+            let r_t = out.fascicle_thickness_ratio[k];
+            let r_w = r_t.powf(n / (1.0 - n));
+            assert_relative_eq!(stretch * r_t * r_w, 1.0, max_relative = 1e-10);
+            assert_relative_eq!(out.fascicle_width_ratio[k], r_w, max_relative = 1e-10);
+            // Eq. 4-12 itself.
+            let lhs = stretch.powf(1.0 - n)
+                * out.pennation[k].sin()
+                * (out.aponeurosis_length[k] / aponeurosis_initial(&c));
+            assert_relative_eq!(lhs, BETA_I_DEG.to_radians().sin(), max_relative = 1e-10);
+        }
+    }
+}
+
+#[test]
+fn reductions_3d_to_2d_to_1d() {
+    let c = cycle(360, 0.015, 0.45);
+    let two = run(&ConstantArea::new(0.07).unwrap(), &c);
+    let three_as_two = run(&ConstantVolume::new(0.07, 0.0).unwrap(), &c);
+    for k in 0..two.len() {
+        assert_relative_eq!(three_as_two.fascicle_length[k], two.fascicle_length[k], max_relative = 1e-12);
+        assert_relative_eq!(three_as_two.pennation[k], two.pennation[k], max_relative = 1e-12);
+    }
+    let one = run(&ConstantThickness, &c);
+    for g in [ConstantVolume::new(0.0, 0.0).unwrap()] {
+        let three_as_one = run(&g, &c);
+        for k in 0..one.len() {
+            assert_relative_eq!(
+                three_as_one.fascicle_length[k],
+                one.fascicle_length[k],
+                max_relative = 1e-10
+            );
+            assert_relative_eq!(three_as_one.pennation[k], one.pennation[k], max_relative = 1e-10);
+        }
+    }
+    let two_rigid = run(&ConstantArea::new(0.0).unwrap(), &c);
+    for k in 0..one.len() {
+        assert_relative_eq!(two_rigid.fascicle_length[k], one.fascicle_length[k], max_relative = 1e-10);
+    }
+    // n = 1, C_apo = 0: pennation stays at β_i; the fixed-pennation model agrees.
+    let width_only = run(&ConstantVolume::new(0.0, 1.0).unwrap(), &c);
+    let fixed = run(&FixedPennation, &c);
+    for k in 0..one.len() {
+        assert_relative_eq!(width_only.pennation[k], BETA_I_DEG.to_radians(), max_relative = 1e-9);
+        assert_relative_eq!(width_only.fascicle_length[k], fixed.fascicle_length[k], max_relative = 1e-10);
+    }
+}
+
+#[test]
+fn one_d_gearing_is_one_over_cos_beta_and_belly_shortening_shortens_fascicles() {
+    let c = cycle(3600, 0.015, 0.45);
+    let out = run(&ConstantThickness, &c);
+    let v_max = out.belly_velocity.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for k in 0..out.len() {
+        let v_b = out.belly_velocity[k];
+        if v_b.abs() > 0.3 * v_max {
+            // v_b/v_f = 1/cos β in continuous time; central differences agree to O(Δt²).
+            let g = out.gearing[k].unwrap();
+            assert_relative_eq!(g, 1.0 / out.pennation[k].cos(), max_relative = 1e-4);
+            assert!(g > 1.0);
+            // Eq. 4-2, corrected: belly and fascicles move in the same direction.
+            assert_eq!(v_b.signum(), out.fascicle_velocity[k].signum());
+        }
+    }
+    let g = out.gearing_at_max_belly_shortening().unwrap();
+    assert!(g.belly_velocity < 0.0 && g.fascicle_velocity < 0.0);
+    assert_relative_eq!(g.value, 1.0 / out.pennation[g.index].cos(), max_relative = 1e-4);
+}
+
+#[test]
+fn force_coupled_models_shorten_with_the_belly_and_gear_above_one() {
+    let c = cycle(360, 0.015, 0.45);
+    for g in
+        [&ConstantArea::new(0.05).unwrap() as &dyn Geometry<f64>, &ConstantVolume::new(0.05, 0.5).unwrap()]
+    {
+        let out = solve_trial(g, &muscle(), &trial(&c), &SolverSettings::default()).unwrap();
+        let gear = out.gearing_at_max_belly_shortening().unwrap();
+        assert!(gear.fascicle_velocity < 0.0, "{gear:?}");
+        assert!(gear.value > 1.0, "{gear:?}");
+    }
+}
+
+/// Largest difference of pennation and fascicle length between a run at `n`
+/// samples and one at `2n`, at common instants.
+fn refinement_change<G: Geometry<f64>>(g: &G, n: usize) -> f64 {
+    let coarse = run(g, &cycle(n, 0.015, 0.45));
+    let fine = run(g, &cycle(2 * n, 0.015, 0.45));
+    (0..n)
+        .map(|k| {
+            let dl = (coarse.fascicle_length[k] - fine.fascicle_length[2 * k]).abs() / LF_I;
+            let db = (coarse.pennation[k] - fine.pennation[2 * k]).abs();
+            dl.max(db)
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn halving_dt_converges_at_first_order() {
+    for g in [&ConstantArea::new(0.1).unwrap() as &dyn Geometry<f64>, &ConstantVolume::new(0.1, 0.5).unwrap()]
+    {
+        let e1 = refinement_change(&g, 180);
+        let e2 = refinement_change(&g, 360);
+        let e3 = refinement_change(&g, 720);
+        // Backward Euler in the velocity: each halving of Δt tends to halve the
+        // change (ratios seen: 0.63, 0.56); a scheme that does not converge keeps it constant.
+        assert!(e2 <= 0.7 * e1 && e3 <= 0.7 * e2 && e3 <= 0.4 * e1, "changes {e1:e}, {e2:e}, {e3:e}");
+        assert!(e1 < 1e-3, "change {e1}");
+    }
+}
+
+#[test]
+fn one_d_needs_no_refinement() {
+    // The closed form does not depend on Δt at all.
+    assert!(refinement_change(&ConstantThickness, 180) < 1e-12);
+}
+
+#[test]
+fn f32_tracks_f64() {
+    let c = cycle(360, 0.015, 0.45);
+    let out64 = run(&ConstantVolume::new(0.05, 0.5).unwrap(), &c);
+    let to32 = |x: &[f64]| x.iter().map(|&v| v as f32).collect::<Vec<f32>>();
+    let (belly, activation) = (to32(&c.belly), to32(&c.activation));
+    let m32 = OneElementMuscle::thesis(MuscleParameters::<f32>::new(1000.0, L0 as f32).unwrap());
+    let out32 = solve_trial(
+        &ConstantVolume::new(0.05f32, 0.5).unwrap(),
+        &m32,
+        &GeometryTrial {
+            belly_length: &belly,
+            activation: &activation,
+            sample_interval: c.dt as f32,
+            boundary: Boundary::Periodic,
+            start: c.start,
+            initial_fascicle_length: LF_I as f32,
+            initial_pennation: BETA_I_DEG.to_radians() as f32,
+        },
+        &SolverSettings::default(),
+    )
+    .unwrap();
+    for k in 0..out64.len() {
+        assert!((out32.fascicle_length[k] as f64 - out64.fascicle_length[k]).abs() < 1e-4 * LF_I);
+        assert!((out32.pennation[k] as f64 - out64.pennation[k]).abs() < 1e-4);
+    }
+}
+
+#[test]
+fn table_4_1() {
+    // Small-strain rows for 10 % shortening: (n, Δwidth %, Δthickness %).
+    for (n, dw, dt) in [(-0.2, -2.0, 12.0), (0.0, 0.0, 10.0), (0.5, 5.0, 5.0), (1.0, 10.0, 0.0)] {
+        let s = shape_change(n, 0.1).unwrap();
+        assert_relative_eq!(100.0 * s.width_change_small_strain, dw, epsilon = 1e-12);
+        assert_relative_eq!(100.0 * s.thickness_change_small_strain, dt, epsilon = 1e-12);
+        // Exact values from Eq. 4-8/4-9 keep the volume: 0.9 (1 + Δw)(1 + Δt) = 1.
+        assert_relative_eq!(0.9 * (1.0 + s.width_change) * (1.0 + s.thickness_change), 1.0, epsilon = 1e-14);
+    }
+    let half = shape_change(0.5, 0.1).unwrap();
+    assert_relative_eq!(half.width_change, 0.9f64.powf(-0.5) - 1.0, epsilon = 1e-15);
+    assert_relative_eq!(100.0 * half.width_change, 5.409, epsilon = 1e-3);
+    assert_relative_eq!(half.width_change, half.thickness_change, epsilon = 1e-15);
+    let neg = shape_change(-0.2, 0.1).unwrap();
+    assert_relative_eq!(100.0 * neg.width_change, -2.085, epsilon = 1e-3);
+    assert_relative_eq!(100.0 * neg.thickness_change, 13.48, epsilon = 1e-2);
+    assert!(shape_change(0.5, 1.0).is_err() && shape_change(1.5, 0.1).is_err());
+}
+
+#[test]
+fn sweep_scores_every_grid_point() {
+    // "Measured" data: the 3D model at (0.05, 0.5) plus nothing else, so that grid point scores perfectly.
+    let c = cycle(360, 0.015, 0.45);
+    let m = muscle();
+    let truth = run(&ConstantVolume::new(0.05, 0.5).unwrap(), &c);
+    let trials = [MeasuredTrial {
+        muscle: &m,
+        trial: trial(&c),
+        fascicle_length: &truth.fascicle_length,
+        pennation: &truth.pennation,
+    }];
+    let compliances = [0.0, 0.05, 0.1];
+    let shapes = [0.0, 0.5, 1.0];
+    let s = sweep(&compliances, &shapes, &trials, &SolverSettings::default()).unwrap();
+    assert_eq!(s.points.len(), 9);
+    let exact = s.at(1, 1).unwrap();
+    assert_eq!((exact.compliance, exact.shape_factor), (0.05, 0.5));
+    assert_relative_eq!(exact.mean.fascicle_length_r_squared, 1.0, epsilon = 1e-12);
+    assert!(exact.mean.fascicle_length_rmse < 1e-12);
+    assert!(exact.mean.pennation_rmse < 1e-12);
+    assert!(exact.mean.gearing_difference.abs() < 1e-9);
+    for p in &s.points {
+        assert!(p.mean.pennation_rmse >= exact.mean.pennation_rmse);
+        assert_eq!(p.per_trial.len(), 1);
+    }
+    // The grid point the data came from is the best in pennation RMSE, strictly so against the 1D corner.
+    assert!(s.at(0, 0).unwrap().mean.pennation_rmse > 1e-4);
+    assert!(s.at(3, 0).is_none() && s.at(0, 3).is_none());
+}
+
+#[test]
+fn gearing_errors() {
+    assert!(gearing_at_max_belly_shortening(&[0.1, 0.2], &[0.1, 0.1]).is_err()); // never shortens
+    assert!(gearing_at_max_belly_shortening(&[-0.1, 0.2], &[0.0, 0.1]).is_err()); // v_f = 0 there
+    assert!(gearing_at_max_belly_shortening(&[-0.1], &[0.1, 0.2]).is_err());
+}
+
+#[test]
+fn trial_errors_name_the_sample() {
+    let settings = SolverSettings::default();
+    let m = muscle();
+    let mut c = cycle(360, 0.015, 0.45);
+    // The belly dips below the initial aponeurosis at sample 10.
+    c.belly[10] = aponeurosis_initial(&c) * 0.98;
+    for g in [
+        &ConstantThickness as &dyn Geometry<f64>,
+        &ConstantArea::new(0.05).unwrap(),
+        &ConstantVolume::new(0.05, 0.5).unwrap(),
+    ] {
+        match solve_trial(g, &m, &trial(&c), &settings) {
+            Err(Error::InfeasibleGeometry { sample: 10, .. }) => {}
+            other => panic!("expected infeasibility at sample 10, got {other:?}"),
+        }
+    }
+    let c = cycle(360, 0.015, 0.45);
+    let bad = |t: GeometryTrial<'_, f64>| {
+        solve_trial(&ConstantArea::new(0.05).unwrap(), &m, &t, &settings).unwrap_err()
+    };
+    let base = trial(&c);
+    assert!(matches!(
+        bad(GeometryTrial { initial_pennation: 0.0, ..base }),
+        Error::InvalidInput { name: "initial_pennation", .. }
+    ));
+    assert!(matches!(
+        bad(GeometryTrial { initial_pennation: 1.6, ..base }),
+        Error::InvalidInput { name: "initial_pennation", .. }
+    ));
+    assert!(matches!(
+        bad(GeometryTrial { initial_fascicle_length: -0.05, ..base }),
+        Error::InvalidInput { name: "initial_fascicle_length", .. }
+    ));
+    assert!(matches!(bad(GeometryTrial { sample_interval: 0.0, ..base }), Error::InvalidTimeStep { .. }));
+    assert!(matches!(bad(GeometryTrial { start: 360, ..base }), Error::InvalidInput { name: "start", .. }));
+    assert!(matches!(
+        bad(GeometryTrial { boundary: Boundary::Open, ..base }),
+        Error::InvalidInput { name: "start", .. }
+    ));
+    assert!(matches!(
+        bad(GeometryTrial { activation: &c.activation[..100], ..base }),
+        Error::LengthMismatch { series: "activation", .. }
+    ));
+    let mut nan_belly = c.belly.clone();
+    nan_belly[42] = f64::NAN;
+    let t = GeometryTrial { belly_length: &nan_belly, ..trial(&c) };
+    assert!(matches!(
+        solve_trial(&ConstantThickness, &m, &t, &settings),
+        Err(Error::NonFinite { series: "belly_length", index: 42, .. })
+    ));
+    let mut act = c.activation.clone();
+    act[5] = 1.5;
+    let t = GeometryTrial { activation: &act, ..trial(&c) };
+    assert!(matches!(
+        solve_trial(&ConstantThickness, &m, &t, &settings),
+        Err(Error::OutOfRange { series: "activation", index: 5, .. })
+    ));
+}
+
+#[test]
+fn a_tight_iteration_limit_reports_non_convergence() {
+    let c = cycle(360, 0.015, 0.45);
+    let settings = SolverSettings::new(1e-15, 1e-15, 1, 60).unwrap();
+    match solve_trial(&ConstantVolume::new(0.1, 0.5).unwrap(), &muscle(), &trial(&c), &settings) {
+        Err(Error::SolverNoConvergence { sample, iterations, lower, upper, .. }) => {
+            assert_eq!(sample, c.start + 1);
+            assert!(iterations >= 1 && lower <= upper);
+        }
+        other => panic!("expected non-convergence, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_broken_force_model_is_an_error_not_nan() {
+    struct Broken(MuscleParameters<f64>);
+    impl musculotendon::muscle::FascicleForce<f64> for Broken {
+        fn parameters(&self) -> &MuscleParameters<f64> {
+            &self.0
+        }
+        fn normalized_fascicle_force(&self, l: f64, _v: f64, _a: f64) -> f64 {
+            if l > 1.12 { f64::NAN } else { 0.1 }
+        }
+    }
+    let c = cycle(360, 0.015, 0.45);
+    let broken = Broken(MuscleParameters::new(1000.0, L0).unwrap());
+    let r = solve_trial(&ConstantArea::new(0.05).unwrap(), &broken, &trial(&c), &SolverSettings::default());
+    assert!(matches!(r, Err(Error::InfeasibleGeometry { .. })), "{r:?}");
+    // Broken already at the initial state: the initial load is rejected.
+    let t = GeometryTrial { initial_fascicle_length: 0.058, ..trial(&c) };
+    let r = solve_trial(&ConstantArea::new(0.05).unwrap(), &broken, &t, &SolverSettings::default());
+    assert!(matches!(r, Err(Error::InvalidInput { name: "initial_fascicle_force", .. })), "{r:?}");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    // Random feasible cycles: every sample converged, β in (0, π/2), outputs finite.
+    #[test]
+    fn random_feasible_inputs_solve(
+        compliance in 0.0f64..0.15, n in -0.2f64..=1.0,
+        amplitude in 0.002f64..0.02, peak in 0.05f64..1.0,
+        lf in 0.04f64..0.07, beta_deg in 10.0f64..35.0,
+    ) {
+        let c = cycle(120, amplitude, peak);
+        let t = GeometryTrial { initial_fascicle_length: lf, initial_pennation: beta_deg.to_radians(), ..trial(&c) };
+        let settings = SolverSettings::default();
+        let out = solve_trial(&ConstantVolume::new(compliance, n).unwrap(), &muscle(), &t, &settings).unwrap();
+        for k in 0..out.len() {
+            prop_assert!(out.residual[k] <= settings.residual_tolerance());
+            prop_assert!(out.pennation[k] > 0.0 && out.pennation[k] < PI / 2.0);
+            for v in [out.fascicle_length[k], out.fascicle_velocity[k], out.aponeurosis_length[k],
+                      out.muscle_thickness[k], out.fascicle_thickness_ratio[k], out.fascicle_width_ratio[k],
+                      out.normalized_fascicle_force[k], out.force_along_line_of_action[k], out.belly_velocity[k]] {
+                prop_assert!(v.is_finite());
+            }
+        }
+    }
+
+    // Random infeasible cycles: a belly dip below the aponeurosis at a random sample is reported there.
+    #[test]
+    // (The initial load stretches l_apo,i by under 1 % here, so a dip of 2 % or more is below the unloaded aponeurosis.)
+    fn random_infeasible_inputs_name_the_sample(dip in 0usize..120, depth in 0.02f64..0.1, compliance in 0.0f64..0.15, n in -0.2f64..=1.0) {
+        let mut c = cycle(120, 0.01, 0.4);
+        prop_assume!(dip != c.start);
+        let apo = aponeurosis_initial(&c);
+        c.belly[dip] = apo * (1.0 - depth);
+        let r = solve_trial(&ConstantVolume::new(compliance, n).unwrap(), &muscle(), &trial(&c), &SolverSettings::default());
+        prop_assert!(matches!(r, Err(Error::InfeasibleGeometry { sample, .. }) if sample == dip), "{:?}", r.err());
+    }
+}
