@@ -162,6 +162,24 @@ pub enum Error {
         upper: f64,
     },
 
+    /// A fit has fewer usable points than it needs (after selecting the region it fits).
+    #[error("{fit} needs at least {needed} points, found {found}")]
+    TooFewPoints {
+        /// The fit.
+        fit: &'static str,
+        /// Points needed.
+        needed: usize,
+        /// Points found.
+        found: usize,
+    },
+
+    /// Three markers that should define a rigid frame are coincident or collinear.
+    #[error("degenerate marker triad: {reason}")]
+    DegenerateTriad {
+        /// What is degenerate.
+        reason: &'static str,
+    },
+
     /// An iterative procedure did not reach its tolerance within its iteration limit.
     #[error("{procedure} did not converge in {iterations} iterations (residual {residual})")]
     NoConvergence {

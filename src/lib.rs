@@ -68,6 +68,7 @@
 //! | [`force_length`] | 3.2.1, Eq. 3-4 to 3-6 | active and passive force-length curves |
 //! | [`force_velocity`] | 3.2.1, Eq. 3-7, 3-8 | force-velocity curves |
 //! | [`tendon`] | 2.2.5, Eq. 2-1 / 3-11 | tendon force-length |
+//! | [`achilles`] | chapter 2, 3.2.5, Eq. 2-1, 2-2 | in vivo Achilles tendon force: lengths in 3D, slack, stiffness fits, c_e, moments, sensitivity |
 //! | [`geometry`] | chapter 4, Eq. 4-2 to 4-12, Table 4-1 | 1D/2D/3D geometric models, trial solver, (C_apo, n) sweep |
 //! | [`muscle`] | 1.4, 3.2.1, Eq. 1-4, 3-1 to 3-3 | one- and two-element Hill muscles |
 //! | [`validation`] | 3.2.6 | r², RMSE and friends |
@@ -79,6 +80,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod achilles;
 pub mod activation;
 pub mod error;
 pub mod force_length;

@@ -24,3 +24,17 @@ pub(crate) fn report<T: Float>(x: T) -> f64 {
 pub(crate) fn half_pi<T: Float>() -> T {
     lit(core::f64::consts::FRAC_PI_2)
 }
+
+/// An angle wrapped into (−π, π], in rad.
+pub(crate) fn wrap_signed<T: Float + num_traits::FloatConst>(x: T) -> T {
+    let two_pi = T::PI() + T::PI();
+    let y = x - two_pi * (x / two_pi).round();
+    if y <= -T::PI() { y + two_pi } else { y }
+}
+
+/// An angle wrapped into [0, 2π), in rad.
+pub(crate) fn wrap_positive<T: Float + num_traits::FloatConst>(x: T) -> T {
+    let two_pi = T::PI() + T::PI();
+    let y = x - two_pi * (x / two_pi).floor();
+    if y >= two_pi { y - two_pi } else { y }
+}

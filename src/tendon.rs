@@ -5,7 +5,7 @@
 
 use crate::error::Result;
 use crate::num::lit;
-use crate::series::{check_input, check_positive_parameter};
+use crate::series::{check_input, check_parameter, check_positive_parameter};
 use num_traits::Float;
 
 /// A tendon: force transmitted at a given length, and its stiffness.
@@ -81,12 +81,13 @@ impl<T: Float> PiecewiseLinearTendon<T> {
     /// k_lin (N/m), toe-region stiffness k_toe (N/m) and toe-region strain ε_toe.
     ///
     /// # Errors
-    /// Any argument not finite or ≤ 0.
+    /// A length or stiffness not finite or ≤ 0; ε_toe outside (0, 0.1) (a toe
+    /// region of 10 % strain or more is beyond any reported tendon).
     pub fn new(slack_length: T, linear_stiffness: T, toe_stiffness: T, toe_strain: T) -> Result<Self> {
         check_positive_parameter("slack_length", slack_length)?;
         check_positive_parameter("linear_stiffness", linear_stiffness)?;
         check_positive_parameter("toe_stiffness", toe_stiffness)?;
-        check_positive_parameter("toe_strain", toe_strain)?;
+        check_parameter("toe_strain", toe_strain, "in (0, 0.1)", |e| e > T::zero() && e < lit(0.1))?;
         let toe_end_length = slack_length * (T::one() + toe_strain);
         let toe_end_force = toe_stiffness * toe_strain * slack_length;
         Ok(Self { slack_length, linear_stiffness, toe_stiffness, toe_strain, toe_end_length, toe_end_force })
@@ -222,9 +223,11 @@ mod tests {
             PiecewiseLinearTendon::with_thesis_toe(0.0f64, 1.0),
             Err(Error::InvalidParameter { name: "slack_length", .. })
         ));
-        assert!(matches!(
-            PiecewiseLinearTendon::new(0.2f64, 1.0, 1.0, -0.01),
-            Err(Error::InvalidParameter { name: "toe_strain", .. })
-        ));
+        for strain in [-0.01, 0.0, 0.1, 0.5] {
+            assert!(matches!(
+                PiecewiseLinearTendon::new(0.2f64, 1.0, 1.0, strain),
+                Err(Error::InvalidParameter { name: "toe_strain", .. })
+            ));
+        }
     }
 }

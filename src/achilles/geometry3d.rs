@@ -1,0 +1,116 @@
+//! AT length in 3D from markers and ultrasound (2.2.3, 2.2.4).
+//!
+//! The insertion on the calcaneus is the calcaneus marker moved along the
+//! outward surface normal, back by the marker's height and the skin thickness.
+//! The muscle-tendon junction (MTJ) is a point digitised in the ultrasound image
+//! (in m, in the image plane), mapped by the image-to-probe calibration
+//! (Prager et al. 1998) into the probe's marker frame and by the probe pose into
+//! the lab. AT length is the Euclidean distance between the two.
+
+use crate::error::{Error, Result};
+use nalgebra::{Isometry3, Point2, Point3, RealField, Rotation3, Translation3, UnitQuaternion, Vector3};
+
+fn check_point<T: RealField + Copy>(name: &'static str, p: &Point3<T>) -> Result<()> {
+    if p.coords.iter().all(|c| c.is_finite()) {
+        Ok(())
+    } else {
+        Err(Error::InvalidInput { name, value: f64::NAN, expected: "a point with finite coordinates" })
+    }
+}
+
+fn check_scalar<T: RealField + Copy>(
+    name: &'static str,
+    v: T,
+    expected: &'static str,
+    ok: bool,
+) -> Result<()> {
+    if v.is_finite() && ok { Ok(()) } else { Err(Error::InvalidInput { name, value: f64::NAN, expected }) }
+}
+
+/// The AT insertion on the calcaneus: `marker` moved by −(marker_height +
+/// skin_thickness) along `outward` (the direction from the bone out through the
+/// marker, e.g. from the foot's orientation relative to the shank). Lengths in m.
+///
+/// # Errors
+/// Non-finite coordinates; a height or thickness negative or not finite; a zero `outward` vector.
+pub fn calcaneus_insertion<T: RealField + Copy>(
+    marker: &Point3<T>,
+    outward: &Vector3<T>,
+    marker_height: T,
+    skin_thickness: T,
+) -> Result<Point3<T>> {
+    check_point("marker", marker)?;
+    check_scalar("marker_height", marker_height, "finite and ≥ 0 m", marker_height >= T::zero())?;
+    check_scalar("skin_thickness", skin_thickness, "finite and ≥ 0 m", skin_thickness >= T::zero())?;
+    let norm = outward.norm();
+    check_scalar("outward", norm, "a finite, non-zero direction", norm > T::zero())?;
+    Ok(marker - outward * ((marker_height + skin_thickness) / norm))
+}
+
+/// The probe's pose in the lab from its rigid three-marker triad: origin at
+/// `origin`, x axis towards `on_x_axis`, z axis normal to the plane of the three
+/// markers (x × (in_plane − origin)), y = z × x. Right-handed.
+///
+/// # Errors
+/// Non-finite coordinates; coincident or collinear markers
+/// ([`Error::DegenerateTriad`]).
+pub fn probe_pose<T: RealField + Copy>(
+    origin: &Point3<T>,
+    on_x_axis: &Point3<T>,
+    in_plane: &Point3<T>,
+) -> Result<Isometry3<T>> {
+    for (name, p) in [("origin", origin), ("on_x_axis", on_x_axis), ("in_plane", in_plane)] {
+        check_point(name, p)?;
+    }
+    let ex = on_x_axis - origin;
+    let ey = in_plane - origin;
+    let (lx, ly) = (ex.norm(), ey.norm());
+    if lx == T::zero() || ly == T::zero() {
+        return Err(Error::DegenerateTriad { reason: "two markers coincide" });
+    }
+    let normal = ex.cross(&ey);
+    // |x × y| = |x||y| sin θ: collinear when sin θ is at rounding level.
+    let tolerance = T::default_epsilon() * nalgebra::convert::<f64, T>(1e3);
+    if normal.norm() <= tolerance * lx * ly {
+        return Err(Error::DegenerateTriad { reason: "the three markers are collinear" });
+    }
+    let x = ex / lx;
+    let z = normal.normalize();
+    let y = z.cross(&x);
+    let rotation = Rotation3::from_basis_unchecked(&[x, y, z]);
+    Ok(Isometry3::from_parts(
+        Translation3::from(origin.coords),
+        UnitQuaternion::from_rotation_matrix(&rotation),
+    ))
+}
+
+/// A point digitised in the ultrasound image (m, image plane z = 0) in the lab:
+/// `probe_pose` ∘ `calibration` applied to (u, v, 0).
+///
+/// # Errors
+/// Non-finite image coordinates.
+pub fn image_point_to_lab<T: RealField + Copy>(
+    image_point: &Point2<T>,
+    calibration: &Isometry3<T>,
+    probe_pose: &Isometry3<T>,
+) -> Result<Point3<T>> {
+    if !(image_point.x.is_finite() && image_point.y.is_finite()) {
+        return Err(Error::InvalidInput {
+            name: "image_point",
+            value: f64::NAN,
+            expected: "finite image coordinates (m)",
+        });
+    }
+    let in_image = Point3::new(image_point.x, image_point.y, T::zero());
+    Ok(probe_pose * (calibration * in_image))
+}
+
+/// AT length: the distance from the insertion to the MTJ, in m.
+///
+/// # Errors
+/// Non-finite coordinates.
+pub fn tendon_length<T: RealField + Copy>(insertion: &Point3<T>, junction: &Point3<T>) -> Result<T> {
+    check_point("insertion", insertion)?;
+    check_point("junction", junction)?;
+    Ok(nalgebra::distance(insertion, junction))
+}
