@@ -162,6 +162,19 @@ pub enum Error {
         upper: f64,
     },
 
+    /// A series that must increase strictly (event times, crank angles) does not.
+    #[error("series `{series}` does not increase at sample {index} ({value} after {previous})")]
+    NotIncreasing {
+        /// Name of the series.
+        series: &'static str,
+        /// Index of the first sample that is not greater than the one before.
+        index: usize,
+        /// Its value.
+        value: f64,
+        /// The value before it.
+        previous: f64,
+    },
+
     /// A fit has fewer usable points than it needs (after selecting the region it fits).
     #[error("{fit} needs at least {needed} points, found {found}")]
     TooFewPoints {
