@@ -71,8 +71,10 @@
 //! | [`achilles`] | chapter 2, 3.2.5, Eq. 2-1, 2-2 | in vivo Achilles tendon force: lengths in 3D, slack, stiffness fits, c_e, moments, sensitivity |
 //! | [`geometry`] | chapter 4, Eq. 4-2 to 4-12, Table 4-1 | 1D/2D/3D geometric models, trial solver, (C_apo, n) sweep |
 //! | [`muscle`] | 1.4, 3.2.1, Eq. 1-4, 3-1 to 3-3 | one- and two-element Hill muscles |
+//! | [`emg`] | 2.2.4, 3.2.4, Eq. 3-9, Table 3-2 | wavelet intensity analysis, optimised wavelets, excitation |
 //! | [`validation`] | 3.2.6 | r², RMSE and friends |
 //! | [`series`] | 3.2.1, 4.2.2 | derivatives of sampled series, validation |
+//! | [`cycle`] | 2.2.4, 3.2.3, 4.2.2 | crank angle, cycles, resampling, 180° shift, Fourier fits |
 //!
 //! `docs/equations.md` in the repository maps every thesis equation to the item
 //! that implements it.
@@ -82,6 +84,8 @@
 
 pub mod achilles;
 pub mod activation;
+pub mod cycle;
+pub mod emg;
 pub mod error;
 pub mod force_length;
 pub mod force_velocity;

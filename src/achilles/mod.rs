@@ -38,6 +38,7 @@ mod pcsa;
 mod sensitivity;
 mod slack;
 
+pub use crate::emg::trial_excitation;
 pub use crate::tendon::{PiecewiseLinearTendon, THESIS_TOE_STIFFNESS, THESIS_TOE_STRAIN};
 pub use fit::{
     IsometricStiffness, LineFit, RampSelection, THESIS_TOE_FORCE_THRESHOLD, TwoSegmentFit,
@@ -50,7 +51,7 @@ pub use moments::{
 };
 pub use pcsa::{
     THESIS_GROUP_STIFFNESS, THESIS_TRICEPS_SURAE_SHARE, TricepsSurae, emg_scale_factor,
-    muscle_specific_stiffness, pcsa, scaled_tendon_force, trial_excitation,
+    muscle_specific_stiffness, pcsa, scaled_tendon_force,
 };
 pub use sensitivity::{
     Sensitivity, force_onset_angle, linear_onset_shift_force_change, sensitivity, slack_change_force_change,

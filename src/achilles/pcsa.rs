@@ -61,18 +61,6 @@ pub fn pcsa<T: Float>(volume: T, optimal_fibre_length: T) -> Result<T> {
     Ok(volume / optimal_fibre_length)
 }
 
-/// A muscle's trial excitation ê = sqrt(mean normalised EMG intensity) (2.2.4):
-/// intensity approximates power, force follows amplitude.
-///
-/// # Errors
-/// Empty series; intensities negative or not finite (by index).
-pub fn trial_excitation<T: Float>(normalized_intensity: &[T]) -> Result<T> {
-    check_nonempty("normalized_intensity", normalized_intensity)?;
-    check_each("normalized_intensity", normalized_intensity, "[0, ∞)", |v| v >= T::zero())?;
-    let sum = normalized_intensity.iter().fold(T::zero(), |a, &b| a + b);
-    Ok((sum / T::from(normalized_intensity.len()).unwrap_or_else(T::nan)).sqrt())
-}
-
 /// The EMG scale factor of Eq. 2-2:
 ///
 /// c_e = (ê_MG Â_MG + ê_LG Â_LG + ê_SOL Â_SOL) / ê_MG
@@ -203,16 +191,6 @@ mod tests {
             emg_scale_factor(&silent_mg, &a),
             Err(Error::InvalidInput { name: "excitation_mg", .. })
         ));
-    }
-
-    #[test]
-    fn trial_excitation_is_root_mean_intensity() {
-        assert_relative_eq!(
-            trial_excitation(&[0.1f64, 0.3, 0.2, 0.4]).unwrap(),
-            0.25f64.sqrt(),
-            epsilon = 1e-15
-        );
-        assert!(matches!(trial_excitation(&[0.1f64, -0.3]), Err(Error::OutOfRange { index: 1, .. })));
     }
 
     #[test]

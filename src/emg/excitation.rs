@@ -1,0 +1,85 @@
+//! From intensity to excitation (thesis 2.2.4, 3.2.4, 4.2.2).
+//!
+//! Intensity approximates the EMG's power; force follows its amplitude
+//! (Milner-Brown and Stein 1975), so excitation is the square root of intensity.
+//! Intensities are normalised, per muscle, by the maximum intensity of the
+//! reference (maximum-effort) trials.
+
+use crate::error::{Error, Result};
+use crate::num::{lit, report};
+use crate::series::{check_each, check_input, check_nonempty};
+use num_traits::Float;
+
+/// The peak of a reference (maximum-effort) trial's intensity, the normalising value.
+///
+/// # Errors
+/// Empty series; negative or non-finite samples (by index); a peak of zero.
+pub fn reference_peak<T: Float>(reference_intensity: &[T]) -> Result<T> {
+    check_nonempty("reference_intensity", reference_intensity)?;
+    check_each("reference_intensity", reference_intensity, "[0, ∞)", |v| v >= T::zero())?;
+    let peak = reference_intensity.iter().copied().fold(T::zero(), T::max);
+    if peak <= T::zero() {
+        return Err(Error::NonPositivePeak { series: "reference_intensity", value: report(peak) });
+    }
+    Ok(peak)
+}
+
+/// Intensity normalised by the reference peak, I / I_ref,max.
+///
+/// # Errors
+/// Empty series; negative or non-finite samples (by index); `reference_peak` not finite or ≤ 0.
+pub fn normalized_intensity<T: Float>(intensity: &[T], reference_peak: T) -> Result<Vec<T>> {
+    check_nonempty("intensity", intensity)?;
+    check_each("intensity", intensity, "[0, ∞)", |v| v >= T::zero())?;
+    check_input("reference_peak", reference_peak, "finite and > 0", |p| p > T::zero())?;
+    Ok(intensity.iter().map(|&i| i / reference_peak).collect())
+}
+
+/// Excitation ê = sqrt(I / I_ref,max) per sample. Values above 1 (a trial more
+/// intense than the reference) are kept, not clipped: the activation functions
+/// reject them by index, so a wrong reference cannot pass silently.
+///
+/// # Errors
+/// As [`normalized_intensity`].
+///
+/// # Example
+/// ```
+/// use musculotendon::emg::excitation;
+/// let e = excitation(&[0.0, 0.25, 1.0f64], 1.0)?;
+/// assert_eq!(e, vec![0.0, 0.5, 1.0]);
+/// # Ok::<(), musculotendon::Error>(())
+/// ```
+pub fn excitation<T: Float>(intensity: &[T], reference_peak: T) -> Result<Vec<T>> {
+    Ok(normalized_intensity(intensity, reference_peak)?.into_iter().map(T::sqrt).collect())
+}
+
+/// A trial's excitation ê = sqrt(mean normalised intensity) (2.2.4, the input of
+/// the scale factor c_e, Eq. 2-2).
+///
+/// # Errors
+/// Empty series; intensities negative or not finite (by index).
+pub fn trial_excitation<T: Float>(normalized_intensity: &[T]) -> Result<T> {
+    check_nonempty("normalized_intensity", normalized_intensity)?;
+    check_each("normalized_intensity", normalized_intensity, "[0, ∞)", |v| v >= T::zero())?;
+    let sum = normalized_intensity.iter().fold(T::zero(), |a, &b| a + b);
+    Ok((sum / lit(normalized_intensity.len() as f64)).sqrt())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn normalisation_and_excitation() {
+        let reference = [0.1f64, 0.4, 0.2];
+        let peak = reference_peak(&reference).unwrap();
+        assert_eq!(peak, 0.4);
+        let e = excitation(&[0.1, 0.4], peak).unwrap();
+        assert_relative_eq!(e[0], 0.5, epsilon = 1e-15);
+        assert_relative_eq!(e[1], 1.0, epsilon = 1e-15);
+        assert!(matches!(reference_peak(&[0.0f64, 0.0]), Err(Error::NonPositivePeak { .. })));
+        assert!(matches!(excitation(&[0.1f64, -0.1], 1.0), Err(Error::OutOfRange { index: 1, .. })));
+        assert_relative_eq!(trial_excitation(&[0.1f64, 0.3, 0.2, 0.4]).unwrap(), 0.5, epsilon = 1e-15);
+    }
+}
