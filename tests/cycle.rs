@@ -106,8 +106,8 @@ fn cycles_from_tdc_events() {
 fn contralateral_shift_and_periodic_interpolation() {
     let grid: Vec<f64> = (0..360).map(|j| length(TAU * j as f64 / 360.0)).collect();
     let shifted = contralateral_shift(&grid).unwrap();
-    for j in 0..360 {
-        assert_relative_eq!(shifted[j], length(TAU * j as f64 / 360.0 + PI), epsilon = 1e-15);
+    for (j, v) in shifted.iter().enumerate() {
+        assert_relative_eq!(*v, length(TAU * j as f64 / 360.0 + PI), epsilon = 1e-15);
     }
     // Shifting twice by 180° is the identity.
     assert_eq!(contralateral_shift(&shifted).unwrap(), grid);
