@@ -74,6 +74,7 @@
 //! | [`emg`] | 2.2.4, 3.2.4, Eq. 3-9, Table 3-2 | wavelet intensity analysis, optimised wavelets, excitation |
 //! | [`validation`] | 3.2.6 | r², RMSE and friends |
 //! | [`thesis`] | Tables 2-1, 2-2, 3-1, 3-4, 4-1 | the published data and constants |
+//! | [`synthetic`] | 3.3, 3.4.2 | a deterministic synthetic cycling lab with known ground truth |
 //! | [`series`] | 3.2.1, 4.2.2 | derivatives of sampled series, validation |
 //! | [`cycle`] | 2.2.4, 3.2.3, 4.2.2 | crank angle, cycles, resampling, 180° shift, Fourier fits |
 //!
@@ -94,6 +95,7 @@ pub mod geometry;
 pub mod muscle;
 mod num;
 pub mod series;
+pub mod synthetic;
 pub mod tendon;
 pub mod thesis;
 pub mod validation;

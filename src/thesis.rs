@@ -53,6 +53,7 @@ pub struct FemaleSubject {
     pub linear_length_inverse_dynamics: f64,
 }
 
+#[allow(clippy::too_many_arguments)] // one argument per printed column keeps the table readable
 const fn female(
     subject: u8,
     age_years: u8,

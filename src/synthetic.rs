@@ -1,0 +1,390 @@
+//! A deterministic synthetic cycling lab with known ground truth (the thesis's
+//! measured data are not public).
+//!
+//! For a subject of Table 3-1, a muscle (LG or MG) and a pedalling condition,
+//! [`generate`] builds one crank cycle on a grid of crank angles:
+//!
+//! 1. slow and fast excitations bursting in the downstroke, the slow one
+//!    growing with load and falling with cadence, the fast one growing with
+//!    both (3.3); total excitation √(e_slow² + e_fast²) (intensities add);
+//! 2. activations through Zajac dynamics (Table 3-3) at the cycle's periodic
+//!    steady state;
+//! 3. belly length over the cycle, and fascicle length and pennation from a 3D
+//!    geometric model ([`TruthParameters::compliance`], `shape_factor`) started
+//!    at 270°;
+//! 4. the "true" muscle force from a two-element model whose force-velocity
+//!    parameters differ from the thesis's ([`TruthParameters`]);
+//! 5. tendon length from the muscle's tendon curve (Eq. 3-11 with the Table 3-1
+//!    stiffness) at that force, and MTU length = belly + tendon;
+//! 6. "measured" fascicle length, pennation and tendon length with seeded
+//!    noise whose size grows with cadence (3.4.2: digitising is harder at high
+//!    cadence); [`Noise::none`] gives the truth itself.
+//!
+//! [`emg_trace`] synthesises a raw EMG carrying the slow and fast excitations.
+
+use crate::activation::{ZajacActivation, periodic_activation};
+use crate::error::Result;
+use crate::force_length::{OttenForceLength, QuadraticPassiveForceLength};
+use crate::force_velocity::HillForceVelocity;
+use crate::geometry::{ConstantVolume, GeometryTrial, SolverSettings, solve_trial};
+use crate::muscle::{MuscleParameters, OneElementMuscle, TwoElementMuscle, TwoElementTrial};
+use crate::series::{Boundary, check_input};
+use crate::tendon::PiecewiseLinearTendon;
+use crate::thesis::{ChapterThreeSubject, PedallingCondition};
+use std::f64::consts::TAU;
+
+/// The gastrocnemius simulated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Muscle {
+    /// Lateral gastrocnemius.
+    LateralGastrocnemius,
+    /// Medial gastrocnemius.
+    MedialGastrocnemius,
+}
+
+/// Measurement noise (standard deviations at 80 r.p.m.) and how it grows with cadence.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Noise {
+    /// Fascicle-length noise, m.
+    pub fascicle_length: f64,
+    /// Pennation noise, rad.
+    pub pennation: f64,
+    /// Tendon-length (MTJ digitising) noise, m.
+    pub tendon_length: f64,
+    /// Noise scales with (cadence / 80 r.p.m.)^exponent.
+    pub cadence_exponent: f64,
+}
+
+impl Noise {
+    /// No noise: the measured series are the truth.
+    pub fn none() -> Self {
+        Self { fascicle_length: 0.0, pennation: 0.0, tendon_length: 0.0, cadence_exponent: 0.0 }
+    }
+
+    /// Noise of the order the thesis's digitising suggests: 1 mm in fascicle
+    /// length, 1° in pennation, 0.3 mm in tendon length at 80 r.p.m., growing
+    /// with the square of cadence.
+    pub fn thesis_like() -> Self {
+        Self {
+            fascicle_length: 1e-3,
+            pennation: 1f64.to_radians(),
+            tendon_length: 3e-4,
+            cadence_exponent: 2.0,
+        }
+    }
+}
+
+/// The parameters of the "true" muscle, deliberately different from the
+/// thesis's tested models so that a model comparison has something to find.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TruthParameters {
+    /// Slow fibres' v0 (l0/s) and α.
+    pub slow_force_velocity: (f64, f64),
+    /// Fast fibres' v0 (l0/s) and α.
+    pub fast_force_velocity: (f64, f64),
+    /// Fast-element scale c1.
+    pub fast_scale: f64,
+    /// Aponeurosis compliance of the geometric model.
+    pub compliance: f64,
+    /// Shape factor n of the geometric model.
+    pub shape_factor: f64,
+}
+
+impl Default for TruthParameters {
+    fn default() -> Self {
+        Self {
+            slow_force_velocity: (4.5, 0.20),
+            fast_force_velocity: (11.0, 0.32),
+            fast_scale: 1.6,
+            compliance: 0.06,
+            shape_factor: 0.3,
+        }
+    }
+}
+
+/// How to generate a trial.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LabSettings {
+    /// Grid points per crank cycle.
+    pub samples_per_cycle: usize,
+    /// Measurement noise.
+    pub noise: Noise,
+    /// The true muscle.
+    pub truth: TruthParameters,
+    /// Seed of the noise.
+    pub seed: u64,
+}
+
+impl Default for LabSettings {
+    fn default() -> Self {
+        Self { samples_per_cycle: 360, noise: Noise::none(), truth: TruthParameters::default(), seed: 1 }
+    }
+}
+
+/// One synthetic crank cycle. Series are on the grid `crank_angle` (rad, 0 at
+/// top dead centre), one sample every `sample_interval` s. SI units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SyntheticTrial {
+    /// The muscle.
+    pub muscle: Muscle,
+    /// The condition.
+    pub condition: PedallingCondition,
+    /// Crank angle grid, rad.
+    pub crank_angle: Vec<f64>,
+    /// Sample interval, s.
+    pub sample_interval: f64,
+    /// F_max (Table 3-1) and normalising length.
+    pub parameters: MuscleParameters<f64>,
+    /// The true tendon (Table 3-1 stiffness, 40 N/mm toe).
+    pub tendon: PiecewiseLinearTendon<f64>,
+    /// Slow, fast and total excitation.
+    pub excitation: Components,
+    /// Slow, fast and total activation.
+    pub activation: Components,
+    /// Belly length, m.
+    pub belly_length: Vec<f64>,
+    /// MTU length, m.
+    pub mtu_length: Vec<f64>,
+    /// True fascicle length, m.
+    pub fascicle_length: Vec<f64>,
+    /// True pennation, rad.
+    pub pennation: Vec<f64>,
+    /// True tendon length, m.
+    pub tendon_length: Vec<f64>,
+    /// True muscle force along the line of action, N.
+    pub force: Vec<f64>,
+    /// Measured fascicle length, m.
+    pub measured_fascicle_length: Vec<f64>,
+    /// Measured pennation, rad.
+    pub measured_pennation: Vec<f64>,
+    /// Measured tendon length, m.
+    pub measured_tendon_length: Vec<f64>,
+    /// Index of the 270° initial state of the geometric model.
+    pub initial_index: usize,
+}
+
+/// Slow, fast and total series.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Components {
+    /// Slow motor units.
+    pub slow: Vec<f64>,
+    /// Fast motor units.
+    pub fast: Vec<f64>,
+    /// Whole muscle.
+    pub total: Vec<f64>,
+}
+
+/// A deterministic standard-normal generator (SplitMix64 + Box–Muller).
+struct Normal(u64);
+
+impl Normal {
+    fn uniform(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        ((z >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+
+    fn sample(&mut self) -> f64 {
+        let (u, v) = (self.uniform(), self.uniform());
+        (-2.0 * u.ln()).sqrt() * (TAU * v).cos()
+    }
+}
+
+/// A smooth bump (0…1) peaking at `centre_deg`, `sharpness` its power.
+fn bump(theta: f64, centre_deg: f64, sharpness: i32) -> f64 {
+    (0.5 * (1.0 + (theta - centre_deg.to_radians()).cos())).powi(sharpness)
+}
+
+/// Peak slow and fast excitation for a condition (3.3: slow falls with cadence
+/// and rises with load; fast rises with both).
+pub fn excitation_peaks(condition: &PedallingCondition) -> (f64, f64) {
+    let load = condition.crank_torque / 44.0;
+    let cadence = ((condition.cadence_rpm - 60.0) / 80.0).clamp(0.0, 1.0);
+    let slow = (0.22 + 0.25 * load - 0.10 * cadence).clamp(0.05, 0.9);
+    let fast = (0.05 + 0.12 * load + 0.28 * cadence).clamp(0.02, 0.9);
+    (slow, fast)
+}
+
+/// Generates one synthetic cycle (see the module doc).
+///
+/// # Errors
+/// Fewer than 36 samples per cycle; a cadence or torque that is not finite and
+/// positive; any error of the crate's own models (none for the thesis's
+/// subjects and conditions).
+pub fn generate(
+    subject: &ChapterThreeSubject,
+    muscle: Muscle,
+    condition: &PedallingCondition,
+    settings: &LabSettings,
+) -> Result<SyntheticTrial> {
+    check_input("cadence_rpm", condition.cadence_rpm, "finite and > 0", |c| c > 0.0)?;
+    check_input("crank_torque", condition.crank_torque, "finite and > 0", |c| c > 0.0)?;
+    let n = settings.samples_per_cycle;
+    check_input("samples_per_cycle", n as f64, "at least 36", |v| v >= 36.0)?;
+    let period = 60.0 / condition.cadence_rpm;
+    let dt = period / n as f64;
+    let crank_angle: Vec<f64> = (0..n).map(|i| TAU * i as f64 / n as f64).collect();
+    let (f_max, stiffness, l0, beta_i_deg, tendon_slack, belly_mean): (f64, f64, f64, f64, f64, f64) =
+        match muscle {
+            Muscle::LateralGastrocnemius => {
+                (subject.lg_max_isometric_force, subject.lg_tendon_stiffness, 0.06, 14.0, 0.215, 0.24)
+            }
+            Muscle::MedialGastrocnemius => {
+                (subject.mg_max_isometric_force, subject.mg_tendon_stiffness, 0.05, 20.0, 0.20, 0.25)
+            }
+        };
+    let parameters = MuscleParameters::new(f_max, l0)?;
+    let tendon = PiecewiseLinearTendon::with_thesis_toe(tendon_slack, stiffness)?;
+
+    // 1–2. Excitations and activations.
+    let (slow_peak, fast_peak) = excitation_peaks(condition);
+    let slow: Vec<f64> = crank_angle.iter().map(|&t| 0.01 + slow_peak * bump(t, 95.0, 4)).collect();
+    let fast: Vec<f64> = crank_angle.iter().map(|&t| 0.005 + fast_peak * bump(t, 115.0, 8)).collect();
+    let total: Vec<f64> = slow.iter().zip(&fast).map(|(s, f)| (s * s + f * f).sqrt()).collect();
+    let activation = Components {
+        slow: periodic_activation(&ZajacActivation::slow(), &slow, dt, 1e-13, 500)?,
+        fast: periodic_activation(&ZajacActivation::fast(), &fast, dt, 1e-13, 500)?,
+        total: periodic_activation(&ZajacActivation::total(), &total, dt, 1e-13, 500)?,
+    };
+
+    // 3. Belly length (longest near top dead centre, shortening through the downstroke) and geometry.
+    let belly_amplitude = 0.011 - 0.003 * (condition.crank_torque / 44.0);
+    let belly_length: Vec<f64> =
+        crank_angle.iter().map(|&t| belly_mean + belly_amplitude * (t - 0.35).cos()).collect();
+    let truth = &settings.truth;
+    let geometry_force = OneElementMuscle::new(
+        parameters,
+        OttenForceLength::thesis(),
+        QuadraticPassiveForceLength::thesis(),
+        HillForceVelocity::new(
+            0.5 * (truth.slow_force_velocity.0 + truth.fast_force_velocity.0),
+            0.5 * (truth.slow_force_velocity.1 + truth.fast_force_velocity.1),
+        )?,
+    );
+    let initial_index = 3 * n / 4;
+    let geometry = solve_trial(
+        &ConstantVolume::new(truth.compliance, truth.shape_factor)?,
+        &geometry_force,
+        &GeometryTrial {
+            belly_length: &belly_length,
+            activation: &activation.total,
+            sample_interval: dt,
+            boundary: Boundary::Periodic,
+            start: initial_index,
+            initial_fascicle_length: 1.08 * l0,
+            initial_pennation: beta_i_deg.to_radians(),
+        },
+        &SolverSettings::default(),
+    )?;
+
+    // 4. True force: a two-element muscle with other force-velocity parameters.
+    let true_muscle = TwoElementMuscle::new(
+        parameters,
+        OttenForceLength::thesis(),
+        QuadraticPassiveForceLength::thesis(),
+        HillForceVelocity::new(truth.slow_force_velocity.0, truth.slow_force_velocity.1)?,
+        HillForceVelocity::new(truth.fast_force_velocity.0, truth.fast_force_velocity.1)?,
+        truth.fast_scale,
+    )?;
+    let force = true_muscle.force_series(&TwoElementTrial {
+        fascicle_length: &geometry.fascicle_length,
+        pennation: &geometry.pennation,
+        slow_activation: &activation.slow,
+        fast_activation: &activation.fast,
+        sample_interval: dt,
+        boundary: Boundary::Periodic,
+    })?;
+
+    // 5. Tendon and MTU.
+    let tendon_length =
+        force.iter().map(|&f| tendon.length_at_force(f.max(0.0))).collect::<Result<Vec<f64>>>()?;
+    let mtu_length = belly_length.iter().zip(&tendon_length).map(|(b, t)| b + t).collect();
+
+    // 6. Measurements.
+    let mut rng = Normal(
+        settings.seed
+            ^ ((condition.cadence_rpm as u64) << 20)
+            ^ (condition.crank_torque as u64)
+            ^ ((muscle as u64) << 40),
+    );
+    let scale = (condition.cadence_rpm / 80.0).powf(settings.noise.cadence_exponent);
+    let noisy = |truth: &[f64], sd: f64, rng: &mut Normal| {
+        truth.iter().map(|&v| v + sd * scale * rng.sample()).collect::<Vec<f64>>()
+    };
+    let measured_fascicle_length = noisy(&geometry.fascicle_length, settings.noise.fascicle_length, &mut rng);
+    let measured_pennation = noisy(&geometry.pennation, settings.noise.pennation, &mut rng);
+    let measured_tendon_length = noisy(&tendon_length, settings.noise.tendon_length, &mut rng);
+
+    Ok(SyntheticTrial {
+        muscle,
+        condition: *condition,
+        crank_angle,
+        sample_interval: dt,
+        parameters,
+        tendon,
+        excitation: Components { slow, fast, total },
+        activation,
+        belly_length,
+        mtu_length,
+        fascicle_length: geometry.fascicle_length,
+        pennation: geometry.pennation,
+        tendon_length,
+        force,
+        measured_fascicle_length,
+        measured_pennation,
+        measured_tendon_length,
+        initial_index,
+    })
+}
+
+/// A raw EMG trace (V) carrying a trial's slow and fast excitations for `cycles`
+/// crank cycles at `sampling_rate` Hz: band-limited tone sums at 40–90 Hz (slow)
+/// and 150–320 Hz (fast), amplitude-modulated by the excitations (interpolated
+/// over crank angle), with phases from `seed`. The same call with `reference =
+/// true` gives the "maximum-effort" trial (both excitations 1) that normalises it.
+///
+/// The tones beat, so the intensity fluctuates about its mean as real EMG does;
+/// normalising by the reference's *peak* intensity (the thesis's rule) therefore
+/// recovers the excitations' shape but reads their size low (by about 0.6 here).
+///
+/// # Errors
+/// `sampling_rate` not above 700 Hz (the fast band needs it); `cycles` = 0.
+pub fn emg_trace(
+    trial: &SyntheticTrial,
+    sampling_rate: f64,
+    cycles: usize,
+    seed: u64,
+    reference: bool,
+) -> Result<Vec<f64>> {
+    check_input("sampling_rate", sampling_rate, "finite and > 700 Hz", |f| f > 700.0)?;
+    check_input("cycles", cycles as f64, "at least 1", |c| c >= 1.0)?;
+    let mut rng = Normal(seed);
+    let tones = |lo: f64, hi: f64, rng: &mut Normal| -> Vec<(f64, f64)> {
+        (0..16).map(|k| (lo + (hi - lo) * k as f64 / 15.0, TAU * rng.uniform())).collect()
+    };
+    let slow_tones = tones(40.0, 90.0, &mut rng);
+    let fast_tones = tones(150.0, 320.0, &mut rng);
+    let period = trial.sample_interval * trial.crank_angle.len() as f64;
+    let samples = (cycles as f64 * period * sampling_rate) as usize;
+    let amplitude = 1e-3 / 8f64.sqrt(); // 16 unit tones: power 8 → 1 mV r.m.s. at full excitation
+    Ok((0..samples)
+        .map(|i| {
+            let t = i as f64 / sampling_rate;
+            let theta = TAU * (t / period).fract();
+            let (e_slow, e_fast) = if reference {
+                (1.0, 1.0)
+            } else {
+                (
+                    crate::cycle::periodic_interpolate(&trial.excitation.slow, theta).unwrap_or(0.0),
+                    crate::cycle::periodic_interpolate(&trial.excitation.fast, theta).unwrap_or(0.0),
+                )
+            };
+            let s: f64 = slow_tones.iter().map(|&(f, p)| (TAU * f * t + p).sin()).sum();
+            let f: f64 = fast_tones.iter().map(|&(f, p)| (TAU * f * t + p).sin()).sum();
+            amplitude * (e_slow * s + e_fast * f)
+        })
+        .collect())
+}

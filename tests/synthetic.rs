@@ -1,0 +1,151 @@
+//! The synthetic lab: with zero noise the crate's pipeline recovers its ground truth.
+
+use approx::assert_relative_eq;
+use musculotendon::cycle::{
+    angular_velocity_from_cadence, crank_angle_from_cadence, cycle_statistics, resample_cycles,
+};
+use musculotendon::emg::{IntensityAnalysis, excitation, reference_peak};
+use musculotendon::geometry::{ConstantVolume, GeometryTrial, SolverSettings, solve_trial};
+use musculotendon::prelude::*;
+use musculotendon::synthetic::{
+    LabSettings, Muscle, Noise, TruthParameters, emg_trace, excitation_peaks, generate,
+};
+use musculotendon::thesis::{CHAPTER_3_CONDITIONS, TABLE_3_1};
+use musculotendon::validation::{r_squared, rmse};
+
+fn trial(muscle: Muscle, condition: usize) -> musculotendon::synthetic::SyntheticTrial {
+    generate(&TABLE_3_1[0], muscle, &CHAPTER_3_CONDITIONS[condition], &LabSettings::default()).unwrap()
+}
+
+#[test]
+fn geometry_force_and_tendon_are_recovered_without_noise() {
+    let t = trial(Muscle::MedialGastrocnemius, 4);
+    let truth = TruthParameters::default();
+    // Geometry: the same 3D model from the same initial state reproduces fascicle length and pennation.
+    let force_model = OneElementMuscle::new(
+        t.parameters,
+        OttenForceLength::thesis(),
+        QuadraticPassiveForceLength::thesis(),
+        HillForceVelocity::new(7.75, 0.26).unwrap(),
+    );
+    let g = solve_trial(
+        &ConstantVolume::new(truth.compliance, truth.shape_factor).unwrap(),
+        &force_model,
+        &GeometryTrial {
+            belly_length: &t.belly_length,
+            activation: &t.activation.total,
+            sample_interval: t.sample_interval,
+            boundary: Boundary::Periodic,
+            start: t.initial_index,
+            initial_fascicle_length: t.fascicle_length[t.initial_index],
+            initial_pennation: t.pennation[t.initial_index],
+        },
+        &SolverSettings::default(),
+    )
+    .unwrap();
+    for k in 0..t.crank_angle.len() {
+        assert_relative_eq!(g.fascicle_length[k], t.measured_fascicle_length[k], max_relative = 1e-12);
+        assert_relative_eq!(g.pennation[k], t.measured_pennation[k], max_relative = 1e-12);
+    }
+    // Force: the true two-element model on the measured inputs reproduces the true force.
+    let m = TwoElementMuscle::new(
+        t.parameters,
+        OttenForceLength::thesis(),
+        QuadraticPassiveForceLength::thesis(),
+        HillForceVelocity::new(truth.slow_force_velocity.0, truth.slow_force_velocity.1).unwrap(),
+        HillForceVelocity::new(truth.fast_force_velocity.0, truth.fast_force_velocity.1).unwrap(),
+        truth.fast_scale,
+    )
+    .unwrap();
+    let f = m
+        .force_series(&TwoElementTrial {
+            fascicle_length: &t.measured_fascicle_length,
+            pennation: &t.measured_pennation,
+            slow_activation: &t.activation.slow,
+            fast_activation: &t.activation.fast,
+            sample_interval: t.sample_interval,
+            boundary: Boundary::Periodic,
+        })
+        .unwrap();
+    for (a, b) in f.iter().zip(&t.force) {
+        assert_relative_eq!(a, b, max_relative = 1e-12);
+    }
+    // Tendon: Eq. 3-11 on the measured tendon length gives the force back.
+    for (l, f) in t.measured_tendon_length.iter().zip(&t.force) {
+        assert_relative_eq!(t.tendon.force(*l), *f, max_relative = 1e-9, epsilon = 1e-9);
+    }
+    // MTU = belly + tendon.
+    assert_relative_eq!(t.mtu_length[10], t.belly_length[10] + t.tendon_length[10], epsilon = 1e-15);
+    // The thesis's one-element model scores well but not perfectly against the truth.
+    let one = OneElementMuscle::thesis(t.parameters);
+    let f1 = one
+        .force_series(&OneElementTrial {
+            fascicle_length: &t.measured_fascicle_length,
+            pennation: &t.measured_pennation,
+            activation: &t.activation.total,
+            sample_interval: t.sample_interval,
+            boundary: Boundary::Periodic,
+        })
+        .unwrap();
+    let r2 = r_squared(&f1, &t.force).unwrap();
+    assert!(r2 > 0.5 && r2 < 1.0 - 1e-6, "r² = {r2}");
+}
+
+#[test]
+fn excitations_follow_section_3_3() {
+    // Slow falls with cadence at equal load; fast rises with cadence; both rise with load.
+    let c = &CHAPTER_3_CONDITIONS;
+    let (s_80_26, f_80_26) = excitation_peaks(&c[2]);
+    let (s_100_26, f_100_26) = excitation_peaks(&c[5]);
+    assert!(s_100_26 < s_80_26 && f_100_26 > f_80_26);
+    let (s_80_14, f_80_14) = excitation_peaks(&c[1]);
+    let (s_80_44, f_80_44) = excitation_peaks(&c[4]);
+    assert!(s_80_44 > s_80_14 && f_80_44 > f_80_14);
+    let t = trial(Muscle::LateralGastrocnemius, 7);
+    assert!(t.activation.total.iter().all(|a| (0.0..=1.0).contains(a)));
+}
+
+#[test]
+fn noise_is_seeded_and_grows_with_cadence() {
+    let settings = LabSettings { noise: Noise::thesis_like(), ..LabSettings::default() };
+    let at = |c: usize| {
+        generate(&TABLE_3_1[3], Muscle::MedialGastrocnemius, &CHAPTER_3_CONDITIONS[c], &settings).unwrap()
+    };
+    let (slow, fast) = (at(1), at(7));
+    let err = |t: &musculotendon::synthetic::SyntheticTrial| {
+        rmse(&t.measured_fascicle_length, &t.fascicle_length).unwrap()
+    };
+    assert!(err(&fast) > 2.0 * err(&slow));
+    assert_eq!(at(1), slow); // deterministic
+}
+
+#[test]
+fn emg_carries_the_excitations() {
+    let t = trial(Muscle::MedialGastrocnemius, 4);
+    let fs = 2000.0;
+    let cycles = 6;
+    let emg = emg_trace(&t, fs, cycles, 3, false).unwrap();
+    let reference = emg_trace(&t, fs, cycles, 3, true).unwrap();
+    let mut analysis = IntensityAnalysis::von_tscharner(fs).unwrap();
+    let total = analysis.analyze(&emg).unwrap().total();
+    let peak = reference_peak(&analysis.analyze(&reference).unwrap().total()).unwrap();
+    let e = excitation(&total, peak).unwrap();
+    let omega = angular_velocity_from_cadence(t.condition.cadence_rpm).unwrap();
+    let angle = crank_angle_from_cadence(e.len(), 1.0 / fs, omega, 0.0).unwrap();
+    let cycles_e = resample_cycles(&angle, &e, t.crank_angle.len()).unwrap();
+    let mean = cycle_statistics(&cycles_e).unwrap().mean;
+    // Recovered total excitation against the truth. Shape: r² > 0.95. Size: normalising by the
+    // reference trial's *peak* intensity (the thesis's rule) reads low, because the reference's
+    // intensity fluctuates about its mean (its 32 random-phase tones beat, and its peak is about
+    // 2.8 times its mean); the least-squares gain from truth to recovered is within 0.5–1.0 (0.60
+    // seen) and, with it, the residual is below 0.03.
+    let r2 = r_squared(&mean, &t.excitation.total).unwrap();
+    let truth = &t.excitation.total;
+    let gain =
+        mean.iter().zip(truth).map(|(a, b)| a * b).sum::<f64>() / truth.iter().map(|b| b * b).sum::<f64>();
+    let scaled: Vec<f64> = truth.iter().map(|b| gain * b).collect();
+    let error = rmse(&mean, &scaled).unwrap();
+    assert!(r2 > 0.95, "r² = {r2}");
+    assert!((0.5..=1.0).contains(&gain), "gain = {gain}");
+    assert!(error < 0.03, "RMSE after gain = {error}");
+}
