@@ -241,8 +241,8 @@ pub fn generate(
 
     // 1–2. Excitations and activations.
     let (slow_peak, fast_peak) = excitation_peaks(condition);
-    let slow: Vec<f64> = crank_angle.iter().map(|&t| 0.01 + slow_peak * bump(t, 95.0, 4)).collect();
-    let fast: Vec<f64> = crank_angle.iter().map(|&t| 0.005 + fast_peak * bump(t, 115.0, 8)).collect();
+    let slow: Vec<f64> = crank_angle.iter().map(|&t| 0.004 + slow_peak * bump(t, 95.0, 4)).collect();
+    let fast: Vec<f64> = crank_angle.iter().map(|&t| 0.002 + fast_peak * bump(t, 115.0, 8)).collect();
     let total: Vec<f64> = slow.iter().zip(&fast).map(|(s, f)| (s * s + f * f).sqrt()).collect();
     let activation = Components {
         slow: periodic_activation(&ZajacActivation::slow(), &slow, dt, 1e-13, 500)?,
@@ -251,7 +251,7 @@ pub fn generate(
     };
 
     // 3. Belly length (longest near top dead centre, shortening through the downstroke) and geometry.
-    let belly_amplitude = 0.011 - 0.003 * (condition.crank_torque / 44.0);
+    let belly_amplitude = 0.007 - 0.002 * (condition.crank_torque / 44.0);
     let belly_length: Vec<f64> =
         crank_angle.iter().map(|&t| belly_mean + belly_amplitude * (t - 0.35).cos()).collect();
     let truth = &settings.truth;
@@ -274,7 +274,7 @@ pub fn generate(
             sample_interval: dt,
             boundary: Boundary::Periodic,
             start: initial_index,
-            initial_fascicle_length: 1.08 * l0,
+            initial_fascicle_length: 0.97 * l0,
             initial_pennation: beta_i_deg.to_radians(),
         },
         &SolverSettings::default(),

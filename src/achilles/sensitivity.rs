@@ -9,7 +9,8 @@ use num_traits::{Float, FloatConst};
 /// The crank angle (rad, in [0, 2π)) at which AT force first exceeds zero: the
 /// first sample at or after the crank's first pass through `search_from` where
 /// the tendon length rises through `slack_length`, interpolated linearly
-/// between the two samples. (2.3: "the start of force transmission was
+/// between the two samples. The series is scanned forward from that pass to
+/// its end and then, as for a single periodic cycle, on from its start. (2.3: "the start of force transmission was
 /// identified as the crank angle where AT force > 0 N"; the AT transmits force
 /// from 315° ± 5° to 260° ± 10°, so searching from 270° finds the onset.)
 ///
@@ -40,12 +41,18 @@ pub fn force_onset_angle<T: Float + FloatConst>(
     let Some(start) = start else {
         return Err(no_onset(search_from));
     };
-    for i in start + 1..crank_angle.len() {
-        let (l0, l1) = (tendon_length[i - 1], tendon_length[i]);
+    // Forward from the pass to the end; then, for a single cycle, on from its start (wrapping).
+    let n = crank_angle.len();
+    let pairs = (start + 1..n)
+        .map(|i| (i - 1, i))
+        .chain(core::iter::once((n - 1, 0)))
+        .chain((1..=start).map(|i| (i - 1, i)));
+    for (a, b) in pairs {
+        let (l0, l1) = (tendon_length[a], tendon_length[b]);
         if l0 <= slack_length && l1 > slack_length {
             let fraction = (slack_length - l0) / (l1 - l0);
-            let step = wrap_signed(crank_angle[i] - crank_angle[i - 1]);
-            return Ok(wrap_positive(crank_angle[i - 1] + fraction * step));
+            let step = wrap_signed(crank_angle[b] - crank_angle[a]);
+            return Ok(wrap_positive(crank_angle[a] + fraction * step));
         }
     }
     Err(no_onset(search_from))

@@ -1,0 +1,298 @@
+//! Figures 1-3 / 3-1 C–D, Table 3-3, Figure 2-3 C, Figure 2-14 (and section 2.4).
+
+use super::plot::{
+    BLACK_, BLUE_, GREEN_, GREY, HeatMap, Line, ORANGE, PURPLE, Panel, RED_, heat_maps, panels,
+};
+use super::{FigureResult, Options, Report};
+use musculotendon::achilles::{linear_onset_shift_force_change, sensitivity};
+use musculotendon::activation::{ZajacActivation, activation_from_excitation};
+use musculotendon::prelude::*;
+use musculotendon::thesis::{CHAPTER_2_CONDITIONS, GROUP_STIFFNESS, TABLE_2_1};
+
+/// Figure 1-3 / 3-1 C–D: force-length and force-velocity curves (exact, Eq. 3-4 to 3-8).
+pub fn fig_1_3(options: &Options) -> FigureResult {
+    let fl = OttenForceLength::<f64>::thesis();
+    let fp = QuadraticPassiveForceLength::<f64>::thesis();
+    let lengths: Vec<f64> = (0..=140).map(|i| 0.4 + i as f64 * 0.01).collect();
+    let curves = [
+        ("one-element (v0 7.5, α 0.235)", HillForceVelocity::<f64>::one_element(), BLACK_),
+        ("slow (v0 5, α 0.18)", HillForceVelocity::slow(), RED_),
+        ("fast (v0 10, α 0.29)", HillForceVelocity::fast(), BLUE_),
+    ];
+    let velocities: Vec<f64> = (0..=130).map(|i| -10.0 + i as f64 * 0.1).collect();
+    let file = options.out_dir.join("fig_1_3_force_length_velocity.svg");
+    panels(
+        &file,
+        "Figure 1-3 / 3-1 C-D: force-length (Eq. 3-4 to 3-6) and force-velocity (Eq. 3-7, 3-8) - exact, from the equations",
+        1,
+        2,
+        &[
+            Panel {
+                title: "Force-length".into(),
+                x_label: "normalised fascicle length l/l0".into(),
+                y_label: "normalised force".into(),
+                lines: vec![
+                    Line::new("active (Otten)", lengths.iter().map(|&l| (l, fl.force(l))).collect(), BLACK_)
+                        .dashed(),
+                    Line::new(
+                        "passive (quadratic)",
+                        lengths.iter().map(|&l| (l, fp.force(l))).collect(),
+                        BLACK_,
+                    ),
+                ],
+            },
+            Panel {
+                title: "Force-velocity".into(),
+                x_label: "normalised velocity (l0/s, shortening < 0)".into(),
+                y_label: "normalised force".into(),
+                lines: curves
+                    .iter()
+                    .map(|(name, fv, c)| {
+                        Line::new(name, velocities.iter().map(|&v| (v, fv.force(v))).collect(), *c)
+                    })
+                    .collect(),
+            },
+        ],
+    )?;
+    let mut lines = vec![
+        format!(
+            "F_a(0.5) = {:.4}, F_a(1) = {:.4}, F_a(1.5) = {:.4}",
+            fl.force(0.5),
+            fl.force(1.0),
+            fl.force(1.5)
+        ),
+        format!(
+            "F_p(1.0) = {:.4}, F_p(1.2) = {:.4}, F_p(1.5) = {:.4}",
+            fp.force(1.0),
+            fp.force(1.2),
+            fp.force(1.5)
+        ),
+    ];
+    for (name, fv, _) in &curves {
+        lines.push(format!(
+            "{name}: F_v(-v0/2) = {:.4}, F_v(0) = {:.1}, F_v(+1) = {:.4}, plateau {:.4}",
+            fv.force(-0.5 * fv.max_velocity()),
+            fv.force(0.0),
+            fv.force(1.0),
+            fv.eccentric_plateau()
+        ));
+    }
+    Ok(Report {
+        name: "fig_1_3",
+        title: "Force-length and force-velocity curves".into(),
+        file,
+        lines,
+        values: vec![("otten_0_5".into(), fl.force(0.5)), ("passive_1_5".into(), fp.force(1.5))],
+    })
+}
+
+/// Table 3-3: activation responses of fast, slow and total elements to a step of excitation (exact, Eq. 3-10).
+pub fn table_3_3(options: &Options) -> FigureResult {
+    let dt = 0.0005;
+    let n = 1200;
+    let excitation: Vec<f64> = (0..n).map(|i| if (100..700).contains(&i) { 1.0 } else { 0.0 }).collect();
+    let models = [
+        ("fast (25 ms)", ZajacActivation::fast(), BLUE_),
+        ("slow (45 ms)", ZajacActivation::slow(), RED_),
+        ("total (35 ms)", ZajacActivation::total(), BLACK_),
+    ];
+    let mut lines =
+        vec!["element   τ (ms)  β    rise to 63 % (ms)  fall to 37 % (ms)   τ/β (ms)".to_string()];
+    let mut series = Vec::new();
+    let mut values = Vec::new();
+    for (name, z, colour) in &models {
+        let a = activation_from_excitation(z, &excitation, dt, 0.0)?;
+        let rise = (100..n)
+            .find(|&i| a[i] >= 1.0 - (-1.0f64).exp())
+            .map_or(f64::NAN, |i| (i - 100) as f64 * dt * 1e3);
+        let start = a[700];
+        let fall = (700..n)
+            .find(|&i| a[i] <= start * (-1.0f64).exp())
+            .map_or(f64::NAN, |i| (i - 700) as f64 * dt * 1e3);
+        lines.push(format!(
+            "{name:<13} {:>5.0}  {:.1}  {:>17.1}  {:>17.1}  {:>9.1}",
+            z.time_constant() * 1e3,
+            z.beta(),
+            rise,
+            fall,
+            z.deactivation_time_constant() * 1e3
+        ));
+        values.push((format!("rise_ms_{}", &name[..4]), rise));
+        series.push(Line::new(
+            name,
+            a.iter().enumerate().map(|(i, &v)| (i as f64 * dt, v)).collect(),
+            *colour,
+        ));
+    }
+    series.push(
+        Line::new(
+            "excitation",
+            excitation.iter().enumerate().map(|(i, &v)| (i as f64 * dt, v)).collect(),
+            GREY,
+        )
+        .dashed(),
+    );
+    let file = options.out_dir.join("table_3_3_activation_steps.svg");
+    panels(
+        &file,
+        "Table 3-3: Zajac activation (Eq. 3-10) of fast, slow and total elements to a step of excitation - exact",
+        1,
+        1,
+        &[Panel {
+            title: "Activation".into(),
+            x_label: "time (s)".into(),
+            y_label: "activation".into(),
+            lines: series,
+        }],
+    )?;
+    Ok(Report { name: "table_3_3", title: "Activation step responses".into(), file, lines, values })
+}
+
+/// Figure 2-3 C / Eq. 2-1: tendon force-length, subject vs group stiffness; Table 2-1's linear lengths recomputed (exact).
+pub fn fig_2_3(options: &Options) -> FigureResult {
+    let colours = [RED_, BLUE_, GREEN_, PURPLE];
+    let shown = [0usize, 4, 7, 9];
+    let mut lines_plot = Vec::new();
+    for (c, &i) in colours.iter().zip(&shown) {
+        let s = &TABLE_2_1[i];
+        for (k, label, dashed) in [
+            (s.stiffness, format!("subject {} ({:.0} N/mm)", s.subject, s.stiffness / 1e3), false),
+            (GROUP_STIFFNESS, format!("subject {} with group 165 N/mm", s.subject), true),
+        ] {
+            let at = PiecewiseLinearTendon::with_thesis_toe(s.slack_length, k)?;
+            let pts = (0..=120).map(|j| {
+                let strain = j as f64 * 0.0005;
+                (100.0 * strain, at.force(s.slack_length * (1.0 + strain)))
+            });
+            let line = Line::new(&label, pts.collect(), *c);
+            lines_plot.push(if dashed { line.dashed() } else { line });
+        }
+    }
+    let file = options.out_dir.join("fig_2_3_tendon_force_length.svg");
+    panels(
+        &file,
+        "Figure 2-3 C / Eq. 2-1: AT force vs strain for Table 2-1 subjects, subject vs group stiffness - exact, from the published table",
+        1,
+        1,
+        &[Panel {
+            title: "Achilles tendon".into(),
+            x_label: "AT strain (l - l0)/l0 (%)".into(),
+            y_label: "AT force (N)".into(),
+            lines: lines_plot,
+        }],
+    )?;
+    let mut lines =
+        vec!["subject  slack (mm)  linear, Table 2-1 (mm)  1.0103 × slack (mm)  difference (mm)".to_string()];
+    let mut worst: f64 = 0.0;
+    for s in &TABLE_2_1 {
+        let at = PiecewiseLinearTendon::with_thesis_toe(s.slack_length, s.stiffness)?;
+        let diff = (at.toe_end_length() - s.linear_length) * 1e3;
+        worst = worst.max(diff.abs());
+        lines.push(format!(
+            "{:>7}  {:>10.1}  {:>22.1}  {:>19.2}  {:>15.2}",
+            s.subject,
+            s.slack_length * 1e3,
+            s.linear_length * 1e3,
+            at.toe_end_length() * 1e3,
+            diff
+        ));
+    }
+    lines.push(format!("largest |difference|: {worst:.3} mm (the table rounds to 0.1 mm)"));
+    Ok(Report {
+        name: "fig_2_3",
+        title: "Tendon force-length".into(),
+        file,
+        lines,
+        values: vec![("max_linear_length_difference_mm".into(), worst)],
+    })
+}
+
+/// Figure 2-14: sensitivity of AT force to slack ±1 % and stiffness ±20 % (SYNTHETIC tendon lengths),
+/// and section 2.4's force changes (exact).
+pub fn fig_2_14(options: &Options) -> FigureResult {
+    let slack_changes: Vec<f64> = (0..=10).map(|i| -0.01 + 0.002 * i as f64).collect();
+    let stiffness_changes: Vec<f64> = (0..=8).map(|i| -0.2 + 0.05 * i as f64).collect();
+    let subjects = if options.quick { 2 } else { TABLE_2_1.len() };
+    let mut sum = vec![vec![0.0; stiffness_changes.len()]; slack_changes.len()];
+    let mut onset = vec![0.0; slack_changes.len()];
+    let mut count = 0.0;
+    // SYNTHETIC AT strain shaped after Figure 2-7: zero at 315° (onset) and 185°, peak at 70°, with
+    // a peak of 3 % at the lowest load rising to 5 % at the highest; below slack in the upstroke.
+    let crank: Vec<f64> = (0..360).map(|i| (i as f64).to_radians()).collect();
+    let half_width = 115f64.to_radians();
+    for subject in &TABLE_2_1[..subjects] {
+        for (l, _condition) in CHAPTER_2_CONDITIONS.iter().enumerate() {
+            let peak_strain = 0.03 + 0.02 * l as f64 / 3.0;
+            let length: Vec<f64> = crank
+                .iter()
+                .map(|&t| {
+                    let strain = peak_strain * ((t - 70f64.to_radians()).cos() - half_width.cos())
+                        / (1.0 - half_width.cos());
+                    subject.slack_length * (1.0 + strain)
+                })
+                .collect();
+            let tendon = PiecewiseLinearTendon::with_thesis_toe(subject.slack_length, subject.stiffness)?;
+            let s = sensitivity(
+                &tendon,
+                &crank,
+                &length,
+                &slack_changes,
+                &stiffness_changes,
+                250f64.to_radians(),
+            )?;
+            for (i, row) in sum.iter_mut().enumerate() {
+                for (j, v) in row.iter_mut().enumerate() {
+                    *v += s.peak_force_change_at(i, j).unwrap_or(f64::NAN);
+                }
+                onset[i] += s.onset_shift[i].to_degrees();
+            }
+            count += 1.0;
+        }
+    }
+    let values_grid: Vec<Vec<f64>> =
+        sum.iter().map(|r| r.iter().map(|v| 100.0 * v / count).collect()).collect();
+    let onset: Vec<f64> = onset.iter().map(|v| v / count).collect();
+    let file = options.out_dir.join("fig_2_14_sensitivity.svg");
+    heat_maps(
+        &file,
+        "Figure 2-14: change in peak AT force (% of peak) over slack ±1 % × stiffness ±20 % - Table 2-1 tendons, SYNTHETIC strain shaped after Figure 2-7",
+        1,
+        1,
+        &[HeatMap {
+            title: "peak force change (%)".into(),
+            x_label: "slack length change (%)".into(),
+            y_label: "stiffness change (%)".into(),
+            xs: slack_changes.iter().map(|v| 100.0 * v).collect(),
+            ys: stiffness_changes.iter().map(|v| 100.0 * v).collect(),
+            values: values_grid.clone(),
+        }],
+    )?;
+    let mut lines = vec![format!(
+        "mean over {count:.0} synthetic trials (Table 2-1 subjects × 4 loads); force onset (thesis: +1 % slack delays it by about +30°):"
+    )];
+    for (i, (s, o)) in slack_changes.iter().zip(&onset).enumerate() {
+        lines.push(format!(
+            "  slack {:+.1} %: onset shift {:+.1}°, peak force change at unchanged stiffness {:+.1} %",
+            100.0 * s,
+            o,
+            values_grid[i][4]
+        ));
+    }
+    lines.push(format!(
+        "  stiffness ±10 % at unchanged slack: peak force change {:+.1} % / {:+.1} %",
+        values_grid[5][2], values_grid[5][6]
+    ));
+    // Section 2.4: mean slack 195.1 mm, group stiffness 165 N/mm.
+    let mut values = Vec::new();
+    lines.push("section 2.4 (exact): shift of the linear region's start at 165 N/mm, 195.1 mm slack:".into());
+    for (label, percent, quoted) in
+        [("minus_0_47", -0.47, 151.0), ("plus_0_62", 0.62, -199.0), ("plus_0_10", 0.10, -32.0)]
+    {
+        let df = linear_onset_shift_force_change(GROUP_STIFFNESS, percent / 100.0 * 0.1951)?;
+        lines.push(format!("  {percent:+.2} %: {df:+.1} N (thesis: {quoted:+.0} N)"));
+        values.push((format!("section_2_4_{label}"), df));
+    }
+    values.push(("onset_shift_plus_1_percent_deg".into(), onset[onset.len() - 1]));
+    let _ = ORANGE;
+    Ok(Report { name: "fig_2_14", title: "Sensitivity of AT force".into(), file, lines, values })
+}
