@@ -131,15 +131,15 @@ pub fn fig_4_9(options: &Options) -> FigureResult {
     let compliances: Vec<f64> =
         if options.quick { vec![0.0, 0.05, 0.1, 0.15] } else { (0..16).map(|i| 0.01 * i as f64).collect() };
     let shapes: Vec<f64> = if options.quick {
-        vec![-0.2, 0.2, 0.6, 1.0]
+        vec![-0.2, 0.2, 0.6, 0.9]
     } else {
         (0..13).map(|i| (i as f64 - 2.0) / 10.0).collect()
     };
     let mut trials_data = Vec::new();
-    for s in 0..subjects {
+    for (s, subject) in TABLE_3_1.iter().take(subjects).enumerate() {
         for (ci, condition) in conditions.iter().enumerate() {
             trials_data.push(smoothed(generate(
-                &TABLE_3_1[s],
+                subject,
                 Muscle::MedialGastrocnemius,
                 condition,
                 &lab(1000 + (s * 20 + ci) as u64),

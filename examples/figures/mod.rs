@@ -57,7 +57,10 @@ pub fn smoothed(
 }
 
 /// Every figure, in thesis order: (name, function).
-pub const ALL: [(&str, fn(&Options) -> FigureResult); 10] = [
+/// A figure: it writes its SVG into the options' folder and reports.
+pub type Figure = fn(&Options) -> FigureResult;
+
+pub const ALL: [(&str, Figure); 10] = [
     ("fig_1_3", chapter1_2::fig_1_3),
     ("table_3_3", chapter1_2::table_3_3),
     ("fig_2_3", chapter1_2::fig_2_3),

@@ -53,10 +53,10 @@ fn bounds(lines: &[Line]) -> ((f64, f64), (f64, f64)) {
             }
         }
     }
-    if !(x0 < x1) {
+    if x0.is_nan() || x1.is_nan() || x0 >= x1 {
         x1 = x0 + 1.0;
     }
-    if !(y0 < y1) {
+    if y0.is_nan() || y1.is_nan() || y0 >= y1 {
         y1 = y0 + 1.0;
     }
     let pad = 0.05 * (y1 - y0);
