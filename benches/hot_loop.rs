@@ -118,10 +118,76 @@ fn activation(c: &mut Criterion) {
     group.finish();
 }
 
+/// The vectorised batch kernels (issue targets: one-element ≤ 10 ns/sample f64, ≤ 6 ns f32;
+/// two-element ≤ 15 ns; activation ≤ 5 ns) over 1 M states.
+fn batch(c: &mut Criterion) {
+    const M: usize = 1_000_000;
+    let wave = |scale: f64, offset: f64, amplitude: f64| -> Vec<f64> {
+        (0..M).map(|i| offset + amplitude * ((i as f64) * scale).sin()).collect()
+    };
+    let (l, v, b) = (wave(0.001, L0, 0.3 * L0), wave(0.0013, 0.0, 4.0 * L0), wave(0.0007, 0.35, 0.1));
+    let (a, a2) = (wave(0.0011, 0.5, 0.5), wave(0.0017, 0.5, 0.5));
+    let mut group = c.benchmark_group("batch");
+    group.throughput(Throughput::Elements(M as u64));
+    group.sample_size(20);
+    let one = OneElementMuscle::thesis(MuscleParameters::new(F_MAX, L0).unwrap());
+    let mut out = vec![0.0f64; M];
+    group.bench_function("one_element_f64", |bch| {
+        bch.iter(|| {
+            let batch = musculotendon::batch::OneElementBatch {
+                fascicle_length: black_box(&l),
+                fascicle_velocity: &v,
+                pennation: &b,
+                activation: &a,
+            };
+            one.force_batch_into(&batch, &mut out).unwrap();
+            black_box(&out);
+        })
+    });
+    let to32 = |x: &[f64]| x.iter().map(|&y| y as f32).collect::<Vec<f32>>();
+    let (l32, v32, b32, a32) = (to32(&l), to32(&v), to32(&b), to32(&a));
+    let one32 = OneElementMuscle::thesis(MuscleParameters::new(F_MAX as f32, L0 as f32).unwrap());
+    let mut out32 = vec![0.0f32; M];
+    group.bench_function("one_element_f32", |bch| {
+        bch.iter(|| {
+            let batch = musculotendon::batch::OneElementBatch {
+                fascicle_length: black_box(&l32),
+                fascicle_velocity: &v32,
+                pennation: &b32,
+                activation: &a32,
+            };
+            one32.force_batch_into(&batch, &mut out32).unwrap();
+            black_box(&out32);
+        })
+    });
+    let two = TwoElementMuscle::thesis(MuscleParameters::new(F_MAX, L0).unwrap());
+    group.bench_function("two_element_f64", |bch| {
+        bch.iter(|| {
+            let batch = musculotendon::batch::TwoElementBatch {
+                fascicle_length: black_box(&l),
+                fascicle_velocity: &v,
+                pennation: &b,
+                slow_activation: &a,
+                fast_activation: &a2,
+            };
+            two.force_batch_into(&batch, &mut out).unwrap();
+            black_box(&out);
+        })
+    });
+    let z = ZajacActivation::<f64>::total();
+    group.bench_function("activation_f64", |bch| {
+        bch.iter(|| {
+            z.activation_batch_into(black_box(&a), 0.0005, 0.0, &mut out).unwrap();
+            black_box(&out);
+        })
+    });
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     // Sized for a 2-core machine: a few seconds per benchmark.
     config = Criterion::default().sample_size(30).measurement_time(std::time::Duration::from_secs(3));
-    targets = one_element, two_element, activation
+    targets = one_element, two_element, activation, batch
 }
 criterion_main!(benches);

@@ -81,14 +81,19 @@
 //! `docs/equations.md` in the repository maps every thesis equation to the item
 //! that implements it.
 
-#![forbid(unsafe_code)]
+// `unsafe` is denied everywhere but in `batch`, which calls its AVX2+FMA kernels after checking
+// the CPU has those features (each call carries its SAFETY argument).
+#![deny(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod achilles;
 pub mod activation;
+#[allow(unsafe_code)]
+pub mod batch;
 pub mod cycle;
 pub mod emg;
 pub mod error;
+pub mod fastmath;
 pub mod force_length;
 pub mod force_velocity;
 pub mod geometry;

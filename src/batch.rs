@@ -1,0 +1,458 @@
+//! Batch evaluation of the thesis's models over structure-of-arrays inputs, for
+//! parameter sweeps, Monte-Carlo analyses and calibrations (`f64` and `f32`).
+//!
+//! Each batch function validates its inputs once (lengths, finiteness, ranges,
+//! naming the first offending sample) and then runs a branch-free loop with the
+//! [`fastmath`](crate::fastmath) exp/ln/cos, which the compiler vectorises; it
+//! neither allocates nor checks per sample. The results agree with the scalar
+//! API ([`OneElementMuscle::force`](crate::muscle::OneElementMuscle::force) and
+//! friends) to 1e-12 relative in f64 and 1e-5 in f32 (`tests/batch.rs`, 1 M
+//! random states).
+//!
+//! The kernels are for the thesis's components (Otten active curve, quadratic
+//! passive curve, Hill force-velocity, Zajac activation): other components use
+//! the generic, per-sample trial API.
+
+use crate::activation::ZajacActivation;
+use crate::error::{Error, Result};
+use crate::fastmath::{FastMath, cos32, cos64, exp32, exp64, ln32, ln64};
+use crate::muscle::{ThesisOneElementMuscle, ThesisTwoElementMuscle};
+use crate::series::{check_buffer, check_each, check_input, check_same_len, check_sample_interval};
+
+/// Single states of a one-element muscle as structure of arrays (SI; shortening negative).
+#[derive(Debug, Clone, Copy)]
+pub struct OneElementBatch<'a, T> {
+    /// Fascicle length, m.
+    pub fascicle_length: &'a [T],
+    /// Fascicle velocity, m/s.
+    pub fascicle_velocity: &'a [T],
+    /// Pennation, rad, in [0, π/2).
+    pub pennation: &'a [T],
+    /// Activation in [0, 1].
+    pub activation: &'a [T],
+}
+
+/// Single states of a two-element muscle as structure of arrays (SI; shortening negative).
+#[derive(Debug, Clone, Copy)]
+pub struct TwoElementBatch<'a, T> {
+    /// Fascicle length, m.
+    pub fascicle_length: &'a [T],
+    /// Fascicle velocity, m/s.
+    pub fascicle_velocity: &'a [T],
+    /// Pennation, rad, in [0, π/2).
+    pub pennation: &'a [T],
+    /// Slow activation in [0, 1].
+    pub slow_activation: &'a [T],
+    /// Fast activation in [0, 1].
+    pub fast_activation: &'a [T],
+}
+
+/// One pass over a series: all finite and within [lo, hi] (or [lo, hi) when
+/// `open_above`)? Branch-free, so it vectorises; only when it fails does the
+/// named per-sample check run to find the offender.
+macro_rules! range_ok {
+    ($values:expr, $lo:expr, $hi:expr, $open_above:expr, $t:ty) => {{
+        let (mut min, mut max, mut poison): ($t, $t, $t) = (<$t>::INFINITY, <$t>::NEG_INFINITY, 0.0);
+        for &v in $values {
+            min = min.min(v);
+            max = max.max(v);
+            poison += v - v; // NaN for NaN or ±∞
+        }
+        poison == 0.0 && min >= $lo && if $open_above { max < $hi } else { max <= $hi }
+    }};
+}
+
+macro_rules! batch_impl {
+    ($t:ident, $exp:ident, $ln:ident, $cos:ident, $one:ident, $two:ident) => {
+        impl ThesisOneElementMuscle<$t> {
+            /// Force along the line of action (Eq. 3-1), N, for every state of `batch`,
+            /// written into `out`: the vectorised kernel for the thesis's one-element model.
+            ///
+            /// # Errors
+            /// Series of unequal length (or `out` of another length); a length ≤ 0, a
+            /// pennation outside [0, π/2), an activation outside [0, 1] or any
+            /// non-finite value, named by series and index.
+            pub fn force_batch_into(&self, batch: &OneElementBatch<'_, $t>, out: &mut [$t]) -> Result<()> {
+                validate_kinematics(
+                    batch.fascicle_length,
+                    batch.fascicle_velocity,
+                    batch.pennation,
+                    out.len(),
+                )?;
+                validate_activation("activation", batch.activation, batch.fascicle_length)?;
+                let p = self.parameters();
+                let (inv_l0, f_max) = (1.0 / p.normalizing_length(), p.max_isometric_force());
+                let k = Kernel::<$t>::new(self.active_force_length(), self.passive_force_length());
+                let fv = FvKernel::<$t>::new(self.force_velocity());
+                let n = out.len();
+                let inputs = [
+                    &batch.fascicle_length[..n],
+                    &batch.fascicle_velocity[..n],
+                    &batch.pennation[..n],
+                    &batch.activation[..n],
+                ];
+                let run = |_fma: bool, out: &mut [$t]| {
+                    <$t as Loops>::one::<false>(&k, &fv, inv_l0, f_max, inputs, out)
+                };
+                dispatch!($one, run, out, (&k, &fv, inv_l0, f_max, inputs));
+                Ok(())
+            }
+        }
+
+        impl Loops for $t {
+            #[inline(always)]
+            fn one<const FMA: bool>(
+                k: &Kernel<$t>,
+                fv: &FvKernel<$t>,
+                inv_l0: $t,
+                f_max: $t,
+                [l, v, b, a]: [&[$t]; 4],
+                out: &mut [$t],
+            ) {
+                // Blocks of BLOCK samples, one transcendental per pass: each pass is a short,
+                // independent per-sample chain that pipelines, where one fused loop is
+                // latency-bound (its exp/ln chain is longer than the CPU's reorder window).
+                let mut fa = [0.0 as $t; BLOCK];
+                for (((o, l), (v, b)), a) in out
+                    .chunks_mut(BLOCK)
+                    .zip(l.chunks(BLOCK))
+                    .zip(v.chunks(BLOCK).zip(b.chunks(BLOCK)))
+                    .zip(a.chunks(BLOCK))
+                {
+                    let fa = &mut fa[..o.len()];
+                    k.active::<FMA>(l, inv_l0, fa);
+                    for (((o, &fa), (&l, &v)), (&b, &a)) in
+                        o.iter_mut().zip(fa.iter()).zip(l.iter().zip(v)).zip(b.iter().zip(a))
+                    {
+                        let l_hat = l * inv_l0;
+                        *o = f_max * (a * fa * fv.eval(v * inv_l0) + k.passive(l_hat)) * $cos::<FMA>(b);
+                    }
+                }
+            }
+
+            #[inline(always)]
+            fn two<const FMA: bool>(
+                k: &Kernel<$t>,
+                fv: [&FvKernel<$t>; 2],
+                c1: $t,
+                inv_l0: $t,
+                f_max: $t,
+                [l, v, b, a_s, a_f]: [&[$t]; 5],
+                out: &mut [$t],
+            ) {
+                let [slow, fast] = fv;
+                let mut fa = [0.0 as $t; BLOCK];
+                for ((((o, l), (v, b)), a_s), a_f) in out
+                    .chunks_mut(BLOCK)
+                    .zip(l.chunks(BLOCK))
+                    .zip(v.chunks(BLOCK).zip(b.chunks(BLOCK)))
+                    .zip(a_s.chunks(BLOCK))
+                    .zip(a_f.chunks(BLOCK))
+                {
+                    let fa = &mut fa[..o.len()];
+                    k.active::<FMA>(l, inv_l0, fa);
+                    for ((((o, &fa), (&l, &v)), (&b, &a_s)), &a_f) in
+                        o.iter_mut().zip(fa.iter()).zip(l.iter().zip(v)).zip(b.iter().zip(a_s)).zip(a_f)
+                    {
+                        let (l_hat, v_hat) = (l * inv_l0, v * inv_l0);
+                        let active = fa * (a_s * slow.eval(v_hat) + c1 * a_f * fast.eval(v_hat));
+                        *o = f_max * (active + k.passive(l_hat)) * $cos::<FMA>(b);
+                    }
+                }
+            }
+        }
+
+        /// The loop compiled with AVX2 and FMA enabled.
+        ///
+        /// # Safety
+        /// The CPU must support AVX2 and FMA.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn $one(
+            k: &Kernel<$t>,
+            fv: &FvKernel<$t>,
+            inv_l0: $t,
+            f_max: $t,
+            inputs: [&[$t]; 4],
+            out: &mut [$t],
+        ) {
+            <$t as Loops>::one::<true>(k, fv, inv_l0, f_max, inputs, out)
+        }
+
+        /// The two-element loop compiled with AVX2 and FMA enabled.
+        ///
+        /// # Safety
+        /// The CPU must support AVX2 and FMA.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn $two(
+            k: &Kernel<$t>,
+            fv: [&FvKernel<$t>; 2],
+            c1: $t,
+            inv_l0: $t,
+            f_max: $t,
+            inputs: [&[$t]; 5],
+            out: &mut [$t],
+        ) {
+            <$t as Loops>::two::<true>(k, fv, c1, inv_l0, f_max, inputs, out)
+        }
+
+        impl ThesisTwoElementMuscle<$t> {
+            /// Force along the line of action (Eq. 3-2), N, for every state of `batch`,
+            /// written into `out`: the vectorised kernel for the thesis's two-element model.
+            ///
+            /// # Errors
+            /// As [`ThesisOneElementMuscle::force_batch_into`], for both activations.
+            pub fn force_batch_into(&self, batch: &TwoElementBatch<'_, $t>, out: &mut [$t]) -> Result<()> {
+                validate_kinematics(
+                    batch.fascicle_length,
+                    batch.fascicle_velocity,
+                    batch.pennation,
+                    out.len(),
+                )?;
+                validate_activation("slow_activation", batch.slow_activation, batch.fascicle_length)?;
+                validate_activation("fast_activation", batch.fast_activation, batch.fascicle_length)?;
+                let p = self.parameters();
+                let (inv_l0, f_max, c1) =
+                    (1.0 / p.normalizing_length(), p.max_isometric_force(), self.fast_scale());
+                let k = Kernel::<$t>::new(self.active_force_length(), self.passive_force_length());
+                let (slow, fast) = (
+                    FvKernel::<$t>::new(self.slow_force_velocity()),
+                    FvKernel::<$t>::new(self.fast_force_velocity()),
+                );
+                let n = out.len();
+                let inputs = [
+                    &batch.fascicle_length[..n],
+                    &batch.fascicle_velocity[..n],
+                    &batch.pennation[..n],
+                    &batch.slow_activation[..n],
+                    &batch.fast_activation[..n],
+                ];
+                dispatch_two!($two, out, (&k, [&slow, &fast], c1, inv_l0, f_max, inputs));
+                Ok(())
+            }
+        }
+
+        impl ZajacActivation<$t> {
+            /// Activation series from excitation (Eq. 3-10, exact step), as
+            /// [`activation_from_excitation_into`](crate::activation::activation_from_excitation_into),
+            /// with the per-step decays exp(−k Δt) computed in a vectorised pass
+            /// first; the recurrence is then one multiply-add per sample.
+            ///
+            /// # Errors
+            /// As [`activation_from_excitation_into`](crate::activation::activation_from_excitation_into).
+            pub fn activation_batch_into(
+                &self,
+                excitation: &[$t],
+                sample_interval: $t,
+                initial_activation: $t,
+                out: &mut [$t],
+            ) -> Result<()> {
+                check_sample_interval(sample_interval)?;
+                crate::series::check_nonempty("excitation", excitation)?;
+                check_buffer("out", out, excitation.len())?;
+                if !range_ok!(excitation, 0.0, 1.0, false, $t) {
+                    check_each("excitation", excitation, "[0, 1]", |v| (0.0..=1.0).contains(&v))?;
+                }
+                check_input("initial_activation", initial_activation, "in [0, 1]", |a| {
+                    (0.0..=1.0).contains(&a)
+                })?;
+                let (beta, inv_tau) = (self.beta(), 1.0 / self.time_constant());
+                // out[i] holds the decay of step i until the recurrence overwrites it.
+                for (o, &e) in out.iter_mut().zip(excitation) {
+                    *o = (-(beta + (1.0 - beta) * e) * inv_tau * sample_interval).fast_exp();
+                }
+                let mut a = initial_activation;
+                for (o, &e) in out.iter_mut().zip(excitation) {
+                    let decay = *o;
+                    let target = e / (beta + (1.0 - beta) * e);
+                    *o = a;
+                    a = target + (a - target) * decay;
+                }
+                Ok(())
+            }
+        }
+
+        impl Kernel<$t> {
+            fn new(
+                fl: &crate::force_length::OttenForceLength<$t>,
+                fp: &crate::force_length::QuadraticPassiveForceLength<$t>,
+            ) -> Self {
+                let (c2, c1, c0) = fp.coefficients();
+                Self {
+                    skewness: fl.skewness(),
+                    inv_width: 1.0 / fl.width(),
+                    roundness: fl.roundness(),
+                    c2,
+                    c1,
+                    c0,
+                }
+            }
+
+            /// Otten's F̂_a at the normalised lengths `length · inv_l0`, into `out`,
+            /// in one pass per transcendental (see `Loops::one`).
+            #[inline(always)]
+            fn active<const FMA: bool>(&self, length: &[$t], inv_l0: $t, out: &mut [$t]) {
+                for (o, &l) in out.iter_mut().zip(length) {
+                    *o = self.skewness * $ln::<FMA>(l * inv_l0);
+                }
+                for o in out.iter_mut() {
+                    // |u|, u = (l̂^b − 1)/s.
+                    *o = (($exp::<FMA>(*o) - 1.0) * self.inv_width).abs();
+                }
+                for o in out.iter_mut() {
+                    // ln 0 is a large negative number, so u = 0 gives F̂_a = 1 below.
+                    *o = self.roundness * $ln::<FMA>(*o);
+                }
+                for o in out.iter_mut() {
+                    *o = $exp::<FMA>(*o);
+                }
+                for o in out.iter_mut() {
+                    *o = $exp::<FMA>(-*o);
+                }
+            }
+
+            /// The passive curve at normalised length `x`, branch-free.
+            #[inline(always)]
+            fn passive(&self, x: $t) -> $t {
+                let q = (self.c2 * x + self.c1) * x + self.c0;
+                if x > 1.0 { q.max(0.0) } else { 0.0 }
+            }
+        }
+
+        impl FvKernel<$t> {
+            fn new(fv: &crate::force_velocity::HillForceVelocity<$t>) -> Self {
+                Self { inv_v0: 1.0 / fv.max_velocity(), inv_alpha: 1.0 / fv.curvature() }
+            }
+
+            /// Eq. 3-7/3-8 at normalised velocity, branch-free: one division, whose
+            /// denominator and final form are selected by the sign of v̂.
+            #[inline(always)]
+            fn eval(&self, v_hat: $t) -> $t {
+                let r = -v_hat * self.inv_v0;
+                let shortening = v_hat <= 0.0;
+                let slope = if shortening { self.inv_alpha } else { -7.56 * self.inv_alpha };
+                let ratio = (1.0 - r) / (1.0 + r * slope);
+                if shortening { ratio.max(0.0) } else { 1.5 - 0.5 * ratio }
+            }
+        }
+
+        impl Validate for $t {
+            fn kinematics(length: &[$t], velocity: &[$t], pennation: &[$t], n: usize) -> Result<()> {
+                let half_pi = core::f64::consts::FRAC_PI_2 as $t;
+                if !range_ok!(length, <$t>::MIN_POSITIVE, <$t>::INFINITY, true, $t) {
+                    check_each("fascicle_length", length, "(0, ∞) m", |v| v > 0.0)?;
+                }
+                if !range_ok!(velocity, <$t>::NEG_INFINITY, <$t>::INFINITY, true, $t) {
+                    crate::series::check_finite("fascicle_velocity", velocity)?;
+                }
+                if !range_ok!(pennation, 0.0, half_pi, true, $t) {
+                    check_each("pennation", pennation, "[0, π/2) rad", |v| v >= 0.0 && v < half_pi)?;
+                }
+                let _ = n;
+                Ok(())
+            }
+
+            fn activation(name: &'static str, activation: &[$t]) -> Result<()> {
+                if !range_ok!(activation, 0.0, 1.0, false, $t) {
+                    check_each(name, activation, "[0, 1]", |v| (0.0..=1.0).contains(&v))?;
+                }
+                Ok(())
+            }
+        }
+    };
+}
+
+/// The kernel loops, generic over fused multiply-add.
+trait Loops: Sized {
+    fn one<const FMA: bool>(
+        k: &Kernel<Self>,
+        fv: &FvKernel<Self>,
+        inv_l0: Self,
+        f_max: Self,
+        inputs: [&[Self]; 4],
+        out: &mut [Self],
+    );
+    #[allow(clippy::too_many_arguments)]
+    fn two<const FMA: bool>(
+        k: &Kernel<Self>,
+        fv: [&FvKernel<Self>; 2],
+        c1: Self,
+        inv_l0: Self,
+        f_max: Self,
+        inputs: [&[Self]; 5],
+        out: &mut [Self],
+    );
+}
+
+/// Runs the AVX2+FMA build of a loop where the CPU has both, the portable build otherwise.
+macro_rules! dispatch {
+    ($avx:ident, $run:ident, $out:ident, ($($arg:expr),*)) => {{
+        let _ = &$run;
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+                // SAFETY: `$avx` only requires AVX2 and FMA, which the CPU was just checked to have.
+                unsafe { $avx($($arg),*, $out) };
+                return Ok(());
+            }
+        }
+        $run(false, $out);
+    }};
+}
+
+macro_rules! dispatch_two {
+    ($avx:ident, $out:ident, ($k:expr, $fv:expr, $c1:expr, $inv:expr, $fmax:expr, $inputs:expr)) => {{
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+                // SAFETY: `$avx` only requires AVX2 and FMA, which the CPU was just checked to have.
+                unsafe { $avx($k, $fv, $c1, $inv, $fmax, $inputs, $out) };
+                return Ok(());
+            }
+        }
+        <_ as Loops>::two::<false>($k, $fv, $c1, $inv, $fmax, $inputs, $out);
+    }};
+}
+
+/// Samples per block of the staged kernels (a few KiB of stack, in L1).
+const BLOCK: usize = 256;
+
+/// Hoisted constants of the thesis's force-length curves.
+struct Kernel<T> {
+    skewness: T,
+    inv_width: T,
+    roundness: T,
+    c2: T,
+    c1: T,
+    c0: T,
+}
+
+/// Hoisted constants of a Hill force-velocity curve.
+struct FvKernel<T> {
+    inv_v0: T,
+    inv_alpha: T,
+}
+
+trait Validate: Sized {
+    fn kinematics(length: &[Self], velocity: &[Self], pennation: &[Self], n: usize) -> Result<()>;
+    fn activation(name: &'static str, activation: &[Self]) -> Result<()>;
+}
+
+fn validate_kinematics<T: Validate>(length: &[T], velocity: &[T], pennation: &[T], n: usize) -> Result<()> {
+    crate::series::check_nonempty("fascicle_length", length)?;
+    if length.len() != n {
+        return Err(Error::BufferLength { buffer: "out", expected: length.len(), found: n });
+    }
+    check_same_len("fascicle_velocity", velocity, "fascicle_length", length)?;
+    check_same_len("pennation", pennation, "fascicle_length", length)?;
+    T::kinematics(length, velocity, pennation, n)
+}
+
+fn validate_activation<T: Validate>(name: &'static str, activation: &[T], reference: &[T]) -> Result<()> {
+    check_same_len(name, activation, "fascicle_length", reference)?;
+    T::activation(name, activation)
+}
+
+batch_impl!(f64, exp64, ln64, cos64, one_element_avx2_f64, two_element_avx2_f64);
+batch_impl!(f32, exp32, ln32, cos32, one_element_avx2_f32, two_element_avx2_f32);

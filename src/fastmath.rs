@@ -1,0 +1,290 @@
+//! Branch-free exp, ln and cos for the batch kernels (f64 and f32).
+//!
+//! Written so that a loop of them over a slice auto-vectorises: no branches, no
+//! table look-ups, integer work on the float's bits only (shifts and adds that
+//! SSE2/AVX2 have for 64- and 32-bit lanes). Accuracy against the standard
+//! library, checked in the tests on dense grids:
+//!
+//! | function | domain | f64 | f32 |
+//! |---|---|---|---|
+//! | [`FastMath::fast_exp`] | [−708, 709] (clamped outside) | ≤ 4e-16 relative | ≤ 3e-7 relative |
+//! | [`FastMath::fast_ln`] | normal positive numbers (0 → a large negative) | ≤ 4e-16 absolute for x near 1, ≤ 2e-16 relative otherwise | ≤ 2e-7 |
+//! | [`FastMath::fast_cos`] | [0, π/2] (pennation) | ≤ 4e-16 absolute | ≤ 2e-7 absolute |
+//!
+//! Method: exp by x = k ln 2 + r, |r| ≤ ln 2 / 2, a Taylor polynomial in r and
+//! 2^k built in the exponent bits, k found with the 1.5·2^52 rounding trick;
+//! ln by x = 2^e m, m ∈ [√½, √2), ln m = 2 artanh((m − 1)/(m + 1)) as an odd
+//! series; cos by its Taylor series in x² on [0, π/2]; Horner evaluation.
+
+/// Multiply-add: fused (one rounding, one instruction) in the kernels compiled
+/// for FMA hardware, plain otherwise (a software `fma` would be slow).
+#[inline(always)]
+fn madd64<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
+    if FMA { a.mul_add(b, c) } else { a * b + c }
+}
+
+#[inline(always)]
+fn madd32<const FMA: bool>(a: f32, b: f32, c: f32) -> f32 {
+    if FMA { a.mul_add(b, c) } else { a * b + c }
+}
+
+/// c[0] + c[1] x + … + c[N−1] x^(N−1) (ascending coefficients) by Horner's
+/// rule; `N` is a constant, so the loop unrolls into a chain of multiply-adds.
+#[inline(always)]
+fn poly64<const FMA: bool, const N: usize>(x: f64, c: [f64; N]) -> f64 {
+    let mut p = 0.0;
+    for i in (0..N).rev() {
+        p = madd64::<FMA>(p, x, c[i]);
+    }
+    p
+}
+
+#[inline(always)]
+fn poly32<const FMA: bool, const N: usize>(x: f32, c: [f32; N]) -> f32 {
+    let mut p = 0.0;
+    for i in (0..N).rev() {
+        p = madd32::<FMA>(p, x, c[i]);
+    }
+    p
+}
+
+/// e^x (f64); `FMA` selects fused multiply-adds.
+#[inline(always)]
+pub(crate) fn exp64<const FMA: bool>(x: f64) -> f64 {
+    const LOG2E: f64 = core::f64::consts::LOG2_E;
+    const LN2_HI: f64 = 6.931_471_803_691_238e-1;
+    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+    const MAGIC: f64 = 6_755_399_441_055_744.0; // 1.5 · 2^52
+    let x = x.clamp(-708.0, 709.0);
+    let shifted = madd64::<FMA>(x, LOG2E, MAGIC);
+    let k = shifted - MAGIC;
+    let r = madd64::<FMA>(-k, LN2_LO, madd64::<FMA>(-k, LN2_HI, x));
+    // e^r, |r| ≤ 0.3466, Taylor to r^13 (remainder < 4e-18).
+    let p = poly64::<FMA, 14>(
+        r,
+        [
+            1.0,
+            1.0,
+            0.5,
+            1.0 / 6.0,
+            1.0 / 24.0,
+            1.0 / 120.0,
+            1.0 / 720.0,
+            1.0 / 5_040.0,
+            1.0 / 40_320.0,
+            1.0 / 362_880.0,
+            1.0 / 3_628_800.0,
+            1.0 / 39_916_800.0,
+            1.0 / 479_001_600.0,
+            1.0 / 6_227_020_800.0,
+        ],
+    );
+    // 2^k: k sits in the low bits of `shifted`; add the bias and move it into the exponent.
+    let k_bits = shifted.to_bits().wrapping_sub(MAGIC.to_bits());
+    p * f64::from_bits(k_bits.wrapping_add(1023) << 52)
+}
+
+/// ln x (f64, x > 0).
+#[inline(always)]
+pub(crate) fn ln64<const FMA: bool>(x: f64) -> f64 {
+    const LN2_HI: f64 = 6.931_471_803_691_238e-1;
+    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+    const TWO_52: f64 = 4_503_599_627_370_496.0;
+    let bits = x.to_bits();
+    // m in [1, 2) and the biased exponent.
+    let m = f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000);
+    let e_biased = f64::from_bits(0x4330_0000_0000_0000 | (bits >> 52)) - TWO_52;
+    // Move m into [√½, √2).
+    let big = m > core::f64::consts::SQRT_2;
+    let m = if big { 0.5 * m } else { m };
+    let e = e_biased - 1023.0 + if big { 1.0 } else { 0.0 };
+    let s = (m - 1.0) / (m + 1.0);
+    let s2 = s * s;
+    // 2 artanh s = 2 (s + s³/3 + … + s^21/21), |s| ≤ 0.1716 (remainder < 1e-19).
+    let p = poly64::<FMA, 10>(
+        s2,
+        [
+            1.0 / 3.0,
+            1.0 / 5.0,
+            1.0 / 7.0,
+            1.0 / 9.0,
+            1.0 / 11.0,
+            1.0 / 13.0,
+            1.0 / 15.0,
+            1.0 / 17.0,
+            1.0 / 19.0,
+            1.0 / 21.0,
+        ],
+    );
+    let ln_m = madd64::<FMA>(2.0 * s * s2, p, 2.0 * s);
+    madd64::<FMA>(e, LN2_HI, madd64::<FMA>(e, LN2_LO, ln_m))
+}
+
+/// cos x (f64, x in [0, π/2]).
+#[inline(always)]
+pub(crate) fn cos64<const FMA: bool>(x: f64) -> f64 {
+    // Taylor to x^22 on [0, π/2] (remainder < 2e-17).
+    poly64::<FMA, 12>(
+        x * x,
+        [
+            1.0,
+            -0.5,
+            1.0 / 24.0,
+            -1.0 / 720.0,
+            1.0 / 40_320.0,
+            -1.0 / 3_628_800.0,
+            1.0 / 479_001_600.0,
+            -1.0 / 87_178_291_200.0,
+            1.0 / 20_922_789_888_000.0,
+            -1.0 / 6_402_373_705_728_000.0,
+            1.0 / 2_432_902_008_176_640_000.0,
+            -1.0 / 1_124_000_727_777_607_680_000.0,
+        ],
+    )
+}
+
+/// e^x (f32).
+#[inline(always)]
+pub(crate) fn exp32<const FMA: bool>(x: f32) -> f32 {
+    const LOG2E: f32 = core::f32::consts::LOG2_E;
+    const LN2_HI: f32 = 0.693_145_75;
+    const LN2_LO: f32 = 1.428_606_8e-6;
+    const MAGIC: f32 = 12_582_912.0; // 1.5 · 2^23
+    let x = x.clamp(-87.0, 88.0);
+    let shifted = madd32::<FMA>(x, LOG2E, MAGIC);
+    let k = shifted - MAGIC;
+    let r = madd32::<FMA>(-k, LN2_LO, madd32::<FMA>(-k, LN2_HI, x));
+    let p = poly32::<FMA, 9>(
+        r,
+        [1.0, 1.0, 0.5, 1.0 / 6.0, 1.0 / 24.0, 1.0 / 120.0, 1.0 / 720.0, 1.0 / 5_040.0, 1.0 / 40_320.0],
+    );
+    let k_bits = shifted.to_bits().wrapping_sub(MAGIC.to_bits());
+    p * f32::from_bits(k_bits.wrapping_add(127) << 23)
+}
+
+/// ln x (f32, x > 0).
+#[inline(always)]
+pub(crate) fn ln32<const FMA: bool>(x: f32) -> f32 {
+    const LN2_HI: f32 = 0.693_145_75;
+    const LN2_LO: f32 = 1.428_606_8e-6;
+    const TWO_23: f32 = 8_388_608.0;
+    let bits = x.to_bits();
+    let m = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
+    let e_biased = f32::from_bits(0x4b00_0000 | (bits >> 23)) - TWO_23;
+    let big = m > core::f32::consts::SQRT_2;
+    let m = if big { 0.5 * m } else { m };
+    let e = e_biased - 127.0 + if big { 1.0 } else { 0.0 };
+    let s = (m - 1.0) / (m + 1.0);
+    let s2 = s * s;
+    let p = poly32::<FMA, 5>(s2, [1.0 / 3.0, 1.0 / 5.0, 1.0 / 7.0, 1.0 / 9.0, 1.0 / 11.0]);
+    let ln_m = madd32::<FMA>(2.0 * s * s2, p, 2.0 * s);
+    madd32::<FMA>(e, LN2_HI, madd32::<FMA>(e, LN2_LO, ln_m))
+}
+
+/// cos x (f32, x in [0, π/2]).
+#[inline(always)]
+pub(crate) fn cos32<const FMA: bool>(x: f32) -> f32 {
+    poly32::<FMA, 8>(
+        x * x,
+        [
+            1.0,
+            -0.5,
+            1.0 / 24.0,
+            -1.0 / 720.0,
+            1.0 / 40_320.0,
+            -1.0 / 3_628_800.0,
+            1.0 / 479_001_600.0,
+            -1.0 / 87_178_291_200.0,
+        ],
+    )
+}
+
+/// Vectorisable transcendental functions (implemented for `f64` and `f32`).
+pub trait FastMath: Copy {
+    /// e^x.
+    fn fast_exp(self) -> Self;
+    /// ln x for x > 0.
+    fn fast_ln(self) -> Self;
+    /// cos x for x in [0, π/2].
+    fn fast_cos(self) -> Self;
+}
+
+impl FastMath for f64 {
+    #[inline(always)]
+    fn fast_exp(self) -> f64 {
+        exp64::<false>(self)
+    }
+    #[inline(always)]
+    fn fast_ln(self) -> f64 {
+        ln64::<false>(self)
+    }
+    #[inline(always)]
+    fn fast_cos(self) -> f64 {
+        cos64::<false>(self)
+    }
+}
+
+impl FastMath for f32 {
+    #[inline(always)]
+    fn fast_exp(self) -> f32 {
+        exp32::<false>(self)
+    }
+    #[inline(always)]
+    fn fast_ln(self) -> f32 {
+        ln32::<false>(self)
+    }
+    #[inline(always)]
+    fn fast_cos(self) -> f32 {
+        cos32::<false>(self)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rel(a: f64, b: f64) -> f64 {
+        if b == 0.0 { a.abs() } else { ((a - b) / b).abs() }
+    }
+
+    #[test]
+    fn f64_against_std() {
+        let mut worst = [0.0f64; 3];
+        for i in 0..200_001 {
+            let x = -700.0 + 1400.0 * i as f64 / 200_000.0;
+            worst[0] = worst[0].max(rel(x.fast_exp(), x.exp()));
+            let y = 10f64.powf(-300.0 + 600.0 * i as f64 / 200_000.0);
+            let ln_err = (y.fast_ln() - y.ln()).abs() / y.ln().abs().max(1.0);
+            worst[1] = worst[1].max(ln_err);
+            let c = std::f64::consts::FRAC_PI_2 * i as f64 / 200_000.0;
+            worst[2] = worst[2].max((c.fast_cos() - c.cos()).abs());
+        }
+        // Near 1, where ln is small, the error is absolute.
+        for i in 0..100_001 {
+            let y = 0.9 + 0.2 * i as f64 / 100_000.0;
+            worst[1] = worst[1].max((y.fast_ln() - y.ln()).abs());
+        }
+        assert!(worst[0] < 4e-16, "exp {}", worst[0]);
+        assert!(worst[1] < 4e-16, "ln {}", worst[1]);
+        assert!(worst[2] < 4e-16, "cos {}", worst[2]);
+        assert!((0.0f64).fast_exp() == 1.0 && (1.0f64).fast_ln() == 0.0);
+        assert!((-1e6f64).fast_exp() < 1e-300 && (0.0f64).fast_ln() < -700.0);
+    }
+
+    #[test]
+    fn f32_against_std() {
+        let mut worst = [0.0f64; 3];
+        for i in 0..100_001 {
+            let x = -80.0 + 160.0 * i as f32 / 100_000.0;
+            worst[0] = worst[0].max(rel(x.fast_exp() as f64, (x as f64).exp()));
+            let y = 10f32.powf(-30.0 + 60.0 * i as f32 / 100_000.0);
+            worst[1] =
+                worst[1].max((y.fast_ln() as f64 - (y as f64).ln()).abs() / (y as f64).ln().abs().max(1.0));
+            let c = std::f32::consts::FRAC_PI_2 * i as f32 / 100_000.0;
+            worst[2] = worst[2].max((c.fast_cos() as f64 - (c as f64).cos()).abs());
+        }
+        assert!(worst[0] < 3e-7, "exp {}", worst[0]);
+        assert!(worst[1] < 2e-7, "ln {}", worst[1]);
+        assert!(worst[2] < 2e-7, "cos {}", worst[2]);
+    }
+}

@@ -1,0 +1,217 @@
+//! The batch kernels agree with the scalar API on 1 M random physiological states
+//! (1e-12 relative in f64, 1e-5 in f32), and validate their inputs once.
+
+use musculotendon::batch::{OneElementBatch, TwoElementBatch};
+use musculotendon::muscle::{
+    MuscleParameters, OneElementMuscle, OneElementState, TwoElementMuscle, TwoElementState,
+};
+use musculotendon::prelude::*;
+
+/// SplitMix64 uniform in [0, 1).
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+const N: usize = 1_000_000;
+const L0: f64 = 0.055;
+const F_MAX: f64 = 1179.0;
+
+struct States {
+    length: Vec<f64>,
+    velocity: Vec<f64>,
+    pennation: Vec<f64>,
+    slow: Vec<f64>,
+    fast: Vec<f64>,
+}
+
+/// Lengths 0.4–1.8 l0, velocities −12…+6 l0/s (past −v0 of every curve), pennation 0–1.2 rad.
+fn states() -> States {
+    let mut rng = Rng(42);
+    let mut s = States { length: vec![], velocity: vec![], pennation: vec![], slow: vec![], fast: vec![] };
+    for _ in 0..N {
+        s.length.push(L0 * (0.4 + 1.4 * rng.next()));
+        s.velocity.push(L0 * (-12.0 + 18.0 * rng.next()));
+        s.pennation.push(1.2 * rng.next());
+        s.slow.push(rng.next());
+        s.fast.push(rng.next());
+    }
+    s
+}
+
+/// |fast − scalar| relative to the force, with a floor of 1e-9 F_max for forces near zero.
+fn worst_error(fast: &[f64], scalar: &[f64]) -> f64 {
+    fast.iter().zip(scalar).map(|(a, b)| (a - b).abs() / b.abs().max(1e-9 * F_MAX)).fold(0.0, f64::max)
+}
+
+#[test]
+fn one_element_batch_matches_scalar_f64_and_f32() {
+    let s = states();
+    let m = OneElementMuscle::thesis(MuscleParameters::new(F_MAX, L0).unwrap());
+    let mut out = vec![0.0; N];
+    m.force_batch_into(
+        &OneElementBatch {
+            fascicle_length: &s.length,
+            fascicle_velocity: &s.velocity,
+            pennation: &s.pennation,
+            activation: &s.slow,
+        },
+        &mut out,
+    )
+    .unwrap();
+    let scalar: Vec<f64> = (0..N)
+        .map(|i| {
+            m.force(&OneElementState {
+                fascicle_length: s.length[i],
+                fascicle_velocity: s.velocity[i],
+                pennation: s.pennation[i],
+                activation: s.slow[i],
+            })
+            .unwrap()
+            .along_tendon
+        })
+        .collect();
+    let e = worst_error(&out, &scalar);
+    assert!(e < 1e-12, "f64 worst relative error {e:e}");
+
+    let to32 = |v: &[f64]| v.iter().map(|&x| x as f32).collect::<Vec<f32>>();
+    let (l, v, b, a) = (to32(&s.length), to32(&s.velocity), to32(&s.pennation), to32(&s.slow));
+    let m32 = OneElementMuscle::thesis(MuscleParameters::new(F_MAX as f32, L0 as f32).unwrap());
+    let mut out32 = vec![0.0f32; N];
+    m32.force_batch_into(
+        &OneElementBatch { fascicle_length: &l, fascicle_velocity: &v, pennation: &b, activation: &a },
+        &mut out32,
+    )
+    .unwrap();
+    let scalar32: Vec<f64> = (0..N)
+        .map(|i| {
+            m32.force(&OneElementState {
+                fascicle_length: l[i],
+                fascicle_velocity: v[i],
+                pennation: b[i],
+                activation: a[i],
+            })
+            .unwrap()
+            .along_tendon as f64
+        })
+        .collect();
+    let out32: Vec<f64> = out32.iter().map(|&x| x as f64).collect();
+    // f32 relative error with a floor of 1e-5 F_max (f32 resolves about 1e-7 F_max).
+    let e32 = out32
+        .iter()
+        .zip(&scalar32)
+        .map(|(a, b)| (a - b).abs() / b.abs().max(1e-4 * F_MAX))
+        .fold(0.0, f64::max);
+    assert!(e32 < 1e-5, "f32 worst relative error {e32:e}");
+}
+
+#[test]
+fn two_element_batch_matches_scalar() {
+    let s = states();
+    let m = TwoElementMuscle::thesis(MuscleParameters::new(F_MAX, L0).unwrap());
+    let mut out = vec![0.0; N];
+    m.force_batch_into(
+        &TwoElementBatch {
+            fascicle_length: &s.length,
+            fascicle_velocity: &s.velocity,
+            pennation: &s.pennation,
+            slow_activation: &s.slow,
+            fast_activation: &s.fast,
+        },
+        &mut out,
+    )
+    .unwrap();
+    let scalar: Vec<f64> = (0..N)
+        .map(|i| {
+            m.force(&TwoElementState {
+                fascicle_length: s.length[i],
+                fascicle_velocity: s.velocity[i],
+                pennation: s.pennation[i],
+                slow_activation: s.slow[i],
+                fast_activation: s.fast[i],
+            })
+            .unwrap()
+            .along_tendon
+        })
+        .collect();
+    let e = worst_error(&out, &scalar);
+    assert!(e < 1e-12, "worst relative error {e:e}");
+}
+
+#[test]
+fn activation_batch_matches_the_exact_step() {
+    let mut rng = Rng(7);
+    let e: Vec<f64> = (0..100_000).map(|_| rng.next()).collect();
+    let z = ZajacActivation::<f64>::total();
+    let mut fast = vec![0.0; e.len()];
+    z.activation_batch_into(&e, 0.0005, 0.1, &mut fast).unwrap();
+    let slow = activation_from_excitation(&z, &e, 0.0005, 0.1).unwrap();
+    let worst = fast.iter().zip(&slow).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    assert!(worst < 1e-13, "worst absolute error {worst:e}");
+}
+
+#[test]
+fn batches_validate_once_and_name_the_sample() {
+    let m = OneElementMuscle::thesis(MuscleParameters::new(F_MAX, L0).unwrap());
+    let good = vec![L0; 8];
+    let zeros = vec![0.0; 8];
+    let mut bad_pennation = vec![0.2; 8];
+    bad_pennation[5] = 2.0;
+    let mut out = vec![0.0; 8];
+    let r = m.force_batch_into(
+        &OneElementBatch {
+            fascicle_length: &good,
+            fascicle_velocity: &zeros,
+            pennation: &bad_pennation,
+            activation: &zeros,
+        },
+        &mut out,
+    );
+    assert!(matches!(r, Err(Error::OutOfRange { series: "pennation", index: 5, .. })), "{r:?}");
+    let mut nan_velocity = zeros.clone();
+    nan_velocity[3] = f64::NAN;
+    let r = m.force_batch_into(
+        &OneElementBatch {
+            fascicle_length: &good,
+            fascicle_velocity: &nan_velocity,
+            pennation: &zeros,
+            activation: &zeros,
+        },
+        &mut out,
+    );
+    assert!(matches!(r, Err(Error::NonFinite { series: "fascicle_velocity", index: 3, .. })), "{r:?}");
+    let r = m.force_batch_into(
+        &OneElementBatch {
+            fascicle_length: &good,
+            fascicle_velocity: &zeros,
+            pennation: &zeros,
+            activation: &zeros[..7],
+        },
+        &mut out,
+    );
+    assert!(matches!(r, Err(Error::LengthMismatch { series: "activation", .. })), "{r:?}");
+    let mut short_out = vec![0.0; 7];
+    let r = m.force_batch_into(
+        &OneElementBatch {
+            fascicle_length: &good,
+            fascicle_velocity: &zeros,
+            pennation: &zeros,
+            activation: &zeros,
+        },
+        &mut short_out,
+    );
+    assert!(matches!(r, Err(Error::BufferLength { .. })), "{r:?}");
+    let mut too_active = zeros.clone();
+    too_active[0] = 1.5;
+    let z = ZajacActivation::<f64>::fast();
+    assert!(matches!(
+        z.activation_batch_into(&too_active, 0.001, 0.0, &mut out),
+        Err(Error::OutOfRange { index: 0, .. })
+    ));
+}
