@@ -99,8 +99,10 @@ impl<T: Float> Default for OttenForceLength<T> {
 impl<T: Float> ForceLength<T> for OttenForceLength<T> {
     #[inline]
     fn force(&self, normalized_length: T) -> T {
-        let x = ((normalized_length.powf(self.skewness) - T::one()) * self.inv_width).abs();
-        (-x.powf(self.roundness)).exp()
+        // x^b as exp(b ln x): as accurate as powf here (|b ln x| is small) and faster.
+        // At l̂ = 1 the base is 0, ln 0 = −∞ and exp(−∞) = 0, so F̂_a = exp(0) = 1 exactly.
+        let x = (((self.skewness * normalized_length.ln()).exp() - T::one()) * self.inv_width).abs();
+        (-(self.roundness * x.ln()).exp()).exp()
     }
 }
 

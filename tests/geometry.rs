@@ -438,3 +438,22 @@ proptest! {
         prop_assert!(matches!(r, Err(Error::InfeasibleGeometry { sample, .. }) if sample == dip), "{:?}", r.err());
     }
 }
+
+#[cfg(feature = "rayon")]
+#[test]
+fn parallel_sweep_is_identical_to_the_serial_one() {
+    let c = cycle(120, 0.015, 0.45);
+    let m = muscle();
+    let truth = run(&ConstantVolume::new(0.05, 0.5).unwrap(), &c);
+    let trials = [MeasuredTrial {
+        muscle: &m,
+        trial: trial(&c),
+        fascicle_length: &truth.fascicle_length,
+        pennation: &truth.pennation,
+    }];
+    let (cs, ns) = ([0.0, 0.03, 0.06, 0.09], [-0.2, 0.3, 0.8]);
+    let serial = sweep(&cs, &ns, &trials, &SolverSettings::default()).unwrap();
+    let parallel =
+        musculotendon::geometry::sweep_parallel(&cs, &ns, &trials, &SolverSettings::default()).unwrap();
+    assert_eq!(serial, parallel);
+}

@@ -40,6 +40,8 @@ pub use models::{
 pub use models::{MAX_SHAPE_FACTOR, MIN_SHAPE_FACTOR};
 pub use shape::{ShapeChange, shape_change};
 pub use solver::SolverSettings;
+#[cfg(feature = "rayon")]
+pub use sweep::sweep_parallel;
 pub use sweep::{MeasuredTrial, Sweep, SweepPoint, TrialScore, sweep};
 pub use trial::{
     Gearing, GeometryOutput, GeometryTrial, gearing_at_max_belly_shortening, solve_trial, solve_trial_into,

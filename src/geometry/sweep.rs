@@ -67,6 +67,104 @@ impl<T> Sweep<T> {
     }
 }
 
+/// Scores one grid point over every trial, reusing `output`.
+fn score_point<T, M>(
+    compliance: T,
+    shape_factor: T,
+    model: &ConstantVolume<T>,
+    trials: &[MeasuredTrial<'_, T, M>],
+    measured_gearing: &[T],
+    settings: &SolverSettings<T>,
+    output: &mut GeometryOutput<T>,
+) -> Result<SweepPoint<T>>
+where
+    T: Float,
+    M: FascicleForce<T> + ?Sized,
+{
+    let count: T = lit(trials.len() as f64);
+    let mut per_trial = Vec::with_capacity(trials.len());
+    for (t, &gearing) in trials.iter().zip(measured_gearing) {
+        solve_trial_into(model, t.muscle, &t.trial, settings, output)?;
+        let l0 = t.muscle.parameters().normalizing_length();
+        // The predicted gearing is read at the measured instant of maximum belly shortening.
+        let predicted = output.gearing_at_max_belly_shortening()?.value;
+        per_trial.push(TrialScore {
+            fascicle_length_r_squared: r_squared(&output.fascicle_length, t.fascicle_length)?,
+            fascicle_length_rmse: rmse(&output.fascicle_length, t.fascicle_length)? / l0,
+            pennation_r_squared: r_squared(&output.pennation, t.pennation)?,
+            pennation_rmse: rmse(&output.pennation, t.pennation)?,
+            gearing_difference: gearing - predicted,
+        });
+    }
+    let mean = |f: fn(&TrialScore<T>) -> T| per_trial.iter().map(f).fold(T::zero(), |a, b| a + b) / count;
+    let mean = TrialScore {
+        fascicle_length_r_squared: mean(|s| s.fascicle_length_r_squared),
+        fascicle_length_rmse: mean(|s| s.fascicle_length_rmse),
+        pennation_r_squared: mean(|s| s.pennation_r_squared),
+        pennation_rmse: mean(|s| s.pennation_rmse),
+        gearing_difference: mean(|s| s.gearing_difference),
+    };
+    Ok(SweepPoint { compliance, shape_factor, mean, per_trial })
+}
+
+/// The grid's models and each trial's measured gearing (shared by both sweeps).
+#[allow(clippy::type_complexity)]
+fn prepare<T, M>(
+    compliances: &[T],
+    shape_factors: &[T],
+    trials: &[MeasuredTrial<'_, T, M>],
+) -> Result<(Vec<(T, T, ConstantVolume<T>)>, Vec<T>)>
+where
+    T: Float,
+    M: FascicleForce<T> + ?Sized,
+{
+    check_nonempty("compliances", compliances)?;
+    check_nonempty("shape_factors", shape_factors)?;
+    check_nonempty("trials", trials)?;
+    let models = compliances
+        .iter()
+        .flat_map(|&c| shape_factors.iter().map(move |&n| (c, n)))
+        .map(|(c, n)| ConstantVolume::new(c, n).map(|m| (c, n, m)))
+        .collect::<Result<Vec<_>>>()?;
+    let mut measured_gearing = Vec::with_capacity(trials.len());
+    for t in trials {
+        check_same_len("fascicle_length", t.fascicle_length, "belly_length", t.trial.belly_length)?;
+        check_same_len("pennation", t.pennation, "belly_length", t.trial.belly_length)?;
+        let v_f = derivative(t.fascicle_length, t.trial.sample_interval, t.trial.boundary)?;
+        let v_b = derivative(t.trial.belly_length, t.trial.sample_interval, t.trial.boundary)?;
+        measured_gearing.push(super::gearing_at_max_belly_shortening(&v_b, &v_f)?.value);
+    }
+    Ok((models, measured_gearing))
+}
+
+/// As [`sweep`], with the grid points spread over all cores (feature `rayon`).
+/// The results are identical to [`sweep`]'s: each point is computed the same
+/// way, only on another thread.
+///
+/// # Errors
+/// As [`sweep`].
+#[cfg(feature = "rayon")]
+pub fn sweep_parallel<T, M>(
+    compliances: &[T],
+    shape_factors: &[T],
+    trials: &[MeasuredTrial<'_, T, M>],
+    settings: &SolverSettings<T>,
+) -> Result<Sweep<T>>
+where
+    T: Float + Send + Sync,
+    M: FascicleForce<T> + Sync + ?Sized,
+{
+    use rayon::prelude::*;
+    let (models, measured_gearing) = prepare(compliances, shape_factors, trials)?;
+    let points = models
+        .par_iter()
+        .map_init(GeometryOutput::default, |output, &(c, n, model)| {
+            score_point(c, n, &model, trials, &measured_gearing, settings, output)
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(Sweep { compliances: compliances.to_vec(), shape_factors: shape_factors.to_vec(), points })
+}
+
 /// Runs the 3D model ([`ConstantVolume`], which is the 2D model at n = 0 and the
 /// 1D model at n = 0, C_apo = 0) at every (C_apo, n) of the grid over every
 /// trial and scores the predicted fascicle length, pennation and gearing against
@@ -86,52 +184,11 @@ where
     T: Float,
     M: FascicleForce<T> + ?Sized,
 {
-    check_nonempty("compliances", compliances)?;
-    check_nonempty("shape_factors", shape_factors)?;
-    check_nonempty("trials", trials)?;
-    let models = compliances
-        .iter()
-        .flat_map(|&c| shape_factors.iter().map(move |&n| (c, n)))
-        .map(|(c, n)| ConstantVolume::new(c, n).map(|m| (c, n, m)))
-        .collect::<Result<Vec<_>>>()?;
-
-    // Measured gearing once per trial.
-    let mut measured_gearing = Vec::with_capacity(trials.len());
-    for t in trials {
-        check_same_len("fascicle_length", t.fascicle_length, "belly_length", t.trial.belly_length)?;
-        check_same_len("pennation", t.pennation, "belly_length", t.trial.belly_length)?;
-        let v_f = derivative(t.fascicle_length, t.trial.sample_interval, t.trial.boundary)?;
-        let v_b = derivative(t.trial.belly_length, t.trial.sample_interval, t.trial.boundary)?;
-        measured_gearing.push(super::gearing_at_max_belly_shortening(&v_b, &v_f)?.value);
-    }
-
+    let (models, measured_gearing) = prepare(compliances, shape_factors, trials)?;
     let mut output = GeometryOutput::default();
-    let mut points = Vec::with_capacity(models.len());
-    let count: T = lit(trials.len() as f64);
-    for (compliance, shape_factor, model) in models {
-        let mut per_trial = Vec::with_capacity(trials.len());
-        for (t, &gearing) in trials.iter().zip(&measured_gearing) {
-            solve_trial_into(&model, t.muscle, &t.trial, settings, &mut output)?;
-            let l0 = t.muscle.parameters().normalizing_length();
-            // The predicted gearing is read at the measured instant of maximum belly shortening.
-            let predicted = output.gearing_at_max_belly_shortening()?.value;
-            per_trial.push(TrialScore {
-                fascicle_length_r_squared: r_squared(&output.fascicle_length, t.fascicle_length)?,
-                fascicle_length_rmse: rmse(&output.fascicle_length, t.fascicle_length)? / l0,
-                pennation_r_squared: r_squared(&output.pennation, t.pennation)?,
-                pennation_rmse: rmse(&output.pennation, t.pennation)?,
-                gearing_difference: gearing - predicted,
-            });
-        }
-        let mean = |f: fn(&TrialScore<T>) -> T| per_trial.iter().map(f).fold(T::zero(), |a, b| a + b) / count;
-        let mean = TrialScore {
-            fascicle_length_r_squared: mean(|s| s.fascicle_length_r_squared),
-            fascicle_length_rmse: mean(|s| s.fascicle_length_rmse),
-            pennation_r_squared: mean(|s| s.pennation_r_squared),
-            pennation_rmse: mean(|s| s.pennation_rmse),
-            gearing_difference: mean(|s| s.gearing_difference),
-        };
-        points.push(SweepPoint { compliance, shape_factor, mean, per_trial });
-    }
+    let points = models
+        .iter()
+        .map(|&(c, n, model)| score_point(c, n, &model, trials, &measured_gearing, settings, &mut output))
+        .collect::<Result<Vec<_>>>()?;
     Ok(Sweep { compliances: compliances.to_vec(), shape_factors: shape_factors.to_vec(), points })
 }

@@ -1,0 +1,67 @@
+//! The Figure 4-9 sweep: the 16 × 13 grid of C_apo × n over synthetic MG trials of 360
+//! samples. The thesis's 90 trials take ten times the 9 measured here. With
+//! `--features rayon` the parallel sweep is measured too.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use musculotendon::geometry::{GeometryTrial, MeasuredTrial, SolverSettings, sweep};
+use musculotendon::muscle::ThesisOneElementMuscle;
+use musculotendon::prelude::*;
+use musculotendon::synthetic::{LabSettings, SyntheticTrial, generate};
+use musculotendon::thesis::{CHAPTER_4_CONDITIONS, TABLE_3_1};
+use std::hint::black_box;
+
+fn bench(c: &mut Criterion) {
+    let data: Vec<SyntheticTrial> = CHAPTER_4_CONDITIONS
+        .iter()
+        .map(|cond| {
+            generate(
+                &TABLE_3_1[0],
+                musculotendon::synthetic::Muscle::MedialGastrocnemius,
+                cond,
+                &LabSettings::default(),
+            )
+            .unwrap()
+        })
+        .collect();
+    let muscles: Vec<ThesisOneElementMuscle<f64>> =
+        data.iter().map(|t| OneElementMuscle::thesis(t.parameters)).collect();
+    let trials: Vec<MeasuredTrial<'_, f64, ThesisOneElementMuscle<f64>>> = data
+        .iter()
+        .zip(&muscles)
+        .map(|(t, m)| MeasuredTrial {
+            muscle: m,
+            trial: GeometryTrial {
+                belly_length: &t.belly_length,
+                activation: &t.activation.total,
+                sample_interval: t.sample_interval,
+                boundary: Boundary::Periodic,
+                start: t.initial_index,
+                initial_fascicle_length: t.fascicle_length[t.initial_index],
+                initial_pennation: t.pennation[t.initial_index],
+            },
+            fascicle_length: &t.measured_fascicle_length,
+            pennation: &t.measured_pennation,
+        })
+        .collect();
+    let compliances: Vec<f64> = (0..16).map(|i| 0.01 * i as f64).collect();
+    let shapes: Vec<f64> = (0..13).map(|i| (i as f64 - 2.0) / 10.0).collect();
+    let settings = SolverSettings::default();
+    let mut group = c.benchmark_group("sweep_16x13_9_trials");
+    group.sample_size(10);
+    group.bench_function("serial", |b| {
+        b.iter(|| black_box(sweep(&compliances, &shapes, black_box(&trials), &settings).unwrap()))
+    });
+    #[cfg(feature = "rayon")]
+    group.bench_function("parallel", |b| {
+        b.iter(|| {
+            black_box(
+                musculotendon::geometry::sweep_parallel(&compliances, &shapes, black_box(&trials), &settings)
+                    .unwrap(),
+            )
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
