@@ -1,0 +1,56 @@
+//! Times the crate on the work `benches/peers/run.py` gives numpy, MuJoCo and
+//! OpenSim: the thesis's one-element force (Eq. 3-1, 3-4 to 3-8) over 1 M states.
+//! Prints `name ns_per_sample` lines for the script to read.
+//!
+//! Run with `cargo run --release --example peer_timing`.
+
+use musculotendon::batch::OneElementBatch;
+use musculotendon::muscle::{MuscleParameters, OneElementMuscle, OneElementState};
+use std::time::Instant;
+
+fn main() -> musculotendon::Result<()> {
+    let n = 1_000_000;
+    let l0 = 0.055;
+    // The same deterministic states as the script: length 0.6–1.5 l0, velocity −5…+2 l0/s, β 0.2–0.5 rad.
+    let t = |i: usize, k: f64| ((i as f64) * k).sin() * 0.5 + 0.5;
+    let length: Vec<f64> = (0..n).map(|i| l0 * (0.6 + 0.9 * t(i, 0.001))).collect();
+    let velocity: Vec<f64> = (0..n).map(|i| l0 * (-5.0 + 7.0 * t(i, 0.0013))).collect();
+    let pennation: Vec<f64> = (0..n).map(|i| 0.2 + 0.3 * t(i, 0.0007)).collect();
+    let activation: Vec<f64> = (0..n).map(|i| t(i, 0.0011)).collect();
+    let muscle = OneElementMuscle::thesis(MuscleParameters::<f64>::new(1179.0, l0)?);
+    let mut out = vec![0.0; n];
+    let best_of = |f: &mut dyn FnMut()| {
+        (0..5)
+            .map(|_| {
+                let start = Instant::now();
+                f();
+                start.elapsed().as_secs_f64()
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    let batch = OneElementBatch {
+        fascicle_length: &length,
+        fascicle_velocity: &velocity,
+        pennation: &pennation,
+        activation: &activation,
+    };
+    let t_batch = best_of(&mut || muscle.force_batch_into(&batch, &mut out).unwrap_or(()));
+    let mut checksum = out.iter().sum::<f64>();
+    let t_scalar = best_of(&mut || {
+        for i in 0..n {
+            out[i] = muscle
+                .force(&OneElementState {
+                    fascicle_length: length[i],
+                    fascicle_velocity: velocity[i],
+                    pennation: pennation[i],
+                    activation: activation[i],
+                })
+                .map_or(f64::NAN, |f| f.along_tendon);
+        }
+    });
+    checksum += out.iter().sum::<f64>();
+    println!("musculotendon_batch {:.3}", t_batch / n as f64 * 1e9);
+    println!("musculotendon_scalar {:.3}", t_scalar / n as f64 * 1e9);
+    println!("checksum {checksum:.6}");
+    Ok(())
+}
