@@ -3,7 +3,7 @@
 //! `--features rayon` the parallel sweep is measured too.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use musculotendon::geometry::{GeometryTrial, MeasuredTrial, SolverSettings, sweep};
+use musculotendon::geometry::{MeasuredTrial, SolverSettings, sweep};
 use musculotendon::muscle::ThesisOneElementMuscle;
 use musculotendon::prelude::*;
 use musculotendon::synthetic::{LabSettings, SyntheticTrial, generate};
@@ -30,15 +30,7 @@ fn bench(c: &mut Criterion) {
         .zip(&muscles)
         .map(|(t, m)| MeasuredTrial {
             muscle: m,
-            trial: GeometryTrial {
-                belly_length: &t.belly_length,
-                activation: &t.activation.total,
-                sample_interval: t.sample_interval,
-                boundary: Boundary::Periodic,
-                start: t.initial_index,
-                initial_fascicle_length: t.fascicle_length[t.initial_index],
-                initial_pennation: t.pennation[t.initial_index],
-            },
+            trial: t.geometry_trial(),
             fascicle_length: &t.measured_fascicle_length,
             pennation: &t.measured_pennation,
         })

@@ -163,6 +163,23 @@ pub struct SyntheticTrial {
     pub initial_index: usize,
 }
 
+impl SyntheticTrial {
+    /// The trial as a geometric model sees it (4.2.3): belly length, total
+    /// activation, and the initial state read from the *measured* fascicle length
+    /// and pennation at 270° (the truth when the lab has no noise).
+    pub fn geometry_trial(&self) -> GeometryTrial<'_, f64> {
+        GeometryTrial {
+            belly_length: &self.belly_length,
+            activation: &self.activation.total,
+            sample_interval: self.sample_interval,
+            boundary: Boundary::Periodic,
+            start: self.initial_index,
+            initial_fascicle_length: self.measured_fascicle_length[self.initial_index],
+            initial_pennation: self.measured_pennation[self.initial_index],
+        }
+    }
+}
+
 /// Slow, fast and total series.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Components {

@@ -5,7 +5,7 @@ use musculotendon::cycle::{
     angular_velocity_from_cadence, crank_angle_from_cadence, cycle_statistics, resample_cycles,
 };
 use musculotendon::emg::{IntensityAnalysis, excitation, reference_peak};
-use musculotendon::geometry::{ConstantVolume, GeometryTrial, SolverSettings, solve_trial};
+use musculotendon::geometry::{ConstantVolume, SolverSettings, solve_trial};
 use musculotendon::prelude::*;
 use musculotendon::synthetic::{
     LabSettings, Muscle, Noise, TruthParameters, emg_trace, excitation_peaks, generate,
@@ -31,15 +31,7 @@ fn geometry_force_and_tendon_are_recovered_without_noise() {
     let g = solve_trial(
         &ConstantVolume::new(truth.compliance, truth.shape_factor).unwrap(),
         &force_model,
-        &GeometryTrial {
-            belly_length: &t.belly_length,
-            activation: &t.activation.total,
-            sample_interval: t.sample_interval,
-            boundary: Boundary::Periodic,
-            start: t.initial_index,
-            initial_fascicle_length: t.fascicle_length[t.initial_index],
-            initial_pennation: t.pennation[t.initial_index],
-        },
+        &t.geometry_trial(),
         &SolverSettings::default(),
     )
     .unwrap();

@@ -19,16 +19,8 @@ fn lab(seed: u64) -> LabSettings {
 }
 
 fn geometry_trial(trial: &SyntheticTrial) -> GeometryTrial<'_, f64> {
-    GeometryTrial {
-        belly_length: &trial.belly_length,
-        activation: &trial.activation.total,
-        sample_interval: trial.sample_interval,
-        boundary: Boundary::Periodic,
-        start: trial.initial_index,
-        // The initial state as measured at 270° (with its noise, as in the thesis).
-        initial_fascicle_length: trial.measured_fascicle_length[trial.initial_index],
-        initial_pennation: trial.measured_pennation[trial.initial_index],
-    }
+    // The initial state as measured at 270° (with its noise, as in the thesis).
+    trial.geometry_trial()
 }
 
 /// Figure 4-7: 1D, 2D and 3D predictions of pennation and fascicle length over a cycle (SYNTHETIC).

@@ -186,29 +186,43 @@ impl<T: Float + FftNum> IntensityAnalysis<T> {
         let gauss = gaussian_transfer(len, bin_width, self.time_resolution);
 
         let mut work = vec![Complex::new(T::zero(), T::zero()); len];
+        let mut packed = vec![Complex::new(T::zero(), T::zero()); len];
         let mut per_wavelet = Vec::with_capacity(self.wavelets.len());
-        for w in &self.wavelets {
-            // Analytic wavelet output: positive frequencies × 2 ψ(f), negative ones 0.
-            let two: T = lit(2.0);
-            for (j, out) in work.iter_mut().enumerate() {
-                *out = if j >= 1 && j <= half {
-                    let psi = w.response(lit::<T>(j as f64) * bin_width);
-                    spectrum[j] * (two * psi * inv_len)
-                } else {
-                    Complex::new(T::zero(), T::zero())
-                };
+        let two: T = lit(2.0);
+        // Wavelets in pairs: both intensities are real, so one complex FFT smooths both
+        // (first in the real part, second in the imaginary part; the Gaussian is real
+        // and even, so smoothing keeps each part real).
+        for pair in self.wavelets.chunks(2) {
+            for (slot, w) in pair.iter().enumerate() {
+                // Analytic wavelet output: positive frequencies × 2 ψ(f), negative ones 0.
+                for (j, out) in work.iter_mut().enumerate() {
+                    *out = if j >= 1 && j <= half {
+                        let psi = w.response(lit::<T>(j as f64) * bin_width);
+                        spectrum[j] * (two * psi * inv_len)
+                    } else {
+                        Complex::new(T::zero(), T::zero())
+                    };
+                }
+                ifft.process_with_scratch(&mut work, &mut scratch);
+                // Intensity = |in-phase + i quadrature|² / 2, over the padded span.
+                for (p, z) in packed.iter_mut().zip(&work) {
+                    let intensity = z.norm_sqr() / two;
+                    if slot == 0 {
+                        *p = Complex::new(intensity, T::zero());
+                    } else {
+                        p.im = intensity;
+                    }
+                }
             }
-            ifft.process_with_scratch(&mut work, &mut scratch);
-            // Intensity = |in-phase + i quadrature|² / 2, over the padded span (mirrored ends smooth cleanly).
-            for z in work.iter_mut() {
-                *z = Complex::new(z.norm_sqr() / two, T::zero());
-            }
-            fft.process_with_scratch(&mut work, &mut scratch);
-            for (z, &g) in work.iter_mut().zip(&gauss) {
+            fft.process_with_scratch(&mut packed, &mut scratch);
+            for (z, &g) in packed.iter_mut().zip(&gauss) {
                 *z = *z * (g * inv_len);
             }
-            ifft.process_with_scratch(&mut work, &mut scratch);
-            per_wavelet.push(work[pad..pad + n].iter().map(|z| z.re.max(T::zero())).collect());
+            ifft.process_with_scratch(&mut packed, &mut scratch);
+            per_wavelet.push(packed[pad..pad + n].iter().map(|z| z.re.max(T::zero())).collect());
+            if pair.len() == 2 {
+                per_wavelet.push(packed[pad..pad + n].iter().map(|z| z.im.max(T::zero())).collect());
+            }
         }
         Ok(Intensities { sampling_rate: self.sampling_rate, wavelets: self.wavelets.clone(), per_wavelet })
     }
