@@ -15,7 +15,7 @@
 
 use crate::activation::ZajacActivation;
 use crate::error::{Error, Result};
-use crate::fastmath::{FastMath, cos32, cos64, exp32, exp64, ln32, ln64};
+use crate::fastmath::{cos32, cos64, exp32, exp64, ln32, ln64};
 use crate::muscle::{ThesisOneElementMuscle, ThesisTwoElementMuscle};
 use crate::series::{check_buffer, check_each, check_input, check_same_len, check_sample_interval};
 
@@ -63,7 +63,7 @@ macro_rules! range_ok {
 }
 
 macro_rules! batch_impl {
-    ($t:ident, $exp:ident, $ln:ident, $cos:ident, $one:ident, $two:ident) => {
+    ($t:ident, $exp:ident, $ln:ident, $cos:ident, $one:ident, $two:ident, $act:ident) => {
         impl ThesisOneElementMuscle<$t> {
             /// Force along the line of action (Eq. 3-1), N, for every state of `batch`,
             /// written into `out`: the vectorised kernel for the thesis's one-element model.
@@ -100,6 +100,31 @@ macro_rules! batch_impl {
         }
 
         impl Loops for $t {
+            #[inline(always)]
+            fn activation<const FMA: bool>(
+                (beta, inv_tau, dt): ($t, $t, $t),
+                initial: $t,
+                excitation: &[$t],
+                out: &mut [$t],
+            ) {
+                // Per block: a vectorised pass computes each step's decay d = exp(−k Δt) and
+                // offset c = a∞ (1 − d); the recurrence a ← a d + c is then one multiply-add.
+                let mut decay = [0.0 as $t; BLOCK];
+                let mut offset = [0.0 as $t; BLOCK];
+                let mut a = initial;
+                for (o, e) in out.chunks_mut(BLOCK).zip(excitation.chunks(BLOCK)) {
+                    for ((d, c), &e) in decay.iter_mut().zip(offset.iter_mut()).zip(e) {
+                        let rate = beta + (1.0 - beta) * e;
+                        *d = $exp::<FMA>(-rate * inv_tau * dt);
+                        *c = e / rate * (1.0 - *d);
+                    }
+                    for ((o, &d), &c) in o.iter_mut().zip(decay.iter()).zip(offset.iter()) {
+                        *o = a;
+                        a = if FMA { a.mul_add(d, c) } else { a * d + c };
+                    }
+                }
+            }
+
             #[inline(always)]
             fn one<const FMA: bool>(
                 k: &Kernel<$t>,
@@ -160,6 +185,16 @@ macro_rules! batch_impl {
                     }
                 }
             }
+        }
+
+        /// The activation loops compiled with AVX2 and FMA enabled.
+        ///
+        /// # Safety
+        /// The CPU must support AVX2 and FMA.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn $act(constants: ($t, $t, $t), initial: $t, excitation: &[$t], out: &mut [$t]) {
+            <$t as Loops>::activation::<true>(constants, initial, excitation, out)
         }
 
         /// The loop compiled with AVX2 and FMA enabled.
@@ -257,18 +292,18 @@ macro_rules! batch_impl {
                 check_input("initial_activation", initial_activation, "in [0, 1]", |a| {
                     (0.0..=1.0).contains(&a)
                 })?;
-                let (beta, inv_tau) = (self.beta(), 1.0 / self.time_constant());
-                // out[i] holds the decay of step i until the recurrence overwrites it.
-                for (o, &e) in out.iter_mut().zip(excitation) {
-                    *o = (-(beta + (1.0 - beta) * e) * inv_tau * sample_interval).fast_exp();
+                let constants = (self.beta(), 1.0 / self.time_constant(), sample_interval);
+                #[cfg(target_arch = "x86_64")]
+                {
+                    if std::arch::is_x86_feature_detected!("avx2")
+                        && std::arch::is_x86_feature_detected!("fma")
+                    {
+                        // SAFETY: `$act` only requires AVX2 and FMA, which the CPU was just checked to have.
+                        unsafe { $act(constants, initial_activation, excitation, out) };
+                        return Ok(());
+                    }
                 }
-                let mut a = initial_activation;
-                for (o, &e) in out.iter_mut().zip(excitation) {
-                    let decay = *o;
-                    let target = e / (beta + (1.0 - beta) * e);
-                    *o = a;
-                    a = target + (a - target) * decay;
-                }
+                <$t as Loops>::activation::<false>(constants, initial_activation, excitation, out);
                 Ok(())
             }
         }
@@ -365,6 +400,12 @@ macro_rules! batch_impl {
 
 /// The kernel loops, generic over fused multiply-add.
 trait Loops: Sized {
+    fn activation<const FMA: bool>(
+        constants: (Self, Self, Self),
+        initial: Self,
+        excitation: &[Self],
+        out: &mut [Self],
+    );
     fn one<const FMA: bool>(
         k: &Kernel<Self>,
         fv: &FvKernel<Self>,
@@ -454,5 +495,5 @@ fn validate_activation<T: Validate>(name: &'static str, activation: &[T], refere
     T::activation(name, activation)
 }
 
-batch_impl!(f64, exp64, ln64, cos64, one_element_avx2_f64, two_element_avx2_f64);
-batch_impl!(f32, exp32, ln32, cos32, one_element_avx2_f32, two_element_avx2_f32);
+batch_impl!(f64, exp64, ln64, cos64, one_element_avx2_f64, two_element_avx2_f64, activation_avx2_f64);
+batch_impl!(f32, exp32, ln32, cos32, one_element_avx2_f32, two_element_avx2_f32, activation_avx2_f32);

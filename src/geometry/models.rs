@@ -46,9 +46,11 @@ impl<T: Float> Geometry<T> for ConstantThickness {
     fn solve(&self, problem: &StepProblem<'_, T>) -> Result<StepSolution<T>> {
         let d = span(problem, problem.initial.aponeurosis_length())?;
         let t = problem.initial.thickness();
+        // d > 0 (checked) and both are lengths of centimetres: no overflow, so the
+        // plain forms are exact enough and cheaper than hypot/atan2.
         Ok(StepSolution {
-            fascicle_length: d.hypot(t),
-            pennation: t.atan2(d),
+            fascicle_length: (d * d + t * t).sqrt(),
+            pennation: (t / d).atan(),
             iterations: 0,
             residual: T::zero(),
         })
