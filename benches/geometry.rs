@@ -41,6 +41,7 @@ fn step(c: &mut Criterion) {
                     belly_length: black_box(0.2485),
                     fascicle_force: &force,
                     warm_start: l_prev,
+                    search_step: 0.0,
                     settings: &settings,
                 };
                 black_box(model.solve(&problem).unwrap())

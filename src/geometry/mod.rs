@@ -166,8 +166,12 @@ pub struct StepProblem<'a, T> {
     /// Normalised fascicle force F̂_f (Eq. 4-5) as a function of the current
     /// fascicle length (m), with velocity and activation of this sample built in.
     pub fascicle_force: &'a dyn Fn(T) -> T,
-    /// Where to start looking: the previous sample's fascicle length, in m.
+    /// Where to start looking: the previous sample's fascicle length (or an
+    /// extrapolation of the previous two), in m.
     pub warm_start: T,
+    /// The first step of the bracket search from `warm_start`, in m (doubled until
+    /// the root is bracketed); 0 lets the solver choose (10⁻³ of `warm_start`).
+    pub search_step: T,
     /// Tolerances and iteration limits.
     pub settings: &'a SolverSettings<T>,
 }

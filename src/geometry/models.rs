@@ -203,6 +203,7 @@ mod tests {
             belly_length,
             fascicle_force: force,
             warm_start: initial.fascicle_length(),
+            search_step: 0.0,
             settings,
         }
     }

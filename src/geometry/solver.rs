@@ -177,7 +177,11 @@ pub(super) fn solve_eq_4_12<T: Float>(
     if r0 == T::zero() {
         return Ok(finish(&residual, x0, evaluations, T::zero()));
     }
-    let mut step = x0 * lit(1e-3);
+    let mut step = if problem.search_step > T::zero() && problem.search_step.is_finite() {
+        problem.search_step
+    } else {
+        x0 * lit(1e-3)
+    };
     let (mut lo, mut hi, mut r_lo, mut r_hi) = (x0, x0, r0, r0);
     let mut bracketed = false;
     for _ in 0..settings.max_bracket_steps() {

@@ -3,7 +3,7 @@
 use super::{Geometry, InitialState, SolverSettings, StepProblem};
 use crate::error::{Error, Result};
 use crate::muscle::FascicleForce;
-use crate::num::report;
+use crate::num::{lit, report};
 use crate::series::{
     Boundary, check_input, check_min_len, check_positive_lengths, check_same_len, check_sample_interval,
     check_unit_interval, derivative_into,
@@ -211,8 +211,17 @@ where
     out.normalized_fascicle_force[start] = initial_force;
 
     let mut previous = start;
+    let mut last_change = T::zero();
+    let floor = initial.fascicle_length() * lit(1e-7);
     for k in (start + 1..n).chain(0..start) {
         let l_prev = out.fascicle_length[previous];
+        // Warm start: extrapolate the last change; search from it in steps of a
+        // fifth of that change (the extrapolation is rarely further off).
+        let (warm_start, search_step) = if last_change == T::zero() {
+            (l_prev, T::zero())
+        } else {
+            (l_prev + last_change, (last_change.abs() * lit(0.2)).max(floor))
+        };
         let activation = trial.activation[k];
         let force =
             |l: T| muscle.normalized_fascicle_force(l * inv_l0, (l - l_prev) * inv_dt * inv_l0, activation);
@@ -221,7 +230,8 @@ where
             initial: &initial,
             belly_length: trial.belly_length[k],
             fascicle_force: &force,
-            warm_start: l_prev,
+            warm_start,
+            search_step,
             settings,
         })?;
         check_step(k, step.fascicle_length, step.pennation)?;
@@ -230,6 +240,7 @@ where
         out.iterations[k] = step.iterations;
         out.residual[k] = step.residual;
         out.normalized_fascicle_force[k] = force(step.fascicle_length);
+        last_change = step.fascicle_length - l_prev;
         previous = k;
     }
 
