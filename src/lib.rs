@@ -58,7 +58,9 @@
 //! Constructors validate parameters and return [`Result`]; functions over a
 //! whole trial validate lengths, finiteness and ranges once and name the
 //! offending series and sample in an [`Error`]. After that the evaluation loop
-//! neither checks nor allocates. Nothing a user passes in panics.
+//! neither checks nor allocates. Nothing a user passes in panics. For sweeps
+//! and calibrations, [`batch`] evaluates the thesis's models over
+//! structure-of-arrays inputs with vectorised kernels (see `docs/performance.md`).
 //!
 //! ## Map
 //!
@@ -77,6 +79,8 @@
 //! | [`synthetic`] | 3.3, 3.4.2 | a deterministic synthetic cycling lab with known ground truth |
 //! | [`series`] | 3.2.1, 4.2.2 | derivatives of sampled series, validation |
 //! | [`cycle`] | 2.2.4, 3.2.3, 4.2.2 | crank angle, cycles, resampling, 180° shift, Fourier fits |
+//! | [`batch`] | Eq. 3-1, 3-2, 3-10 | vectorised batch kernels of the thesis's models (f64, f32) |
+//! | [`fastmath`] | — | branch-free exp, ln, cos for the kernels |
 //!
 //! `docs/equations.md` in the repository maps every thesis equation to the item
 //! that implements it.
