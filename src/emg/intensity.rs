@@ -91,12 +91,23 @@ impl<T: Float> Intensities<T> {
 }
 
 /// The intensity analysis: a set of wavelets, a sampling rate and a smoothing
-/// time resolution. Plans its FFTs once per signal length and reuses them.
+/// time resolution. Plans its FFTs, and tabulates the wavelets' responses and
+/// the Gaussian, once per signal length, and reuses them for further signals of
+/// that length (the trials of a protocol usually share one).
 pub struct IntensityAnalysis<T: FftNum> {
     wavelets: Vec<Wavelet<T>>,
     sampling_rate: T,
     time_resolution: T,
     planner: FftPlanner<T>,
+    /// Per transform length: each wavelet's 2ψ(f)/len on the positive bins and the
+    /// Gaussian's transfer function, so repeated trials of one length reuse them.
+    tables: Option<Tables<T>>,
+}
+
+struct Tables<T> {
+    len: usize,
+    responses: Vec<Vec<T>>,
+    gauss: Vec<T>,
 }
 
 impl<T: Float + FftNum> core::fmt::Debug for IntensityAnalysis<T> {
@@ -137,7 +148,7 @@ impl<T: Float + FftNum> IntensityAnalysis<T> {
                 });
             }
         }
-        Ok(Self { wavelets, sampling_rate, time_resolution, planner: FftPlanner::new() })
+        Ok(Self { wavelets, sampling_rate, time_resolution, planner: FftPlanner::new(), tables: None })
     }
 
     /// The thesis's analysis: von Tscharner's 11-wavelet bank, 50 ms time resolution.
@@ -183,7 +194,21 @@ impl<T: Float + FftNum> IntensityAnalysis<T> {
         let bin_width = self.sampling_rate / lit(len as f64);
         let half = len / 2;
         let inv_len = T::one() / lit(len as f64);
-        let gauss = gaussian_transfer(len, bin_width, self.time_resolution);
+        if self.tables.as_ref().is_some_and(|t| t.len != len) {
+            self.tables = None;
+        }
+        let (wavelets, time_resolution) = (&self.wavelets, self.time_resolution);
+        let tables = self.tables.get_or_insert_with(|| {
+            let two: T = lit(2.0);
+            let responses = wavelets
+                .iter()
+                .map(|w| {
+                    (0..=half).map(|j| two * w.response(lit::<T>(j as f64) * bin_width) * inv_len).collect()
+                })
+                .collect();
+            Tables { len, responses, gauss: gaussian_transfer(len, bin_width, time_resolution) }
+        });
+        let gauss = &tables.gauss;
 
         let mut work = vec![Complex::new(T::zero(), T::zero()); len];
         let mut packed = vec![Complex::new(T::zero(), T::zero()); len];
@@ -192,13 +217,12 @@ impl<T: Float + FftNum> IntensityAnalysis<T> {
         // Wavelets in pairs: both intensities are real, so one complex FFT smooths both
         // (first in the real part, second in the imaginary part; the Gaussian is real
         // and even, so smoothing keeps each part real).
-        for pair in self.wavelets.chunks(2) {
-            for (slot, w) in pair.iter().enumerate() {
+        for pair in tables.responses.chunks(2) {
+            for (slot, response) in pair.iter().enumerate() {
                 // Analytic wavelet output: positive frequencies × 2 ψ(f), negative ones 0.
                 for (j, out) in work.iter_mut().enumerate() {
                     *out = if j >= 1 && j <= half {
-                        let psi = w.response(lit::<T>(j as f64) * bin_width);
-                        spectrum[j] * (two * psi * inv_len)
+                        spectrum[j] * response[j]
                     } else {
                         Complex::new(T::zero(), T::zero())
                     };
@@ -215,7 +239,7 @@ impl<T: Float + FftNum> IntensityAnalysis<T> {
                 }
             }
             fft.process_with_scratch(&mut packed, &mut scratch);
-            for (z, &g) in packed.iter_mut().zip(&gauss) {
+            for (z, &g) in packed.iter_mut().zip(gauss) {
                 *z = *z * (g * inv_len);
             }
             ifft.process_with_scratch(&mut packed, &mut scratch);
