@@ -187,6 +187,9 @@ pub struct StepSolution<T> {
     pub iterations: usize,
     /// |residual| of the model's constraint at the solution (0 for a closed form).
     pub residual: T,
+    /// F̂_f at the solution, where the model evaluated it (the trial runner
+    /// evaluates it otherwise).
+    pub normalized_fascicle_force: Option<T>,
 }
 
 /// A geometric muscle model: finds the fascicle length and pennation that

@@ -53,6 +53,7 @@ impl<T: Float> Geometry<T> for ConstantThickness {
             pennation: (t / d).atan(),
             iterations: 0,
             residual: T::zero(),
+            normalized_fascicle_force: None,
         })
     }
 }
@@ -177,6 +178,7 @@ impl<T: Float> Geometry<T> for FixedPennation {
             pennation: initial.pennation(),
             iterations: 0,
             residual: T::zero(),
+            normalized_fascicle_force: None,
         })
     }
 }

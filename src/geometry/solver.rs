@@ -99,6 +99,9 @@ impl<T: Float> SolverSettings<T> {
 /// Eq. 4-12 at one sample. `aponeurosis` is the unloaded aponeurosis length and
 /// `sin_initial` the constraint's constant sin β_i K_i.
 struct Residual<'a, T> {
+    /// The last two evaluations (l, cos β, F̂), so the solution's pennation and
+    /// force need no fresh evaluation.
+    recent: core::cell::Cell<[(T, T, T); 2]>,
     span: T,
     aponeurosis: T,
     inv_fascicle_initial: T,
@@ -114,6 +117,8 @@ impl<T: Float> Residual<'_, T> {
     fn eval(&self, l: T) -> (T, T) {
         let f = (self.force)(l);
         let cos = self.span / (l + self.aponeurosis * self.compliance * f);
+        let [newer, _] = self.recent.get();
+        self.recent.set([(l, cos, f), newer]);
         if !f.is_finite() {
             return (T::nan(), cos);
         }
@@ -124,7 +129,8 @@ impl<T: Float> Residual<'_, T> {
         }
         let sin = (T::one() - cos * cos).sqrt();
         let ratio = l * self.inv_fascicle_initial;
-        let stretch = if self.exponent == T::one() { ratio } else { ratio.powf(self.exponent) };
+        // ratio^(1−n) as exp((1−n) ln ratio): as accurate here and faster than powf.
+        let stretch = if self.exponent == T::one() { ratio } else { (self.exponent * ratio.ln()).exp() };
         (stretch * sin * (T::one() + self.compliance * f * cos) - self.sin_initial, cos)
     }
 }
@@ -153,6 +159,7 @@ pub(super) fn solve_eq_4_12<T: Float>(
     let unloaded_aponeurosis = initial.aponeurosis_length() / initial_stretch;
     let span = super::models::span(problem, unloaded_aponeurosis)?;
     let residual = Residual {
+        recent: core::cell::Cell::new([(T::nan(), T::nan(), T::nan()); 2]),
         span,
         aponeurosis: unloaded_aponeurosis,
         inv_fascicle_initial: T::one() / initial.fascicle_length(),
@@ -319,6 +326,19 @@ fn no_convergence<T: Float>(sample: usize, iterations: usize, residual: T, lower
 }
 
 fn finish<T: Float>(residual: &Residual<'_, T>, l: T, iterations: usize, res: T) -> StepSolution<T> {
-    let (_, cos) = residual.eval(l);
-    StepSolution { fascicle_length: l, pennation: cos.acos(), iterations, residual: res }
+    let (cos, force) = match residual.recent.get().iter().find(|(x, _, _)| *x == l) {
+        Some(&(_, cos, f)) if cos < T::one() => (cos, f),
+        _ => {
+            residual.eval(l);
+            let (_, cos, f) = residual.recent.get()[0];
+            (cos, f)
+        }
+    };
+    StepSolution {
+        fascicle_length: l,
+        pennation: cos.acos(),
+        iterations,
+        residual: res,
+        normalized_fascicle_force: Some(force),
+    }
 }

@@ -239,7 +239,10 @@ where
         out.pennation[k] = step.pennation;
         out.iterations[k] = step.iterations;
         out.residual[k] = step.residual;
-        out.normalized_fascicle_force[k] = force(step.fascicle_length);
+        out.normalized_fascicle_force[k] = step
+            .normalized_fascicle_force
+            .filter(|f| f.is_finite())
+            .unwrap_or_else(|| force(step.fascicle_length));
         last_change = step.fascicle_length - l_prev;
         previous = k;
     }
