@@ -11,7 +11,8 @@
 //! | [`FastMath::fast_ln`] | normal positive numbers (0 → a large negative) | ≤ 4e-16 absolute for x near 1, ≤ 2e-16 relative otherwise | ≤ 2e-7 |
 //! | [`FastMath::fast_cos`] | [0, π/2] (pennation) | ≤ 4e-16 absolute | ≤ 2e-7 absolute |
 //!
-//! Method: exp by x = k ln 2 + r, |r| ≤ ln 2 / 2, a Taylor polynomial in r and
+//! Method: exp by x = k ln 2 + r, |r| ≤ ln 2 / 2, a polynomial in r (degree 11
+//! near-minimax in f64, Taylor degree 8 in f32) and
 //! 2^k built in the exponent bits, k found with the 1.5·2^52 rounding trick;
 //! ln by x = 2^e m, m ∈ [√½, √2), ln m = 2 artanh((m − 1)/(m + 1)) as an odd
 //! series; cos by its Taylor series in x² on [0, π/2]; Horner evaluation.
@@ -50,6 +51,7 @@ fn poly32<const FMA: bool, const N: usize>(x: f32, c: [f32; N]) -> f32 {
 
 /// e^x (f64); `FMA` selects fused multiply-adds.
 #[inline(always)]
+#[allow(clippy::excessive_precision)] // the fitted coefficients as computed; f64 rounds them
 pub(crate) fn exp64<const FMA: bool>(x: f64) -> f64 {
     const LOG2E: f64 = core::f64::consts::LOG2_E;
     const LN2_HI: f64 = 6.931_471_803_691_238e-1;
@@ -59,24 +61,23 @@ pub(crate) fn exp64<const FMA: bool>(x: f64) -> f64 {
     let shifted = madd64::<FMA>(x, LOG2E, MAGIC);
     let k = shifted - MAGIC;
     let r = madd64::<FMA>(-k, LN2_LO, madd64::<FMA>(-k, LN2_HI, x));
-    // e^r, |r| ≤ 0.3466, Taylor to r^13 (remainder < 4e-18).
-    let p = poly64::<FMA, 14>(
+    // e^r, |r| ≤ 0.3466: a least-squares (near-minimax) polynomial of degree 11,
+    // fitted in 40-digit arithmetic on Chebyshev nodes (error 4.3e-18 relative).
+    let p = poly64::<FMA, 12>(
         r,
         [
-            1.0,
-            1.0,
-            0.5,
-            1.0 / 6.0,
-            1.0 / 24.0,
-            1.0 / 120.0,
-            1.0 / 720.0,
-            1.0 / 5_040.0,
-            1.0 / 40_320.0,
-            1.0 / 362_880.0,
-            1.0 / 3_628_800.0,
-            1.0 / 39_916_800.0,
-            1.0 / 479_001_600.0,
-            1.0 / 6_227_020_800.0,
+            0.999_999_999_999_999_996_93,
+            0.999_999_999_999_999_998_47,
+            0.500_000_000_000_001_838_76,
+            0.166_666_666_666_667_024_15,
+            0.041_666_666_666_488_081_465,
+            0.008_333_333_333_309_525_639_1,
+            0.001_388_888_895_231_804_535,
+            0.000_198_412_699_092_198_421_96,
+            0.000_024_801_485_479_216_429_363,
+            2.755_722_495_611_072_293_9e-6,
+            2.763_264_067_543_023_570_7e-7,
+            2.511_487_021_949_747_532_3e-8,
         ],
     );
     // 2^k: k sits in the low bits of `shifted`; add the bias and move it into the exponent.
