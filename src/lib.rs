@@ -81,6 +81,8 @@
 //! | [`cycle`] | 2.2.4, 3.2.3, 4.2.2 | crank angle, cycles, resampling, 180° shift, Fourier fits |
 //! | [`batch`] | Eq. 3-1, 3-2, 3-10 | vectorised batch kernels of the thesis's models (f64, f32) |
 //! | [`fastmath`] | — | branch-free exp, ln, cos for the kernels |
+//! | [`opensim`] | — | OpenSim 4.6's De Groote (2016) curves and first-order activation, as components |
+//! | [`mujoco`] | — | MuJoCo's muscle gain, bias and activation dynamics, as components |
 //!
 //! `docs/equations.md` in the repository maps every thesis equation to the item
 //! that implements it.
@@ -101,8 +103,10 @@ pub mod fastmath;
 pub mod force_length;
 pub mod force_velocity;
 pub mod geometry;
+pub mod mujoco;
 pub mod muscle;
 mod num;
+pub mod opensim;
 pub mod series;
 pub mod synthetic;
 pub mod tendon;

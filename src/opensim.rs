@@ -1,0 +1,525 @@
+//! OpenSim's curves as components: the De Groote et al. (2016) muscle
+//! (`DeGrooteFregly2016Muscle`) and the first-order activation dynamics of
+//! Thelen (2003) (`MuscleFirstOrderActivationDynamicModel`).
+//!
+//! They implement the crate's traits, so they drop into [`OneElementMuscle`](crate::muscle::OneElementMuscle)
+//! and every trial function in place of the thesis's curves. Each one evaluates
+//! OpenSim 4.6's expression with its constants and default parameters; the
+//! tests in `tests/cross_validation.rs` compare them with values written by
+//! OpenSim itself (`tests/data/generate_references.py`, see `docs/validation.md`)
+//! and agree to 10⁻¹² relative.
+//!
+//! Conventions are the crate's: lengths normalised by the optimal fibre length
+//! l₀ (OpenSim's "normalized fiber length"), velocities in l₀/s with shortening
+//! negative. OpenSim's own force-velocity argument is the velocity divided by
+//! `max_contraction_velocity` (v/(v_max l₀), in [−1, 1]); [`DeGrooteForceVelocity`]
+//! takes v̂ in l₀/s and divides by its v_max (10 l₀/s by default, OpenSim's default).
+//!
+//! The pennation model of OpenSim's muscles, `MuscleFixedWidthPennationModel`
+//! (sin β = l₀ sin β₀ / l_f), is the thesis's constant-thickness model:
+//! [`constant_thickness_pennation`](crate::geometry::constant_thickness_pennation)
+//! and [`ConstantThickness`](crate::geometry::ConstantThickness) with thickness
+//! t = l₀ sin β₀. OpenSim clamps the angle at its `maximum_pennation_angle`
+//! for fibres shorter than t / sin β_max; this crate reports the angle as is
+//! and rejects a fibre no longer than the thickness.
+//!
+//! # Example
+//! ```
+//! use musculotendon::prelude::*;
+//! use musculotendon::opensim::{DeGrooteActiveForceLength, DeGrooteForceVelocity, DeGrootePassiveForceLength};
+//! let params = MuscleParameters::new(1179.0, 0.055)?; // F_max (N), l₀ (m)
+//! let muscle = OneElementMuscle::new(
+//!     params,
+//!     DeGrooteActiveForceLength::default(),
+//!     DeGrootePassiveForceLength::default(),
+//!     DeGrooteForceVelocity::default(),
+//! );
+//! // Isometric at l₀, full activation, no pennation: F_max times (1 + passive at l₀).
+//! let f = muscle.force(&OneElementState {
+//!     fascicle_length: 0.055, fascicle_velocity: 0.0, pennation: 0.0, activation: 1.0,
+//! })?;
+//! let passive = DeGrootePassiveForceLength::<f64>::default().force(1.0);
+//! assert!((f.along_tendon - 1179.0 * (1.0 + passive)).abs() < 1e-9);
+//! # Ok::<(), musculotendon::Error>(())
+//! ```
+
+use crate::activation::ActivationDynamics;
+use crate::error::Result;
+use crate::force_length::ForceLength;
+use crate::force_velocity::ForceVelocity;
+use crate::num::lit;
+use crate::series::{check_parameter, check_positive_parameter};
+use crate::tendon::Tendon;
+use num_traits::Float;
+
+// De Groote et al. (2016) constants as OpenSim 4.6 defines them
+// (DeGrooteFregly2016Muscle.h): b11 adjusted so that f(1) = 1, d1 and d4 so
+// that the force-velocity curve passes through (−1, 0) and (0, 1).
+const B: [[f64; 4]; 3] = [
+    [0.8150671134243542, 1.055033428970575, 0.162384573599574, 0.063303448465465],
+    [0.433004984392647, 0.716775413397760, -0.029947116970696, 0.200356847296188],
+    [0.1, 1.0, 0.353553390593274, 0.0],
+];
+const K_PE: f64 = 4.0;
+const MIN_NORM_FIBER_LENGTH: f64 = 0.2;
+const C1: f64 = 0.2;
+const C2: f64 = 1.0;
+const C3: f64 = 0.2;
+const D1: f64 = -0.3211346127989808;
+const D2: f64 = -8.149;
+const D3: f64 = -0.374;
+const D4: f64 = 0.8825327733249912;
+
+/// De Groote et al.'s (2016) active force-length curve, the sum of three
+/// Gaussian-like terms (OpenSim `DeGrooteFregly2016Muscle::calcActiveForceLengthMultiplier`):
+///
+/// f(l̂) = Σᵢ b₁ᵢ exp(−½ (x − b₂ᵢ)² / (b₃ᵢ + b₄ᵢ x)²),  x = (l̂ − 1)/w + 1
+///
+/// with OpenSim's constants and width scale w (`active_force_width_scale`,
+/// 1 by default; larger is wider). f(1) = 1 to rounding (1 + 2·10⁻¹⁶).
+///
+/// # Example
+/// ```
+/// use musculotendon::{ForceLength, opensim::DeGrooteActiveForceLength};
+/// let fl = DeGrooteActiveForceLength::<f64>::default();
+/// assert!((fl.force(1.0) - 1.0).abs() < 1e-15);
+/// assert!(fl.force(0.5) < 0.2 && fl.force(1.5) < 0.3);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DeGrooteActiveForceLength<T> {
+    width_scale: T,
+}
+
+impl<T: Float> DeGrooteActiveForceLength<T> {
+    /// The curve widened by `width_scale` w ≥ 1 (OpenSim's bound).
+    ///
+    /// # Errors
+    /// w not finite or < 1.
+    pub fn new(width_scale: T) -> Result<Self> {
+        check_parameter("width_scale", width_scale, "finite and ≥ 1", |w| w >= T::one())?;
+        Ok(Self { width_scale })
+    }
+
+    /// The width scale w.
+    pub fn width_scale(&self) -> T {
+        self.width_scale
+    }
+}
+
+impl<T: Float> Default for DeGrooteActiveForceLength<T> {
+    /// OpenSim's default, w = 1.
+    fn default() -> Self {
+        Self { width_scale: T::one() }
+    }
+}
+
+impl<T: Float> ForceLength<T> for DeGrooteActiveForceLength<T> {
+    #[inline]
+    fn force(&self, normalized_length: T) -> T {
+        // OpenSim's order of operations, so that the values agree to rounding.
+        let x = (normalized_length - T::one()) / self.width_scale + T::one();
+        let half = lit::<T>(-0.5);
+        let mut sum = T::zero();
+        for [b1, b2, b3, b4] in B {
+            let d = x - lit(b2);
+            let w = lit::<T>(b3) + lit::<T>(b4) * x;
+            sum = sum + lit::<T>(b1) * (half * (d * d) / (w * w)).exp();
+        }
+        sum
+    }
+}
+
+/// De Groote et al.'s (2016) passive force-length curve as OpenSim modifies it
+/// (`calcPassiveForceMultiplier`): an exponential through 0 at l̂ = 0.2 and 1 at
+/// l̂ = 1 + e₀,
+///
+/// f(l̂) = (exp(k (l̂ − 1)/e₀) − exp(k (0.2 − 1)/e₀)) / (exp(k) − exp(k (0.2 − 1)/e₀)),  k = 4,
+///
+/// with e₀ = `passive_fiber_strain_at_one_norm_force` (0.6 by default). Unlike
+/// the thesis's curve it is positive at l₀ (f(1) ≈ 0.018) and negative below 0.2.
+///
+/// # Example
+/// ```
+/// use musculotendon::{ForceLength, opensim::DeGrootePassiveForceLength};
+/// let fp = DeGrootePassiveForceLength::<f64>::default();
+/// assert!(fp.force(0.2).abs() < 1e-15);
+/// assert!((fp.force(1.6) - 1.0).abs() < 1e-14);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DeGrootePassiveForceLength<T> {
+    strain_at_one_norm_force: T,
+    offset: T,
+    denominator: T,
+}
+
+impl<T: Float> DeGrootePassiveForceLength<T> {
+    /// The curve reaching one normalised force at strain e₀ (> 0).
+    ///
+    /// # Errors
+    /// e₀ not finite or ≤ 0.
+    pub fn new(strain_at_one_norm_force: T) -> Result<Self> {
+        check_positive_parameter("strain_at_one_norm_force", strain_at_one_norm_force)?;
+        let k = lit::<T>(K_PE);
+        let offset = (k * (lit::<T>(MIN_NORM_FIBER_LENGTH) - T::one()) / strain_at_one_norm_force).exp();
+        Ok(Self { strain_at_one_norm_force, offset, denominator: k.exp() - offset })
+    }
+
+    /// The strain e₀ at one normalised force.
+    pub fn strain_at_one_norm_force(&self) -> T {
+        self.strain_at_one_norm_force
+    }
+}
+
+impl<T: Float> Default for DeGrootePassiveForceLength<T> {
+    /// OpenSim's default, e₀ = 0.6.
+    fn default() -> Self {
+        let e0 = lit::<T>(0.6);
+        let k = lit::<T>(K_PE);
+        let offset = (k * (lit::<T>(MIN_NORM_FIBER_LENGTH) - T::one()) / e0).exp();
+        Self { strain_at_one_norm_force: e0, offset, denominator: k.exp() - offset }
+    }
+}
+
+impl<T: Float> ForceLength<T> for DeGrootePassiveForceLength<T> {
+    #[inline]
+    fn force(&self, normalized_length: T) -> T {
+        let k = lit::<T>(K_PE);
+        ((k * (normalized_length - T::one()) / self.strain_at_one_norm_force).exp() - self.offset)
+            / self.denominator
+    }
+}
+
+/// De Groote et al.'s (2016) force-velocity curve (`calcForceVelocityMultiplier`):
+///
+/// f(v) = d₁ ln(d₂ v + d₃ + √((d₂ v + d₃)² + 1)) + d₄,  v = v̂ / v_max ∈ [−1, 1]
+///
+/// with OpenSim's constants, so that f(−1) = 0 and f(0) = 1; f(1) ≈ 1.79.
+/// v̂ is in l₀/s (shortening negative) and v_max = `max_contraction_velocity`,
+/// 10 l₀/s by default. Beyond ±v_max the curve is OpenSim's, extrapolated
+/// (negative below −v_max): OpenSim leaves that domain to the user too.
+///
+/// # Example
+/// ```
+/// use musculotendon::{ForceVelocity, opensim::DeGrooteForceVelocity};
+/// let fv = DeGrooteForceVelocity::<f64>::default();
+/// assert!((fv.force(0.0) - 1.0).abs() < 1e-15);
+/// assert!(fv.force(-10.0).abs() < 1e-15); // at −v_max
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DeGrooteForceVelocity<T> {
+    max_contraction_velocity: T,
+}
+
+impl<T: Float> DeGrooteForceVelocity<T> {
+    /// The curve for a maximum contraction velocity v_max (l₀/s, > 0).
+    ///
+    /// # Errors
+    /// v_max not finite or ≤ 0.
+    pub fn new(max_contraction_velocity: T) -> Result<Self> {
+        check_positive_parameter("max_contraction_velocity", max_contraction_velocity)?;
+        Ok(Self { max_contraction_velocity })
+    }
+
+    /// v_max, in l₀/s.
+    pub fn max_contraction_velocity(&self) -> T {
+        self.max_contraction_velocity
+    }
+
+    /// OpenSim's `calcForceVelocityMultiplier`: the multiplier at a velocity
+    /// already divided by v_max.
+    #[inline]
+    pub fn multiplier(velocity_over_max: T) -> T {
+        let t = lit::<T>(D2) * velocity_over_max + lit::<T>(D3);
+        lit::<T>(D1) * (t + (t * t + T::one()).sqrt()).ln() + lit::<T>(D4)
+    }
+
+    /// OpenSim's `calcForceVelocityInverseCurve`: the velocity over v_max at
+    /// which the multiplier is `multiplier`, (sinh((f − d₄)/d₁) − d₃)/d₂.
+    #[inline]
+    pub fn inverse_multiplier(multiplier: T) -> T {
+        ((T::one() / lit::<T>(D1) * (multiplier - lit::<T>(D4))).sinh() - lit::<T>(D3)) / lit::<T>(D2)
+    }
+
+    /// The normalised velocity v̂ (l₀/s) at which the curve gives `force`.
+    pub fn velocity_at(&self, force: T) -> T {
+        Self::inverse_multiplier(force) * self.max_contraction_velocity
+    }
+}
+
+impl<T: Float> Default for DeGrooteForceVelocity<T> {
+    /// OpenSim's default, v_max = 10 l₀/s.
+    fn default() -> Self {
+        Self { max_contraction_velocity: lit(10.0) }
+    }
+}
+
+impl<T: Float> ForceVelocity<T> for DeGrooteForceVelocity<T> {
+    #[inline]
+    fn force(&self, normalized_velocity: T) -> T {
+        Self::multiplier(normalized_velocity / self.max_contraction_velocity)
+    }
+}
+
+/// De Groote et al.'s (2016) tendon force-length curve as OpenSim 4.6 defines it
+/// (`calcTendonForceMultiplier`):
+///
+/// F_t = F_max (c₁ exp(k_T (l̃ − c₂)) − c₃),  l̃ = l_t / l_s,  k_T = ln((1 + c₃)/c₁) / e_T
+///
+/// with c₁ = c₃ = 0.2, c₂ = 1, and e_T = `tendon_strain_at_one_norm_force`
+/// (0.049 by default): zero at the slack length l_s, F_max at strain e_T. Below
+/// the slack length it is OpenSim's curve unchanged, slightly negative
+/// (tending to −0.2 F_max), not zero.
+///
+/// # Example
+/// ```
+/// use musculotendon::{Tendon, opensim::DeGrooteTendon};
+/// let tendon = DeGrooteTendon::new(0.30f64, 5000.0, 0.049)?; // l_s (m), F_max (N), e_T
+/// assert!(tendon.force(0.30).abs() < 1e-9);
+/// assert!((tendon.force(0.30 * 1.049) - 5000.0).abs() < 1e-8);
+/// # Ok::<(), musculotendon::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DeGrooteTendon<T> {
+    slack_length: T,
+    max_isometric_force: T,
+    strain_at_one_norm_force: T,
+    k_t: T,
+}
+
+impl<T: Float> DeGrooteTendon<T> {
+    /// A tendon of slack length l_s (m), maximum isometric force F_max (N) of its
+    /// muscle, and strain e_T at F_max (OpenSim's default is 0.049).
+    ///
+    /// # Errors
+    /// Any parameter not finite or ≤ 0.
+    pub fn new(slack_length: T, max_isometric_force: T, strain_at_one_norm_force: T) -> Result<Self> {
+        check_positive_parameter("slack_length", slack_length)?;
+        check_positive_parameter("max_isometric_force", max_isometric_force)?;
+        check_positive_parameter("strain_at_one_norm_force", strain_at_one_norm_force)?;
+        let k_t = ((T::one() + lit(C3)) / lit(C1)).ln() / (T::one() + strain_at_one_norm_force - lit(C2));
+        Ok(Self { slack_length, max_isometric_force, strain_at_one_norm_force, k_t })
+    }
+
+    /// Slack length l_s, in m.
+    pub fn slack_length(&self) -> T {
+        self.slack_length
+    }
+
+    /// F_max, in N.
+    pub fn max_isometric_force(&self) -> T {
+        self.max_isometric_force
+    }
+
+    /// Strain e_T at one normalised force.
+    pub fn strain_at_one_norm_force(&self) -> T {
+        self.strain_at_one_norm_force
+    }
+
+    /// The normalised curve F_t/F_max at l̃ = l_t/l_s (`calcTendonForceMultiplier`).
+    #[inline]
+    pub fn normalized_force(&self, normalized_length: T) -> T {
+        lit::<T>(C1) * (self.k_t * (normalized_length - lit(C2))).exp() - lit(C3)
+    }
+
+    /// d(F_t/F_max)/dl̃ (`calcTendonForceMultiplierDerivative`).
+    #[inline]
+    pub fn normalized_stiffness(&self, normalized_length: T) -> T {
+        lit::<T>(C1) * self.k_t * (self.k_t * (normalized_length - lit(C2))).exp()
+    }
+
+    /// The normalised length l̃ at normalised force F_t/F_max
+    /// (`calcTendonForceLengthInverseCurve`); NaN at or below −0.2.
+    #[inline]
+    pub fn normalized_length_at(&self, normalized_force: T) -> T {
+        (T::one() / lit::<T>(C1) * (normalized_force + lit(C3))).ln() / self.k_t + lit(C2)
+    }
+}
+
+impl<T: Float> Tendon<T> for DeGrooteTendon<T> {
+    #[inline]
+    fn force(&self, length: T) -> T {
+        self.max_isometric_force * self.normalized_force(length / self.slack_length)
+    }
+
+    #[inline]
+    fn stiffness(&self, length: T) -> T {
+        self.max_isometric_force / self.slack_length * self.normalized_stiffness(length / self.slack_length)
+    }
+}
+
+/// OpenSim's first-order activation dynamics (`MuscleFirstOrderActivationDynamicModel`,
+/// the form of Thelen 2003 after Winters 1995):
+///
+/// da/dt = (u − ã) / τ,  τ = τ_a (0.5 + 1.5 ã) if u > ã, else τ_d / (0.5 + 1.5 ã),
+///
+/// with ã the activation clamped to [a_min, 1]. As in OpenSim 4.6 the excitation
+/// u is not clamped in [`derivative`](ActivationDynamics::derivative).
+/// Defaults are OpenSim's: τ_a = 10 ms, τ_d = 40 ms, a_min = 0.01;
+/// [`thelen2003`](Self::thelen2003) gives `Thelen2003Muscle`'s 15 ms and 50 ms.
+///
+/// [`step`](ActivationDynamics::step) integrates the same equation over one
+/// step with τ frozen at its start-of-step value (exact for a frozen τ, so it
+/// never overshoots), from ã towards u clamped to [a_min, 1], as OpenSim's
+/// controllers bound excitations. OpenSim's integrators step the equation with
+/// τ updated continuously; the two agree to O(Δt²) per step.
+///
+/// # Example
+/// ```
+/// use musculotendon::{ActivationDynamics, opensim::FirstOrderActivation};
+/// let dynamics = FirstOrderActivation::<f64>::default();
+/// // a = 0.3, u = 0.8: τ = 0.01 (0.5 + 0.45) s.
+/// assert!((dynamics.derivative(0.3, 0.8) - 0.5 / 0.0095).abs() < 1e-12);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FirstOrderActivation<T> {
+    activation_time_constant: T,
+    deactivation_time_constant: T,
+    minimum_activation: T,
+}
+
+impl<T: Float> FirstOrderActivation<T> {
+    /// From τ_a and τ_d (s, > 0) and the minimum activation a_min ∈ [0, 1).
+    ///
+    /// # Errors
+    /// A time constant not finite or ≤ 0; a_min outside [0, 1).
+    pub fn new(
+        activation_time_constant: T,
+        deactivation_time_constant: T,
+        minimum_activation: T,
+    ) -> Result<Self> {
+        check_positive_parameter("activation_time_constant", activation_time_constant)?;
+        check_positive_parameter("deactivation_time_constant", deactivation_time_constant)?;
+        check_parameter("minimum_activation", minimum_activation, "in [0, 1)", |a| {
+            a >= T::zero() && a < T::one()
+        })?;
+        Ok(Self { activation_time_constant, deactivation_time_constant, minimum_activation })
+    }
+
+    /// `Thelen2003Muscle`'s defaults: τ_a = 15 ms, τ_d = 50 ms, a_min = 0.01.
+    pub fn thelen2003() -> Self {
+        Self {
+            activation_time_constant: lit(0.015),
+            deactivation_time_constant: lit(0.05),
+            minimum_activation: lit(0.01),
+        }
+    }
+
+    /// τ_a, in s.
+    pub fn activation_time_constant(&self) -> T {
+        self.activation_time_constant
+    }
+
+    /// τ_d, in s.
+    pub fn deactivation_time_constant(&self) -> T {
+        self.deactivation_time_constant
+    }
+
+    /// a_min.
+    pub fn minimum_activation(&self) -> T {
+        self.minimum_activation
+    }
+
+    #[inline]
+    fn clamp(&self, value: T) -> T {
+        // OpenSim's clamp: NaN passes through.
+        if value < self.minimum_activation {
+            self.minimum_activation
+        } else if value > T::one() {
+            T::one()
+        } else {
+            value
+        }
+    }
+
+    #[inline]
+    fn time_constant(&self, clamped: T, excitation: T) -> T {
+        let factor = lit::<T>(0.5) + lit::<T>(1.5) * clamped;
+        if excitation > clamped {
+            self.activation_time_constant * factor
+        } else {
+            self.deactivation_time_constant / factor
+        }
+    }
+}
+
+impl<T: Float> Default for FirstOrderActivation<T> {
+    /// OpenSim's defaults: τ_a = 10 ms, τ_d = 40 ms, a_min = 0.01.
+    fn default() -> Self {
+        Self {
+            activation_time_constant: lit(0.01),
+            deactivation_time_constant: lit(0.04),
+            minimum_activation: lit(0.01),
+        }
+    }
+}
+
+impl<T: Float> ActivationDynamics<T> for FirstOrderActivation<T> {
+    #[inline]
+    fn derivative(&self, activation: T, excitation: T) -> T {
+        let a = self.clamp(activation);
+        (excitation - a) / self.time_constant(a, excitation)
+    }
+
+    #[inline]
+    fn step(&self, activation: T, excitation: T, dt: T) -> T {
+        let a = self.clamp(activation);
+        let u = self.clamp(excitation);
+        let tau = self.time_constant(a, u);
+        u + (a - u) * (-dt / tau).exp()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn key_points_of_the_de_groote_curves() {
+        // The points OpenSim's constants were solved for.
+        let fl = DeGrooteActiveForceLength::<f64>::default();
+        assert_relative_eq!(fl.force(1.0), 1.0, epsilon = 1e-15);
+        let fv = DeGrooteForceVelocity::<f64>::default();
+        assert_relative_eq!(fv.force(0.0), 1.0, epsilon = 1e-15);
+        assert_relative_eq!(fv.force(-10.0), 0.0, epsilon = 1e-15);
+        // The inverse undoes the curve.
+        for v in [-0.9, -0.3, 0.0, 0.4, 0.95] {
+            let f = DeGrooteForceVelocity::<f64>::multiplier(v);
+            assert_relative_eq!(DeGrooteForceVelocity::<f64>::inverse_multiplier(f), v, epsilon = 1e-13);
+        }
+        let tendon = DeGrooteTendon::new(0.3, 1000.0, 0.049).unwrap();
+        assert_relative_eq!(tendon.normalized_force(1.0), 0.0, epsilon = 1e-16);
+        assert_relative_eq!(tendon.normalized_force(1.049), 1.0, epsilon = 1e-14);
+        assert_relative_eq!(
+            tendon.normalized_length_at(0.5),
+            1.0 + 0.049 * (3.5f64).ln() / 6f64.ln(),
+            epsilon = 1e-14
+        );
+    }
+
+    #[test]
+    fn width_scale_stretches_the_active_curve_about_one() {
+        let narrow = DeGrooteActiveForceLength::<f64>::default();
+        let wide = DeGrooteActiveForceLength::new(2.0).unwrap();
+        for l in [0.5, 0.8, 1.2, 1.4] {
+            assert_relative_eq!(wide.force(1.0 + 2.0 * (l - 1.0)), narrow.force(l), max_relative = 1e-14);
+        }
+        assert!(DeGrooteActiveForceLength::new(0.9f64).is_err());
+        assert!(DeGrooteActiveForceLength::new(f64::NAN).is_err());
+    }
+
+    #[test]
+    fn first_order_activation_step_tends_to_the_excitation() {
+        let d = FirstOrderActivation::<f64>::thelen2003();
+        let mut a = 0.01;
+        for _ in 0..2000 {
+            a = d.step(a, 0.7, 1e-3);
+        }
+        assert_relative_eq!(a, 0.7, epsilon = 1e-12);
+        // One small step agrees with the derivative to first order.
+        let da = d.step(0.3, 0.8, 1e-6) - 0.3;
+        assert_relative_eq!(da / 1e-6, d.derivative(0.3, 0.8), max_relative = 1e-4);
+        assert!(FirstOrderActivation::new(0.01f64, 0.04, 1.0).is_err());
+        assert!(FirstOrderActivation::new(0.0f64, 0.04, 0.0).is_err());
+    }
+}

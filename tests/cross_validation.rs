@@ -1,0 +1,352 @@
+//! The OpenSim and MuJoCo components against values computed by OpenSim 4.6 and
+//! MuJoCo 4.0.1 themselves (`tests/data/*.csv`, written by
+//! `tests/data/generate_references.py`; see `docs/validation.md`).
+//!
+//! Every formula compared here is closed-form, so the tolerance is 10⁻¹²
+//! relative, with an absolute floor of 10⁻¹² times the curve's scale for values
+//! that cross zero (a relative error is undefined there). The largest
+//! differences seen are printed with `cargo test -- --nocapture`.
+
+use approx::relative_eq;
+use musculotendon::geometry::{
+    ConstantThickness, Geometry, InitialState, SolverSettings, StepProblem, constant_thickness_pennation,
+};
+use musculotendon::mujoco::{MujocoActivation, MujocoMuscle};
+use musculotendon::opensim::{
+    DeGrooteActiveForceLength, DeGrooteForceVelocity, DeGrootePassiveForceLength, DeGrooteTendon,
+    FirstOrderActivation,
+};
+use musculotendon::{ActivationDynamics, ForceLength, ForceVelocity, Tendon};
+
+const RELATIVE: f64 = 1e-12;
+
+/// The numeric rows of `tests/data/<name>`, with its column names.
+fn table(name: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    let path = format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let mut lines = text.lines().filter(|l| !l.starts_with('#') && !l.trim().is_empty());
+    let header: Vec<String> = lines.next().expect("header").split(',').map(str::to_owned).collect();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| {
+            l.split(',').map(|x| x.parse::<f64>().unwrap_or_else(|e| panic!("{name}: {x}: {e}"))).collect()
+        })
+        .collect();
+    assert!(rows.len() > 100 || name.contains("pennation"), "{name}: only {} rows", rows.len());
+    assert!(rows.iter().all(|r| r.len() == header.len()), "{name}: ragged rows");
+    (header, rows)
+}
+
+fn column(header: &[String], name: &str) -> usize {
+    header.iter().position(|h| h == name).unwrap_or_else(|| panic!("no column {name}"))
+}
+
+/// Tracks the largest relative difference of one comparison and fails on the first beyond tolerance.
+struct Agreement {
+    what: &'static str,
+    scale: f64,
+    worst: f64,
+    count: usize,
+}
+
+impl Agreement {
+    fn new(what: &'static str, scale: f64) -> Self {
+        Self { what, scale, worst: 0.0, count: 0 }
+    }
+
+    fn check(&mut self, ours: f64, reference: f64, at: &str) {
+        assert!(
+            relative_eq!(ours, reference, epsilon = RELATIVE * self.scale, max_relative = RELATIVE),
+            "{}: {ours} vs reference {reference} at {at}",
+            self.what
+        );
+        let diff = (ours - reference).abs() / reference.abs().max(self.scale);
+        self.worst = self.worst.max(diff);
+        self.count += 1;
+    }
+}
+
+impl Drop for Agreement {
+    fn drop(&mut self) {
+        if !std::thread::panicking() {
+            assert!(self.count > 0, "{}: nothing compared", self.what);
+            println!("{:<48} {:5} values, largest difference {:.1e}", self.what, self.count, self.worst);
+        }
+    }
+}
+
+#[test]
+fn de_groote_force_length_curves_match_opensim() {
+    let (h, rows) = table("degroote_force_length.csv");
+    let (x, a, p, aw, pw) = (
+        column(&h, "normalized_length"),
+        column(&h, "active"),
+        column(&h, "passive"),
+        column(&h, "active_width_1_5"),
+        column(&h, "passive_strain_0_4"),
+    );
+    let active = DeGrooteActiveForceLength::<f64>::default();
+    let passive = DeGrootePassiveForceLength::<f64>::default();
+    let active_wide = DeGrooteActiveForceLength::new(1.5).unwrap();
+    let passive_stiff = DeGrootePassiveForceLength::new(0.4).unwrap();
+    let mut checks = [
+        Agreement::new("De Groote active force-length", 1.0),
+        Agreement::new("De Groote passive force-length", 1.0),
+        Agreement::new("De Groote active force-length, width 1.5", 1.0),
+        Agreement::new("De Groote passive force-length, e0 = 0.4", 1.0),
+    ];
+    for r in &rows {
+        let at = format!("l̂ = {}", r[x]);
+        checks[0].check(active.force(r[x]), r[a], &at);
+        checks[1].check(passive.force(r[x]), r[p], &at);
+        checks[2].check(active_wide.force(r[x]), r[aw], &at);
+        checks[3].check(passive_stiff.force(r[x]), r[pw], &at);
+    }
+}
+
+#[test]
+fn de_groote_force_velocity_matches_opensim() {
+    let (h, rows) = table("degroote_force_velocity.csv");
+    let (v, f) = (column(&h, "velocity_over_vmax"), column(&h, "multiplier"));
+    let curve = DeGrooteForceVelocity::<f64>::default(); // v_max = 10 l₀/s
+    let mut raw = Agreement::new("De Groote force-velocity multiplier", 1.0);
+    let mut component = Agreement::new("De Groote force-velocity (v̂ in l₀/s)", 1.0);
+    for r in &rows {
+        let at = format!("v/v_max = {}", r[v]);
+        raw.check(DeGrooteForceVelocity::multiplier(r[v]), r[f], &at);
+        // Through the trait, v̂ = 10 (v/v_max): one extra rounding in the scaling.
+        component.check(curve.force(10.0 * r[v]), r[f], &at);
+    }
+    let (h, rows) = table("degroote_force_velocity_inverse.csv");
+    let (f, v) = (column(&h, "multiplier"), column(&h, "velocity_over_vmax"));
+    let mut inverse = Agreement::new("De Groote force-velocity inverse", 1.0);
+    for r in &rows {
+        inverse.check(DeGrooteForceVelocity::inverse_multiplier(r[f]), r[v], &format!("f = {}", r[f]));
+    }
+}
+
+#[test]
+fn de_groote_tendon_matches_opensim() {
+    let (h, rows) = table("degroote_tendon.csv");
+    let x = column(&h, "normalized_length");
+    let slack = 0.25;
+    let f_max = 5000.0;
+    for (strain, force, derivative, what_f, what_k) in [
+        (
+            0.049,
+            "force",
+            "derivative",
+            "De Groote tendon, e_T = 0.049",
+            "De Groote tendon stiffness, e_T = 0.049",
+        ),
+        (
+            0.1,
+            "force_strain_0_1",
+            "derivative_strain_0_1",
+            "De Groote tendon, e_T = 0.1",
+            "De Groote tendon stiffness, e_T = 0.1",
+        ),
+    ] {
+        let tendon = DeGrooteTendon::new(slack, f_max, strain).unwrap();
+        let (f, k) = (column(&h, force), column(&h, derivative));
+        let mut normalized = Agreement::new(what_f, 1.0);
+        let mut stiffness = Agreement::new(what_k, 1.0);
+        for r in &rows {
+            let at = format!("l̃ = {}", r[x]);
+            normalized.check(tendon.normalized_force(r[x]), r[f], &at);
+            stiffness.check(tendon.normalized_stiffness(r[x]), r[k], &at);
+            // In SI through the Tendon trait: F_max times the multiplier, to rounding.
+            let si = tendon.force(slack * r[x]) / f_max;
+            assert!((si - r[f]).abs() <= 1e-12 * r[f].abs().max(1.0), "SI force at {at}");
+            let si_k = tendon.stiffness(slack * r[x]) * slack / f_max;
+            assert!((si_k - r[k]).abs() <= 1e-12 * r[k].abs().max(1.0), "SI stiffness at {at}");
+        }
+    }
+}
+
+#[test]
+fn first_order_activation_matches_opensim() {
+    let (h, rows) = table("opensim_first_order_activation.csv");
+    let (ta, td, amin, a, u, d) = (
+        column(&h, "activation_time_constant"),
+        column(&h, "deactivation_time_constant"),
+        column(&h, "minimum_activation"),
+        column(&h, "activation"),
+        column(&h, "excitation"),
+        column(&h, "derivative"),
+    );
+    // Rates reach ~300 /s: the absolute floor scales with that.
+    let mut check = Agreement::new("OpenSim first-order activation derivative", 100.0);
+    for r in &rows {
+        let dynamics = FirstOrderActivation::new(r[ta], r[td], r[amin]).unwrap();
+        check.check(dynamics.derivative(r[a], r[u]), r[d], &format!("a = {}, u = {}", r[a], r[u]));
+    }
+}
+
+#[test]
+fn constant_thickness_is_opensims_fixed_width_pennation() {
+    let (h, rows) = table("opensim_fixed_width_pennation.csv");
+    let (lopt, alpha, lf, beta, lmin, along, lf_along) = (
+        column(&h, "optimal_fiber_length"),
+        column(&h, "pennation_at_optimal"),
+        column(&h, "fiber_length"),
+        column(&h, "pennation"),
+        column(&h, "minimum_fiber_length"),
+        column(&h, "fiber_length_along_tendon"),
+        column(&h, "fiber_length_from_along"),
+    );
+    let mut angle = Agreement::new("constant thickness vs fixed-width pennation", 1.0);
+    let mut length = Agreement::new("constant thickness vs fixed-width fibre length", 0.01);
+    let mut angle_2 = Agreement::new("ConstantThickness solve vs fixed-width pennation", 1.0);
+    let settings = SolverSettings::default();
+    let no_force = |_: f64| 0.0;
+    let mut clamped = 0;
+    for r in &rows {
+        let thickness = r[lopt] * r[alpha].sin(); // OpenSim's parallelogram height
+        let at = format!("l_opt = {}, α = {}, l_f = {}", r[lopt], r[alpha], r[lf]);
+        if r[lf] > r[lmin] {
+            angle.check(constant_thickness_pennation(thickness, r[lf]).unwrap(), r[beta], &at);
+        } else {
+            // OpenSim clamps to its maximum pennation; this crate reports the angle
+            // (or an error for a fibre no longer than the thickness).
+            clamped += 1;
+            match constant_thickness_pennation(thickness, r[lf]) {
+                Ok(b) => assert!(b >= r[beta] - 1e-12, "{at}: {b} below OpenSim's clamp {}", r[beta]),
+                Err(_) => assert!(r[lf] <= thickness),
+            }
+        }
+        // Fibre length from its projection along the tendon, through the Geometry trait:
+        // a muscle starting at (l_opt, α) with aponeurosis l_apo; belly = l_apo + projection.
+        // OpenSim returns its minimum fibre length for projections below its minimum; compare above.
+        if r[lf_along] <= r[lmin] || r[along] <= 0.0 {
+            continue;
+        }
+        let l_apo = 0.1;
+        let initial = InitialState::new(r[lopt], r[alpha], l_apo + r[lopt] * r[alpha].cos()).unwrap();
+        let belly = initial.aponeurosis_length() + r[along];
+        let solution = ConstantThickness
+            .solve(&StepProblem {
+                sample: 0,
+                initial: &initial,
+                belly_length: belly,
+                fascicle_force: &no_force,
+                warm_start: r[lopt],
+                search_step: 0.0,
+                settings: &settings,
+            })
+            .unwrap();
+        // The belly is built by one addition, so the projection carries ~1e-17 m of rounding.
+        length.check(solution.fascicle_length, r[lf_along], &at);
+        let from_projection = (thickness / r[lf_along]).asin();
+        angle_2.check(solution.pennation, from_projection, &at);
+    }
+    assert!(clamped > 0, "the grid should reach OpenSim's clamp");
+}
+
+/// The parameter sets of `mujoco_gain_bias.csv`, in its order (see the script).
+fn mujoco_sets() -> [MujocoMuscle<f64>; 2] {
+    [
+        MujocoMuscle::new(MujocoMuscle::<f64>::DEFAULT_PRM, [0.20, 0.26], 25.0).unwrap(),
+        MujocoMuscle::new([0.6, 1.2, 1179.0, 200.0, 0.4, 1.8, 7.5, 1.0, 1.5], [0.04, 0.08], 10.0).unwrap(),
+    ]
+}
+
+#[test]
+fn mujoco_gain_and_bias_match_mujoco() {
+    let (h, rows) = table("mujoco_gain_bias.csv");
+    let (set, len, vel, gain, bias) = (
+        column(&h, "parameter_set"),
+        column(&h, "length"),
+        column(&h, "velocity"),
+        column(&h, "gain"),
+        column(&h, "bias"),
+    );
+    let sets = mujoco_sets();
+    let mut g = Agreement::new("MuJoCo mju_muscleGain", 1000.0);
+    let mut b = Agreement::new("MuJoCo mju_muscleBias", 1000.0);
+    for r in &rows {
+        let m = &sets[r[set] as usize];
+        let at = format!("set {}, len = {}, vel = {}", r[set], r[len], r[vel]);
+        g.check(m.gain(r[len], r[vel]), r[gain], &at);
+        b.check(m.bias(r[len]), r[bias], &at);
+    }
+}
+
+#[test]
+fn mujoco_components_match_mujoco_in_normalised_units() {
+    // The ForceLength/ForceVelocity components reproduce gain = −F·FL·FV and
+    // bias = −F·FP from the reference values, with v̂ in L0/s.
+    let (h, rows) = table("mujoco_gain_bias.csv");
+    let (set, len, vel, gain, bias) = (
+        column(&h, "parameter_set"),
+        column(&h, "length"),
+        column(&h, "velocity"),
+        column(&h, "gain"),
+        column(&h, "bias"),
+    );
+    let sets = mujoco_sets();
+    let mut g = Agreement::new("MuJoCo curves as components (gain)", 1000.0);
+    let mut b = Agreement::new("MuJoCo curves as components (bias)", 1000.0);
+    for r in &rows {
+        let m = &sets[r[set] as usize];
+        let (fl, fv, fp) = (m.active_force_length(), m.force_velocity(), m.passive_force_length());
+        let l_hat = m.normalized_length(r[len]);
+        let v_hat = r[vel] / m.optimal_length();
+        let at = format!("set {}, len = {}, vel = {}", r[set], r[len], r[vel]);
+        g.check(-m.peak_force() * fl.force(l_hat) * fv.force(v_hat), r[gain], &at);
+        b.check(-m.peak_force() * fp.force(l_hat), r[bias], &at);
+    }
+}
+
+#[test]
+fn mujoco_activation_dynamics_match_mujoco() {
+    let (h, rows) = table("mujoco_dynamics.csv");
+    let (ta, td, w, act, ctrl, d) = (
+        column(&h, "tau_act"),
+        column(&h, "tau_deact"),
+        column(&h, "smoothing_width"),
+        column(&h, "activation"),
+        column(&h, "control"),
+        column(&h, "derivative"),
+    );
+    let mut hard = Agreement::new("MuJoCo mju_muscleDynamics, hard switch", 100.0);
+    let mut smooth = Agreement::new("MuJoCo mju_muscleDynamics, smoothed", 100.0);
+    for r in &rows {
+        let dynamics = MujocoActivation::new([r[ta], r[td], r[w]]).unwrap();
+        let at = format!("dynprm = ({}, {}, {}), act = {}, ctrl = {}", r[ta], r[td], r[w], r[act], r[ctrl]);
+        let check = if r[w] == 0.0 { &mut hard } else { &mut smooth };
+        check.check(dynamics.derivative(r[act], r[ctrl]), r[d], &at);
+    }
+}
+
+#[test]
+fn f32_components_track_the_references() {
+    // f32 evaluates the same expressions: agreement to single-precision rounding.
+    let (h, rows) = table("degroote_force_length.csv");
+    let (x, a) = (column(&h, "normalized_length"), column(&h, "active"));
+    let active = DeGrooteActiveForceLength::<f32>::default();
+    for r in rows.iter().filter(|r| r[x] > 0.3) {
+        let ours = f64::from(active.force(r[x] as f32));
+        assert!(
+            (ours - r[a]).abs() <= 1e-5 * r[a].abs().max(1e-2),
+            "f32 active at {}: {ours} vs {}",
+            r[x],
+            r[a]
+        );
+    }
+    let (h, rows) = table("mujoco_gain_bias.csv");
+    let (set, len, vel, gain) =
+        (column(&h, "parameter_set"), column(&h, "length"), column(&h, "velocity"), column(&h, "gain"));
+    let m = MujocoMuscle::<f32>::new([0.6, 1.2, 1179.0, 200.0, 0.4, 1.8, 7.5, 1.0, 1.5], [0.04, 0.08], 10.0)
+        .unwrap();
+    for r in rows.iter().filter(|r| r[set] == 1.0) {
+        let ours = f64::from(m.gain(r[len] as f32, r[vel] as f32));
+        // Inputs rounded to f32 move the curve by its slope (≤ ~10⁴ N/m · 10⁻⁹ m).
+        assert!(
+            (ours - r[gain]).abs() <= 2e-4 * 1179.0,
+            "f32 gain at {}, {}: {ours} vs {}",
+            r[len],
+            r[vel],
+            r[gain]
+        );
+    }
+}
