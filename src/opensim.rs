@@ -1,6 +1,7 @@
 //! OpenSim's curves as components: the De Groote et al. (2016) muscle
-//! (`DeGrooteFregly2016Muscle`) and the first-order activation dynamics of
-//! Thelen (2003) (`MuscleFirstOrderActivationDynamicModel`).
+//! (`DeGrooteFregly2016Muscle`: force-length, passive, force-velocity and
+//! tendon curves, and its activation dynamics) and the first-order activation
+//! dynamics of Thelen (2003) (`MuscleFirstOrderActivationDynamicModel`).
 //!
 //! They implement the crate's traits, so they drop into [`OneElementMuscle`](crate::muscle::OneElementMuscle)
 //! and every trial function in place of the thesis's curves. Each one evaluates
@@ -466,6 +467,97 @@ impl<T: Float> ActivationDynamics<T> for FirstOrderActivation<T> {
         let u = self.clamp(excitation);
         let tau = self.time_constant(a, u);
         u + (a - u) * (-dt / tau).exp()
+    }
+}
+
+/// The activation dynamics of OpenSim's `DeGrooteFregly2016Muscle` (De Groote
+/// et al. 2016, after Raasch et al. 1997), a smooth blend of activation and
+/// deactivation rates:
+///
+/// da/dt = [(f + ½)/(τ_a z) + (½ − f) z/τ_d] (u − a),  z = 0.5 + 1.5 a,  f = ½ tanh(b (u − a))
+///
+/// with OpenSim's defaults τ_a = 15 ms, τ_d = 60 ms and smoothing b = 0.1
+/// (`activation_dynamics_smoothing`; larger b switches more sharply). As in
+/// OpenSim, neither a nor u is clamped.
+///
+/// [`step`](ActivationDynamics::step) integrates the equation over one step
+/// with the rate frozen at its start-of-step value (exact for a frozen rate, so
+/// it never overshoots u); OpenSim's integrators update it continuously.
+///
+/// # Example
+/// ```
+/// use musculotendon::{ActivationDynamics, opensim::DeGrooteActivation};
+/// let dynamics = DeGrooteActivation::<f64>::default();
+/// assert_eq!(dynamics.derivative(0.4, 0.4), 0.0);
+/// assert!(dynamics.derivative(0.3, 0.8) > 0.0 && dynamics.derivative(0.3, 0.1) < 0.0);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DeGrooteActivation<T> {
+    activation_time_constant: T,
+    deactivation_time_constant: T,
+    smoothing: T,
+}
+
+impl<T: Float> DeGrooteActivation<T> {
+    /// From τ_a and τ_d (s, > 0) and the smoothing b (≥ 0).
+    ///
+    /// # Errors
+    /// A time constant not finite or ≤ 0; b negative or not finite.
+    pub fn new(activation_time_constant: T, deactivation_time_constant: T, smoothing: T) -> Result<Self> {
+        check_positive_parameter("activation_time_constant", activation_time_constant)?;
+        check_positive_parameter("deactivation_time_constant", deactivation_time_constant)?;
+        check_parameter("smoothing", smoothing, "finite and ≥ 0", |b| b >= T::zero())?;
+        Ok(Self { activation_time_constant, deactivation_time_constant, smoothing })
+    }
+
+    /// τ_a, in s.
+    pub fn activation_time_constant(&self) -> T {
+        self.activation_time_constant
+    }
+
+    /// τ_d, in s.
+    pub fn deactivation_time_constant(&self) -> T {
+        self.deactivation_time_constant
+    }
+
+    /// The smoothing b of the tanh switch.
+    pub fn smoothing(&self) -> T {
+        self.smoothing
+    }
+
+    /// The rate (1/s) multiplying u − a.
+    #[inline]
+    fn rate(&self, activation: T, excitation: T) -> T {
+        let half = lit::<T>(0.5);
+        let z = half + lit::<T>(1.5) * activation;
+        let act = T::one() / (self.activation_time_constant * z);
+        let deact = z / self.deactivation_time_constant;
+        let f = half * (self.smoothing * (excitation - activation)).tanh();
+        act * (f + half) + deact * (-f + half)
+    }
+}
+
+impl<T: Float> Default for DeGrooteActivation<T> {
+    /// OpenSim's defaults: τ_a = 15 ms, τ_d = 60 ms, b = 0.1.
+    fn default() -> Self {
+        Self {
+            activation_time_constant: lit(0.015),
+            deactivation_time_constant: lit(0.06),
+            smoothing: lit(0.1),
+        }
+    }
+}
+
+impl<T: Float> ActivationDynamics<T> for DeGrooteActivation<T> {
+    #[inline]
+    fn derivative(&self, activation: T, excitation: T) -> T {
+        self.rate(activation, excitation) * (excitation - activation)
+    }
+
+    #[inline]
+    fn step(&self, activation: T, excitation: T, dt: T) -> T {
+        let rate = self.rate(activation, excitation);
+        excitation + (activation - excitation) * (-rate * dt).exp()
     }
 }
 

@@ -13,8 +13,8 @@ use musculotendon::geometry::{
 };
 use musculotendon::mujoco::{MujocoActivation, MujocoMuscle};
 use musculotendon::opensim::{
-    DeGrooteActiveForceLength, DeGrooteForceVelocity, DeGrootePassiveForceLength, DeGrooteTendon,
-    FirstOrderActivation,
+    DeGrooteActivation, DeGrooteActiveForceLength, DeGrooteForceVelocity, DeGrootePassiveForceLength,
+    DeGrooteTendon, FirstOrderActivation,
 };
 use musculotendon::{ActivationDynamics, ForceLength, ForceVelocity, Tendon};
 
@@ -179,6 +179,28 @@ fn first_order_activation_matches_opensim() {
     for r in &rows {
         let dynamics = FirstOrderActivation::new(r[ta], r[td], r[amin]).unwrap();
         check.check(dynamics.derivative(r[a], r[u]), r[d], &format!("a = {}, u = {}", r[a], r[u]));
+    }
+}
+
+#[test]
+fn de_groote_activation_matches_opensim() {
+    let (h, rows) = table("degroote_activation.csv");
+    let (ta, td, b, a, u, d) = (
+        column(&h, "activation_time_constant"),
+        column(&h, "deactivation_time_constant"),
+        column(&h, "smoothing"),
+        column(&h, "activation"),
+        column(&h, "excitation"),
+        column(&h, "derivative"),
+    );
+    let mut check = Agreement::new("De Groote activation derivative", 100.0);
+    for r in &rows {
+        let dynamics = DeGrooteActivation::new(r[ta], r[td], r[b]).unwrap();
+        check.check(
+            dynamics.derivative(r[a], r[u]),
+            r[d],
+            &format!("b = {}, a = {}, u = {}", r[b], r[a], r[u]),
+        );
     }
 }
 

@@ -15,7 +15,8 @@ Libraries and the functions sampled
   calcPassiveForceMultiplier, calcForceVelocityMultiplier,
   calcForceVelocityInverseCurve, calcTendonForceMultiplier,
   calcTendonForceMultiplierDerivative; MuscleFirstOrderActivationDynamicModel
-  .calcDerivative; MuscleFixedWidthPennationModel.calcPennationAngle and
+  .calcDerivative; the activation derivative of a DeGrooteFregly2016Muscle in a
+  one-muscle model; MuscleFixedWidthPennationModel.calcPennationAngle and
   calcFiberLength.
 - MuJoCo (4.0.1 when these files were written): mju_muscleGain,
   mju_muscleBias, mju_muscleDynamics.
@@ -131,6 +132,24 @@ def main():
         "MuscleFirstOrderActivationDynamicModel.calcDerivative(activation, excitation)",
     )
 
+    # --- DeGrooteFregly2016Muscle activation dynamics (needs a model: the derivative is a state derivative) ---
+    # OpenSim 4.6 keeps the activation parameters in function-level statics, set by the first
+    # DeGrooteFregly2016Muscle evaluated in the process (see docs/validation.md), so each
+    # parameter set runs in a fresh interpreter.
+    rows = []
+    for params in [(0.015, 0.06, 0.1), (0.01, 0.04, 10.0)]:
+        out = subprocess.check_output([sys.executable, os.path.abspath(__file__), "degroote-activation",
+                                       *map(repr, params)], text=True)
+        rows.extend(tuple(float(x) for x in line.split(",")) for line in out.split())
+    write(
+        "degroote_activation.csv",
+        ["activation_time_constant", "deactivation_time_constant", "smoothing", "activation", "excitation",
+         "derivative"],
+        rows,
+        versions,
+        "DeGrooteFregly2016Muscle activation state derivative (one-muscle model, realized to Acceleration)",
+    )
+
     # --- OpenSim fixed-width pennation ---
     rows = []
     for (lopt, alpha, amax) in [(0.05, 0.3, 1.2), (0.12, 0.45, np.arccos(0.1))]:
@@ -191,8 +210,44 @@ def main():
     )
 
 
+def degroote_activation(ta, td, b):
+    """Prints the activation derivative of one DeGrooteFregly2016Muscle over an (a, u) grid."""
+    import numpy as np
+    import opensim as osim
+
+    model = osim.Model()
+    body = osim.Body("b", 1.0, osim.Vec3(0), osim.Inertia(1))
+    model.addBody(body)
+    model.addJoint(osim.SliderJoint("j", model.getGround(), osim.Vec3(0), osim.Vec3(0), body, osim.Vec3(0),
+                                    osim.Vec3(0)))
+    muscle = osim.DeGrooteFregly2016Muscle()
+    muscle.setName("m")
+    muscle.set_ignore_tendon_compliance(True)
+    muscle.set_optimal_fiber_length(0.1)
+    muscle.set_tendon_slack_length(0.05)
+    muscle.set_activation_time_constant(ta)
+    muscle.set_deactivation_time_constant(td)
+    muscle.set_activation_dynamics_smoothing(b)
+    muscle.addNewPathPoint("p0", model.getGround(), osim.Vec3(0, 0, 0))
+    muscle.addNewPathPoint("p1", body, osim.Vec3(0.15, 0, 0))
+    model.addForce(muscle)
+    state = model.initSystem()
+    for a in np.linspace(0.0, 1.0, 21):
+        for u in np.linspace(0.0, 1.0, 21):
+            muscle.setActivation(state, a)
+            model.realizeVelocity(state)
+            controls = model.updControls(state)
+            controls.set(0, u)
+            model.setControls(state, controls)
+            model.realizeAcceleration(state)
+            d = muscle.getStateVariableDerivativeValue(state, "activation")
+            print(",".join(repr(float(x)) for x in (ta, td, b, a, u, d)))
+
+
 if __name__ == "__main__":
-    if in_venv():
+    if in_venv() and len(sys.argv) == 5 and sys.argv[1] == "degroote-activation":
+        degroote_activation(*map(float, sys.argv[2:]))
+    elif in_venv():
         main()
     else:
         bootstrap()
