@@ -77,7 +77,8 @@ const D4: f64 = 0.8825327733249912;
 /// f(l̂) = Σᵢ b₁ᵢ exp(−½ (x − b₂ᵢ)² / (b₃ᵢ + b₄ᵢ x)²),  x = (l̂ − 1)/w + 1
 ///
 /// with OpenSim's constants and width scale w (`active_force_width_scale`,
-/// 1 by default; larger is wider). f(1) = 1 to rounding (1 + 2·10⁻¹⁶).
+/// 1 by default; larger is wider). f(1) = 1 to rounding (1 + 2·10⁻¹⁶); the
+/// curve's maximum is slightly off l₀, 1.00107 at l̂ ≈ 1 + 0.0133 w.
 ///
 /// # Example
 /// ```

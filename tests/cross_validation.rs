@@ -11,7 +11,9 @@ use approx::relative_eq;
 use musculotendon::geometry::{
     ConstantThickness, Geometry, InitialState, SolverSettings, StepProblem, constant_thickness_pennation,
 };
-use musculotendon::mujoco::{MujocoActivation, MujocoMuscle};
+use musculotendon::mujoco::{
+    MujocoActivation, MujocoForceLength, MujocoForceVelocity, MujocoMuscle, MujocoPassiveForceLength,
+};
 use musculotendon::opensim::{
     DeGrooteActivation, DeGrooteActiveForceLength, DeGrooteForceVelocity, DeGrootePassiveForceLength,
     DeGrooteTendon, FirstOrderActivation,
@@ -371,4 +373,102 @@ fn f32_components_track_the_references() {
             r[gain]
         );
     }
+}
+
+/// Invariants of the peer components for f64 and f32: the shapes their
+/// libraries document, and activation steps that never overshoot.
+macro_rules! peer_invariants {
+    ($modname:ident, $t:ty, $tol:expr) => {
+        mod $modname {
+            use super::*;
+            use proptest::prelude::*;
+            type F = $t;
+
+            proptest! {
+                // De Groote's force-velocity curve increases through (−1, 0) and (0, 1).
+                #[test]
+                fn de_groote_force_velocity_increases(v in -1.0f64..1.0, dv in 1e-3f64..0.5) {
+                    let fv = DeGrooteForceVelocity::<F>::default();
+                    prop_assert!(fv.force((10.0 * (v + dv)) as F) >= fv.force((10.0 * v) as F) - $tol);
+                    let f = DeGrooteForceVelocity::<F>::multiplier(v as F);
+                    let back = DeGrooteForceVelocity::<F>::inverse_multiplier(f);
+                    prop_assert!((f64::from(back) - v).abs() < 1e3 * $tol);
+                }
+
+                // The active curve is 1 at l̂ = 1 and stays in [0, 1.0011]: its maximum,
+                // 1.00107 (OpenSim's value), lies at l̂ = 1 + 0.0133 w, not at 1.
+                #[test]
+                fn de_groote_active_stays_below_its_maximum(x in 0.3f64..2.0, w in 1.0f64..3.0) {
+                    let fl = DeGrooteActiveForceLength::<F>::new(w as F).unwrap();
+                    let v = f64::from(fl.force(x as F));
+                    prop_assert!(v >= 0.0 && v <= 1.001074 + $tol, "{v} at {x}");
+                    prop_assert!((f64::from(fl.force(1.0)) - 1.0).abs() < 10.0 * $tol);
+                }
+
+                // The passive and tendon curves increase; the tendon curve is 0 at slack, F_max at e_T.
+                #[test]
+                fn de_groote_passive_and_tendon_increase(x in 0.2f64..2.0, dx in 1e-3f64..0.3, e in 0.02f64..0.2) {
+                    let fp = DeGrootePassiveForceLength::<F>::default();
+                    prop_assert!(fp.force((x + dx) as F) > fp.force(x as F));
+                    let tendon = DeGrooteTendon::<F>::new(0.3, 1000.0, e as F).unwrap();
+                    let l = 0.3 * (0.95 + 0.1 * x / 2.0);
+                    prop_assert!(tendon.force((l + 1e-3) as F) > tendon.force(l as F));
+                    prop_assert!(tendon.stiffness(l as F) > 0.0);
+                    prop_assert!((tendon.normalized_force((1.0 + e) as F) - 1.0).abs() < 1e3 * $tol);
+                }
+
+                // MuJoCo's curves: length curve in [0, 1], velocity curve nondecreasing in [0, fvmax],
+                // passive curve nondecreasing and ≥ 0.
+                #[test]
+                fn mujoco_curve_shapes(x in 0.0f64..2.5, dx in 1e-3f64..0.3, v in -3.0f64..3.0, dv in 1e-3f64..0.5) {
+                    let (fl, fv, fp) = (
+                        MujocoForceLength::<F>::default(),
+                        MujocoForceVelocity::<F>::default(),
+                        MujocoPassiveForceLength::<F>::default(),
+                    );
+                    prop_assert!((0.0..=1.0).contains(&fl.force(x as F)));
+                    prop_assert!(fv.force((v + dv) as F) >= fv.force(v as F));
+                    prop_assert!((0.0..=1.2 + $tol).contains(&fv.force(v as F)));
+                    prop_assert!(fp.force((x + dx) as F) >= fp.force(x as F));
+                    prop_assert!(fp.force(x as F) >= 0.0);
+                }
+
+                // Every activation step lands between its start and the (clamped) excitation.
+                #[test]
+                fn activation_steps_do_not_overshoot(a in 0.0f64..1.0, u in 0.0f64..1.0, dt in 1e-4f64..0.05, w in 0.0f64..0.5) {
+                    let (a, u, dt) = (a as F, u as F, dt as F);
+                    let thelen = FirstOrderActivation::<F>::new(0.01, 0.04, 0.0).unwrap();
+                    let de_groote = DeGrooteActivation::<F>::default();
+                    let mujoco = MujocoActivation::<F>::new([0.01, 0.04, w as F]).unwrap();
+                    for next in [thelen.step(a, u, dt), de_groote.step(a, u, dt), mujoco.step(a, u, dt)] {
+                        prop_assert!(next >= a.min(u) - $tol && next <= a.max(u) + $tol, "{a} → {next} towards {u}");
+                    }
+                }
+            }
+        }
+    };
+}
+
+peer_invariants!(invariants_f64, f64, 1e-12);
+peer_invariants!(invariants_f32, f32, 1e-5);
+
+#[test]
+fn peer_constructors_reject_invalid_parameters() {
+    assert!(DeGrootePassiveForceLength::new(0.0f64).is_err());
+    assert!(DeGrooteForceVelocity::new(-1.0f64).is_err());
+    assert!(DeGrooteTendon::new(0.3f64, 1000.0, f64::INFINITY).is_err());
+    assert!(DeGrooteTendon::new(0.0f64, 1000.0, 0.049).is_err());
+    assert!(DeGrooteActivation::new(0.015f64, 0.06, -0.1).is_err());
+    assert!(FirstOrderActivation::new(0.01f64, f64::NAN, 0.01).is_err());
+    assert!(MujocoActivation::new([0.01f64, 0.0, 0.0]).is_err());
+    assert!(MujocoActivation::new([0.01f64, 0.04, -1.0]).is_err());
+    assert!(MujocoForceLength::new(1.0f64, 1.6).is_err());
+    assert!(MujocoForceVelocity::new(1.5f64, 0.9).is_err());
+    assert!(MujocoPassiveForceLength::new(1.6f64, -0.1).is_err());
+    let mut prm = MujocoMuscle::<f64>::DEFAULT_PRM;
+    prm[6] = 0.0; // vmax
+    let err = MujocoMuscle::new(prm, [0.2, 0.26], 1.0).unwrap_err();
+    assert!(err.to_string().contains("vmax"), "{err}");
+    assert!(MujocoMuscle::with_force(-5.0f64, [0.2, 0.26]).is_err());
+    assert!(MujocoMuscle::with_force(500.0f64, [0.2, f64::NAN]).is_err());
 }
