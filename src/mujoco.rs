@@ -12,7 +12,7 @@
 //! [`MujocoForceVelocity`], [`MujocoPassiveForceLength`]), for use in
 //! [`OneElementMuscle`](crate::muscle::OneElementMuscle) in place of the
 //! thesis's curves; [`MujocoActivation`] implements
-//! [`ActivationDynamics`](crate::ActivationDynamics).
+//! [`ActivationDynamics`].
 //!
 //! The tests in `tests/cross_validation.rs` compare every function here with
 //! MuJoCo's own (`tests/data/generate_references.py`, `docs/validation.md`).

@@ -401,7 +401,7 @@ macro_rules! peer_invariants {
                 fn de_groote_active_stays_below_its_maximum(x in 0.3f64..2.0, w in 1.0f64..3.0) {
                     let fl = DeGrooteActiveForceLength::<F>::new(w as F).unwrap();
                     let v = f64::from(fl.force(x as F));
-                    prop_assert!(v >= 0.0 && v <= 1.001074 + $tol, "{v} at {x}");
+                    prop_assert!((0.0..=1.001074 + $tol).contains(&v), "{v} at {x}");
                     prop_assert!((f64::from(fl.force(1.0)) - 1.0).abs() < 10.0 * $tol);
                 }
 
@@ -441,7 +441,7 @@ macro_rules! peer_invariants {
                     let de_groote = DeGrooteActivation::<F>::default();
                     let mujoco = MujocoActivation::<F>::new([0.01, 0.04, w as F]).unwrap();
                     for next in [thelen.step(a, u, dt), de_groote.step(a, u, dt), mujoco.step(a, u, dt)] {
-                        prop_assert!(next >= a.min(u) - $tol && next <= a.max(u) + $tol, "{a} → {next} towards {u}");
+                        prop_assert!((a.min(u) - $tol..=a.max(u) + $tol).contains(&next), "{a} → {next} towards {u}");
                     }
                 }
             }
