@@ -5,7 +5,8 @@
 use approx::assert_relative_eq;
 use musculotendon::geometry::{
     ConstantArea, ConstantThickness, ConstantVolume, FixedPennation, Geometry, GeometryOutput, GeometryTrial,
-    MeasuredTrial, SolverSettings, gearing_at_max_belly_shortening, shape_change, solve_trial, sweep,
+    InitialState, MeasuredTrial, SolverSettings, StepProblem, gearing_at_max_belly_shortening, shape_change,
+    solve_trial, sweep,
 };
 use musculotendon::muscle::{MuscleParameters, ThesisOneElementMuscle};
 use musculotendon::prelude::*;
@@ -401,8 +402,58 @@ fn a_broken_force_model_is_an_error_not_nan() {
     assert!(matches!(r, Err(Error::InvalidInput { name: "initial_fascicle_force", .. })), "{r:?}");
 }
 
+/// Eq. 4-12 as the solver's doc writes it (unloaded initial state), by bisection
+/// to the last bit: the reference the solver's answer is checked against.
+fn bisect_eq_4_12(
+    initial: &InitialState<f64>,
+    belly: f64,
+    c: f64,
+    n: f64,
+    force: &dyn Fn(f64) -> f64,
+) -> f64 {
+    let d = belly - initial.aponeurosis_length();
+    let r = |l: f64| {
+        let f = force(l);
+        let cos = d / (l + initial.aponeurosis_length() * c * f);
+        if !(cos < 1.0 && cos > 0.0) {
+            return -initial.sin_pennation();
+        }
+        (l / initial.fascicle_length()).powf(1.0 - n) * (1.0 - cos * cos).sqrt() * (1.0 + c * f * cos)
+            - initial.sin_pennation()
+    };
+    let (mut lo, mut hi) = (1e-4, 1.0);
+    assert!(r(lo) < 0.0 && r(hi) > 0.0);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid == lo || mid == hi {
+            break;
+        }
+        if r(mid) < 0.0 { lo = mid } else { hi = mid }
+    }
+    0.5 * (lo + hi)
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]
+
+    // One solver step lands on the root of Eq. 4-12 to its tolerance (64 ε of l_f,i,
+    // checked with a margin of 4), from any warm start and search step, for a smooth force.
+    #[test]
+    fn a_step_finds_the_root_to_its_tolerance(
+        c in 0.0f64..0.15, n in -1.0f64..0.95, belly in 0.235f64..0.262,
+        warm in 0.03f64..0.08, search in 0.0f64..1e-2, gain in 0.0f64..1.5,
+    ) {
+        let initial = InitialState::new(LF_I, BETA_I_DEG.to_radians(), BELLY_MEAN).unwrap();
+        let force = |l: f64| gain * (-((l / L0 - 1.0) / 0.4).powi(2)).exp() + 0.1 * (l / L0 - 1.0).max(0.0).powi(2);
+        let settings = SolverSettings::default();
+        let step = ConstantVolume::new(c, n).unwrap().solve(&StepProblem {
+            sample: 0, initial: &initial, belly_length: belly, fascicle_force: &force,
+            warm_start: warm, search_step: search, settings: &settings,
+        }).unwrap();
+        let reference = bisect_eq_4_12(&initial, belly, c, n, &force);
+        prop_assert!((step.fascicle_length - reference).abs() <= 4.0 * 64.0 * f64::EPSILON * LF_I,
+            "{} vs {} ({} evaluations)", step.fascicle_length, reference, step.iterations);
+    }
 
     // Random feasible cycles: every sample converged, β in (0, π/2), outputs finite.
     #[test]

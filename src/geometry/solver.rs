@@ -1,6 +1,11 @@
 //! The per-sample solver of Eq. 4-12: a bracket search from the previous
 //! sample's solution, then Brent's method (bisection safeguarded by secant and
-//! inverse quadratic interpolation), which cannot diverge.
+//! inverse quadratic interpolation), which cannot diverge. It stops when the
+//! bracket has closed to the tolerance, or as soon as an interpolation step is
+//! itself within the tolerance with |R| within its own: the root then lies
+//! within that step of the current point (the interpolation converging
+//! superlinearly, far closer), and the evaluations that would close the bracket
+//! are saved.
 //!
 //! Unknown: the fascicle length l_f. With d = l_b − l_apo,i > 0 and
 //! F = F̂_f(l_f), the belly relation l_b = l_apo,i (1 + C F cos β) + l_f cos β
@@ -289,6 +294,13 @@ pub(super) fn solve_eq_4_12<T: Float>(
             if two * p < (three * m * q - (tol * q).abs()).min((e * q).abs()) {
                 e = d;
                 d = p / q;
+                // The interpolation puts the root within |d| of b (to first order;
+                // its error is far smaller, the convergence being superlinear):
+                // when that is inside the tolerance, b has converged, and the
+                // evaluations Brent would spend closing the bracket are saved.
+                if d.abs() <= tol && fb.abs() <= settings.residual_tolerance() {
+                    return Ok(finish(&residual, b, evaluations, fb.abs()));
+                }
             } else {
                 d = m;
                 e = d;

@@ -211,16 +211,21 @@ where
     out.normalized_fascicle_force[start] = initial_force;
 
     let mut previous = start;
-    let mut last_change = T::zero();
+    // The last two changes of fascicle length (0 until known).
+    let (mut last_change, mut change_before) = (T::zero(), T::zero());
     let floor = initial.fascicle_length() * lit(1e-7);
     for k in (start + 1..n).chain(0..start) {
         let l_prev = out.fascicle_length[previous];
-        // Warm start: extrapolate the last change; search from it in steps of a
-        // fifth of that change (the extrapolation is rarely further off).
+        // Warm start: extrapolate the last change (quadratically once two are
+        // known) and search from there in steps of the extrapolation's likely
+        // error, the change of the change (doubled by the solver until bracketed).
         let (warm_start, search_step) = if last_change == T::zero() {
             (l_prev, T::zero())
-        } else {
+        } else if change_before == T::zero() {
             (l_prev + last_change, (last_change.abs() * lit(0.2)).max(floor))
+        } else {
+            let curvature = last_change - change_before;
+            (l_prev + last_change + curvature, (curvature.abs() * lit(0.5)).max(floor))
         };
         let activation = trial.activation[k];
         let force =
@@ -243,6 +248,7 @@ where
             .normalized_fascicle_force
             .filter(|f| f.is_finite())
             .unwrap_or_else(|| force(step.fascicle_length));
+        change_before = last_change;
         last_change = step.fascicle_length - l_prev;
         previous = k;
     }
