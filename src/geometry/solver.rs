@@ -134,8 +134,17 @@ impl<T: Float> Residual<'_, T> {
         }
         let sin = (T::one() - cos * cos).sqrt();
         let ratio = l * self.inv_fascicle_initial;
-        // ratio^(1−n) as exp((1−n) ln ratio): as accurate here and faster than powf.
-        let stretch = if self.exponent == T::one() { ratio } else { (self.exponent * ratio.ln()).exp() };
+        // ratio^(1−n): exact shortcuts for n = 0, 1 and 1/2, else exp((1−n) ln ratio)
+        // (as accurate here as powf, and faster).
+        let stretch = if self.exponent == T::one() {
+            ratio
+        } else if self.exponent == T::zero() {
+            T::one()
+        } else if self.exponent == lit(0.5) {
+            ratio.sqrt()
+        } else {
+            (self.exponent * ratio.ln()).exp()
+        };
         (stretch * sin * (T::one() + self.compliance * f * cos) - self.sin_initial, cos)
     }
 }
@@ -296,9 +305,11 @@ pub(super) fn solve_eq_4_12<T: Float>(
                 d = p / q;
                 // The interpolation puts the root within |d| of b (to first order;
                 // its error is far smaller, the convergence being superlinear):
-                // when that is inside the tolerance, b has converged, and the
-                // evaluations Brent would spend closing the bracket are saved.
-                if d.abs() <= tol && fb.abs() <= settings.residual_tolerance() {
+                // when that is well inside the tolerance (a margin of 16 keeps the
+                // rule safe where rounding noise in R slows convergence, as in f32),
+                // b has converged, and the evaluations Brent would spend closing
+                // the bracket are saved.
+                if d.abs() <= tol * lit(0.0625) && fb.abs() <= settings.residual_tolerance() {
                     return Ok(finish(&residual, b, evaluations, fb.abs()));
                 }
             } else {
