@@ -12,10 +12,17 @@
 //! | [`FastMath::fast_cos`] | [0, π/2] (pennation) | ≤ 4e-16 absolute | ≤ 2e-7 absolute |
 //!
 //! Method: exp by x = k ln 2 + r, |r| ≤ ln 2 / 2, a polynomial in r (degree 11
-//! near-minimax in f64, Taylor degree 8 in f32) and
-//! 2^k built in the exponent bits, k found with the 1.5·2^52 rounding trick;
-//! ln by x = 2^e m, m ∈ [√½, √2), ln m = 2 artanh((m − 1)/(m + 1)) as an odd
-//! series; cos by its Taylor series in x² on [0, π/2]; Horner evaluation.
+//! in f64, 6 in f32) and 2^k built in the exponent bits, k found with the
+//! 1.5·2^52 rounding trick; ln by x = 2^e m, m ∈ [√½, √2),
+//! ln m = 2 artanh s, s = (m − 1)/(m + 1), as 2s (1 + s² P(s²)) with P of
+//! degree 6 (f64) or 2 (f32); cos as a polynomial in x² on [0, π/2] (degree 8
+//! in f64, 5 in f32); Horner evaluation. Every polynomial is a least-squares
+//! fit on Chebyshev nodes in 40- to 50-digit arithmetic (near-minimax), of the
+//! lowest degree whose error stays below the float's rounding: the f64 errors
+//! in the table are rounding errors.
+
+// The fitted coefficients are kept to the digits computed; the compiler rounds them.
+#![allow(clippy::excessive_precision)]
 
 /// Multiply-add: fused (one rounding, one instruction) in the kernels compiled
 /// for FMA hardware, plain otherwise (a software `fma` would be slow).
@@ -51,7 +58,6 @@ fn poly32<const FMA: bool, const N: usize>(x: f32, c: [f32; N]) -> f32 {
 
 /// e^x (f64); `FMA` selects fused multiply-adds.
 #[inline(always)]
-#[allow(clippy::excessive_precision)] // the fitted coefficients as computed; f64 rounds them
 pub(crate) fn exp64<const FMA: bool>(x: f64) -> f64 {
     const LOG2E: f64 = core::f64::consts::LOG2_E;
     const LN2_HI: f64 = 6.931_471_803_691_238e-1;
@@ -101,20 +107,19 @@ pub(crate) fn ln64<const FMA: bool>(x: f64) -> f64 {
     let e = e_biased - 1023.0 + if big { 1.0 } else { 0.0 };
     let s = (m - 1.0) / (m + 1.0);
     let s2 = s * s;
-    // 2 artanh s = 2 (s + s³/3 + … + s^21/21), |s| ≤ 0.1716 (remainder < 1e-19).
-    let p = poly64::<FMA, 10>(
+    // 2 artanh s = 2 s (1 + s² P(s²)), |s| ≤ 0.1716: P of degree 6, a least-squares
+    // (near-minimax) fit of (artanh s / s − 1)/s² weighted by s², in 50-digit
+    // arithmetic on Chebyshev nodes (error 1.3e-18 relative to ln m).
+    let p = poly64::<FMA, 7>(
         s2,
         [
-            1.0 / 3.0,
-            1.0 / 5.0,
-            1.0 / 7.0,
-            1.0 / 9.0,
-            1.0 / 11.0,
-            1.0 / 13.0,
-            1.0 / 15.0,
-            1.0 / 17.0,
-            1.0 / 19.0,
-            1.0 / 21.0,
+            0.333_333_333_333_336_815_957_47,
+            0.199_999_999_997_025_370_049_01,
+            0.142_857_143_720_694_447_712_58,
+            0.111_110_992_095_961_928_710_04,
+            0.090_917_856_920_986_592_129_459,
+            0.076_569_440_211_697_774_469_524,
+            0.073_987_175_547_505_100_247_225,
         ],
     );
     let ln_m = madd64::<FMA>(2.0 * s * s2, p, 2.0 * s);
@@ -124,22 +129,20 @@ pub(crate) fn ln64<const FMA: bool>(x: f64) -> f64 {
 /// cos x (f64, x in [0, π/2]).
 #[inline(always)]
 pub(crate) fn cos64<const FMA: bool>(x: f64) -> f64 {
-    // Taylor to x^22 on [0, π/2] (remainder < 2e-17).
-    poly64::<FMA, 12>(
+    // cos x = Q(x²) on [0, π/2]: Q of degree 8, a least-squares (near-minimax) fit in
+    // 50-digit arithmetic on Chebyshev nodes of x² (error 3.9e-18).
+    poly64::<FMA, 9>(
         x * x,
         [
-            1.0,
-            -0.5,
-            1.0 / 24.0,
-            -1.0 / 720.0,
-            1.0 / 40_320.0,
-            -1.0 / 3_628_800.0,
-            1.0 / 479_001_600.0,
-            -1.0 / 87_178_291_200.0,
-            1.0 / 20_922_789_888_000.0,
-            -1.0 / 6_402_373_705_728_000.0,
-            1.0 / 2_432_902_008_176_640_000.0,
-            -1.0 / 1_124_000_727_777_607_680_000.0,
+            0.999_999_999_999_999_996_083_45,
+            -0.499_999_999_999_999_742_756_44,
+            0.041_666_666_666_663_885_153_797,
+            -0.001_388_888_888_877_308_111_011_6,
+            0.000_024_801_587_277_429_442_760_931,
+            -2.755_731_639_228_085_162_422_6e-7,
+            2.087_656_190_004_231_657_539_6e-9,
+            -1.146_290_340_077_085_223_928_6e-11,
+            4.608_992_189_914_223_379_054_7e-14,
         ],
     )
 }
@@ -155,9 +158,18 @@ pub(crate) fn exp32<const FMA: bool>(x: f32) -> f32 {
     let shifted = madd32::<FMA>(x, LOG2E, MAGIC);
     let k = shifted - MAGIC;
     let r = madd32::<FMA>(-k, LN2_LO, madd32::<FMA>(-k, LN2_HI, x));
-    let p = poly32::<FMA, 9>(
+    // e^r, |r| ≤ 0.3466: degree 6, least-squares (near-minimax) in 50 digits (error 1.9e-9).
+    let p = poly32::<FMA, 7>(
         r,
-        [1.0, 1.0, 0.5, 1.0 / 6.0, 1.0 / 24.0, 1.0 / 120.0, 1.0 / 720.0, 1.0 / 5_040.0, 1.0 / 40_320.0],
+        [
+            1.000_000_000_592_020_5,
+            1.000_000_036_125_898_8,
+            0.499_999_914_930_367_65,
+            0.166_664_208_321_192_37,
+            0.041_668_358_033_027_227,
+            0.008_374_771_520_111_705,
+            0.001_382_942_059_568_502_6,
+        ],
     );
     let k_bits = shifted.to_bits().wrapping_sub(MAGIC.to_bits());
     p * f32::from_bits(k_bits.wrapping_add(127) << 23)
@@ -177,7 +189,9 @@ pub(crate) fn ln32<const FMA: bool>(x: f32) -> f32 {
     let e = e_biased - 127.0 + if big { 1.0 } else { 0.0 };
     let s = (m - 1.0) / (m + 1.0);
     let s2 = s * s;
-    let p = poly32::<FMA, 5>(s2, [1.0 / 3.0, 1.0 / 5.0, 1.0 / 7.0, 1.0 / 9.0, 1.0 / 11.0]);
+    // As ln64, P of degree 2 (error 8.3e-10).
+    let p =
+        poly32::<FMA, 3>(s2, [0.333_333_892_149_098_3, 0.199_886_731_692_001_7, 0.149_380_474_509_854_47]);
     let ln_m = madd32::<FMA>(2.0 * s * s2, p, 2.0 * s);
     madd32::<FMA>(e, LN2_HI, madd32::<FMA>(e, LN2_LO, ln_m))
 }
@@ -185,17 +199,16 @@ pub(crate) fn ln32<const FMA: bool>(x: f32) -> f32 {
 /// cos x (f32, x in [0, π/2]).
 #[inline(always)]
 pub(crate) fn cos32<const FMA: bool>(x: f32) -> f32 {
-    poly32::<FMA, 8>(
+    // As cos64, Q of degree 5 (error 2.2e-10).
+    poly32::<FMA, 6>(
         x * x,
         [
-            1.0,
-            -0.5,
-            1.0 / 24.0,
-            -1.0 / 720.0,
-            1.0 / 40_320.0,
-            -1.0 / 3_628_800.0,
-            1.0 / 479_001_600.0,
-            -1.0 / 87_178_291_200.0,
+            0.999_999_999_779_904_1,
+            -0.499_999_993_569_564_64,
+            0.041_666_636_208_930_149,
+            -0.001_388_836_084_255_496_1,
+            0.000_024_760_135_517_200_617,
+            -2.605_107_635_334_788_1e-7,
         ],
     )
 }
@@ -265,6 +278,7 @@ mod tests {
             let y = 0.9 + 0.2 * i as f64 / 100_000.0;
             worst[1] = worst[1].max((y.fast_ln() - y.ln()).abs());
         }
+        eprintln!("ZZ64 {worst:?}");
         assert!(worst[0] < 4e-16, "exp {}", worst[0]);
         assert!(worst[1] < 4e-16, "ln {}", worst[1]);
         assert!(worst[2] < 4e-16, "cos {}", worst[2]);
@@ -284,6 +298,7 @@ mod tests {
             let c = std::f32::consts::FRAC_PI_2 * i as f32 / 100_000.0;
             worst[2] = worst[2].max((c.fast_cos() as f64 - (c as f64).cos()).abs());
         }
+        eprintln!("ZZ32 {worst:?}");
         assert!(worst[0] < 3e-7, "exp {}", worst[0]);
         assert!(worst[1] < 2e-7, "ln {}", worst[1]);
         assert!(worst[2] < 2e-7, "cos {}", worst[2]);
