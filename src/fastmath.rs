@@ -278,7 +278,6 @@ mod tests {
             let y = 0.9 + 0.2 * i as f64 / 100_000.0;
             worst[1] = worst[1].max((y.fast_ln() - y.ln()).abs());
         }
-        eprintln!("ZZ64 {worst:?}");
         assert!(worst[0] < 4e-16, "exp {}", worst[0]);
         assert!(worst[1] < 4e-16, "ln {}", worst[1]);
         assert!(worst[2] < 4e-16, "cos {}", worst[2]);
@@ -298,7 +297,6 @@ mod tests {
             let c = std::f32::consts::FRAC_PI_2 * i as f32 / 100_000.0;
             worst[2] = worst[2].max((c.fast_cos() as f64 - (c as f64).cos()).abs());
         }
-        eprintln!("ZZ32 {worst:?}");
         assert!(worst[0] < 3e-7, "exp {}", worst[0]);
         assert!(worst[1] < 2e-7, "ln {}", worst[1]);
         assert!(worst[2] < 2e-7, "cos {}", worst[2]);
