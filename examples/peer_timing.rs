@@ -1,10 +1,13 @@
 //! Times the crate on the work `benches/peers/run.py` gives numpy, MuJoCo and
-//! OpenSim: the thesis's one-element force (Eq. 3-1, 3-4 to 3-8) over 1 M states.
+//! OpenSim: the thesis's one-element force (Eq. 3-1, 3-4 to 3-8) over 1 M states,
+//! and MuJoCo's muscle (gain · act + bias, `musculotendon::mujoco`) on the same
+//! states, the work the script times in C against libmujoco.
 //! Prints `name ns_per_sample` lines for the script to read.
 //!
 //! Run with `cargo run --release --example peer_timing`.
 
 use musculotendon::batch::OneElementBatch;
+use musculotendon::mujoco::MujocoMuscle;
 use musculotendon::muscle::{MuscleParameters, OneElementMuscle, OneElementState};
 use std::time::Instant;
 
@@ -36,6 +39,7 @@ fn main() -> musculotendon::Result<()> {
     };
     let t_batch = best_of(&mut || muscle.force_batch_into(&batch, &mut out).unwrap_or(()));
     let mut checksum = out.iter().sum::<f64>();
+    println!("sum_thesis {checksum:.17e}");
     let t_scalar = best_of(&mut || {
         for i in 0..n {
             out[i] = muscle
@@ -49,6 +53,17 @@ fn main() -> musculotendon::Result<()> {
         }
     });
     checksum += out.iter().sum::<f64>();
+    // MuJoCo's default muscle on a transmission spanning (0.6–1.5) l0, as in benches/peers/c_peers.c.
+    let mj = MujocoMuscle::new(MujocoMuscle::<f64>::DEFAULT_PRM, [0.6 * l0, 1.5 * l0], 1.0)?;
+    let t_mujoco = best_of(&mut || {
+        for (o, ((&l, &v), &a)) in out.iter_mut().zip(length.iter().zip(&velocity).zip(&activation)) {
+            *o = mj.actuator_force(l, v, a);
+        }
+        std::hint::black_box(&out);
+    });
+    println!("sum_mujoco {:.17e}", out.iter().sum::<f64>());
+    checksum += out.iter().sum::<f64>();
+    println!("musculotendon_mujoco {:.3}", t_mujoco / n as f64 * 1e9);
     println!("musculotendon_batch {:.3}", t_batch / n as f64 * 1e9);
     println!("musculotendon_scalar {:.3}", t_scalar / n as f64 * 1e9);
     println!("checksum {checksum:.6}");

@@ -1,12 +1,16 @@
 #!/usr/bin/env python3
-"""Times the thesis's one-element muscle force per sample in numpy, MuJoCo and
-OpenSim (from Python) and in musculotendon, in one run, and writes
+"""Times the thesis's one-element muscle force per sample in numpy, C (glibc),
+MuJoCo and OpenSim (from Python) and in musculotendon, and MuJoCo's own muscle
+in MuJoCo (called from C) and in musculotendon, in one run, and writes
 docs/performance.md.
 
 Usage (from the repository root):  python3 benches/peers/run.py
 
 It creates its own virtual environment in benches/peers/.venv and installs
 numpy, mujoco and opensim==4.6 from PyPI there; nothing is installed globally.
+The C peers (benches/peers/c_peers.c) are built with the system's `cc` against
+the headers and libmujoco of the mujoco wheel; without a C compiler their rows
+are left out.
 """
 import datetime
 import os
@@ -82,8 +86,31 @@ print(json.dumps(res))
 '''
 
 
+def c_peers(python):
+    """Builds and runs c_peers.c at -O3 and -O3 -ffast-math; {} without a C compiler."""
+    import shutil
+    import tempfile
+    cc = shutil.which("cc") or shutil.which("gcc")
+    if cc is None:
+        return {}
+    mj = subprocess.check_output([python, "-c", "import mujoco, os; print(os.path.dirname(mujoco.__file__))"],
+                                 text=True).strip()
+    lib = [os.path.join(mj, f) for f in os.listdir(mj) if f.startswith("libmujoco.so")][0]
+    out = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for flags, tag in [(["-O3"], ""), (["-O3", "-ffast-math"], "_fastmath")]:
+            exe = os.path.join(tmp, "c_peers" + tag)
+            subprocess.check_call([cc, *flags, "-o", exe, os.path.join(ROOT, "benches", "peers", "c_peers.c"),
+                                   "-I" + os.path.join(mj, "include"), lib, "-lm", "-Wl,-rpath," + mj])
+            for line in subprocess.check_output([exe], text=True).splitlines():
+                name, value = line.split()
+                out[name + tag] = float(value)
+    return out
+
+
 def main():
     python = ensure_venv()
+    c = c_peers(python)
     peers = eval(subprocess.check_output([python, "-c", MEASURE], text=True).strip().splitlines()[-1].replace("null", "None"))
     versions = peers.pop("_versions")
     out = subprocess.check_output(
@@ -94,10 +121,23 @@ def main():
         parts = line.split()
         if len(parts) == 2 and parts[0].startswith("musculotendon"):
             ours[parts[0]] = float(parts[1])
+        if len(parts) == 2 and parts[0].startswith("sum_"):
+            ours[parts[0]] = float(parts[1])
     reference = ours["musculotendon_batch"]
     rows = [("musculotendon batch kernel (`force_batch_into`, f64)", ours["musculotendon_batch"]),
             ("musculotendon scalar API (`force`, per state, validated)", ours["musculotendon_scalar"])]
+    if c:
+        # Same work: the C results must sum to ours.
+        for key in ("sum_thesis", "sum_mujoco"):
+            assert abs(c[key] - ours[key]) <= 1e-9 * abs(ours[key]), (key, c[key], ours[key])
+        rows += [("C, glibc pow/exp/cos, -O3 (thesis equations, scalar)", c["thesis_c"]),
+                 ("C, glibc, -O3 -ffast-math", c["thesis_c_fastmath"])]
     rows += list(peers.items())
+    mujoco_rows = [("musculotendon `mujoco::MujocoMuscle` (`actuator_force`, scalar)", ours["musculotendon_mujoco"])]
+    if c:
+        mujoco_rows.append(("MuJoCo mju_muscleGain · act + mju_muscleBias, called from C (-O3)", c["mujoco_c"]))
+    mujoco_rows.append(("MuJoCo mju_muscleGain + mju_muscleBias (from Python)",
+                        peers["MuJoCo mju_muscleGain + mju_muscleBias (from Python)"]))
     cpu = platform.processor() or platform.machine()
     try:
         with open("/proc/cpuinfo") as f:
@@ -120,15 +160,30 @@ def main():
         "",
         "## The thesis's one-element force (Eq. 3-1, 3-4 to 3-8), time per sample",
         "",
-        "numpy and musculotendon evaluate the thesis's curves over 1 M states; MuJoCo's and",
-        "OpenSim's own (cheaper or similar) muscle curves are called per sample from Python",
-        "over 20 000 states, as a user of those libraries' Python bindings would.",
+        "numpy, C and musculotendon evaluate the thesis's curves over 1 M states (the C",
+        "results sum to musculotendon's to 1e-9); MuJoCo's and OpenSim's own (cheaper or",
+        "similar) muscle curves are called per sample from Python over 20 000 states, as a",
+        "user of those libraries' Python bindings would.",
         "",
         "| implementation | ns per sample | ratio to the musculotendon batch kernel |",
         "|---|---:|---:|",
     ]
     for name, ns in rows:
         lines.append(f"| {name} | {ns:.1f} | {ns / reference:.1f} |")
+    lines += [
+        "",
+        "## MuJoCo's muscle (gain · act + bias, default `prm`), the same work, time per sample",
+        "",
+        "The same 1 M states through MuJoCo's piecewise-quadratic curves: MuJoCo's own",
+        "functions called from C against the wheel's libmujoco, and the crate's",
+        "`MujocoMuscle`, which reproduces them bit for bit (`docs/validation.md`; here the",
+        "two result series sum to the same value to 1e-9).",
+        "",
+        "| implementation | ns per sample | ratio to musculotendon |",
+        "|---|---:|---:|",
+    ]
+    for name, ns in mujoco_rows:
+        lines.append(f"| {name} | {ns:.1f} | {ns / mujoco_rows[0][1]:.1f} |")
     lines += open(os.path.join(ROOT, "benches", "peers", "limits.md")).read().splitlines()
     with open(os.path.join(ROOT, "docs", "performance.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
