@@ -107,21 +107,35 @@ macro_rules! batch_impl {
                 excitation: &[$t],
                 out: &mut [$t],
             ) {
-                // Per block: a vectorised pass computes each step's decay d = exp(−k Δt) and
-                // offset c = a∞ (1 − d); the recurrence a ← a d + c is then one multiply-add.
-                let mut decay = [0.0 as $t; BLOCK];
-                let mut offset = [0.0 as $t; BLOCK];
-                let mut a = initial;
-                for (o, e) in out.chunks_mut(BLOCK).zip(excitation.chunks(BLOCK)) {
-                    for ((d, c), &e) in decay.iter_mut().zip(offset.iter_mut()).zip(e) {
+                // Each step's decay d = exp(−k Δt) and offset c = a∞ (1 − d) are computed
+                // GROUP samples at a time (vectorised); the recurrence a ← a d + c is one
+                // multiply-add per step but a serial chain. Software-pipelined: the chain
+                // of one group runs while the next group's decays are computed, so the
+                // out-of-order core overlaps the chain's latency with that work.
+                const GROUP: usize = 8;
+                let step = |e: &[$t], d: &mut [$t; GROUP], c: &mut [$t; GROUP]| {
+                    for ((d, c), &e) in d.iter_mut().zip(c.iter_mut()).zip(e) {
                         let rate = beta + (1.0 - beta) * e;
                         *d = $exp::<FMA>(-rate * inv_tau * dt);
                         *c = e / rate * (1.0 - *d);
                     }
-                    for ((o, &d), &c) in o.iter_mut().zip(decay.iter()).zip(offset.iter()) {
+                };
+                let mut a = initial;
+                let mut groups = out.chunks_mut(GROUP).zip(excitation.chunks(GROUP)).peekable();
+                let (mut d, mut c) = ([0.0 as $t; GROUP], [0.0 as $t; GROUP]);
+                if let Some((_, e)) = groups.peek() {
+                    step(e, &mut d, &mut c);
+                }
+                while let Some((o, _)) = groups.next() {
+                    let (mut d_next, mut c_next) = ([0.0 as $t; GROUP], [0.0 as $t; GROUP]);
+                    if let Some((_, e)) = groups.peek() {
+                        step(e, &mut d_next, &mut c_next);
+                    }
+                    for ((o, &d), &c) in o.iter_mut().zip(d.iter()).zip(c.iter()) {
                         *o = a;
                         a = if FMA { a.mul_add(d, c) } else { a * d + c };
                     }
+                    (d, c) = (d_next, c_next);
                 }
             }
 
