@@ -17,6 +17,16 @@ use num_traits::Float;
 pub trait ForceLength<T: Float> {
     /// Normalised force at `normalized_length` = l_f / l_0.
     fn force(&self, normalized_length: T) -> T;
+
+    /// The curve's third-order Taylor expansion about `normalized_length`, for
+    /// many evaluations very close to it (a geometry solver's later evaluations
+    /// within one sample), or `None` (the default) where the curve offers none.
+    /// Evaluating the expansion must agree with [`force`](Self::force) to
+    /// rounding wherever [`LocalExpansion::value_at`] accepts the point.
+    fn local_expansion(&self, normalized_length: T) -> Option<LocalExpansion<T>> {
+        let _ = normalized_length;
+        None
+    }
 }
 
 impl<T: Float, F: ForceLength<T> + ?Sized> ForceLength<T> for &F {
@@ -24,12 +34,80 @@ impl<T: Float, F: ForceLength<T> + ?Sized> ForceLength<T> for &F {
     fn force(&self, normalized_length: T) -> T {
         (**self).force(normalized_length)
     }
+    #[inline]
+    fn local_expansion(&self, normalized_length: T) -> Option<LocalExpansion<T>> {
+        (**self).local_expansion(normalized_length)
+    }
 }
 
 impl<T: Float, F: ForceLength<T> + ?Sized> ForceLength<T> for Box<F> {
     #[inline]
     fn force(&self, normalized_length: T) -> T {
         (**self).force(normalized_length)
+    }
+    #[inline]
+    fn local_expansion(&self, normalized_length: T) -> Option<LocalExpansion<T>> {
+        (**self).local_expansion(normalized_length)
+    }
+}
+
+/// A curve's value and first three derivatives at a point (its third-order
+/// Taylor expansion), with the radius within which the curve is smooth enough
+/// for it: evaluations close to the centre then cost a few multiply-adds
+/// instead of the curve's transcendentals.
+///
+/// [`value_at`](Self::value_at) accepts a point only inside the radius and
+/// where the cubic term is below 1/16 of the float's epsilon relative to the
+/// value, so that the neglected higher terms (each smaller by about the ratio of
+/// the distance to the radius, at most 2⁻¹² for the crate's curves) are far
+/// below rounding; elsewhere it returns `None` and the caller evaluates the
+/// curve itself.
+///
+/// # Example
+/// ```
+/// use musculotendon::force_length::{ForceLength, OttenForceLength};
+/// let fl = OttenForceLength::<f64>::thesis();
+/// let e = fl.local_expansion(0.9).unwrap();
+/// let near = e.value_at(0.9 + 1e-7).unwrap();
+/// assert!((near - fl.force(0.9 + 1e-7)).abs() < 1e-16);
+/// assert!(e.value_at(0.95).is_none()); // too far for the cubic to be negligible
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LocalExpansion<T> {
+    centre: T,
+    value: T,
+    derivatives: [T; 3],
+    radius: T,
+}
+
+impl<T: Float> LocalExpansion<T> {
+    /// The expansion of a curve with `value` and first three `derivatives` at
+    /// `centre`, usable within `radius` of it.
+    pub fn new(centre: T, value: T, derivatives: [T; 3], radius: T) -> Self {
+        Self { centre, value, derivatives, radius }
+    }
+
+    /// The centre of the expansion.
+    pub fn centre(&self) -> T {
+        self.centre
+    }
+
+    /// The curve's value at the centre.
+    pub fn value(&self) -> T {
+        self.value
+    }
+
+    /// The curve at `x` from the expansion, or `None` where `x` is outside the
+    /// radius or the cubic term is not negligible (see the type's doc).
+    #[inline]
+    pub fn value_at(&self, x: T) -> Option<T> {
+        let d = x - self.centre;
+        let [d1, d2, d3] = self.derivatives;
+        let cubic = d3 * d * d * d / lit(6.0);
+        // Written so that NaN anywhere fails the tests.
+        let near = d.abs() <= self.radius;
+        let negligible = cubic.abs() <= T::epsilon() * lit(0.0625) * self.value.abs();
+        (near && negligible).then(|| self.value + d * (d1 + d * (d2 * lit(0.5) + d * d3 / lit(6.0))))
     }
 }
 
@@ -103,6 +181,40 @@ impl<T: Float> ForceLength<T> for OttenForceLength<T> {
         // At l̂ = 1 the base is 0, ln 0 = −∞ and exp(−∞) = 0, so F̂_a = exp(0) = 1 exactly.
         let x = (((self.skewness * normalized_length.ln()).exp() - T::one()) * self.inv_width).abs();
         (-(self.roundness * x.ln()).exp()).exp()
+    }
+
+    /// With u = l̂^b, y = |u − 1|/s, z = y^a and F = exp(−z): y′ = ±b u/(s l̂),
+    /// y″ = y′ (b − 1)/l̂, y‴ = y″ (b − 2)/l̂; z′ = a z y′/y,
+    /// z″ = a z [(a − 1)(y′/y)² + y″/y],
+    /// z‴ = a z [(a − 1)(a − 2)(y′/y)³ + 3 (a − 1)(y′/y)(y″/y) + y‴/y];
+    /// F′ = −z′ F, F″ = (z′² − z″) F, F‴ = (−z′³ + 3 z′ z″ − z‴) F. The curve
+    /// is not three times differentiable at l̂ = 1 (for a < 3), so the radius is
+    /// 2⁻¹² of the distance to 1 (and to 0, where ln l̂ is singular); `None` at
+    /// l̂ = 1 and for l̂ ≤ 0.
+    fn local_expansion(&self, normalized_length: T) -> Option<LocalExpansion<T>> {
+        let x = normalized_length;
+        let (a, b) = (self.roundness, self.skewness);
+        let u = (b * x.ln()).exp();
+        let w = u - T::one();
+        if !(x > T::zero() && x.is_finite() && w != T::zero()) {
+            return None;
+        }
+        // The same operations as `force`, so the centre's value is force(l̂) exactly.
+        let y = (w * self.inv_width).abs();
+        let z = (a * y.ln()).exp();
+        let f = (-z).exp();
+        let one = T::one();
+        let y1 = (if w > T::zero() { b } else { -b }) * u * self.inv_width / x;
+        let y2 = y1 * (b - one) / x;
+        let y3 = y2 * (b - lit(2.0)) / x;
+        let (r1, q2, q3) = (y1 / y, y2 / y, y3 / y);
+        let z1 = a * z * r1;
+        let z2 = a * z * ((a - one) * r1 * r1 + q2);
+        let z3 =
+            a * z * ((a - one) * (a - lit(2.0)) * r1 * r1 * r1 + lit::<T>(3.0) * (a - one) * r1 * q2 + q3);
+        let derivatives = [-z1 * f, (z1 * z1 - z2) * f, (lit::<T>(3.0) * z1 * z2 - z1 * z1 * z1 - z3) * f];
+        let radius = (x - one).abs().min(x) * lit(1.0 / 4096.0);
+        Some(LocalExpansion::new(x, f, derivatives, radius))
     }
 }
 

@@ -136,3 +136,69 @@ fn f32_matches_f64_on_the_thesis_curves() {
         assert_relative_eq!(fv32.force(v as f32) as f64, fv64.force(v), epsilon = 2e-6);
     }
 }
+
+/// The Otten curve's local expansion (used by the geometry solvers) against
+/// the curve itself: wherever the expansion accepts a point it agrees to a few
+/// ulps of the curve's own conditioning, its centre value is the curve's
+/// exactly, and it accepts the points a solver step visits (within ~10⁻⁶ of the
+/// centre, away from l̂ = 1).
+macro_rules! expansion_invariants {
+    ($modname:ident, $t:ty, $ulps:expr) => {
+        mod $modname {
+            use super::*;
+            type F = $t;
+
+            proptest! {
+                #[test]
+                fn otten_expansion_agrees_with_the_curve(
+                    x0 in 0.3f64..2.0, offset in -1.0f64..1.0, scale in -12.0f64..-2.0,
+                    b in 0.3f64..1.5, s in 0.15f64..0.6, a in 1.2f64..4.0,
+                ) {
+                    let fl = OttenForceLength::<F>::new(b as F, s as F, a as F).unwrap();
+                    let x0 = x0 as F;
+                    prop_assume!(x0 != 1.0);
+                    let e = fl.local_expansion(x0).unwrap();
+                    prop_assert_eq!(e.value(), fl.force(x0));
+                    let x = x0 * (1.0 + (offset * 10f64.powf(scale)) as F);
+                    if let Some(v) = e.value_at(x) {
+                        // The curve's own conditioning bounds how closely two evaluations
+                        // can agree: with u = x^b, y = |u − 1|/s, z = y^a, F = exp(−z), a
+                        // rounding of u is amplified by a·u/|u − 1| into z and by z into F.
+                        let exact = fl.force(x);
+                        let (xf, af, bf, sf) = (x as f64, a, b, s);
+                        let u = xf.powf(bf);
+                        let y = (u - 1.0).abs() / sf;
+                        let z = y.powf(af);
+                        let conditioning = 1.0
+                            + z * (af * u / (u - 1.0).abs() * (1.0 + (bf * xf.ln()).abs()) + 1.0 + (af * y.ln()).abs());
+                        let conditioning = conditioning as F;
+                        prop_assert!(
+                            (v - exact).abs() <= $ulps * F::EPSILON * conditioning * exact.abs().max(F::MIN_POSITIVE),
+                            "{} vs {} at {} (centre {})", v, exact, x, x0
+                        );
+                    }
+                }
+            }
+
+            #[test]
+            fn otten_expansion_accepts_a_solver_step_and_rejects_the_kink() {
+                let fl = OttenForceLength::<F>::thesis();
+                for x0 in [0.6 as F, 0.85, 0.97, 1.05, 1.3] {
+                    let e = fl.local_expansion(x0).unwrap();
+                    let near = x0 * (1.0 + 2e-7 as F);
+                    if F::EPSILON < 1e-10 {
+                        assert!(e.value_at(near).is_some(), "{x0}");
+                    }
+                    // Never across l̂ = 1, where the curve is not three times differentiable.
+                    assert!(e.value_at(1.0).is_none());
+                }
+                assert!(fl.local_expansion(1.0).is_none());
+                assert!(fl.local_expansion(0.0).is_none());
+                assert!(fl.local_expansion(F::NAN).is_none());
+            }
+        }
+    };
+}
+
+expansion_invariants!(expansion_f64, f64, 4.0);
+expansion_invariants!(expansion_f32, f32, 4.0);

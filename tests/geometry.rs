@@ -222,6 +222,44 @@ fn one_d_needs_no_refinement() {
     assert!(refinement_change(&ConstantThickness, 180) < 1e-12);
 }
 
+/// Otten's curve without its local expansion: the trial runner then evaluates
+/// the curve itself at every solver evaluation.
+struct PlainOtten(musculotendon::force_length::OttenForceLength<f64>);
+
+impl ForceLength<f64> for PlainOtten {
+    fn force(&self, normalized_length: f64) -> f64 {
+        self.0.force(normalized_length)
+    }
+}
+
+#[test]
+fn the_active_curve_expansion_changes_nothing_but_rounding() {
+    // The runner evaluates the active curve from its local expansion within a
+    // step; a muscle whose curve has none gets the direct evaluation throughout.
+    let c = cycle(360, 0.015, 0.45);
+    let plain = OneElementMuscle::new(
+        MuscleParameters::new(1000.0, L0).unwrap(),
+        PlainOtten(OttenForceLength::thesis()),
+        QuadraticPassiveForceLength::thesis(),
+        HillForceVelocity::one_element(),
+    );
+    for (compliance, n) in [(0.05, 0.5), (0.15, -0.2), (0.0, 0.9)] {
+        let g = ConstantVolume::new(compliance, n).unwrap();
+        let fast = run(&g, &c);
+        let reference = solve_trial(&g, &plain, &trial(&c), &SolverSettings::default()).unwrap();
+        for k in 0..fast.len() {
+            assert_relative_eq!(fast.fascicle_length[k], reference.fascicle_length[k], max_relative = 1e-13);
+            assert_relative_eq!(fast.pennation[k], reference.pennation[k], max_relative = 1e-12);
+            assert_relative_eq!(
+                fast.normalized_fascicle_force[k],
+                reference.normalized_fascicle_force[k],
+                max_relative = 1e-11,
+                epsilon = 1e-14
+            );
+        }
+    }
+}
+
 #[test]
 fn f32_tracks_f64() {
     let c = cycle(360, 0.015, 0.45);

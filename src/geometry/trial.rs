@@ -228,8 +228,25 @@ where
             (l_prev + last_change + curvature, (curvature.abs() * lit(0.5)).max(floor))
         };
         let activation = trial.activation[k];
-        let force =
-            |l: T| muscle.normalized_fascicle_force(l * inv_l0, (l - l_prev) * inv_dt * inv_l0, activation);
+        // The solver evaluates the force at a few lengths within ~10⁻⁷ of each
+        // other: the active curve is expanded about the first (where it offers an
+        // expansion) and evaluated from it where that agrees to rounding.
+        let expansion = core::cell::Cell::new(None);
+        let force = |l: T| {
+            let (l_hat, v_hat) = (l * inv_l0, (l - l_prev) * inv_dt * inv_l0);
+            let active = match expansion.get() {
+                None => {
+                    let e = muscle.active_expansion(l_hat);
+                    expansion.set(Some(e));
+                    e.map(|e| e.value())
+                }
+                Some(e) => e.and_then(|e| e.value_at(l_hat)),
+            };
+            match active {
+                Some(fa) => muscle.normalized_fascicle_force_with_active(fa, l_hat, v_hat, activation),
+                None => muscle.normalized_fascicle_force(l_hat, v_hat, activation),
+            }
+        };
         let step = geometry.solve(&StepProblem {
             sample: k,
             initial: &initial,
@@ -244,10 +261,11 @@ where
         out.pennation[k] = step.pennation;
         out.iterations[k] = step.iterations;
         out.residual[k] = step.residual;
-        out.normalized_fascicle_force[k] = step
-            .normalized_fascicle_force
-            .filter(|f| f.is_finite())
-            .unwrap_or_else(|| force(step.fascicle_length));
+        out.normalized_fascicle_force[k] =
+            step.normalized_fascicle_force.filter(|f| f.is_finite()).unwrap_or_else(|| {
+                let l = step.fascicle_length;
+                muscle.normalized_fascicle_force(l * inv_l0, (l - l_prev) * inv_dt * inv_l0, activation)
+            });
         change_before = last_change;
         last_change = step.fascicle_length - l_prev;
         previous = k;

@@ -24,7 +24,7 @@ pub use two_element::{
 };
 
 use crate::error::Result;
-use crate::force_length::{OttenForceLength, QuadraticPassiveForceLength};
+use crate::force_length::{LocalExpansion, OttenForceLength, QuadraticPassiveForceLength};
 use crate::force_velocity::HillForceVelocity;
 use crate::num::half_pi;
 use crate::series::{
@@ -42,6 +42,29 @@ pub trait FascicleForce<T: Float> {
     /// Normalised fascicle force F̂_f = â F̂_a(l̂) F̂_a(v̂) + F̂_p(l̂) (Eq. 4-5) at
     /// normalised length l̂ = l_f/l_0, normalised velocity v̂ = v_f/l_0 and activation â.
     fn normalized_fascicle_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T;
+
+    /// The active force-length curve's local expansion at l̂
+    /// ([`ForceLength::local_expansion`](crate::ForceLength::local_expansion)),
+    /// which lets a solver evaluating the force many times near one length skip
+    /// the curve's transcendentals; `None` (the default) where there is none.
+    fn active_expansion(&self, normalized_length: T) -> Option<LocalExpansion<T>> {
+        let _ = normalized_length;
+        None
+    }
+
+    /// F̂_f as [`normalized_fascicle_force`](Self::normalized_fascicle_force)
+    /// with F̂_a(l̂) given (from [`active_expansion`](Self::active_expansion)).
+    /// The default ignores it and evaluates the model.
+    fn normalized_fascicle_force_with_active(
+        &self,
+        active_force_length: T,
+        normalized_length: T,
+        normalized_velocity: T,
+        activation: T,
+    ) -> T {
+        let _ = active_force_length;
+        self.normalized_fascicle_force(normalized_length, normalized_velocity, activation)
+    }
 }
 
 impl<T: Float, M: FascicleForce<T> + ?Sized> FascicleForce<T> for &M {
@@ -53,6 +76,25 @@ impl<T: Float, M: FascicleForce<T> + ?Sized> FascicleForce<T> for &M {
     fn normalized_fascicle_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T {
         (**self).normalized_fascicle_force(normalized_length, normalized_velocity, activation)
     }
+    #[inline]
+    fn active_expansion(&self, normalized_length: T) -> Option<LocalExpansion<T>> {
+        (**self).active_expansion(normalized_length)
+    }
+    #[inline]
+    fn normalized_fascicle_force_with_active(
+        &self,
+        active_force_length: T,
+        normalized_length: T,
+        normalized_velocity: T,
+        activation: T,
+    ) -> T {
+        (**self).normalized_fascicle_force_with_active(
+            active_force_length,
+            normalized_length,
+            normalized_velocity,
+            activation,
+        )
+    }
 }
 
 impl<T: Float, M: FascicleForce<T> + ?Sized> FascicleForce<T> for Box<M> {
@@ -63,6 +105,25 @@ impl<T: Float, M: FascicleForce<T> + ?Sized> FascicleForce<T> for Box<M> {
     #[inline]
     fn normalized_fascicle_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T {
         (**self).normalized_fascicle_force(normalized_length, normalized_velocity, activation)
+    }
+    #[inline]
+    fn active_expansion(&self, normalized_length: T) -> Option<LocalExpansion<T>> {
+        (**self).active_expansion(normalized_length)
+    }
+    #[inline]
+    fn normalized_fascicle_force_with_active(
+        &self,
+        active_force_length: T,
+        normalized_length: T,
+        normalized_velocity: T,
+        activation: T,
+    ) -> T {
+        (**self).normalized_fascicle_force_with_active(
+            active_force_length,
+            normalized_length,
+            normalized_velocity,
+            activation,
+        )
     }
 }
 

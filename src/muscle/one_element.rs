@@ -113,6 +113,23 @@ where
     fn normalized_fascicle_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T {
         OneElementMuscle::normalized_fascicle_force(self, normalized_length, normalized_velocity, activation)
     }
+
+    #[inline]
+    fn active_expansion(&self, normalized_length: T) -> Option<crate::force_length::LocalExpansion<T>> {
+        self.active_force_length.local_expansion(normalized_length)
+    }
+
+    #[inline]
+    fn normalized_fascicle_force_with_active(
+        &self,
+        active_force_length: T,
+        normalized_length: T,
+        normalized_velocity: T,
+        activation: T,
+    ) -> T {
+        activation * active_force_length * self.force_velocity.force(normalized_velocity)
+            + self.passive_force_length.force(normalized_length)
+    }
 }
 
 impl<T, FL, FP, FV> OneElementMuscle<T, FL, FP, FV>
