@@ -1,6 +1,7 @@
 //! The Figure 4-9 sweep: the 16 × 13 grid of C_apo × n over synthetic MG trials of 360
-//! samples. The thesis's 90 trials take ten times the 9 measured here. With
-//! `--features rayon` the parallel sweep is measured too.
+//! samples: 9 trials (one subject, the nine conditions of chapter 4), and with
+//! `--features rayon` the parallel sweep of those and of the thesis's 90 trials
+//! (ten subjects of Table 3-1 × nine conditions).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use musculotendon::geometry::{MeasuredTrial, SolverSettings, sweep};
@@ -10,19 +11,26 @@ use musculotendon::synthetic::{LabSettings, SyntheticTrial, generate};
 use musculotendon::thesis::{CHAPTER_4_CONDITIONS, TABLE_3_1};
 use std::hint::black_box;
 
-fn bench(c: &mut Criterion) {
-    let data: Vec<SyntheticTrial> = CHAPTER_4_CONDITIONS
+/// The synthetic MG trials of the first `subjects` subjects of Table 3-1, nine conditions each.
+fn trials_of(subjects: usize) -> Vec<SyntheticTrial> {
+    TABLE_3_1[..subjects]
         .iter()
-        .map(|cond| {
-            generate(
-                &TABLE_3_1[0],
-                musculotendon::synthetic::Muscle::MedialGastrocnemius,
-                cond,
-                &LabSettings::default(),
-            )
-            .unwrap()
+        .flat_map(|subject| {
+            CHAPTER_4_CONDITIONS.iter().map(move |cond| {
+                generate(
+                    subject,
+                    musculotendon::synthetic::Muscle::MedialGastrocnemius,
+                    cond,
+                    &LabSettings::default(),
+                )
+                .unwrap()
+            })
         })
-        .collect();
+        .collect()
+}
+
+fn bench(c: &mut Criterion) {
+    let data = trials_of(1);
     let muscles: Vec<ThesisOneElementMuscle<f64>> =
         data.iter().map(|t| OneElementMuscle::thesis(t.parameters)).collect();
     let trials: Vec<MeasuredTrial<'_, f64, ThesisOneElementMuscle<f64>>> = data
@@ -55,5 +63,41 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench);
+/// The thesis's 90 trials on the parallel path (the target: ≤ 2 s on 2 threads).
+#[cfg(feature = "rayon")]
+fn bench_90(c: &mut Criterion) {
+    let data = trials_of(10);
+    let muscles: Vec<ThesisOneElementMuscle<f64>> =
+        data.iter().map(|t| OneElementMuscle::thesis(t.parameters)).collect();
+    let trials: Vec<MeasuredTrial<'_, f64, ThesisOneElementMuscle<f64>>> = data
+        .iter()
+        .zip(&muscles)
+        .map(|(t, m)| MeasuredTrial {
+            muscle: m,
+            trial: t.geometry_trial(),
+            fascicle_length: &t.measured_fascicle_length,
+            pennation: &t.measured_pennation,
+        })
+        .collect();
+    assert_eq!(trials.len(), 90);
+    let compliances: Vec<f64> = (0..16).map(|i| 0.01 * i as f64).collect();
+    let shapes: Vec<f64> = (0..13).map(|i| (i as f64 - 2.0) / 10.0).collect();
+    let settings = SolverSettings::default();
+    let mut group = c.benchmark_group("sweep_16x13_90_trials");
+    group.sample_size(10);
+    group.bench_function("parallel", |b| {
+        b.iter(|| {
+            black_box(
+                musculotendon::geometry::sweep_parallel(&compliances, &shapes, black_box(&trials), &settings)
+                    .unwrap(),
+            )
+        })
+    });
+    group.finish();
+}
+
+#[cfg(not(feature = "rayon"))]
+fn bench_90(_: &mut Criterion) {}
+
+criterion_group!(benches, bench, bench_90);
 criterion_main!(benches);
