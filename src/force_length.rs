@@ -204,10 +204,11 @@ impl<T: Float> ForceLength<T> for OttenForceLength<T> {
         let z = (a * y.ln()).exp();
         let f = (-z).exp();
         let one = T::one();
-        let y1 = (if w > T::zero() { b } else { -b }) * u * self.inv_width / x;
-        let y2 = y1 * (b - one) / x;
-        let y3 = y2 * (b - lit(2.0)) / x;
-        let (r1, q2, q3) = (y1 / y, y2 / y, y3 / y);
+        let (inv_x, inv_y) = (one / x, one / y);
+        let y1 = (if w > T::zero() { b } else { -b }) * u * self.inv_width * inv_x;
+        let y2 = y1 * (b - one) * inv_x;
+        let y3 = y2 * (b - lit(2.0)) * inv_x;
+        let (r1, q2, q3) = (y1 * inv_y, y2 * inv_y, y3 * inv_y);
         let z1 = a * z * r1;
         let z2 = a * z * ((a - one) * r1 * r1 + q2);
         let z3 =

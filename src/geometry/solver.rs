@@ -113,6 +113,11 @@ struct Residual<'a, T> {
     sin_initial: T,
     compliance: T,
     exponent: T,
+    /// The binomial coefficients of (1 + t)^(1−n) up to t⁴.
+    binomial: [T; 4],
+    /// (l, 1/l, (l/l_f,i)^(1−n)) at the step's first evaluation, the centre of
+    /// the series for the later, nearby ones.
+    anchor: core::cell::Cell<(T, T, T)>,
     force: &'a dyn Fn(T) -> T,
 }
 
@@ -133,19 +138,40 @@ impl<T: Float> Residual<'_, T> {
             return (-self.sin_initial, T::one());
         }
         let sin = (T::one() - cos * cos).sqrt();
-        let ratio = l * self.inv_fascicle_initial;
-        // ratio^(1−n): exact shortcuts for n = 0, 1 and 1/2, else exp((1−n) ln ratio)
-        // (as accurate here as powf, and faster).
-        let stretch = if self.exponent == T::one() {
-            ratio
-        } else if self.exponent == T::zero() {
-            T::one()
-        } else if self.exponent == lit(0.5) {
-            ratio.sqrt()
-        } else {
-            (self.exponent * ratio.ln()).exp()
-        };
+        let stretch = self.stretch(l);
         (stretch * sin * (T::one() + self.compliance * f * cos) - self.sin_initial, cos)
+    }
+}
+
+impl<T: Float> Residual<'_, T> {
+    /// (l/l_f,i)^(1−n): exact shortcuts for n = 0, 1 and 1/2; else, within
+    /// |t| ≤ 2⁻¹² of the step's first evaluation l₀ (t = l/l₀ − 1, where all but
+    /// a bracket search's far probes lie), l₀'s value times the binomial series of
+    /// (1 + t)^(1−n) to t⁴ (remainder below 10⁻¹⁹ for n ∈ [−1, 1]); else
+    /// exp((1−n) ln(l/l_f,i)) (as accurate here as powf, and faster).
+    #[inline]
+    fn stretch(&self, l: T) -> T {
+        let ratio = l * self.inv_fascicle_initial;
+        if self.exponent == T::one() {
+            return ratio;
+        }
+        if self.exponent == T::zero() {
+            return T::one();
+        }
+        if self.exponent == lit(0.5) {
+            return ratio.sqrt();
+        }
+        let (l0, inv_l0, s0) = self.anchor.get();
+        let t = (l - l0) * inv_l0;
+        if t.abs() <= lit(1.0 / 4096.0) {
+            let [c1, c2, c3, c4] = self.binomial;
+            return s0 * (T::one() + t * (c1 + t * (c2 + t * (c3 + t * c4))));
+        }
+        let s = (self.exponent * ratio.ln()).exp();
+        if l0.is_nan() {
+            self.anchor.set((l, T::one() / l, s));
+        }
+        s
     }
 }
 
@@ -180,6 +206,13 @@ pub(super) fn solve_eq_4_12<T: Float>(
         sin_initial: initial.sin_pennation() * initial_stretch,
         compliance,
         exponent: T::one() - shape_factor,
+        binomial: {
+            let g = T::one() - shape_factor;
+            let c2 = g * (g - T::one()) / lit(2.0);
+            let c3 = c2 * (g - lit(2.0)) / lit(3.0);
+            [g, c2, c3, c3 * (g - lit(3.0)) / lit(4.0)]
+        },
+        anchor: core::cell::Cell::new((T::nan(), T::nan(), T::nan())),
         force: problem.fascicle_force,
     };
     let r = |l: T| residual.eval(l).0;
