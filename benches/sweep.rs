@@ -29,22 +29,36 @@ fn trials_of(subjects: usize) -> Vec<SyntheticTrial> {
         .collect()
 }
 
-fn bench(c: &mut Criterion) {
-    let data = trials_of(1);
-    let muscles: Vec<ThesisOneElementMuscle<f64>> =
-        data.iter().map(|t| OneElementMuscle::thesis(t.parameters)).collect();
-    let trials: Vec<MeasuredTrial<'_, f64, ThesisOneElementMuscle<f64>>> = data
-        .iter()
-        .zip(&muscles)
+fn thesis_muscles(data: &[SyntheticTrial]) -> Vec<ThesisOneElementMuscle<f64>> {
+    data.iter().map(|t| OneElementMuscle::thesis(t.parameters)).collect()
+}
+
+/// Each synthetic trial with its muscle and its "measured" fascicle length and pennation.
+fn measured<'a>(
+    data: &'a [SyntheticTrial],
+    muscles: &'a [ThesisOneElementMuscle<f64>],
+) -> Vec<MeasuredTrial<'a, f64, ThesisOneElementMuscle<f64>>> {
+    data.iter()
+        .zip(muscles)
         .map(|(t, m)| MeasuredTrial {
             muscle: m,
             trial: t.geometry_trial(),
             fascicle_length: &t.measured_fascicle_length,
             pennation: &t.measured_pennation,
         })
-        .collect();
-    let compliances: Vec<f64> = (0..16).map(|i| 0.01 * i as f64).collect();
-    let shapes: Vec<f64> = (0..13).map(|i| (i as f64 - 2.0) / 10.0).collect();
+        .collect()
+}
+
+/// Figure 4-9's grid: C_apo = 0 … 0.15 (16 values) × n = −0.2 … 1.0 (13 values).
+fn grid() -> (Vec<f64>, Vec<f64>) {
+    ((0..16).map(|i| 0.01 * i as f64).collect(), (0..13).map(|i| (i as f64 - 2.0) / 10.0).collect())
+}
+
+fn bench(c: &mut Criterion) {
+    let data = trials_of(1);
+    let muscles = thesis_muscles(&data);
+    let trials = measured(&data, &muscles);
+    let (compliances, shapes) = grid();
     let settings = SolverSettings::default();
     let mut group = c.benchmark_group("sweep_16x13_9_trials");
     group.sample_size(10);
@@ -67,21 +81,10 @@ fn bench(c: &mut Criterion) {
 #[cfg(feature = "rayon")]
 fn bench_90(c: &mut Criterion) {
     let data = trials_of(10);
-    let muscles: Vec<ThesisOneElementMuscle<f64>> =
-        data.iter().map(|t| OneElementMuscle::thesis(t.parameters)).collect();
-    let trials: Vec<MeasuredTrial<'_, f64, ThesisOneElementMuscle<f64>>> = data
-        .iter()
-        .zip(&muscles)
-        .map(|(t, m)| MeasuredTrial {
-            muscle: m,
-            trial: t.geometry_trial(),
-            fascicle_length: &t.measured_fascicle_length,
-            pennation: &t.measured_pennation,
-        })
-        .collect();
+    let muscles = thesis_muscles(&data);
+    let trials = measured(&data, &muscles);
     assert_eq!(trials.len(), 90);
-    let compliances: Vec<f64> = (0..16).map(|i| 0.01 * i as f64).collect();
-    let shapes: Vec<f64> = (0..13).map(|i| (i as f64 - 2.0) / 10.0).collect();
+    let (compliances, shapes) = grid();
     let settings = SolverSettings::default();
     let mut group = c.benchmark_group("sweep_16x13_90_trials");
     group.sample_size(10);

@@ -127,8 +127,13 @@ where
         normalized_velocity: T,
         activation: T,
     ) -> T {
-        activation * active_force_length * self.force_velocity.force(normalized_velocity)
-            + self.passive_force_length.force(normalized_length)
+        let (active, passive) = self.normalized_parts_with_active(
+            active_force_length,
+            normalized_length,
+            normalized_velocity,
+            activation,
+        );
+        active + passive
     }
 }
 
@@ -173,9 +178,25 @@ where
     /// Eq. 4-5), split into (active, passive). Unchecked.
     #[inline(always)]
     fn normalized_parts(&self, normalized_length: T, normalized_velocity: T, activation: T) -> (T, T) {
-        let active = activation
-            * self.active_force_length.force(normalized_length)
-            * self.force_velocity.force(normalized_velocity);
+        let active_force_length = self.active_force_length.force(normalized_length);
+        self.normalized_parts_with_active(
+            active_force_length,
+            normalized_length,
+            normalized_velocity,
+            activation,
+        )
+    }
+
+    /// As `normalized_parts`, with F̂_a(l̂) given.
+    #[inline(always)]
+    fn normalized_parts_with_active(
+        &self,
+        active_force_length: T,
+        normalized_length: T,
+        normalized_velocity: T,
+        activation: T,
+    ) -> (T, T) {
+        let active = activation * active_force_length * self.force_velocity.force(normalized_velocity);
         (active, self.passive_force_length.force(normalized_length))
     }
 
