@@ -46,7 +46,7 @@
 
 use crate::activation::ActivationDynamics;
 use crate::error::Result;
-use crate::force_length::ForceLength;
+use crate::force_length::{ForceLength, LocalExpansion};
 use crate::force_velocity::ForceVelocity;
 use crate::num::lit;
 use crate::series::{check_parameter, check_positive_parameter};
@@ -128,6 +128,46 @@ impl<T: Float> ForceLength<T> for DeGrooteActiveForceLength<T> {
             sum = sum + lit::<T>(b1) * (half * (d * d) / (w * w)).exp();
         }
         sum
+    }
+
+    /// Each term b₁ exp(h), h = −g²/2, g = (x − b₂)/(b₃ + b₄ x), has
+    /// g′ = (b₃ + b₂ b₄)/w², g″ = −2 b₄ g′/w, g‴ = 6 b₄² g′/w² (w = b₃ + b₄ x),
+    /// h′ = −g g′, h″ = −(g′² + g g″), h‴ = −(3 g′ g″ + g g‴), and derivatives
+    /// h′ t, (h′² + h″) t, (h′³ + 3 h′ h″ + h‴) t; dx/dl̂ = 1/w_s. The radius is
+    /// 2⁻¹² of the smallest |w| (each term's width, and the distance to its pole),
+    /// in l̂.
+    fn local_expansion(&self, normalized_length: T) -> Option<LocalExpansion<T>> {
+        let value = self.force(normalized_length);
+        let x = (normalized_length - T::one()) / self.width_scale + T::one();
+        if !value.is_finite() || !x.is_finite() {
+            return None;
+        }
+        let (two, three) = (lit::<T>(2.0), lit::<T>(3.0));
+        let mut derivatives = [T::zero(); 3];
+        let mut smallest_width = T::infinity();
+        for [b1, b2, b3, b4] in B {
+            let (b2, b3, b4) = (lit::<T>(b2), lit::<T>(b3), lit::<T>(b4));
+            let w = b3 + b4 * x;
+            if w == T::zero() {
+                return None;
+            }
+            smallest_width = smallest_width.min(w.abs());
+            let inv_w = T::one() / w;
+            let g = (x - b2) * inv_w;
+            let g1 = (b3 + b2 * b4) * inv_w * inv_w;
+            let g2 = -two * b4 * g1 * inv_w;
+            let g3 = lit::<T>(6.0) * b4 * b4 * g1 * inv_w * inv_w;
+            let (h1, h2, h3) = (-g * g1, -(g1 * g1 + g * g2), -(three * g1 * g2 + g * g3));
+            let t = lit::<T>(b1) * (-(g * g) / two).exp();
+            derivatives[0] = derivatives[0] + h1 * t;
+            derivatives[1] = derivatives[1] + (h1 * h1 + h2) * t;
+            derivatives[2] = derivatives[2] + (h1 * h1 * h1 + three * h1 * h2 + h3) * t;
+        }
+        let s = T::one() / self.width_scale;
+        let [d1, d2, d3] = derivatives;
+        let derivatives = [d1 * s, d2 * s * s, d3 * s * s * s];
+        let radius = smallest_width * self.width_scale * lit(1.0 / 4096.0);
+        Some(LocalExpansion::new(normalized_length, value, derivatives, radius))
     }
 }
 

@@ -405,6 +405,24 @@ macro_rules! peer_invariants {
                     prop_assert!((f64::from(fl.force(1.0)) - 1.0).abs() < 10.0 * $tol);
                 }
 
+                // The active curve's local expansion (used by the geometry solvers)
+                // agrees with the curve wherever it accepts a point.
+                #[test]
+                fn de_groote_active_expansion_agrees(x0 in 0.3f64..2.0, t in -1.0f64..1.0, scale in -12.0f64..-2.0, w in 1.0f64..2.5) {
+                    let fl = DeGrooteActiveForceLength::<F>::new(w as F).unwrap();
+                    let e = fl.local_expansion(x0 as F).unwrap();
+                    prop_assert_eq!(e.value(), fl.force(x0 as F));
+                    let x = (x0 * (1.0 + t * 10f64.powf(scale))) as F;
+                    if let Some(v) = e.value_at(x) {
+                        let exact = fl.force(x);
+                        prop_assert!((v - exact).abs() <= 64.0 * F::EPSILON * exact.abs().max(1e-3), "{} vs {} at {}", v, exact, x);
+                    }
+                    // A solver step's spacing is accepted wherever the curve is not tiny.
+                    if F::EPSILON < 1e-10 && fl.force(x0 as F) > 1e-3 {
+                        prop_assert!(e.value_at((x0 * (1.0 + 2e-7)) as F).is_some());
+                    }
+                }
+
                 // The passive and tendon curves increase; the tendon curve is 0 at slack, F_max at e_T.
                 #[test]
                 fn de_groote_passive_and_tendon_increase(x in 0.2f64..2.0, dx in 1e-3f64..0.3, e in 0.02f64..0.2) {
