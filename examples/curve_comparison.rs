@@ -24,7 +24,19 @@ use musculotendon::synthetic::{LabSettings, Muscle, generate};
 use musculotendon::thesis::{CHAPTER_3_CONDITIONS, TABLE_3_1};
 use musculotendon::validation::Comparison;
 
-fn main() -> musculotendon::Result<()> {
+/// One model's force over the cycle and how it compares with the thesis curves' force.
+pub struct Row {
+    /// Which curves.
+    pub name: &'static str,
+    /// Peak force, N, and the crank angle of the peak, degrees.
+    pub peak: (f64, f64),
+    /// r², RMSE and peak difference against the thesis curves' force.
+    pub comparison: Comparison<f64>,
+}
+
+/// The comparison the example prints: the thesis curves' peak (N, degrees), the
+/// fastest fascicle speed (l₀/s), and one row per alternative set of curves.
+pub fn compare() -> musculotendon::Result<((f64, f64), f64, Vec<Row>)> {
     let subject = &TABLE_3_1[0];
     let condition = &CHAPTER_3_CONDITIONS[1];
     let trial = generate(subject, Muscle::MedialGastrocnemius, condition, &LabSettings::default())?;
@@ -40,6 +52,10 @@ fn main() -> musculotendon::Result<()> {
     let predict = |fl: &dyn ForceLength<f64>, fp: &dyn ForceLength<f64>, fv: &dyn ForceVelocity<f64>| {
         OneElementMuscle::new(params, fl, fp, fv).force_series(&inputs)
     };
+    let peak = |f: &[f64]| {
+        let (i, v) = f.iter().enumerate().fold((0, f64::MIN), |m, (i, &v)| if v > m.1 { (i, v) } else { m });
+        (v, trial.crank_angle[i].to_degrees())
+    };
 
     let thesis = predict(
         &OttenForceLength::thesis(),
@@ -50,7 +66,7 @@ fn main() -> musculotendon::Result<()> {
     let de_groote_fp = DeGrootePassiveForceLength::default();
     let mujoco_fl = MujocoForceLength::default();
     let mujoco_fp = MujocoPassiveForceLength::default();
-    let rows: Vec<(&str, Vec<f64>)> = vec![
+    let forces: Vec<(&'static str, Vec<f64>)> = vec![
         (
             "De Groote (OpenSim defaults, v_max = 10)",
             predict(&de_groote_fl, &de_groote_fp, &DeGrooteForceVelocity::default())?,
@@ -59,31 +75,36 @@ fn main() -> musculotendon::Result<()> {
         ("MuJoCo (defaults, v_max = 1.5)", predict(&mujoco_fl, &mujoco_fp, &MujocoForceVelocity::default())?),
         ("MuJoCo, v_max = 7.5", predict(&mujoco_fl, &mujoco_fp, &MujocoForceVelocity::new(7.5, 1.2)?)?),
     ];
-
-    let peak = |f: &[f64]| {
-        let (i, v) = f.iter().enumerate().fold((0, f64::MIN), |m, (i, &v)| if v > m.1 { (i, v) } else { m });
-        (v, trial.crank_angle[i].to_degrees())
-    };
+    let mut rows = Vec::new();
+    for (name, force) in &forces {
+        rows.push(Row { name, peak: peak(force), comparison: Comparison::new(force, &thesis, f_max)? });
+    }
     let speeds = trial.fascicle_length.iter().zip(&trial.fascicle_length[1..]).map(|(a, b)| (b - a).abs());
     let fastest = speeds.fold(0.0, f64::max) / trial.sample_interval / params.normalizing_length();
+    Ok((peak(&thesis), fastest, rows))
+}
+
+#[allow(dead_code)] // a module of tests/cross_validation.rs too, which calls `compare` only
+fn main() -> musculotendon::Result<()> {
+    let ((p, at), fastest, rows) = compare()?;
+    let condition = &CHAPTER_3_CONDITIONS[1];
     println!(
-        "Synthetic MG cycle: subject 1 (F_max = {f_max:.0} N), {} r.p.m. at {} N m, {} samples; \
+        "Synthetic MG cycle: subject 1 (F_max = {:.0} N), {} r.p.m. at {} N m, 360 samples; \
          fastest fascicle speed {fastest:.2} l₀/s.",
-        condition.cadence_rpm,
-        condition.crank_torque,
-        trial.fascicle_length.len()
+        TABLE_3_1[0].mg_max_isometric_force, condition.cadence_rpm, condition.crank_torque
     );
-    let (p, at) = peak(&thesis);
     println!("Thesis curves: peak {p:.1} N at {at:.0}° of the crank cycle.\n");
     println!(
         "{:<42} {:>9} {:>6} {:>8} {:>9} {:>9} {:>7}",
         "curves (vs the thesis's)", "peak (N)", "at (°)", "r²", "RMSE (N)", "RMSE/F_max", "Δpeak"
     );
-    for (name, force) in &rows {
-        let c = Comparison::new(force, &thesis, f_max)?;
-        let (p, at) = peak(force);
+    for row in &rows {
+        let c = &row.comparison;
         println!(
-            "{name:<42} {p:>9.1} {at:>6.0} {:>8.4} {:>9.1} {:>9.1}% {:>6.1}%",
+            "{:<42} {:>9.1} {:>6.0} {:>8.4} {:>9.1} {:>9.1}% {:>6.1}%",
+            row.name,
+            row.peak.0,
+            row.peak.1,
             c.r_squared,
             c.rmse,
             100.0 * c.normalized_rmse,

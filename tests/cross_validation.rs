@@ -7,6 +7,9 @@
 //! that cross zero (a relative error is undefined there). The largest
 //! differences seen are printed with `cargo test -- --nocapture`.
 
+#[path = "../examples/curve_comparison.rs"]
+mod curve_comparison;
+
 use approx::relative_eq;
 use musculotendon::geometry::{
     ConstantThickness, Geometry, InitialState, SolverSettings, StepProblem, constant_thickness_pennation,
@@ -489,4 +492,19 @@ fn peer_constructors_reject_invalid_parameters() {
     assert!(err.to_string().contains("vmax"), "{err}");
     assert!(MujocoMuscle::with_force(-5.0f64, [0.2, 0.26]).is_err());
     assert!(MujocoMuscle::with_force(500.0f64, [0.2, f64::NAN]).is_err());
+}
+
+#[test]
+fn curve_comparison_example_supports_docs_validation_md() {
+    // docs/validation.md quotes these (synthetic cycle, subject 1, 80 r.p.m. at 14 N m).
+    let (_, _, rows) = curve_comparison::compare().unwrap();
+    let r2 = |name: &str| rows.iter().find(|r| r.name.starts_with(name)).unwrap().comparison.r_squared;
+    let rmse =
+        |name: &str| rows.iter().find(|r| r.name.starts_with(name)).unwrap().comparison.normalized_rmse;
+    assert!(
+        (r2("De Groote (OpenSim") - 0.94).abs() < 0.01 && (rmse("De Groote (OpenSim") - 0.037).abs() < 0.002
+    );
+    assert!((r2("De Groote, v_max") - 0.96).abs() < 0.01 && (rmse("De Groote, v_max") - 0.026).abs() < 0.002);
+    assert!(r2("MuJoCo (defaults") < 0.05);
+    assert!((r2("MuJoCo, v_max") - 0.85).abs() < 0.01 && (rmse("MuJoCo, v_max") - 0.044).abs() < 0.002);
 }
