@@ -100,7 +100,8 @@ pub enum Error {
         value: f64,
     },
 
-    /// A series is constant where the metric divides by its variance (Pearson's r, r²).
+    /// A series is constant (or constant to rounding) where the metric divides by
+    /// its variance (Pearson's r, r²).
     #[error("series `{series}` has zero variance, so {metric} is undefined")]
     ZeroVariance {
         /// Name of the series.

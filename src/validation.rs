@@ -35,11 +35,24 @@ fn mean<T: Float>(x: &[T]) -> T {
     x.iter().fold(T::zero(), |acc, &v| acc + v) / count(x.len())
 }
 
+/// Whether Σ (x − x̄)² = `sum_of_squares` is zero to rounding: an RMS deviation
+/// of at most 1024 ε max |x| (2.3e-13 relative in f64), the scatter that
+/// rounding and a solver's tolerance leave on a quantity that is constant in
+/// exact arithmetic (the geometry solver's pennation at n = 1, C_apo = 0
+/// scatters by 5e-15). Its r² would be the correlation of that noise.
+fn constant_to_rounding<T: Float>(x: &[T], sum_of_squares: T) -> bool {
+    let peak = x.iter().fold(T::zero(), |m, v| m.max(v.abs()));
+    let floor = T::epsilon() * T::from(1024.0).unwrap_or_else(T::nan) * peak;
+    sum_of_squares <= count::<T>(x.len()) * floor * floor
+}
+
 /// Pearson's correlation coefficient r between `predicted` and `reference`.
 ///
 /// # Errors
 /// Empty, unequal-length or non-finite series; [`Error::ZeroVariance`] when
-/// either series is constant.
+/// either series is constant, or constant to rounding (an RMS deviation of at
+/// most 1024 ε of its largest magnitude, 2.3e-13 in f64: r would correlate
+/// rounding noise).
 pub fn pearson_r<T: Float>(predicted: &[T], reference: &[T]) -> Result<T> {
     check_pair(predicted, reference)?;
     let (mp, mr) = (mean(predicted), mean(reference));
@@ -50,8 +63,8 @@ pub fn pearson_r<T: Float>(predicted: &[T], reference: &[T]) -> Result<T> {
         srr = srr + dr * dr;
         spr = spr + dp * dr;
     }
-    for (series, s) in [("predicted", spp), ("reference", srr)] {
-        if s <= T::zero() {
+    for (series, x, s) in [("predicted", predicted, spp), ("reference", reference, srr)] {
+        if constant_to_rounding(x, s) {
             return Err(Error::ZeroVariance { series, metric: "Pearson's r" });
         }
     }
@@ -84,7 +97,7 @@ pub fn r_squared<T: Float>(predicted: &[T], reference: &[T]) -> Result<T> {
 ///
 /// # Errors
 /// Empty, unequal-length or non-finite series; [`Error::ZeroVariance`] when
-/// `reference` is constant.
+/// `reference` is constant (to rounding, as in [`pearson_r`]).
 pub fn coefficient_of_determination<T: Float>(predicted: &[T], reference: &[T]) -> Result<T> {
     check_pair(predicted, reference)?;
     let mr = mean(reference);
@@ -93,7 +106,7 @@ pub fn coefficient_of_determination<T: Float>(predicted: &[T], reference: &[T]) 
         ss_res = ss_res + (p - r) * (p - r);
         ss_tot = ss_tot + (r - mr) * (r - mr);
     }
-    if ss_tot <= T::zero() {
+    if constant_to_rounding(reference, ss_tot) {
         return Err(Error::ZeroVariance { series: "reference", metric: "the coefficient of determination" });
     }
     Ok(T::one() - ss_res / ss_tot)
@@ -259,6 +272,13 @@ mod tests {
             r_squared(&[1.0f64, 1.0], &[3.0, 4.0]),
             Err(Error::ZeroVariance { series: "predicted", .. })
         ));
+        // Constant to rounding counts as constant: r² would correlate noise.
+        let noisy_constant = [0.3f64, 0.3 + 5.6e-17, 0.3 - 5.6e-17, 0.3];
+        assert!(matches!(
+            r_squared(&noisy_constant, &[1.0, 2.0, 3.0, 4.0]),
+            Err(Error::ZeroVariance { series: "predicted", .. })
+        ));
+        assert!(r_squared(&[0.3f64, 0.3 + 1e-11, 0.3, 0.3 + 2e-11], &[1.0, 2.0, 3.0, 4.0]).is_ok());
         assert!(matches!(
             coefficient_of_determination(&[1.0f64, 2.0], &[3.0, 3.0]),
             Err(Error::ZeroVariance { .. })

@@ -337,6 +337,14 @@ fn sweep_scores_every_grid_point() {
     // The grid point the data came from is the best in pennation RMSE, strictly so against the 1D corner.
     assert!(s.at(0, 0).unwrap().mean.pennation_rmse > 1e-4);
     assert!(s.at(3, 0).is_none() && s.at(0, 3).is_none());
+    // At C_apo = 0, n = 1 Eq. 4-12 keeps β = β_i: the prediction is constant and its
+    // r² undefined (NaN, not the correlation of rounding noise); every other cell is scored.
+    let constant = s.at(0, 2).unwrap();
+    assert!(constant.mean.pennation_r_squared.is_nan());
+    assert!(constant.mean.pennation_rmse.is_finite());
+    for p in s.points.iter().filter(|p| !(p.compliance == 0.0 && p.shape_factor == 1.0)) {
+        assert!(p.mean.pennation_r_squared.is_finite(), "({}, {})", p.compliance, p.shape_factor);
+    }
 }
 
 #[test]

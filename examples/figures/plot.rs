@@ -173,7 +173,9 @@ pub fn heat_maps(path: &Path, caption: &str, rows: usize, cols: usize, maps: &[H
         for (i, &x) in map.xs.iter().enumerate() {
             for (j, &y) in map.ys.iter().enumerate() {
                 let (dx, dy) = (0.5 * step(&map.xs, i), 0.5 * step(&map.ys, j));
-                let c = colour((map.values[i][j] - lo) / span);
+                let v = map.values[i][j];
+                // Undefined cells (NaN, e.g. an r² of a constant prediction) are grey.
+                let c = if v.is_finite() { colour((v - lo) / span) } else { RGBColor(200, 200, 200) };
                 chart.draw_series(std::iter::once(Rectangle::new(
                     [(x - dx, y - dy), (x + dx, y + dy)],
                     c.filled(),

@@ -23,11 +23,13 @@ pub struct MeasuredTrial<'a, T, M: ?Sized> {
 /// How one model run scores against one trial's measurements.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrialScore<T> {
-    /// r² (Pearson) of predicted vs measured fascicle length.
+    /// r² (Pearson) of predicted vs measured fascicle length; NaN where the
+    /// prediction is constant (r² undefined).
     pub fascicle_length_r_squared: T,
     /// RMSE of fascicle length divided by l_0 (× 100 for "% l_0").
     pub fascicle_length_rmse: T,
-    /// r² of predicted vs measured pennation.
+    /// r² of predicted vs measured pennation; NaN where the prediction is
+    /// constant (r² undefined: n = 1 with C_apo = 0 keeps β = β_i).
     pub pennation_r_squared: T,
     /// RMSE of pennation, in rad.
     pub pennation_rmse: T,
@@ -68,6 +70,15 @@ impl<T> Sweep<T> {
 }
 
 /// Scores one grid point over every trial, reusing `output`.
+/// r², or NaN where the prediction is constant (so r² is undefined: pennation at
+/// n = 1, C_apo = 0, where Eq. 4-12 keeps β = β_i); other errors propagate.
+fn defined_r_squared<T: Float>(predicted: &[T], measured: &[T]) -> Result<T> {
+    match r_squared(predicted, measured) {
+        Err(crate::Error::ZeroVariance { series: "predicted", .. }) => Ok(T::nan()),
+        other => other,
+    }
+}
+
 fn score_point<T, M>(
     compliance: T,
     shape_factor: T,
@@ -89,9 +100,9 @@ where
         // The predicted gearing is read at the measured instant of maximum belly shortening.
         let predicted = output.gearing_at_max_belly_shortening()?.value;
         per_trial.push(TrialScore {
-            fascicle_length_r_squared: r_squared(&output.fascicle_length, t.fascicle_length)?,
+            fascicle_length_r_squared: defined_r_squared(&output.fascicle_length, t.fascicle_length)?,
             fascicle_length_rmse: rmse(&output.fascicle_length, t.fascicle_length)? / l0,
-            pennation_r_squared: r_squared(&output.pennation, t.pennation)?,
+            pennation_r_squared: defined_r_squared(&output.pennation, t.pennation)?,
             pennation_rmse: rmse(&output.pennation, t.pennation)?,
             gearing_difference: gearing - predicted,
         });
