@@ -32,36 +32,19 @@ fn step(c: &mut Criterion) {
         ("2D_C0.05", Box::new(ConstantArea::new(0.05).unwrap())),
         ("3D_C0.05_n0.5", Box::new(ConstantVolume::new(0.05, 0.5).unwrap())),
     ];
+    let problem = || StepProblem {
+        sample: 1,
+        initial: &initial,
+        belly_length: black_box(0.2485),
+        fascicle_force: &force,
+        warm_start: l_prev,
+        search_step: 0.0,
+        settings: &settings,
+    };
     // The trial runner calls its model through a generic (static dispatch): so here.
-    group.bench_function("1D_static", |b| {
-        b.iter(|| {
-            let problem = StepProblem {
-                sample: 1,
-                initial: &initial,
-                belly_length: black_box(0.2485),
-                fascicle_force: &force,
-                warm_start: l_prev,
-                search_step: 0.0,
-                settings: &settings,
-            };
-            black_box(ConstantThickness.solve(&problem).unwrap())
-        })
-    });
+    group.bench_function("1D_static", |b| b.iter(|| black_box(ConstantThickness.solve(&problem()).unwrap())));
     for (name, model) in &models {
-        group.bench_function(*name, |b| {
-            b.iter(|| {
-                let problem = StepProblem {
-                    sample: 1,
-                    initial: &initial,
-                    belly_length: black_box(0.2485),
-                    fascicle_force: &force,
-                    warm_start: l_prev,
-                    search_step: 0.0,
-                    settings: &settings,
-                };
-                black_box(model.solve(&problem).unwrap())
-            })
-        });
+        group.bench_function(*name, |b| b.iter(|| black_box(model.solve(&problem()).unwrap())));
     }
     group.finish();
 }

@@ -45,6 +45,11 @@ fn column(header: &[String], name: &str) -> usize {
     header.iter().position(|h| h == name).unwrap_or_else(|| panic!("no column {name}"))
 }
 
+/// The indices of several columns, in the order named.
+fn columns<const N: usize>(header: &[String], names: [&str; N]) -> [usize; N] {
+    names.map(|name| column(header, name))
+}
+
 /// Tracks the largest relative difference of one comparison and fails on the first beyond tolerance.
 struct Agreement {
     what: &'static str,
@@ -82,13 +87,8 @@ impl Drop for Agreement {
 #[test]
 fn de_groote_force_length_curves_match_opensim() {
     let (h, rows) = table("degroote_force_length.csv");
-    let (x, a, p, aw, pw) = (
-        column(&h, "normalized_length"),
-        column(&h, "active"),
-        column(&h, "passive"),
-        column(&h, "active_width_1_5"),
-        column(&h, "passive_strain_0_4"),
-    );
+    let [x, a, p, aw, pw] =
+        columns(&h, ["normalized_length", "active", "passive", "active_width_1_5", "passive_strain_0_4"]);
     let active = DeGrooteActiveForceLength::<f64>::default();
     let passive = DeGrootePassiveForceLength::<f64>::default();
     let active_wide = DeGrooteActiveForceLength::new(1.5).unwrap();
@@ -111,7 +111,7 @@ fn de_groote_force_length_curves_match_opensim() {
 #[test]
 fn de_groote_force_velocity_matches_opensim() {
     let (h, rows) = table("degroote_force_velocity.csv");
-    let (v, f) = (column(&h, "velocity_over_vmax"), column(&h, "multiplier"));
+    let [v, f] = columns(&h, ["velocity_over_vmax", "multiplier"]);
     let curve = DeGrooteForceVelocity::<f64>::default(); // v_max = 10 l₀/s
     let mut raw = Agreement::new("De Groote force-velocity multiplier", 1.0);
     let mut component = Agreement::new("De Groote force-velocity (v̂ in l₀/s)", 1.0);
@@ -122,7 +122,7 @@ fn de_groote_force_velocity_matches_opensim() {
         component.check(curve.force(10.0 * r[v]), r[f], &at);
     }
     let (h, rows) = table("degroote_force_velocity_inverse.csv");
-    let (f, v) = (column(&h, "multiplier"), column(&h, "velocity_over_vmax"));
+    let [f, v] = columns(&h, ["multiplier", "velocity_over_vmax"]);
     let mut inverse = Agreement::new("De Groote force-velocity inverse", 1.0);
     for r in &rows {
         inverse.check(DeGrooteForceVelocity::inverse_multiplier(r[f]), r[v], &format!("f = {}", r[f]));
@@ -171,13 +171,16 @@ fn de_groote_tendon_matches_opensim() {
 #[test]
 fn first_order_activation_matches_opensim() {
     let (h, rows) = table("opensim_first_order_activation.csv");
-    let (ta, td, amin, a, u, d) = (
-        column(&h, "activation_time_constant"),
-        column(&h, "deactivation_time_constant"),
-        column(&h, "minimum_activation"),
-        column(&h, "activation"),
-        column(&h, "excitation"),
-        column(&h, "derivative"),
+    let [ta, td, amin, a, u, d] = columns(
+        &h,
+        [
+            "activation_time_constant",
+            "deactivation_time_constant",
+            "minimum_activation",
+            "activation",
+            "excitation",
+            "derivative",
+        ],
     );
     // Rates reach ~300 /s: the absolute floor scales with that.
     let mut check = Agreement::new("OpenSim first-order activation derivative", 100.0);
@@ -190,13 +193,16 @@ fn first_order_activation_matches_opensim() {
 #[test]
 fn de_groote_activation_matches_opensim() {
     let (h, rows) = table("degroote_activation.csv");
-    let (ta, td, b, a, u, d) = (
-        column(&h, "activation_time_constant"),
-        column(&h, "deactivation_time_constant"),
-        column(&h, "smoothing"),
-        column(&h, "activation"),
-        column(&h, "excitation"),
-        column(&h, "derivative"),
+    let [ta, td, b, a, u, d] = columns(
+        &h,
+        [
+            "activation_time_constant",
+            "deactivation_time_constant",
+            "smoothing",
+            "activation",
+            "excitation",
+            "derivative",
+        ],
     );
     let mut check = Agreement::new("De Groote activation derivative", 100.0);
     for r in &rows {
@@ -212,14 +218,17 @@ fn de_groote_activation_matches_opensim() {
 #[test]
 fn constant_thickness_is_opensims_fixed_width_pennation() {
     let (h, rows) = table("opensim_fixed_width_pennation.csv");
-    let (lopt, alpha, lf, beta, lmin, along, lf_along) = (
-        column(&h, "optimal_fiber_length"),
-        column(&h, "pennation_at_optimal"),
-        column(&h, "fiber_length"),
-        column(&h, "pennation"),
-        column(&h, "minimum_fiber_length"),
-        column(&h, "fiber_length_along_tendon"),
-        column(&h, "fiber_length_from_along"),
+    let [lopt, alpha, lf, beta, lmin, along, lf_along] = columns(
+        &h,
+        [
+            "optimal_fiber_length",
+            "pennation_at_optimal",
+            "fiber_length",
+            "pennation",
+            "minimum_fiber_length",
+            "fiber_length_along_tendon",
+            "fiber_length_from_along",
+        ],
     );
     let mut angle = Agreement::new("constant thickness vs fixed-width pennation", 1.0);
     let mut length = Agreement::new("constant thickness vs fixed-width fibre length", 0.01);
@@ -280,13 +289,7 @@ fn mujoco_sets() -> [MujocoMuscle<f64>; 2] {
 #[test]
 fn mujoco_gain_and_bias_match_mujoco() {
     let (h, rows) = table("mujoco_gain_bias.csv");
-    let (set, len, vel, gain, bias) = (
-        column(&h, "parameter_set"),
-        column(&h, "length"),
-        column(&h, "velocity"),
-        column(&h, "gain"),
-        column(&h, "bias"),
-    );
+    let [set, len, vel, gain, bias] = columns(&h, ["parameter_set", "length", "velocity", "gain", "bias"]);
     let sets = mujoco_sets();
     let mut g = Agreement::new("MuJoCo mju_muscleGain", 1000.0);
     let mut b = Agreement::new("MuJoCo mju_muscleBias", 1000.0);
@@ -303,13 +306,7 @@ fn mujoco_components_match_mujoco_in_normalised_units() {
     // The ForceLength/ForceVelocity components reproduce gain = −F·FL·FV and
     // bias = −F·FP from the reference values, with v̂ in L0/s.
     let (h, rows) = table("mujoco_gain_bias.csv");
-    let (set, len, vel, gain, bias) = (
-        column(&h, "parameter_set"),
-        column(&h, "length"),
-        column(&h, "velocity"),
-        column(&h, "gain"),
-        column(&h, "bias"),
-    );
+    let [set, len, vel, gain, bias] = columns(&h, ["parameter_set", "length", "velocity", "gain", "bias"]);
     let sets = mujoco_sets();
     let mut g = Agreement::new("MuJoCo curves as components (gain)", 1000.0);
     let mut b = Agreement::new("MuJoCo curves as components (bias)", 1000.0);
@@ -327,14 +324,8 @@ fn mujoco_components_match_mujoco_in_normalised_units() {
 #[test]
 fn mujoco_activation_dynamics_match_mujoco() {
     let (h, rows) = table("mujoco_dynamics.csv");
-    let (ta, td, w, act, ctrl, d) = (
-        column(&h, "tau_act"),
-        column(&h, "tau_deact"),
-        column(&h, "smoothing_width"),
-        column(&h, "activation"),
-        column(&h, "control"),
-        column(&h, "derivative"),
-    );
+    let [ta, td, w, act, ctrl, d] =
+        columns(&h, ["tau_act", "tau_deact", "smoothing_width", "activation", "control", "derivative"]);
     let mut hard = Agreement::new("MuJoCo mju_muscleDynamics, hard switch", 100.0);
     let mut smooth = Agreement::new("MuJoCo mju_muscleDynamics, smoothed", 100.0);
     for r in &rows {
@@ -349,7 +340,7 @@ fn mujoco_activation_dynamics_match_mujoco() {
 fn f32_components_track_the_references() {
     // f32 evaluates the same expressions: agreement to single-precision rounding.
     let (h, rows) = table("degroote_force_length.csv");
-    let (x, a) = (column(&h, "normalized_length"), column(&h, "active"));
+    let [x, a] = columns(&h, ["normalized_length", "active"]);
     let active = DeGrooteActiveForceLength::<f32>::default();
     for r in rows.iter().filter(|r| r[x] > 0.3) {
         let ours = f64::from(active.force(r[x] as f32));
@@ -361,8 +352,7 @@ fn f32_components_track_the_references() {
         );
     }
     let (h, rows) = table("mujoco_gain_bias.csv");
-    let (set, len, vel, gain) =
-        (column(&h, "parameter_set"), column(&h, "length"), column(&h, "velocity"), column(&h, "gain"));
+    let [set, len, vel, gain] = columns(&h, ["parameter_set", "length", "velocity", "gain"]);
     let m = MujocoMuscle::<f32>::new([0.6, 1.2, 1179.0, 200.0, 0.4, 1.8, 7.5, 1.0, 1.5], [0.04, 0.08], 10.0)
         .unwrap();
     for r in rows.iter().filter(|r| r[set] == 1.0) {

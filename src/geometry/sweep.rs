@@ -184,7 +184,9 @@ where
 /// # Errors
 /// An empty axis or trial list; invalid C_apo or n; measured series that are
 /// empty, mismatched or not finite; any trial's solver error (naming the sample);
-/// metrics that are undefined (a constant series, a belly that never shortens).
+/// metrics that are undefined for the data (a constant measured series, a belly
+/// that never shortens). An r² undefined because the *prediction* is constant is
+/// reported as NaN in the score, not as an error.
 pub fn sweep<T, M>(
     compliances: &[T],
     shape_factors: &[T],
