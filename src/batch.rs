@@ -15,7 +15,10 @@
 
 use crate::activation::ZajacActivation;
 use crate::error::{Error, Result};
-use crate::fastmath::{cos32, cos64, exp32, exp64, ln32, ln64};
+use crate::fastmath::{
+    ONE_MINUS_EXP_OVER_MAX, cos32, cos64, exp32, exp64, ln32, ln64, one_minus_exp_over32,
+    one_minus_exp_over64,
+};
 use crate::muscle::{ThesisOneElementMuscle, ThesisTwoElementMuscle};
 use crate::series::{check_buffer, check_each, check_input, check_same_len, check_sample_interval};
 
@@ -47,23 +50,29 @@ pub struct TwoElementBatch<'a, T> {
     pub fast_activation: &'a [T],
 }
 
-/// One pass over a series: all finite and within [lo, hi] (or [lo, hi) when
-/// `open_above`)? Branch-free, so it vectorises; only when it fails does the
-/// named per-sample check run to find the offender.
+/// One pass over a series: every value within [lo, hi] (or [lo, hi) when
+/// `open_above`)? NaN fails every comparison, so with finite bounds this also
+/// checks finiteness. Branch-free with lane-wise flags, so it vectorises; only
+/// when it fails does the named per-sample check run to find the offender.
 macro_rules! range_ok {
     ($values:expr, $lo:expr, $hi:expr, $open_above:expr, $t:ty) => {{
-        let (mut min, mut max, mut poison): ($t, $t, $t) = (<$t>::INFINITY, <$t>::NEG_INFINITY, 0.0);
-        for &v in $values {
-            min = min.min(v);
-            max = max.max(v);
-            poison += v - v; // NaN for NaN or ±∞
+        let (lo, hi): ($t, $t) = ($lo, $hi);
+        let inside = |v: $t| (v >= lo) & if $open_above { v < hi } else { v <= hi };
+        const LANES: usize = 16;
+        let mut ok = [true; LANES];
+        let chunks = $values.chunks_exact(LANES);
+        let rest = chunks.remainder();
+        for c in chunks {
+            for (ok, &v) in ok.iter_mut().zip(c) {
+                *ok &= inside(v);
+            }
         }
-        poison == 0.0 && min >= $lo && if $open_above { max < $hi } else { max <= $hi }
+        ok.iter().all(|&b| b) && rest.iter().all(|&v| inside(v))
     }};
 }
 
 macro_rules! batch_impl {
-    ($t:ident, $exp:ident, $ln:ident, $cos:ident, $one:ident, $two:ident, $act:ident) => {
+    ($t:ident, $exp:ident, $ln:ident, $cos:ident, $phi:ident, $one:ident, $two:ident, $act:ident) => {
         impl ThesisOneElementMuscle<$t> {
             /// Force along the line of action (Eq. 3-1), N, for every state of `batch`,
             /// written into `out`: the vectorised kernel for the thesis's one-element model.
@@ -101,7 +110,7 @@ macro_rules! batch_impl {
 
         impl Loops for $t {
             #[inline(always)]
-            fn activation<const FMA: bool>(
+            fn activation<const FMA: bool, const SERIES: bool>(
                 (beta, inv_tau, dt): ($t, $t, $t),
                 initial: $t,
                 excitation: &[$t],
@@ -112,12 +121,24 @@ macro_rules! batch_impl {
                 // multiply-add per step but a serial chain. Software-pipelined: the chain
                 // of one group runs while the next group's decays are computed, so the
                 // out-of-order core overlaps the chain's latency with that work.
+                //
+                // With z = k Δt ≤ 1/4 (every sampling rate above 4/τ; rate ≤ 1 since β ≤ 1),
+                // φ(z) = (1 − e^(−z))/z comes from its Taylor series, and then
+                // d = 1 − z φ and c = e Δt/τ φ need neither an exp nor a division.
                 const GROUP: usize = 8;
+                let k = inv_tau * dt;
                 let step = |e: &[$t], d: &mut [$t; GROUP], c: &mut [$t; GROUP]| {
                     for ((d, c), &e) in d.iter_mut().zip(c.iter_mut()).zip(e) {
                         let rate = beta + (1.0 - beta) * e;
-                        *d = $exp::<FMA>(-rate * inv_tau * dt);
-                        *c = e / rate * (1.0 - *d);
+                        if SERIES {
+                            let z = rate * k;
+                            let phi = $phi::<FMA>(z);
+                            *d = 1.0 - z * phi;
+                            *c = e * k * phi;
+                        } else {
+                            *d = $exp::<FMA>(-rate * inv_tau * dt);
+                            *c = e / rate * (1.0 - *d);
+                        }
                     }
                 };
                 let mut a = initial;
@@ -208,7 +229,11 @@ macro_rules! batch_impl {
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx2,fma")]
         unsafe fn $act(constants: ($t, $t, $t), initial: $t, excitation: &[$t], out: &mut [$t]) {
-            <$t as Loops>::activation::<true>(constants, initial, excitation, out)
+            if series_applies(constants) {
+                <$t as Loops>::activation::<true, true>(constants, initial, excitation, out)
+            } else {
+                <$t as Loops>::activation::<true, false>(constants, initial, excitation, out)
+            }
         }
 
         /// The loop compiled with AVX2 and FMA enabled.
@@ -317,7 +342,11 @@ macro_rules! batch_impl {
                         return Ok(());
                     }
                 }
-                <$t as Loops>::activation::<false>(constants, initial_activation, excitation, out);
+                if series_applies(constants) {
+                    <$t as Loops>::activation::<false, true>(constants, initial_activation, excitation, out);
+                } else {
+                    <$t as Loops>::activation::<false, false>(constants, initial_activation, excitation, out);
+                }
                 Ok(())
             }
         }
@@ -389,10 +418,10 @@ macro_rules! batch_impl {
         impl Validate for $t {
             fn kinematics(length: &[$t], velocity: &[$t], pennation: &[$t], n: usize) -> Result<()> {
                 let half_pi = core::f64::consts::FRAC_PI_2 as $t;
-                if !range_ok!(length, <$t>::MIN_POSITIVE, <$t>::INFINITY, true, $t) {
+                if !range_ok!(length, <$t>::MIN_POSITIVE, <$t>::MAX, false, $t) {
                     check_each("fascicle_length", length, "(0, ∞) m", |v| v > 0.0)?;
                 }
-                if !range_ok!(velocity, <$t>::NEG_INFINITY, <$t>::INFINITY, true, $t) {
+                if !range_ok!(velocity, <$t>::MIN, <$t>::MAX, false, $t) {
                     crate::series::check_finite("fascicle_velocity", velocity)?;
                 }
                 if !range_ok!(pennation, 0.0, half_pi, true, $t) {
@@ -414,7 +443,8 @@ macro_rules! batch_impl {
 
 /// The kernel loops, generic over fused multiply-add.
 trait Loops: Sized {
-    fn activation<const FMA: bool>(
+    /// `SERIES`: Δt/τ ≤ [`ONE_MINUS_EXP_OVER_MAX`], so the step may use the series.
+    fn activation<const FMA: bool, const SERIES: bool>(
         constants: (Self, Self, Self),
         initial: Self,
         excitation: &[Self],
@@ -470,6 +500,12 @@ macro_rules! dispatch_two {
     }};
 }
 
+/// Whether Δt/τ (the largest z of the exact step, as β ≤ 1) is small enough for
+/// the series form of the activation step.
+fn series_applies<T: Into<f64>>((_, inv_tau, dt): (T, T, T)) -> bool {
+    inv_tau.into() * dt.into() <= ONE_MINUS_EXP_OVER_MAX
+}
+
 /// Samples per block of the staged kernels (a few KiB of stack, in L1).
 const BLOCK: usize = 256;
 
@@ -509,5 +545,23 @@ fn validate_activation<T: Validate>(name: &'static str, activation: &[T], refere
     T::activation(name, activation)
 }
 
-batch_impl!(f64, exp64, ln64, cos64, one_element_avx2_f64, two_element_avx2_f64, activation_avx2_f64);
-batch_impl!(f32, exp32, ln32, cos32, one_element_avx2_f32, two_element_avx2_f32, activation_avx2_f32);
+batch_impl!(
+    f64,
+    exp64,
+    ln64,
+    cos64,
+    one_minus_exp_over64,
+    one_element_avx2_f64,
+    two_element_avx2_f64,
+    activation_avx2_f64
+);
+batch_impl!(
+    f32,
+    exp32,
+    ln32,
+    cos32,
+    one_minus_exp_over32,
+    one_element_avx2_f32,
+    two_element_avx2_f32,
+    activation_avx2_f32
+);

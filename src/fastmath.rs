@@ -91,6 +91,50 @@ pub(crate) fn exp64<const FMA: bool>(x: f64) -> f64 {
     p * f64::from_bits(k_bits.wrapping_add(1023) << 52)
 }
 
+/// Coefficients of (1 − e^(−z))/z = Σₙ (−z)ⁿ/(n + 1)!, ascending, as a
+/// compile-time Taylor series.
+const fn one_minus_exp_over_coefficients<const N: usize>() -> [f64; N] {
+    let mut c = [0.0; N];
+    let mut factorial = 1.0;
+    let mut i = 0;
+    while i < N {
+        factorial *= (i + 1) as f64;
+        c[i] = if i % 2 == 0 { 1.0 / factorial } else { -1.0 / factorial };
+        i += 1;
+    }
+    c
+}
+
+/// Largest argument of [`one_minus_exp_over64`] and [`one_minus_exp_over32`].
+pub(crate) const ONE_MINUS_EXP_OVER_MAX: f64 = 0.25;
+
+/// (1 − e^(−z))/z (f64) for z in [0, 1/4]: its Taylor series to z¹¹, whose
+/// remainder is below (1/4)¹²/13! = 1e-17 of a value ≥ 0.88. With it an exact
+/// exponential step needs neither an exp nor a division (see
+/// `ZajacActivation::activation_batch_into`).
+#[inline(always)]
+pub(crate) fn one_minus_exp_over64<const FMA: bool>(z: f64) -> f64 {
+    const C: [f64; 12] = one_minus_exp_over_coefficients::<12>();
+    poly64::<FMA, 12>(z, C)
+}
+
+/// (1 − e^(−z))/z (f32) for z in [0, 1/4]: Taylor series to z⁶, remainder
+/// below (1/4)⁷/8! = 1.5e-9.
+#[inline(always)]
+pub(crate) fn one_minus_exp_over32<const FMA: bool>(z: f32) -> f32 {
+    const C64: [f64; 7] = one_minus_exp_over_coefficients::<7>();
+    const C: [f32; 7] = [
+        C64[0] as f32,
+        C64[1] as f32,
+        C64[2] as f32,
+        C64[3] as f32,
+        C64[4] as f32,
+        C64[5] as f32,
+        C64[6] as f32,
+    ];
+    poly32::<FMA, 7>(z, C)
+}
+
 /// ln x (f64, x > 0).
 #[inline(always)]
 pub(crate) fn ln64<const FMA: bool>(x: f64) -> f64 {
@@ -300,5 +344,21 @@ mod tests {
         assert!(worst[0] < 3e-7, "exp {}", worst[0]);
         assert!(worst[1] < 2e-7, "ln {}", worst[1]);
         assert!(worst[2] < 2e-7, "cos {}", worst[2]);
+    }
+
+    #[test]
+    fn one_minus_exp_over_matches_its_definition() {
+        // (1 − e^(−z))/z = −expm1(−z)/z, computed by std to full precision; z = 0 is the limit 1.
+        let (mut w64, mut w32) = (0.0f64, 0.0f64);
+        for i in 1..=100_000 {
+            let z = ONE_MINUS_EXP_OVER_MAX * i as f64 / 100_000.0;
+            let exact = -(-z).exp_m1() / z;
+            w64 = w64.max(rel(one_minus_exp_over64::<false>(z), exact));
+            w64 = w64.max(rel(one_minus_exp_over64::<true>(z), exact));
+            w32 = w32.max(rel(one_minus_exp_over32::<false>(z as f32) as f64, exact));
+        }
+        assert!(w64 < 3e-16, "f64 {w64:e}");
+        assert!(w32 < 2e-7, "f32 {w32:e}");
+        assert!(one_minus_exp_over64::<false>(0.0) == 1.0 && one_minus_exp_over32::<false>(0.0) == 1.0);
     }
 }

@@ -3,7 +3,8 @@
 
 use musculotendon::batch::{OneElementBatch, TwoElementBatch};
 use musculotendon::muscle::{
-    MuscleParameters, OneElementMuscle, OneElementState, TwoElementMuscle, TwoElementState,
+    MuscleParameters, OneElementMuscle, OneElementState, ThesisOneElementMuscle, TwoElementMuscle,
+    TwoElementState,
 };
 use musculotendon::prelude::*;
 
@@ -214,4 +215,97 @@ fn batches_validate_once_and_name_the_sample() {
         z.activation_batch_into(&too_active, 0.001, 0.0, &mut out),
         Err(Error::OutOfRange { index: 0, .. })
     ));
+}
+
+/// Bad samples anywhere in a long series (inside the vectorised validation's
+/// lanes and in its remainder) are found and named, in f64 and f32.
+#[test]
+fn long_batches_name_every_kind_of_bad_sample() {
+    fn check<T: Copy + Default, M: BatchForce<T>>(m: &M) {
+        let n = 1003;
+        let lit = M::lit;
+        let good = [vec![lit(L0); n], vec![lit(-0.1); n], vec![lit(0.3); n], vec![lit(0.5); n]];
+        let bad: [&[f64]; 4] = [
+            &[0.0, -L0, f64::NAN, f64::INFINITY],
+            &[f64::NAN, f64::INFINITY, f64::NEG_INFINITY],
+            &[-0.01, std::f64::consts::FRAC_PI_2, f64::NAN, f64::INFINITY],
+            &[-0.01, 1.01, f64::NAN, f64::NEG_INFINITY],
+        ];
+        let names = ["fascicle_length", "fascicle_velocity", "pennation", "activation"];
+        let mut out = vec![T::default(); n];
+        assert!(m.force(&good, &mut out).is_ok());
+        for (series, (bad, name)) in bad.iter().zip(names).enumerate() {
+            for &value in *bad {
+                for index in [0, 15, 16, 517, 991, 992, 1002] {
+                    let mut inputs = good.clone();
+                    inputs[series][index] = lit(value);
+                    let e = m.force(&inputs, &mut out).expect_err("a bad sample must be an error");
+                    let (s, i) = match e {
+                        Error::OutOfRange { series, index, .. } | Error::NonFinite { series, index, .. } => {
+                            (series, index)
+                        }
+                        other => panic!("{other:?}"),
+                    };
+                    assert_eq!((s, i), (name, index), "{name}[{index}] = {value}");
+                }
+            }
+        }
+    }
+    check(&OneElementMuscle::thesis(MuscleParameters::new(F_MAX, L0).unwrap()));
+    check(&OneElementMuscle::thesis(MuscleParameters::new(F_MAX as f32, L0 as f32).unwrap()));
+}
+
+/// The batch entry point for either float type.
+trait BatchForce<T> {
+    fn force(&self, inputs: &[Vec<T>; 4], out: &mut [T]) -> std::result::Result<(), Error>;
+    fn lit(x: f64) -> T;
+}
+
+macro_rules! batch_force {
+    ($t:ty) => {
+        impl BatchForce<$t> for ThesisOneElementMuscle<$t> {
+            fn force(&self, [l, v, b, a]: &[Vec<$t>; 4], out: &mut [$t]) -> std::result::Result<(), Error> {
+                self.force_batch_into(
+                    &OneElementBatch {
+                        fascicle_length: l,
+                        fascicle_velocity: v,
+                        pennation: b,
+                        activation: a,
+                    },
+                    out,
+                )
+            }
+            fn lit(x: f64) -> $t {
+                x as $t
+            }
+        }
+    };
+}
+batch_force!(f64);
+batch_force!(f32);
+
+/// The activation kernel's two forms of the exact step (the series for Δt/τ ≤ 1/4,
+/// exp and division beyond) both match the scalar step, in f64 and f32.
+#[test]
+fn activation_batch_matches_the_exact_step_at_every_sampling_rate() {
+    let mut rng = Rng(11);
+    let e: Vec<f64> = (0..20_001).map(|_| rng.next()).collect();
+    let e32: Vec<f32> = e.iter().map(|&x| x as f32).collect();
+    for (z, z32) in [
+        (ZajacActivation::<f64>::fast(), ZajacActivation::<f32>::fast()),
+        (ZajacActivation::new(0.04, 0.25).unwrap(), ZajacActivation::new(0.04f32, 0.25).unwrap()),
+    ] {
+        // Δt/τ from 1/80 to 2: both sides of the series' limit 1/4.
+        for dt in [0.0005, 0.005, 0.01, 0.0125, 0.02, 0.05] {
+            let mut fast = vec![0.0; e.len()];
+            z.activation_batch_into(&e, dt, 0.3, &mut fast).unwrap();
+            let slow = activation_from_excitation(&z, &e, dt, 0.3).unwrap();
+            let worst = fast.iter().zip(&slow).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            assert!(worst < 1e-13, "dt {dt}: worst absolute error {worst:e}");
+            let mut fast32 = vec![0.0f32; e.len()];
+            z32.activation_batch_into(&e32, dt as f32, 0.3, &mut fast32).unwrap();
+            let worst32 = fast32.iter().zip(&slow).map(|(&a, b)| (a as f64 - b).abs()).fold(0.0, f64::max);
+            assert!(worst32 < 1e-5, "dt {dt}: f32 worst absolute error {worst32:e}");
+        }
+    }
 }
