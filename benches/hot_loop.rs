@@ -144,6 +144,19 @@ fn batch(c: &mut Criterion) {
             black_box(&out);
         })
     });
+    let kernel = one.batch_kernel();
+    group.bench_function("one_element_f64_kernel", |bch| {
+        bch.iter(|| {
+            let batch = musculotendon::batch::OneElementBatch {
+                fascicle_length: black_box(&l),
+                fascicle_velocity: &v,
+                pennation: &b,
+                activation: &a,
+            };
+            kernel.force_into(&batch, &mut out).unwrap();
+            black_box(&out);
+        })
+    });
     let to32 = |x: &[f64]| x.iter().map(|&y| y as f32).collect::<Vec<f32>>();
     let (l32, v32, b32, a32) = (to32(&l), to32(&v), to32(&b), to32(&a));
     let one32 = OneElementMuscle::thesis(MuscleParameters::new(F_MAX as f32, L0 as f32).unwrap());
@@ -160,6 +173,19 @@ fn batch(c: &mut Criterion) {
             black_box(&out32);
         })
     });
+    let kernel32 = one32.batch_kernel();
+    group.bench_function("one_element_f32_kernel", |bch| {
+        bch.iter(|| {
+            let batch = musculotendon::batch::OneElementBatch {
+                fascicle_length: black_box(&l32),
+                fascicle_velocity: &v32,
+                pennation: &b32,
+                activation: &a32,
+            };
+            kernel32.force_into(&batch, &mut out32).unwrap();
+            black_box(&out32);
+        })
+    });
     let two = TwoElementMuscle::thesis(MuscleParameters::new(F_MAX, L0).unwrap());
     group.bench_function("two_element_f64", |bch| {
         bch.iter(|| {
@@ -171,6 +197,20 @@ fn batch(c: &mut Criterion) {
                 fast_activation: &a2,
             };
             two.force_batch_into(&batch, &mut out).unwrap();
+            black_box(&out);
+        })
+    });
+    let kernel2 = two.batch_kernel();
+    group.bench_function("two_element_f64_kernel", |bch| {
+        bch.iter(|| {
+            let batch = musculotendon::batch::TwoElementBatch {
+                fascicle_length: black_box(&l),
+                fascicle_velocity: &v,
+                pennation: &b,
+                slow_activation: &a,
+                fast_activation: &a2,
+            };
+            kernel2.force_into(&batch, &mut out).unwrap();
             black_box(&out);
         })
     });

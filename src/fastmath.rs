@@ -39,7 +39,7 @@ fn madd32<const FMA: bool>(a: f32, b: f32, c: f32) -> f32 {
 /// c[0] + c[1] x + … + c[N−1] x^(N−1) (ascending coefficients) by Horner's
 /// rule; `N` is a constant, so the loop unrolls into a chain of multiply-adds.
 #[inline(always)]
-fn poly64<const FMA: bool, const N: usize>(x: f64, c: [f64; N]) -> f64 {
+pub(crate) fn poly64<const FMA: bool, const N: usize>(x: f64, c: [f64; N]) -> f64 {
     let mut p = 0.0;
     for i in (0..N).rev() {
         p = madd64::<FMA>(p, x, c[i]);
@@ -48,7 +48,7 @@ fn poly64<const FMA: bool, const N: usize>(x: f64, c: [f64; N]) -> f64 {
 }
 
 #[inline(always)]
-fn poly32<const FMA: bool, const N: usize>(x: f32, c: [f32; N]) -> f32 {
+pub(crate) fn poly32<const FMA: bool, const N: usize>(x: f32, c: [f32; N]) -> f32 {
     let mut p = 0.0;
     for i in (0..N).rev() {
         p = madd32::<FMA>(p, x, c[i]);

@@ -80,6 +80,22 @@ fn one_element_batch_matches_scalar_f64_and_f32() {
         .collect();
     let e = worst_error(&out, &scalar);
     assert!(e < 1e-12, "f64 worst relative error {e:e}");
+    let kernel = m.batch_kernel();
+    let (lo, hi) = kernel.table_domain().expect("the thesis curve tabulates");
+    assert!(lo < 0.4 && hi > 1.8, "the test's states lie inside the table: {lo} {hi}");
+    kernel
+        .force_into(
+            &OneElementBatch {
+                fascicle_length: &s.length,
+                fascicle_velocity: &s.velocity,
+                pennation: &s.pennation,
+                activation: &s.slow,
+            },
+            &mut out,
+        )
+        .unwrap();
+    let e = worst_error(&out, &scalar);
+    assert!(e < 1e-12, "f64 kernel worst relative error {e:e}");
 
     let to32 = |v: &[f64]| v.iter().map(|&x| x as f32).collect::<Vec<f32>>();
     let (l, v, b, a) = (to32(&s.length), to32(&s.velocity), to32(&s.pennation), to32(&s.slow));
@@ -102,14 +118,24 @@ fn one_element_batch_matches_scalar_f64_and_f32() {
             .along_tendon as f64
         })
         .collect();
-    let out32: Vec<f64> = out32.iter().map(|&x| x as f64).collect();
-    // f32 relative error with a floor of 1e-5 F_max (f32 resolves about 1e-7 F_max).
-    let e32 = out32
-        .iter()
-        .zip(&scalar32)
-        .map(|(a, b)| (a - b).abs() / b.abs().max(1e-4 * F_MAX))
-        .fold(0.0, f64::max);
+    // f32 relative error with a floor of 1e-4 F_max (f32 resolves about 1e-7 F_max).
+    let worst32 = |out32: &[f32]| {
+        out32
+            .iter()
+            .zip(&scalar32)
+            .map(|(&a, b)| (a as f64 - b).abs() / b.abs().max(1e-4 * F_MAX))
+            .fold(0.0, f64::max)
+    };
+    let e32 = worst32(&out32);
     assert!(e32 < 1e-5, "f32 worst relative error {e32:e}");
+    m32.batch_kernel()
+        .force_into(
+            &OneElementBatch { fascicle_length: &l, fascicle_velocity: &v, pennation: &b, activation: &a },
+            &mut out32,
+        )
+        .unwrap();
+    let e32 = worst32(&out32);
+    assert!(e32 < 1e-5, "f32 kernel worst relative error {e32:e}");
 }
 
 #[test]
@@ -143,6 +169,89 @@ fn two_element_batch_matches_scalar() {
         .collect();
     let e = worst_error(&out, &scalar);
     assert!(e < 1e-12, "worst relative error {e:e}");
+    m.batch_kernel()
+        .force_into(
+            &TwoElementBatch {
+                fascicle_length: &s.length,
+                fascicle_velocity: &s.velocity,
+                pennation: &s.pennation,
+                slow_activation: &s.slow,
+                fast_activation: &s.fast,
+            },
+            &mut out,
+        )
+        .unwrap();
+    let e = worst_error(&out, &scalar);
+    assert!(e < 1e-12, "kernel worst relative error {e:e}");
+}
+
+/// Lengths far outside the physiological range (0.01–6 l0) reach the kernels'
+/// fallback to the formula, sample by sample, among states inside the table.
+#[test]
+fn kernels_take_the_formula_outside_their_table() {
+    let mut rng = Rng(5);
+    let n = 100_000;
+    let length: Vec<f64> = (0..n)
+        .map(|i| L0 * if i % 7 == 0 { 0.01 + 6.0 * rng.next() } else { 0.6 + 0.8 * rng.next() })
+        .collect();
+    let velocity: Vec<f64> = (0..n).map(|_| L0 * (-5.0 + 8.0 * rng.next())).collect();
+    let pennation: Vec<f64> = (0..n).map(|_| 1.2 * rng.next()).collect();
+    let activation: Vec<f64> = (0..n).map(|_| rng.next()).collect();
+    let m = OneElementMuscle::thesis(MuscleParameters::new(F_MAX, L0).unwrap());
+    let (lo, hi) = m.batch_kernel().table_domain().unwrap();
+    let outside = length.iter().filter(|&&l| l / L0 <= lo || l / L0 >= hi).count();
+    assert!(outside > 1000, "{outside} samples outside the table");
+    let batch = OneElementBatch {
+        fascicle_length: &length,
+        fascicle_velocity: &velocity,
+        pennation: &pennation,
+        activation: &activation,
+    };
+    let mut out = vec![0.0; n];
+    m.batch_kernel().force_into(&batch, &mut out).unwrap();
+    let scalar: Vec<f64> = (0..n)
+        .map(|i| {
+            m.force(&OneElementState {
+                fascicle_length: length[i],
+                fascicle_velocity: velocity[i],
+                pennation: pennation[i],
+                activation: activation[i],
+            })
+            .unwrap()
+            .along_tendon
+        })
+        .collect();
+    let e = worst_error(&out, &scalar);
+    assert!(e < 1e-12, "worst relative error {e:e}");
+}
+
+/// A curve whose table cannot reach F̂_a = 1 within 64 octaves of l̂ = 1
+/// (roundness 0.5: |l̂ − 1|^0.5 falls slowly) is evaluated by the formula.
+#[test]
+fn kernels_of_curves_without_a_table_use_the_formula() {
+    use musculotendon::force_length::{OttenForceLength, QuadraticPassiveForceLength};
+    use musculotendon::force_velocity::HillForceVelocity;
+    let p = MuscleParameters::new(F_MAX, L0).unwrap();
+    let m = OneElementMuscle::new(
+        p,
+        OttenForceLength::new(0.6, 0.3, 0.5).unwrap(),
+        QuadraticPassiveForceLength::thesis(),
+        HillForceVelocity::one_element(),
+    );
+    let kernel = m.batch_kernel();
+    assert!(kernel.table_domain().is_none());
+    let s = states();
+    let n = 10_000;
+    let batch = OneElementBatch {
+        fascicle_length: &s.length[..n],
+        fascicle_velocity: &s.velocity[..n],
+        pennation: &s.pennation[..n],
+        activation: &s.slow[..n],
+    };
+    let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
+    kernel.force_into(&batch, &mut a).unwrap();
+    m.force_batch_into(&batch, &mut b).unwrap();
+    assert_eq!(a, b);
 }
 
 #[test]

@@ -13,11 +13,15 @@
 //! passive curve, Hill force-velocity, Zajac activation): other components use
 //! the generic, per-sample trial API.
 
+mod table;
+
+use table::{OttenTable, SIDE, TableFloat, TableView};
+
 use crate::activation::ZajacActivation;
 use crate::error::{Error, Result};
 use crate::fastmath::{
     ONE_MINUS_EXP_OVER_MAX, cos32, cos64, exp32, exp64, ln32, ln64, one_minus_exp_over32,
-    one_minus_exp_over64,
+    one_minus_exp_over64, poly32, poly64,
 };
 use crate::muscle::{ThesisOneElementMuscle, ThesisTwoElementMuscle};
 use crate::series::{check_buffer, check_each, check_input, check_same_len, check_sample_interval};
@@ -72,7 +76,7 @@ macro_rules! range_ok {
 }
 
 macro_rules! batch_impl {
-    ($t:ident, $exp:ident, $ln:ident, $cos:ident, $phi:ident, $one:ident, $two:ident, $act:ident) => {
+    ($t:ident, $exp:ident, $ln:ident, $cos:ident, $phi:ident, $poly:ident, $c:literal, $tol:expr, $one:ident, $two:ident, $act:ident) => {
         impl ThesisOneElementMuscle<$t> {
             /// Force along the line of action (Eq. 3-1), N, for every state of `batch`,
             /// written into `out`: the vectorised kernel for the thesis's one-element model.
@@ -82,6 +86,27 @@ macro_rules! batch_impl {
             /// pennation outside [0, π/2), an activation outside [0, 1] or any
             /// non-finite value, named by series and index.
             pub fn force_batch_into(&self, batch: &OneElementBatch<'_, $t>, out: &mut [$t]) -> Result<()> {
+                self.force_batch_with(None, batch, out)
+            }
+
+            /// This muscle prepared for repeated batches: [`OneElementKernel`].
+            pub fn batch_kernel(&self) -> OneElementKernel<$t> {
+                let fl = self.active_force_length();
+                let table = OttenTable::new::<$c>(
+                    fl.skewness().into(),
+                    fl.width().into(),
+                    fl.roundness().into(),
+                    $tol,
+                );
+                OneElementKernel { muscle: self.clone(), table }
+            }
+
+            fn force_batch_with(
+                &self,
+                table: Option<TableView<'_, $t, $c>>,
+                batch: &OneElementBatch<'_, $t>,
+                out: &mut [$t],
+            ) -> Result<()> {
                 validate_kinematics(
                     batch.fascicle_length,
                     batch.fascicle_velocity,
@@ -101,14 +126,41 @@ macro_rules! batch_impl {
                     &batch.activation[..n],
                 ];
                 let run = |_fma: bool, out: &mut [$t]| {
-                    <$t as Loops>::one::<false>(&k, &fv, inv_l0, f_max, inputs, out)
+                    <$t as Loops>::one::<false>(&k, table, &fv, inv_l0, f_max, inputs, out)
                 };
-                dispatch!($one, run, out, (&k, &fv, inv_l0, f_max, inputs));
+                dispatch!($one, run, out, (&k, table, &fv, inv_l0, f_max, inputs));
                 Ok(())
             }
         }
 
+        impl OneElementKernel<$t> {
+            /// Force along the line of action (Eq. 3-1), N, for every state of
+            /// `batch`, written into `out`; as
+            /// [`ThesisOneElementMuscle::force_batch_into`], with Otten's curve
+            /// read from the kernel's table.
+            ///
+            /// # Errors
+            /// As [`ThesisOneElementMuscle::force_batch_into`].
+            pub fn force_into(&self, batch: &OneElementBatch<'_, $t>, out: &mut [$t]) -> Result<()> {
+                self.muscle.force_batch_with(self.table.as_ref().and_then(|t| t.view::<$c>()), batch, out)
+            }
+
+            /// The muscle the kernel evaluates.
+            pub fn muscle(&self) -> &ThesisOneElementMuscle<$t> {
+                &self.muscle
+            }
+
+            /// The normalised lengths (l̂_lo, l̂_hi) within which the table
+            /// replaces Otten's formula; `None` if the curve could not be
+            /// tabulated to the tolerance.
+            pub fn table_domain(&self) -> Option<($t, $t)> {
+                self.table.as_ref().map(|t| t.domain())
+            }
+        }
+
         impl Loops for $t {
+            type View<'a> = TableView<'a, $t, $c>;
+
             #[inline(always)]
             fn activation<const FMA: bool, const SERIES: bool>(
                 (beta, inv_tau, dt): ($t, $t, $t),
@@ -163,6 +215,7 @@ macro_rules! batch_impl {
             #[inline(always)]
             fn one<const FMA: bool>(
                 k: &Kernel<$t>,
+                table: Option<TableView<'_, $t, $c>>,
                 fv: &FvKernel<$t>,
                 inv_l0: $t,
                 f_max: $t,
@@ -180,7 +233,10 @@ macro_rules! batch_impl {
                     .zip(a.chunks(BLOCK))
                 {
                     let fa = &mut fa[..o.len()];
-                    k.active::<FMA>(l, inv_l0, fa);
+                    match &table {
+                        Some(table) => k.active_table::<FMA>(table, l, inv_l0, fa),
+                        None => k.active::<FMA>(l, inv_l0, fa),
+                    }
                     for (((o, &fa), (&l, &v)), (&b, &a)) in
                         o.iter_mut().zip(fa.iter()).zip(l.iter().zip(v)).zip(b.iter().zip(a))
                     {
@@ -193,6 +249,7 @@ macro_rules! batch_impl {
             #[inline(always)]
             fn two<const FMA: bool>(
                 k: &Kernel<$t>,
+                table: Option<TableView<'_, $t, $c>>,
                 fv: [&FvKernel<$t>; 2],
                 c1: $t,
                 inv_l0: $t,
@@ -210,7 +267,10 @@ macro_rules! batch_impl {
                     .zip(a_f.chunks(BLOCK))
                 {
                     let fa = &mut fa[..o.len()];
-                    k.active::<FMA>(l, inv_l0, fa);
+                    match &table {
+                        Some(table) => k.active_table::<FMA>(table, l, inv_l0, fa),
+                        None => k.active::<FMA>(l, inv_l0, fa),
+                    }
                     for ((((o, &fa), (&l, &v)), (&b, &a_s)), &a_f) in
                         o.iter_mut().zip(fa.iter()).zip(l.iter().zip(v)).zip(b.iter().zip(a_s)).zip(a_f)
                     {
@@ -244,13 +304,14 @@ macro_rules! batch_impl {
         #[target_feature(enable = "avx2,fma")]
         unsafe fn $one(
             k: &Kernel<$t>,
+            table: Option<TableView<'_, $t, $c>>,
             fv: &FvKernel<$t>,
             inv_l0: $t,
             f_max: $t,
             inputs: [&[$t]; 4],
             out: &mut [$t],
         ) {
-            <$t as Loops>::one::<true>(k, fv, inv_l0, f_max, inputs, out)
+            <$t as Loops>::one::<true>(k, table, fv, inv_l0, f_max, inputs, out)
         }
 
         /// The two-element loop compiled with AVX2 and FMA enabled.
@@ -259,8 +320,10 @@ macro_rules! batch_impl {
         /// The CPU must support AVX2 and FMA.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx2,fma")]
+        #[allow(clippy::too_many_arguments)]
         unsafe fn $two(
             k: &Kernel<$t>,
+            table: Option<TableView<'_, $t, $c>>,
             fv: [&FvKernel<$t>; 2],
             c1: $t,
             inv_l0: $t,
@@ -268,7 +331,7 @@ macro_rules! batch_impl {
             inputs: [&[$t]; 5],
             out: &mut [$t],
         ) {
-            <$t as Loops>::two::<true>(k, fv, c1, inv_l0, f_max, inputs, out)
+            <$t as Loops>::two::<true>(k, table, fv, c1, inv_l0, f_max, inputs, out)
         }
 
         impl ThesisTwoElementMuscle<$t> {
@@ -278,6 +341,27 @@ macro_rules! batch_impl {
             /// # Errors
             /// As [`ThesisOneElementMuscle::force_batch_into`], for both activations.
             pub fn force_batch_into(&self, batch: &TwoElementBatch<'_, $t>, out: &mut [$t]) -> Result<()> {
+                self.force_batch_with(None, batch, out)
+            }
+
+            /// This muscle prepared for repeated batches: [`TwoElementKernel`].
+            pub fn batch_kernel(&self) -> TwoElementKernel<$t> {
+                let fl = self.active_force_length();
+                let table = OttenTable::new::<$c>(
+                    fl.skewness().into(),
+                    fl.width().into(),
+                    fl.roundness().into(),
+                    $tol,
+                );
+                TwoElementKernel { muscle: self.clone(), table }
+            }
+
+            fn force_batch_with(
+                &self,
+                table: Option<TableView<'_, $t, $c>>,
+                batch: &TwoElementBatch<'_, $t>,
+                out: &mut [$t],
+            ) -> Result<()> {
                 validate_kinematics(
                     batch.fascicle_length,
                     batch.fascicle_velocity,
@@ -302,8 +386,31 @@ macro_rules! batch_impl {
                     &batch.slow_activation[..n],
                     &batch.fast_activation[..n],
                 ];
-                dispatch_two!($two, out, (&k, [&slow, &fast], c1, inv_l0, f_max, inputs));
+                dispatch_two!($two, out, (&k, table, [&slow, &fast], c1, inv_l0, f_max, inputs));
                 Ok(())
+            }
+        }
+
+        impl TwoElementKernel<$t> {
+            /// Force along the line of action (Eq. 3-2), N, for every state of
+            /// `batch`, written into `out`; as
+            /// [`ThesisTwoElementMuscle::force_batch_into`], with Otten's curve
+            /// read from the kernel's table.
+            ///
+            /// # Errors
+            /// As [`ThesisTwoElementMuscle::force_batch_into`].
+            pub fn force_into(&self, batch: &TwoElementBatch<'_, $t>, out: &mut [$t]) -> Result<()> {
+                self.muscle.force_batch_with(self.table.as_ref().and_then(|t| t.view::<$c>()), batch, out)
+            }
+
+            /// The muscle the kernel evaluates.
+            pub fn muscle(&self) -> &ThesisTwoElementMuscle<$t> {
+                &self.muscle
+            }
+
+            /// As [`OneElementKernel::table_domain`].
+            pub fn table_domain(&self) -> Option<($t, $t)> {
+                self.table.as_ref().map(|t| t.domain())
             }
         }
 
@@ -390,6 +497,39 @@ macro_rules! batch_impl {
                 }
             }
 
+            /// Otten's F̂_a as [`active`](Self::active), read from `table` (see
+            /// `table`): one vectorised pass, then the formula for any sample
+            /// outside the table's domain.
+            #[inline(always)]
+            fn active_table<const FMA: bool>(
+                &self,
+                table: &TableView<'_, $t, $c>,
+                length: &[$t],
+                inv_l0: $t,
+                out: &mut [$t],
+            ) {
+                let inside = |l_hat: $t| (l_hat > table.lower) & (l_hat < table.upper);
+                let mut all_inside = true;
+                for (o, &l) in out.iter_mut().zip(length) {
+                    let l_hat = l * inv_l0;
+                    all_inside &= inside(l_hat);
+                    let t = (l_hat - 1.0).abs().max(table.t_min);
+                    let (slot, x) = <$t as TableFloat>::piece(t, table.offset);
+                    let slot = (slot + if l_hat < 1.0 { SIDE } else { 0 }) & (2 * SIDE - 1);
+                    *o = $poly::<FMA, $c>(x, table.coefficients[slot]);
+                }
+                if !all_inside {
+                    for (o, &l) in out.iter_mut().zip(length) {
+                        let l_hat = l * inv_l0;
+                        if !inside(l_hat) {
+                            let u = (($exp::<FMA>(self.skewness * $ln::<FMA>(l_hat)) - 1.0) * self.inv_width)
+                                .abs();
+                            *o = $exp::<FMA>(-$exp::<FMA>(self.roundness * $ln::<FMA>(u)));
+                        }
+                    }
+                }
+            }
+
             /// The passive curve at normalised length `x`, branch-free.
             #[inline(always)]
             fn passive(&self, x: $t) -> $t {
@@ -450,8 +590,11 @@ trait Loops: Sized {
         excitation: &[Self],
         out: &mut [Self],
     );
+    /// The table view of this float type.
+    type View<'a>: Copy;
     fn one<const FMA: bool>(
         k: &Kernel<Self>,
+        table: Option<Self::View<'_>>,
         fv: &FvKernel<Self>,
         inv_l0: Self,
         f_max: Self,
@@ -461,6 +604,7 @@ trait Loops: Sized {
     #[allow(clippy::too_many_arguments)]
     fn two<const FMA: bool>(
         k: &Kernel<Self>,
+        table: Option<Self::View<'_>>,
         fv: [&FvKernel<Self>; 2],
         c1: Self,
         inv_l0: Self,
@@ -487,16 +631,16 @@ macro_rules! dispatch {
 }
 
 macro_rules! dispatch_two {
-    ($avx:ident, $out:ident, ($k:expr, $fv:expr, $c1:expr, $inv:expr, $fmax:expr, $inputs:expr)) => {{
+    ($avx:ident, $out:ident, ($k:expr, $table:expr, $fv:expr, $c1:expr, $inv:expr, $fmax:expr, $inputs:expr)) => {{
         #[cfg(target_arch = "x86_64")]
         {
             if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
                 // SAFETY: `$avx` only requires AVX2 and FMA, which the CPU was just checked to have.
-                unsafe { $avx($k, $fv, $c1, $inv, $fmax, $inputs, $out) };
+                unsafe { $avx($k, $table, $fv, $c1, $inv, $fmax, $inputs, $out) };
                 return Ok(());
             }
         }
-        <_ as Loops>::two::<false>($k, $fv, $c1, $inv, $fmax, $inputs, $out);
+        <_ as Loops>::two::<false>($k, $table, $fv, $c1, $inv, $fmax, $inputs, $out);
     }};
 }
 
@@ -508,6 +652,60 @@ fn series_applies<T: Into<f64>>((_, inv_tau, dt): (T, T, T)) -> bool {
 
 /// Samples per block of the staged kernels (a few KiB of stack, in L1).
 const BLOCK: usize = 256;
+
+/// A thesis one-element muscle prepared for repeated batches (Eq. 3-1).
+///
+/// [`ThesisOneElementMuscle::batch_kernel`] tabulates Otten's active
+/// force-length curve (Eq. 3-4) once, as piecewise polynomials on a mesh that
+/// refines geometrically towards l̂ = 1 (where the curve is not smooth), each
+/// piece checked against the formula to 1e-13 relative (1e-6 in f32).
+/// [`force_into`](Self::force_into) then reads the curve from the table in
+/// place of its two logarithms and three exponentials; states outside the
+/// table's [`domain`](Self::table_domain) (for the thesis's curve about
+/// 0.09 < l̂ < 3) use the formula. The forces agree with the scalar API to
+/// 1e-12 relative (1e-5 in f32), as those of
+/// [`force_batch_into`](ThesisOneElementMuscle::force_batch_into) do.
+///
+/// Building a kernel takes about a millisecond and 256 KiB (f64; 64 KiB in
+/// f32); it pays from about 10⁵ samples evaluated with one set of curve
+/// parameters. For a sweep over the curve's parameters, call
+/// `force_batch_into`.
+///
+/// # Example
+/// ```
+/// use musculotendon::batch::OneElementBatch;
+/// use musculotendon::muscle::{MuscleParameters, OneElementMuscle};
+/// let muscle = OneElementMuscle::thesis(MuscleParameters::new(1179.0, 0.055)?);
+/// let kernel = muscle.batch_kernel();
+/// let (length, velocity) = ([0.05, 0.055, 0.06], [-0.1, 0.0, 0.1]);
+/// let (pennation, activation) = ([0.3, 0.3, 0.3], [1.0, 0.5, 0.0]);
+/// let batch = OneElementBatch {
+///     fascicle_length: &length,
+///     fascicle_velocity: &velocity,
+///     pennation: &pennation,
+///     activation: &activation,
+/// };
+/// let (mut tabled, mut direct) = ([0.0; 3], [0.0; 3]);
+/// kernel.force_into(&batch, &mut tabled)?;
+/// muscle.force_batch_into(&batch, &mut direct)?;
+/// for (a, b) in tabled.iter().zip(&direct) {
+///     assert!((a - b).abs() <= 1e-12 * b.abs());
+/// }
+/// # Ok::<(), musculotendon::Error>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct OneElementKernel<T> {
+    muscle: ThesisOneElementMuscle<T>,
+    table: Option<OttenTable<T>>,
+}
+
+/// A thesis two-element muscle prepared for repeated batches (Eq. 3-2): as
+/// [`OneElementKernel`], built by [`ThesisTwoElementMuscle::batch_kernel`].
+#[derive(Debug, Clone)]
+pub struct TwoElementKernel<T> {
+    muscle: ThesisTwoElementMuscle<T>,
+    table: Option<OttenTable<T>>,
+}
 
 /// Hoisted constants of the thesis's force-length curves.
 struct Kernel<T> {
@@ -551,6 +749,9 @@ batch_impl!(
     ln64,
     cos64,
     one_minus_exp_over64,
+    poly64,
+    8,
+    1e-13,
     one_element_avx2_f64,
     two_element_avx2_f64,
     activation_avx2_f64
@@ -561,6 +762,9 @@ batch_impl!(
     ln32,
     cos32,
     one_minus_exp_over32,
+    poly32,
+    4,
+    1e-6,
     one_element_avx2_f32,
     two_element_avx2_f32,
     activation_avx2_f32

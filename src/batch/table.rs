@@ -1,0 +1,278 @@
+//! A piecewise-polynomial table of Otten's active force-length curve (Eq. 3-4)
+//! for the prepared batch kernels.
+//!
+//! The curve F̂_a(l̂) = exp(−|(l̂^b − 1)/s|^a) has a power singularity at l̂ = 1
+//! (|l̂ − 1|^a, not smooth for non-integer a) and is smooth elsewhere. The table
+//! is therefore laid out in t = |l̂ − 1| on a geometric mesh: every binary
+//! octave [2^e, 2^(e+1)) of t, from the first e at which F̂_a(1 ± 2^e) is 1 to
+//! the tolerance, is cut into 32 equal pieces, on each side of l̂ = 1 (below
+//! that octave t is raised to its start, which changes F̂_a by less than the
+//! tolerance). On such a piece the singularity lies at least 32 piece widths
+//! away whatever the octave, so one polynomial degree suffices everywhere: a
+//! Chebyshev interpolant of degree 7 (f64) or 3 (f32) in the piece's local
+//! coordinate. A sample's piece is read off the bits of t (its exponent and
+//! the top five bits of its mantissa) and the local coordinate off the
+//! remaining mantissa bits, so a lookup is a few integer operations, one cache
+//! line of coefficients and a Horner chain.
+//!
+//! Every piece is checked against the curve when the table is built, at points
+//! other than the interpolation nodes; each side's table ends where the first
+//! piece misses the tolerance (in practice near l̂ = 0, where l̂^b is singular,
+//! and at large l̂, where F̂_a falls towards underflow). Samples outside the
+//! checked domain, and every sample of a curve that needs more than 64 octaves
+//! before F̂_a(1 ± t) is 1 (roundness below about 0.85), take the kernel's
+//! transcendental path.
+
+/// The lowest octave exponent a table may start at.
+const MIN_EXPONENT: i32 = -63;
+/// log2 of the pieces per octave (the top five mantissa bits of t).
+const PIECE_BITS: u32 = 5;
+const PIECES_PER_OCTAVE: usize = 1 << PIECE_BITS;
+/// Slots per side of l̂ = 1 (64 octaves; a power of two, so an index is masked, not checked).
+pub(super) const SIDE: usize = 2048;
+
+/// The curve's exact value in f64, from its three parameters.
+fn otten(l_hat: f64, skewness: f64, width: f64, roundness: f64) -> f64 {
+    let x = ((l_hat.powf(skewness) - 1.0) / width).abs();
+    (-x.powf(roundness)).exp()
+}
+
+/// Monomial coefficients (ascending, in the local coordinate x ∈ [−½, ½]) of
+/// the Chebyshev interpolant of `f` of degree `C − 1` on that interval.
+fn interpolate<const C: usize>(f: impl Fn(f64) -> f64) -> [f64; C] {
+    let n = C as f64;
+    let values: [f64; C] =
+        core::array::from_fn(|i| f(0.5 * (core::f64::consts::PI * (i as f64 + 0.5) / n).cos()));
+    // Chebyshev coefficients c_k of Σ c_k T_k(2x).
+    let cheb: [f64; C] = core::array::from_fn(|k| {
+        let s: f64 = values
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v * (core::f64::consts::PI * k as f64 * (i as f64 + 0.5) / n).cos())
+            .sum();
+        s * if k == 0 { 1.0 / n } else { 2.0 / n }
+    });
+    // T_k(y) in monomials of y by T_{k+1} = 2y T_k − T_{k−1}, then y = 2x.
+    let mut chebyshev = [[0.0; C]; C];
+    for k in 0..C {
+        chebyshev[k] = match k {
+            0 => core::array::from_fn(|j| if j == 0 { 1.0 } else { 0.0 }),
+            1 => core::array::from_fn(|j| if j == 1 { 1.0 } else { 0.0 }),
+            _ => core::array::from_fn(|j| {
+                (if j > 0 { 2.0 * chebyshev[k - 1][j - 1] } else { 0.0 }) - chebyshev[k - 2][j]
+            }),
+        };
+    }
+    let mut mono = [0.0; C];
+    for (c, t_k) in cheb.iter().zip(&chebyshev) {
+        for (m, t) in mono.iter_mut().zip(t_k) {
+            *m += c * t;
+        }
+    }
+    let mut scale = 1.0;
+    for m in &mut mono {
+        *m *= scale;
+        scale *= 2.0;
+    }
+    mono
+}
+
+/// The table for one curve, in the kernel's float type `T`: `C` coefficients
+/// per piece, C = 8 for f64 and 4 for f32.
+#[derive(Debug, Clone)]
+pub(super) struct OttenTable<T> {
+    /// Pieces' coefficients, `C` per slot; the long side in slots [0, SIDE),
+    /// the short side in [SIDE, 2 SIDE).
+    coefficients: Box<[T]>,
+    /// The checked domain: the table applies for `lower < l̂ < upper`.
+    pub(super) lower: T,
+    pub(super) upper: T,
+    /// The start of the first octave, 2^e: smaller t are raised to it.
+    pub(super) t_min: T,
+    /// The bits of t shifted right by the float's mantissa width less
+    /// PIECE_BITS, less this offset, are the piece's slot on its side.
+    pub(super) offset: usize,
+}
+
+/// Conversions the builder needs between `f64` and the table's float type.
+pub(super) trait TableFloat: Copy + Default {
+    /// Exponent bias of the format.
+    const BIAS: i32;
+    fn from_f64(x: f64) -> Self;
+    fn to_f64(self) -> f64;
+    /// Slot (before the side offset) and local coordinate x ∈ [−½, ½) of t ≥ t_min.
+    fn piece(t: Self, offset: usize) -> (usize, Self);
+}
+
+impl TableFloat for f64 {
+    const BIAS: i32 = 1023;
+    fn from_f64(x: f64) -> f64 {
+        x
+    }
+    fn to_f64(self) -> f64 {
+        self
+    }
+    #[inline(always)]
+    fn piece(t: f64, offset: usize) -> (usize, f64) {
+        const SHIFT: u32 = 52 - PIECE_BITS;
+        let bits = t.to_bits();
+        let slot = ((bits >> SHIFT) as usize).wrapping_sub(offset) & (SIDE - 1);
+        // The mantissa bits below the piece's, as the fraction of 1.0 + f ∈ [1, 2).
+        let within = f64::from_bits(0x3FF0_0000_0000_0000 | ((bits & ((1 << SHIFT) - 1)) << PIECE_BITS));
+        (slot, within - 1.5)
+    }
+}
+
+impl TableFloat for f32 {
+    const BIAS: i32 = 127;
+    fn from_f64(x: f64) -> f32 {
+        x as f32
+    }
+    fn to_f64(self) -> f64 {
+        self as f64
+    }
+    #[inline(always)]
+    fn piece(t: f32, offset: usize) -> (usize, f32) {
+        const SHIFT: u32 = 23 - PIECE_BITS;
+        let bits = t.to_bits();
+        let slot = ((bits >> SHIFT) as usize).wrapping_sub(offset) & (SIDE - 1);
+        let within = f32::from_bits(0x3F80_0000 | ((bits & ((1 << SHIFT) - 1)) << PIECE_BITS));
+        (slot, within - 1.5)
+    }
+}
+
+/// A table as the kernels read it: statically sized, so a masked slot needs no bounds check.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct TableView<'a, T, const C: usize> {
+    pub(super) coefficients: &'a [[T; C]; 2 * SIDE],
+    pub(super) lower: T,
+    pub(super) upper: T,
+    pub(super) t_min: T,
+    pub(super) offset: usize,
+}
+
+impl<T: TableFloat> OttenTable<T> {
+    /// The normalised lengths (lower, upper) between which the table applies.
+    pub(super) fn domain(&self) -> (T, T) {
+        (self.lower, self.upper)
+    }
+
+    /// The kernels' view of the table, for `C` coefficients per piece.
+    pub(super) fn view<const C: usize>(&self) -> Option<TableView<'_, T, C>> {
+        let (chunks, rest) = self.coefficients.as_chunks::<C>();
+        let coefficients = <&[[T; C]; 2 * SIDE]>::try_from(chunks).ok().filter(|_| rest.is_empty())?;
+        Some(TableView {
+            coefficients,
+            lower: self.lower,
+            upper: self.upper,
+            t_min: self.t_min,
+            offset: self.offset,
+        })
+    }
+
+    /// Fits and checks the table of the curve (b, s, a), `C` coefficients per
+    /// piece; `None` where even the first piece on a side misses `tolerance`
+    /// (relative to F̂_a), so the kernel always takes its transcendental path.
+    pub(super) fn new<const C: usize>(
+        skewness: f64,
+        width: f64,
+        roundness: f64,
+        tolerance: f64,
+    ) -> Option<Self> {
+        let exact = |l: f64| otten(l, skewness, width, roundness);
+        // The first octave: where F̂_a(1 ± t) is 1 to a quarter of the tolerance
+        // (F̂_a is monotone in t on each side, so smaller t are closer still).
+        let flat = |e: i32| {
+            let t = 2f64.powi(e);
+            (1.0 - exact(1.0 + t)).abs() <= 0.25 * tolerance
+                && (1.0 - exact(1.0 - t)).abs() <= 0.25 * tolerance
+        };
+        let first = (MIN_EXPONENT..=-2).rev().find(|&e| flat(e))?;
+        let octaves = |last: i32| (first..last).map(|e| 2f64.powi(e));
+        let mut coefficients = vec![T::default(); C * 2 * SIDE].into_boxed_slice();
+        let mut limits = [0.0f64; 2];
+        // Long side t < 2 (l̂ < 3), short side t < 1 (l̂ > 0).
+        for (side, (last, sign)) in [(1, 1.0), (0, -1.0)].into_iter().enumerate() {
+            let mut reach = 0.0;
+            'pieces: for (octave, base) in octaves(last).enumerate() {
+                for j in 0..PIECES_PER_OCTAVE {
+                    let width = base / PIECES_PER_OCTAVE as f64;
+                    let t_of = |x: f64| base + width * (j as f64 + 0.5 + x);
+                    let f = |x: f64| exact(1.0 + sign * t_of(x));
+                    let c = interpolate::<C>(f);
+                    let stored: [T; C] = core::array::from_fn(|i| T::from_f64(c[i]));
+                    // Checked between and beyond the nodes, with the stored coefficients.
+                    let fits = (0..=32).all(|i| {
+                        let x = -0.5 + i as f64 / 32.0;
+                        let p = stored.iter().rev().fold(0.0, |p, c| p * x + c.to_f64());
+                        let v = f(x);
+                        v > 0.0 && ((p - v) / v).abs() <= tolerance
+                    });
+                    if !fits {
+                        break 'pieces;
+                    }
+                    let slot = side * SIDE + octave * PIECES_PER_OCTAVE + j;
+                    coefficients[C * slot..C * (slot + 1)].copy_from_slice(&stored);
+                    reach = t_of(0.5);
+                }
+            }
+            if reach == 0.0 {
+                return None;
+            }
+            limits[side] = reach;
+        }
+        Some(Self {
+            coefficients,
+            lower: T::from_f64(1.0 - limits[1]),
+            upper: T::from_f64(1.0 + limits[0]),
+            t_min: T::from_f64(2f64.powi(first)),
+            offset: ((T::BIAS + first) as usize) << PIECE_BITS,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interpolation_reproduces_polynomials() {
+        // A cubic is reproduced by a degree-7 interpolant, to rounding.
+        let f = |x: f64| 1.0 - 2.0 * x + 0.5 * x * x * x;
+        let c = interpolate::<8>(f);
+        for i in 0..=100 {
+            let x = -0.5 + i as f64 / 100.0;
+            let p = c.iter().rev().fold(0.0, |p, c| p * x + c);
+            assert!((p - f(x)).abs() < 4e-15, "{x}: {p} {}", f(x));
+        }
+        let c = interpolate::<4>(f);
+        assert!((c[0] - 1.0).abs() < 4e-15 && (c[1] + 2.0).abs() < 4e-15 && c[2].abs() < 4e-15, "{c:?}");
+        assert!((c[3] - 0.5).abs() < 3e-14, "{c:?}");
+    }
+
+    #[test]
+    fn lookup_finds_the_piece_and_coordinate() {
+        let t = OttenTable::<f64>::new::<8>(0.6, 0.3, 2.3, 1e-13).expect("the thesis curve tabulates");
+        // t = 2^first (1 + (j + ½ + x)/32): slot 32 (e − first) + j, coordinate x.
+        let first = (t.t_min.log2()) as i32;
+        for (e, j, x) in [(first, 0, -0.5), (first + 3, 17, 0.25), (-1, 31, 0.49), (0, 5, 0.0)] {
+            let v = 2f64.powi(e) * (1.0 + (j as f64 + 0.5 + x) / 32.0);
+            let (slot, local) = f64::piece(v, t.offset);
+            assert_eq!(slot, 32 * (e - first) as usize + j, "{e} {j}");
+            assert!((local - x).abs() < 1e-12, "{local} {x}");
+            let (slot32, local32) = f32::piece(v as f32, ((127 + first) as usize) << 5);
+            assert_eq!(slot32, slot);
+            assert!((local32 as f64 - x).abs() < 1e-5);
+        }
+    }
+
+    #[test]
+    fn thesis_table_spans_the_physiological_range() {
+        let t = OttenTable::<f64>::new::<8>(0.6, 0.3, 2.3, 1e-13).expect("the thesis curve tabulates");
+        assert!(t.lower < 0.3 && t.upper > 2.5, "{} {}", t.lower, t.upper);
+        // (2^e · b/s)^a ≤ 2.5e-14 first at e = −21.
+        assert_eq!(t.t_min.log2(), -21.0);
+        let t32 = OttenTable::<f32>::new::<4>(0.6, 0.3, 2.3, 1e-6).expect("the thesis curve tabulates");
+        assert!(t32.lower < 0.3 && t32.upper > 2.2, "{} {}", t32.lower, t32.upper);
+    }
+}
