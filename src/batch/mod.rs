@@ -2,9 +2,14 @@
 //! parameter sweeps, Monte-Carlo analyses and calibrations (`f64` and `f32`).
 //!
 //! Each batch function validates its inputs once (lengths, finiteness, ranges,
-//! naming the first offending sample) and then runs a branch-free loop with the
+//! naming the first offending sample) and runs branch-free loops with the
 //! [`fastmath`](crate::fastmath) exp/ln/cos, which the compiler vectorises; it
-//! neither allocates nor checks per sample. The results agree with the scalar
+//! does not allocate. The force kernels check the ranges in the same pass over
+//! memory that computes the force, as a vectorised OR of flags over blocks of
+//! 256 states; only where a block fails do the named checks run, so on error
+//! the contents of `out` are unspecified. [`OneElementKernel`] and
+//! [`TwoElementKernel`] add a precomputed table of Otten's curve for repeated
+//! batches of one muscle. The results agree with the scalar
 //! API ([`OneElementMuscle::force`](crate::muscle::OneElementMuscle::force) and
 //! friends) to 1e-12 relative in f64 and 1e-5 in f32 (`tests/batch.rs`, 1 M
 //! random states).
@@ -62,16 +67,9 @@ macro_rules! range_ok {
     ($values:expr, $lo:expr, $hi:expr, $open_above:expr, $t:ty) => {{
         let (lo, hi): ($t, $t) = ($lo, $hi);
         let inside = |v: $t| (v >= lo) & if $open_above { v < hi } else { v <= hi };
-        const LANES: usize = 16;
-        let mut ok = [true; LANES];
-        let chunks = $values.chunks_exact(LANES);
-        let rest = chunks.remainder();
-        for c in chunks {
-            for (ok, &v) in ok.iter_mut().zip(c) {
-                *ok &= inside(v);
-            }
-        }
-        ok.iter().all(|&b| b) && rest.iter().all(|&v| inside(v))
+        // An integer OR over 64-bit flags (the width of an f64 comparison's mask):
+        // associative, so the compiler vectorises it with contiguous loads.
+        $values.iter().fold(0u64, |bad, &v| bad | u64::from(!inside(v))) == 0
     }};
 }
 
@@ -84,7 +82,8 @@ macro_rules! batch_impl {
             /// # Errors
             /// Series of unequal length (or `out` of another length); a length ≤ 0, a
             /// pennation outside [0, π/2), an activation outside [0, 1] or any
-            /// non-finite value, named by series and index.
+            /// non-finite value, named by series and index. On error the contents
+            /// of `out` are unspecified.
             pub fn force_batch_into(&self, batch: &OneElementBatch<'_, $t>, out: &mut [$t]) -> Result<()> {
                 self.force_batch_with(None, batch, out)
             }
@@ -107,13 +106,11 @@ macro_rules! batch_impl {
                 batch: &OneElementBatch<'_, $t>,
                 out: &mut [$t],
             ) -> Result<()> {
-                validate_kinematics(
-                    batch.fascicle_length,
-                    batch.fascicle_velocity,
-                    batch.pennation,
+                validate_shapes(
+                    [batch.fascicle_length, batch.fascicle_velocity, batch.pennation],
+                    &[("activation", batch.activation)],
                     out.len(),
                 )?;
-                validate_activation("activation", batch.activation, batch.fascicle_length)?;
                 let p = self.parameters();
                 let (inv_l0, f_max) = (1.0 / p.normalizing_length(), p.max_isometric_force());
                 let k = Kernel::<$t>::new(self.active_force_length(), self.passive_force_length());
@@ -125,10 +122,20 @@ macro_rules! batch_impl {
                     &batch.pennation[..n],
                     &batch.activation[..n],
                 ];
-                let run = |_fma: bool, out: &mut [$t]| {
-                    <$t as Loops>::one::<false>(&k, table, &fv, inv_l0, f_max, inputs, out)
-                };
-                dispatch!($one, run, out, (&k, table, &fv, inv_l0, f_max, inputs));
+                // Each block's ranges are checked as it is loaded (one pass over memory);
+                // where one fails, the named checks find the offender.
+                let checked = dispatch!(
+                    $one::<true>(&k, table, &fv, inv_l0, f_max, inputs, out),
+                    <$t as Loops>::one::<false, true>(&k, table, &fv, inv_l0, f_max, inputs, out)
+                );
+                if !checked {
+                    <$t as Validate>::kinematics(inputs[0], inputs[1], inputs[2])?;
+                    <$t as Validate>::activation("activation", inputs[3])?;
+                    dispatch!(
+                        $one::<false>(&k, table, &fv, inv_l0, f_max, inputs, out),
+                        <$t as Loops>::one::<false, false>(&k, table, &fv, inv_l0, f_max, inputs, out)
+                    );
+                }
                 Ok(())
             }
         }
@@ -213,7 +220,7 @@ macro_rules! batch_impl {
             }
 
             #[inline(always)]
-            fn one<const FMA: bool>(
+            fn one<const FMA: bool, const CHECK: bool>(
                 k: &Kernel<$t>,
                 table: Option<TableView<'_, $t, $c>>,
                 fv: &FvKernel<$t>,
@@ -221,7 +228,7 @@ macro_rules! batch_impl {
                 f_max: $t,
                 [l, v, b, a]: [&[$t]; 4],
                 out: &mut [$t],
-            ) {
+            ) -> bool {
                 // Blocks of BLOCK samples, one transcendental per pass: each pass is a short,
                 // independent per-sample chain that pipelines, where one fused loop is
                 // latency-bound (its exp/ln chain is longer than the CPU's reorder window).
@@ -232,22 +239,35 @@ macro_rules! batch_impl {
                     .zip(v.chunks(BLOCK).zip(b.chunks(BLOCK)))
                     .zip(a.chunks(BLOCK))
                 {
+                    prefetch_next([l, v, b, a]);
                     let fa = &mut fa[..o.len()];
                     match &table {
                         Some(table) => k.active_table::<FMA>(table, l, inv_l0, fa),
                         None => k.active::<FMA>(l, inv_l0, fa),
                     }
+                    // The ranges are checked in the pass that computes the force (the
+                    // values are loaded anyway): an OR of 64-bit flags, which vectorises.
+                    let mut bad = 0u64;
                     for (((o, &fa), (&l, &v)), (&b, &a)) in
                         o.iter_mut().zip(fa.iter()).zip(l.iter().zip(v)).zip(b.iter().zip(a))
                     {
+                        if CHECK {
+                            bad |= u64::from(
+                                !(<$t as Validate>::kinematic_state_ok(l, v, b) & activation_ok(a)),
+                            );
+                        }
                         let l_hat = l * inv_l0;
                         *o = f_max * (a * fa * fv.eval(v * inv_l0) + k.passive(l_hat)) * $cos::<FMA>(b);
                     }
+                    if bad != 0 {
+                        return false;
+                    }
                 }
+                true
             }
 
             #[inline(always)]
-            fn two<const FMA: bool>(
+            fn two<const FMA: bool, const CHECK: bool>(
                 k: &Kernel<$t>,
                 table: Option<TableView<'_, $t, $c>>,
                 fv: [&FvKernel<$t>; 2],
@@ -256,7 +276,7 @@ macro_rules! batch_impl {
                 f_max: $t,
                 [l, v, b, a_s, a_f]: [&[$t]; 5],
                 out: &mut [$t],
-            ) {
+            ) -> bool {
                 let [slow, fast] = fv;
                 let mut fa = [0.0 as $t; BLOCK];
                 for ((((o, l), (v, b)), a_s), a_f) in out
@@ -266,19 +286,31 @@ macro_rules! batch_impl {
                     .zip(a_s.chunks(BLOCK))
                     .zip(a_f.chunks(BLOCK))
                 {
+                    prefetch_next([l, v, b, a_s, a_f]);
                     let fa = &mut fa[..o.len()];
                     match &table {
                         Some(table) => k.active_table::<FMA>(table, l, inv_l0, fa),
                         None => k.active::<FMA>(l, inv_l0, fa),
                     }
+                    let mut bad = 0u64;
                     for ((((o, &fa), (&l, &v)), (&b, &a_s)), &a_f) in
                         o.iter_mut().zip(fa.iter()).zip(l.iter().zip(v)).zip(b.iter().zip(a_s)).zip(a_f)
                     {
+                        if CHECK {
+                            let ok = <$t as Validate>::kinematic_state_ok(l, v, b)
+                                & activation_ok(a_s)
+                                & activation_ok(a_f);
+                            bad |= u64::from(!ok);
+                        }
                         let (l_hat, v_hat) = (l * inv_l0, v * inv_l0);
                         let active = fa * (a_s * slow.eval(v_hat) + c1 * a_f * fast.eval(v_hat));
                         *o = f_max * (active + k.passive(l_hat)) * $cos::<FMA>(b);
                     }
+                    if bad != 0 {
+                        return false;
+                    }
                 }
+                true
             }
         }
 
@@ -296,13 +328,13 @@ macro_rules! batch_impl {
             }
         }
 
-        /// The loop compiled with AVX2 and FMA enabled.
+        /// The one-element loop compiled with AVX2 and FMA enabled (elsewhere than
+        /// x86_64, the portable loop); `CHECK` as in `Loops::one`.
         ///
         /// # Safety
-        /// The CPU must support AVX2 and FMA.
-        #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = "avx2,fma")]
-        unsafe fn $one(
+        /// On x86_64 the CPU must support AVX2 and FMA.
+        #[cfg_attr(target_arch = "x86_64", target_feature(enable = "avx2,fma"))]
+        unsafe fn $one<const CHECK: bool>(
             k: &Kernel<$t>,
             table: Option<TableView<'_, $t, $c>>,
             fv: &FvKernel<$t>,
@@ -310,18 +342,17 @@ macro_rules! batch_impl {
             f_max: $t,
             inputs: [&[$t]; 4],
             out: &mut [$t],
-        ) {
-            <$t as Loops>::one::<true>(k, table, fv, inv_l0, f_max, inputs, out)
+        ) -> bool {
+            <$t as Loops>::one::<true, CHECK>(k, table, fv, inv_l0, f_max, inputs, out)
         }
 
-        /// The two-element loop compiled with AVX2 and FMA enabled.
+        /// The two-element loop compiled as [`$one`].
         ///
         /// # Safety
-        /// The CPU must support AVX2 and FMA.
-        #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = "avx2,fma")]
+        /// On x86_64 the CPU must support AVX2 and FMA.
         #[allow(clippy::too_many_arguments)]
-        unsafe fn $two(
+        #[cfg_attr(target_arch = "x86_64", target_feature(enable = "avx2,fma"))]
+        unsafe fn $two<const CHECK: bool>(
             k: &Kernel<$t>,
             table: Option<TableView<'_, $t, $c>>,
             fv: [&FvKernel<$t>; 2],
@@ -330,8 +361,8 @@ macro_rules! batch_impl {
             f_max: $t,
             inputs: [&[$t]; 5],
             out: &mut [$t],
-        ) {
-            <$t as Loops>::two::<true>(k, table, fv, c1, inv_l0, f_max, inputs, out)
+        ) -> bool {
+            <$t as Loops>::two::<true, CHECK>(k, table, fv, c1, inv_l0, f_max, inputs, out)
         }
 
         impl ThesisTwoElementMuscle<$t> {
@@ -362,14 +393,11 @@ macro_rules! batch_impl {
                 batch: &TwoElementBatch<'_, $t>,
                 out: &mut [$t],
             ) -> Result<()> {
-                validate_kinematics(
-                    batch.fascicle_length,
-                    batch.fascicle_velocity,
-                    batch.pennation,
+                validate_shapes(
+                    [batch.fascicle_length, batch.fascicle_velocity, batch.pennation],
+                    &[("slow_activation", batch.slow_activation), ("fast_activation", batch.fast_activation)],
                     out.len(),
                 )?;
-                validate_activation("slow_activation", batch.slow_activation, batch.fascicle_length)?;
-                validate_activation("fast_activation", batch.fast_activation, batch.fascicle_length)?;
                 let p = self.parameters();
                 let (inv_l0, f_max, c1) =
                     (1.0 / p.normalizing_length(), p.max_isometric_force(), self.fast_scale());
@@ -386,7 +414,20 @@ macro_rules! batch_impl {
                     &batch.slow_activation[..n],
                     &batch.fast_activation[..n],
                 ];
-                dispatch_two!($two, out, (&k, table, [&slow, &fast], c1, inv_l0, f_max, inputs));
+                let fv = [&slow, &fast];
+                let checked = dispatch!(
+                    $two::<true>(&k, table, fv, c1, inv_l0, f_max, inputs, out),
+                    <$t as Loops>::two::<false, true>(&k, table, fv, c1, inv_l0, f_max, inputs, out)
+                );
+                if !checked {
+                    <$t as Validate>::kinematics(inputs[0], inputs[1], inputs[2])?;
+                    <$t as Validate>::activation("slow_activation", inputs[3])?;
+                    <$t as Validate>::activation("fast_activation", inputs[4])?;
+                    dispatch!(
+                        $two::<false>(&k, table, fv, c1, inv_l0, f_max, inputs, out),
+                        <$t as Loops>::two::<false, false>(&k, table, fv, c1, inv_l0, f_max, inputs, out)
+                    );
+                }
                 Ok(())
             }
         }
@@ -556,26 +597,27 @@ macro_rules! batch_impl {
         }
 
         impl Validate for $t {
-            fn kinematics(length: &[$t], velocity: &[$t], pennation: &[$t], n: usize) -> Result<()> {
+            #[inline(always)]
+            fn kinematic_state_ok(length: $t, velocity: $t, pennation: $t) -> bool {
+                // Exactly what the named checks accept: NaN fails every comparison, and the
+                // smallest subnormal is the least positive length.
                 let half_pi = core::f64::consts::FRAC_PI_2 as $t;
-                if !range_ok!(length, <$t>::MIN_POSITIVE, <$t>::MAX, false, $t) {
-                    check_each("fascicle_length", length, "(0, ∞) m", |v| v > 0.0)?;
-                }
-                if !range_ok!(velocity, <$t>::MIN, <$t>::MAX, false, $t) {
-                    crate::series::check_finite("fascicle_velocity", velocity)?;
-                }
-                if !range_ok!(pennation, 0.0, half_pi, true, $t) {
-                    check_each("pennation", pennation, "[0, π/2) rad", |v| v >= 0.0 && v < half_pi)?;
-                }
-                let _ = n;
-                Ok(())
+                (length >= <$t>::from_bits(1))
+                    & (length <= <$t>::MAX)
+                    & (velocity.abs() <= <$t>::MAX)
+                    & (pennation >= 0.0)
+                    & (pennation < half_pi)
+            }
+
+            fn kinematics(length: &[$t], velocity: &[$t], pennation: &[$t]) -> Result<()> {
+                let half_pi = core::f64::consts::FRAC_PI_2 as $t;
+                check_each("fascicle_length", length, "(0, ∞) m", |v| v > 0.0)?;
+                crate::series::check_finite("fascicle_velocity", velocity)?;
+                check_each("pennation", pennation, "[0, π/2) rad", |v| v >= 0.0 && v < half_pi)
             }
 
             fn activation(name: &'static str, activation: &[$t]) -> Result<()> {
-                if !range_ok!(activation, 0.0, 1.0, false, $t) {
-                    check_each(name, activation, "[0, 1]", |v| (0.0..=1.0).contains(&v))?;
-                }
-                Ok(())
+                check_each(name, activation, "[0, 1]", |v| (0.0..=1.0).contains(&v))
             }
         }
     };
@@ -592,7 +634,9 @@ trait Loops: Sized {
     );
     /// The table view of this float type.
     type View<'a>: Copy;
-    fn one<const FMA: bool>(
+    /// With `CHECK`, each block's ranges are checked first, and `false` is
+    /// returned (the output unfinished) at the first block with a bad sample.
+    fn one<const FMA: bool, const CHECK: bool>(
         k: &Kernel<Self>,
         table: Option<Self::View<'_>>,
         fv: &FvKernel<Self>,
@@ -600,9 +644,9 @@ trait Loops: Sized {
         f_max: Self,
         inputs: [&[Self]; 4],
         out: &mut [Self],
-    );
+    ) -> bool;
     #[allow(clippy::too_many_arguments)]
-    fn two<const FMA: bool>(
+    fn two<const FMA: bool, const CHECK: bool>(
         k: &Kernel<Self>,
         table: Option<Self::View<'_>>,
         fv: [&FvKernel<Self>; 2],
@@ -611,43 +655,60 @@ trait Loops: Sized {
         f_max: Self,
         inputs: [&[Self]; 5],
         out: &mut [Self],
-    );
+    ) -> bool;
 }
 
 /// Runs the AVX2+FMA build of a loop where the CPU has both, the portable build otherwise.
 macro_rules! dispatch {
-    ($avx:ident, $run:ident, $out:ident, ($($arg:expr),*)) => {{
-        let _ = &$run;
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-                // SAFETY: `$avx` only requires AVX2 and FMA, which the CPU was just checked to have.
-                unsafe { $avx($($arg),*, $out) };
-                return Ok(());
-            }
+    ($avx:expr, $portable:expr) => {{
+        if has_avx2_fma() {
+            // SAFETY: on x86_64 the function only requires AVX2 and FMA, which the CPU was
+            // just checked to have; elsewhere it has no target features.
+            unsafe { $avx }
+        } else {
+            $portable
         }
-        $run(false, $out);
     }};
 }
 
-macro_rules! dispatch_two {
-    ($avx:ident, $out:ident, ($k:expr, $table:expr, $fv:expr, $c1:expr, $inv:expr, $fmax:expr, $inputs:expr)) => {{
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-                // SAFETY: `$avx` only requires AVX2 and FMA, which the CPU was just checked to have.
-                unsafe { $avx($k, $table, $fv, $c1, $inv, $fmax, $inputs, $out) };
-                return Ok(());
-            }
-        }
-        <_ as Loops>::two::<false>($k, $table, $fv, $c1, $inv, $fmax, $inputs, $out);
-    }};
+/// Whether the CPU runs the kernels' AVX2+FMA builds.
+fn has_avx2_fma() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
 }
 
 /// Whether Δt/τ (the largest z of the exact step, as β ≤ 1) is small enough for
 /// the series form of the activation step.
 fn series_applies<T: Into<f64>>((_, inv_tau, dt): (T, T, T)) -> bool {
     inv_tau.into() * dt.into() <= ONE_MINUS_EXP_OVER_MAX
+}
+
+/// Asks the CPU to load the blocks that follow `blocks` (as long, in their
+/// series) into L1 while this one is computed: the hardware prefetcher alone
+/// does not keep four or five input streams ahead of the kernels.
+#[inline(always)]
+fn prefetch_next<T, const N: usize>(blocks: [&[T]; N]) {
+    #[cfg(target_arch = "x86_64")]
+    for block in blocks {
+        let next = block.as_ptr().wrapping_add(block.len()).cast::<i8>();
+        for line in (0..core::mem::size_of_val(block)).step_by(64) {
+            // SAFETY: a prefetch is a hint without architectural effect; it never faults,
+            // whatever the address (past the end of the series too), and reads nothing into Rust.
+            unsafe {
+                core::arch::x86_64::_mm_prefetch::<{ core::arch::x86_64::_MM_HINT_T0 }>(
+                    next.wrapping_add(line),
+                )
+            };
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = blocks;
 }
 
 /// Samples per block of the staged kernels (a few KiB of stack, in L1).
@@ -662,20 +723,21 @@ const BLOCK: usize = 256;
 /// [`force_into`](Self::force_into) then reads the curve from the table in
 /// place of its two logarithms and three exponentials; states outside the
 /// table's [`domain`](Self::table_domain) (for the thesis's curve about
-/// 0.09 < l̂ < 3) use the formula. The forces agree with the scalar API to
+/// 0.28 < l̂ < 2) use the formula, sample by sample. The forces agree with the scalar API to
 /// 1e-12 relative (1e-5 in f32), as those of
 /// [`force_batch_into`](ThesisOneElementMuscle::force_batch_into) do.
 ///
-/// Building a kernel takes about a millisecond and 256 KiB (f64; 64 KiB in
-/// f32); it pays from about 10⁵ samples evaluated with one set of curve
-/// parameters. For a sweep over the curve's parameters, call
+/// Building a kernel fits and checks about 2 800 pieces (about 5 ms; 384 KiB
+/// in f64, 256 KiB in f32, of which a trial touches a few KiB); it saves about
+/// 14 ns per sample, so it pays from a few 10⁵ samples evaluated with one set
+/// of curve parameters. For a sweep over the curve's parameters, call
 /// `force_batch_into`.
 ///
 /// # Example
 /// ```
 /// use musculotendon::batch::OneElementBatch;
 /// use musculotendon::muscle::{MuscleParameters, OneElementMuscle};
-/// let muscle = OneElementMuscle::thesis(MuscleParameters::new(1179.0, 0.055)?);
+/// let muscle = OneElementMuscle::thesis(MuscleParameters::new(1179.0_f64, 0.055)?);
 /// let kernel = muscle.batch_kernel();
 /// let (length, velocity) = ([0.05, 0.055, 0.06], [-0.1, 0.0, 0.1]);
 /// let (pennation, activation) = ([0.3, 0.3, 0.3], [1.0, 0.5, 0.0]);
@@ -724,23 +786,36 @@ struct FvKernel<T> {
 }
 
 trait Validate: Sized {
-    fn kinematics(length: &[Self], velocity: &[Self], pennation: &[Self], n: usize) -> Result<()>;
+    /// One state's kinematics in range (exactly what the named checks accept)?
+    fn kinematic_state_ok(length: Self, velocity: Self, pennation: Self) -> bool;
+    /// The named checks: the first non-finite or out-of-range sample, as an error.
+    fn kinematics(length: &[Self], velocity: &[Self], pennation: &[Self]) -> Result<()>;
     fn activation(name: &'static str, activation: &[Self]) -> Result<()>;
 }
 
-fn validate_kinematics<T: Validate>(length: &[T], velocity: &[T], pennation: &[T], n: usize) -> Result<()> {
+/// An activation in [0, 1] (NaN is not).
+#[inline(always)]
+fn activation_ok<T: PartialOrd + From<u8>>(a: T) -> bool {
+    (a >= T::from(0)) & (a <= T::from(1))
+}
+
+/// The series' lengths: non-empty, equal, and `out` as long. Their values are
+/// checked by the kernels block by block (`Validate`).
+fn validate_shapes<T>(
+    [length, velocity, pennation]: [&[T]; 3],
+    activations: &[(&'static str, &[T])],
+    n: usize,
+) -> Result<()> {
     crate::series::check_nonempty("fascicle_length", length)?;
     if length.len() != n {
         return Err(Error::BufferLength { buffer: "out", expected: length.len(), found: n });
     }
     check_same_len("fascicle_velocity", velocity, "fascicle_length", length)?;
     check_same_len("pennation", pennation, "fascicle_length", length)?;
-    T::kinematics(length, velocity, pennation, n)
-}
-
-fn validate_activation<T: Validate>(name: &'static str, activation: &[T], reference: &[T]) -> Result<()> {
-    check_same_len(name, activation, "fascicle_length", reference)?;
-    T::activation(name, activation)
+    for &(name, activation) in activations {
+        check_same_len(name, activation, "fascicle_length", length)?;
+    }
+    Ok(())
 }
 
 batch_impl!(
@@ -750,7 +825,7 @@ batch_impl!(
     cos64,
     one_minus_exp_over64,
     poly64,
-    8,
+    6,
     1e-13,
     one_element_avx2_f64,
     two_element_avx2_f64,

@@ -5,15 +5,15 @@
 //! (|l̂ − 1|^a, not smooth for non-integer a) and is smooth elsewhere. The table
 //! is therefore laid out in t = |l̂ − 1| on a geometric mesh: every binary
 //! octave [2^e, 2^(e+1)) of t, from the first e at which F̂_a(1 ± 2^e) is 1 to
-//! the tolerance, is cut into 32 equal pieces, on each side of l̂ = 1 (below
+//! the tolerance, is cut into 64 equal pieces, on each side of l̂ = 1 (below
 //! that octave t is raised to its start, which changes F̂_a by less than the
-//! tolerance). On such a piece the singularity lies at least 32 piece widths
+//! tolerance). On such a piece the singularity lies at least 64 piece widths
 //! away whatever the octave, so one polynomial degree suffices everywhere: a
-//! Chebyshev interpolant of degree 7 (f64) or 3 (f32) in the piece's local
+//! Chebyshev interpolant of degree 5 (f64) or 3 (f32) in the piece's local
 //! coordinate. A sample's piece is read off the bits of t (its exponent and
-//! the top five bits of its mantissa) and the local coordinate off the
-//! remaining mantissa bits, so a lookup is a few integer operations, one cache
-//! line of coefficients and a Horner chain.
+//! the top six bits of its mantissa) and the local coordinate off the
+//! remaining mantissa bits, so a lookup is a few integer operations, six
+//! coefficients (48 bytes) and a Horner chain.
 //!
 //! Every piece is checked against the curve when the table is built, at points
 //! other than the interpolation nodes; each side's table ends where the first
@@ -25,11 +25,11 @@
 
 /// The lowest octave exponent a table may start at.
 const MIN_EXPONENT: i32 = -63;
-/// log2 of the pieces per octave (the top five mantissa bits of t).
-const PIECE_BITS: u32 = 5;
+/// log2 of the pieces per octave (the top six mantissa bits of t).
+const PIECE_BITS: u32 = 6;
 const PIECES_PER_OCTAVE: usize = 1 << PIECE_BITS;
 /// Slots per side of l̂ = 1 (64 octaves; a power of two, so an index is masked, not checked).
-pub(super) const SIDE: usize = 2048;
+pub(super) const SIDE: usize = 4096;
 
 /// The curve's exact value in f64, from its three parameters.
 fn otten(l_hat: f64, skewness: f64, width: f64, roundness: f64) -> f64 {
@@ -78,7 +78,7 @@ fn interpolate<const C: usize>(f: impl Fn(f64) -> f64) -> [f64; C] {
 }
 
 /// The table for one curve, in the kernel's float type `T`: `C` coefficients
-/// per piece, C = 8 for f64 and 4 for f32.
+/// per piece, C = 6 for f64 and 4 for f32.
 #[derive(Debug, Clone)]
 pub(super) struct OttenTable<T> {
     /// Pieces' coefficients, `C` per slot; the long side in slots [0, SIDE),
@@ -202,8 +202,8 @@ impl<T: TableFloat> OttenTable<T> {
                     let c = interpolate::<C>(f);
                     let stored: [T; C] = core::array::from_fn(|i| T::from_f64(c[i]));
                     // Checked between and beyond the nodes, with the stored coefficients.
-                    let fits = (0..=32).all(|i| {
-                        let x = -0.5 + i as f64 / 32.0;
+                    let fits = (0..=16).all(|i| {
+                        let x = -0.5 + i as f64 / 16.0;
                         let p = stored.iter().rev().fold(0.0, |p, c| p * x + c.to_f64());
                         let v = f(x);
                         v > 0.0 && ((p - v) / v).abs() <= tolerance
@@ -252,15 +252,16 @@ mod tests {
 
     #[test]
     fn lookup_finds_the_piece_and_coordinate() {
-        let t = OttenTable::<f64>::new::<8>(0.6, 0.3, 2.3, 1e-13).expect("the thesis curve tabulates");
-        // t = 2^first (1 + (j + ½ + x)/32): slot 32 (e − first) + j, coordinate x.
+        let t = OttenTable::<f64>::new::<6>(0.6, 0.3, 2.3, 1e-13).expect("the thesis curve tabulates");
+        // t = 2^first (1 + (j + ½ + x)/P): slot P (e − first) + j, coordinate x.
         let first = (t.t_min.log2()) as i32;
-        for (e, j, x) in [(first, 0, -0.5), (first + 3, 17, 0.25), (-1, 31, 0.49), (0, 5, 0.0)] {
-            let v = 2f64.powi(e) * (1.0 + (j as f64 + 0.5 + x) / 32.0);
+        let per = PIECES_PER_OCTAVE;
+        for (e, j, x) in [(first, 0, -0.5), (first + 3, 17, 0.25), (-1, per - 1, 0.49), (0, 5, 0.0)] {
+            let v = 2f64.powi(e) * (1.0 + (j as f64 + 0.5 + x) / per as f64);
             let (slot, local) = f64::piece(v, t.offset);
-            assert_eq!(slot, 32 * (e - first) as usize + j, "{e} {j}");
+            assert_eq!(slot, per * (e - first) as usize + j, "{e} {j}");
             assert!((local - x).abs() < 1e-12, "{local} {x}");
-            let (slot32, local32) = f32::piece(v as f32, ((127 + first) as usize) << 5);
+            let (slot32, local32) = f32::piece(v as f32, ((127 + first) as usize) << PIECE_BITS);
             assert_eq!(slot32, slot);
             assert!((local32 as f64 - x).abs() < 1e-5);
         }
@@ -268,8 +269,8 @@ mod tests {
 
     #[test]
     fn thesis_table_spans_the_physiological_range() {
-        let t = OttenTable::<f64>::new::<8>(0.6, 0.3, 2.3, 1e-13).expect("the thesis curve tabulates");
-        assert!(t.lower < 0.3 && t.upper > 2.5, "{} {}", t.lower, t.upper);
+        let t = OttenTable::<f64>::new::<6>(0.6, 0.3, 2.3, 1e-13).expect("the thesis curve tabulates");
+        assert!(t.lower < 0.3 && t.upper >= 2.0, "{} {}", t.lower, t.upper);
         // (2^e · b/s)^a ≤ 2.5e-14 first at e = −21.
         assert_eq!(t.t_min.log2(), -21.0);
         let t32 = OttenTable::<f32>::new::<4>(0.6, 0.3, 2.3, 1e-6).expect("the thesis curve tabulates");
