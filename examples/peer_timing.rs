@@ -40,6 +40,9 @@ fn main() -> musculotendon::Result<()> {
     let t_batch = best_of(&mut || muscle.force_batch_into(&batch, &mut out).unwrap_or(()));
     let mut checksum = out.iter().sum::<f64>();
     println!("sum_thesis {checksum:.17e}");
+    let kernel = muscle.batch_kernel();
+    let t_kernel = best_of(&mut || kernel.force_into(&batch, &mut out).unwrap_or(()));
+    checksum += out.iter().sum::<f64>();
     let t_scalar = best_of(&mut || {
         for i in 0..n {
             out[i] = muscle
@@ -65,6 +68,7 @@ fn main() -> musculotendon::Result<()> {
     checksum += out.iter().sum::<f64>();
     println!("musculotendon_mujoco {:.3}", t_mujoco / n as f64 * 1e9);
     println!("musculotendon_batch {:.3}", t_batch / n as f64 * 1e9);
+    println!("musculotendon_kernel {:.3}", t_kernel / n as f64 * 1e9);
     println!("musculotendon_scalar {:.3}", t_scalar / n as f64 * 1e9);
     println!("checksum {checksum:.6}");
     Ok(())

@@ -60,7 +60,9 @@
 //! offending series and sample in an [`Error`]. After that the evaluation loop
 //! neither checks nor allocates. Nothing a user passes in panics. For sweeps
 //! and calibrations, [`batch`] evaluates the thesis's models over
-//! structure-of-arrays inputs with vectorised kernels (see `docs/performance.md`).
+//! structure-of-arrays inputs with vectorised kernels, and its prepared
+//! kernels (`batch_kernel()`) tabulate Otten's curve once for repeated batches
+//! (see `docs/performance.md`).
 //!
 //! ## Map
 //!
@@ -88,7 +90,7 @@
 //! that implements it.
 
 // `unsafe` is denied everywhere but in `batch`, which calls its AVX2+FMA kernels after checking
-// the CPU has those features (each call carries its SAFETY argument).
+// the CPU has those features, and issues prefetch hints (each carries its SAFETY argument).
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 

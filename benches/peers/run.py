@@ -123,8 +123,10 @@ def main():
             ours[parts[0]] = float(parts[1])
         if len(parts) == 2 and parts[0].startswith("sum_"):
             ours[parts[0]] = float(parts[1])
-    reference = ours["musculotendon_batch"]
-    rows = [("musculotendon batch kernel (`force_batch_into`, f64)", ours["musculotendon_batch"]),
+    reference = ours["musculotendon_kernel"]
+    rows = [("musculotendon prepared kernel (`batch_kernel().force_into`, tabulated Otten curve, f64)",
+             ours["musculotendon_kernel"]),
+            ("musculotendon batch (`force_batch_into`, f64)", ours["musculotendon_batch"]),
             ("musculotendon scalar API (`force`, per state, validated)", ours["musculotendon_scalar"])]
     if c:
         # Same work: the C results must sum to ours.
@@ -165,7 +167,7 @@ def main():
         "similar) muscle curves are called per sample from Python over 20 000 states, as a",
         "user of those libraries' Python bindings would.",
         "",
-        "| implementation | ns per sample | ratio to the musculotendon batch kernel |",
+        "| implementation | ns per sample | ratio to the musculotendon prepared kernel |",
         "|---|---:|---:|",
     ]
     for name, ns in rows:
