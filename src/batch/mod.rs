@@ -90,13 +90,7 @@ macro_rules! batch_impl {
 
             /// This muscle prepared for repeated batches: [`OneElementKernel`].
             pub fn batch_kernel(&self) -> OneElementKernel<$t> {
-                let fl = self.active_force_length();
-                let table = OttenTable::new::<$c>(
-                    fl.skewness().into(),
-                    fl.width().into(),
-                    fl.roundness().into(),
-                    $tol,
-                );
+                let table = Kernel::<$t>::table(self.active_force_length());
                 OneElementKernel { muscle: self.clone(), table }
             }
 
@@ -377,13 +371,7 @@ macro_rules! batch_impl {
 
             /// This muscle prepared for repeated batches: [`TwoElementKernel`].
             pub fn batch_kernel(&self) -> TwoElementKernel<$t> {
-                let fl = self.active_force_length();
-                let table = OttenTable::new::<$c>(
-                    fl.skewness().into(),
-                    fl.width().into(),
-                    fl.roundness().into(),
-                    $tol,
-                );
+                let table = Kernel::<$t>::table(self.active_force_length());
                 TwoElementKernel { muscle: self.clone(), table }
             }
 
@@ -536,6 +524,11 @@ macro_rules! batch_impl {
                 for o in out.iter_mut() {
                     *o = $exp::<FMA>(-*o);
                 }
+            }
+
+            /// The prepared kernels' table of Otten's curve, to the float's tolerance.
+            fn table(fl: &crate::force_length::OttenForceLength<$t>) -> Option<OttenTable<$t>> {
+                OttenTable::new::<$c>(fl.skewness().into(), fl.width().into(), fl.roundness().into(), $tol)
             }
 
             /// Otten's F̂_a as [`active`](Self::active), read from `table` (see
