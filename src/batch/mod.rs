@@ -239,19 +239,21 @@ macro_rules! batch_impl {
                         Some(table) => k.active_table::<FMA>(table, l, inv_l0, fa),
                         None => k.active::<FMA>(l, inv_l0, fa),
                     }
-                    // The ranges are checked in the pass that computes the force (the
-                    // values are loaded anyway): an OR of 64-bit flags, which vectorises.
-                    let mut bad = 0u64;
                     for (((o, &fa), (&l, &v)), (&b, &a)) in
                         o.iter_mut().zip(fa.iter()).zip(l.iter().zip(v)).zip(b.iter().zip(a))
                     {
-                        if CHECK {
-                            bad |= u64::from(
-                                !(<$t as Validate>::kinematic_state_ok(l, v, b) & activation_ok(a)),
-                            );
-                        }
                         let l_hat = l * inv_l0;
                         *o = f_max * (a * fa * fv.eval(v * inv_l0) + k.passive(l_hat)) * $cos::<FMA>(b);
+                    }
+                    // The block's ranges, checked right after the pass that loaded it (from
+                    // L1, not memory): an OR of 64-bit flags, which vectorises. In the force
+                    // loop itself the checks kept the two-element loop from vectorising.
+                    let mut bad = 0u64;
+                    if CHECK {
+                        for (((&l, &v), &b), &a) in l.iter().zip(v).zip(b).zip(a) {
+                            let ok = <$t as Validate>::kinematic_state_ok(l, v, b) & activation_ok(a);
+                            bad |= u64::from(!ok);
+                        }
                     }
                     if bad != 0 {
                         return false;
@@ -287,18 +289,24 @@ macro_rules! batch_impl {
                         None => k.active::<FMA>(l, inv_l0, fa),
                     }
                     let mut bad = 0u64;
-                    for ((((o, &fa), (&l, &v)), (&b, &a_s)), &a_f) in
-                        o.iter_mut().zip(fa.iter()).zip(l.iter().zip(v)).zip(b.iter().zip(a_s)).zip(a_f)
-                    {
-                        if CHECK {
-                            let ok = <$t as Validate>::kinematic_state_ok(l, v, b)
-                                & activation_ok(a_s)
-                                & activation_ok(a_f);
-                            bad |= u64::from(!ok);
-                        }
+                    // Indexed over slices cut to one length (the bounds checks fold away):
+                    // a six-way zip here kept the compiler from vectorising the loop.
+                    let n = o.len();
+                    let (fa, l, v, b, a_s, a_f) = (&fa[..n], &l[..n], &v[..n], &b[..n], &a_s[..n], &a_f[..n]);
+                    for i in 0..n {
+                        let (o, fa, l, v, b, a_s, a_f) = (&mut o[i], fa[i], l[i], v[i], b[i], a_s[i], a_f[i]);
                         let (l_hat, v_hat) = (l * inv_l0, v * inv_l0);
                         let active = fa * (a_s * slow.eval(v_hat) + c1 * a_f * fast.eval(v_hat));
                         *o = f_max * (active + k.passive(l_hat)) * $cos::<FMA>(b);
+                    }
+                    // Checked after the force, from L1, as in `one`.
+                    if CHECK {
+                        for i in 0..n {
+                            let ok = <$t as Validate>::kinematic_state_ok(l[i], v[i], b[i])
+                                & activation_ok(a_s[i])
+                                & activation_ok(a_f[i]);
+                            bad |= u64::from(!ok);
+                        }
                     }
                     if bad != 0 {
                         return false;
