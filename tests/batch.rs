@@ -418,3 +418,22 @@ fn activation_batch_matches_the_exact_step_at_every_sampling_rate() {
         }
     }
 }
+
+/// A bad excitation anywhere in a long series is named (the range is checked in
+/// the pass that computes the steps).
+#[test]
+fn long_excitation_series_name_the_bad_sample() {
+    let z = ZajacActivation::<f64>::fast();
+    let mut out = vec![0.0; 1003];
+    for (index, value) in [(0, -0.01), (517, f64::NAN), (999, 1.01), (1002, f64::INFINITY)] {
+        let mut e = vec![0.5; 1003];
+        e[index] = value;
+        let r = z.activation_batch_into(&e, 0.001, 0.0, &mut out);
+        let found = match r {
+            Err(Error::OutOfRange { series: "excitation", index, .. })
+            | Err(Error::NonFinite { series: "excitation", index, .. }) => index,
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(found, index);
+    }
+}

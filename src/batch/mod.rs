@@ -59,20 +59,6 @@ pub struct TwoElementBatch<'a, T> {
     pub fast_activation: &'a [T],
 }
 
-/// One pass over a series: every value within [lo, hi] (or [lo, hi) when
-/// `open_above`)? NaN fails every comparison, so with finite bounds this also
-/// checks finiteness. Branch-free with lane-wise flags, so it vectorises; only
-/// when it fails does the named per-sample check run to find the offender.
-macro_rules! range_ok {
-    ($values:expr, $lo:expr, $hi:expr, $open_above:expr, $t:ty) => {{
-        let (lo, hi): ($t, $t) = ($lo, $hi);
-        let inside = |v: $t| (v >= lo) & if $open_above { v < hi } else { v <= hi };
-        // An integer OR over 64-bit flags (the width of an f64 comparison's mask):
-        // associative, so the compiler vectorises it with contiguous loads.
-        $values.iter().fold(0u64, |bad, &v| bad | u64::from(!inside(v))) == 0
-    }};
-}
-
 macro_rules! batch_impl {
     ($t:ident, $exp:ident, $ln:ident, $cos:ident, $phi:ident, $poly:ident, $c:literal, $tol:expr, $one:ident, $two:ident, $act:ident) => {
         impl ThesisOneElementMuscle<$t> {
@@ -168,7 +154,7 @@ macro_rules! batch_impl {
                 initial: $t,
                 excitation: &[$t],
                 out: &mut [$t],
-            ) {
+            ) -> bool {
                 // Each step's decay d = exp(−k Δt) and offset c = a∞ (1 − d) are computed
                 // GROUP samples at a time (vectorised); the recurrence a ← a d + c is one
                 // multiply-add per step but a serial chain. Software-pipelined: the chain
@@ -180,8 +166,10 @@ macro_rules! batch_impl {
                 // d = 1 − z φ and c = e Δt/τ φ need neither an exp nor a division.
                 const GROUP: usize = 8;
                 let k = inv_tau * dt;
-                let step = |e: &[$t], d: &mut [$t; GROUP], c: &mut [$t; GROUP]| {
+                let mut bad = 0u64;
+                let mut step = |e: &[$t], d: &mut [$t; GROUP], c: &mut [$t; GROUP]| {
                     for ((d, c), &e) in d.iter_mut().zip(c.iter_mut()).zip(e) {
+                        bad |= u64::from(!activation_ok(e));
                         let rate = beta + (1.0 - beta) * e;
                         if SERIES {
                             let z = rate * k;
@@ -211,6 +199,7 @@ macro_rules! batch_impl {
                     }
                     (d, c) = (d_next, c_next);
                 }
+                bad == 0
             }
 
             #[inline(always)]
@@ -316,13 +305,13 @@ macro_rules! batch_impl {
             }
         }
 
-        /// The activation loops compiled with AVX2 and FMA enabled.
+        /// The activation loops compiled with AVX2 and FMA enabled (elsewhere than
+        /// x86_64, the portable loops); returns whether every excitation was in [0, 1].
         ///
         /// # Safety
-        /// The CPU must support AVX2 and FMA.
-        #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = "avx2,fma")]
-        unsafe fn $act(constants: ($t, $t, $t), initial: $t, excitation: &[$t], out: &mut [$t]) {
+        /// On x86_64 the CPU must support AVX2 and FMA.
+        #[cfg_attr(target_arch = "x86_64", target_feature(enable = "avx2,fma"))]
+        unsafe fn $act(constants: ($t, $t, $t), initial: $t, excitation: &[$t], out: &mut [$t]) -> bool {
             if series_applies(constants) {
                 <$t as Loops>::activation::<true, true>(constants, initial, excitation, out)
             } else {
@@ -452,6 +441,20 @@ macro_rules! batch_impl {
         }
 
         impl ZajacActivation<$t> {
+            /// The portable activation loops, as `$act`.
+            fn portable_activation(
+                constants: ($t, $t, $t),
+                initial: $t,
+                excitation: &[$t],
+                out: &mut [$t],
+            ) -> bool {
+                if series_applies(constants) {
+                    <$t as Loops>::activation::<false, true>(constants, initial, excitation, out)
+                } else {
+                    <$t as Loops>::activation::<false, false>(constants, initial, excitation, out)
+                }
+            }
+
             /// Activation series from excitation (Eq. 3-10, exact step), as
             /// [`activation_from_excitation_into`](crate::activation::activation_from_excitation_into),
             /// with the per-step decays exp(−k Δt) computed in a vectorised pass
@@ -469,27 +472,18 @@ macro_rules! batch_impl {
                 check_sample_interval(sample_interval)?;
                 crate::series::check_nonempty("excitation", excitation)?;
                 check_buffer("out", out, excitation.len())?;
-                if !range_ok!(excitation, 0.0, 1.0, false, $t) {
-                    check_each("excitation", excitation, "[0, 1]", |v| (0.0..=1.0).contains(&v))?;
-                }
                 check_input("initial_activation", initial_activation, "in [0, 1]", |a| {
                     (0.0..=1.0).contains(&a)
                 })?;
                 let constants = (self.beta(), 1.0 / self.time_constant(), sample_interval);
-                #[cfg(target_arch = "x86_64")]
-                {
-                    if std::arch::is_x86_feature_detected!("avx2")
-                        && std::arch::is_x86_feature_detected!("fma")
-                    {
-                        // SAFETY: `$act` only requires AVX2 and FMA, which the CPU was just checked to have.
-                        unsafe { $act(constants, initial_activation, excitation, out) };
-                        return Ok(());
-                    }
-                }
-                if series_applies(constants) {
-                    <$t as Loops>::activation::<false, true>(constants, initial_activation, excitation, out);
-                } else {
-                    <$t as Loops>::activation::<false, false>(constants, initial_activation, excitation, out);
+                // The excitations' range is checked in the pass that computes the steps;
+                // where it fails, the named check finds the offender.
+                let checked = dispatch!(
+                    $act(constants, initial_activation, excitation, out),
+                    Self::portable_activation(constants, initial_activation, excitation, out)
+                );
+                if !checked {
+                    check_each("excitation", excitation, "[0, 1]", |v| (0.0..=1.0).contains(&v))?;
                 }
                 Ok(())
             }
@@ -627,12 +621,13 @@ macro_rules! batch_impl {
 /// The kernel loops, generic over fused multiply-add.
 trait Loops: Sized {
     /// `SERIES`: Δt/τ ≤ [`ONE_MINUS_EXP_OVER_MAX`], so the step may use the series.
+    /// Returns whether every excitation was in [0, 1] (else `out` is unfinished).
     fn activation<const FMA: bool, const SERIES: bool>(
         constants: (Self, Self, Self),
         initial: Self,
         excitation: &[Self],
         out: &mut [Self],
-    );
+    ) -> bool;
     /// The table view of this float type.
     type View<'a>: Copy;
     /// With `CHECK`, each block's ranges are checked first, and `false` is
