@@ -260,6 +260,98 @@ impl<T: Float> ForceLength<T> for GaussianForceLength<T> {
     }
 }
 
+/// Otten's curve (Eq. 3-4) read from a table: the same curve as
+/// [`OttenForceLength`], for models that evaluate it many times (geometry
+/// trials, sweeps), in f64 and f32.
+///
+/// Built once from a curve, the table holds piecewise polynomials (degree 5
+/// in f64, 3 in f32) on a mesh that refines geometrically towards l̂ = 1,
+/// where the curve is not smooth; every piece is checked against the formula
+/// to 2e-13 relative (1e-6 in f32) when built. [`force`](ForceLength::force)
+/// reads a piece in place of two logarithms and three exponentials, and
+/// [`local_expansion`](ForceLength::local_expansion) comes from the piece's
+/// polynomial. Outside the checked [`domain`](Self::domain) (about
+/// 0.28 < l̂ < 2 for the thesis's curve), and everywhere for a curve that
+/// cannot be tabulated to the tolerance, it evaluates the formula. Building
+/// takes a few milliseconds; clones share the table.
+///
+/// # Example
+/// ```
+/// use musculotendon::force_length::{ForceLength, OttenForceLength, TabulatedOtten};
+/// let exact = OttenForceLength::<f64>::thesis();
+/// let table = TabulatedOtten::new(exact);
+/// for l in [0.5, 0.8, 0.999, 1.0, 1.2, 1.7, 2.5] {
+///     assert!((table.force(l) - exact.force(l)).abs() <= 2e-13 * exact.force(l));
+/// }
+/// ```
+#[derive(Clone)]
+pub struct TabulatedOtten<T> {
+    curve: OttenForceLength<T>,
+    /// Built and read in f64 whatever `T` (for f32 more accurate than needed).
+    table: Option<std::sync::Arc<crate::batch::table::OttenTable<f64>>>,
+}
+
+impl<T: core::fmt::Debug + Copy> core::fmt::Debug for TabulatedOtten<T> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("TabulatedOtten")
+            .field("curve", &self.curve)
+            .field("domain", &self.table.as_ref().map(|t| t.domain()))
+            .finish()
+    }
+}
+
+impl<T: Float> TabulatedOtten<T> {
+    /// Tabulates `curve` (see the type's doc).
+    pub fn new(curve: OttenForceLength<T>) -> Self {
+        let f = crate::num::report;
+        let table = crate::batch::table::OttenTable::<f64>::for_curve(
+            f(curve.skewness()),
+            f(curve.width()),
+            f(curve.roundness()),
+        );
+        Self { curve, table: table.map(std::sync::Arc::new) }
+    }
+
+    /// The tabulated curve.
+    pub fn curve(&self) -> &OttenForceLength<T> {
+        &self.curve
+    }
+
+    /// The normalised lengths (l̂_lo, l̂_hi) within which the table replaces
+    /// the formula; `None` if the curve could not be tabulated.
+    pub fn domain(&self) -> Option<(T, T)> {
+        self.table.as_ref().map(|t| {
+            let (lo, hi) = t.domain();
+            (lit(lo), lit(hi))
+        })
+    }
+}
+
+impl<T: Float> ForceLength<T> for TabulatedOtten<T> {
+    #[inline]
+    fn force(&self, normalized_length: T) -> T {
+        match self.table.as_ref().and_then(|t| t.value(crate::num::report(normalized_length))) {
+            Some(v) => lit(v),
+            None => self.curve.force(normalized_length),
+        }
+    }
+
+    /// From the piece's polynomial (exact for the tabulated curve), with a
+    /// radius of 2⁻¹² of the piece's width, inside the piece; outside the
+    /// table, Otten's closed form.
+    fn local_expansion(&self, normalized_length: T) -> Option<LocalExpansion<T>> {
+        match self.table.as_ref().and_then(|t| t.expansion(crate::num::report(normalized_length))) {
+            Some((value, [d1, d2, d3], radius)) => Some(LocalExpansion::new(
+                normalized_length,
+                lit(value),
+                [lit(d1), lit(d2), lit(d3)],
+                lit(radius),
+            )),
+            None => self.curve.local_expansion(normalized_length),
+        }
+    }
+}
+
 /// The thesis's quadratic passive force-length curve, Eq. 3-5 and 3-6:
 ///
 /// F̂_p(l̂) = 2.64 l̂² − 5.30 l̂ + 2.66 for l̂ > 1, and 0 for l̂ ≤ 1.

@@ -2,7 +2,7 @@
 
 use approx::assert_relative_eq;
 use musculotendon::force_length::{
-    ForceLength, GaussianForceLength, OttenForceLength, QuadraticPassiveForceLength,
+    ForceLength, GaussianForceLength, OttenForceLength, QuadraticPassiveForceLength, TabulatedOtten,
 };
 use musculotendon::force_velocity::{ForceVelocity, HillForceVelocity};
 use musculotendon::tendon::{PiecewiseLinearTendon, Tendon};
@@ -202,3 +202,65 @@ macro_rules! expansion_invariants {
 
 expansion_invariants!(expansion_f64, f64, 4.0);
 expansion_invariants!(expansion_f32, f32, 4.0);
+
+/// `TabulatedOtten` is Otten's curve to 2e-13 relative inside its domain (the
+/// tolerance its pieces are checked to), the formula itself outside it, and a
+/// curve that cannot be tabulated is the formula everywhere.
+#[test]
+fn tabulated_otten_is_the_curve() {
+    for (b, s, a) in [(0.6, 0.3, 2.3), (0.9, 0.45, 1.8), (0.4, 0.2, 3.5)] {
+        let exact = OttenForceLength::<f64>::new(b, s, a).unwrap();
+        let table = TabulatedOtten::new(exact);
+        let (lo, hi) = table.domain().expect("these curves tabulate");
+        assert!(lo < 0.6 && hi > 1.6, "({b}, {s}, {a}): {lo} {hi}");
+        let exact32 = OttenForceLength::<f32>::new(b as f32, s as f32, a as f32).unwrap();
+        let table32 = TabulatedOtten::new(exact32);
+        // The f32 curve's parameters, exactly, in f64.
+        let widened =
+            OttenForceLength::<f64>::new(b as f32 as f64, s as f32 as f64, a as f32 as f64).unwrap();
+        let (lo32, hi32) = table32.domain().expect("these curves tabulate");
+        for i in 0..=200_000 {
+            let l = 0.05 + 4.0 * i as f64 / 200_000.0;
+            let (v, e) = (table.force(l), exact.force(l));
+            if l > lo && l < hi {
+                assert!((v - e).abs() <= 2e-13 * e, "({b}, {s}, {a}) at {l}: {v} vs {e}");
+            } else {
+                assert_eq!(v, e, "outside the table the formula runs");
+            }
+            // f32 reads the (f64) table inside its domain and runs its own formula outside.
+            let l32 = l as f32;
+            if l32 > lo32 && l32 < hi32 {
+                let e = widened.force(l32 as f64);
+                assert!((table32.force(l32) as f64 - e).abs() <= 1e-7 * e, "f32 at {l}");
+            } else {
+                assert_eq!(table32.force(l32), exact32.force(l32));
+            }
+        }
+    }
+    // Roundness 0.5: |l̂ − 1|^0.5 does not reach F̂_a = 1 within 64 octaves of l̂ = 1.
+    let cusp = OttenForceLength::<f64>::new(0.6, 0.3, 0.5).unwrap();
+    let table = TabulatedOtten::new(cusp);
+    assert!(table.domain().is_none());
+    for l in [0.3, 0.99, 1.0, 1.01, 1.7] {
+        assert_eq!(table.force(l), cusp.force(l));
+    }
+}
+
+proptest! {
+    /// The table's local expansion: its centre value is the table's, and
+    /// wherever it accepts a point it agrees with the table to rounding (the
+    /// piece is a polynomial, so the expansion is exact to its neglected terms).
+    #[test]
+    fn tabulated_otten_expansion_agrees_with_the_table(x0 in 0.35f64..1.9, offset in -1.0f64..1.0, scale in -12.0f64..-5.0) {
+        let table = TabulatedOtten::new(OttenForceLength::<f64>::thesis());
+        prop_assume!((x0 - 1.0).abs() > 1e-6);
+        let e = table.local_expansion(x0).unwrap();
+        prop_assert_eq!(e.value(), table.force(x0));
+        let x = x0 * (1.0 + offset * 10f64.powf(scale));
+        if let Some(v) = e.value_at(x) {
+            let exact = table.force(x);
+            // Two evaluations of one polynomial (Horner at x, the expansion about x0), each a few ulps.
+            prop_assert!((v - exact).abs() <= 16.0 * f64::EPSILON * exact, "{} vs {} at {} (centre {})", v, exact, x, x0);
+        }
+    }
+}

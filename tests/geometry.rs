@@ -260,6 +260,35 @@ fn the_active_curve_expansion_changes_nothing_but_rounding() {
     }
 }
 
+/// A muscle whose active curve is read from a table (`TabulatedOtten`, pieces
+/// checked to 2e-13) solves every geometry model to the same trial as the
+/// formula, to the table's tolerance.
+#[test]
+fn a_tabulated_active_curve_solves_the_same_trial() {
+    let c = cycle(360, 0.015, 0.45);
+    let tabulated = OneElementMuscle::new(
+        MuscleParameters::new(1000.0, L0).unwrap(),
+        musculotendon::force_length::TabulatedOtten::new(OttenForceLength::thesis()),
+        QuadraticPassiveForceLength::thesis(),
+        HillForceVelocity::one_element(),
+    );
+    for (compliance, n) in [(0.05, 0.5), (0.15, -0.2), (0.0, 0.9), (0.1, 0.0)] {
+        let g = ConstantVolume::new(compliance, n).unwrap();
+        let reference = run(&g, &c);
+        let table = solve_trial(&g, &tabulated, &trial(&c), &SolverSettings::default()).unwrap();
+        for k in 0..table.len() {
+            assert_relative_eq!(table.fascicle_length[k], reference.fascicle_length[k], max_relative = 1e-12);
+            assert_relative_eq!(table.pennation[k], reference.pennation[k], max_relative = 1e-11);
+            assert_relative_eq!(
+                table.normalized_fascicle_force[k],
+                reference.normalized_fascicle_force[k],
+                max_relative = 1e-10,
+                epsilon = 1e-13
+            );
+        }
+    }
+}
+
 #[test]
 fn f32_tracks_f64() {
     let c = cycle(360, 0.015, 0.45);

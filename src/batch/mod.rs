@@ -18,7 +18,7 @@
 //! passive curve, Hill force-velocity, Zajac activation): other components use
 //! the generic, per-sample trial API.
 
-mod table;
+pub(crate) mod table;
 
 use table::{OttenTable, SIDE, TableFloat, TableView};
 
@@ -60,7 +60,7 @@ pub struct TwoElementBatch<'a, T> {
 }
 
 macro_rules! batch_impl {
-    ($t:ident, $exp:ident, $ln:ident, $cos:ident, $phi:ident, $poly:ident, $c:literal, $tol:expr, $one:ident, $two:ident, $act:ident) => {
+    ($t:ident, $exp:ident, $ln:ident, $cos:ident, $phi:ident, $poly:ident, $c:literal, $one:ident, $two:ident, $act:ident) => {
         impl ThesisOneElementMuscle<$t> {
             /// Force along the line of action (Eq. 3-1), N, for every state of `batch`,
             /// written into `out`: the vectorised kernel for the thesis's one-element model.
@@ -530,7 +530,7 @@ macro_rules! batch_impl {
 
             /// The prepared kernels' table of Otten's curve, to the float's tolerance.
             fn table(fl: &crate::force_length::OttenForceLength<$t>) -> Option<OttenTable<$t>> {
-                OttenTable::new::<$c>(fl.skewness().into(), fl.width().into(), fl.roundness().into(), $tol)
+                OttenTable::for_curve(fl.skewness(), fl.width(), fl.roundness())
             }
 
             /// Otten's F̂_a as [`active`](Self::active), read from `table` (see
@@ -715,7 +715,7 @@ const BLOCK: usize = 256;
 /// [`ThesisOneElementMuscle::batch_kernel`] tabulates Otten's active
 /// force-length curve (Eq. 3-4) once, as piecewise polynomials on a mesh that
 /// refines geometrically towards l̂ = 1 (where the curve is not smooth), each
-/// piece checked against the formula to 1e-13 relative (1e-6 in f32).
+/// piece checked against the formula to 2e-13 relative (1e-6 in f32; at half the tolerance on 17 points per piece).
 /// [`force_into`](Self::force_into) then reads the curve from the table in
 /// place of its two logarithms and three exponentials; states outside the
 /// table's [`domain`](Self::table_domain) (for the thesis's curve about
@@ -822,7 +822,6 @@ batch_impl!(
     one_minus_exp_over64,
     poly64,
     6,
-    1e-13,
     one_element_avx2_f64,
     two_element_avx2_f64,
     activation_avx2_f64
@@ -835,7 +834,6 @@ batch_impl!(
     one_minus_exp_over32,
     poly32,
     4,
-    1e-6,
     one_element_avx2_f32,
     two_element_avx2_f32,
     activation_avx2_f32

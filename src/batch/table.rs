@@ -29,7 +29,7 @@ const MIN_EXPONENT: i32 = -63;
 const PIECE_BITS: u32 = 6;
 const PIECES_PER_OCTAVE: usize = 1 << PIECE_BITS;
 /// Slots per side of l̂ = 1 (64 octaves; a power of two, so an index is masked, not checked).
-pub(super) const SIDE: usize = 4096;
+pub(crate) const SIDE: usize = 4096;
 
 /// The curve's exact value in f64, from its three parameters.
 fn otten(l_hat: f64, skewness: f64, width: f64, roundness: f64) -> f64 {
@@ -80,24 +80,30 @@ fn interpolate<const C: usize>(f: impl Fn(f64) -> f64) -> [f64; C] {
 /// The table for one curve, in the kernel's float type `T`: `C` coefficients
 /// per piece, C = 6 for f64 and 4 for f32.
 #[derive(Debug, Clone)]
-pub(super) struct OttenTable<T> {
+pub(crate) struct OttenTable<T> {
     /// Pieces' coefficients, `C` per slot; the long side in slots [0, SIDE),
     /// the short side in [SIDE, 2 SIDE).
     coefficients: Box<[T]>,
+    /// Coefficients per piece.
+    stride: usize,
     /// The checked domain: the table applies for `lower < l̂ < upper`.
-    pub(super) lower: T,
-    pub(super) upper: T,
+    pub(crate) lower: T,
+    pub(crate) upper: T,
     /// The start of the first octave, 2^e: smaller t are raised to it.
-    pub(super) t_min: T,
+    pub(crate) t_min: T,
     /// The bits of t shifted right by the float's mantissa width less
     /// PIECE_BITS, less this offset, are the piece's slot on its side.
-    pub(super) offset: usize,
+    pub(crate) offset: usize,
 }
 
 /// Conversions the builder needs between `f64` and the table's float type.
-pub(super) trait TableFloat: Copy + Default {
+pub(crate) trait TableFloat: Copy + Default {
     /// Exponent bias of the format.
     const BIAS: i32;
+    /// The tolerance every piece is checked to, relative to F̂_a.
+    const TOLERANCE: f64;
+    /// 2^e for t in [2^e, 2^(e+1)): the start of t's octave.
+    fn octave(t: Self) -> Self;
     fn from_f64(x: f64) -> Self;
     fn to_f64(self) -> f64;
     /// Slot (before the side offset) and local coordinate x ∈ [−½, ½) of t ≥ t_min.
@@ -106,6 +112,10 @@ pub(super) trait TableFloat: Copy + Default {
 
 impl TableFloat for f64 {
     const BIAS: i32 = 1023;
+    const TOLERANCE: f64 = 2e-13;
+    fn octave(t: f64) -> f64 {
+        f64::from_bits(t.to_bits() & 0xFFF0_0000_0000_0000)
+    }
     fn from_f64(x: f64) -> f64 {
         x
     }
@@ -125,6 +135,10 @@ impl TableFloat for f64 {
 
 impl TableFloat for f32 {
     const BIAS: i32 = 127;
+    const TOLERANCE: f64 = 1e-6;
+    fn octave(t: f32) -> f32 {
+        f32::from_bits(t.to_bits() & 0xFF80_0000)
+    }
     fn from_f64(x: f64) -> f32 {
         x as f32
     }
@@ -143,22 +157,86 @@ impl TableFloat for f32 {
 
 /// A table as the kernels read it: statically sized, so a masked slot needs no bounds check.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct TableView<'a, T, const C: usize> {
-    pub(super) coefficients: &'a [[T; C]; 2 * SIDE],
-    pub(super) lower: T,
-    pub(super) upper: T,
-    pub(super) t_min: T,
-    pub(super) offset: usize,
+pub(crate) struct TableView<'a, T, const C: usize> {
+    pub(crate) coefficients: &'a [[T; C]; 2 * SIDE],
+    pub(crate) lower: T,
+    pub(crate) upper: T,
+    pub(crate) t_min: T,
+    pub(crate) offset: usize,
 }
 
-impl<T: TableFloat> OttenTable<T> {
+impl<T: Copy> OttenTable<T> {
     /// The normalised lengths (lower, upper) between which the table applies.
-    pub(super) fn domain(&self) -> (T, T) {
+    pub(crate) fn domain(&self) -> (T, T) {
         (self.lower, self.upper)
+    }
+}
+
+impl<T: TableFloat + num_traits::Float> OttenTable<T> {
+    /// The curve's table to its float's tolerance: degree 5 in f64, 3 in f32
+    /// (as the batch kernels use them).
+    pub(crate) fn for_curve(skewness: T, width: T, roundness: T) -> Option<Self> {
+        let (b, s, a) =
+            (TableFloat::to_f64(skewness), TableFloat::to_f64(width), TableFloat::to_f64(roundness));
+        if T::BIAS == 1023 {
+            Self::new::<6>(b, s, a, T::TOLERANCE)
+        } else {
+            Self::new::<4>(b, s, a, T::TOLERANCE)
+        }
+    }
+
+    /// The piece holding `l_hat` (inside the domain and t ≥ t_min): its
+    /// coefficients, the local coordinate, and dx/dl̂.
+    #[inline]
+    fn locate(&self, l_hat: T) -> Option<(&[T], T, T)> {
+        if !(l_hat > self.lower && l_hat < self.upper) {
+            return None;
+        }
+        let d = l_hat - T::one();
+        let t = d.abs().max(self.t_min);
+        let (slot, x) = T::piece(t, self.offset);
+        let short = d < T::zero();
+        let slot = slot + if short { SIDE } else { 0 };
+        let c = self.coefficients.get(slot * self.stride..(slot + 1) * self.stride)?;
+        // x = P (t − 2^e)/2^e − j − ½, so dx/dt = P/2^e and dt/dl̂ = ±1.
+        let dx_dt = T::from_f64(PIECES_PER_OCTAVE as f64) / T::octave(t);
+        Some((c, x, if short { -dx_dt } else { dx_dt }))
+    }
+
+    /// F̂_a(l̂) from the table, or `None` outside its domain.
+    #[inline]
+    pub(crate) fn value(&self, l_hat: T) -> Option<T> {
+        let (c, x, _) = self.locate(l_hat)?;
+        Some(c.iter().rev().fold(T::zero(), |p, &c| p * x + c))
+    }
+
+    /// F̂_a and its first three derivatives in l̂ from the piece's polynomial,
+    /// and the radius (in l̂) within which a third-order expansion about `l_hat`
+    /// represents the piece: 2⁻¹² of the piece's width, and inside the piece.
+    /// `None` outside the domain and where t < t_min (F̂_a is 1 there).
+    pub(crate) fn expansion(&self, l_hat: T) -> Option<(T, [T; 3], T)> {
+        if (l_hat - T::one()).abs() < self.t_min {
+            return None;
+        }
+        let (c, x, dx) = self.locate(l_hat)?;
+        // p, p′, p″, p‴ at x by synthetic division.
+        let mut p = [T::zero(); 4];
+        for &c in c.iter().rev() {
+            p[3] = p[3] * x + p[2];
+            p[2] = p[2] * x + p[1];
+            p[1] = p[1] * x + p[0];
+            p[0] = p[0] * x + c;
+        }
+        let two = T::from_f64(2.0);
+        let derivatives = [p[1] * dx, two * p[2] * dx * dx, T::from_f64(6.0) * p[3] * dx * dx * dx];
+        let half = T::from_f64(0.5);
+        let to_edge = (half - x).min(x + half);
+        let radius = (to_edge.min(T::from_f64(2f64.powi(-12)))) / dx.abs();
+        Some((p[0], derivatives, radius))
     }
 
     /// The kernels' view of the table, for `C` coefficients per piece.
-    pub(super) fn view<const C: usize>(&self) -> Option<TableView<'_, T, C>> {
+    pub(crate) fn view<const C: usize>(&self) -> Option<TableView<'_, T, C>> {
         let (chunks, rest) = self.coefficients.as_chunks::<C>();
         let coefficients = <&[[T; C]; 2 * SIDE]>::try_from(chunks).ok().filter(|_| rest.is_empty())?;
         Some(TableView {
@@ -173,7 +251,7 @@ impl<T: TableFloat> OttenTable<T> {
     /// Fits and checks the table of the curve (b, s, a), `C` coefficients per
     /// piece; `None` where even the first piece on a side misses `tolerance`
     /// (relative to F̂_a), so the kernel always takes its transcendental path.
-    pub(super) fn new<const C: usize>(
+    pub(crate) fn new<const C: usize>(
         skewness: f64,
         width: f64,
         roundness: f64,
@@ -204,9 +282,10 @@ impl<T: TableFloat> OttenTable<T> {
                     // Checked between and beyond the nodes, with the stored coefficients.
                     let fits = (0..=16).all(|i| {
                         let x = -0.5 + i as f64 / 16.0;
-                        let p = stored.iter().rev().fold(0.0, |p, c| p * x + c.to_f64());
+                        let p = stored.iter().rev().fold(0.0, |p, &c| p * x + TableFloat::to_f64(c));
                         let v = f(x);
-                        v > 0.0 && ((p - v) / v).abs() <= tolerance
+                        // Half the tolerance at the check points leaves room for the error between them.
+                        v > 0.0 && ((p - v) / v).abs() <= 0.5 * tolerance
                     });
                     if !fits {
                         break 'pieces;
@@ -223,6 +302,7 @@ impl<T: TableFloat> OttenTable<T> {
         }
         Some(Self {
             coefficients,
+            stride: C,
             lower: T::from_f64(1.0 - limits[1]),
             upper: T::from_f64(1.0 + limits[0]),
             t_min: T::from_f64(2f64.powi(first)),
@@ -252,7 +332,7 @@ mod tests {
 
     #[test]
     fn lookup_finds_the_piece_and_coordinate() {
-        let t = OttenTable::<f64>::new::<6>(0.6, 0.3, 2.3, 1e-13).expect("the thesis curve tabulates");
+        let t = OttenTable::<f64>::new::<6>(0.6, 0.3, 2.3, 2e-13).expect("the thesis curve tabulates");
         // t = 2^first (1 + (j + ½ + x)/P): slot P (e − first) + j, coordinate x.
         let first = (t.t_min.log2()) as i32;
         let per = PIECES_PER_OCTAVE;
@@ -269,7 +349,7 @@ mod tests {
 
     #[test]
     fn thesis_table_spans_the_physiological_range() {
-        let t = OttenTable::<f64>::new::<6>(0.6, 0.3, 2.3, 1e-13).expect("the thesis curve tabulates");
+        let t = OttenTable::<f64>::new::<6>(0.6, 0.3, 2.3, 2e-13).expect("the thesis curve tabulates");
         assert!(t.lower < 0.3 && t.upper >= 2.0, "{} {}", t.lower, t.upper);
         // (2^e · b/s)^a ≤ 2.5e-14 first at e = −21.
         assert_eq!(t.t_min.log2(), -21.0);
