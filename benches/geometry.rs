@@ -6,7 +6,9 @@ use musculotendon::geometry::{
     ConstantArea, ConstantThickness, ConstantVolume, Geometry, GeometryOutput, GeometryTrial, InitialState,
     SolverSettings, StepProblem, solve_trial_into,
 };
-use musculotendon::muscle::MuscleParameters;
+use musculotendon::force_length::{OttenForceLength, QuadraticPassiveForceLength, TabulatedOtten};
+use musculotendon::force_velocity::HillForceVelocity;
+use musculotendon::muscle::{FascicleForce, MuscleParameters};
 use musculotendon::prelude::*;
 use std::f64::consts::PI;
 use std::hint::black_box;
@@ -46,7 +48,23 @@ fn step(c: &mut Criterion) {
     for (name, model) in &models {
         group.bench_function(*name, |b| b.iter(|| black_box(model.solve(&problem()).unwrap())));
     }
+    // The same step with Otten's curve read from its table (`TabulatedOtten`).
+    let tabulated = tabulated_muscle();
+    let force = |l: f64| tabulated.normalized_fascicle_force(l / 0.05, (l - l_prev) / dt / 0.05, activation);
+    let problem = || StepProblem { fascicle_force: &force, ..problem() };
+    let model = ConstantVolume::new(0.05, 0.5).unwrap();
+    group.bench_function("3D_C0.05_n0.5_tabulated", |b| b.iter(|| black_box(model.solve(&problem()).unwrap())));
     group.finish();
+}
+
+/// The thesis's one-element muscle with Otten's curve read from its table.
+fn tabulated_muscle() -> OneElementMuscle<f64, TabulatedOtten<f64>, QuadraticPassiveForceLength<f64>, HillForceVelocity<f64>> {
+    OneElementMuscle::new(
+        MuscleParameters::new(1100.0, 0.05).unwrap(),
+        TabulatedOtten::new(OttenForceLength::thesis()),
+        QuadraticPassiveForceLength::thesis(),
+        HillForceVelocity::one_element(),
+    )
 }
 
 fn full_cycle(c: &mut Criterion) {
@@ -78,6 +96,14 @@ fn full_cycle(c: &mut Criterion) {
             })
         });
     }
+    let tabulated = tabulated_muscle();
+    let model = ConstantVolume::new(0.05, 0.5).unwrap();
+    group.bench_function(BenchmarkId::new("3D_C0.05_n0.5_tabulated", N), |b| {
+        b.iter(|| {
+            solve_trial_into(&model, &tabulated, black_box(&trial), &settings, &mut out).unwrap();
+            black_box(&out);
+        })
+    });
     group.finish();
 }
 
