@@ -2,12 +2,12 @@
 //! the 2D and 3D Brent solves of Eq. 4-12, and a full 360-sample pedal cycle.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use musculotendon::force_length::{OttenForceLength, QuadraticPassiveForceLength, TabulatedOtten};
+use musculotendon::force_velocity::HillForceVelocity;
 use musculotendon::geometry::{
     ConstantArea, ConstantThickness, ConstantVolume, Geometry, GeometryOutput, GeometryTrial, InitialState,
     SolverSettings, StepProblem, solve_trial_into,
 };
-use musculotendon::force_length::{OttenForceLength, QuadraticPassiveForceLength, TabulatedOtten};
-use musculotendon::force_velocity::HillForceVelocity;
 use musculotendon::muscle::{FascicleForce, MuscleParameters};
 use musculotendon::prelude::*;
 use std::f64::consts::PI;
@@ -53,12 +53,15 @@ fn step(c: &mut Criterion) {
     let force = |l: f64| tabulated.normalized_fascicle_force(l / 0.05, (l - l_prev) / dt / 0.05, activation);
     let problem = || StepProblem { fascicle_force: &force, ..problem() };
     let model = ConstantVolume::new(0.05, 0.5).unwrap();
-    group.bench_function("3D_C0.05_n0.5_tabulated", |b| b.iter(|| black_box(model.solve(&problem()).unwrap())));
+    group.bench_function("3D_C0.05_n0.5_tabulated", |b| {
+        b.iter(|| black_box(model.solve(&problem()).unwrap()))
+    });
     group.finish();
 }
 
 /// The thesis's one-element muscle with Otten's curve read from its table.
-fn tabulated_muscle() -> OneElementMuscle<f64, TabulatedOtten<f64>, QuadraticPassiveForceLength<f64>, HillForceVelocity<f64>> {
+fn tabulated_muscle()
+-> OneElementMuscle<f64, TabulatedOtten<f64>, QuadraticPassiveForceLength<f64>, HillForceVelocity<f64>> {
     OneElementMuscle::new(
         MuscleParameters::new(1100.0, 0.05).unwrap(),
         TabulatedOtten::new(OttenForceLength::thesis()),

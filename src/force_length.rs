@@ -268,9 +268,10 @@ impl<T: Float> ForceLength<T> for GaussianForceLength<T> {
 /// in f64, 3 in f32) on a mesh that refines geometrically towards l̂ = 1,
 /// where the curve is not smooth; every piece is checked against the formula
 /// to 2e-13 relative (1e-6 in f32) when built. [`force`](ForceLength::force)
-/// reads a piece in place of two logarithms and three exponentials, and
-/// [`local_expansion`](ForceLength::local_expansion) comes from the piece's
-/// polynomial. Outside the checked [`domain`](Self::domain) (about
+/// reads a piece in place of two logarithms and three exponentials (so inside
+/// the table it offers no [`local_expansion`](ForceLength::local_expansion),
+/// which would cost more than it saves). Outside the checked
+/// [`domain`](Self::domain) (about
 /// 0.28 < l̂ < 2 for the thesis's curve), and everywhere for a curve that
 /// cannot be tabulated to the tolerance, it evaluates the formula. Building
 /// takes a few milliseconds; clones share the table.
@@ -336,19 +337,16 @@ impl<T: Float> ForceLength<T> for TabulatedOtten<T> {
         }
     }
 
-    /// From the piece's polynomial (exact for the tabulated curve), with a
-    /// radius of 2⁻¹² of the piece's width, inside the piece; outside the
-    /// table, Otten's closed form.
+    /// `None` inside the table: reading a piece costs less than setting up
+    /// an expansion saves (the geometry solvers then read the table at every
+    /// evaluation); outside it, Otten's closed form.
     fn local_expansion(&self, normalized_length: T) -> Option<LocalExpansion<T>> {
-        match self.table.as_ref().and_then(|t| t.expansion(crate::num::report(normalized_length))) {
-            Some((value, [d1, d2, d3], radius)) => Some(LocalExpansion::new(
-                normalized_length,
-                lit(value),
-                [lit(d1), lit(d2), lit(d3)],
-                lit(radius),
-            )),
-            None => self.curve.local_expansion(normalized_length),
-        }
+        let inside = self.table.as_ref().is_some_and(|t| {
+            let (lo, hi) = t.domain();
+            let l = crate::num::report(normalized_length);
+            l > lo && l < hi
+        });
+        if inside { None } else { self.curve.local_expansion(normalized_length) }
     }
 }
 

@@ -246,21 +246,16 @@ fn tabulated_otten_is_the_curve() {
     }
 }
 
-proptest! {
-    /// The table's local expansion: its centre value is the table's, and
-    /// wherever it accepts a point it agrees with the table to rounding (the
-    /// piece is a polynomial, so the expansion is exact to its neglected terms).
-    #[test]
-    fn tabulated_otten_expansion_agrees_with_the_table(x0 in 0.35f64..1.9, offset in -1.0f64..1.0, scale in -12.0f64..-5.0) {
-        let table = TabulatedOtten::new(OttenForceLength::<f64>::thesis());
-        prop_assume!((x0 - 1.0).abs() > 1e-6);
-        let e = table.local_expansion(x0).unwrap();
-        prop_assert_eq!(e.value(), table.force(x0));
-        let x = x0 * (1.0 + offset * 10f64.powf(scale));
-        if let Some(v) = e.value_at(x) {
-            let exact = table.force(x);
-            // Two evaluations of one polynomial (Horner at x, the expansion about x0), each a few ulps.
-            prop_assert!((v - exact).abs() <= 16.0 * f64::EPSILON * exact, "{} vs {} at {} (centre {})", v, exact, x, x0);
-        }
-    }
+/// Inside its table `TabulatedOtten` offers no local expansion (reading the
+/// table is cheaper); outside it, Otten's.
+#[test]
+fn tabulated_otten_expands_only_outside_its_table() {
+    let exact = OttenForceLength::<f64>::thesis();
+    let table = TabulatedOtten::new(exact);
+    let (lo, hi) = table.domain().unwrap();
+    assert!(table.local_expansion(0.5 * (lo + 1.0)).is_none());
+    assert!(table.local_expansion(1.5).is_none());
+    let outside = 0.5 * lo;
+    assert_eq!(table.local_expansion(outside), exact.local_expansion(outside));
+    assert_eq!(table.local_expansion(hi + 0.1), exact.local_expansion(hi + 0.1));
 }

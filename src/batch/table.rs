@@ -102,8 +102,6 @@ pub(crate) trait TableFloat: Copy + Default {
     const BIAS: i32;
     /// The tolerance every piece is checked to, relative to F̂_a.
     const TOLERANCE: f64;
-    /// 2^e for t in [2^e, 2^(e+1)): the start of t's octave.
-    fn octave(t: Self) -> Self;
     fn from_f64(x: f64) -> Self;
     fn to_f64(self) -> f64;
     /// Slot (before the side offset) and local coordinate x ∈ [−½, ½) of t ≥ t_min.
@@ -113,9 +111,6 @@ pub(crate) trait TableFloat: Copy + Default {
 impl TableFloat for f64 {
     const BIAS: i32 = 1023;
     const TOLERANCE: f64 = 2e-13;
-    fn octave(t: f64) -> f64 {
-        f64::from_bits(t.to_bits() & 0xFFF0_0000_0000_0000)
-    }
     fn from_f64(x: f64) -> f64 {
         x
     }
@@ -136,9 +131,6 @@ impl TableFloat for f64 {
 impl TableFloat for f32 {
     const BIAS: i32 = 127;
     const TOLERANCE: f64 = 1e-6;
-    fn octave(t: f32) -> f32 {
-        f32::from_bits(t.to_bits() & 0xFF80_0000)
-    }
     fn from_f64(x: f64) -> f32 {
         x as f32
     }
@@ -185,10 +177,10 @@ impl<T: TableFloat + num_traits::Float> OttenTable<T> {
         }
     }
 
-    /// The piece holding `l_hat` (inside the domain and t ≥ t_min): its
-    /// coefficients, the local coordinate, and dx/dl̂.
+    /// The piece holding `l_hat` (inside the domain): its coefficients and the
+    /// local coordinate.
     #[inline]
-    fn locate(&self, l_hat: T) -> Option<(&[T], T, T)> {
+    fn locate(&self, l_hat: T) -> Option<(&[T], T)> {
         if !(l_hat > self.lower && l_hat < self.upper) {
             return None;
         }
@@ -198,41 +190,14 @@ impl<T: TableFloat + num_traits::Float> OttenTable<T> {
         let short = d < T::zero();
         let slot = slot + if short { SIDE } else { 0 };
         let c = self.coefficients.get(slot * self.stride..(slot + 1) * self.stride)?;
-        // x = P (t − 2^e)/2^e − j − ½, so dx/dt = P/2^e and dt/dl̂ = ±1.
-        let dx_dt = T::from_f64(PIECES_PER_OCTAVE as f64) / T::octave(t);
-        Some((c, x, if short { -dx_dt } else { dx_dt }))
+        Some((c, x))
     }
 
     /// F̂_a(l̂) from the table, or `None` outside its domain.
     #[inline]
     pub(crate) fn value(&self, l_hat: T) -> Option<T> {
-        let (c, x, _) = self.locate(l_hat)?;
+        let (c, x) = self.locate(l_hat)?;
         Some(c.iter().rev().fold(T::zero(), |p, &c| p * x + c))
-    }
-
-    /// F̂_a and its first three derivatives in l̂ from the piece's polynomial,
-    /// and the radius (in l̂) within which a third-order expansion about `l_hat`
-    /// represents the piece: 2⁻¹² of the piece's width, and inside the piece.
-    /// `None` outside the domain and where t < t_min (F̂_a is 1 there).
-    pub(crate) fn expansion(&self, l_hat: T) -> Option<(T, [T; 3], T)> {
-        if (l_hat - T::one()).abs() < self.t_min {
-            return None;
-        }
-        let (c, x, dx) = self.locate(l_hat)?;
-        // p, p′, p″, p‴ at x by synthetic division.
-        let mut p = [T::zero(); 4];
-        for &c in c.iter().rev() {
-            p[3] = p[3] * x + p[2];
-            p[2] = p[2] * x + p[1];
-            p[1] = p[1] * x + p[0];
-            p[0] = p[0] * x + c;
-        }
-        let two = T::from_f64(2.0);
-        let derivatives = [p[1] * dx, two * p[2] * dx * dx, T::from_f64(6.0) * p[3] * dx * dx * dx];
-        let half = T::from_f64(0.5);
-        let to_edge = (half - x).min(x + half);
-        let radius = (to_edge.min(T::from_f64(2f64.powi(-12)))) / dx.abs();
-        Some((p[0], derivatives, radius))
     }
 
     /// The kernels' view of the table, for `C` coefficients per piece.
