@@ -8,7 +8,7 @@ use musculotendon::geometry::{
     ConstantArea, ConstantThickness, ConstantVolume, Geometry, GeometryOutput, GeometryTrial, InitialState,
     SolverSettings, StepProblem, solve_trial_into,
 };
-use musculotendon::muscle::{FascicleForce, MuscleParameters};
+use musculotendon::muscle::MuscleParameters;
 use musculotendon::prelude::*;
 use std::f64::consts::PI;
 use std::hint::black_box;
