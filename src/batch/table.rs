@@ -197,6 +197,12 @@ impl<T: TableFloat + num_traits::Float> OttenTable<T> {
     #[inline]
     pub(crate) fn value(&self, l_hat: T) -> Option<T> {
         let (c, x) = self.locate(l_hat)?;
+        if let Ok(&[c0, c1, c2, c3, c4, c5]) = <&[T; 6]>::try_from(c) {
+            // Degree 5 by Estrin's scheme: a scalar caller (a geometry solver) waits
+            // on this value, and the scheme's dependency chain is half Horner's.
+            let x2 = x * x;
+            return Some((c0 + c1 * x) + x2 * ((c2 + c3 * x) + x2 * (c4 + c5 * x)));
+        }
         Some(c.iter().rev().fold(T::zero(), |p, &c| p * x + c))
     }
 
