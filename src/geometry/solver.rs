@@ -317,16 +317,22 @@ pub(super) fn solve_eq_4_12<T: Float>(
             return Err(no_convergence(sample, evaluations, res, b.min(c), b.max(c)));
         }
         if e.abs() >= tol && fa.abs() > fb.abs() {
-            let s = fb / fa;
+            // Brent's p and q (with s = fb/fa, qa = fa/fc, rb = fb/fc) multiplied
+            // through by fa (secant) or fa fc² (inverse quadratic): the one division
+            // left is d = p/q. The factor's sign drops out where p is made positive
+            // below, and its size from every comparison (all homogeneous in p, q).
             let (mut p, mut q);
             if a == c {
-                p = two * m * s;
-                q = T::one() - s;
+                p = two * m * fb;
+                q = fa - fb;
             } else {
-                let qa = fa / fc;
-                let rb = fb / fc;
-                p = s * (two * m * qa * (qa - rb) - (b - a) * (rb - T::one()));
-                q = (qa - T::one()) * (rb - T::one()) * (s - T::one());
+                p = fb * (two * m * fa * (fa - fb) - (b - a) * (fb - fc) * fc);
+                q = (fa - fc) * (fb - fc) * (fb - fa);
+            }
+            if fa < T::zero() {
+                // K = 1/(fa fc²) or 1/fa is negative: restore Brent's signs.
+                p = -p;
+                q = -q;
             }
             if p > T::zero() {
                 q = -q;
