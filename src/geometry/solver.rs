@@ -111,6 +111,8 @@ struct Residual<'a, T> {
     aponeurosis: T,
     inv_fascicle_initial: T,
     sin_initial: T,
+    /// 1 / (2 sin β_i K_i).
+    half_inv_sin_initial: T,
     compliance: T,
     exponent: T,
     /// The binomial coefficients of (1 + t)^(1−n) up to t⁴.
@@ -137,13 +139,28 @@ impl<T: Float> Residual<'_, T> {
             // aponeurosis shorter than the span): continued by R at β = 0.
             return (-self.sin_initial, T::one());
         }
-        let sin = (T::one() - cos * cos).sqrt();
-        let stretch = self.stretch(l);
-        (stretch * sin * (T::one() + self.compliance * f * cos) - self.sin_initial, cos)
+        // With A = stretch · sin β · (1 + C F̂ cos β), Eq. 4-12 is A = sin β_i K_i;
+        // it is solved as (A² − (sin β_i K_i)²) / (2 sin β_i K_i) = 0, the same
+        // root and, there, the same slope, without the square root of sin β
+        // (and, for n = ½, of the stretch).
+        let sin2 = T::one() - cos * cos;
+        let g = T::one() + self.compliance * f * cos;
+        let a2 = self.stretch_squared(l) * sin2 * g * g;
+        ((a2 - self.sin_initial * self.sin_initial) * self.half_inv_sin_initial, cos)
     }
 }
 
 impl<T: Float> Residual<'_, T> {
+    /// The stretch squared, ((l/l_f,i)^(1−n))², exact for n = ½.
+    #[inline]
+    fn stretch_squared(&self, l: T) -> T {
+        if self.exponent == lit(0.5) {
+            return l * self.inv_fascicle_initial;
+        }
+        let s = self.stretch(l);
+        s * s
+    }
+
     /// (l/l_f,i)^(1−n): exact shortcuts for n = 0, 1 and 1/2; else, within
     /// |t| ≤ 2⁻¹² of the step's first evaluation l₀ (t = l/l₀ − 1, where all but
     /// a bracket search's far probes lie), l₀'s value times the binomial series of
@@ -204,6 +221,7 @@ pub(super) fn solve_eq_4_12<T: Float>(
         aponeurosis: unloaded_aponeurosis,
         inv_fascicle_initial: T::one() / initial.fascicle_length(),
         sin_initial: initial.sin_pennation() * initial_stretch,
+        half_inv_sin_initial: lit::<T>(0.5) / (initial.sin_pennation() * initial_stretch),
         compliance,
         exponent: T::one() - shape_factor,
         binomial: {
