@@ -137,7 +137,7 @@ impl<T: Float> Residual<'_, T> {
         if !(cos < T::one() && cos > T::zero()) {
             // Too short to span the belly (or a negative force pushing the
             // aponeurosis shorter than the span): continued by R at β = 0.
-            return (-self.sin_initial, T::one());
+            return (-self.sin_initial * lit(0.5), T::one());
         }
         // With A = stretch · sin β · (1 + C F̂ cos β), Eq. 4-12 is A = sin β_i K_i;
         // it is solved as (A² − (sin β_i K_i)²) / (2 sin β_i K_i) = 0, the same
