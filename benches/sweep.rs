@@ -9,6 +9,11 @@ use musculotendon::muscle::ThesisOneElementMuscle;
 use musculotendon::prelude::*;
 use musculotendon::synthetic::{LabSettings, SyntheticTrial, generate};
 use musculotendon::thesis::{CHAPTER_4_CONDITIONS, TABLE_3_1};
+#[cfg(feature = "rayon")]
+use musculotendon::{
+    force_length::{OttenForceLength, QuadraticPassiveForceLength, TabulatedOtten},
+    force_velocity::HillForceVelocity,
+};
 use std::hint::black_box;
 
 /// The synthetic MG trials of the first `subjects` subjects of Table 3-1, nine conditions each.
@@ -33,11 +38,28 @@ fn thesis_muscles(data: &[SyntheticTrial]) -> Vec<ThesisOneElementMuscle<f64>> {
     data.iter().map(|t| OneElementMuscle::thesis(t.parameters)).collect()
 }
 
+/// The same muscles with Otten's curve read from its table (one table, shared by all).
+#[cfg(feature = "rayon")]
+fn tabulated_muscles(data: &[SyntheticTrial]) -> Vec<TabulatedMuscle> {
+    let table = TabulatedOtten::new(OttenForceLength::thesis());
+    data.iter()
+        .map(|t| {
+            OneElementMuscle::new(
+                t.parameters,
+                table.clone(),
+                QuadraticPassiveForceLength::thesis(),
+                HillForceVelocity::one_element(),
+            )
+        })
+        .collect()
+}
+
+#[cfg(feature = "rayon")]
+type TabulatedMuscle =
+    OneElementMuscle<f64, TabulatedOtten<f64>, QuadraticPassiveForceLength<f64>, HillForceVelocity<f64>>;
+
 /// Each synthetic trial with its muscle and its "measured" fascicle length and pennation.
-fn measured<'a>(
-    data: &'a [SyntheticTrial],
-    muscles: &'a [ThesisOneElementMuscle<f64>],
-) -> Vec<MeasuredTrial<'a, f64, ThesisOneElementMuscle<f64>>> {
+fn measured<'a, M>(data: &'a [SyntheticTrial], muscles: &'a [M]) -> Vec<MeasuredTrial<'a, f64, M>> {
     data.iter()
         .zip(muscles)
         .map(|(t, m)| MeasuredTrial {
@@ -89,6 +111,16 @@ fn bench_90(c: &mut Criterion) {
     let mut group = c.benchmark_group("sweep_16x13_90_trials");
     group.sample_size(10);
     group.bench_function("parallel", |b| {
+        b.iter(|| {
+            black_box(
+                musculotendon::geometry::sweep_parallel(&compliances, &shapes, black_box(&trials), &settings)
+                    .unwrap(),
+            )
+        })
+    });
+    let tabulated = tabulated_muscles(&data);
+    let trials = measured(&data, &tabulated);
+    group.bench_function("parallel_tabulated", |b| {
         b.iter(|| {
             black_box(
                 musculotendon::geometry::sweep_parallel(&compliances, &shapes, black_box(&trials), &settings)

@@ -135,7 +135,7 @@ pub mod prelude {
     };
     pub use crate::error::{Error, Result};
     pub use crate::force_length::{
-        ForceLength, GaussianForceLength, OttenForceLength, QuadraticPassiveForceLength,
+        ForceLength, GaussianForceLength, OttenForceLength, QuadraticPassiveForceLength, TabulatedOtten,
     };
     pub use crate::force_velocity::{ForceVelocity, HillForceVelocity};
     pub use crate::geometry::{
