@@ -285,7 +285,9 @@ macro_rules! batch_impl {
                     for i in 0..n {
                         let (o, fa, l, v, b, a_s, a_f) = (&mut o[i], fa[i], l[i], v[i], b[i], a_s[i], a_f[i]);
                         let (l_hat, v_hat) = (l * inv_l0, v * inv_l0);
-                        let active = fa * (a_s * slow.eval(v_hat) + c1 * a_f * fast.eval(v_hat));
+                        // a_s n_s/d_s + c1 a_f n_f/d_f over one division.
+                        let ((n_s, d_s), (n_f, d_f)) = (slow.parts(v_hat), fast.parts(v_hat));
+                        let active = fa * (a_s * n_s * d_f + c1 * a_f * n_f * d_s) / (d_s * d_f);
                         *o = f_max * (active + k.passive(l_hat)) * $cos::<FMA>(b);
                     }
                     // Checked after the force, from L1, as in `one`.
@@ -588,6 +590,20 @@ macro_rules! batch_impl {
                 let slope = if shortening { self.inv_alpha } else { -7.56 * self.inv_alpha };
                 let ratio = (1.0 - r) / (1.0 + r * slope);
                 if shortening { ratio.max(0.0) } else { 1.5 - 0.5 * ratio }
+            }
+
+            /// The curve as numerator / denominator (the denominator > 0), so that two
+            /// curves share one division. Shortening: max(1 − r, 0)/(1 + r/α) (the
+            /// denominator is positive, so clamping the numerator clamps the ratio);
+            /// lengthening: 1.5 − ½ (1 − r)/d = (1.5 d − ½ (1 − r))/d.
+            #[inline(always)]
+            fn parts(&self, v_hat: $t) -> ($t, $t) {
+                let r = -v_hat * self.inv_v0;
+                let shortening = v_hat <= 0.0;
+                let slope = if shortening { self.inv_alpha } else { -7.56 * self.inv_alpha };
+                let d = 1.0 + r * slope;
+                let n = if shortening { (1.0 - r).max(0.0) } else { 1.5 * d - 0.5 * (1.0 - r) };
+                (n, d)
             }
         }
 
