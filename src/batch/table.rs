@@ -1,5 +1,5 @@
 //! A piecewise-polynomial table of Otten's active force-length curve (Eq. 3-4)
-//! for the prepared batch kernels.
+//! for the prepared batch kernels and [`TabulatedOtten`](crate::force_length::TabulatedOtten).
 //!
 //! The curve F̂_a(l̂) = exp(−|(l̂^b − 1)/s|^a) has a power singularity at l̂ = 1
 //! (|l̂ − 1|^a, not smooth for non-integer a) and is smooth elsewhere. The table
@@ -15,13 +15,13 @@
 //! remaining mantissa bits, so a lookup is a few integer operations, six
 //! coefficients (48 bytes) and a Horner chain.
 //!
-//! Every piece is checked against the curve when the table is built, at points
-//! other than the interpolation nodes; each side's table ends where the first
+//! Every piece is checked against the curve when the table is built, to half
+//! the tolerance at 17 points other than the interpolation nodes (room for the
+//! error between them); each side's table ends where the first
 //! piece misses the tolerance (in practice near l̂ = 0, where l̂^b is singular,
 //! and at large l̂, where F̂_a falls towards underflow). Samples outside the
 //! checked domain, and every sample of a curve that needs more than 64 octaves
-//! before F̂_a(1 ± t) is 1 (roundness below about 0.85), take the kernel's
-//! transcendental path.
+//! before F̂_a(1 ± t) is 1 (roundness below about 0.85), take the formula.
 
 /// The lowest octave exponent a table may start at.
 const MIN_EXPONENT: i32 = -63;
