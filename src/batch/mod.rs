@@ -339,7 +339,7 @@ macro_rules! batch_impl {
             <$t as Loops>::one::<true, CHECK>(k, table, fv, inv_l0, f_max, inputs, out)
         }
 
-        /// The two-element loop compiled as [`$one`].
+        /// The two-element loop, compiled as the one-element loop is.
         ///
         /// # Safety
         /// On x86_64 the CPU must support AVX2 and FMA.
