@@ -36,7 +36,7 @@ fn madd32<const FMA: bool>(a: f32, b: f32, c: f32) -> f32 {
     if FMA { a.mul_add(b, c) } else { a * b + c }
 }
 
-/// c[0] + c[1] x + … + c[N−1] x^(N−1) (ascending coefficients) by Horner's
+/// `c[0] + c[1] x + … + c[N−1] x^(N−1)` (ascending coefficients) by Horner's
 /// rule; `N` is a constant, so the loop unrolls into a chain of multiply-adds.
 #[inline(always)]
 pub(crate) fn poly64<const FMA: bool, const N: usize>(x: f64, c: [f64; N]) -> f64 {
