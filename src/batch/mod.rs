@@ -464,6 +464,7 @@ macro_rules! batch_impl {
             ///
             /// # Errors
             /// As [`activation_from_excitation_into`](crate::activation::activation_from_excitation_into).
+            /// On error the contents of `out` are unspecified.
             pub fn activation_batch_into(
                 &self,
                 excitation: &[$t],
