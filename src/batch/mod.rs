@@ -459,8 +459,10 @@ macro_rules! batch_impl {
 
             /// Activation series from excitation (Eq. 3-10, exact step), as
             /// [`activation_from_excitation_into`](crate::activation::activation_from_excitation_into),
-            /// with the per-step decays exp(−k Δt) computed in a vectorised pass
-            /// first; the recurrence is then one multiply-add per sample.
+            /// with the per-step decays exp(−k Δt) and offsets computed vectorised,
+            /// eight steps ahead (for Δt/τ ≤ 1/4 from the Taylor series of
+            /// (1 − e^(−z))/z, without exp or division); the recurrence is then one
+            /// multiply-add per sample.
             ///
             /// # Errors
             /// As [`activation_from_excitation_into`](crate::activation::activation_from_excitation_into).
