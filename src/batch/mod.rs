@@ -102,8 +102,11 @@ macro_rules! batch_impl {
                     &batch.pennation[..n],
                     &batch.activation[..n],
                 ];
-                // Each block's ranges are checked as it is loaded (one pass over memory);
-                // where one fails, the named checks find the offender.
+                // Each block's ranges are checked right after its force pass (from L1: one
+                // pass over memory), and the kernel stops at the first bad block; the named
+                // checks then find the offender. They accept exactly what the block checks
+                // accept, so the unchecked rerun below is only a guard against the two ever
+                // drifting apart: it can finish `out` but never skip an error.
                 let checked = dispatch!(
                     $one::<true>(&k, table, &fv, inv_l0, f_max, inputs, out),
                     <$t as Loops>::one::<false, true>(&k, table, &fv, inv_l0, f_max, inputs, out)
@@ -402,6 +405,7 @@ macro_rules! batch_impl {
                     &batch.fast_activation[..n],
                 ];
                 let fv = [&slow, &fast];
+                // As in the one-element kernel.
                 let checked = dispatch!(
                     $two::<true>(&k, table, fv, c1, inv_l0, f_max, inputs, out),
                     <$t as Loops>::two::<false, true>(&k, table, fv, c1, inv_l0, f_max, inputs, out)
