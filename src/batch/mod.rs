@@ -564,12 +564,10 @@ macro_rules! batch_impl {
                     *o = $poly::<FMA, $c>(x, table.coefficients[slot]);
                 }
                 if !all_inside {
-                    for (o, &l) in out.iter_mut().zip(length) {
-                        let l_hat = l * inv_l0;
-                        if !inside(l_hat) {
-                            let u = (($exp::<FMA>(self.skewness * $ln::<FMA>(l_hat)) - 1.0) * self.inv_width)
-                                .abs();
-                            *o = $exp::<FMA>(-$exp::<FMA>(self.roundness * $ln::<FMA>(u)));
+                    // The formula (the staged passes of `active`) for each sample outside.
+                    for (o, l) in out.chunks_mut(1).zip(length.chunks(1)) {
+                        if !inside(l[0] * inv_l0) {
+                            self.active::<FMA>(l, inv_l0, o);
                         }
                     }
                 }
