@@ -8,7 +8,7 @@ use musculotendon::geometry::{
     InitialState, MeasuredTrial, SolverSettings, StepProblem, gearing_at_max_belly_shortening, shape_change,
     solve_trial, sweep,
 };
-use musculotendon::muscle::{MuscleParameters, ThesisOneElementMuscle};
+use musculotendon::muscle::{FascicleForce, MuscleParameters, ThesisOneElementMuscle};
 use musculotendon::prelude::*;
 use proptest::prelude::*;
 use std::f64::consts::PI;
@@ -459,7 +459,7 @@ fn a_tight_iteration_limit_reports_non_convergence() {
 #[test]
 fn a_broken_force_model_is_an_error_not_nan() {
     struct Broken(MuscleParameters<f64>);
-    impl musculotendon::muscle::FascicleForce<f64> for Broken {
+    impl FascicleForce<f64> for Broken {
         fn parameters(&self) -> &MuscleParameters<f64> {
             &self.0
         }
@@ -477,8 +477,10 @@ fn a_broken_force_model_is_an_error_not_nan() {
     assert!(matches!(r, Err(Error::InvalidInput { name: "initial_fascicle_force", .. })), "{r:?}");
 }
 
-/// Eq. 4-12 as the solver's doc writes it (unloaded initial state), by bisection
-/// to the last bit: the reference the solver's answer is checked against.
+/// Eq. 4-12 as the solver's doc writes it, by bisection to the last bit: the
+/// reference the solver's answer is checked against. An initial state carrying
+/// a force F̂_i has its aponeurosis unloaded by K_i = 1 + C F̂_i cos β_i and the
+/// constant sin β_i K_i (both exact for F̂_i = 0, Eq. 4-12 as printed).
 fn bisect_eq_4_12(
     initial: &InitialState<f64>,
     belly: f64,
@@ -486,15 +488,16 @@ fn bisect_eq_4_12(
     n: f64,
     force: &dyn Fn(f64) -> f64,
 ) -> f64 {
-    let d = belly - initial.aponeurosis_length();
+    let k_i = 1.0 + c * initial.normalized_fascicle_force() * initial.cos_pennation();
+    let (apo, sin_i) = (initial.aponeurosis_length() / k_i, initial.sin_pennation() * k_i);
+    let d = belly - apo;
     let r = |l: f64| {
         let f = force(l);
-        let cos = d / (l + initial.aponeurosis_length() * c * f);
+        let cos = d / (l + apo * c * f);
         if !(cos < 1.0 && cos > 0.0) {
-            return -initial.sin_pennation();
+            return -sin_i;
         }
-        (l / initial.fascicle_length()).powf(1.0 - n) * (1.0 - cos * cos).sqrt() * (1.0 + c * f * cos)
-            - initial.sin_pennation()
+        (l / initial.fascicle_length()).powf(1.0 - n) * (1.0 - cos * cos).sqrt() * (1.0 + c * f * cos) - sin_i
     };
     let (mut lo, mut hi) = (1e-4, 1.0);
     assert!(r(lo) < 0.0 && r(hi) > 0.0);
@@ -506,6 +509,64 @@ fn bisect_eq_4_12(
         if r(mid) < 0.0 { lo = mid } else { hi = mid }
     }
     0.5 * (lo + hi)
+}
+
+/// Every sample of a trial against its own reference: the length against
+/// bisection of Eq. 4-12 at that sample's force (velocity from the previous
+/// solved sample, as the trial defines it), to the solver's 64 ε of l_f,i with a
+/// margin of 4; and the force and pennation the solver returns, which it may
+/// take from its last evaluations without evaluating the final step (see
+/// `SolverSettings`), against the force model and Eq. 4-2 at that length, to
+/// 1e-12 relative. Smooth data need under 3.5 evaluations per sample on
+/// average (the warm start's cubic extrapolation, and the unevaluated last step).
+#[test]
+fn every_sample_is_the_root_with_its_own_force_and_pennation() {
+    let c = cycle(360, 0.015, 0.45);
+    let tabulated = OneElementMuscle::new(
+        MuscleParameters::new(1000.0, L0).unwrap(),
+        musculotendon::force_length::TabulatedOtten::new(OttenForceLength::thesis()),
+        QuadraticPassiveForceLength::thesis(),
+        HillForceVelocity::one_element(),
+    );
+    let formula = muscle();
+    let muscles: [&dyn FascicleForce<f64>; 2] = [&formula, &tabulated];
+    for m in muscles {
+        for (compliance, n) in [(0.05, 0.5), (0.15, -0.2), (0.1, 0.9), (0.1, 0.0)] {
+            let out = solve_trial(
+                &ConstantVolume::new(compliance, n).unwrap(),
+                m,
+                &trial(&c),
+                &SolverSettings::default(),
+            )
+            .unwrap();
+            let f_i = m.normalized_fascicle_force(LF_I / L0, 0.0, c.activation[c.start]);
+            let initial = InitialState::new(LF_I, BETA_I_DEG.to_radians(), c.belly[c.start])
+                .unwrap()
+                .with_fascicle_force(f_i)
+                .unwrap();
+            let k_i = 1.0 + compliance * f_i * initial.cos_pennation();
+            let apo = initial.aponeurosis_length() / k_i;
+            let len = out.len();
+            for k in (0..len).filter(|&k| k != c.start) {
+                let l_prev = out.fascicle_length[(k + len - 1) % len];
+                let a = c.activation[k];
+                let force = |l: f64| m.normalized_fascicle_force(l / L0, (l - l_prev) / c.dt / L0, a);
+                let reference = bisect_eq_4_12(&initial, c.belly[k], compliance, n, &force);
+                let l = out.fascicle_length[k];
+                assert!(
+                    (l - reference).abs() <= 4.0 * 64.0 * f64::EPSILON * LF_I,
+                    "sample {k}: {l} vs {reference}"
+                );
+                let f = force(l);
+                assert_relative_eq!(out.normalized_fascicle_force[k], f, max_relative = 1e-12);
+                let cos = (c.belly[k] - apo) / (l + apo * compliance * f);
+                assert_relative_eq!(out.pennation[k], cos.acos(), max_relative = 1e-12);
+            }
+            let evaluations: usize = out.iterations.iter().sum();
+            let mean = evaluations as f64 / (len - 1) as f64;
+            assert!(mean < 3.5, "C = {compliance}, n = {n}: {mean} evaluations per sample");
+        }
+    }
 }
 
 proptest! {

@@ -186,7 +186,10 @@ pub struct StepSolution<T> {
     /// Evaluations of the constraint used (0 for a closed form).
     pub iterations: usize,
     /// |residual| of the model's constraint at the solution (0 for a closed form).
-    /// For Eq. 4-12, A = sin β_i K_i with A = (l_f/l_f,i)^(1−n) sin β (1 + C F̂ cos β),
+    /// The solvers of Eq. 4-12 may return a final interpolation step unevaluated
+    /// (where their last three evaluations show it accurate to the tolerance);
+    /// this is then |residual| at the last point evaluated, one step back, which
+    /// bounds it at the solution. For Eq. 4-12, A = sin β_i K_i with A = (l_f/l_f,i)^(1−n) sin β (1 + C F̂ cos β),
     /// the solvers use (A² − (sin β_i K_i)²)/(2 sin β_i K_i), which has the
     /// same root and equals A − sin β_i K_i to first order.
     pub residual: T,

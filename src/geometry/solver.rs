@@ -5,7 +5,13 @@
 //! itself within the tolerance with |R| within its own: the root then lies
 //! within that step of the current point (the interpolation converging
 //! superlinearly, far closer), and the evaluations that would close the bracket
-//! are saved.
+//! are saved. It also stops one interpolation step early, returning that step's
+//! point unevaluated, where the quadratics through the last three evaluations
+//! of R, cos β and F̂ show the root within a sixteenth of the tolerance of it
+//! and cos β and F̂ there as accurate as the tolerance on length allows
+//! (`Residual::beyond`): the evaluation Brent's method would spend confirming
+//! it is saved too. The reported residual is then |R| at the last evaluated
+//! point, an upper bound on it at the returned one.
 //!
 //! Unknown: the fascicle length l_f. With d = l_b − l_apo,i > 0 and
 //! F = F̂_f(l_f), the belly relation l_b = l_apo,i (1 + C F cos β) + l_f cos β
@@ -39,6 +45,16 @@ use num_traits::Float;
 /// (1.4e-14 for f64, 7.6e-6 for f32), residual of Eq. 4-12 below √ε
 /// (1.5e-8 for f64, 3.5e-4 for f32), 100 Brent iterations and 60 bracket
 /// expansions (each doubling the search step).
+///
+/// A solve meets the length tolerance in one of three ways: the bracket closes
+/// to it; an interpolation step falls within a sixteenth of it (the point
+/// before the step is returned); or the quadratics through the last three
+/// evaluations of the constraint, cos β and F̂ show the next interpolation step
+/// within a sixteenth of it of the root, and cos β and F̂ there no less
+/// accurate than the tolerance on length allows. The step is then returned
+/// unevaluated, with cos β and F̂ from those quadratics, and the residual is the
+/// one at the last point evaluated. In every case |residual| is within
+/// `residual_tolerance`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolverSettings<T> {
     tolerance: T,
@@ -101,12 +117,23 @@ impl<T: Float> SolverSettings<T> {
     }
 }
 
+/// One evaluation of Eq. 4-12: length, R (NaN where R is continued, or the
+/// force not finite), cos β and F̂.
+#[derive(Clone, Copy)]
+struct Evaluation<T> {
+    length: T,
+    residual: T,
+    cos: T,
+    force: T,
+}
+
 /// Eq. 4-12 at one sample. `aponeurosis` is the unloaded aponeurosis length and
 /// `sin_initial` the constraint's constant sin β_i K_i.
 struct Residual<'a, T> {
-    /// The last two evaluations (l, cos β, F̂), so the solution's pennation and
-    /// force need no fresh evaluation.
-    recent: core::cell::Cell<[(T, T, T); 2]>,
+    /// The last three evaluations, newest first: the solution's pennation and
+    /// force need no fresh evaluation, and the last interpolation step need not
+    /// be evaluated where these three show it accurate (see [`Residual::beyond`]).
+    recent: core::cell::Cell<[Evaluation<T>; 3]>,
     span: T,
     aponeurosis: T,
     inv_fascicle_initial: T,
@@ -129,24 +156,65 @@ impl<T: Float> Residual<'_, T> {
     fn eval(&self, l: T) -> (T, T) {
         let f = (self.force)(l);
         let cos = self.span / (l + self.aponeurosis * self.compliance * f);
-        let [newer, _] = self.recent.get();
-        self.recent.set([(l, cos, f), newer]);
-        if !f.is_finite() {
-            return (T::nan(), cos);
-        }
-        if !(cos < T::one() && cos > T::zero()) {
+        let (residual, returned) = if !f.is_finite() {
+            (T::nan(), (T::nan(), cos))
+        } else if !(cos < T::one() && cos > T::zero()) {
             // Too short to span the belly (or a negative force pushing the
             // aponeurosis shorter than the span): continued by R at β = 0.
-            return (-self.sin_initial * lit(0.5), T::one());
+            (T::nan(), (-self.sin_initial * lit(0.5), T::one()))
+        } else {
+            // With A = stretch · sin β · (1 + C F̂ cos β), Eq. 4-12 is A = sin β_i K_i;
+            // it is solved as (A² − (sin β_i K_i)²) / (2 sin β_i K_i) = 0, the same
+            // root and, there, the same slope, without the square root of sin β
+            // (and, for n = ½, of the stretch).
+            let sin2 = T::one() - cos * cos;
+            let g = T::one() + self.compliance * f * cos;
+            let a2 = self.stretch_squared(l) * sin2 * g * g;
+            let r = (a2 - self.sin_initial * self.sin_initial) * self.half_inv_sin_initial;
+            (r, (r, cos))
+        };
+        let [newest, older, _] = self.recent.get();
+        self.recent.set([Evaluation { length: l, residual, cos, force: f }, newest, older]);
+        returned
+    }
+
+    /// The solution `d` beyond the newest evaluation `b`, with its cos β and F̂,
+    /// where the last three evaluations show that it need not be evaluated.
+    ///
+    /// Through the three (b, a, z, newest first), each of R, cos β and F̂ is a
+    /// quadratic in Newton's form, g(b + d) = g_b + d g[b,a] + d (d + b − a) g[b,a,z].
+    /// The step is taken unevaluated when (i) R's quadratic puts the root within
+    /// a sixteenth of `tol` of b + d, its value there and its curvature term (a
+    /// bound on the quadratic's own error, which is of the next order) both
+    /// counted; and (ii) the curvature terms of cos β and F̂ are no larger than
+    /// their changes over `tol`, so that they are returned as accurately as the
+    /// length. The solver only asks once d is a converging interpolation step
+    /// with |R(b)| within its tolerance; where a test fails it evaluates b + d
+    /// as Brent's method would.
+    fn beyond(&self, b: T, d: T, tol: T) -> Option<(T, T, T)> {
+        let [p0, p1, p2] = self.recent.get();
+        if !(p0.length == b && p1.length != p0.length && p2.length != p1.length && p2.length != p0.length) {
+            return None;
         }
-        // With A = stretch · sin β · (1 + C F̂ cos β), Eq. 4-12 is A = sin β_i K_i;
-        // it is solved as (A² − (sin β_i K_i)²) / (2 sin β_i K_i) = 0, the same
-        // root and, there, the same slope, without the square root of sin β
-        // (and, for n = ½, of the stretch).
-        let sin2 = T::one() - cos * cos;
-        let g = T::one() + self.compliance * f * cos;
-        let a2 = self.stretch_squared(l) * sin2 * g * g;
-        ((a2 - self.sin_initial * self.sin_initial) * self.half_inv_sin_initial, cos)
+        let (h1, h2) = (p0.length - p1.length, p1.length - p2.length);
+        let (i1, i2, ih) = (T::one() / h1, T::one() / h2, T::one() / (h1 + h2));
+        let w = d * (d + h1);
+        let margin: T = lit(16.0);
+        // (value at b + d, slope, curvature term) of each quadratic.
+        let quadratic = |g0: T, g1: T, g2: T| {
+            let s1 = (g0 - g1) * i1;
+            let curvature = w * (s1 - (g1 - g2) * i2) * ih;
+            (g0 + d * s1 + curvature, s1, curvature)
+        };
+        let (r, r_slope, r_curvature) = quadratic(p0.residual, p1.residual, p2.residual);
+        let (cos, cos_slope, cos_curvature) = quadratic(p0.cos, p1.cos, p2.cos);
+        let (force, force_slope, force_curvature) = quadratic(p0.force, p1.force, p2.force);
+        let converged = margin * (r.abs() + r_curvature.abs()) <= tol * r_slope.abs()
+            && cos_curvature.abs() <= tol * cos_slope.abs()
+            && force_curvature.abs() <= tol * force_slope.abs()
+            && cos < T::one()
+            && cos > T::zero();
+        converged.then_some((b + d, cos, force))
     }
 }
 
@@ -216,7 +284,9 @@ pub(super) fn solve_eq_4_12<T: Float>(
     let unloaded_aponeurosis = initial.aponeurosis_length() / initial_stretch;
     let span = super::models::span(problem, unloaded_aponeurosis)?;
     let residual = Residual {
-        recent: core::cell::Cell::new([(T::nan(), T::nan(), T::nan()); 2]),
+        recent: core::cell::Cell::new(
+            [Evaluation { length: T::nan(), residual: T::nan(), cos: T::nan(), force: T::nan() }; 3],
+        ),
         span,
         aponeurosis: unloaded_aponeurosis,
         inv_fascicle_initial: T::one() / initial.fascicle_length(),
@@ -366,8 +436,13 @@ pub(super) fn solve_eq_4_12<T: Float>(
                 // rule safe where rounding noise in R slows convergence, as in f32),
                 // b has converged, and the evaluations Brent would spend closing
                 // the bracket are saved.
-                if d.abs() <= tol * lit(0.0625) && fb.abs() <= settings.residual_tolerance() {
-                    return Ok(finish(&residual, b, evaluations, fb.abs()));
+                if fb.abs() <= settings.residual_tolerance() {
+                    if d.abs() <= tol * lit(0.0625) {
+                        return Ok(finish(&residual, b, evaluations, fb.abs()));
+                    }
+                    if let Some((l, cos, force)) = residual.beyond(b, d, tol) {
+                        return Ok(solution(l, cos, force, evaluations, fb.abs()));
+                    }
                 }
             } else {
                 d = m;
@@ -406,14 +481,18 @@ fn no_convergence<T: Float>(sample: usize, iterations: usize, residual: T, lower
 }
 
 fn finish<T: Float>(residual: &Residual<'_, T>, l: T, iterations: usize, res: T) -> StepSolution<T> {
-    let (cos, force) = match residual.recent.get().iter().find(|(x, _, _)| *x == l) {
-        Some(&(_, cos, f)) if cos < T::one() => (cos, f),
+    let (cos, force) = match residual.recent.get().iter().find(|e| e.length == l) {
+        Some(e) if e.cos < T::one() => (e.cos, e.force),
         _ => {
             residual.eval(l);
-            let (_, cos, f) = residual.recent.get()[0];
-            (cos, f)
+            let e = residual.recent.get()[0];
+            (e.cos, e.force)
         }
     };
+    solution(l, cos, force, iterations, res)
+}
+
+fn solution<T: Float>(l: T, cos: T, force: T, iterations: usize, res: T) -> StepSolution<T> {
     StepSolution {
         fascicle_length: l,
         pennation: cos.acos(),

@@ -211,22 +211,10 @@ where
     out.normalized_fascicle_force[start] = initial_force;
 
     let mut previous = start;
-    // The last two changes of fascicle length (0 until known).
-    let (mut last_change, mut change_before) = (T::zero(), T::zero());
-    let floor = initial.fascicle_length() * lit(1e-7);
+    let mut warm = WarmStart::new(initial.fascicle_length());
     for k in (start + 1..n).chain(0..start) {
         let l_prev = out.fascicle_length[previous];
-        // Warm start: extrapolate the last change (quadratically once two are
-        // known) and search from there in steps of the extrapolation's likely
-        // error, the change of the change (doubled by the solver until bracketed).
-        let (warm_start, search_step) = if last_change == T::zero() {
-            (l_prev, T::zero())
-        } else if change_before == T::zero() {
-            (l_prev + last_change, (last_change.abs() * lit(0.2)).max(floor))
-        } else {
-            let curvature = last_change - change_before;
-            (l_prev + last_change + curvature, (curvature.abs() * lit(0.5)).max(floor))
-        };
+        let (warm_start, search_step) = warm.predict();
         let activation = trial.activation[k];
         // The solver evaluates the force at a few lengths within ~10⁻⁷ of each
         // other: the active curve is expanded about the first (where it offers an
@@ -266,8 +254,7 @@ where
                 let l = step.fascicle_length;
                 muscle.normalized_fascicle_force(l * inv_l0, (l - l_prev) * inv_dt * inv_l0, activation)
             });
-        change_before = last_change;
-        last_change = step.fascicle_length - l_prev;
+        warm.update(step.fascicle_length);
         previous = k;
     }
 
@@ -291,6 +278,82 @@ where
         out.gearing[k] = if v_f == T::zero() { None } else { Some(out.belly_velocity[k] / v_f) };
     }
     Ok(())
+}
+
+/// Warm starts for the per-sample solves of a trial: where to start and the
+/// first step of the bracket search, from the fascicle lengths solved so far.
+///
+/// Once four lengths are known it extrapolates them both quadratically and
+/// cubically and starts from whichever missed less over the last two samples
+/// (the cubic on smooth data, the quadratic where noise dominates the higher
+/// differences), searching in steps of twice that miss: the solver's first
+/// secant step then lands close enough for its next step to converge, often
+/// unevaluated. Before that: the previous length (the solver's default step),
+/// then the linear and quadratic extrapolations with a fraction of the last
+/// change, or of the change of the change, as the step. A poor guess only
+/// costs evaluations, never accuracy.
+struct WarmStart<T> {
+    /// The solved lengths, newest first; `known` of them are valid.
+    history: [T; 4],
+    known: usize,
+    /// The last prediction of each extrapolation, and the larger of each one's
+    /// last two misses (0 until known).
+    predicted: [T; 2],
+    miss: [[T; 2]; 2],
+    /// The smallest first step: 10⁻¹⁰ of l_f,i.
+    floor: T,
+}
+
+impl<T: Float> WarmStart<T> {
+    fn new(initial_fascicle_length: T) -> Self {
+        Self {
+            history: [initial_fascicle_length, T::zero(), T::zero(), T::zero()],
+            known: 1,
+            predicted: [T::nan(); 2],
+            miss: [[T::zero(); 2]; 2],
+            floor: initial_fascicle_length * lit(1e-10),
+        }
+    }
+
+    /// (warm start, first search step) for the next sample.
+    fn predict(&mut self) -> (T, T) {
+        let [l1, l2, l3, l4] = self.history;
+        let three: T = lit(3.0);
+        match self.known {
+            1 => (l1, T::zero()),
+            2 => (l1 + l1 - l2, ((l1 - l2).abs() * lit(0.2)).max(self.floor)),
+            _ => {
+                let quadratic = three * (l1 - l2) + l3;
+                let cubic = if self.known >= 4 {
+                    lit::<T>(4.0) * (l1 + l3) - lit::<T>(6.0) * l2 - l4
+                } else {
+                    T::nan()
+                };
+                self.predicted = [quadratic, cubic];
+                let [quadratic_miss, cubic_miss] = self.miss.map(|[a, b]| a.max(b));
+                let (guess, miss) = if cubic_miss > T::zero() && cubic_miss < quadratic_miss {
+                    (cubic, cubic_miss)
+                } else {
+                    (quadratic, quadratic_miss)
+                };
+                let step =
+                    if miss > T::zero() { miss + miss } else { (l1 - l2 - (l2 - l3)).abs() * lit(0.5) };
+                (guess, step.max(self.floor))
+            }
+        }
+    }
+
+    /// Records the solved length of the sample just predicted.
+    fn update(&mut self, length: T) {
+        for (predicted, miss) in self.predicted.iter().zip(self.miss.iter_mut()) {
+            if predicted.is_finite() {
+                *miss = [(length - *predicted).abs(), miss[0]];
+            }
+        }
+        let [l1, l2, l3, _] = self.history;
+        self.history = [length, l1, l2, l3];
+        self.known = (self.known + 1).min(4);
+    }
 }
 
 /// A user's [`Geometry`] may return anything: reject what would poison the series.
