@@ -38,3 +38,84 @@ pub(crate) fn wrap_positive<T: Float + num_traits::FloatConst>(x: T) -> T {
     let y = x - two_pi * (x / two_pi).floor();
     if y >= two_pi { y - two_pi } else { y }
 }
+
+/// atan(y/x) for y, x > 0 (an angle in (0, π/2)), branch-free and inline: the
+/// 1D geometry's pennation (Eq. 4-3), where a libm call was most of the step.
+///
+/// One division reduces the angle to |z| ≤ tan(π/8) about 0, π/4 or π/2
+/// (z = y/x, (y − x)/(y + x) or −x/y), and atan z = z + z³ P(z²) with P of
+/// degree 10, a least-squares fit on Chebyshev nodes in 50-digit arithmetic
+/// whose error (5e-18 relative) is far below f64 rounding; P is evaluated by
+/// Estrin's scheme (a dependency chain of 4 multiply-adds instead of 10). For
+/// floats finer than f64, where the fit would limit the accuracy, this is
+/// libm's atan.
+#[inline]
+pub(crate) fn atan_of_ratio<T: Float>(y: T, x: T) -> T {
+    if T::epsilon() < lit(f64::EPSILON) {
+        return (y / x).atan();
+    }
+    // The fit's coefficients, rounded to f64 (shortest round-trip forms).
+    const P: [f64; 11] = [
+        -0.3333333333333333,
+        0.19999999999995652,
+        -0.1428571428469138,
+        0.11111111017100327,
+        -0.0909090464769568,
+        0.07692184699371778,
+        -0.06664531369805009,
+        0.05858311810501153,
+        -0.05086254885823143,
+        0.039253696320618564,
+        -0.01920252926841228,
+    ];
+    let tan_pi_8: T = lit(0.414_213_562_373_095_03);
+    let tan_3pi_8: T = lit(2.414_213_562_373_095);
+    // y/x ≤ tan(π/8): z = y/x; ≤ tan(3π/8): π/4 + atan((y − x)/(y + x)); else π/2 − atan(x/y).
+    let (num, den, offset) = if y <= x * tan_pi_8 {
+        (y, x, T::zero())
+    } else if y <= x * tan_3pi_8 {
+        (y - x, y + x, lit(core::f64::consts::FRAC_PI_4))
+    } else {
+        (-x, y, half_pi())
+    };
+    let z = num / den;
+    let w = z * z;
+    let c = |i: usize| lit::<T>(P[i]);
+    let (w2, w4) = (w * w, w * w * (w * w));
+    let w8 = w4 * w4;
+    let pair = |i: usize| c(i) + c(i + 1) * w;
+    let low = (pair(0) + pair(2) * w2) + (pair(4) + pair(6) * w2) * w4;
+    let high = (pair(8) + c(10) * w2) * w8;
+    offset + (z + z * w * (low + high))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::atan_of_ratio;
+
+    /// Against libm's atan2 over a dense grid of angles in (0, π/2), both sides
+    /// of each reduction boundary included: within 2 ulp of the angle, in f64 and
+    /// in f32 (against the f64 angle of the f32 inputs; measured 1.3 and 1.5).
+    #[test]
+    fn atan_of_ratio_is_libm_s_angle() {
+        let mut worst = (0.0f64, 0.0f32);
+        for k in 1..200_000 {
+            let beta = core::f64::consts::FRAC_PI_2 * k as f64 / 200_000.0;
+            let (y, x) = (beta.sin() * 0.05, beta.cos() * 0.05);
+            let exact = y.atan2(x);
+            let ulp = f64::EPSILON * exact;
+            worst.0 = worst.0.max((atan_of_ratio(y, x) - exact).abs() / ulp);
+            let (y32, x32) = (y as f32, x as f32);
+            let exact32 = (y32 as f64).atan2(x32 as f64);
+            let got32 = atan_of_ratio(y32, x32) as f64;
+            worst.1 = worst.1.max(((got32 - exact32).abs() / (f32::EPSILON as f64 * exact32)) as f32);
+        }
+        assert!(worst.0 <= 2.0 && worst.1 <= 2.0, "{worst:?} ulp");
+        // Monotone across the boundaries at tan(π/8) and tan(3π/8).
+        for t in [0.414_213_562_373_095_f64, 2.414_213_562_373_095] {
+            let around: Vec<f64> =
+                (-8..=8).map(|i| atan_of_ratio(t * (1.0 + i as f64 * 1e-15), 1.0)).collect();
+            assert!(around.windows(2).all(|p| p[0] <= p[1]), "{around:?}");
+        }
+    }
+}

@@ -47,10 +47,11 @@ impl<T: Float> Geometry<T> for ConstantThickness {
         let d = span(problem, problem.initial.aponeurosis_length())?;
         let t = problem.initial.thickness();
         // d > 0 (checked) and both are lengths of centimetres: no overflow, so the
-        // plain forms are exact enough and cheaper than hypot/atan2.
+        // plain forms are exact enough and cheaper than hypot/atan2 (the angle
+        // inline, within 2 ulp of atan2's).
         Ok(StepSolution {
             fascicle_length: (d * d + t * t).sqrt(),
-            pennation: (t / d).atan(),
+            pennation: crate::num::atan_of_ratio(t, d),
             iterations: 0,
             residual: T::zero(),
             normalized_fascicle_force: None,
