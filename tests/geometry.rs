@@ -44,6 +44,16 @@ fn muscle() -> ThesisOneElementMuscle<f64> {
     OneElementMuscle::thesis(MuscleParameters::new(1000.0, L0).unwrap())
 }
 
+/// The thesis's muscle with Otten's curve read from its table (`TabulatedOtten`).
+fn tabulated_muscle() -> impl FascicleForce<f64> {
+    OneElementMuscle::new(
+        MuscleParameters::new(1000.0, L0).unwrap(),
+        musculotendon::force_length::TabulatedOtten::new(OttenForceLength::thesis()),
+        QuadraticPassiveForceLength::thesis(),
+        HillForceVelocity::one_element(),
+    )
+}
+
 fn trial(c: &Cycle) -> GeometryTrial<'_, f64> {
     GeometryTrial {
         belly_length: &c.belly,
@@ -266,12 +276,7 @@ fn the_active_curve_expansion_changes_nothing_but_rounding() {
 #[test]
 fn a_tabulated_active_curve_solves_the_same_trial() {
     let c = cycle(360, 0.015, 0.45);
-    let tabulated = OneElementMuscle::new(
-        MuscleParameters::new(1000.0, L0).unwrap(),
-        musculotendon::force_length::TabulatedOtten::new(OttenForceLength::thesis()),
-        QuadraticPassiveForceLength::thesis(),
-        HillForceVelocity::one_element(),
-    );
+    let tabulated = tabulated_muscle();
     for (compliance, n) in [(0.05, 0.5), (0.15, -0.2), (0.0, 0.9), (0.1, 0.0)] {
         let g = ConstantVolume::new(compliance, n).unwrap();
         let reference = run(&g, &c);
@@ -522,12 +527,7 @@ fn bisect_eq_4_12(
 #[test]
 fn every_sample_is_the_root_with_its_own_force_and_pennation() {
     let c = cycle(360, 0.015, 0.45);
-    let tabulated = OneElementMuscle::new(
-        MuscleParameters::new(1000.0, L0).unwrap(),
-        musculotendon::force_length::TabulatedOtten::new(OttenForceLength::thesis()),
-        QuadraticPassiveForceLength::thesis(),
-        HillForceVelocity::one_element(),
-    );
+    let tabulated = tabulated_muscle();
     let formula = muscle();
     let muscles: [&dyn FascicleForce<f64>; 2] = [&formula, &tabulated];
     for m in muscles {
