@@ -17,7 +17,7 @@
 //!    [`PiecewiseLinearTendon`] (Eq. 2-1 / 3-11).
 //! 3. **Force**: F_AT = c_e · F(l_AT), with the EMG scale factor c_e of Eq. 2-2
 //!    ([`emg_scale_factor`]) from the trial excitations ([`trial_excitation`])
-//!    and PCSA fractions ([`pcsa`], [`TricepsSurae::fractions`])
+//!    and PCSA fractions ([`pcsa`](fn@pcsa), [`TricepsSurae::fractions`])
 //!    ([`scaled_tendon_force`]); per muscle, the stiffness share of 3.2.5
 //!    ([`muscle_specific_stiffness`]).
 //! 4. **Checks against inverse dynamics** (2.2.5): tendon moment = force ×
@@ -26,7 +26,7 @@
 //!    the "within 91 ± 10 %" classification ([`MomentCriterion`]); Fisher's
 //!    exact test on the 2 × 2 tables of Figure 2-13 ([`fisher_exact`]).
 //! 5. **Sensitivity** (Figure 2-14): peak-force change and onset shift over a
-//!    grid of slack-length and stiffness changes ([`sensitivity`]).
+//!    grid of slack-length and stiffness changes ([`sensitivity`](fn@sensitivity)).
 //!
 //! Units: SI (m, N, N/m, N·m, rad). Crank angles in rad, increasing with
 //! forward pedalling, 0 at top dead centre; any multiple of 2π is accepted.

@@ -15,7 +15,7 @@
 //!    the extreme non-negative low- and high-frequency spectra they span
 //!    ([`extreme_spectra`]), and a Levenberg–Marquardt fit of Eq. 3-9 to each
 //!    ([`fit_wavelet`]).
-//! 4. **Excitation** ([`excitation`]): the square root of intensity normalised
+//! 4. **Excitation** ([`excitation`](fn@excitation)): the square root of intensity normalised
 //!    by the peak of a maximum-effort reference trial ([`reference_peak`]);
 //!    the trial-mean excitation ([`trial_excitation`]) feeds c_e (Eq. 2-2).
 //!

@@ -25,7 +25,7 @@
 //! [`solve_trial`]); velocity is the backward difference from the previous
 //! sample, so each step is implicit (backward Euler) and stable.
 //!
-//! [`solve_trial`] runs a whole trial; [`sweep`] runs a grid of (C_apo, n) for
+//! [`solve_trial`] runs a whole trial; [`sweep`](fn@sweep) runs a grid of (C_apo, n) for
 //! Figure 4-9; [`shape_change`] gives Table 4-1.
 
 mod models;

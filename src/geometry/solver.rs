@@ -182,7 +182,7 @@ impl<T: Float> Residual<'_, T> {
     /// where the last three evaluations show that it need not be evaluated.
     ///
     /// Through the three (b, a, z, newest first), each of R, cos β and F̂ is a
-    /// quadratic in Newton's form, g(b + d) = g_b + d g[b,a] + d (d + b − a) g[b,a,z].
+    /// quadratic in Newton's form, `g(b + d) = g_b + d g[b,a] + d (d + b − a) g[b,a,z]`.
     /// The step is taken unevaluated when (i) R's quadratic puts the root within
     /// a sixteenth of `tol` of b + d, its value there and its curvature term (a
     /// bound on the quadratic's own error, which is of the next order) both
