@@ -322,6 +322,70 @@ fn f32_tracks_f64() {
     }
 }
 
+/// The f32 solve, sample by sample, against the f64 bisection of the same
+/// sample (its inputs, and its previous length, as f32 gave them): within the
+/// f32 tolerance (64 ε of l_f,i, margin 4). The force it returns is within 1e-5
+/// of the f32 force model at its length (as the trial evaluates it: in f32 the
+/// backward difference alone carries errors near 1e-5, so the f64 model is no
+/// reference for it), and the pennation within 1e-5 of Eq. 4-2 at that force.
+#[test]
+fn f32_every_sample_is_the_root_to_f32_tolerance() {
+    let c = cycle(360, 0.015, 0.45);
+    let to32 = |x: &[f64]| x.iter().map(|&v| v as f32).collect::<Vec<f32>>();
+    let (belly, activation) = (to32(&c.belly), to32(&c.activation));
+    let m32 = OneElementMuscle::thesis(MuscleParameters::<f32>::new(1000.0, L0 as f32).unwrap());
+    let m64 = muscle();
+    let dt = c.dt as f32;
+    for (compliance, n) in [(0.05f32, 0.5f32), (0.15, -0.2), (0.1, 0.9)] {
+        let t = GeometryTrial {
+            belly_length: &belly,
+            activation: &activation,
+            sample_interval: dt,
+            boundary: Boundary::Periodic,
+            start: c.start,
+            initial_fascicle_length: LF_I as f32,
+            initial_pennation: (BETA_I_DEG as f32).to_radians(),
+        };
+        let out =
+            solve_trial(&ConstantVolume::new(compliance, n).unwrap(), &m32, &t, &SolverSettings::default())
+                .unwrap();
+        let (c64, n64, dt64) = (compliance as f64, n as f64, dt as f64);
+        let (lf_i, beta_i) = (LF_I as f32 as f64, (BETA_I_DEG as f32).to_radians() as f64);
+        let a_start = activation[c.start] as f64;
+        let f_i = m64.normalized_fascicle_force(lf_i / L0, 0.0, a_start);
+        let initial =
+            InitialState::new(lf_i, beta_i, belly[c.start] as f64).unwrap().with_fascicle_force(f_i).unwrap();
+        let apo = initial.aponeurosis_length() / (1.0 + c64 * f_i * initial.cos_pennation());
+        let len = out.len();
+        for k in (0..len).filter(|&k| k != c.start) {
+            let l_prev = out.fascicle_length[(k + len - 1) % len] as f64;
+            let a = activation[k] as f64;
+            let force = |l: f64| m64.normalized_fascicle_force(l / L0, (l - l_prev) / dt64 / L0, a);
+            let reference = bisect_eq_4_12(&initial, belly[k] as f64, c64, n64, &force);
+            let l = out.fascicle_length[k] as f64;
+            assert!(
+                (l - reference).abs() <= 4.0 * 64.0 * f32::EPSILON as f64 * lf_i,
+                "sample {k}: {l} vs {reference}"
+            );
+            let (l32, l_prev32) = (out.fascicle_length[k], out.fascicle_length[(k + len - 1) % len]);
+            let inv_l0 = 1.0 / L0 as f32;
+            let f32_force = m32.normalized_fascicle_force(
+                l32 * inv_l0,
+                (l32 - l_prev32) * (1.0 / dt) * inv_l0,
+                activation[k],
+            );
+            assert_relative_eq!(
+                out.normalized_fascicle_force[k],
+                f32_force,
+                max_relative = 1e-5,
+                epsilon = 1e-6
+            );
+            let cos = (belly[k] as f64 - apo) / (l + apo * c64 * f32_force as f64);
+            assert_relative_eq!(out.pennation[k] as f64, cos.acos(), max_relative = 1e-5);
+        }
+    }
+}
+
 #[test]
 fn table_4_1() {
     // Small-strain rows for 10 % shortening: (n, Δwidth %, Δthickness %).

@@ -196,6 +196,12 @@ impl<T: Float> Residual<'_, T> {
         if !(p0.length == b && p1.length != p0.length && p2.length != p1.length && p2.length != p0.length) {
             return None;
         }
+        // The quadratics at the length returned, b + d rounded, exactly: x − b is
+        // exact (x and b are within a factor of 2), and with d itself the force
+        // returned would be the force half an ulp of length away, which in f32 is
+        // a relative 10⁻⁵ (the force-velocity slope, over Δt l₀, is that steep).
+        let x = b + d;
+        let d = x - b;
         let (h1, h2) = (p0.length - p1.length, p1.length - p2.length);
         let (i1, i2, ih) = (T::one() / h1, T::one() / h2, T::one() / (h1 + h2));
         let w = d * (d + h1);
@@ -214,7 +220,7 @@ impl<T: Float> Residual<'_, T> {
             && force_curvature.abs() <= tol * force_slope.abs()
             && cos < T::one()
             && cos > T::zero();
-        converged.then_some((b + d, cos, force))
+        converged.then_some((x, cos, force))
     }
 }
 
