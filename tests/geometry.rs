@@ -580,13 +580,45 @@ fn bisect_eq_4_12(
     0.5 * (lo + hi)
 }
 
-/// Every sample of a trial against its own reference: the length against
-/// bisection of Eq. 4-12 at that sample's force (velocity from the previous
-/// solved sample, as the trial defines it), to the solver's 64 ε of l_f,i with a
-/// margin of 4; and the force and pennation the solver returns, which it may
-/// take from its last evaluations without evaluating the final step (see
-/// `SolverSettings`), against the force model and Eq. 4-2 at that length, to
-/// 1e-12 relative. Smooth data need under 3.5 evaluations per sample on
+/// Every sample of `out`, a solve of trial `t` by `ConstantVolume::new(c, n)`
+/// with muscle `m`, against its own reference: the length against bisection of
+/// Eq. 4-12 at that sample's force (velocity from the previous solved sample, as
+/// the trial defines it), to the solver's 64 ε of l_f,i with a margin of 4; and
+/// the force and pennation the solver returns, which it may take from its last
+/// evaluations without evaluating the final step (see `SolverSettings`),
+/// against the force model and Eq. 4-2 at that length, to 1e-12 relative.
+fn assert_every_sample_is_the_root(
+    m: &dyn FascicleForce<f64>,
+    t: &GeometryTrial<'_, f64>,
+    c: f64,
+    n: f64,
+    out: &GeometryOutput<f64>,
+) {
+    let l0 = m.parameters().normalizing_length();
+    let (lf_i, start) = (t.initial_fascicle_length, t.start);
+    let f_i = m.normalized_fascicle_force(lf_i / l0, 0.0, t.activation[start]);
+    let initial = InitialState::new(lf_i, t.initial_pennation, t.belly_length[start])
+        .unwrap()
+        .with_fascicle_force(f_i)
+        .unwrap();
+    let apo = initial.aponeurosis_length() / (1.0 + c * f_i * initial.cos_pennation());
+    let len = out.len();
+    for k in (0..len).filter(|&k| k != start) {
+        let l_prev = out.fascicle_length[(k + len - 1) % len];
+        let a = t.activation[k];
+        let force = |l: f64| m.normalized_fascicle_force(l / l0, (l - l_prev) / t.sample_interval / l0, a);
+        let reference = bisect_eq_4_12(&initial, t.belly_length[k], c, n, &force);
+        let l = out.fascicle_length[k];
+        assert!((l - reference).abs() <= 4.0 * 64.0 * f64::EPSILON * lf_i, "sample {k}: {l} vs {reference}");
+        let f = force(l);
+        assert_relative_eq!(out.normalized_fascicle_force[k], f, max_relative = 1e-12, epsilon = 1e-15);
+        let cos = (t.belly_length[k] - apo) / (l + apo * c * f);
+        assert_relative_eq!(out.pennation[k], cos.acos(), max_relative = 1e-12);
+    }
+}
+
+/// [`assert_every_sample_is_the_root`] over a pedal cycle, with Otten's curve
+/// and with its table. Smooth data need under 3.5 evaluations per sample on
 /// average (the warm start's cubic extrapolation, and the unevaluated last step).
 #[test]
 fn every_sample_is_the_root_with_its_own_force_and_pennation() {
@@ -596,38 +628,13 @@ fn every_sample_is_the_root_with_its_own_force_and_pennation() {
     let muscles: [&dyn FascicleForce<f64>; 2] = [&formula, &tabulated];
     for m in muscles {
         for (compliance, n) in [(0.05, 0.5), (0.15, -0.2), (0.1, 0.9), (0.1, 0.0)] {
-            let out = solve_trial(
-                &ConstantVolume::new(compliance, n).unwrap(),
-                m,
-                &trial(&c),
-                &SolverSettings::default(),
-            )
-            .unwrap();
-            let f_i = m.normalized_fascicle_force(LF_I / L0, 0.0, c.activation[c.start]);
-            let initial = InitialState::new(LF_I, BETA_I_DEG.to_radians(), c.belly[c.start])
-                .unwrap()
-                .with_fascicle_force(f_i)
-                .unwrap();
-            let k_i = 1.0 + compliance * f_i * initial.cos_pennation();
-            let apo = initial.aponeurosis_length() / k_i;
-            let len = out.len();
-            for k in (0..len).filter(|&k| k != c.start) {
-                let l_prev = out.fascicle_length[(k + len - 1) % len];
-                let a = c.activation[k];
-                let force = |l: f64| m.normalized_fascicle_force(l / L0, (l - l_prev) / c.dt / L0, a);
-                let reference = bisect_eq_4_12(&initial, c.belly[k], compliance, n, &force);
-                let l = out.fascicle_length[k];
-                assert!(
-                    (l - reference).abs() <= 4.0 * 64.0 * f64::EPSILON * LF_I,
-                    "sample {k}: {l} vs {reference}"
-                );
-                let f = force(l);
-                assert_relative_eq!(out.normalized_fascicle_force[k], f, max_relative = 1e-12);
-                let cos = (c.belly[k] - apo) / (l + apo * compliance * f);
-                assert_relative_eq!(out.pennation[k], cos.acos(), max_relative = 1e-12);
-            }
+            let t = trial(&c);
+            let out =
+                solve_trial(&ConstantVolume::new(compliance, n).unwrap(), m, &t, &SolverSettings::default())
+                    .unwrap();
+            assert_every_sample_is_the_root(m, &t, compliance, n, &out);
             let evaluations: usize = out.iterations.iter().sum();
-            let mean = evaluations as f64 / (len - 1) as f64;
+            let mean = evaluations as f64 / (out.len() - 1) as f64;
             assert!(mean < 3.5, "C = {compliance}, n = {n}: {mean} evaluations per sample");
         }
     }
@@ -655,7 +662,8 @@ proptest! {
             "{} vs {} ({} evaluations)", step.fascicle_length, reference, step.iterations);
     }
 
-    // Random feasible cycles: every sample converged, β in (0, π/2), outputs finite.
+    // Random feasible cycles: every sample converged and is the root of its own
+    // Eq. 4-12 (`assert_every_sample_is_the_root`), β in (0, π/2), outputs finite.
     #[test]
     fn random_feasible_inputs_solve(
         compliance in 0.0f64..0.15, n in -0.2f64..=1.0,
@@ -666,6 +674,7 @@ proptest! {
         let t = GeometryTrial { initial_fascicle_length: lf, initial_pennation: beta_deg.to_radians(), ..trial(&c) };
         let settings = SolverSettings::default();
         let out = solve_trial(&ConstantVolume::new(compliance, n).unwrap(), &muscle(), &t, &settings).unwrap();
+        assert_every_sample_is_the_root(&muscle(), &t, compliance, n, &out);
         for k in 0..out.len() {
             prop_assert!(out.residual[k] <= settings.residual_tolerance());
             prop_assert!(out.pennation[k] > 0.0 && out.pennation[k] < PI / 2.0);
