@@ -640,6 +640,37 @@ fn every_sample_is_the_root_with_its_own_force_and_pennation() {
     }
 }
 
+/// A warm start far from the root with a tiny first step (a sudden change in the
+/// data after smooth samples): the bracket search grows its step by the secant
+/// through its last two probes, so it brackets in a few evaluations (9 here)
+/// where doubling alone would take one per octave (36 here), and the root is
+/// the bisection's. (Below the span, where R is continued as a constant, the
+/// secant predicts nothing and the search doubles.)
+#[test]
+fn a_far_warm_start_with_a_tiny_step_brackets_in_few_evaluations() {
+    let initial = InitialState::new(LF_I, BETA_I_DEG.to_radians(), BELLY_MEAN).unwrap();
+    let force =
+        |l: f64| 0.4 * (-((l / L0 - 1.0) / 0.4).powi(2)).exp() + 0.1 * (l / L0 - 1.0).max(0.0).powi(2);
+    let settings = SolverSettings::default();
+    let model = ConstantVolume::new(0.05, 0.5).unwrap();
+    let reference = bisect_eq_4_12(&initial, 0.245, 0.05, 0.5, &force);
+    for warm in [0.95 * reference, 1.25 * reference] {
+        let step = model
+            .solve(&StepProblem {
+                sample: 0,
+                initial: &initial,
+                belly_length: 0.245,
+                fascicle_force: &force,
+                warm_start: warm,
+                search_step: 1e-12,
+                settings: &settings,
+            })
+            .unwrap();
+        assert!((step.fascicle_length - reference).abs() <= 4.0 * 64.0 * f64::EPSILON * LF_I);
+        assert!(step.iterations <= 15, "{} evaluations from {warm}", step.iterations);
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]
 

@@ -169,8 +169,9 @@ pub struct StepProblem<'a, T> {
     /// Where to start looking: the previous sample's fascicle length (or an
     /// extrapolation of the previous two), in m.
     pub warm_start: T,
-    /// The first step of the bracket search from `warm_start`, in m (doubled until
-    /// the root is bracketed); 0 lets the solver choose (10⁻³ of `warm_start`).
+    /// The first step of the bracket search from `warm_start`, in m (grown, at
+    /// least doubling, until the root is bracketed; see [`SolverSettings`]); 0
+    /// lets the solver choose (10⁻³ of `warm_start`).
     pub search_step: T,
     /// Tolerances and iteration limits.
     pub settings: &'a SolverSettings<T>,

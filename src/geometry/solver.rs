@@ -44,7 +44,8 @@ use num_traits::Float;
 /// The defaults: fascicle length to 64 machine epsilons relative to l_f,i
 /// (1.4e-14 for f64, 7.6e-6 for f32), residual of Eq. 4-12 below √ε
 /// (1.5e-8 for f64, 3.5e-4 for f32), 100 Brent iterations and 60 bracket
-/// expansions (each doubling the search step).
+/// expansions (each at least doubling the search step, more where the secant
+/// through the last two probes puts the root further on).
 ///
 /// A solve meets the length tolerance in one of three ways: the bracket closes
 /// to it; an interpolation step falls within a sixteenth of it (the point
@@ -360,7 +361,22 @@ pub(super) fn solve_eq_4_12<T: Float>(
                 break;
             }
         }
-        step = step + step;
+        // The next step at least doubles; where the last two residuals point at
+        // a root further on (the secant through them), it reaches a quarter
+        // beyond that, growing at most 1024-fold: a sudden change in the data
+        // is then bracketed in a few steps rather than a doubling per octave.
+        let (newest, older) = if r0 < T::zero() { (r_hi, r_lo) } else { (r_lo, r_hi) };
+        let predicted = newest.abs() * (hi - lo) / (older.abs() - newest.abs());
+        let doubled = step + step;
+        step = if predicted > T::zero() && predicted.is_finite() {
+            doubled.max(predicted * lit(1.25)).min(step * lit(1024.0))
+        } else {
+            doubled
+        };
+        if !(x0 + step).is_finite() {
+            // Searched to the end of the float's range: no bracket.
+            break;
+        }
     }
     if !bracketed {
         return Err(Error::InfeasibleGeometry {
