@@ -365,11 +365,13 @@ pub(super) fn solve_eq_4_12<T: Float>(
         // a root further on (the secant through them), it reaches a quarter
         // beyond that, growing at most 1024-fold: a sudden change in the data
         // is then bracketed in a few steps rather than a doubling per octave.
+        // (Compared multiplied through, so that the division, on the path to the
+        // next probe, is only paid where the secant's step is taken.)
         let (newest, older) = if r0 < T::zero() { (r_hi, r_lo) } else { (r_lo, r_hi) };
-        let predicted = newest.abs() * (hi - lo) / (older.abs() - newest.abs());
+        let (gap, reach) = (older.abs() - newest.abs(), newest.abs() * (hi - lo) * lit(1.25));
         let doubled = step + step;
-        step = if predicted > T::zero() && predicted.is_finite() {
-            doubled.max(predicted * lit(1.25)).min(step * lit(1024.0))
+        step = if gap > T::zero() && reach > doubled * gap {
+            (reach / gap).min(step * lit(1024.0))
         } else {
             doubled
         };
