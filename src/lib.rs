@@ -85,6 +85,7 @@
 //! | [`fastmath`] | — | branch-free exp, ln, cos for the kernels |
 //! | [`opensim`] | — | OpenSim 4.6's De Groote (2016) curves and first-order activation, as components |
 //! | [`mujoco`] | — | MuJoCo's muscle gain, bias and activation dynamics, as components |
+//! | [`roots`] | — | the crate's one bracketed root finder (bracket search, Brent), shared by the geometry and musculotendon solves |
 //!
 //! `docs/equations.md` in the repository maps every thesis equation to the item
 //! that implements it.
@@ -109,6 +110,7 @@ pub mod mujoco;
 pub mod muscle;
 mod num;
 pub mod opensim;
+pub mod roots;
 pub mod series;
 pub mod synthetic;
 pub mod tendon;

@@ -34,12 +34,12 @@ mod solver;
 mod sweep;
 mod trial;
 
+pub use crate::roots::SolverSettings;
 pub use models::{
     ConstantArea, ConstantThickness, ConstantVolume, FixedPennation, constant_thickness_pennation,
 };
 pub use models::{MAX_SHAPE_FACTOR, MIN_SHAPE_FACTOR};
 pub use shape::{ShapeChange, shape_change};
-pub use solver::SolverSettings;
 #[cfg(feature = "rayon")]
 pub use sweep::sweep_parallel;
 pub use sweep::{MeasuredTrial, Sweep, SweepPoint, TrialScore, sweep};

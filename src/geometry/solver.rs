@@ -1,17 +1,13 @@
-//! The per-sample solver of Eq. 4-12: a bracket search from the previous
-//! sample's solution, then Brent's method (bisection safeguarded by secant and
-//! inverse quadratic interpolation), which cannot diverge. It stops when the
-//! bracket has closed to the tolerance, or as soon as an interpolation step is
-//! itself within the tolerance with |R| within its own: the root then lies
-//! within that step of the current point (the interpolation converging
-//! superlinearly, far closer), and the evaluations that would close the bracket
-//! are saved. It also stops one interpolation step early, returning that step's
-//! point unevaluated, where the quadratics through the last three evaluations
-//! of R, cos β and F̂ show the root within a sixteenth of the tolerance of it
-//! and cos β and F̂ there as accurate as the tolerance on length allows
-//! (`Residual::beyond`): the evaluation Brent's method would spend confirming
-//! it is saved too. The reported residual is then |R| at the last evaluated
-//! point, an upper bound on it at the returned one.
+//! The per-sample solve of Eq. 4-12, as a residual for the crate's root finder
+//! ([`roots::find_root`](crate::roots::find_root): a bracket search from the
+//! previous sample's solution, then Brent's method, which cannot diverge). It
+//! also stops one interpolation step early, returning that step's point
+//! unevaluated, where the quadratics through the last three evaluations of R,
+//! cos β and F̂ show the root within a sixteenth of the tolerance of it and
+//! cos β and F̂ there as accurate as the tolerance on length allows
+//! (`Residual::beyond`, the root finder's `accept` hook): the evaluation
+//! Brent's method would spend confirming it is saved. The reported residual is
+//! then |R| at the last evaluated point, an upper bound on it at the returned one.
 //!
 //! Unknown: the fascicle length l_f. With d = l_b − l_apo,i > 0 and
 //! F = F̂_f(l_f), the belly relation l_b = l_apo,i (1 + C F cos β) + l_f cos β
@@ -36,87 +32,8 @@
 use super::{StepProblem, StepSolution};
 use crate::error::{Error, Result};
 use crate::num::{lit, report};
-use crate::series::check_parameter;
+use crate::roots::{RootFailure, Termination, find_root};
 use num_traits::Float;
-
-/// Tolerances and limits of the geometry solver.
-///
-/// The defaults: fascicle length to 64 machine epsilons relative to l_f,i
-/// (1.4e-14 for f64, 7.6e-6 for f32), residual of Eq. 4-12 below √ε
-/// (1.5e-8 for f64, 3.5e-4 for f32), 100 Brent iterations and 60 bracket
-/// expansions (each at least doubling the search step, more where the secant
-/// through the last two probes puts the root further on).
-///
-/// A solve meets the length tolerance in one of three ways: the bracket closes
-/// to it; an interpolation step falls within a sixteenth of it (the point
-/// before the step is returned); or the quadratics through the last three
-/// evaluations of the constraint, cos β and F̂ show the next interpolation step
-/// within a sixteenth of it of the root, and cos β and F̂ there no less
-/// accurate than the tolerance on length allows. The step is then returned
-/// unevaluated, with cos β and F̂ from those quadratics, and the residual is the
-/// one at the last point evaluated. In every case |residual| is within
-/// `residual_tolerance`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SolverSettings<T> {
-    tolerance: T,
-    residual_tolerance: T,
-    max_iterations: usize,
-    max_bracket_steps: usize,
-}
-
-impl<T: Float> Default for SolverSettings<T> {
-    fn default() -> Self {
-        Self {
-            tolerance: T::epsilon() * lit(64.0),
-            residual_tolerance: T::epsilon().sqrt(),
-            max_iterations: 100,
-            max_bracket_steps: 60,
-        }
-    }
-}
-
-impl<T: Float> SolverSettings<T> {
-    /// Custom settings: `tolerance` on fascicle length relative to l_f,i,
-    /// `residual_tolerance` on |R|, and the iteration limits.
-    ///
-    /// # Errors
-    /// A tolerance not finite or ≤ 0; a limit of 0.
-    pub fn new(
-        tolerance: T,
-        residual_tolerance: T,
-        max_iterations: usize,
-        max_bracket_steps: usize,
-    ) -> Result<Self> {
-        check_parameter("tolerance", tolerance, "finite and > 0", |t| t > T::zero())?;
-        check_parameter("residual_tolerance", residual_tolerance, "finite and > 0", |t| t > T::zero())?;
-        for (name, n) in [("max_iterations", max_iterations), ("max_bracket_steps", max_bracket_steps)] {
-            if n == 0 {
-                return Err(Error::InvalidParameter { name, value: 0.0, expected: "at least 1" });
-            }
-        }
-        Ok(Self { tolerance, residual_tolerance, max_iterations, max_bracket_steps })
-    }
-
-    /// Tolerance on fascicle length, relative to l_f,i.
-    pub fn tolerance(&self) -> T {
-        self.tolerance
-    }
-
-    /// Tolerance on |R| of Eq. 4-12.
-    pub fn residual_tolerance(&self) -> T {
-        self.residual_tolerance
-    }
-
-    /// Limit on Brent iterations.
-    pub fn max_iterations(&self) -> usize {
-        self.max_iterations
-    }
-
-    /// Limit on bracket expansions.
-    pub fn max_bracket_steps(&self) -> usize {
-        self.max_bracket_steps
-    }
-}
 
 /// One evaluation of Eq. 4-12: length, R (NaN where R is continued, or the
 /// force not finite), cos β and F̂.
@@ -282,7 +199,6 @@ pub(super) fn solve_eq_4_12<T: Float>(
     shape_factor: T,
 ) -> Result<StepSolution<T>> {
     let initial = problem.initial;
-    let settings = problem.settings;
     let sample = problem.sample;
     // The initial aponeurosis carries the initial load F̂_i: unload it, and the
     // constraint's constant becomes sin β_i K_i (both exact for F̂_i = 0).
@@ -310,197 +226,48 @@ pub(super) fn solve_eq_4_12<T: Float>(
         anchor: core::cell::Cell::new((T::nan(), T::nan(), T::nan())),
         force: problem.fascicle_force,
     };
-    let r = |l: T| residual.eval(l).0;
-
-    // --- Bracket: expand from the warm start until R changes sign. ---
     let x0 = if problem.warm_start > T::zero() && problem.warm_start.is_finite() {
         problem.warm_start
     } else {
         initial.fascicle_length()
     };
-    let mut evaluations = 1;
-    let r0 = r(x0);
-    if r0.is_nan() {
-        return Err(non_finite_force(sample, report(x0)));
-    }
-    if r0 == T::zero() {
-        return Ok(finish(&residual, x0, evaluations, T::zero()));
-    }
-    let mut step = if problem.search_step > T::zero() && problem.search_step.is_finite() {
-        problem.search_step
-    } else {
-        x0 * lit(1e-3)
-    };
-    let (mut lo, mut hi, mut r_lo, mut r_hi) = (x0, x0, r0, r0);
-    let mut bracketed = false;
-    for _ in 0..settings.max_bracket_steps() {
-        evaluations += 1;
-        if r0 < T::zero() {
-            lo = hi;
-            r_lo = r_hi;
-            hi = lo + step;
-            r_hi = r(hi);
-            if r_hi.is_nan() {
-                return Err(non_finite_force(sample, report(hi)));
+    // The step `accept` takes unevaluated, with its cos β and F̂ from the quadratics.
+    let unevaluated = core::cell::Cell::new(None);
+    let root = find_root(
+        |l: T| residual.eval(l).0,
+        x0,
+        problem.search_step,
+        T::zero(),
+        initial.fascicle_length(),
+        problem.settings,
+        |b, d, tol| {
+            let beyond = residual.beyond(b, d, tol);
+            unevaluated.set(beyond);
+            beyond.is_some()
+        },
+    );
+    match root {
+        Ok(root) => Ok(match (root.termination, unevaluated.get()) {
+            (Termination::UnevaluatedStep, Some((l, cos, force))) => {
+                solution(l, cos, force, root.evaluations, root.residual)
             }
-            if r_hi >= T::zero() {
-                bracketed = true;
-                break;
-            }
-        } else {
-            hi = lo;
-            r_hi = r_lo;
-            // Never step to or below zero: halve towards it instead.
-            lo = if hi - step > T::zero() { hi - step } else { hi * lit(0.5) };
-            r_lo = r(lo);
-            if r_lo.is_nan() {
-                return Err(non_finite_force(sample, report(lo)));
-            }
-            if r_lo <= T::zero() {
-                bracketed = true;
-                break;
-            }
-        }
-        // The next step at least doubles; where the last two residuals point at
-        // a root further on (the secant through them), it reaches a quarter
-        // beyond that, growing at most 1024-fold: a sudden change in the data
-        // is then bracketed in a few steps rather than a doubling per octave.
-        // (Compared multiplied through, so that the division, on the path to the
-        // next probe, is only paid where the secant's step is taken.)
-        let (newest, older) = if r0 < T::zero() { (r_hi, r_lo) } else { (r_lo, r_hi) };
-        let (gap, reach) = (older.abs() - newest.abs(), newest.abs() * (hi - lo) * lit(1.25));
-        let doubled = step + step;
-        step = if gap > T::zero() && reach > doubled * gap {
-            (reach / gap).min(step * lit(1024.0))
-        } else {
-            doubled
-        };
-        if !(x0 + step).is_finite() {
-            // Searched to the end of the float's range: no bracket.
-            break;
-        }
-    }
-    if !bracketed {
-        return Err(Error::InfeasibleGeometry {
+            _ => finish(&residual, root.x, root.evaluations, root.residual),
+        }),
+        Err(RootFailure::NotFinite { at }) => Err(non_finite_force(sample, report(at))),
+        Err(RootFailure::NoBracket { last_tried, .. }) => Err(Error::InfeasibleGeometry {
             sample,
             reason: "no fascicle length satisfies the geometry constraint (Eq. 4-12) in the searched range; last tried",
-            value: report(if r0 < T::zero() { hi } else { lo }),
-        });
-    }
-    if r_lo == T::zero() {
-        return Ok(finish(&residual, lo, evaluations, T::zero()));
-    }
-    if r_hi == T::zero() {
-        return Ok(finish(&residual, hi, evaluations, T::zero()));
-    }
-
-    // --- Brent's method on [lo, hi] (Brent 1973, ch. 4). ---
-    let x_tol = settings.tolerance() * initial.fascicle_length();
-    let two: T = lit(2.0);
-    let half: T = lit(0.5);
-    let three: T = lit(3.0);
-    let (mut a, mut b, mut fa, mut fb) = (lo, hi, r_lo, r_hi);
-    let (mut c, mut fc) = (a, fa);
-    let mut d = b - a;
-    let mut e = d;
-    for _ in 0..settings.max_iterations() {
-        if (fb > T::zero()) == (fc > T::zero()) {
-            c = a;
-            fc = fa;
-            d = b - a;
-            e = d;
+            value: report(last_tried),
+        }),
+        Err(RootFailure::NoConvergence { evaluations, residual, lower, upper }) => {
+            Err(Error::SolverNoConvergence {
+                sample,
+                iterations: evaluations,
+                residual: report(residual),
+                lower: report(lower),
+                upper: report(upper),
+            })
         }
-        if fc.abs() < fb.abs() {
-            a = b;
-            b = c;
-            c = a;
-            fa = fb;
-            fb = fc;
-            fc = fa;
-        }
-        let tol = two * T::epsilon() * b.abs() + half * x_tol;
-        let m = half * (c - b);
-        if m.abs() <= tol || fb == T::zero() {
-            let res = fb.abs();
-            if res <= settings.residual_tolerance() {
-                return Ok(finish(&residual, b, evaluations, res));
-            }
-            // Converged in l_f onto a point where R jumps: a discontinuous force model.
-            return Err(no_convergence(sample, evaluations, res, b.min(c), b.max(c)));
-        }
-        if e.abs() >= tol && fa.abs() > fb.abs() {
-            // Brent's p and q (with s = fb/fa, qa = fa/fc, rb = fb/fc) multiplied
-            // through by fa (secant) or fa fc² (inverse quadratic): the one division
-            // left is d = p/q. The factor's sign drops out where p is made positive
-            // below, and its size from every comparison (all homogeneous in p, q).
-            let (mut p, mut q);
-            if a == c {
-                p = two * m * fb;
-                q = fa - fb;
-            } else {
-                p = fb * (two * m * fa * (fa - fb) - (b - a) * (fb - fc) * fc);
-                q = (fa - fc) * (fb - fc) * (fb - fa);
-            }
-            if fa < T::zero() {
-                // K = 1/(fa fc²) or 1/fa is negative: restore Brent's signs.
-                p = -p;
-                q = -q;
-            }
-            if p > T::zero() {
-                q = -q;
-            } else {
-                p = -p;
-            }
-            if two * p < (three * m * q - (tol * q).abs()).min((e * q).abs()) {
-                e = d;
-                d = p / q;
-                // The interpolation puts the root within |d| of b (to first order;
-                // its error is far smaller, the convergence being superlinear):
-                // when that is well inside the tolerance (a margin of 16 keeps the
-                // rule safe where rounding noise in R slows convergence, as in f32),
-                // b has converged, and the evaluations Brent would spend closing
-                // the bracket are saved.
-                if fb.abs() <= settings.residual_tolerance() {
-                    if d.abs() <= tol * lit(0.0625) {
-                        return Ok(finish(&residual, b, evaluations, fb.abs()));
-                    }
-                    if let Some((l, cos, force)) = residual.beyond(b, d, tol) {
-                        return Ok(solution(l, cos, force, evaluations, fb.abs()));
-                    }
-                }
-            } else {
-                d = m;
-                e = d;
-            }
-        } else {
-            d = m;
-            e = d;
-        }
-        a = b;
-        fa = fb;
-        b = if d.abs() > tol {
-            b + d
-        } else if m > T::zero() {
-            b + tol
-        } else {
-            b - tol
-        };
-        fb = r(b);
-        evaluations += 1;
-        if fb.is_nan() {
-            return Err(non_finite_force(sample, report(b)));
-        }
-    }
-    Err(no_convergence(sample, evaluations, fb.abs(), b.min(c), b.max(c)))
-}
-
-fn no_convergence<T: Float>(sample: usize, iterations: usize, residual: T, lower: T, upper: T) -> Error {
-    Error::SolverNoConvergence {
-        sample,
-        iterations,
-        residual: report(residual),
-        lower: report(lower),
-        upper: report(upper),
     }
 }
 

@@ -1,0 +1,501 @@
+//! The crate's one root finder: a bracket search from a guess, then Brent's
+//! method (bisection safeguarded by secant and inverse quadratic interpolation,
+//! Brent 1973, ch. 4), which keeps the root bracketed at every iteration and
+//! cannot diverge.
+//!
+//! The problem is apart from the solver, as argmin's `BrentRoot` keeps them: a
+//! caller states a residual f(x) over `(floor, ∞)`, increasing through its root
+//! (negative below, positive above; negate a decreasing one), and
+//! [`find_root`] owns the iteration, the tolerances ([`SolverSettings`]) and
+//! the diagnostics. The geometry solver of Eq. 4-12
+//! ([`geometry`](crate::geometry)) and the musculotendon equilibrium and
+//! implicit step ([`musculotendon`](crate::musculotendon)) are both residuals
+//! handed to it.
+//!
+//! It stops when the bracket has closed to the tolerance, or as soon as an
+//! interpolation step is itself within a sixteenth of the tolerance with |f|
+//! within its own: the root then lies within that step of the current point
+//! (the interpolation converging superlinearly, far closer), and the
+//! evaluations that would close the bracket are saved. A caller that can tell
+//! from its own recent evaluations that the next interpolation step has
+//! converged may also accept that step unevaluated (the `accept` hook of
+//! [`find_root`]).
+//!
+//! # Example
+//! ```
+//! use musculotendon::roots::{SolverSettings, find_root};
+//! // The cube root of 2: x³ − 2 = 0 on (0, ∞), searched from x = 1.
+//! let settings = SolverSettings::<f64>::default();
+//! let root = find_root(|x: f64| x * x * x - 2.0, 1.0, 0.0, 0.0, 1.0, &settings, |_, _, _| false)
+//!     .expect("x³ − 2 has a root");
+//! assert!((root.x - 2f64.cbrt()).abs() < 1e-13);
+//! assert!(root.residual <= settings.residual_tolerance());
+//! ```
+
+use crate::error::{Error, Result};
+use crate::num::lit;
+use crate::series::check_parameter;
+use num_traits::Float;
+
+/// Tolerances and limits of the root finder.
+///
+/// The defaults: x to 64 machine epsilons relative to the problem's scale
+/// (1.4e-14 for f64, 7.6e-6 for f32), |f| below √ε (1.5e-8 for f64, 3.5e-4
+/// for f32), 100 Brent iterations and 60 bracket expansions (each at least
+/// doubling the search step, more where the secant through the last two
+/// probes puts the root further on).
+///
+/// A solve meets the tolerance on x in one of three ways: the bracket closes
+/// to it; an interpolation step falls within a sixteenth of it (the point
+/// before the step is returned); or the caller's `accept` hook takes the next
+/// interpolation step unevaluated (the geometry solver of Eq. 4-12 does where
+/// the quadratics through its last three evaluations show that step within a
+/// sixteenth of the tolerance of the root). In every case the reported |f| is
+/// within `residual_tolerance`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverSettings<T> {
+    tolerance: T,
+    residual_tolerance: T,
+    max_iterations: usize,
+    max_bracket_steps: usize,
+}
+
+impl<T: Float> Default for SolverSettings<T> {
+    fn default() -> Self {
+        Self {
+            tolerance: T::epsilon() * lit(64.0),
+            residual_tolerance: T::epsilon().sqrt(),
+            max_iterations: 100,
+            max_bracket_steps: 60,
+        }
+    }
+}
+
+impl<T: Float> SolverSettings<T> {
+    /// Custom settings: `tolerance` on x relative to the problem's scale,
+    /// `residual_tolerance` on |f|, and the iteration limits.
+    ///
+    /// # Errors
+    /// A tolerance not finite or ≤ 0; a limit of 0.
+    pub fn new(
+        tolerance: T,
+        residual_tolerance: T,
+        max_iterations: usize,
+        max_bracket_steps: usize,
+    ) -> Result<Self> {
+        check_parameter("tolerance", tolerance, "finite and > 0", |t| t > T::zero())?;
+        check_parameter("residual_tolerance", residual_tolerance, "finite and > 0", |t| t > T::zero())?;
+        for (name, n) in [("max_iterations", max_iterations), ("max_bracket_steps", max_bracket_steps)] {
+            if n == 0 {
+                return Err(Error::InvalidParameter { name, value: 0.0, expected: "at least 1" });
+            }
+        }
+        Ok(Self { tolerance, residual_tolerance, max_iterations, max_bracket_steps })
+    }
+
+    /// Tolerance on x, relative to the problem's scale (for the geometry
+    /// solver, l_f,i; for a musculotendon unit, l_opt).
+    pub fn tolerance(&self) -> T {
+        self.tolerance
+    }
+
+    /// Tolerance on |f|.
+    pub fn residual_tolerance(&self) -> T {
+        self.residual_tolerance
+    }
+
+    /// Limit on Brent iterations.
+    pub fn max_iterations(&self) -> usize {
+        self.max_iterations
+    }
+
+    /// Limit on bracket expansions.
+    pub fn max_bracket_steps(&self) -> usize {
+        self.max_bracket_steps
+    }
+}
+
+/// How a solve ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Termination {
+    /// f was exactly 0 at a probe.
+    ExactZero,
+    /// The bracket closed to the tolerance.
+    BracketClosed,
+    /// An interpolation step fell within a sixteenth of the tolerance; x is the
+    /// point before it.
+    StepWithinTolerance,
+    /// The caller's `accept` hook took the next interpolation step
+    /// unevaluated; x is that step's point, and `residual` is |f| one step back.
+    UnevaluatedStep,
+}
+
+/// A root found by [`find_root`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Root<T> {
+    /// The root.
+    pub x: T,
+    /// |f| at the last point evaluated (at `x`, except for
+    /// [`Termination::UnevaluatedStep`], where it bounds |f(x)|).
+    pub residual: T,
+    /// Evaluations of f, the bracket search's included.
+    pub evaluations: usize,
+    /// How the solve ended.
+    pub termination: Termination,
+}
+
+/// Why [`find_root`] found no root. Each caller reports it in the terms of its
+/// own problem (sample index, which quantity), so the error says what failed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum RootFailure<T> {
+    /// f returned NaN at `at`.
+    NotFinite {
+        /// Where.
+        at: T,
+    },
+    /// No sign change within the bracket expansions allowed (or before the
+    /// search reached the end of the float's range); `last_tried` is the
+    /// furthest probe.
+    NoBracket {
+        /// The furthest point tried.
+        last_tried: T,
+        /// Evaluations spent.
+        evaluations: usize,
+    },
+    /// Brent's method did not meet the tolerances: it ran out of iterations,
+    /// or closed the bracket onto a point where f jumps (|f| above
+    /// `residual_tolerance` there).
+    NoConvergence {
+        /// Evaluations spent.
+        evaluations: usize,
+        /// |f| at the best point.
+        residual: T,
+        /// The final bracket.
+        lower: T,
+        /// The final bracket.
+        upper: T,
+    },
+}
+
+/// Finds a root of `f` on `(floor, ∞)`, where f is negative below its root and
+/// positive above it, starting from `start`.
+///
+/// The bracket search steps from `start` (up where f < 0, down where f > 0)
+/// by `first_step` (where that is not finite and positive, 10⁻³ of `start`),
+/// growing the step at least twofold each time, and more where the secant
+/// through the last two probes puts the root further on (at most 1024-fold); a
+/// step that would reach `floor` halves the distance to it instead. Brent's
+/// method then closes on the root to `settings.tolerance() · scale` in x with
+/// |f| within `settings.residual_tolerance()`.
+///
+/// `accept(b, d, tol)` is asked, once Brent's best point b has |f| within its
+/// tolerance and d is a converging interpolation step, whether b + d may be
+/// returned unevaluated ([`Termination::UnevaluatedStep`]); return `false` to
+/// have every point evaluated.
+///
+/// # Errors
+/// [`RootFailure::NotFinite`] where f is NaN at a probe;
+/// [`RootFailure::NoBracket`] where no sign change is found;
+/// [`RootFailure::NoConvergence`] where Brent's method does not meet the tolerances.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub fn find_root<T: Float>(
+    mut f: impl FnMut(T) -> T,
+    start: T,
+    first_step: T,
+    floor: T,
+    scale: T,
+    settings: &SolverSettings<T>,
+    accept: impl FnMut(T, T, T) -> bool,
+) -> core::result::Result<Root<T>, RootFailure<T>> {
+    let x0 = start;
+    let mut evaluations = 1;
+    let r0 = f(x0);
+    if r0.is_nan() {
+        return Err(RootFailure::NotFinite { at: x0 });
+    }
+    if r0 == T::zero() {
+        return Ok(Root { x: x0, residual: T::zero(), evaluations, termination: Termination::ExactZero });
+    }
+    let mut step = if first_step > T::zero() && first_step.is_finite() { first_step } else { x0 * lit(1e-3) };
+    let (mut lo, mut hi, mut r_lo, mut r_hi) = (x0, x0, r0, r0);
+    let mut bracketed = false;
+    let half: T = lit(0.5);
+    for _ in 0..settings.max_bracket_steps() {
+        evaluations += 1;
+        if r0 < T::zero() {
+            lo = hi;
+            r_lo = r_hi;
+            hi = lo + step;
+            r_hi = f(hi);
+            if r_hi.is_nan() {
+                return Err(RootFailure::NotFinite { at: hi });
+            }
+            if r_hi >= T::zero() {
+                bracketed = true;
+                break;
+            }
+        } else {
+            hi = lo;
+            r_hi = r_lo;
+            // Never step to or below the floor: halve the distance to it instead.
+            lo = if hi - step > floor { hi - step } else { floor + (hi - floor) * half };
+            r_lo = f(lo);
+            if r_lo.is_nan() {
+                return Err(RootFailure::NotFinite { at: lo });
+            }
+            if r_lo <= T::zero() {
+                bracketed = true;
+                break;
+            }
+        }
+        // The next step at least doubles; where the last two residuals point at
+        // a root further on (the secant through them), it reaches a quarter
+        // beyond that, growing at most 1024-fold: a sudden change in the data
+        // is then bracketed in a few steps rather than a doubling per octave.
+        // (Compared multiplied through, so that the division, on the path to the
+        // next probe, is only paid where the secant's step is taken.)
+        let (newest, older) = if r0 < T::zero() { (r_hi, r_lo) } else { (r_lo, r_hi) };
+        let (gap, reach) = (older.abs() - newest.abs(), newest.abs() * (hi - lo) * lit(1.25));
+        let doubled = step + step;
+        step = if gap > T::zero() && reach > doubled * gap {
+            (reach / gap).min(step * lit(1024.0))
+        } else {
+            doubled
+        };
+        if !(x0 + step).is_finite() {
+            // Searched to the end of the float's range: no bracket.
+            break;
+        }
+    }
+    if !bracketed {
+        let last_tried = if r0 < T::zero() { hi } else { lo };
+        return Err(RootFailure::NoBracket { last_tried, evaluations });
+    }
+    if r_lo == T::zero() {
+        return Ok(Root { x: lo, residual: T::zero(), evaluations, termination: Termination::ExactZero });
+    }
+    if r_hi == T::zero() {
+        return Ok(Root { x: hi, residual: T::zero(), evaluations, termination: Termination::ExactZero });
+    }
+    brent(f, (lo, r_lo), (hi, r_hi), evaluations, settings.tolerance() * scale, settings, accept)
+}
+
+/// Brent's method on a bracket [a, b] with f(a) and f(b) of opposite signs.
+#[inline]
+fn brent<T: Float>(
+    mut f: impl FnMut(T) -> T,
+    (a0, fa0): (T, T),
+    (b0, fb0): (T, T),
+    mut evaluations: usize,
+    x_tol: T,
+    settings: &SolverSettings<T>,
+    mut accept: impl FnMut(T, T, T) -> bool,
+) -> core::result::Result<Root<T>, RootFailure<T>> {
+    let two: T = lit(2.0);
+    let half: T = lit(0.5);
+    let three: T = lit(3.0);
+    let (mut a, mut b, mut fa, mut fb) = (a0, b0, fa0, fb0);
+    let (mut c, mut fc) = (a, fa);
+    let mut d = b - a;
+    let mut e = d;
+    let done = |x: T, residual: T, evaluations: usize, termination: Termination| {
+        Ok(Root { x, residual, evaluations, termination })
+    };
+    for _ in 0..settings.max_iterations() {
+        if (fb > T::zero()) == (fc > T::zero()) {
+            c = a;
+            fc = fa;
+            d = b - a;
+            e = d;
+        }
+        if fc.abs() < fb.abs() {
+            a = b;
+            b = c;
+            c = a;
+            fa = fb;
+            fb = fc;
+            fc = fa;
+        }
+        let tol = two * T::epsilon() * b.abs() + half * x_tol;
+        let m = half * (c - b);
+        if m.abs() <= tol || fb == T::zero() {
+            let res = fb.abs();
+            if res <= settings.residual_tolerance() {
+                let termination =
+                    if fb == T::zero() { Termination::ExactZero } else { Termination::BracketClosed };
+                return done(b, res, evaluations, termination);
+            }
+            // Converged in x onto a point where f jumps (a discontinuous residual).
+            return Err(RootFailure::NoConvergence {
+                evaluations,
+                residual: res,
+                lower: b.min(c),
+                upper: b.max(c),
+            });
+        }
+        if e.abs() >= tol && fa.abs() > fb.abs() {
+            // Brent's p and q (with s = fb/fa, qa = fa/fc, rb = fb/fc) multiplied
+            // through by fa (secant) or fa fc² (inverse quadratic): the one division
+            // left is d = p/q. The factor's sign drops out where p is made positive
+            // below, and its size from every comparison (all homogeneous in p, q).
+            let (mut p, mut q);
+            if a == c {
+                p = two * m * fb;
+                q = fa - fb;
+            } else {
+                p = fb * (two * m * fa * (fa - fb) - (b - a) * (fb - fc) * fc);
+                q = (fa - fc) * (fb - fc) * (fb - fa);
+            }
+            if fa < T::zero() {
+                // K = 1/(fa fc²) or 1/fa is negative: restore Brent's signs.
+                p = -p;
+                q = -q;
+            }
+            if p > T::zero() {
+                q = -q;
+            } else {
+                p = -p;
+            }
+            if two * p < (three * m * q - (tol * q).abs()).min((e * q).abs()) {
+                e = d;
+                d = p / q;
+                // The interpolation puts the root within |d| of b (to first order;
+                // its error is far smaller, the convergence being superlinear):
+                // when that is well inside the tolerance (a margin of 16 keeps the
+                // rule safe where rounding noise in f slows convergence, as in f32),
+                // b has converged, and the evaluations Brent would spend closing
+                // the bracket are saved.
+                if fb.abs() <= settings.residual_tolerance() {
+                    if d.abs() <= tol * lit(0.0625) {
+                        return done(b, fb.abs(), evaluations, Termination::StepWithinTolerance);
+                    }
+                    if accept(b, d, tol) {
+                        return done(b + d, fb.abs(), evaluations, Termination::UnevaluatedStep);
+                    }
+                }
+            } else {
+                d = m;
+                e = d;
+            }
+        } else {
+            d = m;
+            e = d;
+        }
+        a = b;
+        fa = fb;
+        b = if d.abs() > tol {
+            b + d
+        } else if m > T::zero() {
+            b + tol
+        } else {
+            b - tol
+        };
+        fb = f(b);
+        evaluations += 1;
+        if fb.is_nan() {
+            return Err(RootFailure::NotFinite { at: b });
+        }
+    }
+    Err(RootFailure::NoConvergence { evaluations, residual: fb.abs(), lower: b.min(c), upper: b.max(c) })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn never<T>(_: T, _: T, _: T) -> bool {
+        false
+    }
+
+    #[test]
+    fn finds_roots_up_and_down_from_the_start() {
+        let settings = SolverSettings::<f64>::default();
+        // ln x = 0.7 from below and from above (the search then halves towards the floor 0).
+        for start in [0.01, 1.0, 50.0, 1e6] {
+            let root = find_root(|x: f64| x.ln() - 0.7, start, 0.0, 0.0, 1.0, &settings, never).unwrap();
+            assert_relative_eq!(root.x, 0.7f64.exp(), max_relative = 1e-13);
+            assert!(root.residual <= settings.residual_tolerance(), "{root:?}");
+        }
+    }
+
+    #[test]
+    fn stays_above_the_floor() {
+        // √(x − 2) − 0.1 is NaN at and below x = 2: a search from 5 halves towards the floor.
+        let settings = SolverSettings::<f64>::default();
+        let root = find_root(|x: f64| (x - 2.0).sqrt() - 0.1, 5.0, 1.0, 2.0, 1.0, &settings, never).unwrap();
+        assert_relative_eq!(root.x, 2.01, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn reports_each_failure() {
+        let settings = SolverSettings::<f64>::new(1e-12, 1e-9, 100, 10).unwrap();
+        // Positive everywhere on (0, ∞): the search halves towards 0 and gives up.
+        assert!(matches!(
+            find_root(|x: f64| x + 1.0, 1.0, 0.0, 0.0, 1.0, &settings, never),
+            Err(RootFailure::NoBracket { evaluations: 11, .. })
+        ));
+        // NaN at the start, and at a probe.
+        assert!(matches!(
+            find_root(|_: f64| f64::NAN, 1.0, 0.0, 0.0, 1.0, &settings, never),
+            Err(RootFailure::NotFinite { at }) if at == 1.0
+        ));
+        assert!(matches!(
+            find_root(|x: f64| if x > 1.5 { f64::NAN } else { -1.0 }, 1.0, 0.4, 0.0, 1.0, &settings, never),
+            Err(RootFailure::NotFinite { .. })
+        ));
+        // A jump through zero: the bracket closes on it, but |f| stays large.
+        let jump = |x: f64| if x < 0.3 { -1.0 } else { 1.0 };
+        match find_root(jump, 0.25, 0.0, 0.0, 1.0, &settings, never) {
+            Err(RootFailure::NoConvergence { residual, lower, upper, .. }) => {
+                assert_eq!(residual, 1.0);
+                assert!(lower <= 0.3 && upper >= 0.3 && upper - lower < 1e-11);
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn the_accept_hook_ends_the_solve_unevaluated() {
+        let settings = SolverSettings::<f64>::default();
+        let mut asked = 0;
+        let root = find_root(
+            |x: f64| x * x - 2.0,
+            1.4,
+            0.05,
+            0.0,
+            1.0,
+            &settings,
+            |_, _, _| {
+                asked += 1;
+                true
+            },
+        )
+        .unwrap();
+        assert_eq!(root.termination, Termination::UnevaluatedStep);
+        assert_eq!(asked, 1);
+        assert_relative_eq!(root.x, 2f64.sqrt(), max_relative = 1e-9);
+    }
+
+    #[test]
+    fn f32_roots() {
+        let settings = SolverSettings::<f32>::default();
+        let root =
+            find_root(|x: f32| x * x * x - 2.0, 1.0, 0.0, 0.0, 1.0, &settings, |_, _, _| false).unwrap();
+        assert_relative_eq!(root.x, 2f32.cbrt(), max_relative = 1e-5);
+    }
+
+    #[test]
+    fn settings_rejections() {
+        assert!(matches!(
+            SolverSettings::new(0.0f64, 1e-8, 10, 10),
+            Err(Error::InvalidParameter { name: "tolerance", .. })
+        ));
+        assert!(matches!(
+            SolverSettings::new(1e-10f64, 1e-8, 0, 10),
+            Err(Error::InvalidParameter { name: "max_iterations", .. })
+        ));
+    }
+}
