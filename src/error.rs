@@ -163,6 +163,42 @@ pub enum Error {
         upper: f64,
     },
 
+    /// A musculotendon unit admits no state at a sample: no tendon force
+    /// balances the fibre force at that musculotendon length (the unit is
+    /// shorter than any feasible state, or the fibre would have to reach a
+    /// pennation of π/2), or a component returned a non-finite value.
+    /// Single-state calls report sample 0.
+    #[error("infeasible musculotendon state at sample {sample}: {reason} (value {value})")]
+    InfeasibleMusculotendon {
+        /// Index of the sample.
+        sample: usize,
+        /// What makes the state infeasible.
+        reason: &'static str,
+        /// The quantity that shows it, as named in `reason`.
+        value: f64,
+    },
+
+    /// The equilibrium solve of a musculotendon unit (tendon force = fibre
+    /// force along the tendon) bracketed a root but did not meet its tolerance
+    /// within its iteration limit (or met it only at a discontinuity of a
+    /// component, leaving a large residual). Single-state calls report sample 0.
+    #[error(
+        "musculotendon equilibrium at sample {sample} did not converge in {iterations} evaluations \
+         (residual {residual} F_max, normalised tendon force bracket [{lower}, {upper}])"
+    )]
+    MusculotendonNoConvergence {
+        /// Index of the sample.
+        sample: usize,
+        /// Evaluations performed.
+        iterations: usize,
+        /// |tendon force − fibre force along the tendon| / F_max at the best iterate.
+        residual: f64,
+        /// Lower end of the final bracket (tendon force / F_max).
+        lower: f64,
+        /// Upper end of the final bracket (tendon force / F_max).
+        upper: f64,
+    },
+
     /// A series that must increase strictly (event times, crank angles) does not.
     #[error("series `{series}` does not increase at sample {index} ({value} after {previous})")]
     NotIncreasing {

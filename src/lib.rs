@@ -74,6 +74,7 @@
 //! | [`tendon`] | 2.2.5, Eq. 2-1 / 3-11 | tendon force-length |
 //! | [`achilles`] | chapter 2, 3.2.5, Eq. 2-1, 2-2 | in vivo Achilles tendon force: lengths in 3D, slack, stiffness fits, c_e, moments, sensitivity |
 //! | [`geometry`] | chapter 4, Eq. 4-2 to 4-12, Table 4-1 | 1D/2D/3D geometric models, trial solver, (C_apo, n) sweep |
+//! | [`musculotendon`] | 1.4, 2.2.5, chapter 4 | musculotendon units: activation, fibre, pennation and tendon in series, equilibrium and trials from MTU length |
 //! | [`muscle`] | 1.4, 3.2.1, Eq. 1-4, 3-1 to 3-3 | one- and two-element Hill muscles |
 //! | [`emg`] | 2.2.4, 3.2.4, Eq. 3-9, Table 3-2 | wavelet intensity analysis, optimised wavelets, excitation |
 //! | [`validation`] | 3.2.6 | r², RMSE and friends |
@@ -108,6 +109,7 @@ pub mod force_velocity;
 pub mod geometry;
 pub mod mujoco;
 pub mod muscle;
+pub mod musculotendon;
 mod num;
 pub mod opensim;
 pub mod roots;

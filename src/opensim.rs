@@ -342,11 +342,6 @@ impl<T: Float> DeGrooteTendon<T> {
         Ok(Self { slack_length, max_isometric_force, strain_at_one_norm_force, k_t })
     }
 
-    /// Slack length l_s, in m.
-    pub fn slack_length(&self) -> T {
-        self.slack_length
-    }
-
     /// F_max, in N.
     pub fn max_isometric_force(&self) -> T {
         self.max_isometric_force
@@ -386,6 +381,17 @@ impl<T: Float> Tendon<T> for DeGrooteTendon<T> {
     #[inline]
     fn stiffness(&self, length: T) -> T {
         self.max_isometric_force / self.slack_length * self.normalized_stiffness(length / self.slack_length)
+    }
+
+    #[inline]
+    fn slack_length(&self) -> T {
+        self.slack_length
+    }
+
+    /// Closed form (`calcTendonForceLengthInverseCurve`); NaN at or below −0.2 F_max.
+    #[inline]
+    fn length_at_force(&self, force: T) -> T {
+        self.slack_length * self.normalized_length_at(force / self.max_isometric_force)
     }
 }
 

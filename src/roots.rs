@@ -401,6 +401,92 @@ fn brent<T: Float>(
     Err(RootFailure::NoConvergence { evaluations, residual: fb.abs(), lower: b.min(c), upper: b.max(c) })
 }
 
+/// Warm starts for the per-sample solves of a trial: where to start and the
+/// first step of the bracket search, from the values solved so far (the
+/// geometry solver's fascicle lengths, a musculotendon unit's tendon forces).
+///
+/// Once four lengths are known it extrapolates them both quadratically and
+/// cubically and starts from whichever missed less over the last two samples
+/// (the cubic on smooth data, the quadratic where noise dominates the higher
+/// differences). It searches in steps of twice that miss, or of the two
+/// extrapolations' disagreement where that is larger (a sudden change, which
+/// the recent misses cannot foresee): on smooth data the solver's first secant
+/// step then lands close enough for its next step to converge, often
+/// unevaluated. Before that: the previous length (the solver's default step),
+/// then the linear and quadratic extrapolations with a fraction of the last
+/// change, or of the change of the change, as the step. A poor guess only
+/// costs evaluations, never accuracy.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct WarmStart<T> {
+    /// The solved values, newest first; `known` of them are valid.
+    history: [T; 4],
+    known: usize,
+    /// The last prediction of each extrapolation (quadratic, cubic), and each
+    /// one's last two misses (NaN until known).
+    predicted: [T; 2],
+    miss: [[T; 2]; 2],
+    /// The smallest first step.
+    floor: T,
+}
+
+impl<T: Float> WarmStart<T> {
+    /// From the initial value and the smallest first step (the geometry solver
+    /// takes 10⁻¹⁰ of l_f,i).
+    pub(crate) fn new(initial: T, floor: T) -> Self {
+        Self {
+            history: [initial, T::zero(), T::zero(), T::zero()],
+            known: 1,
+            predicted: [T::nan(); 2],
+            miss: [[T::nan(); 2]; 2],
+            floor,
+        }
+    }
+
+    /// (warm start, first search step) for the next sample.
+    pub(crate) fn predict(&mut self) -> (T, T) {
+        let [l1, l2, l3, l4] = self.history;
+        let three: T = lit(3.0);
+        match self.known {
+            1 => (l1, T::zero()),
+            2 => (l1 + l1 - l2, ((l1 - l2).abs() * lit(0.2)).max(self.floor)),
+            _ => {
+                let quadratic = three * (l1 - l2) + l3;
+                let cubic = if self.known >= 4 {
+                    lit::<T>(4.0) * (l1 + l3) - lit::<T>(6.0) * l2 - l4
+                } else {
+                    T::nan()
+                };
+                self.predicted = [quadratic, cubic];
+                let [quadratic_miss, cubic_miss] = self.miss.map(|[a, b]| a.max(b));
+                // (A NaN miss, not yet known, fails every comparison, and `max` ignores it.)
+                let (guess, miss) = if cubic_miss <= quadratic_miss {
+                    (cubic, cubic_miss)
+                } else {
+                    (quadratic, quadratic_miss)
+                };
+                let step = if miss.is_finite() {
+                    (miss + miss).max((quadratic - cubic).abs())
+                } else {
+                    (l1 - l2 - (l2 - l3)).abs() * lit(0.5)
+                };
+                (guess, step.max(self.floor))
+            }
+        }
+    }
+
+    /// Records the solved value of the sample just predicted.
+    pub(crate) fn update(&mut self, length: T) {
+        for (predicted, miss) in self.predicted.iter().zip(self.miss.iter_mut()) {
+            if predicted.is_finite() {
+                *miss = [(length - *predicted).abs(), miss[0]];
+            }
+        }
+        let [l1, l2, l3, _] = self.history;
+        self.history = [length, l1, l2, l3];
+        self.known = (self.known + 1).min(4);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -497,5 +583,57 @@ mod tests {
             SolverSettings::new(1e-10f64, 1e-8, 0, 10),
             Err(Error::InvalidParameter { name: "max_iterations", .. })
         ));
+    }
+
+    /// Feeds `lengths` (the first is the initial state's) and returns each
+    /// prediction made before the next length was known.
+    fn predictions(lengths: &[f64]) -> Vec<(f64, f64)> {
+        let mut warm = WarmStart::new(lengths[0], lengths[0] * 1e-10);
+        lengths[1..]
+            .iter()
+            .map(|&l| {
+                let p = warm.predict();
+                warm.update(l);
+                p
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_cubic_extrapolation_is_exact_on_a_cubic_and_chosen_there() {
+        // Dyadic coefficients: every length and extrapolation is exact in f64,
+        // so the cubic's misses are exactly 0 (and must still count as known).
+        let cubic = |k: f64| 0.0625 + k / 1024.0 - k * k / 1048576.0 + k * k * k / 1073741824.0;
+        let third_difference = 6.0 / 1073741824.0;
+        let lengths: Vec<f64> = (0..12).map(|k| cubic(k as f64)).collect();
+        let p = predictions(&lengths);
+        // Sample 1: the previous length and the solver's default step.
+        assert_eq!(p[0], (lengths[0], 0.0));
+        // Sample 2: linear; samples 3 and 4: quadratic (the cubic's first miss is
+        // known after sample 4), off by the third difference.
+        assert_eq!(p[1].0, 2.0 * lengths[1] - lengths[0]);
+        for k in 2..4 {
+            assert_eq!(lengths[k + 1] - p[k].0, third_difference, "sample {}", k + 1);
+        }
+        // From sample 5 on the cubic has missed less (not at all): it is chosen,
+        // exact, and the first step is the extrapolations' disagreement.
+        for (k, &(guess, step)) in p.iter().enumerate().skip(4) {
+            assert_eq!(guess, lengths[k + 1], "sample {}", k + 1);
+            assert_eq!(step, third_difference, "sample {}", k + 1);
+        }
+    }
+
+    #[test]
+    fn noise_chooses_the_quadratic_and_widens_the_step() {
+        // A line with alternating noise: the cubic amplifies it more (4 + 6 + 4 + 1 vs 3 + 3 + 1).
+        let lengths: Vec<f64> =
+            (0..12).map(|k| 0.05 + 1e-4 * k as f64 + if k % 2 == 0 { 1e-7 } else { -1e-7 }).collect();
+        let p = predictions(&lengths);
+        for (k, &(guess, step)) in p.iter().enumerate().skip(6) {
+            let [l1, l2, l3] = [lengths[k], lengths[k - 1], lengths[k - 2]];
+            assert_relative_eq!(guess, 3.0 * (l1 - l2) + l3, max_relative = 1e-15);
+            // Twice the quadratic's last miss (8e-7) or the disagreement, 8e-7 also.
+            assert!(step >= 2.0 * 8e-7 * (1.0 - 1e-6), "sample {}: step {step}", k + 1);
+        }
     }
 }

@@ -29,7 +29,7 @@ use crate::force_velocity::HillForceVelocity;
 use crate::geometry::{ConstantVolume, GeometryTrial, SolverSettings, solve_trial};
 use crate::muscle::{MuscleParameters, OneElementMuscle, TwoElementMuscle, TwoElementTrial};
 use crate::series::{Boundary, check_input};
-use crate::tendon::PiecewiseLinearTendon;
+use crate::tendon::{PiecewiseLinearTendon, Tendon};
 use crate::thesis::{ChapterThreeSubject, PedallingCondition};
 use std::f64::consts::TAU;
 
@@ -316,8 +316,7 @@ pub fn generate(
     })?;
 
     // 5. Tendon and MTU.
-    let tendon_length =
-        force.iter().map(|&f| tendon.length_at_force(f.max(0.0))).collect::<Result<Vec<f64>>>()?;
+    let tendon_length: Vec<f64> = force.iter().map(|&f| tendon.length_at_force(f.max(0.0))).collect();
     let mtu_length = belly_length.iter().zip(&tendon_length).map(|(b, t)| b + t).collect();
 
     // 6. Measurements.

@@ -5,18 +5,65 @@
 
 use crate::error::Result;
 use crate::num::lit;
-use crate::series::{check_input, check_parameter, check_positive_parameter};
+use crate::series::{check_parameter, check_positive_parameter};
 use num_traits::Float;
 
-/// A tendon: force transmitted at a given length, and its stiffness.
+/// A tendon: force transmitted at a given length, its stiffness, its slack
+/// length and the inverse of its force-length curve.
 ///
-/// Object-safe.
+/// Object-safe. Lengths in m, forces in N; a musculotendon unit
+/// ([`musculotendon`](crate::musculotendon)) reads the slack length from here,
+/// so the tendon is the one place it is stated.
+///
+/// # Implementing it
+/// A linear spring that is slack below l_s; the default
+/// [`length_at_force`](Tendon::length_at_force) inverts any curve with the
+/// crate's root finder, so only the three required methods are needed:
+/// ```
+/// use musculotendon::Tendon;
+/// struct Linear { slack: f64, stiffness: f64 }
+/// impl Tendon<f64> for Linear {
+///     fn force(&self, l: f64) -> f64 { self.stiffness * (l - self.slack).max(0.0) }
+///     fn stiffness(&self, l: f64) -> f64 { if l > self.slack { self.stiffness } else { 0.0 } }
+///     fn slack_length(&self) -> f64 { self.slack }
+/// }
+/// let t = Linear { slack: 0.2, stiffness: 1e5 };
+/// assert!((t.length_at_force(500.0) - 0.205).abs() < 1e-12);
+/// ```
 pub trait Tendon<T: Float> {
     /// Tendon force, in N, at tendon length `length` (m).
     fn force(&self, length: T) -> T;
 
     /// Tendon stiffness dF/dl, in N/m, at tendon length `length` (m).
     fn stiffness(&self, length: T) -> T;
+
+    /// Slack length l_s, in m: the length at which the tendon starts to carry
+    /// force (the thesis's l_0,AT, Eq. 2-1; OpenSim's `tendon_slack_length`).
+    fn slack_length(&self) -> T;
+
+    /// The inverse of [`force`](Tendon::force): the tendon length (m) that
+    /// transmits `force` (N); a length at or below the slack length for a
+    /// force of 0 where the curve is 0 below slack; NaN where no length
+    /// transmits `force` (below the curve's least force, or NaN).
+    ///
+    /// The default inverts [`force`](Tendon::force) with
+    /// [`roots::find_root`](crate::roots::find_root) from 1.01 l_s (the curve
+    /// must increase with length); the crate's tendons invert in closed form.
+    fn length_at_force(&self, force: T) -> T {
+        let slack = self.slack_length();
+        let settings = crate::roots::SolverSettings::default();
+        let start = slack * lit(1.01);
+        crate::roots::find_root(
+            |l| self.force(l) - force,
+            start,
+            slack * lit(0.01),
+            T::zero(),
+            slack,
+            &settings,
+            |_, _, _| false,
+        )
+        .map_or(T::nan(), |root| root.x)
+    }
 }
 
 impl<T: Float, D: Tendon<T> + ?Sized> Tendon<T> for &D {
@@ -28,6 +75,14 @@ impl<T: Float, D: Tendon<T> + ?Sized> Tendon<T> for &D {
     fn stiffness(&self, length: T) -> T {
         (**self).stiffness(length)
     }
+    #[inline]
+    fn slack_length(&self) -> T {
+        (**self).slack_length()
+    }
+    #[inline]
+    fn length_at_force(&self, force: T) -> T {
+        (**self).length_at_force(force)
+    }
 }
 
 impl<T: Float, D: Tendon<T> + ?Sized> Tendon<T> for Box<D> {
@@ -38,6 +93,14 @@ impl<T: Float, D: Tendon<T> + ?Sized> Tendon<T> for Box<D> {
     #[inline]
     fn stiffness(&self, length: T) -> T {
         (**self).stiffness(length)
+    }
+    #[inline]
+    fn slack_length(&self) -> T {
+        (**self).slack_length()
+    }
+    #[inline]
+    fn length_at_force(&self, force: T) -> T {
+        (**self).length_at_force(force)
     }
 }
 
@@ -63,7 +126,7 @@ pub const THESIS_TOE_STRAIN: f64 = 0.0103;
 /// let at = PiecewiseLinearTendon::<f64>::with_thesis_toe(0.1800, 203_000.0)?;
 /// assert!((at.toe_end_length() - 0.18185).abs() < 1e-5);    // Table 2-1: 181.9 mm
 /// let f = at.force(0.185);
-/// assert!((at.length_at_force(f)? - 0.185).abs() < 1e-12);
+/// assert!((at.length_at_force(f) - 0.185).abs() < 1e-12);
 /// # Ok::<(), musculotendon::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -101,11 +164,6 @@ impl<T: Float> PiecewiseLinearTendon<T> {
         Self::new(slack_length, linear_stiffness, lit(THESIS_TOE_STIFFNESS), lit(THESIS_TOE_STRAIN))
     }
 
-    /// Slack length l_0, in m.
-    pub fn slack_length(&self) -> T {
-        self.slack_length
-    }
-
     /// Linear-region stiffness, in N/m.
     pub fn linear_stiffness(&self) -> T {
         self.linear_stiffness
@@ -131,20 +189,6 @@ impl<T: Float> PiecewiseLinearTendon<T> {
     pub fn toe_end_force(&self) -> T {
         self.toe_end_force
     }
-
-    /// The inverse of [`force`](Tendon::force): the tendon length (m) that
-    /// transmits `force` (N). Zero force returns the slack length.
-    ///
-    /// # Errors
-    /// `force` negative or not finite.
-    pub fn length_at_force(&self, force: T) -> Result<T> {
-        check_input("force", force, "finite and ≥ 0 N", |f| f >= T::zero())?;
-        Ok(if force <= self.toe_end_force {
-            self.slack_length + force / self.toe_stiffness
-        } else {
-            self.toe_end_length + (force - self.toe_end_force) / self.linear_stiffness
-        })
-    }
 }
 
 impl<T: Float> Tendon<T> for PiecewiseLinearTendon<T> {
@@ -167,6 +211,24 @@ impl<T: Float> Tendon<T> for PiecewiseLinearTendon<T> {
             self.toe_stiffness
         } else {
             self.linear_stiffness
+        }
+    }
+
+    #[inline]
+    fn slack_length(&self) -> T {
+        self.slack_length
+    }
+
+    /// Closed form: the slack length for 0 N, NaN for a negative force.
+    #[inline]
+    fn length_at_force(&self, force: T) -> T {
+        let taut_or_slack = force >= T::zero();
+        if !taut_or_slack {
+            T::nan()
+        } else if force <= self.toe_end_force {
+            self.slack_length + force / self.toe_stiffness
+        } else {
+            self.toe_end_length + (force - self.toe_end_force) / self.linear_stiffness
         }
     }
 }
@@ -213,12 +275,40 @@ mod tests {
         assert_eq!(at.stiffness(0.201), 40_000.0);
     }
 
+    /// The trait's default inverse (the root finder on `force`) against the closed form.
+    #[test]
+    fn default_inverse_is_the_closed_form() {
+        struct ViaDefault(PiecewiseLinearTendon<f64>);
+        impl Tendon<f64> for ViaDefault {
+            fn force(&self, l: f64) -> f64 {
+                self.0.force(l)
+            }
+            fn stiffness(&self, l: f64) -> f64 {
+                self.0.stiffness(l)
+            }
+            fn slack_length(&self) -> f64 {
+                self.0.slack_length()
+            }
+        }
+        let at = PiecewiseLinearTendon::with_thesis_toe(0.1951, 165_000.0).unwrap();
+        let default = ViaDefault(at);
+        for force in [1.0, 40.0, 80.0, 80.3812, 100.0, 1500.0, 6000.0] {
+            assert_relative_eq!(
+                default.length_at_force(force),
+                at.length_at_force(force),
+                max_relative = 1e-13
+            );
+        }
+        assert!(default.length_at_force(0.0) <= 0.1951);
+        assert!(default.length_at_force(-5.0).is_nan());
+    }
+
     #[test]
     fn inverse_and_rejections() {
         let at = PiecewiseLinearTendon::with_thesis_toe(0.2f64, 150_000.0).unwrap();
-        assert_eq!(at.length_at_force(0.0).unwrap(), 0.2);
-        assert_relative_eq!(at.length_at_force(40.0).unwrap(), 0.201, epsilon = 1e-12);
-        assert!(matches!(at.length_at_force(-1.0), Err(Error::InvalidInput { name: "force", .. })));
+        assert_eq!(at.length_at_force(0.0), 0.2);
+        assert_relative_eq!(at.length_at_force(40.0), 0.201, epsilon = 1e-12);
+        assert!(at.length_at_force(-1.0).is_nan() && at.length_at_force(f64::NAN).is_nan());
         assert!(matches!(
             PiecewiseLinearTendon::with_thesis_toe(0.0f64, 1.0),
             Err(Error::InvalidParameter { name: "slack_length", .. })

@@ -1,0 +1,306 @@
+//! The force balance of a unit at one instant, as one residual in the
+//! normalised tendon force f = F_T / F_max, and its solve.
+//!
+//! Given f: the tendon length l_T = F_T⁻¹(f F_max) (the slack length for a
+//! rigid tendon), the muscle length along the tendon l_M = l_MTU − l_T, the
+//! fibre from the pennation model at (l_M, f), its velocity from the rule of
+//! the caller (a backward difference of fibre length in the implicit step,
+//! given in an equilibrium), and
+//!
+//! G(f) = f − F̂_f(l̂_f, v̂_f, a) cos β.
+//!
+//! A larger f stretches the tendon, shortens l_M and the fibre (slower, or
+//! faster shortening) and lowers cos β, so F̂_f cos β does not increase with f
+//! and G′ ≥ 1: one root, bracketed by the crate's root finder. Where no fibre
+//! fits (l_M too short, pennation reaching π/2: large f), G is continued by f,
+//! its limit there (cos β → 0).
+//!
+//! A tendon that is slack below its slack length (force exactly 0 at its
+//! floor, as the thesis's) can leave G(0) ≥ 0: the fibre cannot pull the
+//! tendon taut. The tendon then carries no force and the fibre, at zero force,
+//! is not determined by the balance: it keeps the length it would keep at zero
+//! velocity (the implicit step's extrapolation; the normalising length l_0 in
+//! a single equilibrium), moved only as far as the fibre must to carry no force
+//! (an active Hill fibre shortens at its maximum speed) or to fit the unit.
+
+use super::pennation::{FiberConfiguration, PennationModel};
+use crate::error::{Error, Result};
+use crate::muscle::FascicleForce;
+use crate::num::{lit, report};
+use crate::roots::{RootFailure, SolverSettings, find_root};
+use crate::tendon::Tendon;
+use num_traits::Float;
+
+/// How the fibre velocity follows from the fibre length in one balance.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum VelocityRule<T> {
+    /// v_f = slope · l_f + offset (a backward difference formula).
+    Difference { slope: T, offset: T },
+    /// v_f given.
+    Fiber(T),
+    /// The muscle length along the tendon changes at v_M with the tendon
+    /// force constant: v_f from the pennation model.
+    Muscle(T),
+}
+
+/// One balance problem.
+pub(crate) struct Balance<'a, T, M: ?Sized, Tn: ?Sized, P: ?Sized> {
+    pub muscle: &'a M,
+    pub tendon: &'a Tn,
+    pub pennation: &'a P,
+    pub rigid: bool,
+    pub mtu_length: T,
+    pub activation: T,
+    pub rule: VelocityRule<T>,
+    /// Where a slack fibre rests (see the module doc), in m.
+    pub rest_length: T,
+}
+
+/// The balanced state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Balanced<T> {
+    pub line_force: T,
+    pub tendon_length: T,
+    pub configuration: FiberConfiguration<T>,
+    pub fiber_velocity: T,
+    pub normalized_fiber_force: T,
+    pub evaluations: usize,
+    pub residual: T,
+}
+
+/// One evaluation of the balance at line force f.
+#[derive(Clone, Copy)]
+struct Point<T> {
+    residual: T,
+    tendon_length: T,
+    configuration: Option<FiberConfiguration<T>>,
+    fiber_velocity: T,
+    force: T,
+}
+
+impl<T, M, Tn, P> Balance<'_, T, M, Tn, P>
+where
+    T: Float,
+    M: FascicleForce<T> + ?Sized,
+    Tn: Tendon<T> + ?Sized,
+    P: PennationModel<T> + ?Sized,
+{
+    #[inline]
+    fn velocity(&self, configuration: &FiberConfiguration<T>) -> T {
+        match self.rule {
+            VelocityRule::Difference { slope, offset } => slope * configuration.fiber_length + offset,
+            VelocityRule::Fiber(v) => v,
+            VelocityRule::Muscle(v) => self.pennation.fiber_velocity(v, configuration),
+        }
+    }
+
+    /// F̂_f of a configuration.
+    #[inline]
+    fn fiber_force(&self, configuration: &FiberConfiguration<T>, velocity: T) -> T {
+        let inv_l0 = T::one() / self.muscle.parameters().normalizing_length();
+        self.muscle.normalized_fascicle_force(
+            configuration.fiber_length * inv_l0,
+            velocity * inv_l0,
+            self.activation,
+        )
+    }
+
+    #[inline]
+    fn eval(&self, line_force: T) -> Point<T> {
+        let tendon_length = if self.rigid {
+            self.tendon.slack_length()
+        } else {
+            self.tendon.length_at_force(line_force * self.muscle.parameters().max_isometric_force())
+        };
+        if tendon_length.is_nan() {
+            return Point {
+                residual: T::nan(),
+                tendon_length,
+                configuration: None,
+                fiber_velocity: T::nan(),
+                force: T::nan(),
+            };
+        }
+        match self.pennation.fiber(self.mtu_length - tendon_length, line_force) {
+            Some(configuration) => {
+                let fiber_velocity = self.velocity(&configuration);
+                let force = self.fiber_force(&configuration, fiber_velocity);
+                Point {
+                    residual: line_force - force * configuration.cos_pennation,
+                    tendon_length,
+                    configuration: Some(configuration),
+                    fiber_velocity,
+                    force,
+                }
+            }
+            // No fibre fits: continued by f, the limit as cos β → 0.
+            None => Point {
+                residual: line_force,
+                tendon_length,
+                configuration: None,
+                fiber_velocity: T::nan(),
+                force: T::nan(),
+            },
+        }
+    }
+
+    /// Solves the balance from the warm start `start` with first search step `step`.
+    pub fn solve(
+        &self,
+        sample: usize,
+        start: T,
+        step: T,
+        settings: &SolverSettings<T>,
+    ) -> Result<Balanced<T>> {
+        let slack_tendon = !self.rigid && self.tendon.force(T::zero()) == T::zero();
+        let floor = if self.rigid {
+            // A rigid unit's line force is F̂_f cos β, above −1 for any fibre model the crate has.
+            -T::one()
+        } else {
+            self.tendon.force(T::zero()) / self.muscle.parameters().max_isometric_force()
+        };
+        let mut extra = 0;
+        let guessed = start > T::zero();
+        if slack_tendon && !guessed {
+            // The last sample was slack (or no guess): look at the tendon's floor first.
+            extra = 1;
+            let at_zero = self.eval(T::zero());
+            let taut = at_zero.residual < T::zero();
+            if !taut {
+                return self.slack(sample, at_zero.residual, settings, extra);
+            }
+        }
+        let start = if start > floor && start.is_finite() { start } else { floor + lit(0.01) };
+        let last = core::cell::Cell::new(None);
+        let root = find_root(
+            |f: T| {
+                let p = self.eval(f);
+                last.set(Some((f, p)));
+                p.residual
+            },
+            start,
+            step,
+            floor,
+            T::one(),
+            settings,
+            |_, _, _| false,
+        );
+        match root {
+            Ok(root) => {
+                let point = match last.get() {
+                    Some((f, p)) if f == root.x => p,
+                    _ => self.eval(root.x),
+                };
+                match point.configuration {
+                    Some(configuration) if point.residual.is_finite() => Ok(Balanced {
+                        line_force: root.x,
+                        tendon_length: point.tendon_length,
+                        configuration,
+                        fiber_velocity: point.fiber_velocity,
+                        normalized_fiber_force: point.force,
+                        evaluations: root.evaluations + extra,
+                        residual: root.residual,
+                    }),
+                    _ => Err(Error::InfeasibleMusculotendon {
+                        sample,
+                        reason: "the balance converged where no fibre fits the unit; normalised tendon force",
+                        value: report(root.x),
+                    }),
+                }
+            }
+            Err(RootFailure::NoBracket { evaluations, .. }) if slack_tendon => {
+                let at_zero = self.eval(T::zero());
+                if at_zero.residual < T::zero() {
+                    return Err(no_balance(sample, T::zero()));
+                }
+                self.slack(sample, at_zero.residual, settings, extra + evaluations + 1)
+            }
+            Err(RootFailure::NoBracket { last_tried, .. }) => Err(no_balance(sample, last_tried)),
+            Err(RootFailure::NotFinite { at }) => Err(Error::InfeasibleMusculotendon {
+                sample,
+                reason: "a component (tendon inverse or fibre force) returned a non-finite value at normalised tendon force",
+                value: report(at),
+            }),
+            Err(RootFailure::NoConvergence { evaluations, residual, lower, upper }) => {
+                Err(Error::MusculotendonNoConvergence {
+                    sample,
+                    iterations: evaluations,
+                    residual: report(residual),
+                    lower: report(lower),
+                    upper: report(upper),
+                })
+            }
+        }
+    }
+
+    /// The slack-tendon branch (see the module doc): f = 0, the fibre at rest
+    /// or at the longest length with no force.
+    fn slack(
+        &self,
+        sample: usize,
+        residual_at_zero: T,
+        settings: &SolverSettings<T>,
+        evaluations: usize,
+    ) -> Result<Balanced<T>> {
+        let slack = self.tendon.slack_length();
+        let infeasible = |value: T| Error::InfeasibleMusculotendon {
+            sample,
+            reason: "the tendon is slack and no fibre configuration fits the musculotendon length",
+            value: report(value),
+        };
+        // The fibre's range: from the tendon just slack (or, for a unit shorter
+        // than its slack length, a vanishing muscle length) to a tendon of zero length.
+        let shortest =
+            if self.mtu_length > slack { self.mtu_length - slack } else { self.mtu_length * lit(1e-9) };
+        let lower = self.pennation.fiber(shortest, T::zero()).ok_or_else(|| infeasible(self.mtu_length))?;
+        let upper =
+            self.pennation.fiber(self.mtu_length, T::zero()).ok_or_else(|| infeasible(self.mtu_length))?;
+        let rest = self.rest_length.max(lower.fiber_length).min(upper.fiber_length);
+        let force_at = |length: T| -> Option<(FiberConfiguration<T>, T, T)> {
+            let configuration = self.pennation.configuration(length, T::zero())?;
+            let velocity = self.velocity(&configuration);
+            let force = self.fiber_force(&configuration, velocity);
+            Some((configuration, velocity, force))
+        };
+        let (mut configuration, mut velocity, mut force) = force_at(rest).ok_or_else(|| infeasible(rest))?;
+        let mut count = evaluations + 1;
+        if force * configuration.cos_pennation > T::zero() && rest > lower.fiber_length {
+            // Shorten to the longest length with no force: the boundary of {F̂ ≤ 0}.
+            let pulling = |l: T| match force_at(l) {
+                Some((c, _, f)) if f * c.cos_pennation > T::zero() => f * c.cos_pennation,
+                Some(_) => -T::one(),
+                None => T::nan(),
+            };
+            let root = find_root(
+                pulling,
+                rest,
+                (rest - lower.fiber_length) * lit(0.25),
+                lower.fiber_length,
+                rest,
+                settings,
+                |_, _, _| false,
+            )
+            .map_err(|_| infeasible(rest))?;
+            count += root.evaluations;
+            (configuration, velocity, force) = force_at(root.x).ok_or_else(|| infeasible(root.x))?;
+        }
+        let _ = residual_at_zero;
+        Ok(Balanced {
+            line_force: T::zero(),
+            tendon_length: self.mtu_length - configuration.muscle_length,
+            configuration,
+            fiber_velocity: velocity,
+            normalized_fiber_force: force,
+            evaluations: count,
+            residual: (force * configuration.cos_pennation).max(T::zero()),
+        })
+    }
+}
+
+fn no_balance<T: Float>(sample: usize, last_tried: T) -> Error {
+    Error::InfeasibleMusculotendon {
+        sample,
+        reason: "no tendon force balances the fibre force along the tendon in the searched range; last normalised tendon force tried",
+        value: report(last_tried),
+    }
+}

@@ -1,0 +1,328 @@
+//! A whole trial of a unit: the implicit fixed-step integrator.
+
+use super::balance::VelocityRule;
+use super::{EquilibriumVelocity, MusculotendonUnit, PennationModel, UnitState};
+use crate::activation::ActivationDynamics;
+use crate::error::{Error, Result};
+use crate::muscle::FascicleForce;
+use crate::num::{lit, report};
+use crate::roots::{SolverSettings, WarmStart, find_root};
+use crate::series::{
+    check_input, check_min_len, check_positive_lengths, check_same_len, check_sample_interval,
+    check_unit_interval,
+};
+use crate::tendon::Tendon;
+use num_traits::Float;
+
+/// The order of the backward difference formula (BDF) of the implicit step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum StepOrder {
+    /// Backward Euler: x′_n ≈ (x_n − x_{n−1})/Δt. First order; L-stable.
+    First,
+    /// BDF2: x′_n ≈ (3x_n − 4x_{n−1} + x_{n−2})/(2Δt), started by one backward
+    /// Euler step. Second order; L-stable (the default).
+    #[default]
+    Second,
+}
+
+/// Settings of the implicit fixed-step integrator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FixedStep<T> {
+    /// The order of the backward difference formula.
+    pub order: StepOrder,
+    /// Tolerances of each step's solves (the line force's tolerance is
+    /// relative to F_max).
+    pub solver: SolverSettings<T>,
+}
+
+impl<T: Float> Default for FixedStep<T> {
+    /// BDF2 with the root finder's default tolerances.
+    fn default() -> Self {
+        Self { order: StepOrder::Second, solver: SolverSettings::default() }
+    }
+}
+
+/// Where a trial starts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Start<T> {
+    /// At equilibrium at the first sample, with this activation (in [0, 1]),
+    /// the fibre taking up the MTU velocity with the tendon force constant
+    /// (OpenSim's `computeInitialFiberEquilibrium`). The MTU velocity there is
+    /// the second-order one-sided difference of the first three samples.
+    Equilibrium {
+        /// Activation at the first sample.
+        activation: T,
+    },
+    /// Continuing a previous trial ([`MusculotendonOutput::checkpoint`]): the
+    /// first sample is the step after the checkpoint's, at the same sample
+    /// interval, and the result is the one an unsplit trial gives.
+    Continue(Checkpoint<T>),
+}
+
+/// A trial: sampled MTU length and excitation.
+#[derive(Debug, Clone, Copy)]
+pub struct MusculotendonTrial<'a, T> {
+    /// MTU length l_MTU, in m (> 0).
+    pub mtu_length: &'a [T],
+    /// Excitation u, in [0, 1].
+    pub excitation: &'a [T],
+    /// Sample interval Δt, in s.
+    pub sample_interval: T,
+    /// The initial state.
+    pub start: Start<T>,
+}
+
+/// What a trial's last two samples leave to the next step: resume from it with
+/// [`Start::Continue`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Checkpoint<T> {
+    activation: [T; 2],
+    fiber_length: [T; 2],
+    tendon_length: [T; 2],
+    /// How many of the two are known (1 right after the first sample).
+    known: usize,
+    warm: WarmStart<T>,
+    sample_interval: T,
+}
+
+/// A simulated trial, one entry per sample (structure of arrays). SI units;
+/// shortening negative; powers positive where the element does work.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MusculotendonOutput<T> {
+    /// Activation a.
+    pub activation: Vec<T>,
+    /// Fibre length l_f, in m.
+    pub fiber_length: Vec<T>,
+    /// Fibre velocity v_f, in m/s (the step's backward difference; at an
+    /// equilibrium start, the velocity it was solved at).
+    pub fiber_velocity: Vec<T>,
+    /// Pennation β, in rad.
+    pub pennation: Vec<T>,
+    /// Muscle length along the tendon l_M = l_MTU − l_T, in m.
+    pub muscle_length: Vec<T>,
+    /// Tendon length l_T, in m.
+    pub tendon_length: Vec<T>,
+    /// Tendon velocity v_T (the same backward difference), in m/s.
+    pub tendon_velocity: Vec<T>,
+    /// Tendon force F_T, in N.
+    pub tendon_force: Vec<T>,
+    /// Fibre force F_max F̂_f along the fibre, in N.
+    pub fiber_force: Vec<T>,
+    /// Fibre power −F_f v_f, in W (positive while the fibre shortens under load).
+    pub fiber_power: Vec<T>,
+    /// Tendon power −F_T v_T, in W (positive while the tendon recoils).
+    pub tendon_power: Vec<T>,
+    /// Evaluations of the force balance per sample.
+    pub evaluations: Vec<usize>,
+    /// |F_T/F_max − F̂_f cos β| per sample, at the last point evaluated.
+    pub residual: Vec<T>,
+    checkpoint: Option<Checkpoint<T>>,
+}
+
+impl<T: Float> MusculotendonOutput<T> {
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.fiber_length.len()
+    }
+
+    /// Whether the output holds no samples.
+    pub fn is_empty(&self) -> bool {
+        self.fiber_length.is_empty()
+    }
+
+    /// The state after the last sample, to continue the trial from
+    /// ([`Start::Continue`]).
+    pub fn checkpoint(&self) -> Option<Checkpoint<T>> {
+        self.checkpoint
+    }
+
+    fn with_capacity(n: usize) -> Self {
+        let v = || Vec::with_capacity(n);
+        Self {
+            activation: v(),
+            fiber_length: v(),
+            fiber_velocity: v(),
+            pennation: v(),
+            muscle_length: v(),
+            tendon_length: v(),
+            tendon_velocity: v(),
+            tendon_force: v(),
+            fiber_force: v(),
+            fiber_power: v(),
+            tendon_power: v(),
+            evaluations: Vec::with_capacity(n),
+            residual: v(),
+            checkpoint: None,
+        }
+    }
+
+    fn push(&mut self, s: &UnitState<T>, tendon_velocity: T, f_max: T) {
+        let fiber_force = f_max * s.normalized_fiber_force;
+        self.activation.push(s.activation);
+        self.fiber_length.push(s.fiber_length);
+        self.fiber_velocity.push(s.fiber_velocity);
+        self.pennation.push(s.pennation);
+        self.muscle_length.push(s.muscle_length);
+        self.tendon_length.push(s.tendon_length);
+        self.tendon_velocity.push(tendon_velocity);
+        self.tendon_force.push(s.tendon_force);
+        self.fiber_force.push(fiber_force);
+        self.fiber_power.push(-fiber_force * s.fiber_velocity);
+        self.tendon_power.push(-s.tendon_force * tendon_velocity);
+        self.evaluations.push(s.evaluations);
+        self.residual.push(s.residual);
+    }
+}
+
+/// (α₀, α₁, α₂) of the backward difference x′_n ≈ (α₀ x_n + α₁ x_{n−1} + α₂ x_{n−2})/Δt.
+fn coefficients<T: Float>(order: StepOrder, known: usize) -> [T; 3] {
+    if order == StepOrder::Second && known >= 2 {
+        [lit(1.5), lit(-2.0), lit(0.5)]
+    } else {
+        [T::one(), -T::one(), T::zero()]
+    }
+}
+
+impl<T, A, M, Tn, P> MusculotendonUnit<T, A, M, Tn, P>
+where
+    T: Float,
+    A: ActivationDynamics<T>,
+    M: FascicleForce<T>,
+    Tn: Tendon<T>,
+    P: PennationModel<T>,
+{
+    /// Simulates a trial with the implicit fixed-step integrator at the data's
+    /// own sample interval: at each sample, the backward difference formula of
+    /// `settings.order` in activation (one bracketed solve of
+    /// α₀a_n/Δt + … = ȧ(a_n, u_n)) and in fibre length (v_f from the formula,
+    /// the force balance solved in the tendon force). Being implicit it is
+    /// unconditionally stable, at zero activation and with stiff tendons alike;
+    /// its global error is O(Δt) or O(Δt²).
+    ///
+    /// The trial is validated once; the loop neither checks nor allocates
+    /// (the output is allocated before it).
+    ///
+    /// # Errors
+    /// Series empty, shorter than 2 samples (3 for an equilibrium start is not
+    /// needed: 2 use a first-order difference), of unequal length, not finite,
+    /// MTU lengths ≤ 0 or excitations outside [0, 1] (named by series and
+    /// sample); Δt ≤ 0; a start activation outside [0, 1]; a checkpoint of
+    /// another sample interval; per sample,
+    /// [`Error::InfeasibleMusculotendon`] or [`Error::MusculotendonNoConvergence`].
+    pub fn simulate(
+        &self,
+        trial: &MusculotendonTrial<'_, T>,
+        settings: &FixedStep<T>,
+    ) -> Result<MusculotendonOutput<T>> {
+        let n = trial.mtu_length.len();
+        let dt = trial.sample_interval;
+        check_sample_interval(dt)?;
+        let needed = if matches!(trial.start, Start::Equilibrium { .. }) { 2 } else { 1 };
+        check_min_len("mtu_length", trial.mtu_length, needed)?;
+        check_same_len("excitation", trial.excitation, "mtu_length", trial.mtu_length)?;
+        check_positive_lengths("mtu_length", trial.mtu_length)?;
+        check_unit_interval("excitation", trial.excitation)?;
+        let f_max = self.max_isometric_force();
+        let inv_dt = T::one() / dt;
+        let mut out = MusculotendonOutput::with_capacity(n);
+        let (mut history, first) = match trial.start {
+            Start::Equilibrium { activation } => {
+                check_input("start activation", activation, "in [0, 1]", |a| {
+                    a >= T::zero() && a <= T::one()
+                })?;
+                let l = trial.mtu_length;
+                let velocity = if n >= 3 {
+                    (lit::<T>(4.0) * l[1] - lit::<T>(3.0) * l[0] - l[2]) * lit(0.5) * inv_dt
+                } else {
+                    (l[1] - l[0]) * inv_dt
+                };
+                let state = self.equilibrium(
+                    l[0],
+                    activation,
+                    EquilibriumVelocity::Musculotendon(velocity),
+                    &settings.solver,
+                )?;
+                out.push(&state, T::zero(), f_max);
+                let line_force = state.tendon_force / f_max;
+                let checkpoint = Checkpoint {
+                    activation: [activation, T::nan()],
+                    fiber_length: [state.fiber_length, T::nan()],
+                    tendon_length: [state.tendon_length, T::nan()],
+                    known: 1,
+                    warm: WarmStart::new(line_force, lit(1e-10)),
+                    sample_interval: dt,
+                };
+                (checkpoint, 1)
+            }
+            Start::Continue(checkpoint) => {
+                if checkpoint.sample_interval != dt {
+                    return Err(Error::InvalidInput {
+                        name: "sample_interval",
+                        value: report(dt),
+                        expected: "the checkpoint's sample interval",
+                    });
+                }
+                (checkpoint, 0)
+            }
+        };
+        for k in first..n {
+            let [c0, c1, c2] = coefficients::<T>(settings.order, history.known);
+            let [a1, a2] = history.activation;
+            let [l1, l2] = history.fiber_length;
+            let [t1, t2] = history.tendon_length;
+            // BDF1 reads one sample back: the unknown second is never touched.
+            let (a2, l2, t2) = if c2 == T::zero() { (T::zero(), T::zero(), T::zero()) } else { (a2, l2, t2) };
+            let u = trial.excitation[k];
+            let activation =
+                self.activation_step(k, (c0, c1 * a1 + c2 * a2), inv_dt, a1, u, dt, &settings.solver)?;
+            let slope = c0 * inv_dt;
+            let offset = (c1 * l1 + c2 * l2) * inv_dt;
+            let (start, step) = history.warm.predict();
+            let balanced = self
+                .balance(
+                    trial.mtu_length[k],
+                    activation,
+                    VelocityRule::Difference { slope, offset },
+                    -offset / slope,
+                )
+                .solve(k, start, step, &settings.solver)?;
+            let state = self.state(activation, &balanced);
+            let tendon_velocity = (c0 * state.tendon_length + c1 * t1 + c2 * t2) * inv_dt;
+            out.push(&state, tendon_velocity, f_max);
+            history.warm.update(balanced.line_force);
+            history.activation = [activation, a1];
+            history.fiber_length = [state.fiber_length, l1];
+            history.tendon_length = [state.tendon_length, t1];
+            history.known = (history.known + 1).min(2);
+        }
+        out.checkpoint = Some(history);
+        Ok(out)
+    }
+
+    /// One implicit activation step: a solving (α₀ a + rest)/Δt = ȧ(a, u), whose
+    /// left side minus right side increases with a (da/dt falls as a rises).
+    #[allow(clippy::too_many_arguments)]
+    fn activation_step(
+        &self,
+        sample: usize,
+        (c0, rest): (T, T),
+        inv_dt: T,
+        previous: T,
+        excitation: T,
+        dt: T,
+        settings: &SolverSettings<T>,
+    ) -> Result<T> {
+        let dynamics = &self.activation;
+        let guess = dynamics.step(previous, excitation, dt);
+        let guess = if guess.is_finite() { guess } else { previous };
+        let residual = |a: T| (c0 * a + rest) * inv_dt - dynamics.derivative(a, excitation);
+        let step = (guess - previous).abs() * lit(0.1) + lit(1e-9);
+        find_root(residual, guess, step, -T::one(), T::one(), settings, |_, _, _| false)
+            .map(|root| root.x)
+            .map_err(|_| Error::InfeasibleMusculotendon {
+                sample,
+                reason: "the implicit activation step found no activation; excitation",
+                value: report(excitation),
+            })
+    }
+}
