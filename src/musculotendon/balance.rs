@@ -201,9 +201,12 @@ where
                         evaluations: root.evaluations + extra,
                         residual: root.residual,
                     }),
+                    // The root of the continuation: every fibre that fits pulls
+                    // harder than the tendon (a tendon in compression, or one
+                    // longer than the unit, with a fibre in tension).
                     _ => Err(Error::InfeasibleMusculotendon {
                         sample,
-                        reason: "the balance converged where no fibre fits the unit; normalised tendon force",
+                        reason: "no state: the unit is too short for its tendon and fibre (no fibre that fits carries the tendon force); normalised tendon force",
                         value: report(root.x),
                     }),
                 }

@@ -283,7 +283,7 @@ where
             activation,
             fiber_length: b.configuration.fiber_length,
             fiber_velocity: b.fiber_velocity,
-            pennation: b.configuration.cos_pennation.min(T::one()).acos(),
+            pennation: b.configuration.sin_pennation.atan2(b.configuration.cos_pennation),
             muscle_length: b.configuration.muscle_length,
             tendon_length: b.tendon_length,
             tendon_force: b.line_force * self.max_isometric_force(),

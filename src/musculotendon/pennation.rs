@@ -23,6 +23,8 @@ pub struct FiberConfiguration<T> {
     pub fiber_length: T,
     /// cos β.
     pub cos_pennation: T,
+    /// sin β (kept beside cos β: at small angles β from cos β alone loses digits).
+    pub sin_pennation: T,
     /// Muscle length along the tendon l_M = l_MTU − l_T, in m.
     pub muscle_length: T,
 }
@@ -43,11 +45,11 @@ pub struct FiberConfiguration<T> {
 /// impl PennationModel<f64> for Fixed30 {
 ///     fn fiber(&self, l_m: f64, _f: f64) -> Option<FiberConfiguration<f64>> {
 ///         let c = 30f64.to_radians().cos();
-///         (l_m > 0.0).then(|| FiberConfiguration { fiber_length: l_m / c, cos_pennation: c, muscle_length: l_m })
+///         (l_m > 0.0).then(|| FiberConfiguration { fiber_length: l_m / c, cos_pennation: c, sin_pennation: 0.5, muscle_length: l_m })
 ///     }
 ///     fn configuration(&self, l_f: f64, _f: f64) -> Option<FiberConfiguration<f64>> {
 ///         let c = 30f64.to_radians().cos();
-///         (l_f > 0.0).then(|| FiberConfiguration { fiber_length: l_f, cos_pennation: c, muscle_length: l_f * c })
+///         (l_f > 0.0).then(|| FiberConfiguration { fiber_length: l_f, cos_pennation: c, sin_pennation: 0.5, muscle_length: l_f * c })
 ///     }
 ///     fn fiber_velocity(&self, v_m: f64, c: &FiberConfiguration<f64>) -> f64 { v_m / c.cos_pennation }
 ///     fn is_force_coupled(&self) -> bool { false }
@@ -129,6 +131,7 @@ impl<T: Float> PennationModel<T> for Unpennated {
         (muscle_length > T::zero()).then_some(FiberConfiguration {
             fiber_length: muscle_length,
             cos_pennation: T::one(),
+            sin_pennation: T::zero(),
             muscle_length,
         })
     }
@@ -196,7 +199,12 @@ impl<T: Float> PennationModel<T> for FixedWidth<T> {
             return None;
         }
         let fiber_length = (muscle_length * muscle_length + self.width_squared).sqrt();
-        Some(FiberConfiguration { fiber_length, cos_pennation: muscle_length / fiber_length, muscle_length })
+        Some(FiberConfiguration {
+            fiber_length,
+            cos_pennation: muscle_length / fiber_length,
+            sin_pennation: self.width / fiber_length,
+            muscle_length,
+        })
     }
     #[inline]
     fn configuration(&self, fiber_length: T, _line_force: T) -> Option<FiberConfiguration<T>> {
@@ -205,7 +213,12 @@ impl<T: Float> PennationModel<T> for FixedWidth<T> {
             return None;
         }
         let muscle_length = (fiber_length * fiber_length - self.width_squared).sqrt();
-        Some(FiberConfiguration { fiber_length, cos_pennation: muscle_length / fiber_length, muscle_length })
+        Some(FiberConfiguration {
+            fiber_length,
+            cos_pennation: muscle_length / fiber_length,
+            sin_pennation: self.width / fiber_length,
+            muscle_length,
+        })
     }
     /// v_f = v_M cos β (d(l_f cos β)/dt = v_f / cos β).
     #[inline]
@@ -342,7 +355,13 @@ impl<T: Float> PennationModel<T> for ThesisPennation<T> {
             .ok()?;
             root.x.sqrt()
         };
-        Some(FiberConfiguration { fiber_length, cos_pennation: span / fiber_length, muscle_length })
+        let sin_pennation = if n == T::one() { q } else { q / self.stretch(fiber_length) };
+        Some(FiberConfiguration {
+            fiber_length,
+            cos_pennation: span / fiber_length,
+            sin_pennation,
+            muscle_length,
+        })
     }
 
     fn configuration(&self, fiber_length: T, line_force: T) -> Option<FiberConfiguration<T>> {
@@ -356,7 +375,7 @@ impl<T: Float> PennationModel<T> for ThesisPennation<T> {
         }
         let cos = (T::one() - sin * sin).sqrt();
         let muscle_length = self.aponeurosis_length * load + fiber_length * cos;
-        Some(FiberConfiguration { fiber_length, cos_pennation: cos, muscle_length })
+        Some(FiberConfiguration { fiber_length, cos_pennation: cos, sin_pennation: sin, muscle_length })
     }
 
     /// At constant force the aponeurosis is fixed and d = l_f cos β with
@@ -364,7 +383,7 @@ impl<T: Float> PennationModel<T> for ThesisPennation<T> {
     /// v_f = v_M cos β / (cos²β + (1 − n) sin²β).
     fn fiber_velocity(&self, muscle_velocity: T, configuration: &FiberConfiguration<T>) -> T {
         let cos = configuration.cos_pennation;
-        let sin2 = T::one() - cos * cos;
+        let sin2 = configuration.sin_pennation * configuration.sin_pennation;
         muscle_velocity * cos / (cos * cos + (T::one() - self.shape_factor) * sin2)
     }
 

@@ -48,7 +48,8 @@ pub enum Start<T> {
     /// At equilibrium at the first sample, with this activation (in [0, 1]),
     /// the fibre taking up the MTU velocity with the tendon force constant
     /// (OpenSim's `computeInitialFiberEquilibrium`). The MTU velocity there is
-    /// the second-order one-sided difference of the first three samples.
+    /// the second-order one-sided difference of the first three samples (the
+    /// first-order one of two; 0 for a trial of one sample).
     Equilibrium {
         /// Activation at the first sample.
         activation: T,
@@ -203,8 +204,7 @@ where
     /// (the output is allocated before it).
     ///
     /// # Errors
-    /// Series empty, shorter than 2 samples (3 for an equilibrium start is not
-    /// needed: 2 use a first-order difference), of unequal length, not finite,
+    /// Series empty, of unequal length, not finite,
     /// MTU lengths ≤ 0 or excitations outside [0, 1] (named by series and
     /// sample); Δt ≤ 0; a start activation outside [0, 1]; a checkpoint of
     /// another sample interval; per sample,
@@ -217,8 +217,7 @@ where
         let n = trial.mtu_length.len();
         let dt = trial.sample_interval;
         check_sample_interval(dt)?;
-        let needed = if matches!(trial.start, Start::Equilibrium { .. }) { 2 } else { 1 };
-        check_min_len("mtu_length", trial.mtu_length, needed)?;
+        check_min_len("mtu_length", trial.mtu_length, 1)?;
         check_same_len("excitation", trial.excitation, "mtu_length", trial.mtu_length)?;
         check_positive_lengths("mtu_length", trial.mtu_length)?;
         check_unit_interval("excitation", trial.excitation)?;
@@ -231,10 +230,10 @@ where
                     a >= T::zero() && a <= T::one()
                 })?;
                 let l = trial.mtu_length;
-                let velocity = if n >= 3 {
-                    (lit::<T>(4.0) * l[1] - lit::<T>(3.0) * l[0] - l[2]) * lit(0.5) * inv_dt
-                } else {
-                    (l[1] - l[0]) * inv_dt
+                let velocity = match n {
+                    1 => T::zero(),
+                    2 => (l[1] - l[0]) * inv_dt,
+                    _ => (lit::<T>(4.0) * l[1] - lit::<T>(3.0) * l[0] - l[2]) * lit(0.5) * inv_dt,
                 };
                 let state = self.equilibrium(
                     l[0],
@@ -273,8 +272,7 @@ where
             // BDF1 reads one sample back: the unknown second is never touched.
             let (a2, l2, t2) = if c2 == T::zero() { (T::zero(), T::zero(), T::zero()) } else { (a2, l2, t2) };
             let u = trial.excitation[k];
-            let activation =
-                self.activation_step(k, (c0, c1 * a1 + c2 * a2), inv_dt, a1, u, dt, &settings.solver)?;
+            let activation = self.activation_step(k, (c0, c1 * a1 + c2 * a2), a1, u, dt, &settings.solver)?;
             let slope = c0 * inv_dt;
             let offset = (c1 * l1 + c2 * l2) * inv_dt;
             let (start, step) = history.warm.predict();
@@ -306,7 +304,6 @@ where
         &self,
         sample: usize,
         (c0, rest): (T, T),
-        inv_dt: T,
         previous: T,
         excitation: T,
         dt: T,
@@ -315,7 +312,9 @@ where
         let dynamics = &self.activation;
         let guess = dynamics.step(previous, excitation, dt);
         let guess = if guess.is_finite() { guess } else { previous };
-        let residual = |a: T| (c0 * a + rest) * inv_dt - dynamics.derivative(a, excitation);
+        // Multiplied through by Δt: in units of activation, so that its rounding
+        // (of α₀ a against the history) stays below the residual tolerance in f32.
+        let residual = |a: T| c0 * a + rest - dt * dynamics.derivative(a, excitation);
         let step = (guess - previous).abs() * lit(0.1) + lit(1e-9);
         find_root(residual, guess, step, -T::one(), T::one(), settings, |_, _, _| false)
             .map(|root| root.x)
