@@ -224,7 +224,7 @@ fn thesis_mg_with_a_slack_tendon() {
     let slack = out.tendon_force.iter().filter(|f| **f == 0.0).count();
     assert!(slack > 50 && slack < n - 50, "{slack} slack samples");
     assert!(out.tendon_force.iter().cloned().fold(0.0, f64::max) > 10.0);
-    for k in 0..n {
+    for (k, &length) in mtu.iter().enumerate() {
         let (f, l_t) = (out.tendon_force[k], out.tendon_length[k]);
         // Eq. 3-11: zero force where the tendon is below its slack length, and a
         // tendon at or above it where it carries force (at slack to rounding:
@@ -233,7 +233,7 @@ fn thesis_mg_with_a_slack_tendon() {
             if f == 0.0 { l_t <= 0.1951 } else { f > 0.0 && l_t >= 0.1951 },
             "sample {k}: {f} N at {l_t} m"
         );
-        assert_relative_eq!(out.muscle_length[k] + l_t, mtu[k], max_relative = 1e-14);
+        assert_relative_eq!(out.muscle_length[k] + l_t, length, max_relative = 1e-14);
         assert!(f.is_finite() && out.fiber_length[k] > 0.0);
     }
 }
