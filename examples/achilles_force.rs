@@ -148,7 +148,7 @@ fn main() -> Result<()> {
                 let f = load.peak_fraction * f_max * force_shape(deg);
                 // The MTJ length carries the MG's share: F = c_e F(l) ⇒ l = F⁻¹(F / c_e); below slack when unloaded.
                 let l_true = if f > 0.0 {
-                    truth.length_at_force(f / c_e)?
+                    truth.length_at_force(f / c_e)
                 } else {
                     truth.slack_length() - 0.001 * (PI * (deg - 260.0) / 55.0).sin().max(0.0)
                 };

@@ -92,7 +92,7 @@ macro_rules! curve_invariants {
                     let l2 = (slack * (s + ds)) as F;
                     prop_assert!(at.force(l2) >= at.force(l));
                     if l > at.slack_length() {
-                        let back = at.length_at_force(at.force(l)).unwrap();
+                        let back = at.length_at_force(at.force(l));
                         prop_assert!(((back - l) / l).abs() <= $tol * 10.0);
                     }
                 }

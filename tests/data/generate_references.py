@@ -17,7 +17,10 @@ Libraries and the functions sampled
   calcTendonForceMultiplierDerivative; MuscleFirstOrderActivationDynamicModel
   .calcDerivative; the activation derivative of a DeGrooteFregly2016Muscle in a
   one-muscle model; MuscleFixedWidthPennationModel.calcPennationAngle and
-  calcFiberLength.
+  calcFiberLength; forward simulations of one DeGrooteFregly2016Muscle
+  (explicit tendon compliance, and rigid) on a SliderJoint whose coordinate,
+  the MTU length, is prescribed, driven by a PrescribedController
+  (`degroote_forward_*.csv`, one fresh interpreter per case).
 - MuJoCo (4.0.1 when these files were written): mju_muscleGain,
   mju_muscleBias, mju_muscleDynamics.
 Each grid covers the curve's working range, its breakpoints and a margin
@@ -169,6 +172,23 @@ def main():
         "MuscleFixedWidthPennationModel.calcPennationAngle(fiber_length) and calcFiberLength(muscle_length, tendon_length)",
     )
 
+    # --- DeGrooteFregly2016Muscle forward simulations (a fresh interpreter per case) ---
+    for case in FORWARD_CASES:
+        out = subprocess.check_output([sys.executable, os.path.abspath(__file__), "degroote-forward", case],
+                                      text=True)
+        # OpenSim logs to stdout too: the data lines are marked.
+        rows = [tuple(float(x) for x in line.split(",")[1:]) for line in out.splitlines() if line.startswith("row,")]
+        p = forward_parameters(case)
+        write(
+            f"degroote_forward_{case}.csv",
+            ["time", "mtu_length", "activation", "fiber_length", "fiber_velocity", "pennation", "tendon_length",
+             "tendon_force"],
+            rows,
+            versions,
+            "DeGrooteFregly2016Muscle forward simulation; parameters: "
+            + " ".join(f"{k}={v!r}" for k, v in p.items()),
+        )
+
     # --- MuJoCo muscle: gain, bias ---
     prms = [
         # MuJoCo's defaults: range, force (-1: scale / acc0), scale, lmin, lmax, vmax, fpmax, fvmax
@@ -210,6 +230,87 @@ def main():
     )
 
 
+# Forward simulations of one DeGrooteFregly2016Muscle (tests/musculotendon_opensim.rs): MTU length
+# l(t) = mtu_offset + mtu_amp sin(mtu_omega t) (a prescribed SliderJoint coordinate), excitation
+# u(t) = u_offset + u_amp sin(u_omega t) (a PrescribedController), from muscle equilibrium at t = 0
+# with activation a0, integrated by OpenSim's default integrator at `accuracy`.
+FORWARD_DEFAULTS = dict(fmax=1000.0, lopt=0.1, ls=0.2, alpha_deg=10.0, strain=0.049, rigid=0,
+                        mtu_offset=0.3, mtu_amp=0.012, mtu_omega=6.283185307179586, u_offset=0.5,
+                        u_amp=0.45, u_omega=9.42477796076938, a0=0.5, accuracy=1e-10, duration=1.0,
+                        dt=1e-3)
+FORWARD_CASES = {
+    # pennate, OpenSim's default tendon
+    "pennate": {},
+    # no pennation, a stiff tendon, excitation falling to 0.01
+    "stiff": dict(alpha_deg=0.0, strain=0.02, u_amp=0.49),
+    # strongly pennate, a soft tendon, excitation falling to 0.01
+    "soft": dict(alpha_deg=25.0, strain=0.1, u_amp=0.49, mtu_offset=0.29),
+    # rigid tendon
+    "rigid": dict(rigid=1),
+}
+
+
+def forward_parameters(case):
+    p = dict(FORWARD_DEFAULTS)
+    p.update(FORWARD_CASES[case])
+    return p
+
+
+def degroote_forward(case):
+    """Prints one forward simulation as lines `row,<time>,<mtu_length>,<activation>,<fiber_length>,
+    <fiber_velocity>,<pennation>,<tendon_length>,<tendon_force>`, then `cpu,<seconds>`."""
+    import math
+    import time
+    import opensim as osim
+
+    p = forward_parameters(case)
+    model = osim.Model()
+    body = osim.Body("b", 1.0, osim.Vec3(0), osim.Inertia(1))
+    model.addBody(body)
+    joint = osim.SliderJoint("j", model.getGround(), osim.Vec3(0), osim.Vec3(0), body, osim.Vec3(0),
+                             osim.Vec3(0))
+    model.addJoint(joint)
+    coord = joint.updCoordinate()
+    coord.setRangeMin(0.0)
+    coord.setRangeMax(1.0)
+    coord.setPrescribedFunction(osim.Sine(p["mtu_amp"], p["mtu_omega"], 0.0, p["mtu_offset"]))
+    coord.setDefaultIsPrescribed(True)
+    coord.setDefaultValue(p["mtu_offset"])
+    m = osim.DeGrooteFregly2016Muscle()
+    m.setName("m")
+    m.set_max_isometric_force(p["fmax"])
+    m.set_optimal_fiber_length(p["lopt"])
+    m.set_tendon_slack_length(p["ls"])
+    m.set_pennation_angle_at_optimal(math.radians(p["alpha_deg"]))
+    m.set_tendon_strain_at_one_norm_force(p["strain"])
+    m.set_ignore_tendon_compliance(bool(p["rigid"]))
+    m.set_default_activation(p["a0"])
+    # The path runs from the ground's origin to the body's: its length is the coordinate.
+    m.addNewPathPoint("p0", model.getGround(), osim.Vec3(0, 0, 0))
+    m.addNewPathPoint("p1", body, osim.Vec3(0, 0, 0))
+    model.addForce(m)
+    controller = osim.PrescribedController()
+    controller.addActuator(m)
+    controller.prescribeControlForActuator("m", osim.Sine(p["u_amp"], p["u_omega"], 0.0, p["u_offset"]))
+    model.addController(controller)
+    state = model.initSystem()
+    model.equilibrateMuscles(state)
+    manager = osim.Manager(model)
+    manager.setIntegratorAccuracy(p["accuracy"])
+    manager.initialize(state)
+    n = int(round(p["duration"] / p["dt"]))
+    start = time.process_time()
+    for k in range(n + 1):
+        if k > 0:
+            state = manager.integrate(k * p["dt"])
+        model.realizeDynamics(state)
+        row = (state.getTime(), m.getLength(state), m.getActivation(state), m.getFiberLength(state),
+               m.getFiberVelocity(state), m.getPennationAngle(state), m.getTendonLength(state),
+               m.getTendonForce(state))
+        print("row," + ",".join(repr(float(x)) for x in row))
+    print(f"cpu,{time.process_time() - start!r}")
+
+
 def degroote_activation(ta, td, b):
     """Prints the activation derivative of one DeGrooteFregly2016Muscle over an (a, u) grid."""
     import numpy as np
@@ -245,7 +346,9 @@ def degroote_activation(ta, td, b):
 
 
 if __name__ == "__main__":
-    if in_venv() and len(sys.argv) == 5 and sys.argv[1] == "degroote-activation":
+    if in_venv() and len(sys.argv) == 3 and sys.argv[1] == "degroote-forward":
+        degroote_forward(sys.argv[2])
+    elif in_venv() and len(sys.argv) == 5 and sys.argv[1] == "degroote-activation":
         degroote_activation(*map(float, sys.argv[2:]))
     elif in_venv():
         main()
