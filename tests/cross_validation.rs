@@ -5,7 +5,9 @@
 //! Every formula compared here is closed-form, so the tolerance is 10⁻¹²
 //! relative, with an absolute floor of 10⁻¹² times the curve's scale for values
 //! that cross zero (a relative error is undefined there). The largest
-//! differences seen are printed with `cargo test -- --nocapture`.
+//! differences seen are printed with `cargo test -- --nocapture`. The
+//! musculotendon unit is compared with OpenSim's forward simulations
+//! (`degroote_forward_*.csv`) at the fixed-step integrator's stated order.
 
 #[path = "../examples/curve_comparison.rs"]
 mod curve_comparison;
@@ -497,4 +499,111 @@ fn curve_comparison_example_supports_docs_validation_md() {
     assert!((r2("De Groote, v_max") - 0.96).abs() < 0.01 && (rmse("De Groote, v_max") - 0.026).abs() < 0.002);
     assert!(r2("MuJoCo (defaults") < 0.05);
     assert!((r2("MuJoCo, v_max") - 0.85).abs() < 0.01 && (rmse("MuJoCo, v_max") - 0.044).abs() < 0.002);
+}
+
+/// The `# ... parameters: k=v ...` line of a forward-simulation CSV.
+fn parameters(name: &str) -> std::collections::HashMap<String, f64> {
+    let path = format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let line =
+        text.lines().find(|l| l.starts_with('#') && l.contains("parameters:")).expect("a parameters line");
+    let list = &line[line.find("parameters:").unwrap() + "parameters:".len()..];
+    list.split_whitespace()
+        .map(|kv| {
+            let (k, v) = kv.split_once('=').unwrap_or_else(|| panic!("{name}: {kv}"));
+            (k.to_owned(), v.parse::<f64>().unwrap_or_else(|e| panic!("{name}: {kv}: {e}")))
+        })
+        .collect()
+}
+
+mod musculotendon_forward {
+    use super::{columns, parameters, table};
+    use musculotendon::musculotendon::{
+        DeGrooteParameters, FixedStep, MusculotendonTrial, MusculotendonUnit, Start, StepOrder,
+        TendonCompliance,
+    };
+
+    /// Worst |Δ tendon force| / F_max and |Δ fibre length| / l_opt of the
+    /// fixed-step integrator at `refine` steps per sample against OpenSim.
+    fn errors(case: &str, refine: usize) -> (f64, f64) {
+        let name = format!("degroote_forward_{case}.csv");
+        let p = parameters(&name);
+        let (header, rows) = table(&name);
+        let [t, l_f, f_t, mtu] = columns(&header, ["time", "fiber_length", "tendon_force", "mtu_length"]);
+        let unit = MusculotendonUnit::de_groote(&DeGrooteParameters {
+            pennation_angle_at_optimal: p["alpha_deg"].to_radians(),
+            tendon_strain_at_one_norm_force: p["strain"],
+            ..DeGrooteParameters::new(p["fmax"], p["lopt"], p["ls"])
+        })
+        .unwrap()
+        .with_tendon_compliance(if p["rigid"] == 1.0 {
+            TendonCompliance::Rigid
+        } else {
+            TendonCompliance::Compliant
+        });
+        let dt = p["dt"] / refine as f64;
+        let n = (rows.len() - 1) * refine + 1;
+        let time = |i: usize| i as f64 * dt;
+        let mtu_length: Vec<f64> =
+            (0..n).map(|i| p["mtu_offset"] + p["mtu_amp"] * (p["mtu_omega"] * time(i)).sin()).collect();
+        let excitation: Vec<f64> =
+            (0..n).map(|i| p["u_offset"] + p["u_amp"] * (p["u_omega"] * time(i)).sin()).collect();
+        let out = unit
+            .simulate(
+                &MusculotendonTrial {
+                    mtu_length: &mtu_length,
+                    excitation: &excitation,
+                    sample_interval: dt,
+                    start: Start::Equilibrium { activation: p["a0"] },
+                },
+                &FixedStep { order: StepOrder::Second, ..FixedStep::default() },
+            )
+            .unwrap();
+        let (mut force, mut length) = (0.0f64, 0.0f64);
+        for (k, row) in rows.iter().enumerate() {
+            assert!((row[t] - time(k * refine)).abs() < 1e-12, "{case}: {} at sample {k}", row[t]);
+            // (OpenSim lands on the output times within about 1e-13 s.)
+            assert!(
+                (row[mtu] - mtu_length[k * refine]).abs() < 1e-12,
+                "{case}: {} vs {} m at {}",
+                row[mtu],
+                mtu_length[k * refine],
+                row[t]
+            );
+            force = force.max((out.tendon_force[k * refine] - row[f_t]).abs() / p["fmax"]);
+            length = length.max((out.fiber_length[k * refine] - row[l_f]).abs() / p["lopt"]);
+        }
+        (force, length)
+    }
+
+    /// The implicit fixed-step integrator (BDF2) against OpenSim 4.6's forward
+    /// simulation of the same `DeGrooteFregly2016Muscle` (explicit tendon
+    /// compliance, accuracy 1e-10): at the data's 1 kHz within 1.3e-4 F_max in
+    /// tendon force and 1.1e-5 l_opt in fibre length (measured 0.7–1.2e-4 and
+    /// 3.5–9.9e-6), and converging to OpenSim's answer at second order as the
+    /// step is refined (each halving cuts both errors about fourfold; at 8 steps
+    /// per sample within 2.5e-6 F_max and 1.7e-7 l_opt). A rigid tendon's fibre
+    /// length is kinematic: it agrees to rounding at any step.
+    #[test]
+    fn fixed_step_converges_to_opensim_at_second_order() {
+        for case in ["pennate", "stiff", "soft", "rigid"] {
+            let errors: Vec<(f64, f64)> = [1, 2, 4, 8].iter().map(|&refine| errors(case, refine)).collect();
+            println!("{case}: {errors:?}");
+            let (force, length) = errors[0];
+            assert!(force < 1.3e-4 && length < 1.1e-5, "{case} at 1 kHz: {errors:?}");
+            let (force, length) = errors[3];
+            assert!(force < 2.5e-6 && length < 1.7e-7, "{case} at 8 kHz: {errors:?}");
+            for pair in errors.windows(2) {
+                let force_ratio = pair[0].0 / pair[1].0;
+                assert!((3.2..4.8).contains(&force_ratio), "{case}: {errors:?}");
+                if case != "rigid" {
+                    let length_ratio = pair[0].1 / pair[1].1;
+                    assert!((3.2..4.8).contains(&length_ratio), "{case}: {errors:?}");
+                }
+            }
+            if case == "rigid" {
+                assert!(errors.iter().all(|e| e.1 < 1e-11), "{errors:?}");
+            }
+        }
+    }
 }
