@@ -199,6 +199,20 @@ pub enum Error {
         upper: f64,
     },
 
+    /// An adaptive integration could not go on: its step size fell below the
+    /// float's resolution of the time (the system too stiff for an explicit
+    /// method there, or its right-hand side undefined nearby), or it used up
+    /// its step limit.
+    #[error("adaptive integration stopped at t = {time} s: {reason} (step {step} s)")]
+    IntegrationFailed {
+        /// Time reached, in s.
+        time: f64,
+        /// The last step size tried, in s.
+        step: f64,
+        /// Why it stopped.
+        reason: &'static str,
+    },
+
     /// A series that must increase strictly (event times, crank angles) does not.
     #[error("series `{series}` does not increase at sample {index} ({value} after {previous})")]
     NotIncreasing {

@@ -31,6 +31,32 @@ impl<T: Float, F: ForceVelocity<T> + ?Sized> ForceVelocity<T> for Box<F> {
     }
 }
 
+/// A force-velocity curve that can be inverted: the velocity at which it
+/// gives a force. The explicit (state-space) form of a musculotendon unit needs
+/// it (De Groote et al. 2016, formulation 1), where the fibre velocity follows
+/// from the tendon force.
+///
+/// Object-safe.
+pub trait InvertibleForceVelocity<T: Float>: ForceVelocity<T> {
+    /// The normalised velocity (l_0/s, shortening < 0) at which the curve gives
+    /// normalised force `force`; NaN where no velocity does.
+    fn velocity_at(&self, force: T) -> T;
+}
+
+impl<T: Float, F: InvertibleForceVelocity<T> + ?Sized> InvertibleForceVelocity<T> for &F {
+    #[inline]
+    fn velocity_at(&self, force: T) -> T {
+        (**self).velocity_at(force)
+    }
+}
+
+impl<T: Float, F: InvertibleForceVelocity<T> + ?Sized> InvertibleForceVelocity<T> for Box<F> {
+    #[inline]
+    fn velocity_at(&self, force: T) -> T {
+        (**self).velocity_at(force)
+    }
+}
+
 /// Hill's hyperbola with an eccentric branch, thesis Eq. 3-7 and 3-8.
 ///
 /// The thesis gives the maximum intrinsic speed v0 as a positive number but
@@ -132,6 +158,25 @@ impl<T: Float> ForceVelocity<T> for HillForceVelocity<T> {
     }
 }
 
+impl<T: Float> InvertibleForceVelocity<T> for HillForceVelocity<T> {
+    /// Eq. 3-7 and 3-8 solved for r = v̂/(−v0): r = (1 − F)/(1 + F/α) for
+    /// 0 < F ≤ 1; with q = (1.5 − F)/0.5, r = (1 − q)/(1 − 7.56 q/α) for
+    /// 1 < F < 1.5 − 0.5 α/7.56. NaN for F ≤ 0 (the curve is 0 for every
+    /// v̂ ≤ −v0) and at or above the eccentric plateau.
+    #[inline]
+    fn velocity_at(&self, force: T) -> T {
+        let r = if force > T::zero() && force <= T::one() {
+            (T::one() - force) / (T::one() + force * self.inv_curvature)
+        } else if force > T::one() && force < self.eccentric_plateau() {
+            let q = (lit::<T>(ECCENTRIC_ASYMPTOTE) - force) / lit(ECCENTRIC_SCALE);
+            (T::one() - q) / (T::one() - lit::<T>(ECCENTRIC_SLOPE) * q * self.inv_curvature)
+        } else {
+            return T::nan();
+        };
+        -r * self.max_velocity
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -179,6 +224,23 @@ mod tests {
         assert_eq!(fv.force(-50.0), 0.0);
         assert_relative_eq!(fv.force(1e9), fv.eccentric_plateau(), epsilon = 1e-7);
         assert_relative_eq!(fv.eccentric_plateau(), 1.5 - 0.5 * 0.18 / 7.56, epsilon = 1e-15);
+    }
+
+    /// The inverse undoes Eq. 3-7 and 3-8 on both branches, and is NaN where the curve is flat or out of range.
+    #[test]
+    fn inverse_of_eq_3_7_and_3_8() {
+        for fv in
+            [HillForceVelocity::<f64>::slow(), HillForceVelocity::fast(), HillForceVelocity::one_element()]
+        {
+            for v in [-4.9, -2.5, -0.3, -1e-6, 0.0, 1e-6, 0.4, 3.0, 40.0] {
+                if v < -fv.max_velocity() {
+                    continue;
+                }
+                assert_relative_eq!(fv.velocity_at(fv.force(v)), v, epsilon = 1e-9, max_relative = 1e-9);
+            }
+            assert!(fv.velocity_at(0.0).is_nan() && fv.velocity_at(-0.1).is_nan());
+            assert!(fv.velocity_at(fv.eccentric_plateau()).is_nan());
+        }
     }
 
     #[test]

@@ -111,6 +111,7 @@ pub mod mujoco;
 pub mod muscle;
 pub mod musculotendon;
 mod num;
+mod ode;
 pub mod opensim;
 pub mod roots;
 pub mod series;
@@ -141,7 +142,7 @@ pub mod prelude {
     pub use crate::force_length::{
         ForceLength, GaussianForceLength, OttenForceLength, QuadraticPassiveForceLength, TabulatedOtten,
     };
-    pub use crate::force_velocity::{ForceVelocity, HillForceVelocity};
+    pub use crate::force_velocity::{ForceVelocity, HillForceVelocity, InvertibleForceVelocity};
     pub use crate::geometry::{
         ConstantArea, ConstantThickness, ConstantVolume, FixedPennation, Geometry, GeometryTrial,
         SolverSettings, solve_trial,

@@ -47,7 +47,7 @@
 use crate::activation::ActivationDynamics;
 use crate::error::Result;
 use crate::force_length::{ForceLength, LocalExpansion};
-use crate::force_velocity::ForceVelocity;
+use crate::force_velocity::{ForceVelocity, InvertibleForceVelocity};
 use crate::num::lit;
 use crate::series::{check_parameter, check_positive_parameter};
 use crate::tendon::Tendon;
@@ -281,11 +281,6 @@ impl<T: Float> DeGrooteForceVelocity<T> {
     pub fn inverse_multiplier(multiplier: T) -> T {
         ((T::one() / lit::<T>(D1) * (multiplier - lit::<T>(D4))).sinh() - lit::<T>(D3)) / lit::<T>(D2)
     }
-
-    /// The normalised velocity v̂ (l₀/s) at which the curve gives `force`.
-    pub fn velocity_at(&self, force: T) -> T {
-        Self::inverse_multiplier(force) * self.max_contraction_velocity
-    }
 }
 
 impl<T: Float> Default for DeGrooteForceVelocity<T> {
@@ -299,6 +294,15 @@ impl<T: Float> ForceVelocity<T> for DeGrooteForceVelocity<T> {
     #[inline]
     fn force(&self, normalized_velocity: T) -> T {
         Self::multiplier(normalized_velocity / self.max_contraction_velocity)
+    }
+}
+
+impl<T: Float> InvertibleForceVelocity<T> for DeGrooteForceVelocity<T> {
+    /// `calcForceVelocityInverseCurve` times v_max: defined for every force
+    /// (the curve is a scaled asinh), and steep beyond its working range.
+    #[inline]
+    fn velocity_at(&self, force: T) -> T {
+        Self::inverse_multiplier(force) * self.max_contraction_velocity
     }
 }
 

@@ -112,6 +112,94 @@ pub(crate) fn central_difference<T: Float>(values: &[T], i: usize, inv_two_dt: T
     }
 }
 
+/// A clamped cubic spline through equally sampled values: C², with end
+/// slopes from four-point one-sided differences, so that values are O(Δt⁴)
+/// and slopes O(Δt³) accurate for smooth data. What an adaptive integrator
+/// reads between the samples of a trial (crate-private).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct CubicSpline<T> {
+    values: Vec<T>,
+    /// Second derivatives at the samples.
+    second: Vec<T>,
+    sample_interval: T,
+}
+
+impl<T: Float> CubicSpline<T> {
+    /// The spline of `values` (at least one; one or two give a constant or a line).
+    pub(crate) fn new(values: &[T], sample_interval: T) -> Self {
+        let n = values.len();
+        let h = sample_interval;
+        let mut second = vec![T::zero(); n];
+        if n >= 3 {
+            let six: T = lit(6.0);
+            // End slopes: 4-point one-sided differences (3-point for three samples).
+            let (s0, s1) = if n >= 4 {
+                let c = |a: f64, b: f64, c: f64, d: f64, y: [T; 4]| {
+                    (lit::<T>(a) * y[0] + lit::<T>(b) * y[1] + lit::<T>(c) * y[2] + lit::<T>(d) * y[3])
+                        / (six * h)
+                };
+                (
+                    c(-11.0, 18.0, -9.0, 2.0, [values[0], values[1], values[2], values[3]]),
+                    c(11.0, -18.0, 9.0, -2.0, [values[n - 1], values[n - 2], values[n - 3], values[n - 4]]),
+                )
+            } else {
+                let two_h = h + h;
+                (
+                    (-lit::<T>(3.0) * values[0] + lit::<T>(4.0) * values[1] - values[2]) / two_h,
+                    (lit::<T>(3.0) * values[2] - lit::<T>(4.0) * values[1] + values[0]) / two_h,
+                )
+            };
+            // The clamped spline's tridiagonal system, by the Thomas algorithm:
+            // 2M₀ + M₁ = 6/h ((y₁−y₀)/h − s₀); M_{i−1} + 4M_i + M_{i+1} = 6 δ²y_i/h²;
+            // M_{n−2} + 2M_{n−1} = 6/h (s₁ − (y_{n−1}−y_{n−2})/h).
+            let rhs = |i: usize| -> T {
+                if i == 0 {
+                    six / h * ((values[1] - values[0]) / h - s0)
+                } else if i == n - 1 {
+                    six / h * (s1 - (values[n - 1] - values[n - 2]) / h)
+                } else {
+                    six * (values[i + 1] - values[i] - values[i] + values[i - 1]) / (h * h)
+                }
+            };
+            let diagonal = |i: usize| -> T { if i == 0 || i == n - 1 { lit(2.0) } else { lit(4.0) } };
+            let mut upper = vec![T::zero(); n];
+            upper[0] = T::one() / diagonal(0);
+            second[0] = rhs(0) / diagonal(0);
+            for i in 1..n {
+                let denominator = diagonal(i) - upper[i - 1];
+                upper[i] = T::one() / denominator;
+                second[i] = (rhs(i) - second[i - 1]) / denominator;
+            }
+            for i in (0..n - 1).rev() {
+                second[i] = second[i] - upper[i] * second[i + 1];
+            }
+        }
+        Self { values: values.to_vec(), second, sample_interval }
+    }
+
+    /// (value, derivative) at time `t` (s) from the first sample; clamped to the
+    /// first and last interval outside the record.
+    #[inline]
+    pub(crate) fn at(&self, t: T) -> (T, T) {
+        let n = self.values.len();
+        if n == 1 {
+            return (self.values[0], T::zero());
+        }
+        let h = self.sample_interval;
+        let position = t / h;
+        let i = position.floor().max(T::zero()).to_usize().unwrap_or(0).min(n - 2);
+        let b = position - lit(i as f64);
+        let a = T::one() - b;
+        let (y0, y1, m0, m1) = (self.values[i], self.values[i + 1], self.second[i], self.second[i + 1]);
+        let h2_6 = h * h / lit(6.0);
+        let value = a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h2_6;
+        let three: T = lit(3.0);
+        let slope = (y1 - y0) / h
+            + ((three * b * b - T::one()) * m1 - (three * a * a - T::one()) * m0) * h / lit(6.0);
+        (value, slope)
+    }
+}
+
 // ---------------------------------------------------------------------------
 // Validation helpers (crate-wide). Each names the series and the sample.
 // ---------------------------------------------------------------------------
@@ -264,6 +352,30 @@ mod tests {
         for (i, vi) in v.iter().enumerate() {
             assert_relative_eq!(*vi, w * (w * i as f64 * dt).cos() * damping, epsilon = 1e-12);
         }
+    }
+
+    /// The spline of sin(3t) sampled every 10 ms: values to O(h⁴), slopes to O(h³), ends included.
+    #[test]
+    fn cubic_spline_interpolates_to_fourth_order() {
+        let worst = |h: f64| {
+            let values: Vec<f64> =
+                (0..=(1.0 / h).round() as usize).map(|i| (3.0 * i as f64 * h).sin()).collect();
+            let spline = CubicSpline::new(&values, h);
+            let (mut value, mut slope) = (0.0f64, 0.0f64);
+            for k in 0..=997 {
+                let t = k as f64 * 1e-3;
+                let (y, dy) = spline.at(t);
+                value = value.max((y - (3.0 * t).sin()).abs());
+                slope = slope.max((dy - 3.0 * (3.0 * t).cos()).abs());
+            }
+            (value, slope)
+        };
+        let (coarse, fine) = (worst(0.02), worst(0.01));
+        assert!(coarse.0 / fine.0 > 12.0 && coarse.1 / fine.1 > 6.0, "{coarse:?} {fine:?}");
+        assert!(fine.0 < 1e-7, "{fine:?}");
+        // Samples are reproduced exactly, and a line is a line.
+        let line = CubicSpline::new(&[1.0, 2.0], 0.5);
+        assert_eq!(line.at(0.25), (1.5, 2.0));
     }
 
     #[test]

@@ -607,3 +607,76 @@ mod musculotendon_forward {
         }
     }
 }
+
+mod musculotendon_adaptive {
+    use super::{columns, parameters, table};
+    use musculotendon::musculotendon::{
+        Adaptive, DeGrooteParameters, MusculotendonTrial, MusculotendonUnit, Start, TendonCompliance,
+    };
+
+    /// The adaptive integrator (Dormand–Prince 5(4) on the explicit form)
+    /// against OpenSim 4.6's forward simulations, inputs read from the 1 kHz
+    /// samples: over 1 s within 1e-5 F_max in tendon force and 1e-6 l_opt in
+    /// fibre length (the target) at tolerance 1e-6 already, and within 5e-8
+    /// F_max and 1e-8 l_opt at the default 1e-8 (measured up to 1.3e-8 and
+    /// 2.7e-9); the error falls with the tolerance, to OpenSim's own accuracy.
+    #[test]
+    fn adaptive_agrees_with_opensim() {
+        for case in ["pennate", "stiff", "soft", "rigid"] {
+            let name = format!("degroote_forward_{case}.csv");
+            let p = parameters(&name);
+            let (header, rows) = table(&name);
+            let [l_f, f_t, mtu] = columns(&header, ["fiber_length", "tendon_force", "mtu_length"]);
+            let unit = MusculotendonUnit::de_groote(&DeGrooteParameters {
+                pennation_angle_at_optimal: p["alpha_deg"].to_radians(),
+                tendon_strain_at_one_norm_force: p["strain"],
+                ..DeGrooteParameters::new(p["fmax"], p["lopt"], p["ls"])
+            })
+            .unwrap()
+            .with_tendon_compliance(if p["rigid"] == 1.0 {
+                TendonCompliance::Rigid
+            } else {
+                TendonCompliance::Compliant
+            });
+            let mtu_length: Vec<f64> = rows.iter().map(|r| r[mtu]).collect();
+            let excitation: Vec<f64> = (0..rows.len())
+                .map(|i| p["u_offset"] + p["u_amp"] * (p["u_omega"] * i as f64 * p["dt"]).sin())
+                .collect();
+            let mut previous = f64::INFINITY;
+            for (tolerance, force_bound, length_bound) in
+                [(1e-6, 1e-5, 1e-6), (1e-8, 5e-8, 1e-8), (1e-10, 2e-9, 3e-10)]
+            {
+                let out = unit
+                    .simulate_adaptive(
+                        &MusculotendonTrial {
+                            mtu_length: &mtu_length,
+                            excitation: &excitation,
+                            sample_interval: p["dt"],
+                            start: Start::Equilibrium { activation: p["a0"] },
+                        },
+                        &Adaptive {
+                            relative_tolerance: tolerance,
+                            absolute_tolerance: tolerance,
+                            ..Adaptive::default()
+                        },
+                    )
+                    .unwrap();
+                let (mut force, mut length) = (0.0f64, 0.0f64);
+                for (k, row) in rows.iter().enumerate() {
+                    force = force.max((out.tendon_force[k] - row[f_t]).abs() / p["fmax"]);
+                    length = length.max((out.fiber_length[k] - row[l_f]).abs() / p["lopt"]);
+                }
+                println!(
+                    "{case} at {tolerance:e}: {force:e} F_max, {length:e} l_opt, {} evaluations",
+                    out.evaluations.iter().sum::<usize>()
+                );
+                assert!(
+                    force < force_bound && length < length_bound,
+                    "{case} at {tolerance:e}: {force:e} F_max, {length:e} l_opt"
+                );
+                assert!(force < previous, "{case}: the error does not fall with the tolerance");
+                previous = force;
+            }
+        }
+    }
+}

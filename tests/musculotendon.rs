@@ -386,6 +386,72 @@ fn de_groote_unit_shorter_than_its_tendon() {
     assert!(matches!(s, Err(Error::InfeasibleMusculotendon { .. })) || s.is_ok());
 }
 
+/// The explicit form inverts the balance: at the equilibrium solved for a
+/// fibre velocity, its fibre velocity is that velocity, and the tendon force's
+/// derivative is the tendon stiffness times the tendon velocity.
+#[test]
+fn explicit_form_inverts_the_balance() {
+    let unit = de_groote(15.0, 0.049);
+    let settings = SolverSettings::default();
+    for (mtu, a, v) in [(0.3, 0.5, 0.0), (0.31, 0.9, -0.2), (0.29, 0.2, 0.15), (0.305, 0.05, -0.05)] {
+        let s = unit.equilibrium(mtu, a, EquilibriumVelocity::Fiber(v), &settings).unwrap();
+        let state = ExplicitState { activation: a, normalized_tendon_force: s.tendon_force / 1000.0 };
+        let inputs = UnitInputs { excitation: 0.7, mtu_length: mtu, mtu_velocity: 0.1 };
+        let (d, back) = unit.explicit_derivative(&state, &inputs).unwrap();
+        assert_relative_eq!(back.fiber_velocity, v, epsilon = 1e-9);
+        assert_relative_eq!(back.fiber_length, s.fiber_length, max_relative = 1e-12);
+        // Fixed width: v_M = v_f / cos β.
+        let tendon_velocity = 0.1 - v / s.pennation.cos();
+        assert_relative_eq!(
+            d.normalized_tendon_force,
+            unit.tendon().stiffness(s.tendon_length) / 1000.0 * tendon_velocity,
+            max_relative = 1e-8,
+            epsilon = 1e-9
+        );
+        assert_relative_eq!(
+            d.activation,
+            unit.activation_dynamics().derivative(a, 0.7),
+            max_relative = 1e-14
+        );
+    }
+    // No activation, no force-velocity multiplier: the form is undefined there.
+    let state = ExplicitState { activation: 0.0, normalized_tendon_force: 0.3 };
+    let inputs = UnitInputs { excitation: 0.0, mtu_length: 0.3, mtu_velocity: 0.0 };
+    assert!(matches!(unit.explicit_derivative(&state, &inputs), Err(Error::InfeasibleMusculotendon { .. })));
+    assert!(matches!(
+        unit.explicit_derivative(&ExplicitState { activation: f64::NAN, ..state }, &inputs),
+        Err(Error::InvalidInput { name: "activation", .. })
+    ));
+}
+
+/// The adaptive integrator and the fixed-step one at a fine step give the same trial.
+#[test]
+fn adaptive_and_fixed_step_agree() {
+    let unit = de_groote(10.0, 0.049);
+    let dt = 1.0 / 8000.0;
+    let (mtu, u) = smooth_trial(dt, 0.5);
+    let trial = MusculotendonTrial {
+        mtu_length: &mtu,
+        excitation: &u,
+        sample_interval: dt,
+        start: Start::Equilibrium { activation: 0.5 },
+    };
+    let fixed = unit.simulate(&trial, &FixedStep::default()).unwrap();
+    let adaptive = unit.simulate_adaptive(&trial, &Adaptive::default()).unwrap();
+    assert_eq!(adaptive.len(), mtu.len());
+    for (a, b) in adaptive.tendon_force.iter().zip(&fixed.tendon_force) {
+        // BDF2 at 8 kHz is within 3e-6 F_max of the reference (see cross_validation.rs).
+        assert!((a - b).abs() < 5e-3, "{a} vs {b}");
+    }
+    assert!(matches!(
+        unit.simulate_adaptive(
+            &MusculotendonTrial { start: Start::Continue(fixed.checkpoint().unwrap()), ..trial },
+            &Adaptive::default()
+        ),
+        Err(Error::InvalidInput { name: "start", .. })
+    ));
+}
+
 proptest! {
     /// Over random states the returned equilibrium balances the forces.
     #[test]

@@ -48,9 +48,11 @@
 //! ```
 
 mod balance;
+mod explicit;
 mod pennation;
 mod trial;
 
+pub use explicit::{Adaptive, ExplicitDerivative, ExplicitState, UnitInputs};
 pub use pennation::{
     FiberConfiguration, FixedWidth, PennationModel, ThesisPennation, UncoupledPennation, Unpennated,
 };

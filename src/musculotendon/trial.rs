@@ -137,7 +137,7 @@ impl<T: Float> MusculotendonOutput<T> {
         self.checkpoint
     }
 
-    fn with_capacity(n: usize) -> Self {
+    pub(super) fn with_capacity(n: usize) -> Self {
         let v = || Vec::with_capacity(n);
         Self {
             activation: v(),
@@ -157,7 +157,7 @@ impl<T: Float> MusculotendonOutput<T> {
         }
     }
 
-    fn push(&mut self, s: &UnitState<T>, tendon_velocity: T, f_max: T) {
+    pub(super) fn push(&mut self, s: &UnitState<T>, tendon_velocity: T, f_max: T) {
         let fiber_force = f_max * s.normalized_fiber_force;
         self.activation.push(s.activation);
         self.fiber_length.push(s.fiber_length);
@@ -173,6 +173,15 @@ impl<T: Float> MusculotendonOutput<T> {
         self.evaluations.push(s.evaluations);
         self.residual.push(s.residual);
     }
+}
+
+/// Validates a trial's series (named by series and sample) and sample interval.
+pub(super) fn validate<T: Float>(trial: &MusculotendonTrial<'_, T>) -> Result<()> {
+    check_sample_interval(trial.sample_interval)?;
+    check_min_len("mtu_length", trial.mtu_length, 1)?;
+    check_same_len("excitation", trial.excitation, "mtu_length", trial.mtu_length)?;
+    check_positive_lengths("mtu_length", trial.mtu_length)?;
+    check_unit_interval("excitation", trial.excitation)
 }
 
 /// (α₀, α₁, α₂) of the backward difference x′_n ≈ (α₀ x_n + α₁ x_{n−1} + α₂ x_{n−2})/Δt.
@@ -214,13 +223,9 @@ where
         trial: &MusculotendonTrial<'_, T>,
         settings: &FixedStep<T>,
     ) -> Result<MusculotendonOutput<T>> {
+        validate(trial)?;
         let n = trial.mtu_length.len();
         let dt = trial.sample_interval;
-        check_sample_interval(dt)?;
-        check_min_len("mtu_length", trial.mtu_length, 1)?;
-        check_same_len("excitation", trial.excitation, "mtu_length", trial.mtu_length)?;
-        check_positive_lengths("mtu_length", trial.mtu_length)?;
-        check_unit_interval("excitation", trial.excitation)?;
         let f_max = self.max_isometric_force();
         let inv_dt = T::one() / dt;
         let mut out = MusculotendonOutput::with_capacity(n);

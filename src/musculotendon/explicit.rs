@@ -1,0 +1,306 @@
+//! The explicit (state-space) form of a unit (De Groote et al. 2016,
+//! formulation 1; OpenSim's `DeGrooteFregly2016Muscle` in "explicit" tendon
+//! compliance mode), and the adaptive integrator built on it.
+//!
+//! States x = (a, f̃_T), activation and normalised tendon force; inputs
+//! (u, l_MTU, v_MTU). From f̃_T: the tendon length l_T = F_T⁻¹(F_max f̃_T), the
+//! fibre from l_M = l_MTU − l_T, the force-velocity multiplier the balance
+//! needs, f_V = (f̃_T / cos β − F̂_p(l̂)) / (a F̂_a(l̂)), the fibre velocity from
+//! the curve's inverse, the muscle velocity v_M = v_f / (dl_f/dl_M), and
+//!
+//! ȧ = (activation dynamics)(a, u),  f̃_T′ = F_T′(l_T)/F_max · (v_MTU − v_M).
+//!
+//! The form needs an invertible force-velocity curve
+//! ([`InvertibleForceVelocity`]) and a pennation model without force coupling
+//! ([`UncoupledPennation`]). It is singular where a F̂_a(l̂) = 0 and stiff near
+//! it: ∂f̃_T′/∂f̃_T grows as 1/(a F̂_a) (with OpenSim's defaults, about
+//! −5·10³ s⁻¹ at a = 0.01), so an explicit integrator takes steps of a few
+//! tenths of a millisecond at low activation; the implicit fixed-step
+//! integrator ([`MusculotendonUnit::simulate`]) has no such limit.
+
+use super::pennation::UncoupledPennation;
+use super::trial::{MusculotendonOutput, Start, validate};
+use super::{MusculotendonTrial, MusculotendonUnit, TendonCompliance, UnitState};
+use crate::activation::ActivationDynamics;
+use crate::error::{Error, Result};
+use crate::force_length::ForceLength;
+use crate::force_velocity::InvertibleForceVelocity;
+use crate::muscle::OneElementMuscle;
+use crate::num::{lit, report};
+use crate::ode::{OdeFailure, Tolerance, dopri5};
+use crate::roots::SolverSettings;
+use crate::series::{CubicSpline, check_input};
+use crate::tendon::Tendon;
+use num_traits::Float;
+
+/// The state of the explicit form.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExplicitState<T> {
+    /// Activation a.
+    pub activation: T,
+    /// Normalised tendon force f̃_T = F_T / F_max (ignored by a rigid unit,
+    /// whose tendon force follows from the kinematics).
+    pub normalized_tendon_force: T,
+}
+
+/// The inputs of a unit at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UnitInputs<T> {
+    /// Excitation u.
+    pub excitation: T,
+    /// MTU length l_MTU, in m.
+    pub mtu_length: T,
+    /// MTU velocity v_MTU, in m/s (lengthening positive).
+    pub mtu_velocity: T,
+}
+
+/// The time derivative of an [`ExplicitState`], in 1/s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExplicitDerivative<T> {
+    /// da/dt.
+    pub activation: T,
+    /// df̃_T/dt (0 for a rigid unit).
+    pub normalized_tendon_force: T,
+}
+
+/// Settings of the adaptive integrator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Adaptive<T> {
+    /// Relative tolerance on each state per step.
+    pub relative_tolerance: T,
+    /// Absolute tolerance on each state (both are normalised, of order 1).
+    pub absolute_tolerance: T,
+    /// Most steps, accepted and rejected.
+    pub max_steps: usize,
+    /// Tolerances of the initial equilibrium.
+    pub solver: SolverSettings<T>,
+}
+
+impl<T: Float> Default for Adaptive<T> {
+    /// Relative and absolute tolerance 10⁻⁸ (f64; 10⁻⁵ for f32), 10⁶ steps.
+    fn default() -> Self {
+        let tolerance = lit::<T>(1e-8).max(T::epsilon() * lit(100.0));
+        Self {
+            relative_tolerance: tolerance,
+            absolute_tolerance: tolerance,
+            max_steps: 1_000_000,
+            solver: SolverSettings::default(),
+        }
+    }
+}
+
+impl<T, A, FL, FP, FV, Tn, P> MusculotendonUnit<T, A, OneElementMuscle<T, FL, FP, FV>, Tn, P>
+where
+    T: Float,
+    A: ActivationDynamics<T>,
+    FL: ForceLength<T>,
+    FP: ForceLength<T>,
+    FV: InvertibleForceVelocity<T>,
+    Tn: Tendon<T>,
+    P: UncoupledPennation<T>,
+{
+    /// The explicit form's derivative at `state` and `inputs`, with the unit's
+    /// state there (the force balance holds by construction).
+    ///
+    /// # Errors
+    /// A value not finite ([`Error::InvalidInput`]);
+    /// [`Error::InfeasibleMusculotendon`] (sample 0) where the state has no
+    /// fibre (l_M ≤ 0, a tendon force below the tendon's least), or the
+    /// force-velocity curve has no velocity for the multiplier the balance
+    /// needs (a F̂_a = 0; the thesis's curve also below 0 and at its eccentric plateau).
+    pub fn explicit_derivative(
+        &self,
+        state: &ExplicitState<T>,
+        inputs: &UnitInputs<T>,
+    ) -> Result<(ExplicitDerivative<T>, UnitState<T>)> {
+        check_input("activation", state.activation, "finite", |_| true)?;
+        check_input("normalized_tendon_force", state.normalized_tendon_force, "finite", |_| true)?;
+        check_input("excitation", inputs.excitation, "finite", |_| true)?;
+        check_input("mtu_length", inputs.mtu_length, "finite and > 0 m", |l| l > T::zero())?;
+        check_input("mtu_velocity", inputs.mtu_velocity, "finite", |_| true)?;
+        self.explicit_unchecked(state, inputs).map(|(d, s, _)| (d, s)).ok_or(Error::InfeasibleMusculotendon {
+            sample: 0,
+            reason: "the explicit form is undefined here (no fibre fits, or the force-velocity curve has no velocity for the balance); normalised tendon force",
+            value: report(state.normalized_tendon_force),
+        })
+    }
+
+    /// The derivative, the state and the tendon velocity, or `None` where the form is undefined.
+    #[inline]
+    fn explicit_unchecked(
+        &self,
+        state: &ExplicitState<T>,
+        inputs: &UnitInputs<T>,
+    ) -> Option<(ExplicitDerivative<T>, UnitState<T>, T)> {
+        let muscle = &self.muscle;
+        let f_max = muscle.parameters().max_isometric_force();
+        let l0 = muscle.parameters().normalizing_length();
+        let a = state.activation;
+        let da = self.activation.derivative(a, inputs.excitation);
+        let rigid = self.compliance == TendonCompliance::Rigid;
+        let (tendon_length, line_force) = if rigid {
+            (self.tendon.slack_length(), T::nan())
+        } else {
+            let f = state.normalized_tendon_force;
+            (self.tendon.length_at_force(f * f_max), f)
+        };
+        let configuration = self.pennation.fiber(inputs.mtu_length - tendon_length, line_force)?;
+        let gearing = self.pennation.fiber_velocity(T::one(), &configuration);
+        let l_hat = configuration.fiber_length / l0;
+        let active = muscle.active_force_length().force(l_hat);
+        let passive = muscle.passive_force_length().force(l_hat);
+        let (fiber_velocity, fiber_force, line_force, d_force, tendon_velocity) = if rigid {
+            let v = gearing * inputs.mtu_velocity;
+            let fiber_force = a * active * muscle.force_velocity().force(v / l0) + passive;
+            (v, fiber_force, fiber_force * configuration.cos_pennation, T::zero(), T::zero())
+        } else {
+            let fiber_force = line_force / configuration.cos_pennation;
+            let multiplier = (fiber_force - passive) / (a * active);
+            let v = muscle.force_velocity().velocity_at(multiplier) * l0;
+            let muscle_velocity = v / gearing;
+            let tendon_velocity = inputs.mtu_velocity - muscle_velocity;
+            let d_force = self.tendon.stiffness(tendon_length) / f_max * tendon_velocity;
+            (v, fiber_force, line_force, d_force, tendon_velocity)
+        };
+        if !(fiber_velocity.is_finite() && d_force.is_finite() && da.is_finite()) {
+            return None;
+        }
+        let unit_state = UnitState {
+            activation: a,
+            fiber_length: configuration.fiber_length,
+            fiber_velocity,
+            pennation: configuration.sin_pennation.atan2(configuration.cos_pennation),
+            muscle_length: configuration.muscle_length,
+            tendon_length,
+            tendon_force: line_force * f_max,
+            normalized_fiber_force: fiber_force,
+            evaluations: 0,
+            residual: T::zero(),
+        };
+        Some((
+            ExplicitDerivative { activation: da, normalized_tendon_force: d_force },
+            unit_state,
+            tendon_velocity,
+        ))
+    }
+
+    /// Simulates a trial with the adaptive, error-controlled integrator on
+    /// the explicit form (Dormand–Prince 5(4) with dense output; see
+    /// `docs/equations.md`), for reference-quality answers: the MTU length and
+    /// the excitation are read between samples from clamped cubic splines of
+    /// the samples (the excitation's clamped to [0, 1]), and the outputs are
+    /// reported at the sample times. It starts at equilibrium
+    /// ([`Start::Equilibrium`]) at the spline's MTU velocity.
+    ///
+    /// `fiber_velocity` and `tendon_velocity` are the explicit form's; the
+    /// balance holds by construction (`residual` 0); `evaluations` counts the
+    /// derivative evaluations since the previous sample.
+    ///
+    /// # Errors
+    /// As [`simulate`](Self::simulate) for the trial; [`Start::Continue`]
+    /// ([`Error::InvalidInput`]: a checkpoint is the fixed-step integrator's);
+    /// [`Error::IntegrationFailed`] where the step size collapses or the step
+    /// limit is used up.
+    pub fn simulate_adaptive(
+        &self,
+        trial: &MusculotendonTrial<'_, T>,
+        settings: &Adaptive<T>,
+    ) -> Result<MusculotendonOutput<T>> {
+        validate(trial)?;
+        let Start::Equilibrium { activation } = trial.start else {
+            return Err(Error::InvalidInput {
+                name: "start",
+                value: f64::NAN,
+                expected: "an equilibrium start (a checkpoint belongs to the fixed-step integrator)",
+            });
+        };
+        check_input("start activation", activation, "in [0, 1]", |a| a >= T::zero() && a <= T::one())?;
+        for (name, value) in [
+            ("relative_tolerance", settings.relative_tolerance),
+            ("absolute_tolerance", settings.absolute_tolerance),
+        ] {
+            crate::series::check_positive_parameter(name, value)?;
+        }
+        let n = trial.mtu_length.len();
+        let dt = trial.sample_interval;
+        let mtu = CubicSpline::new(trial.mtu_length, dt);
+        let excitation = CubicSpline::new(trial.excitation, dt);
+        let inputs = |t: T| {
+            let (mtu_length, mtu_velocity) = mtu.at(t);
+            let u = excitation.at(t).0.max(T::zero()).min(T::one());
+            UnitInputs { excitation: u, mtu_length, mtu_velocity }
+        };
+        let first = inputs(T::zero());
+        let start = self.equilibrium(
+            trial.mtu_length[0],
+            activation,
+            super::EquilibriumVelocity::Musculotendon(first.mtu_velocity),
+            &settings.solver,
+        )?;
+        let f_max = self.max_isometric_force();
+        let mut out = MusculotendonOutput::with_capacity(n);
+        out.push(&start, T::zero(), f_max);
+        if n == 1 {
+            return Ok(out);
+        }
+        let evaluations = core::cell::Cell::new(0usize);
+        let rhs = |t: T, y: &[T; 2]| {
+            evaluations.set(evaluations.get() + 1);
+            let state = ExplicitState { activation: y[0], normalized_tendon_force: y[1] };
+            self.explicit_unchecked(&state, &inputs(t))
+                .map(|(d, _, _)| [d.activation, d.normalized_tendon_force])
+        };
+        let tolerance = Tolerance {
+            relative: settings.relative_tolerance,
+            absolute: [settings.absolute_tolerance; 2],
+            max_steps: settings.max_steps,
+        };
+        let mut failed = None;
+        let t_end = dt * lit((n - 1) as f64);
+        let y0 = [activation, start.tendon_force / f_max];
+        let result = dopri5(rhs, T::zero(), y0, t_end, dt, &tolerance, |t, y| {
+            if failed.is_some() {
+                return;
+            }
+            let here = inputs(t);
+            let state = ExplicitState { activation: y[0], normalized_tendon_force: y[1] };
+            match self.explicit_unchecked(&state, &here) {
+                Some((_, s, tendon_velocity)) => {
+                    let s = UnitState { evaluations: evaluations.replace(0), ..s };
+                    out.push(&s, tendon_velocity, f_max);
+                }
+                None => failed = Some(t),
+            }
+        });
+        if let Some(t) = failed {
+            return Err(Error::IntegrationFailed {
+                time: report(t),
+                step: f64::NAN,
+                reason: "the explicit form is undefined at an output time",
+            });
+        }
+        match result {
+            Ok(_) if out.len() == n => Ok(out),
+            Ok(_) => Err(Error::IntegrationFailed {
+                time: report(t_end),
+                step: report(dt),
+                reason: "the dense output missed sample times",
+            }),
+            Err(OdeFailure::StepTooSmall { time, step }) => Err(Error::IntegrationFailed {
+                time: report(time),
+                step: report(step),
+                reason: "the step size fell below the resolution of the time (stiff, or undefined nearby)",
+            }),
+            Err(OdeFailure::TooManySteps { time, steps }) => Err(Error::IntegrationFailed {
+                time: report(time),
+                step: steps as f64,
+                reason: "the step limit was used up (the step column holds the number of steps)",
+            }),
+            Err(OdeFailure::Undefined { time }) => Err(Error::IntegrationFailed {
+                time: report(time),
+                step: 0.0,
+                reason: "the explicit form is undefined at the initial equilibrium",
+            }),
+        }
+    }
+}
