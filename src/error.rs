@@ -213,6 +213,17 @@ pub enum Error {
         reason: &'static str,
     },
 
+    /// An error of one unit of a [`UnitSet`](crate::musculotendon::UnitSet),
+    /// with the unit's index.
+    #[error("unit {unit}: {source}")]
+    Unit {
+        /// Index of the unit in the set.
+        unit: usize,
+        /// What went wrong there.
+        #[source]
+        source: Box<Error>,
+    },
+
     /// A series that must increase strictly (event times, crank angles) does not.
     #[error("series `{series}` does not increase at sample {index} ({value} after {previous})")]
     NotIncreasing {

@@ -452,6 +452,42 @@ fn adaptive_and_fixed_step_agree() {
     ));
 }
 
+/// A set of units: each output is its unit's own trial; a bad sample names
+/// its unit and sample before any unit runs; in parallel, the same bits.
+#[test]
+fn a_set_of_units() {
+    let units: Vec<DeGrooteUnit<f64>> =
+        (0..6).map(|i| de_groote(4.0 * i as f64, 0.03 + 0.01 * i as f64)).collect();
+    let set = UnitSet::new(units.clone());
+    assert_eq!(set.len(), 6);
+    let dt = 1e-3;
+    let (mtu, u) = smooth_trial(dt, 0.3);
+    let trial = MusculotendonTrial {
+        mtu_length: &mtu,
+        excitation: &u,
+        sample_interval: dt,
+        start: Start::Equilibrium { activation: 0.5 },
+    };
+    let outputs = set.simulate(&[trial; 6], &FixedStep::default()).unwrap();
+    for (unit, out) in units.iter().zip(&outputs) {
+        assert_eq!(out, &unit.simulate(&trial, &FixedStep::default()).unwrap());
+    }
+    let mut bad = u.clone();
+    bad[17] = f64::NAN;
+    let bad_trial = MusculotendonTrial { excitation: &bad, ..trial };
+    let err =
+        set.simulate(&[trial, trial, trial, trial, bad_trial, trial], &FixedStep::default()).unwrap_err();
+    match err {
+        Error::Unit { unit: 4, source } => {
+            assert!(matches!(*source, Error::NonFinite { series: "excitation", index: 17, .. }))
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(matches!(set.simulate(&[trial; 5], &FixedStep::default()), Err(Error::LengthMismatch { .. })));
+    #[cfg(feature = "rayon")]
+    assert_eq!(set.simulate_parallel(&[trial; 6], &FixedStep::default()).unwrap(), outputs);
+}
+
 proptest! {
     /// Over random states the returned equilibrium balances the forces.
     #[test]

@@ -50,12 +50,14 @@
 mod balance;
 mod explicit;
 mod pennation;
+mod set;
 mod trial;
 
 pub use explicit::{Adaptive, ExplicitDerivative, ExplicitState, UnitInputs};
 pub use pennation::{
     FiberConfiguration, FixedWidth, PennationModel, ThesisPennation, UncoupledPennation, Unpennated,
 };
+pub use set::UnitSet;
 pub use trial::{Checkpoint, FixedStep, MusculotendonOutput, MusculotendonTrial, Start, StepOrder};
 
 use crate::activation::{ActivationDynamics, ZajacActivation};
