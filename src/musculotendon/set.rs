@@ -12,7 +12,7 @@ use num_traits::Float;
 /// by the implicit fixed-step integrator. The trials are validated first, all
 /// of them, so that a bad sample of the last unit fails before any work; each
 /// error names its unit ([`Error::Unit`]). With the `rayon` feature,
-/// [`simulate_parallel`](Self::simulate_parallel) shares the units across
+/// `simulate_parallel` shares the units across
 /// threads (their components are plain data: `Send + Sync`) and gives the same
 /// outputs, bit for bit.
 ///
