@@ -71,5 +71,71 @@ fn main() -> musculotendon::Result<()> {
     println!("musculotendon_kernel {:.3}", t_kernel / n as f64 * 1e9);
     println!("musculotendon_scalar {:.3}", t_scalar / n as f64 * 1e9);
     println!("checksum {checksum:.6}");
+    musculotendon_unit()?;
+    Ok(())
+}
+
+/// One `DeGrooteFregly2016Muscle` over 1 s as `tests/data/degroote_forward_pennate.csv`
+/// (the case the script also has OpenSim simulate): seconds of CPU per simulated
+/// second for the adaptive integrator (tolerance 1e-8) and the BDF2 fixed step at
+/// 1 and 8 kHz, and each one's largest tendon-force difference from OpenSim's
+/// 1e-10-accurate reference, in F_max.
+fn musculotendon_unit() -> musculotendon::Result<()> {
+    use musculotendon::musculotendon::{
+        Adaptive, DeGrooteParameters, FixedStep, MusculotendonTrial, MusculotendonUnit, Start,
+    };
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/degroote_forward_pennate.csv");
+    let text = std::fs::read_to_string(path)
+        .map_err(|_| musculotendon::Error::EmptySeries { series: "reference" })?;
+    let reference: Vec<f64> = text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("time"))
+        .filter_map(|l| l.split(',').nth(7).and_then(|x| x.parse().ok()))
+        .collect();
+    let unit = MusculotendonUnit::de_groote(&DeGrooteParameters {
+        pennation_angle_at_optimal: 10f64.to_radians(),
+        ..DeGrooteParameters::new(1000.0, 0.1, 0.2)
+    })?;
+    let inputs = |refine: usize| {
+        let dt = 1e-3 / refine as f64;
+        let n = 1000 * refine + 1;
+        let mtu: Vec<f64> = (0..n).map(|i| 0.3 + 0.012 * (6.283185307179586 * i as f64 * dt).sin()).collect();
+        let u: Vec<f64> = (0..n).map(|i| 0.5 + 0.45 * (9.42477796076938 * i as f64 * dt).sin()).collect();
+        (mtu, u, dt)
+    };
+    let best_of = |f: &mut dyn FnMut() -> Vec<f64>| {
+        let mut best = f64::INFINITY;
+        let mut force = Vec::new();
+        for _ in 0..20 {
+            let start = Instant::now();
+            force = f();
+            best = best.min(start.elapsed().as_secs_f64());
+        }
+        (best, force)
+    };
+    let error = |force: &[f64], stride: usize| {
+        reference.iter().enumerate().map(|(k, r)| (force[k * stride] - r).abs() / 1000.0).fold(0.0, f64::max)
+    };
+    for (name, refine, adaptive) in
+        [("adaptive", 1, true), ("fixed_1khz", 1, false), ("fixed_8khz", 8, false)]
+    {
+        let (mtu, u, dt) = inputs(refine);
+        let trial = MusculotendonTrial {
+            mtu_length: &mtu,
+            excitation: &u,
+            sample_interval: dt,
+            start: Start::Equilibrium { activation: 0.5 },
+        };
+        let (seconds, force) = best_of(&mut || {
+            let out = if adaptive {
+                unit.simulate_adaptive(&trial, &Adaptive::default())
+            } else {
+                unit.simulate(&trial, &FixedStep::default())
+            };
+            out.map(|o| o.tendon_force).unwrap_or_default()
+        });
+        println!("musculotendon_unit_{name} {seconds:.6e}");
+        println!("musculotendon_unit_{name}_error {:.3e}", error(&force, refine));
+    }
     Ok(())
 }

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Times the thesis's one-element muscle force per sample in numpy, C (glibc),
-MuJoCo and OpenSim (from Python) and in musculotendon, and MuJoCo's own muscle
-in MuJoCo (called from C) and in musculotendon, in one run, and writes
-docs/performance.md.
+MuJoCo and OpenSim (from Python) and in musculotendon, MuJoCo's own muscle
+in MuJoCo (called from C) and in musculotendon, and one second of a
+DeGrooteFregly2016Muscle forward simulation in OpenSim and in musculotendon's
+musculotendon unit, in one run, and writes docs/performance.md.
 
 Usage (from the repository root):  python3 benches/peers/run.py
 
@@ -86,6 +87,72 @@ print(json.dumps(res))
 '''
 
 
+# One DeGrooteFregly2016Muscle over 1 s, as tests/data/degroote_forward_pennate.csv
+# (tests/data/generate_references.py), at integrator accuracy 1e-8 and 1e-6: CPU
+# seconds for the integration with an output every 1 ms (as the crate reports
+# every sample) and as one integrate call, and the largest tendon-force
+# difference from the committed 1e-10 reference, in F_max.
+FORWARD = r'''
+import json, math, sys, time
+import opensim as osim
+sys.path.insert(0, ROOT_TESTS)
+import generate_references as g
+
+p = g.forward_parameters("pennate")
+reference = [float(l.split(",")[7]) for l in open(ROOT_TESTS + "/degroote_forward_pennate.csv")
+             if l[0].isdigit()]
+
+def build(accuracy):
+    model = osim.Model()
+    body = osim.Body("b", 1.0, osim.Vec3(0), osim.Inertia(1))
+    model.addBody(body)
+    joint = osim.SliderJoint("j", model.getGround(), osim.Vec3(0), osim.Vec3(0), body, osim.Vec3(0), osim.Vec3(0))
+    model.addJoint(joint)
+    c = joint.updCoordinate()
+    c.setRangeMin(0.0); c.setRangeMax(1.0)
+    c.setPrescribedFunction(osim.Sine(p["mtu_amp"], p["mtu_omega"], 0.0, p["mtu_offset"]))
+    c.setDefaultIsPrescribed(True); c.setDefaultValue(p["mtu_offset"])
+    m = osim.DeGrooteFregly2016Muscle()
+    m.setName("m"); m.set_max_isometric_force(p["fmax"]); m.set_optimal_fiber_length(p["lopt"])
+    m.set_tendon_slack_length(p["ls"]); m.set_pennation_angle_at_optimal(math.radians(p["alpha_deg"]))
+    m.set_default_activation(p["a0"])
+    m.addNewPathPoint("p0", model.getGround(), osim.Vec3(0, 0, 0)); m.addNewPathPoint("p1", body, osim.Vec3(0, 0, 0))
+    model.addForce(m)
+    ctl = osim.PrescribedController(); ctl.addActuator(m)
+    ctl.prescribeControlForActuator("m", osim.Sine(p["u_amp"], p["u_omega"], 0.0, p["u_offset"]))
+    model.addController(ctl)
+    state = model.initSystem(); model.equilibrateMuscles(state)
+    manager = osim.Manager(model); manager.setIntegratorAccuracy(accuracy); manager.initialize(state)
+    return model, m, manager
+
+res = {}
+for accuracy in (1e-8, 1e-6):
+    best_each, best_once, error = math.inf, math.inf, 0.0
+    for _ in range(3):
+        model, m, manager = build(accuracy)
+        start = time.process_time()
+        forces = []
+        for k in range(1, 1001):
+            state = manager.integrate(k * 1e-3)
+            model.realizeDynamics(state)
+            forces.append(m.getTendonForce(state))
+        best_each = min(best_each, time.process_time() - start)
+        error = max(abs(f - r) / p["fmax"] for f, r in zip(forces, reference[1:]))
+        model, m, manager = build(accuracy)
+        start = time.process_time()
+        manager.integrate(1.0)
+        best_once = min(best_once, time.process_time() - start)
+    res[f"{accuracy:g}"] = {"each_ms": best_each, "once": best_once, "error": error}
+print(json.dumps(res))
+'''
+
+
+def opensim_forward(python):
+    code = FORWARD.replace("ROOT_TESTS", repr(os.path.join(ROOT, "tests", "data")))
+    out = subprocess.check_output([python, "-c", code], text=True)
+    return eval(out.strip().splitlines()[-1])
+
+
 def c_peers(python):
     """Builds and runs c_peers.c at -O3 and -O3 -ffast-math; {} without a C compiler."""
     import shutil
@@ -113,6 +180,7 @@ def main():
     c = c_peers(python)
     peers = eval(subprocess.check_output([python, "-c", MEASURE], text=True).strip().splitlines()[-1].replace("null", "None"))
     versions = peers.pop("_versions")
+    forward = opensim_forward(python)
     out = subprocess.check_output(
         ["cargo", "run", "--release", "--quiet", "--example", "peer_timing"], cwd=ROOT, text=True
     )
@@ -120,6 +188,8 @@ def main():
     for line in out.splitlines():
         parts = line.split()
         if len(parts) == 2 and parts[0].startswith("musculotendon"):
+            ours[parts[0]] = float(parts[1])
+        if len(parts) == 2 and parts[0].startswith("musculotendon_unit"):
             ours[parts[0]] = float(parts[1])
         if len(parts) == 2 and parts[0].startswith("sum_"):
             ours[parts[0]] = float(parts[1])
@@ -186,6 +256,34 @@ def main():
     ]
     for name, ns in mujoco_rows:
         lines.append(f"| {name} | {ns:.1f} | {ns / mujoco_rows[0][1]:.1f} |")
+    lines += [
+        "",
+        "## A musculotendon unit over one second: OpenSim's forward simulation and the crate",
+        "",
+        "One `DeGrooteFregly2016Muscle` (10° pennation, default tendon) driven for 1 s by a",
+        "prescribed MTU length and excitation (`tests/data/degroote_forward_pennate.csv`). CPU",
+        "seconds per simulated second, with an output every 1 ms (OpenSim: `Manager.integrate`",
+        "to each output time and `realizeDynamics`; the crate reports every sample), and the",
+        "largest tendon-force difference from OpenSim's run at accuracy 1e-10, in F_max.",
+        "",
+        "| implementation | CPU s per simulated s | largest difference (F_max) | OpenSim at 1e-8 / this |",
+        "|---|---:|---:|---:|",
+    ]
+    opensim_8 = forward["1e-08"]["each_ms"]
+    unit_rows = [
+        ("musculotendon `simulate_adaptive`, tolerance 1e-8 (Dormand–Prince 5(4))",
+         ours["musculotendon_unit_adaptive"], ours["musculotendon_unit_adaptive_error"]),
+        ("musculotendon `simulate`, BDF2 at 1 kHz", ours["musculotendon_unit_fixed_1khz"],
+         ours["musculotendon_unit_fixed_1khz_error"]),
+        ("musculotendon `simulate`, BDF2 at 8 kHz", ours["musculotendon_unit_fixed_8khz"],
+         ours["musculotendon_unit_fixed_8khz_error"]),
+        ("OpenSim 4.6, accuracy 1e-8, output every 1 ms", forward["1e-08"]["each_ms"], forward["1e-08"]["error"]),
+        ("OpenSim 4.6, accuracy 1e-8, one `integrate(1.0)`", forward["1e-08"]["once"], float("nan")),
+        ("OpenSim 4.6, accuracy 1e-6, output every 1 ms", forward["1e-06"]["each_ms"], forward["1e-06"]["error"]),
+    ]
+    for name, seconds, error in unit_rows:
+        err = "—" if error != error else f"{error:.1e}"
+        lines.append(f"| {name} | {seconds:.2e} | {err} | {opensim_8 / seconds:.0f} |")
     lines += open(os.path.join(ROOT, "benches", "peers", "limits.md")).read().splitlines()
     with open(os.path.join(ROOT, "docs", "performance.md"), "w") as f:
         f.write("\n".join(lines) + "\n")

@@ -2,7 +2,7 @@
 
 use super::{Geometry, InitialState, SolverSettings, StepProblem};
 use crate::error::{Error, Result};
-use crate::muscle::FascicleForce;
+use crate::muscle::{FascicleForce, NearbyForce};
 use crate::num::{lit, report};
 use crate::roots::WarmStart;
 use crate::series::{
@@ -218,24 +218,9 @@ where
         let (warm_start, search_step) = warm.predict();
         let activation = trial.activation[k];
         // The solver evaluates the force at a few lengths within ~10⁻⁷ of each
-        // other: the active curve is expanded about the first (where it offers an
-        // expansion) and evaluated from it where that agrees to rounding.
-        let expansion = core::cell::Cell::new(None);
-        let force = |l: T| {
-            let (l_hat, v_hat) = (l * inv_l0, (l - l_prev) * inv_dt * inv_l0);
-            let active = match expansion.get() {
-                None => {
-                    let e = muscle.active_expansion(l_hat);
-                    expansion.set(Some(e));
-                    e.map(|e| e.value())
-                }
-                Some(e) => e.and_then(|e| e.value_at(l_hat)),
-            };
-            match active {
-                Some(fa) => muscle.normalized_fascicle_force_with_active(fa, l_hat, v_hat, activation),
-                None => muscle.normalized_fascicle_force(l_hat, v_hat, activation),
-            }
-        };
+        // other: the active curve is expanded about the first.
+        let nearby = NearbyForce::new(muscle);
+        let force = |l: T| nearby.force(l * inv_l0, (l - l_prev) * inv_dt * inv_l0, activation);
         let step = geometry.solve(&StepProblem {
             sample: k,
             initial: &initial,

@@ -127,6 +127,46 @@ impl<T: Float, M: FascicleForce<T> + ?Sized> FascicleForce<T> for Box<M> {
     }
 }
 
+/// F̂_f of a fascicle force model evaluated many times near one length (a
+/// solver's evaluations within one step lie within about 10⁻⁷ of each other):
+/// the active curve is expanded about the first length (where the model
+/// offers an expansion, [`FascicleForce::active_expansion`]) and read from it
+/// wherever that agrees to rounding ([`LocalExpansion::value_at`]), the model
+/// itself elsewhere. Shared by the geometry trial and the musculotendon step.
+pub(crate) struct NearbyForce<'a, T, M: ?Sized> {
+    muscle: &'a M,
+    expansion: core::cell::Cell<Option<Option<LocalExpansion<T>>>>,
+}
+
+impl<'a, T: Float, M: FascicleForce<T> + ?Sized> NearbyForce<'a, T, M> {
+    pub(crate) fn new(muscle: &'a M) -> Self {
+        Self { muscle, expansion: core::cell::Cell::new(None) }
+    }
+
+    /// F̂_f at normalised length, velocity and activation.
+    #[inline]
+    pub(crate) fn force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T {
+        let muscle = self.muscle;
+        let active = match self.expansion.get() {
+            None => {
+                let e = muscle.active_expansion(normalized_length);
+                self.expansion.set(Some(e));
+                e.map(|e| e.value())
+            }
+            Some(e) => e.and_then(|e| e.value_at(normalized_length)),
+        };
+        match active {
+            Some(fa) => muscle.normalized_fascicle_force_with_active(
+                fa,
+                normalized_length,
+                normalized_velocity,
+                activation,
+            ),
+            None => muscle.normalized_fascicle_force(normalized_length, normalized_velocity, activation),
+        }
+    }
+}
+
 /// The thesis's one-element muscle type (3.2.1): Otten active curve (Eq. 3-4),
 /// quadratic passive curve (Eq. 3-5/3-6), Hill force-velocity (Eq. 3-7/3-8).
 /// Built by [`OneElementMuscle::thesis`].

@@ -152,12 +152,16 @@ where
         step: T,
         settings: &SolverSettings<T>,
     ) -> Result<Balanced<T>> {
-        let slack_tendon = !self.rigid && self.tendon.force(T::zero()) == T::zero();
+        if self.rigid && !self.pennation.is_force_coupled() {
+            return self.rigid_kinematic(sample);
+        }
+        let least = self.tendon.force(T::zero());
+        let slack_tendon = !self.rigid && least == T::zero();
         let floor = if self.rigid {
             // A rigid unit's line force is F̂_f cos β, above −1 for any fibre model the crate has.
             -T::one()
         } else {
-            self.tendon.force(T::zero()) / self.muscle.parameters().max_isometric_force()
+            least / self.muscle.parameters().max_isometric_force()
         };
         let mut extra = 0;
         let guessed = start > T::zero();
@@ -234,6 +238,30 @@ where
                 })
             }
         }
+    }
+
+    /// A rigid tendon with an uncoupled pennation model: the fibre follows the
+    /// MTU, and the tendon force is the fibre force along it (no solve).
+    fn rigid_kinematic(&self, sample: usize) -> Result<Balanced<T>> {
+        let tendon_length = self.tendon.slack_length();
+        let configuration = self.pennation.fiber(self.mtu_length - tendon_length, T::zero()).ok_or(
+            Error::InfeasibleMusculotendon {
+                sample,
+                reason: "the MTU is not longer than the rigid tendon (no fibre fits); MTU length",
+                value: report(self.mtu_length),
+            },
+        )?;
+        let fiber_velocity = self.velocity(&configuration);
+        let force = self.fiber_force(&configuration, fiber_velocity);
+        Ok(Balanced {
+            line_force: force * configuration.cos_pennation,
+            tendon_length,
+            configuration,
+            fiber_velocity,
+            normalized_fiber_force: force,
+            evaluations: 1,
+            residual: T::zero(),
+        })
     }
 
     /// The slack-tendon branch (see the module doc): f = 0, the fibre at rest

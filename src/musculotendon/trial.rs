@@ -36,9 +36,21 @@ pub struct FixedStep<T> {
 }
 
 impl<T: Float> Default for FixedStep<T> {
-    /// BDF2 with the root finder's default tolerances.
+    /// BDF2; each step's solves to 10⁻¹² in activation and in F_T/F_max (or
+    /// 64 ε where that is coarser, as in f32), |residual| within √ε: far below
+    /// the step's own truncation error (about 10⁻⁴ F_max at 1 kHz), and a
+    /// third cheaper than solving to 64 ε.
     fn default() -> Self {
-        Self { order: StepOrder::Second, solver: SolverSettings::default() }
+        let tolerance = lit::<T>(1e-12).max(T::epsilon() * lit(64.0));
+        let defaults = SolverSettings::<T>::default();
+        let solver = SolverSettings::new(
+            tolerance,
+            defaults.residual_tolerance(),
+            defaults.max_iterations(),
+            defaults.max_bracket_steps(),
+        )
+        .unwrap_or(defaults);
+        Self { order: StepOrder::Second, solver }
     }
 }
 
