@@ -99,8 +99,10 @@ fn musculotendon_unit() -> musculotendon::Result<()> {
     let inputs = |refine: usize| {
         let dt = 1e-3 / refine as f64;
         let n = 1000 * refine + 1;
-        let mtu: Vec<f64> = (0..n).map(|i| 0.3 + 0.012 * (std::f64::consts::TAU * i as f64 * dt).sin()).collect();
-        let u: Vec<f64> = (0..n).map(|i| 0.5 + 0.45 * (3.0 * std::f64::consts::PI * i as f64 * dt).sin()).collect();
+        let mtu: Vec<f64> =
+            (0..n).map(|i| 0.3 + 0.012 * (std::f64::consts::TAU * i as f64 * dt).sin()).collect();
+        let u: Vec<f64> =
+            (0..n).map(|i| 0.5 + 0.45 * (3.0 * std::f64::consts::PI * i as f64 * dt).sin()).collect();
         (mtu, u, dt)
     };
     let best_of = |f: &mut dyn FnMut() -> Vec<f64>| {

@@ -23,10 +23,11 @@
 //!
 //! # Example
 //! ```
-//! use musculotendon::roots::{SolverSettings, find_root};
+//! use musculotendon::roots::{Search, SolverSettings, find_root};
 //! // The cube root of 2: x³ − 2 = 0 on (0, ∞), searched from x = 1.
 //! let settings = SolverSettings::<f64>::default();
-//! let root = find_root(|x: f64| x * x * x - 2.0, 1.0, 0.0, 0.0, 1.0, &settings, |_, _, _| false)
+//! let search = Search { floor: 0.0, ..Search::new(1.0) };
+//! let root = find_root(|x: f64| x * x * x - 2.0, &search, &settings, |_, _, _| false)
 //!     .expect("x³ − 2 has a root");
 //! assert!((root.x - 2f64.cbrt()).abs() < 1e-13);
 //! assert!(root.residual <= settings.residual_tolerance());
@@ -128,6 +129,8 @@ pub enum Termination {
     /// The caller's `accept` hook took the next interpolation step
     /// unevaluated; x is that step's point, and `residual` is |f| one step back.
     UnevaluatedStep,
+    /// |f(x)| fell within the search's `residual_stop`.
+    ResidualStop,
 }
 
 /// A root found by [`find_root`].
@@ -142,6 +145,9 @@ pub struct Root<T> {
     pub evaluations: usize,
     /// How the solve ended.
     pub termination: Termination,
+    /// The secant slope through the last two points evaluated (NaN after one):
+    /// an estimate of f′ near the root, for the next solve's [`Search::slope`].
+    pub slope: T,
 }
 
 /// Why [`find_root`] found no root. Each caller reports it in the terms of its
@@ -178,16 +184,53 @@ pub enum RootFailure<T> {
     },
 }
 
-/// Finds a root of `f` on `(floor, ∞)`, where f is negative below its root and
-/// positive above it, starting from `start`.
+/// Where and how [`find_root`] searches.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Search<T> {
+    /// Where to start (the warm start).
+    pub start: T,
+    /// The bracket search's first step; where it is not finite and positive,
+    /// 10⁻³ of `start` (at least 10⁻⁶ of `scale`), or the Newton step where
+    /// `slope` is given.
+    pub step: T,
+    /// f is evaluated only above this (the search halves its distance to it).
+    pub floor: T,
+    /// The scale of x the tolerance is relative to.
+    pub scale: T,
+    /// An estimate of f′ near the root (0: none, the default): the first probe
+    /// is then the Newton step from `start`, −f(start)/slope.
+    pub slope: T,
+    /// Stop as soon as |f(x)| ≤ this (0: never, the default). For a residual
+    /// whose slope is at least 1 in magnitude near its root, x is then within
+    /// this of the root ([`Termination::ResidualStop`]).
+    pub residual_stop: T,
+}
+
+impl<T: Float> Search<T> {
+    /// A search from `start` on (−∞, ∞) at scale 1, with no slope and no residual stop.
+    pub fn new(start: T) -> Self {
+        Self {
+            start,
+            step: T::zero(),
+            floor: T::neg_infinity(),
+            scale: T::one(),
+            slope: T::zero(),
+            residual_stop: T::zero(),
+        }
+    }
+}
+
+/// Finds a root of `f` above `search.floor`, where f is negative below its
+/// root and positive above it, starting from `search.start`.
 ///
-/// The bracket search steps from `start` (up where f < 0, down where f > 0)
-/// by `first_step` (where that is not finite and positive, 10⁻³ of `start`),
-/// growing the step at least twofold each time, and more where the secant
-/// through the last two probes puts the root further on (at most 1024-fold); a
-/// step that would reach `floor` halves the distance to it instead. Brent's
-/// method then closes on the root to `settings.tolerance() · scale` in x with
-/// |f| within `settings.residual_tolerance()`.
+/// The bracket search steps from the start (up where f < 0, down where f > 0)
+/// by `search.step` (or the Newton step from a given slope), growing the step
+/// at least twofold each time, and more where the secant through the last two
+/// probes puts the root further on (at most 1024-fold); a step that would
+/// reach the floor halves the distance to it instead. Brent's method then
+/// closes on the root to `settings.tolerance() · search.scale` in x with |f|
+/// within `settings.residual_tolerance()`. With `search.residual_stop`, any
+/// point with |f| within it ends the search.
 ///
 /// `accept(b, d, tol)` is asked, once Brent's best point b has |f| within its
 /// tolerance and d is a converging interpolation step, whether b + d may be
@@ -199,42 +242,68 @@ pub enum RootFailure<T> {
 /// [`RootFailure::NoBracket`] where no sign change is found;
 /// [`RootFailure::NoConvergence`] where Brent's method does not meet the tolerances.
 #[inline]
-#[allow(clippy::too_many_arguments)]
 pub fn find_root<T: Float>(
     mut f: impl FnMut(T) -> T,
-    start: T,
-    first_step: T,
-    floor: T,
-    scale: T,
+    search: &Search<T>,
     settings: &SolverSettings<T>,
     accept: impl FnMut(T, T, T) -> bool,
 ) -> core::result::Result<Root<T>, RootFailure<T>> {
-    let x0 = start;
+    // The last two points evaluated, for the slope reported with the root.
+    let points = core::cell::Cell::new([(T::nan(), T::nan()); 2]);
+    let stop = search.residual_stop;
+    let mut f = |x: T| {
+        let y = f(x);
+        let [newest, _] = points.get();
+        points.set([(x, y), newest]);
+        y
+    };
+    let slope_of = |points: &core::cell::Cell<[(T, T); 2]>| {
+        let [(x1, y1), (x0, y0)] = points.get();
+        (y1 - y0) / (x1 - x0)
+    };
+    let root = |x: T, residual: T, evaluations: usize, termination: Termination| {
+        Ok(Root { x, residual, evaluations, termination, slope: slope_of(&points) })
+    };
+    let floor = search.floor;
+    let x0 = search.start;
     let mut evaluations = 1;
     let r0 = f(x0);
     if r0.is_nan() {
         return Err(RootFailure::NotFinite { at: x0 });
     }
     if r0 == T::zero() {
-        return Ok(Root { x: x0, residual: T::zero(), evaluations, termination: Termination::ExactZero });
+        return root(x0, T::zero(), evaluations, Termination::ExactZero);
     }
-    let mut step = if first_step > T::zero() && first_step.is_finite() { first_step } else { x0 * lit(1e-3) };
+    if r0.abs() <= stop {
+        return root(x0, r0.abs(), evaluations, Termination::ResidualStop);
+    }
+    let newton = r0.abs() / search.slope;
+    let mut step = if search.slope > T::zero() && newton.is_finite() && newton > T::zero() {
+        newton
+    } else if search.step > T::zero() && search.step.is_finite() {
+        search.step
+    } else {
+        // (A start at 0 steps by 10⁻⁶ of the scale.)
+        (x0.abs() * lit(1e-3)).max(search.scale.abs() * lit(1e-6))
+    };
     let (mut lo, mut hi, mut r_lo, mut r_hi) = (x0, x0, r0, r0);
     let mut bracketed = false;
     let half: T = lit(0.5);
+    let beyond: T = if stop > T::zero() { lit(1.001) } else { lit(1.25) };
     for _ in 0..settings.max_bracket_steps() {
         evaluations += 1;
+        let probe;
         if r0 < T::zero() {
             lo = hi;
             r_lo = r_hi;
             hi = lo + step;
             r_hi = f(hi);
+            probe = (hi, r_hi);
             if r_hi.is_nan() {
                 return Err(RootFailure::NotFinite { at: hi });
             }
             if r_hi >= T::zero() {
                 bracketed = true;
-                break;
             }
         } else {
             hi = lo;
@@ -242,25 +311,36 @@ pub fn find_root<T: Float>(
             // Never step to or below the floor: halve the distance to it instead.
             lo = if hi - step > floor { hi - step } else { floor + (hi - floor) * half };
             r_lo = f(lo);
+            probe = (lo, r_lo);
             if r_lo.is_nan() {
                 return Err(RootFailure::NotFinite { at: lo });
             }
             if r_lo <= T::zero() {
                 bracketed = true;
-                break;
             }
+        }
+        if probe.1.abs() <= stop {
+            return root(probe.0, probe.1.abs(), evaluations, Termination::ResidualStop);
+        }
+        if bracketed {
+            break;
         }
         // The next step at least doubles; where the last two residuals point at
         // a root further on (the secant through them), it reaches a quarter
-        // beyond that, growing at most 1024-fold: a sudden change in the data
-        // is then bracketed in a few steps rather than a doubling per octave.
+        // beyond that (a thousandth, with a residual stop: the secant's root
+        // itself may end the search), growing at most 1024-fold: a sudden change
+        // in the data is then bracketed in a few steps rather than a doubling per octave.
         // (Compared multiplied through, so that the division, on the path to the
         // next probe, is only paid where the secant's step is taken.)
         let (newest, older) = if r0 < T::zero() { (r_hi, r_lo) } else { (r_lo, r_hi) };
-        let (gap, reach) = (older.abs() - newest.abs(), newest.abs() * (hi - lo) * lit(1.25));
+        let (gap, reach) = (older.abs() - newest.abs(), newest.abs() * (hi - lo) * beyond);
         let doubled = step + step;
         step = if gap > T::zero() && reach > doubled * gap {
             (reach / gap).min(step * lit(1024.0))
+        } else if gap > T::zero() && stop > T::zero() {
+            // With a residual stop the residual is well behaved: the secant's
+            // root, nearer than a doubling, may end the search there.
+            reach / gap
         } else {
             doubled
         };
@@ -274,22 +354,34 @@ pub fn find_root<T: Float>(
         return Err(RootFailure::NoBracket { last_tried, evaluations });
     }
     if r_lo == T::zero() {
-        return Ok(Root { x: lo, residual: T::zero(), evaluations, termination: Termination::ExactZero });
+        return root(lo, T::zero(), evaluations, Termination::ExactZero);
     }
     if r_hi == T::zero() {
-        return Ok(Root { x: hi, residual: T::zero(), evaluations, termination: Termination::ExactZero });
+        return root(hi, T::zero(), evaluations, Termination::ExactZero);
     }
-    brent(f, (lo, r_lo), (hi, r_hi), evaluations, settings.tolerance() * scale, settings, accept)
+    brent(
+        &mut f,
+        (lo, r_lo),
+        (hi, r_hi),
+        evaluations,
+        settings.tolerance() * search.scale,
+        stop,
+        settings,
+        accept,
+    )
+    .map(|r| Root { slope: slope_of(&points), ..r })
 }
 
 /// Brent's method on a bracket [a, b] with f(a) and f(b) of opposite signs.
 #[inline]
+#[allow(clippy::too_many_arguments)]
 fn brent<T: Float>(
     mut f: impl FnMut(T) -> T,
     (a0, fa0): (T, T),
     (b0, fb0): (T, T),
     mut evaluations: usize,
     x_tol: T,
+    stop: T,
     settings: &SolverSettings<T>,
     mut accept: impl FnMut(T, T, T) -> bool,
 ) -> core::result::Result<Root<T>, RootFailure<T>> {
@@ -301,7 +393,7 @@ fn brent<T: Float>(
     let mut d = b - a;
     let mut e = d;
     let done = |x: T, residual: T, evaluations: usize, termination: Termination| {
-        Ok(Root { x, residual, evaluations, termination })
+        Ok(Root { x, residual, evaluations, termination, slope: T::nan() })
     };
     for _ in 0..settings.max_iterations() {
         if (fb > T::zero()) == (fc > T::zero()) {
@@ -396,6 +488,9 @@ fn brent<T: Float>(
         evaluations += 1;
         if fb.is_nan() {
             return Err(RootFailure::NotFinite { at: b });
+        }
+        if fb.abs() <= stop {
+            return done(b, fb.abs(), evaluations, Termination::ResidualStop);
         }
     }
     Err(RootFailure::NoConvergence { evaluations, residual: fb.abs(), lower: b.min(c), upper: b.max(c) })
@@ -501,7 +596,13 @@ mod tests {
         let settings = SolverSettings::<f64>::default();
         // ln x = 0.7 from below and from above (the search then halves towards the floor 0).
         for start in [0.01, 1.0, 50.0, 1e6] {
-            let root = find_root(|x: f64| x.ln() - 0.7, start, 0.0, 0.0, 1.0, &settings, never).unwrap();
+            let root = find_root(
+                |x: f64| x.ln() - 0.7,
+                &Search { floor: 0.0, ..Search::new(start) },
+                &settings,
+                never,
+            )
+            .unwrap();
             assert_relative_eq!(root.x, 0.7f64.exp(), max_relative = 1e-13);
             assert!(root.residual <= settings.residual_tolerance(), "{root:?}");
         }
@@ -511,7 +612,13 @@ mod tests {
     fn stays_above_the_floor() {
         // √(x − 2) − 0.1 is NaN at and below x = 2: a search from 5 halves towards the floor.
         let settings = SolverSettings::<f64>::default();
-        let root = find_root(|x: f64| (x - 2.0).sqrt() - 0.1, 5.0, 1.0, 2.0, 1.0, &settings, never).unwrap();
+        let root = find_root(
+            |x: f64| (x - 2.0).sqrt() - 0.1,
+            &Search { step: 1.0, floor: 2.0, ..Search::new(5.0) },
+            &settings,
+            never,
+        )
+        .unwrap();
         assert_relative_eq!(root.x, 2.01, max_relative = 1e-12);
     }
 
@@ -520,21 +627,26 @@ mod tests {
         let settings = SolverSettings::<f64>::new(1e-12, 1e-9, 100, 10).unwrap();
         // Positive everywhere on (0, ∞): the search halves towards 0 and gives up.
         assert!(matches!(
-            find_root(|x: f64| x + 1.0, 1.0, 0.0, 0.0, 1.0, &settings, never),
+            find_root(|x: f64| x + 1.0, &Search { floor: 0.0, ..Search::new(1.0) }, &settings, never),
             Err(RootFailure::NoBracket { evaluations: 11, .. })
         ));
         // NaN at the start, and at a probe.
         assert!(matches!(
-            find_root(|_: f64| f64::NAN, 1.0, 0.0, 0.0, 1.0, &settings, never),
+            find_root(|_: f64| f64::NAN, &Search::new(1.0), &settings, never),
             Err(RootFailure::NotFinite { at }) if at == 1.0
         ));
         assert!(matches!(
-            find_root(|x: f64| if x > 1.5 { f64::NAN } else { -1.0 }, 1.0, 0.4, 0.0, 1.0, &settings, never),
+            find_root(
+                |x: f64| if x > 1.5 { f64::NAN } else { -1.0 },
+                &Search { step: 0.4, ..Search::new(1.0) },
+                &settings,
+                never
+            ),
             Err(RootFailure::NotFinite { .. })
         ));
         // A jump through zero: the bracket closes on it, but |f| stays large.
         let jump = |x: f64| if x < 0.3 { -1.0 } else { 1.0 };
-        match find_root(jump, 0.25, 0.0, 0.0, 1.0, &settings, never) {
+        match find_root(jump, &Search { floor: 0.0, ..Search::new(0.25) }, &settings, never) {
             Err(RootFailure::NoConvergence { residual, lower, upper, .. }) => {
                 assert_eq!(residual, 1.0);
                 assert!(lower <= 0.3 && upper >= 0.3 && upper - lower < 1e-11);
@@ -549,10 +661,7 @@ mod tests {
         let mut asked = 0;
         let root = find_root(
             |x: f64| x * x - 2.0,
-            1.4,
-            0.05,
-            0.0,
-            1.0,
+            &Search { step: 0.05, floor: 0.0, ..Search::new(1.4) },
             &settings,
             |_, _, _| {
                 asked += 1;
@@ -565,11 +674,33 @@ mod tests {
         assert_relative_eq!(root.x, 2f64.sqrt(), max_relative = 1e-9);
     }
 
+    /// With a slope, the first probe is the Newton step; with a residual stop,
+    /// the first point within it ends the search; the slope of the last two
+    /// points is reported.
+    #[test]
+    fn newton_first_step_and_residual_stop() {
+        let settings = SolverSettings::<f64>::default();
+        // f = 3x − 1 + 1e-3 x²: Newton from 0 with the slope 3 lands within 1e-4 of the root.
+        let f = |x: f64| 3.0 * x - 1.0 + 1e-3 * x * x;
+        let search = Search { slope: 3.0, residual_stop: 1e-3, ..Search::new(0.0) };
+        let root = find_root(f, &search, &settings, never).unwrap();
+        assert_eq!((root.evaluations, root.termination), (2, Termination::ResidualStop));
+        assert_relative_eq!(root.slope, 3.0 + 1e-3 / 3.0, max_relative = 1e-9);
+        // Without the stop, Brent finishes the job to the tolerance.
+        let root = find_root(f, &Search { residual_stop: 0.0, ..search }, &settings, never).unwrap();
+        assert!(f(root.x).abs() < 1e-14 && root.evaluations <= 5, "{root:?}");
+    }
+
     #[test]
     fn f32_roots() {
         let settings = SolverSettings::<f32>::default();
-        let root =
-            find_root(|x: f32| x * x * x - 2.0, 1.0, 0.0, 0.0, 1.0, &settings, |_, _, _| false).unwrap();
+        let root = find_root(
+            |x: f32| x * x * x - 2.0,
+            &Search { floor: 0.0, ..Search::new(1.0) },
+            &settings,
+            |_, _, _| false,
+        )
+        .unwrap();
         assert_relative_eq!(root.x, 2f32.cbrt(), max_relative = 1e-5);
     }
 

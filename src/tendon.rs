@@ -55,10 +55,12 @@ pub trait Tendon<T: Float> {
         let start = slack * lit(1.01);
         crate::roots::find_root(
             |l| self.force(l) - force,
-            start,
-            slack * lit(0.01),
-            T::zero(),
-            slack,
+            &crate::roots::Search {
+                step: slack * lit(0.01),
+                floor: T::zero(),
+                scale: slack,
+                ..crate::roots::Search::new(start)
+            },
             &settings,
             |_, _, _| false,
         )

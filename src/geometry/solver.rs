@@ -235,10 +235,12 @@ pub(super) fn solve_eq_4_12<T: Float>(
     let unevaluated = core::cell::Cell::new(None);
     let root = find_root(
         |l: T| residual.eval(l).0,
-        x0,
-        problem.search_step,
-        T::zero(),
-        initial.fascicle_length(),
+        &crate::roots::Search {
+            step: problem.search_step,
+            floor: T::zero(),
+            scale: initial.fascicle_length(),
+            ..crate::roots::Search::new(x0)
+        },
         problem.settings,
         |b, d, tol| {
             let beyond = residual.beyond(b, d, tol);

@@ -27,7 +27,7 @@ use super::pennation::{FiberConfiguration, PennationModel};
 use crate::error::{Error, Result};
 use crate::muscle::FascicleForce;
 use crate::num::{lit, report};
-use crate::roots::{RootFailure, SolverSettings, find_root};
+use crate::roots::{RootFailure, Search, SolverSettings, find_root};
 use crate::tendon::Tendon;
 use num_traits::Float;
 
@@ -66,6 +66,8 @@ pub(crate) struct Balanced<T> {
     pub normalized_fiber_force: T,
     pub evaluations: usize,
     pub residual: T,
+    /// The secant slope of G through the solve's last two evaluations (NaN where unknown).
+    pub slope: T,
 }
 
 /// One evaluation of the balance at line force f.
@@ -144,12 +146,14 @@ where
         }
     }
 
-    /// Solves the balance from the warm start `start` with first search step `step`.
+    /// Solves the balance from the warm start `start` with first search step
+    /// `step`, or the Newton step where an estimate `slope` of G′ is given (> 0).
     pub fn solve(
         &self,
         sample: usize,
         start: T,
         step: T,
+        slope: T,
         settings: &SolverSettings<T>,
     ) -> Result<Balanced<T>> {
         if self.rigid && !self.pennation.is_force_coupled() {
@@ -176,16 +180,16 @@ where
         }
         let start = if start > floor && start.is_finite() { start } else { floor + lit(0.01) };
         let last = core::cell::Cell::new(None);
+        // G′ ≥ 1 (the module doc): a point where |G| is within the tolerance on f
+        // is within that tolerance of the root, and the force balance holds to it.
+        let search = Search { step, floor, slope, residual_stop: settings.tolerance(), ..Search::new(start) };
         let root = find_root(
             |f: T| {
                 let p = self.eval(f);
                 last.set(Some((f, p)));
                 p.residual
             },
-            start,
-            step,
-            floor,
-            T::one(),
+            &search,
             settings,
             |_, _, _| false,
         );
@@ -204,6 +208,7 @@ where
                         normalized_fiber_force: point.force,
                         evaluations: root.evaluations + extra,
                         residual: root.residual,
+                        slope: root.slope,
                     }),
                     // The root of the continuation: every fibre that fits pulls
                     // harder than the tendon (a tendon in compression, or one
@@ -261,6 +266,7 @@ where
             normalized_fiber_force: force,
             evaluations: 1,
             residual: T::zero(),
+            slope: T::nan(),
         })
     }
 
@@ -304,10 +310,12 @@ where
             };
             let root = find_root(
                 pulling,
-                rest,
-                (rest - lower.fiber_length) * lit(0.25),
-                lower.fiber_length,
-                rest,
+                &crate::roots::Search {
+                    step: (rest - lower.fiber_length) * lit(0.25),
+                    floor: lower.fiber_length,
+                    scale: rest,
+                    ..crate::roots::Search::new(rest)
+                },
                 settings,
                 |_, _, _| false,
             )
@@ -324,6 +332,7 @@ where
             normalized_fiber_force: force,
             evaluations: count,
             residual: (force * configuration.cos_pennation).max(T::zero()),
+            slope: T::nan(),
         })
     }
 }

@@ -169,7 +169,7 @@ where
             activation: a,
             fiber_length: configuration.fiber_length,
             fiber_velocity,
-            pennation: configuration.sin_pennation.atan2(configuration.cos_pennation),
+            pennation: super::pennation_angle(&configuration),
             muscle_length: configuration.muscle_length,
             tendon_length,
             tendon_force: line_force * f_max,

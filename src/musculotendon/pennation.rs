@@ -345,10 +345,12 @@ impl<T: Float> PennationModel<T> for ThesisPennation<T> {
             let guess = d2 + thickness * thickness;
             let root = find_root(
                 residual,
-                guess,
-                guess * lit(1e-3),
-                d2,
-                guess,
+                &crate::roots::Search {
+                    step: guess * lit(1e-3),
+                    floor: d2,
+                    scale: guess,
+                    ..crate::roots::Search::new(guess)
+                },
                 &SolverSettings::default(),
                 |_, _, _| false,
             )

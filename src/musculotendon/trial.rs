@@ -6,7 +6,7 @@ use crate::activation::ActivationDynamics;
 use crate::error::{Error, Result};
 use crate::muscle::FascicleForce;
 use crate::num::{lit, report};
-use crate::roots::{SolverSettings, WarmStart, find_root};
+use crate::roots::{Search, SolverSettings, WarmStart, find_root};
 use crate::series::{
     check_input, check_min_len, check_positive_lengths, check_same_len, check_sample_interval,
     check_unit_interval,
@@ -36,12 +36,13 @@ pub struct FixedStep<T> {
 }
 
 impl<T: Float> Default for FixedStep<T> {
-    /// BDF2; each step's solves to 10⁻¹² in activation and in F_T/F_max (or
-    /// 64 ε where that is coarser, as in f32), |residual| within √ε: far below
-    /// the step's own truncation error (about 10⁻⁴ F_max at 1 kHz), and a
-    /// third cheaper than solving to 64 ε.
+    /// BDF2; each step's solves to 10⁻¹⁰ in activation and in F_T/F_max (or
+    /// 64 ε where that is coarser, as in f32; OpenSim's equilibrium bisects to
+    /// the same 10⁻¹⁰), |residual| within √ε: far below the step's own
+    /// truncation error (about 10⁻⁴ F_max at 1 kHz, 2·10⁻⁶ at 8 kHz), and
+    /// about half the cost of solving to 64 ε.
     fn default() -> Self {
-        let tolerance = lit::<T>(1e-12).max(T::epsilon() * lit(64.0));
+        let tolerance = lit::<T>(1e-10).max(T::epsilon() * lit(64.0));
         let defaults = SolverSettings::<T>::default();
         let solver = SolverSettings::new(
             tolerance,
@@ -94,7 +95,11 @@ pub struct Checkpoint<T> {
     tendon_length: [T; 2],
     /// How many of the two are known (1 right after the first sample).
     known: usize,
+    /// Warm starts and the last two slopes of the two solves (line force, activation), newest first.
     warm: WarmStart<T>,
+    warm_activation: WarmStart<T>,
+    slope: [T; 2],
+    slope_activation: [T; 2],
     sample_interval: T,
 }
 
@@ -196,6 +201,26 @@ pub(super) fn validate<T: Float>(trial: &MusculotendonTrial<'_, T>) -> Result<()
     check_unit_interval("excitation", trial.excitation)
 }
 
+/// The slope for the next step's Newton probe, extrapolated linearly from the
+/// last two steps' (the slope drifts smoothly with the state: the
+/// extrapolation is about a hundred times closer than the last slope, enough
+/// for the Newton probe to end most steps), or the last one where only it is
+/// known or the extrapolation is not positive; 0 (none) where no slope is a
+/// finite positive number. (A change of the formula's order between steps
+/// changes the slope by at most the ratio of the α₀, which the bracket search
+/// absorbs.)
+fn usable<T: Float>([newest, older]: [T; 2]) -> T {
+    let positive = |s: T| s.is_finite() && s > T::zero();
+    let extrapolated = newest + newest - older;
+    if positive(newest) && positive(older) && positive(extrapolated) {
+        extrapolated
+    } else if positive(newest) {
+        newest
+    } else {
+        T::zero()
+    }
+}
+
 /// (α₀, α₁, α₂) of the backward difference x′_n ≈ (α₀ x_n + α₁ x_{n−1} + α₂ x_{n−2})/Δt.
 fn coefficients<T: Float>(order: StepOrder, known: usize) -> [T; 3] {
     if order == StepOrder::Second && known >= 2 {
@@ -266,6 +291,9 @@ where
                     tendon_length: [state.tendon_length, T::nan()],
                     known: 1,
                     warm: WarmStart::new(line_force, lit(1e-10)),
+                    warm_activation: WarmStart::new(activation, lit(1e-10)),
+                    slope: [T::zero(); 2],
+                    slope_activation: [T::zero(); 2],
                     sample_interval: dt,
                 };
                 (checkpoint, 1)
@@ -289,7 +317,15 @@ where
             // BDF1 reads one sample back: the unknown second is never touched.
             let (a2, l2, t2) = if c2 == T::zero() { (T::zero(), T::zero(), T::zero()) } else { (a2, l2, t2) };
             let u = trial.excitation[k];
-            let activation = self.activation_step(k, (c0, c1 * a1 + c2 * a2), a1, u, dt, &settings.solver)?;
+            let (activation, slope_activation) = self.activation_step(
+                k,
+                (c0, c1 * a1 + c2 * a2),
+                history.warm_activation.predict(),
+                usable(history.slope_activation),
+                u,
+                dt,
+                &settings.solver,
+            )?;
             let slope = c0 * inv_dt;
             let offset = (c1 * l1 + c2 * l2) * inv_dt;
             let (start, step) = history.warm.predict();
@@ -300,11 +336,19 @@ where
                     VelocityRule::Difference { slope, offset },
                     -offset / slope,
                 )
-                .solve(k, start, step, &settings.solver)?;
+                .solve(k, start, step, usable(history.slope), &settings.solver)?;
             let state = self.state(activation, &balanced);
             let tendon_velocity = (c0 * state.tendon_length + c1 * t1 + c2 * t2) * inv_dt;
             out.push(&state, tendon_velocity, f_max);
             history.warm.update(balanced.line_force);
+            history.warm_activation.update(activation);
+            // (A solve that ended at its first point has no slope: keep the last.)
+            if balanced.slope.is_finite() {
+                history.slope = [balanced.slope, history.slope[0]];
+            }
+            if slope_activation.is_finite() {
+                history.slope_activation = [slope_activation, history.slope_activation[0]];
+            }
             history.activation = [activation, a1];
             history.fiber_length = [state.fiber_length, l1];
             history.tendon_length = [state.tendon_length, t1];
@@ -314,31 +358,38 @@ where
         Ok(out)
     }
 
-    /// One implicit activation step: a solving (α₀ a + rest)/Δt = ȧ(a, u), whose
-    /// left side minus right side increases with a (da/dt falls as a rises).
+    /// One implicit activation step: a solving α₀ a + rest = Δt ȧ(a, u) (in
+    /// units of activation, so that its rounding stays below the tolerance in
+    /// f32), whose left side minus right side increases with a at a slope of at
+    /// least α₀ ≥ 1 (da/dt falls as a rises): a point where it is within the
+    /// tolerance is within the tolerance of the root. From the warm start, with
+    /// the Newton step of the last step's slope where known; returns a and the slope.
     #[allow(clippy::too_many_arguments)]
     fn activation_step(
         &self,
         sample: usize,
         (c0, rest): (T, T),
-        previous: T,
+        (start, step): (T, T),
+        slope: T,
         excitation: T,
         dt: T,
         settings: &SolverSettings<T>,
-    ) -> Result<T> {
+    ) -> Result<(T, T)> {
         let dynamics = &self.activation;
-        let guess = dynamics.step(previous, excitation, dt);
-        let guess = if guess.is_finite() { guess } else { previous };
-        // Multiplied through by Δt: in units of activation, so that its rounding
-        // (of α₀ a against the history) stays below the residual tolerance in f32.
         let residual = |a: T| c0 * a + rest - dt * dynamics.derivative(a, excitation);
-        let step = (guess - previous).abs() * lit(0.1) + lit(1e-9);
-        find_root(residual, guess, step, -T::one(), T::one(), settings, |_, _, _| false)
-            .map(|root| root.x)
-            .map_err(|_| Error::InfeasibleMusculotendon {
+        let search = Search {
+            step,
+            floor: -T::one(),
+            slope,
+            residual_stop: settings.tolerance(),
+            ..Search::new(start)
+        };
+        find_root(residual, &search, settings, |_, _, _| false).map(|root| (root.x, root.slope)).map_err(
+            |_| Error::InfeasibleMusculotendon {
                 sample,
                 reason: "the implicit activation step found no activation; excitation",
                 value: report(excitation),
-            })
+            },
+        )
     }
 }
