@@ -238,6 +238,51 @@ fn thesis_mg_with_a_slack_tendon() {
     }
 }
 
+/// A thesis unit shorter than its tendon's slack length is valid: the tendon
+/// is slack and carries nothing; the fibre rests at l_0 if it fits. Through a
+/// trial, an active fibre shortens (at its maximum speed, carrying nothing)
+/// until the tendon is taut.
+#[test]
+fn thesis_unit_shorter_than_its_tendon() {
+    let pennation = FixedWidth::at_optimal(0.055, 20f64.to_radians()).unwrap();
+    let unit = MusculotendonUnit::thesis_medial_gastrocnemius(&TABLE_3_1[0], 0.055, pennation).unwrap();
+    let settings = SolverSettings::default();
+    // An active fibre at zero velocity carries force at every length: with a
+    // tendon it cannot pull taut, no state.
+    assert!(matches!(
+        unit.equilibrium(0.19, 0.3, EquilibriumVelocity::Fiber(0.0), &settings),
+        Err(Error::InfeasibleMusculotendon { sample: 0, .. })
+    ));
+    // Shortening faster than v0 l_0 = 0.41 m/s it carries none (Eq. 3-7's floor).
+    for (mtu, a, v) in [(0.19, 0.0, 0.0), (0.19, 0.3, -0.5), (0.12, 0.8, -0.5), (0.2, 0.0, 0.0)] {
+        let s = unit.equilibrium(mtu, a, EquilibriumVelocity::Fiber(v), &settings).unwrap();
+        assert_eq!(s.tendon_force, 0.0, "{mtu} m, a = {a}");
+        assert!(s.tendon_length <= 0.1951 && s.tendon_length > 0.0, "{s:?}");
+        assert_relative_eq!(s.muscle_length + s.tendon_length, mtu, max_relative = 1e-14);
+        // At rest (a = 0, no passive force below l_0) the fibre stays at l_0 where it fits.
+        if a == 0.0 && mtu > 0.1951 + 0.055 * 20f64.to_radians().cos() - 0.005 {
+            assert!(s.fiber_length <= 0.055 + 1e-12);
+        }
+    }
+    // Through a trial that starts slack and is pulled taut.
+    let n = 400;
+    let mtu: Vec<f64> = (0..n).map(|i| 0.19 + 0.08 * i as f64 / n as f64).collect();
+    let u = vec![0.1; n];
+    let out = unit
+        .simulate(
+            &MusculotendonTrial {
+                mtu_length: &mtu,
+                excitation: &u,
+                sample_interval: 1e-3,
+                start: Start::Equilibrium { activation: 0.1 },
+            },
+            &FixedStep::default(),
+        )
+        .unwrap();
+    assert_eq!(out.tendon_force[0], 0.0);
+    assert!(out.tendon_force[n - 1] > 10.0, "{:?}", &out.tendon_force[n - 5..]);
+}
+
 /// The thesis's 3D geometry in a unit: every sample satisfies Eq. 4-12 with
 /// the tendon force as the line force, and the belly relation.
 #[test]

@@ -21,7 +21,14 @@
 //! is not determined by the balance: it keeps the length it would keep at zero
 //! velocity (the implicit step's extrapolation; the normalising length l_0 in
 //! a single equilibrium), moved only as far as the fibre must to carry no force
-//! (an active Hill fibre shortens at its maximum speed) or to fit the unit.
+//! (an active Hill fibre shortens at its maximum speed) or to fit the unit. At
+//! a given MTU velocity (an equilibrium start) the slack tendon takes up the
+//! motion, and the fibre at rest length gets the slowest shortening at which it
+//! carries no force.
+//!
+//! Where the search ends at f ≈ 0 with G(0) ≥ 0, the slack branch's
+//! convention is applied too (the residual stop would otherwise accept any of
+//! the zero-force states).
 
 use super::pennation::{FiberConfiguration, PennationModel};
 use crate::error::{Error, Result};
@@ -194,6 +201,17 @@ where
             |_, _, _| false,
         );
         match root {
+            // A slack tendon whose search ended at f ≈ 0 may be slack: the slack
+            // branch's convention for the fibre then applies (the residual stop
+            // would otherwise accept any near-zero-force state).
+            Ok(root)
+                if slack_tendon && root.x <= settings.tolerance() && {
+                    let at_zero = self.eval(T::zero());
+                    !(at_zero.residual < T::zero())
+                } =>
+            {
+                self.slack(sample, T::zero(), settings, extra + root.evaluations + 1)
+            }
             Ok(root) => {
                 let point = match last.get() {
                     Some((f, p)) if f == root.x => p,
@@ -210,6 +228,16 @@ where
                         residual: root.residual,
                         slope: root.slope,
                     }),
+                    // The search ended where no fibre fits, the continuation
+                    // G = f at or near 0: a slack tendon may be slack there (the
+                    // unit shorter than its tendon).
+                    _ if slack_tendon => {
+                        let at_zero = self.eval(T::zero());
+                        if at_zero.residual < T::zero() {
+                            return Err(no_balance(sample, root.x));
+                        }
+                        self.slack(sample, at_zero.residual, settings, extra + root.evaluations + 1)
+                    }
                     // The root of the continuation: every fibre that fits pulls
                     // harder than the tendon (a tendon in compression, or one
                     // longer than the unit, with a fibre in tension).
@@ -301,7 +329,34 @@ where
         };
         let (mut configuration, mut velocity, mut force) = force_at(rest).ok_or_else(|| infeasible(rest))?;
         let mut count = evaluations + 1;
-        if force * configuration.cos_pennation > T::zero() && rest > lower.fiber_length {
+        if let (VelocityRule::Muscle(_), true) = (self.rule, force > T::zero()) {
+            // At constant tendon force the fibre's velocity follows the MTU's,
+            // but a slack tendon takes up the MTU's motion itself: the fibre,
+            // at rest length, moves as it must to carry no force, at the
+            // slowest shortening that does (0 for an inactive fibre, the
+            // maximum speed for an active Hill fibre).
+            let inv_l0 = T::one() / self.muscle.parameters().normalizing_length();
+            let l_hat = configuration.fiber_length * inv_l0;
+            let pulling = |v: T| {
+                let f = self.muscle.normalized_fascicle_force(l_hat, v * inv_l0, self.activation);
+                if f > T::zero() { f } else { -T::one() }
+            };
+            let l0 = self.muscle.parameters().normalizing_length();
+            let root = find_root(
+                pulling,
+                &crate::roots::Search { step: l0, scale: l0, ..crate::roots::Search::new(T::zero()) },
+                settings,
+                |_, _, _| false,
+            )
+            .map_err(|_| Error::InfeasibleMusculotendon {
+                sample,
+                reason: "the tendon is slack and the fibre carries force at every velocity; fibre length",
+                value: report(configuration.fiber_length),
+            })?;
+            count += root.evaluations;
+            velocity = root.x;
+            force = self.fiber_force(&configuration, velocity).max(T::zero());
+        } else if force * configuration.cos_pennation > T::zero() && rest > lower.fiber_length {
             // Shorten to the longest length with no force: the boundary of {F̂ ≤ 0}.
             let pulling = |l: T| match force_at(l) {
                 Some((c, _, f)) if f * c.cos_pennation > T::zero() => f * c.cos_pennation,
@@ -319,7 +374,11 @@ where
                 settings,
                 |_, _, _| false,
             )
-            .map_err(|_| infeasible(rest))?;
+            .map_err(|_| Error::InfeasibleMusculotendon {
+                sample,
+                reason: "the tendon is slack and the fibre carries force at every length that fits (an active fibre at this velocity); fibre length tried",
+                value: report(rest),
+            })?;
             count += root.evaluations;
             (configuration, velocity, force) = force_at(root.x).ok_or_else(|| infeasible(root.x))?;
         }

@@ -248,7 +248,11 @@ where
     /// fibre force along the tendon, at the given fibre or MTU velocity.
     /// A slack tendon (the thesis's, where the fibre cannot pull it taut)
     /// carries no force, and the fibre, not determined by force, is returned at
-    /// its normalising length l_0, or as near it as carries no force and fits.
+    /// its normalising length l_0 where it fits (else the nearest length that
+    /// fits); at a given fibre velocity it is shortened as far as it must be to
+    /// carry no force, and at a given MTU velocity (which the slack tendon takes
+    /// up) it is given the slowest shortening at which it carries none (0 for
+    /// an inactive fibre; the maximum speed for an active Hill fibre).
     ///
     /// # Errors
     /// MTU length not finite or ≤ 0, activation outside [0, 1], a velocity not
