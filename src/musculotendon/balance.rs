@@ -206,8 +206,8 @@ where
             // would otherwise accept any near-zero-force state).
             Ok(root)
                 if slack_tendon && root.x <= settings.tolerance() && {
-                    let at_zero = self.eval(T::zero());
-                    !(at_zero.residual < T::zero())
+                    let taut = self.eval(T::zero()).residual < T::zero();
+                    !taut
                 } =>
             {
                 self.slack(sample, T::zero(), settings, extra + root.evaluations + 1)
