@@ -516,12 +516,24 @@ fn parameters(name: &str) -> std::collections::HashMap<String, f64> {
         .collect()
 }
 
+/// The `DeGrooteFregly2016Muscle` of a forward-simulation CSV's parameters.
+fn forward_unit(
+    p: &std::collections::HashMap<String, f64>,
+) -> musculotendon::musculotendon::DeGrooteUnit<f64> {
+    use musculotendon::musculotendon::{DeGrooteParameters, MusculotendonUnit, TendonCompliance};
+    let compliance = if p["rigid"] == 1.0 { TendonCompliance::Rigid } else { TendonCompliance::Compliant };
+    MusculotendonUnit::de_groote(&DeGrooteParameters {
+        pennation_angle_at_optimal: p["alpha_deg"].to_radians(),
+        tendon_strain_at_one_norm_force: p["strain"],
+        ..DeGrooteParameters::new(p["fmax"], p["lopt"], p["ls"])
+    })
+    .expect("the CSV's parameters are OpenSim's valid ones")
+    .with_tendon_compliance(compliance)
+}
+
 mod musculotendon_forward {
-    use super::{columns, parameters, table};
-    use musculotendon::musculotendon::{
-        DeGrooteParameters, FixedStep, MusculotendonTrial, MusculotendonUnit, Start, StepOrder,
-        TendonCompliance,
-    };
+    use super::{columns, forward_unit, parameters, table};
+    use musculotendon::musculotendon::{FixedStep, MusculotendonTrial, Start, StepOrder};
 
     /// Worst |Δ tendon force| / F_max and |Δ fibre length| / l_opt of the
     /// fixed-step integrator at `refine` steps per sample against OpenSim.
@@ -530,17 +542,7 @@ mod musculotendon_forward {
         let p = parameters(&name);
         let (header, rows) = table(&name);
         let [t, l_f, f_t, mtu] = columns(&header, ["time", "fiber_length", "tendon_force", "mtu_length"]);
-        let unit = MusculotendonUnit::de_groote(&DeGrooteParameters {
-            pennation_angle_at_optimal: p["alpha_deg"].to_radians(),
-            tendon_strain_at_one_norm_force: p["strain"],
-            ..DeGrooteParameters::new(p["fmax"], p["lopt"], p["ls"])
-        })
-        .unwrap()
-        .with_tendon_compliance(if p["rigid"] == 1.0 {
-            TendonCompliance::Rigid
-        } else {
-            TendonCompliance::Compliant
-        });
+        let unit = forward_unit(&p);
         let dt = p["dt"] / refine as f64;
         let n = (rows.len() - 1) * refine + 1;
         let time = |i: usize| i as f64 * dt;
@@ -609,10 +611,8 @@ mod musculotendon_forward {
 }
 
 mod musculotendon_adaptive {
-    use super::{columns, parameters, table};
-    use musculotendon::musculotendon::{
-        Adaptive, DeGrooteParameters, MusculotendonTrial, MusculotendonUnit, Start, TendonCompliance,
-    };
+    use super::{columns, forward_unit, parameters, table};
+    use musculotendon::musculotendon::{Adaptive, MusculotendonTrial, Start};
 
     /// The adaptive integrator (Dormand–Prince 5(4) on the explicit form)
     /// against OpenSim 4.6's forward simulations, inputs read from the 1 kHz
@@ -627,17 +627,7 @@ mod musculotendon_adaptive {
             let p = parameters(&name);
             let (header, rows) = table(&name);
             let [l_f, f_t, mtu] = columns(&header, ["fiber_length", "tendon_force", "mtu_length"]);
-            let unit = MusculotendonUnit::de_groote(&DeGrooteParameters {
-                pennation_angle_at_optimal: p["alpha_deg"].to_radians(),
-                tendon_strain_at_one_norm_force: p["strain"],
-                ..DeGrooteParameters::new(p["fmax"], p["lopt"], p["ls"])
-            })
-            .unwrap()
-            .with_tendon_compliance(if p["rigid"] == 1.0 {
-                TendonCompliance::Rigid
-            } else {
-                TendonCompliance::Compliant
-            });
+            let unit = forward_unit(&p);
             let mtu_length: Vec<f64> = rows.iter().map(|r| r[mtu]).collect();
             let excitation: Vec<f64> = (0..rows.len())
                 .map(|i| p["u_offset"] + p["u_amp"] * (p["u_omega"] * i as f64 * p["dt"]).sin())

@@ -47,6 +47,21 @@ where
     .unwrap()
 }
 
+/// A trial from equilibrium at activation `a0`.
+fn equilibrium_trial<'a, T: num_traits::Float>(
+    mtu: &'a [T],
+    u: &'a [T],
+    dt: T,
+    a0: T,
+) -> MusculotendonTrial<'a, T> {
+    MusculotendonTrial {
+        mtu_length: mtu,
+        excitation: u,
+        sample_interval: dt,
+        start: Start::Equilibrium { activation: a0 },
+    }
+}
+
 /// The units the tests drive, behind one call.
 trait Simulate {
     fn run(
@@ -177,17 +192,7 @@ fn stable_at_zero_activation_with_a_stiff_tendon() {
     let dt = 0.02;
     let (mtu, _) = smooth_trial(dt, 2.0);
     let u = vec![0.0; mtu.len()];
-    let out = unit
-        .simulate(
-            &MusculotendonTrial {
-                mtu_length: &mtu,
-                excitation: &u,
-                sample_interval: dt,
-                start: Start::Equilibrium { activation: 0.0 },
-            },
-            &FixedStep::default(),
-        )
-        .unwrap();
+    let out = unit.simulate(&equilibrium_trial(&mtu, &u, dt, 0.0), &FixedStep::default()).unwrap();
     assert!(out.activation.iter().all(|a| a.abs() < 1e-12));
     // Passive force only, bounded by the passive curve at the longest fibre.
     assert!(out.tendon_force.iter().all(|f| f.is_finite() && *f < 200.0), "{:?}", out.tendon_force);
@@ -210,17 +215,7 @@ fn thesis_mg_with_a_slack_tendon() {
     let mtu: Vec<f64> =
         (0..n).map(|i| at_rest + 0.003 + 0.006 * (2.0 * PI * i as f64 / n as f64).cos()).collect();
     let u = vec![0.0; n];
-    let out = unit
-        .simulate(
-            &MusculotendonTrial {
-                mtu_length: &mtu,
-                excitation: &u,
-                sample_interval: dt,
-                start: Start::Equilibrium { activation: 0.0 },
-            },
-            &FixedStep::default(),
-        )
-        .unwrap();
+    let out = unit.simulate(&equilibrium_trial(&mtu, &u, dt, 0.0), &FixedStep::default()).unwrap();
     let slack = out.tendon_force.iter().filter(|f| **f == 0.0).count();
     assert!(slack > 50 && slack < n - 50, "{slack} slack samples");
     assert!(out.tendon_force.iter().cloned().fold(0.0, f64::max) > 10.0);
@@ -268,17 +263,7 @@ fn thesis_unit_shorter_than_its_tendon() {
     let n = 400;
     let mtu: Vec<f64> = (0..n).map(|i| 0.19 + 0.08 * i as f64 / n as f64).collect();
     let u = vec![0.1; n];
-    let out = unit
-        .simulate(
-            &MusculotendonTrial {
-                mtu_length: &mtu,
-                excitation: &u,
-                sample_interval: 1e-3,
-                start: Start::Equilibrium { activation: 0.1 },
-            },
-            &FixedStep::default(),
-        )
-        .unwrap();
+    let out = unit.simulate(&equilibrium_trial(&mtu, &u, 1e-3, 0.1), &FixedStep::default()).unwrap();
     assert_eq!(out.tendon_force[0], 0.0);
     assert!(out.tendon_force[n - 1] > 10.0, "{:?}", &out.tendon_force[n - 5..]);
 }
@@ -298,17 +283,7 @@ fn thesis_3d_geometry_in_a_unit() {
     let u: Vec<f64> = (0..n)
         .map(|i| 0.02 + 0.5 * (0.5 * (1.0 + (2.0 * PI * i as f64 / n as f64 - 2.0).cos())).powi(4))
         .collect();
-    let out = unit
-        .simulate(
-            &MusculotendonTrial {
-                mtu_length: &mtu,
-                excitation: &u,
-                sample_interval: dt,
-                start: Start::Equilibrium { activation: 0.02 },
-            },
-            &FixedStep::default(),
-        )
-        .unwrap();
+    let out = unit.simulate(&equilibrium_trial(&mtu, &u, dt, 0.02), &FixedStep::default()).unwrap();
     let f_max = TABLE_3_1[0].mg_max_isometric_force;
     for k in 0..n {
         let f = out.tendon_force[k] / f_max;
@@ -333,17 +308,8 @@ fn f32_follows_f64() {
     let reference = run(&de_groote(10.0, 0.049), &mtu, &u, dt, StepOrder::Second);
     let mtu32: Vec<f32> = mtu.iter().map(|&x| x as f32).collect();
     let u32: Vec<f32> = u.iter().map(|&x| x as f32).collect();
-    let out = unit32
-        .simulate(
-            &MusculotendonTrial {
-                mtu_length: &mtu32,
-                excitation: &u32,
-                sample_interval: dt as f32,
-                start: Start::Equilibrium { activation: 0.5 },
-            },
-            &FixedStep::default(),
-        )
-        .unwrap();
+    let out =
+        unit32.simulate(&equilibrium_trial(&mtu32, &u32, dt as f32, 0.5), &FixedStep::default()).unwrap();
     for (a, b) in out.tendon_force.iter().zip(&reference.tendon_force) {
         // f32 lengths of 0.3 m carry 2e-8 m of rounding; the MTU's stiffness makes that ~ 5e-3 N.
         assert!((*a as f64 - b).abs() < 0.5, "{a} vs {b}");
@@ -381,15 +347,7 @@ fn bad_input_is_named() {
     u[3] = 1.5;
     assert!(matches!(trial(&mtu, &u, 1e-3), Err(Error::OutOfRange { series: "excitation", index: 3, .. })));
     u[3] = 0.5;
-    let bad_start = unit.simulate(
-        &MusculotendonTrial {
-            mtu_length: &mtu,
-            excitation: &u,
-            sample_interval: 1e-3,
-            start: Start::Equilibrium { activation: 1.2 },
-        },
-        &settings,
-    );
+    let bad_start = unit.simulate(&equilibrium_trial(&mtu, &u, 1e-3, 1.2), &settings);
     assert!(matches!(bad_start, Err(Error::InvalidInput { .. })));
     let settings = SolverSettings::default();
     for bad in [0.0, -1.0, f64::INFINITY] {
@@ -475,12 +433,7 @@ fn adaptive_and_fixed_step_agree() {
     let unit = de_groote(10.0, 0.049);
     let dt = 1.0 / 8000.0;
     let (mtu, u) = smooth_trial(dt, 0.5);
-    let trial = MusculotendonTrial {
-        mtu_length: &mtu,
-        excitation: &u,
-        sample_interval: dt,
-        start: Start::Equilibrium { activation: 0.5 },
-    };
+    let trial = equilibrium_trial(&mtu, &u, dt, 0.5);
     let fixed = unit.simulate(&trial, &FixedStep::default()).unwrap();
     let adaptive = unit.simulate_adaptive(&trial, &Adaptive::default()).unwrap();
     assert_eq!(adaptive.len(), mtu.len());
@@ -507,12 +460,7 @@ fn a_set_of_units() {
     assert_eq!(set.len(), 6);
     let dt = 1e-3;
     let (mtu, u) = smooth_trial(dt, 0.3);
-    let trial = MusculotendonTrial {
-        mtu_length: &mtu,
-        excitation: &u,
-        sample_interval: dt,
-        start: Start::Equilibrium { activation: 0.5 },
-    };
+    let trial = equilibrium_trial(&mtu, &u, dt, 0.5);
     let outputs = set.simulate(&[trial; 6], &FixedStep::default()).unwrap();
     for (unit, out) in units.iter().zip(&outputs) {
         assert_eq!(out, &unit.simulate(&trial, &FixedStep::default()).unwrap());
