@@ -427,6 +427,41 @@ fn explicit_form_inverts_the_balance() {
     ));
 }
 
+/// The fibre-length form agrees with the tendon-force form: at the same
+/// instant, the same fibre velocity, and l_f′ is that velocity; the chain rule
+/// links the two forms' derivatives, f′ = F_T′(l_T)/F_max (v_MTU − v_f / cos β).
+#[test]
+fn fiber_length_form_agrees_with_the_tendon_force_form() {
+    let unit = de_groote(15.0, 0.049);
+    let settings = SolverSettings::default();
+    for (mtu, a, v) in [(0.3, 0.5, 0.0), (0.31, 0.9, -0.2), (0.29, 0.2, 0.15)] {
+        let s = unit.equilibrium(mtu, a, EquilibriumVelocity::Fiber(v), &settings).unwrap();
+        let inputs = UnitInputs { excitation: 0.7, mtu_length: mtu, mtu_velocity: 0.1 };
+        let (d, back) = unit
+            .fiber_length_derivative(
+                &FiberLengthState { activation: a, fiber_length: s.fiber_length },
+                &inputs,
+            )
+            .unwrap();
+        assert_relative_eq!(d.fiber_length, v, epsilon = 1e-9);
+        assert_relative_eq!(back.tendon_force, s.tendon_force, max_relative = 1e-9);
+        let (e, _) = unit
+            .explicit_derivative(
+                &ExplicitState { activation: a, normalized_tendon_force: s.tendon_force / 1000.0 },
+                &inputs,
+            )
+            .unwrap();
+        assert_relative_eq!(d.activation, e.activation, max_relative = 1e-14);
+    }
+    assert!(matches!(
+        unit.fiber_length_derivative(
+            &FiberLengthState { activation: 0.5, fiber_length: -0.1 },
+            &UnitInputs { excitation: 0.5, mtu_length: 0.3, mtu_velocity: 0.0 }
+        ),
+        Err(Error::InvalidInput { name: "fiber_length", .. })
+    ));
+}
+
 /// The adaptive integrator and the fixed-step one at a fine step give the same trial.
 #[test]
 fn adaptive_and_fixed_step_agree() {

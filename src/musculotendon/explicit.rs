@@ -63,6 +63,26 @@ pub struct ExplicitDerivative<T> {
     pub normalized_tendon_force: T,
 }
 
+/// The state of the fibre-length form (Millard et al. 2013; OpenSim's
+/// `Thelen2003Muscle` and `Millard2012EquilibriumMuscle`): activation and
+/// fibre length.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FiberLengthState<T> {
+    /// Activation a.
+    pub activation: T,
+    /// Fibre length l_f, in m.
+    pub fiber_length: T,
+}
+
+/// The time derivative of a [`FiberLengthState`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FiberLengthDerivative<T> {
+    /// da/dt, in 1/s.
+    pub activation: T,
+    /// dl_f/dt = v_f, in m/s.
+    pub fiber_length: T,
+}
+
 /// Settings of the adaptive integrator.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Adaptive<T> {
@@ -123,6 +143,84 @@ where
             reason: "the explicit form is undefined here (no fibre fits, or the force-velocity curve has no velocity for the balance); normalised tendon force",
             value: report(state.normalized_tendon_force),
         })
+    }
+
+    /// The fibre-length form's derivative at `state` and `inputs` (Millard et
+    /// al. 2013, with a rigid tendon Zajac 1989): from l_f, the pennation
+    /// model's configuration, the tendon length l_MTU − l_M and its force, the
+    /// force-velocity multiplier the balance needs,
+    /// f_V = (F_T/(F_max cos β) − F̂_p(l̂)) / (a F̂_a(l̂)), and v_f = l_0 F_V⁻¹(f_V):
+    /// l_f′ = v_f. A rigid unit's fibre length follows the MTU (l_f′ from v_MTU).
+    /// Like the tendon-force form it is singular where a F̂_a = 0, and it is
+    /// stiff where the tendon is stiff (∂l_f′/∂l_f grows with the tendon's
+    /// stiffness over a F̂_a).
+    ///
+    /// # Errors
+    /// A value not finite ([`Error::InvalidInput`]);
+    /// [`Error::InfeasibleMusculotendon`] (sample 0) where the fibre has no
+    /// configuration or the force-velocity curve no velocity for the balance
+    /// (a F̂_a = 0; with the thesis's curve, a slack tendon under an active
+    /// fibre, which needs F̂_v ≤ 0).
+    pub fn fiber_length_derivative(
+        &self,
+        state: &FiberLengthState<T>,
+        inputs: &UnitInputs<T>,
+    ) -> Result<(FiberLengthDerivative<T>, UnitState<T>)> {
+        check_input("activation", state.activation, "finite", |_| true)?;
+        check_input("fiber_length", state.fiber_length, "finite and > 0 m", |l| l > T::zero())?;
+        check_input("excitation", inputs.excitation, "finite", |_| true)?;
+        check_input("mtu_length", inputs.mtu_length, "finite and > 0 m", |l| l > T::zero())?;
+        check_input("mtu_velocity", inputs.mtu_velocity, "finite", |_| true)?;
+        let undefined = Error::InfeasibleMusculotendon {
+            sample: 0,
+            reason: "the fibre-length form is undefined here (no configuration, or no velocity for the balance); fibre length",
+            value: report(state.fiber_length),
+        };
+        if self.compliance == TendonCompliance::Rigid {
+            // The fibre follows the MTU: its length is not a state; the
+            // tendon-force form's rigid branch gives the rest.
+            let (d, s, _) = self
+                .explicit_unchecked(
+                    &ExplicitState { activation: state.activation, normalized_tendon_force: T::zero() },
+                    inputs,
+                )
+                .ok_or(undefined)?;
+            return Ok((
+                FiberLengthDerivative { activation: d.activation, fiber_length: s.fiber_velocity },
+                s,
+            ));
+        }
+        let muscle = &self.muscle;
+        let (f_max, l0) =
+            (muscle.parameters().max_isometric_force(), muscle.parameters().normalizing_length());
+        let a = state.activation;
+        // The line force enters only coupled pennation models, which this form excludes.
+        let configuration =
+            self.pennation.configuration(state.fiber_length, T::zero()).ok_or(undefined.clone())?;
+        let tendon_length = inputs.mtu_length - configuration.muscle_length;
+        let tendon_force = self.tendon.force(tendon_length);
+        let l_hat = configuration.fiber_length / l0;
+        let passive = muscle.passive_force_length().force(l_hat);
+        let fiber_force = tendon_force / f_max / configuration.cos_pennation;
+        let multiplier = (fiber_force - passive) / (a * muscle.active_force_length().force(l_hat));
+        let velocity = muscle.force_velocity().velocity_at(multiplier) * l0;
+        let da = self.activation.derivative(a, inputs.excitation);
+        if !(velocity.is_finite() && da.is_finite() && tendon_force.is_finite()) {
+            return Err(undefined);
+        }
+        let unit_state = UnitState {
+            activation: a,
+            fiber_length: configuration.fiber_length,
+            fiber_velocity: velocity,
+            pennation: super::pennation_angle(&configuration),
+            muscle_length: configuration.muscle_length,
+            tendon_length,
+            tendon_force,
+            normalized_fiber_force: fiber_force,
+            evaluations: 0,
+            residual: T::zero(),
+        };
+        Ok((FiberLengthDerivative { activation: da, fiber_length: velocity }, unit_state))
     }
 
     /// The derivative, the state and the tendon velocity, or `None` where the form is undefined.

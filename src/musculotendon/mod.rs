@@ -18,6 +18,12 @@
 //! - [`MusculotendonUnit::equilibrium`]: the state at one instant from MTU
 //!   length, activation and a fibre or MTU velocity (what initialises every
 //!   simulation);
+//! - [`MusculotendonUnit::explicit_derivative`] and
+//!   [`MusculotendonUnit::fiber_length_derivative`]: the state-space forms, in
+//!   (activation, tendon force) and (activation, fibre length), for users with
+//!   their own integrators or optimal control;
+//! - [`MusculotendonUnit::simulate_adaptive`]: a trial by an adaptive,
+//!   error-controlled integrator on the explicit form;
 //! - [`MusculotendonUnit::simulate`]: a whole trial from sampled MTU length and
 //!   excitation, by an implicit fixed-step integrator at the data's own rate
 //!   (backward differences of order 1 or 2 in activation and fibre length, one
@@ -53,7 +59,9 @@ mod pennation;
 mod set;
 mod trial;
 
-pub use explicit::{Adaptive, ExplicitDerivative, ExplicitState, UnitInputs};
+pub use explicit::{
+    Adaptive, ExplicitDerivative, ExplicitState, FiberLengthDerivative, FiberLengthState, UnitInputs,
+};
 pub use pennation::{
     FiberConfiguration, FixedWidth, PennationModel, ThesisPennation, UncoupledPennation, Unpennated,
 };
