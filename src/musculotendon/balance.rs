@@ -50,6 +50,36 @@ pub(crate) enum VelocityRule<T> {
     Muscle(T),
 }
 
+/// What a unit's balances share over a trial, computed once.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Constants<T> {
+    pub f_max: T,
+    pub inv_l0: T,
+    /// The tendon's least normalised force, its force at zero length (0 for a
+    /// tendon slack below its slack length; about −0.2 for De Groote's).
+    pub floor: T,
+    /// Whether the tendon carries exactly nothing at its floor (slack).
+    pub slack_tendon: bool,
+}
+
+impl<T: Float> Constants<T> {
+    pub fn of<M: FascicleForce<T> + ?Sized, Tn: Tendon<T> + ?Sized>(
+        muscle: &M,
+        tendon: &Tn,
+        rigid: bool,
+    ) -> Self {
+        let f_max = muscle.parameters().max_isometric_force();
+        let least = tendon.force(T::zero());
+        Self {
+            f_max,
+            inv_l0: T::one() / muscle.parameters().normalizing_length(),
+            // A rigid unit's line force is F̂_f cos β, above −1 for any fibre model the crate has.
+            floor: if rigid { -T::one() } else { least / f_max },
+            slack_tendon: !rigid && least == T::zero(),
+        }
+    }
+}
+
 /// One balance problem.
 pub(crate) struct Balance<'a, T, M: ?Sized, Tn: ?Sized, P: ?Sized> {
     pub muscle: &'a M,
@@ -61,6 +91,7 @@ pub(crate) struct Balance<'a, T, M: ?Sized, Tn: ?Sized, P: ?Sized> {
     pub rule: VelocityRule<T>,
     /// Where a slack fibre rests (see the module doc), in m.
     pub rest_length: T,
+    pub constants: Constants<T>,
 }
 
 /// The balanced state.
@@ -119,7 +150,7 @@ where
         let tendon_length = if self.rigid {
             self.tendon.slack_length()
         } else {
-            self.tendon.length_at_force(line_force * self.muscle.parameters().max_isometric_force())
+            self.tendon.length_at_force(line_force * self.constants.f_max)
         };
         if tendon_length.is_nan() {
             return Point {
@@ -166,14 +197,7 @@ where
         if self.rigid && !self.pennation.is_force_coupled() {
             return self.rigid_kinematic(sample);
         }
-        let least = self.tendon.force(T::zero());
-        let slack_tendon = !self.rigid && least == T::zero();
-        let floor = if self.rigid {
-            // A rigid unit's line force is F̂_f cos β, above −1 for any fibre model the crate has.
-            -T::one()
-        } else {
-            least / self.muscle.parameters().max_isometric_force()
-        };
+        let (floor, slack_tendon) = (self.constants.floor, self.constants.slack_tendon);
         let mut extra = 0;
         let guessed = start > T::zero();
         if slack_tendon && !guessed {

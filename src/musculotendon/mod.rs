@@ -238,6 +238,7 @@ where
         activation: T,
         rule: VelocityRule<T>,
         rest_length: T,
+        constants: balance::Constants<T>,
     ) -> Balance<'_, T, M, Tn, P> {
         Balance {
             muscle: &self.muscle,
@@ -248,7 +249,12 @@ where
             activation,
             rule,
             rest_length,
+            constants,
         }
+    }
+
+    fn constants(&self) -> balance::Constants<T> {
+        balance::Constants::of(&self.muscle, &self.tendon, self.compliance == TendonCompliance::Rigid)
     }
 
     /// The equilibrium at MTU length `mtu_length` (m) and activation
@@ -289,7 +295,7 @@ where
             }
         };
         let rest = self.muscle.parameters().normalizing_length();
-        let balanced = self.balance(mtu_length, activation, rule, rest).solve(
+        let balanced = self.balance(mtu_length, activation, rule, rest, self.constants()).solve(
             0,
             lit(0.1),
             T::zero(),

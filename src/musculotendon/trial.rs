@@ -309,6 +309,7 @@ where
                 (checkpoint, 0)
             }
         };
+        let constants = self.constants();
         for k in first..n {
             let [c0, c1, c2] = coefficients::<T>(settings.order, history.known);
             let [a1, a2] = history.activation;
@@ -335,6 +336,7 @@ where
                     activation,
                     VelocityRule::Difference { slope, offset },
                     -offset / slope,
+                    constants,
                 )
                 .solve(k, start, step, usable(history.slope), &settings.solver)?;
             let state = self.state(activation, &balanced);
