@@ -137,7 +137,7 @@ where
     /// F̂_f of a configuration.
     #[inline]
     fn fiber_force(&self, configuration: &FiberConfiguration<T>, velocity: T) -> T {
-        let inv_l0 = T::one() / self.muscle.parameters().normalizing_length();
+        let inv_l0 = self.constants.inv_l0;
         self.muscle.normalized_fascicle_force(
             configuration.fiber_length * inv_l0,
             velocity * inv_l0,
