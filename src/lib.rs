@@ -132,6 +132,11 @@ pub use tendon::Tendon;
 #[doc = include_str!("../README.md")]
 pub struct ReadmeDoctests;
 
+/// The musculotendon guide's examples, likewise.
+#[cfg(doctest)]
+#[doc = include_str!("../docs/musculotendon.md")]
+pub struct MusculotendonGuideDoctests;
+
 /// The items most programs need, for `use musculotendon::prelude::*`.
 pub mod prelude {
     pub use crate::activation::{
