@@ -525,6 +525,32 @@ proptest! {
         check_balance(&unit, mtu, &s, 1.5e-8);
     }
 
+    /// The thesis's 3D geometry in a unit, over random states and geometries:
+    /// the equilibrium satisfies Eq. 4-12 with the tendon force as the line
+    /// force, the belly relation, and the force balance.
+    #[test]
+    fn thesis_geometry_equilibrium_balances(
+        extra in -0.002f64..0.012, a in 0.0f64..=1.0, v in -0.2f64..0.2,
+        compliance in 0.0f64..0.15, n in -0.2f64..=1.0,
+    ) {
+        let reference = InitialState::new(0.055, 20f64.to_radians(), 0.26).unwrap();
+        let pennation = ThesisPennation::constant_volume(&ConstantVolume::new(compliance, n).unwrap(), &reference);
+        let unit = MusculotendonUnit::thesis_medial_gastrocnemius(&TABLE_3_1[0], 0.055, pennation).unwrap();
+        let mtu = 0.1951 + 0.26 + extra;
+        let s = unit.equilibrium(mtu, a, EquilibriumVelocity::Musculotendon(v), &SolverSettings::default()).unwrap();
+        let f_max = TABLE_3_1[0].mg_max_isometric_force;
+        let f = s.tendon_force / f_max;
+        let lhs = (s.fiber_length / 0.055).powf(1.0 - n) * s.pennation.sin() * (1.0 + compliance * f);
+        prop_assert!((lhs - reference.sin_pennation()).abs() < 1e-9 * reference.sin_pennation(), "{s:?}");
+        let belly = pennation.aponeurosis_length() * (1.0 + compliance * f) + s.fiber_length * s.pennation.cos();
+        prop_assert!((belly - s.muscle_length).abs() < 1e-12, "{s:?}");
+        prop_assert!((s.muscle_length + s.tendon_length - mtu).abs() < 1e-14);
+        // Tendon force equals the fibre force along the tendon, or the tendon is slack and both are nothing.
+        let fibre = unit.muscle().normalized_fascicle_force(s.fiber_length / 0.055, s.fiber_velocity / 0.055, a);
+        prop_assert!((unit.tendon().force(s.tendon_length) / f_max - f).abs() < 1e-9, "{s:?}");
+        prop_assert!((f - fibre * s.pennation.cos()).abs() < 1.5e-8 || (f == 0.0 && fibre <= 1e-12), "{s:?}");
+    }
+
     /// Force is continuous in MTU length (Lipschitz with the unit's stiffness).
     #[test]
     fn force_is_continuous_in_mtu_length(mtu in 0.26f64..0.34, a in 0.0f64..=1.0, v in -0.5f64..0.5) {
