@@ -314,6 +314,16 @@ fn f32_follows_f64() {
         // f32 lengths of 0.3 m carry 2e-8 m of rounding; the MTU's stiffness makes that ~ 5e-3 N.
         assert!((*a as f64 - b).abs() < 0.5, "{a} vs {b}");
     }
+    // The adaptive integrator in f32 (tolerance 100 ε, 1.2e-5) against f64's.
+    let reference = de_groote(10.0, 0.049)
+        .simulate_adaptive(&equilibrium_trial(&mtu, &u, dt, 0.5), &Adaptive::default())
+        .unwrap();
+    let out = unit32
+        .simulate_adaptive(&equilibrium_trial(&mtu32, &u32, dt as f32, 0.5), &Adaptive::default())
+        .unwrap();
+    for (a, b) in out.tendon_force.iter().zip(&reference.tendon_force) {
+        assert!((*a as f64 - b).abs() < 0.5, "{a} vs {b}");
+    }
 }
 
 #[test]
