@@ -511,7 +511,7 @@ fn brent<T: Float>(
 /// then the linear and quadratic extrapolations with a fraction of the last
 /// change, or of the change of the change, as the step. A poor guess only
 /// costs evaluations, never accuracy.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy)]
 pub(crate) struct WarmStart<T> {
     /// The solved values, newest first; `known` of them are valid.
     history: [T; 4],
@@ -522,6 +522,23 @@ pub(crate) struct WarmStart<T> {
     miss: [[T; 2]; 2],
     /// The smallest first step.
     floor: T,
+}
+
+/// Equal, or both NaN (an unknown): what two runs' states compare by.
+pub(crate) fn same<T: Float>(a: T, b: T) -> bool {
+    a == b || (a.is_nan() && b.is_nan())
+}
+
+impl<T: Float> PartialEq for WarmStart<T> {
+    /// Field by field, NaN (not yet known) equal to NaN.
+    fn eq(&self, other: &Self) -> bool {
+        let all = |a: &[T], b: &[T]| a.iter().zip(b).all(|(x, y)| same(*x, *y));
+        self.known == other.known
+            && all(&self.history, &other.history)
+            && all(&self.predicted, &other.predicted)
+            && all(&self.miss.concat(), &other.miss.concat())
+            && same(self.floor, other.floor)
+    }
 }
 
 impl<T: Float> WarmStart<T> {

@@ -261,7 +261,20 @@ pub(crate) fn check_each<T: Float>(
     expected: &'static str,
     ok: impl Fn(T) -> bool,
 ) -> Result<()> {
-    for (index, &v) in values.iter().enumerate() {
+    check_each_of(series, values, |&v| v, expected, ok)
+}
+
+/// As [`check_each`], for the value `value` reads from each sample (one element
+/// of a sample of several).
+pub(crate) fn check_each_of<T: Float, S>(
+    series: &'static str,
+    values: &[S],
+    value: impl Fn(&S) -> T,
+    expected: &'static str,
+    ok: impl Fn(T) -> bool,
+) -> Result<()> {
+    for (index, sample) in values.iter().enumerate() {
+        let v = value(sample);
         if !v.is_finite() {
             return Err(Error::NonFinite { series, index, value: report(v) });
         }

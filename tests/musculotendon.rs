@@ -48,12 +48,12 @@ where
 }
 
 /// A trial from equilibrium at activation `a0`.
-fn equilibrium_trial<'a, T: num_traits::Float>(
+fn equilibrium_trial<'a, T: num_traits::Float, E: Copy>(
     mtu: &'a [T],
-    u: &'a [T],
+    u: &'a [E],
     dt: T,
-    a0: T,
-) -> MusculotendonTrial<'a, T> {
+    a0: E,
+) -> MusculotendonTrial<'a, T, E> {
     MusculotendonTrial {
         mtu_length: mtu,
         excitation: u,
@@ -73,8 +73,8 @@ trait Simulate {
 
 impl<A, M, Tn, P> Simulate for MusculotendonUnit<f64, A, M, Tn, P>
 where
-    A: ActivationDynamics<f64>,
-    M: musculotendon::muscle::FascicleForce<f64>,
+    A: UnitActivation<f64, State = f64>,
+    M: UnitFiber<f64, Activation = f64>,
     Tn: Tendon<f64>,
     P: PennationModel<f64>,
 {
@@ -492,6 +492,72 @@ fn adaptive_and_fixed_step_agree() {
             &Adaptive::default()
         ),
         Err(Error::InvalidInput { name: "start", .. })
+    ));
+}
+
+/// The two-element unit (Eq. 3-2) with its fast units silent and the
+/// one-element curve on its slow units is the one-element unit (Eq. 3-1),
+/// bit for bit; the thesis's two-element MG runs through a crank cycle with
+/// both pools, and a bad fast excitation is named as such.
+#[test]
+fn two_element_units() {
+    use musculotendon::force_length::{OttenForceLength, QuadraticPassiveForceLength};
+    use musculotendon::muscle::TwoElementMuscle;
+    let pennation = FixedWidth::at_optimal(0.055, 20f64.to_radians()).unwrap();
+    let one = MusculotendonUnit::thesis_medial_gastrocnemius(&TABLE_3_1[0], 0.055, pennation).unwrap();
+    let two = MusculotendonUnit::new(
+        SlowFast { slow: ZajacActivation::total(), fast: ZajacActivation::fast() },
+        TwoElementMuscle::new(
+            *one.muscle().parameters(),
+            OttenForceLength::thesis(),
+            QuadraticPassiveForceLength::thesis(),
+            HillForceVelocity::one_element(),
+            HillForceVelocity::fast(),
+            2.0,
+        )
+        .unwrap(),
+        *one.tendon(),
+        pennation,
+        NormalizingLength::FascicleSlackLength,
+    );
+    let n = 750;
+    let dt = 1e-3;
+    let phase = |i: usize| 2.0 * PI * i as f64 / n as f64;
+    let mtu: Vec<f64> =
+        (0..n).map(|i| 0.1951 + 0.055 * 20f64.to_radians().cos() + 0.006 + 0.004 * phase(i).cos()).collect();
+    let u: Vec<f64> = (0..n).map(|i| 0.02 + 0.5 * (0.5 * (1.0 + (phase(i) - 2.0).cos())).powi(4)).collect();
+    let pairs: Vec<[f64; 2]> = u.iter().map(|&u| [u, 0.0]).collect();
+    let single = one.simulate(&equilibrium_trial(&mtu, &u, dt, 0.02), &FixedStep::default()).unwrap();
+    let double =
+        two.simulate(&equilibrium_trial(&mtu, &pairs, dt, [0.02, 0.0]), &FixedStep::default()).unwrap();
+    assert_eq!(single.tendon_force, double.tendon_force);
+    assert_eq!(single.fiber_length, double.fiber_length);
+    assert!(double.activation.iter().zip(&single.activation).all(|(p, a)| p[0] == *a && p[1] == 0.0));
+    // The thesis's two-element MG: slow and fast pools, each with its own dynamics.
+    let thesis =
+        MusculotendonUnit::thesis_two_element_medial_gastrocnemius(&TABLE_3_1[0], 0.055, pennation).unwrap();
+    let both: Vec<[f64; 2]> = u.iter().map(|&u| [0.7 * u, 0.4 * u]).collect();
+    let out =
+        thesis.simulate(&equilibrium_trial(&mtu, &both, dt, [0.014, 0.008]), &FixedStep::default()).unwrap();
+    let peak = out.tendon_force.iter().cloned().fold(0.0, f64::max);
+    assert!(peak > 50.0 && peak < 1179.0, "{peak}");
+    // The fast pool (25 ms) follows its excitation faster than the slow (45 ms): it peaks earlier.
+    let argmax = |v: Vec<f64>| {
+        v.iter().enumerate().fold((0, f64::MIN), |b, (i, &x)| if x > b.1 { (i, x) } else { b }).0
+    };
+    assert!(
+        argmax(out.activation.iter().map(|a| a[1]).collect())
+            < argmax(out.activation.iter().map(|a| a[0]).collect())
+    );
+    let mut bad = both.clone();
+    bad[9][1] = 1.2;
+    assert!(matches!(
+        thesis.simulate(&equilibrium_trial(&mtu, &bad, dt, [0.014, 0.008]), &FixedStep::default()),
+        Err(Error::OutOfRange { series: "excitation (fast)", index: 9, .. })
+    ));
+    assert!(matches!(
+        thesis.equilibrium(0.3, [0.2, 1.5], EquilibriumVelocity::Fiber(0.0), &SolverSettings::default()),
+        Err(Error::InvalidInput { name: "activation", .. })
     ));
 }
 

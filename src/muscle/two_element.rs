@@ -196,6 +196,22 @@ where
         (slow, fast, self.passive_force_length.force(l_hat))
     }
 
+    /// Normalised fascicle force c1 â_fast F̂_a(l̂) F̂_fast(v̂) + â_slow F̂_a(l̂) F̂_slow(v̂) + F̂_p(l̂)
+    /// (the bracket of Eq. 3-2), from normalised length and velocity. Unchecked:
+    /// the caller passes l̂ > 0 and activations in [0, 1].
+    #[inline]
+    pub fn normalized_fascicle_force(
+        &self,
+        normalized_length: T,
+        normalized_velocity: T,
+        slow_activation: T,
+        fast_activation: T,
+    ) -> T {
+        let (slow, fast, passive) =
+            self.normalized_parts(normalized_length, normalized_velocity, slow_activation, fast_activation);
+        slow + fast + passive
+    }
+
     /// Force at one state (Eq. 3-2), with its slow, fast, passive and along-tendon parts.
     ///
     /// # Errors

@@ -30,9 +30,9 @@
 //! convention is applied too (the residual stop would otherwise accept any of
 //! the zero-force states).
 
+use super::fiber::UnitFiber;
 use super::pennation::{FiberConfiguration, PennationModel};
 use crate::error::{Error, Result};
-use crate::muscle::FascicleForce;
 use crate::num::{lit, report};
 use crate::roots::{RootFailure, Search, SolverSettings, find_root};
 use crate::tendon::Tendon;
@@ -63,7 +63,7 @@ pub(crate) struct Constants<T> {
 }
 
 impl<T: Float> Constants<T> {
-    pub fn of<M: FascicleForce<T> + ?Sized, Tn: Tendon<T> + ?Sized>(
+    pub fn of<M: UnitFiber<T> + ?Sized, Tn: Tendon<T> + ?Sized>(
         muscle: &M,
         tendon: &Tn,
         rigid: bool,
@@ -81,13 +81,13 @@ impl<T: Float> Constants<T> {
 }
 
 /// One balance problem.
-pub(crate) struct Balance<'a, T, M: ?Sized, Tn: ?Sized, P: ?Sized> {
+pub(crate) struct Balance<'a, T: Float, M: UnitFiber<T> + ?Sized, Tn: ?Sized, P: ?Sized> {
     pub muscle: &'a M,
     pub tendon: &'a Tn,
     pub pennation: &'a P,
     pub rigid: bool,
     pub mtu_length: T,
-    pub activation: T,
+    pub activation: M::Activation,
     pub rule: VelocityRule<T>,
     /// Where a slack fibre rests (see the module doc), in m.
     pub rest_length: T,
@@ -121,7 +121,7 @@ struct Point<T> {
 impl<T, M, Tn, P> Balance<'_, T, M, Tn, P>
 where
     T: Float,
-    M: FascicleForce<T> + ?Sized,
+    M: UnitFiber<T> + ?Sized,
     Tn: Tendon<T> + ?Sized,
     P: PennationModel<T> + ?Sized,
 {
@@ -138,7 +138,7 @@ where
     #[inline]
     fn fiber_force(&self, configuration: &FiberConfiguration<T>, velocity: T) -> T {
         let inv_l0 = self.constants.inv_l0;
-        self.muscle.normalized_fascicle_force(
+        self.muscle.normalized_fiber_force(
             configuration.fiber_length * inv_l0,
             velocity * inv_l0,
             self.activation,
@@ -362,7 +362,7 @@ where
             let inv_l0 = T::one() / self.muscle.parameters().normalizing_length();
             let l_hat = configuration.fiber_length * inv_l0;
             let pulling = |v: T| {
-                let f = self.muscle.normalized_fascicle_force(l_hat, v * inv_l0, self.activation);
+                let f = self.muscle.normalized_fiber_force(l_hat, v * inv_l0, self.activation);
                 if f > T::zero() { f } else { -T::one() }
             };
             let l0 = self.muscle.parameters().normalizing_length();

@@ -18,10 +18,10 @@
 //! tenths of a millisecond at low activation; the implicit fixed-step
 //! integrator ([`MusculotendonUnit::simulate`]) has no such limit.
 
+use super::fiber::{ActivationState, UnitActivation};
 use super::pennation::UncoupledPennation;
 use super::trial::{MusculotendonOutput, Start, validate};
 use super::{MusculotendonTrial, MusculotendonUnit, TendonCompliance, UnitState};
-use crate::activation::ActivationDynamics;
 use crate::error::{Error, Result};
 use crate::force_length::ForceLength;
 use crate::force_velocity::InvertibleForceVelocity;
@@ -111,8 +111,8 @@ impl<T: Float> Default for Adaptive<T> {
 
 impl<T, A, FL, FP, FV, Tn, P> MusculotendonUnit<T, A, OneElementMuscle<T, FL, FP, FV>, Tn, P>
 where
-    T: Float,
-    A: ActivationDynamics<T>,
+    T: Float + ActivationState<T>,
+    A: UnitActivation<T, State = T>,
     FL: ForceLength<T>,
     FP: ForceLength<T>,
     FV: InvertibleForceVelocity<T>,
@@ -204,7 +204,7 @@ where
         let fiber_force = tendon_force / f_max / configuration.cos_pennation;
         let multiplier = (fiber_force - passive) / (a * muscle.active_force_length().force(l_hat));
         let velocity = muscle.force_velocity().velocity_at(multiplier) * l0;
-        let da = self.activation.derivative(a, inputs.excitation);
+        let da = self.activation.element_derivative(0, a, inputs.excitation);
         if !(velocity.is_finite() && da.is_finite() && tendon_force.is_finite()) {
             return Err(undefined);
         }
@@ -234,7 +234,7 @@ where
         let f_max = muscle.parameters().max_isometric_force();
         let l0 = muscle.parameters().normalizing_length();
         let a = state.activation;
-        let da = self.activation.derivative(a, inputs.excitation);
+        let da = self.activation.element_derivative(0, a, inputs.excitation);
         let rigid = self.compliance == TendonCompliance::Rigid;
         let (tendon_length, line_force) = if rigid {
             (self.tendon.slack_length(), T::nan())

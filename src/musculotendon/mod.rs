@@ -55,6 +55,7 @@
 
 mod balance;
 mod explicit;
+mod fiber;
 mod pennation;
 mod set;
 mod trial;
@@ -62,17 +63,18 @@ mod trial;
 pub use explicit::{
     Adaptive, ExplicitDerivative, ExplicitState, FiberLengthDerivative, FiberLengthState, UnitInputs,
 };
+pub use fiber::{ActivationState, Dynamics, Fascicle, SlowFast, UnitActivation, UnitFiber};
 pub use pennation::{
     FiberConfiguration, FixedWidth, PennationModel, ThesisPennation, UncoupledPennation, Unpennated,
 };
 pub use set::UnitSet;
 pub use trial::{Checkpoint, FixedStep, MusculotendonOutput, MusculotendonTrial, Start, StepOrder};
 
-use crate::activation::{ActivationDynamics, ZajacActivation};
+use crate::activation::ZajacActivation;
 use crate::error::Result;
 use crate::force_length::{OttenForceLength, QuadraticPassiveForceLength};
 use crate::force_velocity::HillForceVelocity;
-use crate::muscle::{FascicleForce, MuscleParameters, OneElementMuscle};
+use crate::muscle::{MuscleParameters, OneElementMuscle, TwoElementMuscle};
 use crate::num::{half_pi, lit};
 use crate::opensim::{
     DeGrooteActivation, DeGrooteActiveForceLength, DeGrooteForceVelocity, DeGrootePassiveForceLength,
@@ -123,10 +125,11 @@ pub struct MusculotendonUnit<T, A, M, Tn, P> {
 }
 
 /// The state of a unit at one instant. SI units; shortening negative.
+/// `E` is the activation: `T`, or `[T; 2]` (slow, fast) for a two-element unit.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct UnitState<T> {
-    /// Activation a, in [0, 1].
-    pub activation: T,
+pub struct UnitState<T, E = T> {
+    /// Activation a, in [0, 1] (per element).
+    pub activation: E,
     /// Fibre length l_f, in m.
     pub fiber_length: T,
     /// Fibre velocity v_f, in m/s.
@@ -159,14 +162,7 @@ pub enum EquilibriumVelocity<T> {
     Musculotendon(T),
 }
 
-impl<T, A, M, Tn, P> MusculotendonUnit<T, A, M, Tn, P>
-where
-    T: Float,
-    A: ActivationDynamics<T>,
-    M: FascicleForce<T>,
-    Tn: Tendon<T>,
-    P: PennationModel<T>,
-{
+impl<T, A, M, Tn, P> MusculotendonUnit<T, A, M, Tn, P> {
     /// Composes a unit from its components (each validated when built), and
     /// states what the fibre model's normalising length is.
     pub fn new(
@@ -221,7 +217,16 @@ where
     pub fn tendon_compliance(&self) -> TendonCompliance {
         self.compliance
     }
+}
 
+impl<T, A, M, Tn, P> MusculotendonUnit<T, A, M, Tn, P>
+where
+    T: Float,
+    A: UnitActivation<T>,
+    M: UnitFiber<T, Activation = A::State>,
+    Tn: Tendon<T>,
+    P: PennationModel<T>,
+{
     /// F_max, in N.
     pub fn max_isometric_force(&self) -> T {
         self.muscle.parameters().max_isometric_force()
@@ -235,7 +240,7 @@ where
     fn balance(
         &self,
         mtu_length: T,
-        activation: T,
+        activation: A::State,
         rule: VelocityRule<T>,
         rest_length: T,
         constants: balance::Constants<T>,
@@ -278,12 +283,14 @@ where
     pub fn equilibrium(
         &self,
         mtu_length: T,
-        activation: T,
+        activation: A::State,
         velocity: EquilibriumVelocity<T>,
         settings: &SolverSettings<T>,
-    ) -> Result<UnitState<T>> {
+    ) -> Result<UnitState<T, A::State>> {
         check_input("mtu_length", mtu_length, "finite and > 0 m", |l| l > T::zero())?;
-        check_input("activation", activation, "in [0, 1]", |a| a >= T::zero() && a <= T::one())?;
+        for i in 0..A::State::COUNT {
+            check_input("activation", activation.get(i), "in [0, 1]", |a| a >= T::zero() && a <= T::one())?;
+        }
         let rule = match velocity {
             EquilibriumVelocity::Fiber(v) => {
                 check_input("fiber_velocity", v, "finite", |_| true)?;
@@ -305,7 +312,7 @@ where
         Ok(self.state(activation, &balanced))
     }
 
-    fn state(&self, activation: T, b: &balance::Balanced<T>) -> UnitState<T> {
+    fn state(&self, activation: A::State, b: &balance::Balanced<T>) -> UnitState<T, A::State> {
         UnitState {
             activation,
             fiber_length: b.configuration.fiber_length,
@@ -467,6 +474,52 @@ impl<T: Float, P: PennationModel<T>> ThesisUnit<T, P> {
         Ok(Self::new(
             ZajacActivation::total(),
             OneElementMuscle::thesis(parameters),
+            tendon,
+            pennation,
+            NormalizingLength::FascicleSlackLength,
+        ))
+    }
+}
+
+/// The unit type of [`MusculotendonUnit::thesis_two_element_medial_gastrocnemius`].
+pub type ThesisTwoElementUnit<T, P> = MusculotendonUnit<
+    T,
+    SlowFast<ZajacActivation<T>, ZajacActivation<T>>,
+    TwoElementMuscle<
+        T,
+        OttenForceLength<T>,
+        QuadraticPassiveForceLength<T>,
+        HillForceVelocity<T>,
+        HillForceVelocity<T>,
+    >,
+    PiecewiseLinearTendon<T>,
+    P,
+>;
+
+impl<T: Float, P: PennationModel<T>> ThesisTwoElementUnit<T, P> {
+    /// The thesis's two-element (slow/fast) medial gastrocnemius as a unit
+    /// (Eq. 3-2, c1 = 2): slow and fast Zajac dynamics (Table 3-3, τ = 45 and
+    /// 25 ms), slow (v0 = 5, α = 0.18) and fast (v0 = 10, α = 0.29) force-velocity
+    /// curves, with the tendon and normalisation of
+    /// [`thesis_medial_gastrocnemius`](MusculotendonUnit::thesis_medial_gastrocnemius).
+    /// Its trials take excitations and give activations as `[slow, fast]`.
+    ///
+    /// # Errors
+    /// `fascicle_slack_length` not finite or ≤ 0.
+    pub fn thesis_two_element_medial_gastrocnemius(
+        subject: &ChapterThreeSubject,
+        fascicle_slack_length: T,
+        pennation: P,
+    ) -> Result<Self> {
+        check_positive_parameter("fascicle_slack_length", fascicle_slack_length)?;
+        let parameters = MuscleParameters::new(lit(subject.mg_max_isometric_force), fascicle_slack_length)?;
+        let tendon = PiecewiseLinearTendon::with_thesis_toe(
+            lit(THESIS_TENDON_SLACK_LENGTH),
+            lit(subject.mg_tendon_stiffness),
+        )?;
+        Ok(Self::new(
+            SlowFast { slow: ZajacActivation::slow(), fast: ZajacActivation::fast() },
+            TwoElementMuscle::thesis(parameters),
             tendon,
             pennation,
             NormalizingLength::FascicleSlackLength,

@@ -1,10 +1,9 @@
 //! Many units at once: a limb's muscles over one trial each.
 
+use super::fiber::{UnitActivation, UnitFiber};
 use super::trial::validate;
 use super::{FixedStep, MusculotendonOutput, MusculotendonTrial, MusculotendonUnit, PennationModel};
-use crate::activation::ActivationDynamics;
 use crate::error::{Error, Result};
-use crate::muscle::FascicleForce;
 use crate::tendon::Tendon;
 use num_traits::Float;
 
@@ -64,12 +63,12 @@ fn in_unit(unit: usize) -> impl Fn(Error) -> Error {
 impl<T, A, M, Tn, P> UnitSet<MusculotendonUnit<T, A, M, Tn, P>>
 where
     T: Float,
-    A: ActivationDynamics<T>,
-    M: FascicleForce<T>,
+    A: UnitActivation<T>,
+    M: UnitFiber<T, Activation = A::State>,
     Tn: Tendon<T>,
     P: PennationModel<T>,
 {
-    fn check(&self, trials: &[MusculotendonTrial<'_, T>]) -> Result<()> {
+    fn check(&self, trials: &[MusculotendonTrial<'_, T, A::State>]) -> Result<()> {
         if trials.len() != self.units.len() {
             return Err(Error::LengthMismatch {
                 series: "trials",
@@ -91,9 +90,9 @@ where
     /// [`MusculotendonUnit::simulate`], as [`Error::Unit`] with the unit's index.
     pub fn simulate(
         &self,
-        trials: &[MusculotendonTrial<'_, T>],
+        trials: &[MusculotendonTrial<'_, T, A::State>],
         settings: &FixedStep<T>,
-    ) -> Result<Vec<MusculotendonOutput<T>>> {
+    ) -> Result<Vec<MusculotendonOutput<T, A::State>>> {
         self.check(trials)?;
         self.units
             .iter()
@@ -111,16 +110,17 @@ where
     #[cfg(feature = "rayon")]
     pub fn simulate_parallel(
         &self,
-        trials: &[MusculotendonTrial<'_, T>],
+        trials: &[MusculotendonTrial<'_, T, A::State>],
         settings: &FixedStep<T>,
-    ) -> Result<Vec<MusculotendonOutput<T>>>
+    ) -> Result<Vec<MusculotendonOutput<T, A::State>>>
     where
         T: Send + Sync,
+        A::State: Send + Sync,
         MusculotendonUnit<T, A, M, Tn, P>: Sync,
     {
         use rayon::prelude::*;
         self.check(trials)?;
-        let outputs: Vec<Result<MusculotendonOutput<T>>> = self
+        let outputs: Vec<Result<MusculotendonOutput<T, A::State>>> = self
             .units
             .par_iter()
             .zip(trials.par_iter())

@@ -1,15 +1,14 @@
 //! A whole trial of a unit: the implicit fixed-step integrator.
 
 use super::balance::VelocityRule;
+use super::fiber::{ActivationState, UnitActivation, UnitFiber};
 use super::{EquilibriumVelocity, MusculotendonUnit, PennationModel, UnitState};
-use crate::activation::ActivationDynamics;
 use crate::error::{Error, Result};
-use crate::muscle::FascicleForce;
 use crate::num::{lit, report};
-use crate::roots::{Search, SolverSettings, WarmStart, find_root};
+use crate::roots::{Search, SolverSettings, WarmStart, find_root, same};
 use crate::series::{
-    check_input, check_min_len, check_positive_lengths, check_same_len, check_sample_interval,
-    check_unit_interval,
+    Boundary, central_difference, check_each_of, check_input, check_min_len, check_positive_lengths,
+    check_same_len, check_sample_interval,
 };
 use crate::tendon::Tendon;
 use num_traits::Float;
@@ -55,9 +54,10 @@ impl<T: Float> Default for FixedStep<T> {
     }
 }
 
-/// Where a trial starts.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Start<T> {
+/// Where a trial starts. `E` is the unit's activation: `T`, or `[T; 2]` (slow,
+/// fast) for a two-element unit.
+#[derive(Debug, Clone, Copy)]
+pub enum Start<T, E = T> {
     /// At equilibrium at the first sample, with this activation (in [0, 1]),
     /// the fibre taking up the MTU velocity with the tendon force constant
     /// (OpenSim's `computeInitialFiberEquilibrium`). The MTU velocity there is
@@ -65,50 +65,82 @@ pub enum Start<T> {
     /// first-order one of two; 0 for a trial of one sample).
     Equilibrium {
         /// Activation at the first sample.
-        activation: T,
+        activation: E,
     },
     /// Continuing a previous trial ([`MusculotendonOutput::checkpoint`]): the
     /// first sample is the step after the checkpoint's, at the same sample
     /// interval, and the result is the one an unsplit trial gives.
-    Continue(Checkpoint<T>),
+    Continue(Checkpoint<T, E>),
 }
 
-/// A trial: sampled MTU length and excitation.
+impl<T: Float, E: ActivationState<T>> PartialEq for Start<T, E> {
+    fn eq(&self, other: &Self) -> bool {
+        match (self, other) {
+            (Start::Equilibrium { activation: a }, Start::Equilibrium { activation: b }) => a == b,
+            (Start::Continue(a), Start::Continue(b)) => a == b,
+            _ => false,
+        }
+    }
+}
+
+/// A trial: sampled MTU length and excitation. `E` is the unit's excitation:
+/// `T`, or `[T; 2]` (slow, fast) for a two-element unit.
 #[derive(Debug, Clone, Copy)]
-pub struct MusculotendonTrial<'a, T> {
+pub struct MusculotendonTrial<'a, T, E = T> {
     /// MTU length l_MTU, in m (> 0).
     pub mtu_length: &'a [T],
-    /// Excitation u, in [0, 1].
-    pub excitation: &'a [T],
+    /// Excitation u, in [0, 1] (per element).
+    pub excitation: &'a [E],
     /// Sample interval Δt, in s.
     pub sample_interval: T,
     /// The initial state.
-    pub start: Start<T>,
+    pub start: Start<T, E>,
 }
 
 /// What a trial's last two samples leave to the next step: resume from it with
 /// [`Start::Continue`].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Checkpoint<T> {
-    activation: [T; 2],
+#[derive(Debug, Clone, Copy)]
+pub struct Checkpoint<T, E = T> {
+    activation: [E; 2],
     fiber_length: [T; 2],
     tendon_length: [T; 2],
     /// How many of the two are known (1 right after the first sample).
     known: usize,
     /// Warm starts and the last two slopes of the two solves (line force, activation), newest first.
     warm: WarmStart<T>,
-    warm_activation: WarmStart<T>,
+    /// Per element (one or two).
+    warm_activation: [WarmStart<T>; 2],
     slope: [T; 2],
-    slope_activation: [T; 2],
+    slope_activation: [[T; 2]; 2],
     sample_interval: T,
+}
+
+impl<T: Float, E: ActivationState<T>> PartialEq for Checkpoint<T, E> {
+    /// Field by field, a NaN (a history not yet known) equal to NaN: two
+    /// checkpoints are equal where they continue a trial alike.
+    fn eq(&self, other: &Self) -> bool {
+        let all = |a: &[T], b: &[T]| a.iter().zip(b).all(|(x, y)| same(*x, *y));
+        let activations = |c: &Self| -> Vec<T> {
+            c.activation.iter().flat_map(|a| (0..E::COUNT).map(move |i| a.get(i))).collect()
+        };
+        self.known == other.known
+            && all(&activations(self), &activations(other))
+            && all(&self.fiber_length, &other.fiber_length)
+            && all(&self.tendon_length, &other.tendon_length)
+            && self.warm == other.warm
+            && self.warm_activation == other.warm_activation
+            && all(&self.slope, &other.slope)
+            && all(&self.slope_activation.concat(), &other.slope_activation.concat())
+            && same(self.sample_interval, other.sample_interval)
+    }
 }
 
 /// A simulated trial, one entry per sample (structure of arrays). SI units;
 /// shortening negative; powers positive where the element does work.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct MusculotendonOutput<T> {
-    /// Activation a.
-    pub activation: Vec<T>,
+#[derive(Debug, Clone)]
+pub struct MusculotendonOutput<T, E = T> {
+    /// Activation a (per element).
+    pub activation: Vec<E>,
     /// Fibre length l_f, in m.
     pub fiber_length: Vec<T>,
     /// Fibre velocity v_f, in m/s (the step's backward difference; at an
@@ -134,10 +166,51 @@ pub struct MusculotendonOutput<T> {
     pub evaluations: Vec<usize>,
     /// |F_T/F_max − F̂_f cos β| per sample, at the last point evaluated.
     pub residual: Vec<T>,
-    checkpoint: Option<Checkpoint<T>>,
+    checkpoint: Option<Checkpoint<T, E>>,
 }
 
-impl<T: Float> MusculotendonOutput<T> {
+impl<T: Float, E: ActivationState<T>> PartialEq for MusculotendonOutput<T, E> {
+    /// Every series, and the checkpoint.
+    fn eq(&self, other: &Self) -> bool {
+        self.activation == other.activation
+            && self.fiber_length == other.fiber_length
+            && self.fiber_velocity == other.fiber_velocity
+            && self.pennation == other.pennation
+            && self.muscle_length == other.muscle_length
+            && self.tendon_length == other.tendon_length
+            && self.tendon_velocity == other.tendon_velocity
+            && self.tendon_force == other.tendon_force
+            && self.fiber_force == other.fiber_force
+            && self.fiber_power == other.fiber_power
+            && self.tendon_power == other.tendon_power
+            && self.evaluations == other.evaluations
+            && self.residual == other.residual
+            && self.checkpoint == other.checkpoint
+    }
+}
+
+impl<T, E> Default for MusculotendonOutput<T, E> {
+    fn default() -> Self {
+        Self {
+            activation: Vec::new(),
+            fiber_length: Vec::new(),
+            fiber_velocity: Vec::new(),
+            pennation: Vec::new(),
+            muscle_length: Vec::new(),
+            tendon_length: Vec::new(),
+            tendon_velocity: Vec::new(),
+            tendon_force: Vec::new(),
+            fiber_force: Vec::new(),
+            fiber_power: Vec::new(),
+            tendon_power: Vec::new(),
+            evaluations: Vec::new(),
+            residual: Vec::new(),
+            checkpoint: None,
+        }
+    }
+}
+
+impl<T: Float, E: Copy> MusculotendonOutput<T, E> {
     /// Number of samples.
     pub fn len(&self) -> usize {
         self.fiber_length.len()
@@ -150,14 +223,14 @@ impl<T: Float> MusculotendonOutput<T> {
 
     /// The state after the last sample, to continue the trial from
     /// ([`Start::Continue`]).
-    pub fn checkpoint(&self) -> Option<Checkpoint<T>> {
+    pub fn checkpoint(&self) -> Option<Checkpoint<T, E>> {
         self.checkpoint
     }
 
     pub(super) fn with_capacity(n: usize) -> Self {
         let v = || Vec::with_capacity(n);
         Self {
-            activation: v(),
+            activation: Vec::with_capacity(n),
             fiber_length: v(),
             fiber_velocity: v(),
             pennation: v(),
@@ -174,7 +247,7 @@ impl<T: Float> MusculotendonOutput<T> {
         }
     }
 
-    pub(super) fn push(&mut self, s: &UnitState<T>, tendon_velocity: T, f_max: T) {
+    pub(super) fn push(&mut self, s: &UnitState<T, E>, tendon_velocity: T, f_max: T) {
         let fiber_force = f_max * s.normalized_fiber_force;
         self.activation.push(s.activation);
         self.fiber_length.push(s.fiber_length);
@@ -192,13 +265,22 @@ impl<T: Float> MusculotendonOutput<T> {
     }
 }
 
-/// Validates a trial's series (named by series and sample) and sample interval.
-pub(super) fn validate<T: Float>(trial: &MusculotendonTrial<'_, T>) -> Result<()> {
+/// Validates a trial's series (named by series, element and sample) and sample interval.
+pub(super) fn validate<T: Float, E: ActivationState<T>>(trial: &MusculotendonTrial<'_, T, E>) -> Result<()> {
     check_sample_interval(trial.sample_interval)?;
     check_min_len("mtu_length", trial.mtu_length, 1)?;
     check_same_len("excitation", trial.excitation, "mtu_length", trial.mtu_length)?;
     check_positive_lengths("mtu_length", trial.mtu_length)?;
-    check_unit_interval("excitation", trial.excitation)
+    for (element, &series) in E::NAMES.iter().enumerate() {
+        check_each_of(
+            series,
+            trial.excitation,
+            |u| u.get(element),
+            "[0, 1]",
+            |v| v >= T::zero() && v <= T::one(),
+        )?;
+    }
+    Ok(())
 }
 
 /// The slope for the next step's Newton probe, extrapolated linearly from the
@@ -233,8 +315,8 @@ fn coefficients<T: Float>(order: StepOrder, known: usize) -> [T; 3] {
 impl<T, A, M, Tn, P> MusculotendonUnit<T, A, M, Tn, P>
 where
     T: Float,
-    A: ActivationDynamics<T>,
-    M: FascicleForce<T>,
+    A: UnitActivation<T>,
+    M: UnitFiber<T, Activation = A::State>,
     Tn: Tendon<T>,
     P: PennationModel<T>,
 {
@@ -257,25 +339,28 @@ where
     /// [`Error::InfeasibleMusculotendon`] or [`Error::MusculotendonNoConvergence`].
     pub fn simulate(
         &self,
-        trial: &MusculotendonTrial<'_, T>,
+        trial: &MusculotendonTrial<'_, T, A::State>,
         settings: &FixedStep<T>,
-    ) -> Result<MusculotendonOutput<T>> {
+    ) -> Result<MusculotendonOutput<T, A::State>> {
         validate(trial)?;
         let n = trial.mtu_length.len();
         let dt = trial.sample_interval;
         let f_max = self.max_isometric_force();
         let inv_dt = T::one() / dt;
+        let elements = A::State::COUNT;
         let mut out = MusculotendonOutput::with_capacity(n);
         let (mut history, first) = match trial.start {
             Start::Equilibrium { activation } => {
-                check_input("start activation", activation, "in [0, 1]", |a| {
-                    a >= T::zero() && a <= T::one()
-                })?;
+                for i in 0..elements {
+                    check_input("start activation", activation.get(i), "in [0, 1]", |a| {
+                        a >= T::zero() && a <= T::one()
+                    })?;
+                }
                 let l = trial.mtu_length;
-                let velocity = match n {
-                    1 => T::zero(),
-                    2 => (l[1] - l[0]) * inv_dt,
-                    _ => (lit::<T>(4.0) * l[1] - lit::<T>(3.0) * l[0] - l[2]) * lit(0.5) * inv_dt,
+                let velocity = if n == 1 {
+                    T::zero()
+                } else {
+                    central_difference(l, 0, inv_dt * lit(0.5), Boundary::Open)
                 };
                 let state = self.equilibrium(
                     l[0],
@@ -285,15 +370,18 @@ where
                 )?;
                 out.push(&state, T::zero(), f_max);
                 let line_force = state.tendon_force / f_max;
+                let warm = |i: usize| {
+                    WarmStart::new(if i < elements { activation.get(i) } else { T::zero() }, lit(1e-10))
+                };
                 let checkpoint = Checkpoint {
-                    activation: [activation, T::nan()],
+                    activation: [activation, A::State::splat(T::nan())],
                     fiber_length: [state.fiber_length, T::nan()],
                     tendon_length: [state.tendon_length, T::nan()],
                     known: 1,
                     warm: WarmStart::new(line_force, lit(1e-10)),
-                    warm_activation: WarmStart::new(activation, lit(1e-10)),
+                    warm_activation: [warm(0), warm(1)],
                     slope: [T::zero(); 2],
-                    slope_activation: [T::zero(); 2],
+                    slope_activation: [[T::zero(); 2]; 2],
                     sample_interval: dt,
                 };
                 (checkpoint, 1)
@@ -316,17 +404,30 @@ where
             let [l1, l2] = history.fiber_length;
             let [t1, t2] = history.tendon_length;
             // BDF1 reads one sample back: the unknown second is never touched.
-            let (a2, l2, t2) = if c2 == T::zero() { (T::zero(), T::zero(), T::zero()) } else { (a2, l2, t2) };
+            let second = c2 != T::zero();
+            let (l2, t2) = if second { (l2, t2) } else { (T::zero(), T::zero()) };
             let u = trial.excitation[k];
-            let (activation, slope_activation) = self.activation_step(
-                k,
-                (c0, c1 * a1 + c2 * a2),
-                history.warm_activation.predict(),
-                usable(history.slope_activation),
-                u,
-                dt,
-                &settings.solver,
-            )?;
+            // Each element's activation is its own implicit step.
+            let mut activation = a1;
+            for i in 0..elements {
+                let rest = c1 * a1.get(i) + if second { c2 * a2.get(i) } else { T::zero() };
+                let (a, slope) = self.activation_step(
+                    k,
+                    i,
+                    (c0, rest),
+                    history.warm_activation[i].predict(),
+                    usable(history.slope_activation[i]),
+                    u.get(i),
+                    dt,
+                    &settings.solver,
+                )?;
+                activation.set(i, a);
+                history.warm_activation[i].update(a);
+                // (A solve that ended at its first point has no slope: keep the last.)
+                if slope.is_finite() {
+                    history.slope_activation[i] = [slope, history.slope_activation[i][0]];
+                }
+            }
             let slope = c0 * inv_dt;
             let offset = (c1 * l1 + c2 * l2) * inv_dt;
             let (start, step) = history.warm.predict();
@@ -343,13 +444,8 @@ where
             let tendon_velocity = (c0 * state.tendon_length + c1 * t1 + c2 * t2) * inv_dt;
             out.push(&state, tendon_velocity, f_max);
             history.warm.update(balanced.line_force);
-            history.warm_activation.update(activation);
-            // (A solve that ended at its first point has no slope: keep the last.)
             if balanced.slope.is_finite() {
                 history.slope = [balanced.slope, history.slope[0]];
-            }
-            if slope_activation.is_finite() {
-                history.slope_activation = [slope_activation, history.slope_activation[0]];
             }
             history.activation = [activation, a1];
             history.fiber_length = [state.fiber_length, l1];
@@ -370,6 +466,7 @@ where
     fn activation_step(
         &self,
         sample: usize,
+        element: usize,
         (c0, rest): (T, T),
         (start, step): (T, T),
         slope: T,
@@ -378,7 +475,7 @@ where
         settings: &SolverSettings<T>,
     ) -> Result<(T, T)> {
         let dynamics = &self.activation;
-        let residual = |a: T| c0 * a + rest - dt * dynamics.derivative(a, excitation);
+        let residual = |a: T| c0 * a + rest - dt * dynamics.element_derivative(element, a, excitation);
         let search = Search {
             step,
             floor: -T::one(),
