@@ -465,12 +465,7 @@ impl<T: Float, P: PennationModel<T>> ThesisUnit<T, P> {
         fascicle_slack_length: T,
         pennation: P,
     ) -> Result<Self> {
-        check_positive_parameter("fascicle_slack_length", fascicle_slack_length)?;
-        let parameters = MuscleParameters::new(lit(subject.mg_max_isometric_force), fascicle_slack_length)?;
-        let tendon = PiecewiseLinearTendon::with_thesis_toe(
-            lit(THESIS_TENDON_SLACK_LENGTH),
-            lit(subject.mg_tendon_stiffness),
-        )?;
+        let (parameters, tendon) = thesis_mg(subject, fascicle_slack_length)?;
         Ok(Self::new(
             ZajacActivation::total(),
             OneElementMuscle::thesis(parameters),
@@ -479,6 +474,20 @@ impl<T: Float, P: PennationModel<T>> ThesisUnit<T, P> {
             NormalizingLength::FascicleSlackLength,
         ))
     }
+}
+
+/// The thesis MG's F_max and normalisation, and its Achilles tendon (Tables 2-1, 3-1; Eq. 3-11).
+fn thesis_mg<T: Float>(
+    subject: &ChapterThreeSubject,
+    fascicle_slack_length: T,
+) -> Result<(MuscleParameters<T>, PiecewiseLinearTendon<T>)> {
+    check_positive_parameter("fascicle_slack_length", fascicle_slack_length)?;
+    let parameters = MuscleParameters::new(lit(subject.mg_max_isometric_force), fascicle_slack_length)?;
+    let tendon = PiecewiseLinearTendon::with_thesis_toe(
+        lit(THESIS_TENDON_SLACK_LENGTH),
+        lit(subject.mg_tendon_stiffness),
+    )?;
+    Ok((parameters, tendon))
 }
 
 /// The unit type of [`MusculotendonUnit::thesis_two_element_medial_gastrocnemius`].
@@ -511,12 +520,7 @@ impl<T: Float, P: PennationModel<T>> ThesisTwoElementUnit<T, P> {
         fascicle_slack_length: T,
         pennation: P,
     ) -> Result<Self> {
-        check_positive_parameter("fascicle_slack_length", fascicle_slack_length)?;
-        let parameters = MuscleParameters::new(lit(subject.mg_max_isometric_force), fascicle_slack_length)?;
-        let tendon = PiecewiseLinearTendon::with_thesis_toe(
-            lit(THESIS_TENDON_SLACK_LENGTH),
-            lit(subject.mg_tendon_stiffness),
-        )?;
+        let (parameters, tendon) = thesis_mg(subject, fascicle_slack_length)?;
         Ok(Self::new(
             SlowFast { slow: ZajacActivation::slow(), fast: ZajacActivation::fast() },
             TwoElementMuscle::thesis(parameters),
