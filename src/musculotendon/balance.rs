@@ -203,10 +203,8 @@ where
         if slack_tendon && !guessed {
             // The last sample was slack (or no guess): look at the tendon's floor first.
             extra = 1;
-            let at_zero = self.eval(T::zero());
-            let taut = at_zero.residual < T::zero();
-            if !taut {
-                return self.slack(sample, at_zero.residual, settings, extra);
+            if let Some(slack) = self.slack_unless_taut(sample, settings, 0) {
+                return slack;
             }
         }
         let start = if start > floor && start.is_finite() { start } else { floor + lit(0.01) };
@@ -225,22 +223,23 @@ where
             |_, _, _| false,
         );
         match root {
-            // A slack tendon whose search ended at f ≈ 0 may be slack: the slack
-            // branch's convention for the fibre then applies (the residual stop
-            // would otherwise accept any near-zero-force state).
-            Ok(root)
-                if slack_tendon && root.x <= settings.tolerance() && {
-                    let taut = self.eval(T::zero()).residual < T::zero();
-                    !taut
-                } =>
-            {
-                self.slack(sample, T::zero(), settings, extra + root.evaluations + 1)
-            }
             Ok(root) => {
                 let point = match last.get() {
                     Some((f, p)) if f == root.x => p,
                     _ => self.eval(root.x),
                 };
+                let evaluations = root.evaluations + extra;
+                // Where the search ended at f ≈ 0 (the residual stop would accept
+                // any near-zero-force state), or where no fibre fits (the
+                // continuation G = f near 0: a unit shorter than its tendon), a
+                // slack tendon may be slack: the slack branch's convention applies.
+                let near_zero = root.x <= settings.tolerance() || point.configuration.is_none();
+                if slack_tendon
+                    && near_zero
+                    && let Some(slack) = self.slack_unless_taut(sample, settings, evaluations)
+                {
+                    return slack;
+                }
                 match point.configuration {
                     Some(configuration) if point.residual.is_finite() => Ok(Balanced {
                         line_force: root.x,
@@ -248,20 +247,10 @@ where
                         configuration,
                         fiber_velocity: point.fiber_velocity,
                         normalized_fiber_force: point.force,
-                        evaluations: root.evaluations + extra,
+                        evaluations,
                         residual: root.residual,
                         slope: root.slope,
                     }),
-                    // The search ended where no fibre fits, the continuation
-                    // G = f at or near 0: a slack tendon may be slack there (the
-                    // unit shorter than its tendon).
-                    _ if slack_tendon => {
-                        let at_zero = self.eval(T::zero());
-                        if at_zero.residual < T::zero() {
-                            return Err(no_balance(sample, root.x));
-                        }
-                        self.slack(sample, at_zero.residual, settings, extra + root.evaluations + 1)
-                    }
                     // The root of the continuation: every fibre that fits pulls
                     // harder than the tendon (a tendon in compression, or one
                     // longer than the unit, with a fibre in tension).
@@ -272,13 +261,9 @@ where
                     }),
                 }
             }
-            Err(RootFailure::NoBracket { evaluations, .. }) if slack_tendon => {
-                let at_zero = self.eval(T::zero());
-                if at_zero.residual < T::zero() {
-                    return Err(no_balance(sample, T::zero()));
-                }
-                self.slack(sample, at_zero.residual, settings, extra + evaluations + 1)
-            }
+            Err(RootFailure::NoBracket { evaluations, .. }) if slack_tendon => self
+                .slack_unless_taut(sample, settings, extra + evaluations)
+                .unwrap_or_else(|| Err(no_balance(sample, T::zero()))),
             Err(RootFailure::NoBracket { last_tried, .. }) => Err(no_balance(sample, last_tried)),
             Err(RootFailure::NotFinite { at }) => Err(Error::InfeasibleMusculotendon {
                 sample,
@@ -322,15 +307,21 @@ where
         })
     }
 
-    /// The slack-tendon branch (see the module doc): f = 0, the fibre at rest
-    /// or at the longest length with no force.
-    fn slack(
+    /// The slack-tendon branch if the fibre cannot pull the tendon taut at its
+    /// floor (G(0) ≥ 0; one evaluation more than `evaluations`), else `None`.
+    fn slack_unless_taut(
         &self,
         sample: usize,
-        residual_at_zero: T,
         settings: &SolverSettings<T>,
         evaluations: usize,
-    ) -> Result<Balanced<T>> {
+    ) -> Option<Result<Balanced<T>>> {
+        let taut = self.eval(T::zero()).residual < T::zero();
+        (!taut).then(|| self.slack(sample, settings, evaluations + 1))
+    }
+
+    /// The slack-tendon branch (see the module doc): f = 0, the fibre at rest
+    /// or at the longest length with no force.
+    fn slack(&self, sample: usize, settings: &SolverSettings<T>, evaluations: usize) -> Result<Balanced<T>> {
         let slack = self.tendon.slack_length();
         let infeasible = |value: T| Error::InfeasibleMusculotendon {
             sample,
@@ -406,7 +397,6 @@ where
             count += root.evaluations;
             (configuration, velocity, force) = force_at(root.x).ok_or_else(|| infeasible(root.x))?;
         }
-        let _ = residual_at_zero;
         Ok(Balanced {
             line_force: T::zero(),
             tendon_length: self.mtu_length - configuration.muscle_length,
