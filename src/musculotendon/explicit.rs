@@ -199,28 +199,52 @@ where
             self.pennation.configuration(state.fiber_length, T::zero()).ok_or(undefined.clone())?;
         let tendon_length = inputs.mtu_length - configuration.muscle_length;
         let tendon_force = self.tendon.force(tendon_length);
-        let l_hat = configuration.fiber_length / l0;
-        let passive = muscle.passive_force_length().force(l_hat);
-        let fiber_force = tendon_force / f_max / configuration.cos_pennation;
-        let multiplier = (fiber_force - passive) / (a * muscle.active_force_length().force(l_hat));
-        let velocity = muscle.force_velocity().velocity_at(multiplier) * l0;
+        let line_force = tendon_force / f_max;
+        let fiber_force = line_force / configuration.cos_pennation;
+        let velocity = self.velocity_carrying(configuration.fiber_length / l0, fiber_force, a);
         let da = self.activation.element_derivative(0, a, inputs.excitation);
         if !(velocity.is_finite() && da.is_finite() && tendon_force.is_finite()) {
             return Err(undefined);
         }
-        let unit_state = UnitState {
-            activation: a,
-            fiber_length: configuration.fiber_length,
-            fiber_velocity: velocity,
-            pennation: super::pennation_angle(&configuration),
-            muscle_length: configuration.muscle_length,
-            tendon_length,
-            tendon_force,
-            normalized_fiber_force: fiber_force,
-            evaluations: 0,
-            residual: T::zero(),
-        };
+        let unit_state =
+            self.balanced_state(a, tendon_length, line_force, configuration, velocity, fiber_force);
         Ok((FiberLengthDerivative { activation: da, fiber_length: velocity }, unit_state))
+    }
+
+    /// The fibre velocity (m/s) at which the fibre carries normalised force
+    /// `fiber_force` at l̂ and activation a: l_0 F_V⁻¹((F̂ − F̂_p(l̂)) / (a F̂_a(l̂))).
+    #[inline]
+    fn velocity_carrying(&self, l_hat: T, fiber_force: T, a: T) -> T {
+        let muscle = &self.muscle;
+        let passive = muscle.passive_force_length().force(l_hat);
+        let multiplier = (fiber_force - passive) / (a * muscle.active_force_length().force(l_hat));
+        muscle.force_velocity().velocity_at(multiplier) * muscle.parameters().normalizing_length()
+    }
+
+    /// The unit's state at a configuration whose forces balance by construction.
+    #[inline]
+    fn balanced_state(
+        &self,
+        activation: T,
+        tendon_length: T,
+        line_force: T,
+        configuration: super::FiberConfiguration<T>,
+        fiber_velocity: T,
+        fiber_force: T,
+    ) -> UnitState<T> {
+        self.state(
+            activation,
+            &super::balance::Balanced {
+                line_force,
+                tendon_length,
+                configuration,
+                fiber_velocity,
+                normalized_fiber_force: fiber_force,
+                evaluations: 0,
+                residual: T::zero(),
+                slope: T::nan(),
+            },
+        )
     }
 
     /// The derivative, the state and the tendon velocity, or `None` where the form is undefined.
@@ -245,16 +269,13 @@ where
         let configuration = self.pennation.fiber(inputs.mtu_length - tendon_length, line_force)?;
         let gearing = self.pennation.fiber_velocity(T::one(), &configuration);
         let l_hat = configuration.fiber_length / l0;
-        let active = muscle.active_force_length().force(l_hat);
-        let passive = muscle.passive_force_length().force(l_hat);
         let (fiber_velocity, fiber_force, line_force, d_force, tendon_velocity) = if rigid {
             let v = gearing * inputs.mtu_velocity;
-            let fiber_force = a * active * muscle.force_velocity().force(v / l0) + passive;
+            let fiber_force = muscle.normalized_fascicle_force(l_hat, v / l0, a);
             (v, fiber_force, fiber_force * configuration.cos_pennation, T::zero(), T::zero())
         } else {
             let fiber_force = line_force / configuration.cos_pennation;
-            let multiplier = (fiber_force - passive) / (a * active);
-            let v = muscle.force_velocity().velocity_at(multiplier) * l0;
+            let v = self.velocity_carrying(l_hat, fiber_force, a);
             let muscle_velocity = v / gearing;
             let tendon_velocity = inputs.mtu_velocity - muscle_velocity;
             let d_force = self.tendon.stiffness(tendon_length) / f_max * tendon_velocity;
@@ -263,18 +284,8 @@ where
         if !(fiber_velocity.is_finite() && d_force.is_finite() && da.is_finite()) {
             return None;
         }
-        let unit_state = UnitState {
-            activation: a,
-            fiber_length: configuration.fiber_length,
-            fiber_velocity,
-            pennation: super::pennation_angle(&configuration),
-            muscle_length: configuration.muscle_length,
-            tendon_length,
-            tendon_force: line_force * f_max,
-            normalized_fiber_force: fiber_force,
-            evaluations: 0,
-            residual: T::zero(),
-        };
+        let unit_state =
+            self.balanced_state(a, tendon_length, line_force, configuration, fiber_velocity, fiber_force);
         Some((
             ExplicitDerivative { activation: da, normalized_tendon_force: d_force },
             unit_state,
