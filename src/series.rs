@@ -121,7 +121,10 @@ pub(crate) struct CubicSpline<T> {
     values: Vec<T>,
     /// Second derivatives at the samples.
     second: Vec<T>,
-    sample_interval: T,
+    /// 1/h, h²/6 and h/6, for `at`.
+    inverse_interval: T,
+    h2_6: T,
+    h_6: T,
 }
 
 impl<T: Float> CubicSpline<T> {
@@ -174,7 +177,14 @@ impl<T: Float> CubicSpline<T> {
                 second[i] = second[i] - upper[i] * second[i + 1];
             }
         }
-        Self { values: values.to_vec(), second, sample_interval }
+        let six: T = lit(6.0);
+        Self {
+            values: values.to_vec(),
+            second,
+            inverse_interval: T::one() / h,
+            h2_6: h * h / six,
+            h_6: h / six,
+        }
     }
 
     /// (value, derivative) at time `t` (s) from the first sample; clamped to the
@@ -185,17 +195,16 @@ impl<T: Float> CubicSpline<T> {
         if n == 1 {
             return (self.values[0], T::zero());
         }
-        let h = self.sample_interval;
-        let position = t / h;
-        let i = position.floor().max(T::zero()).to_usize().unwrap_or(0).min(n - 2);
+        let position = t * self.inverse_interval;
+        // (Truncation is the floor for the non-negative position.)
+        let i = position.max(T::zero()).to_usize().unwrap_or(0).min(n - 2);
         let b = position - lit(i as f64);
         let a = T::one() - b;
         let (y0, y1, m0, m1) = (self.values[i], self.values[i + 1], self.second[i], self.second[i + 1]);
-        let h2_6 = h * h / lit(6.0);
-        let value = a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h2_6;
+        let value = a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * self.h2_6;
         let three: T = lit(3.0);
-        let slope = (y1 - y0) / h
-            + ((three * b * b - T::one()) * m1 - (three * a * a - T::one()) * m0) * h / lit(6.0);
+        let slope = (y1 - y0) * self.inverse_interval
+            + ((three * b * b - T::one()) * m1 - (three * a * a - T::one()) * m0) * self.h_6;
         (value, slope)
     }
 }

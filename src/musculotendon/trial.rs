@@ -248,8 +248,13 @@ impl<T: Float, E: Copy> MusculotendonOutput<T, E> {
     }
 
     pub(super) fn push(&mut self, s: &UnitState<T, E>, tendon_velocity: T, f_max: T) {
-        let fiber_force = f_max * s.normalized_fiber_force;
         self.activation.push(s.activation);
+        self.push_balanced(s, tendon_velocity, f_max);
+    }
+
+    /// Every series but the activation.
+    fn push_balanced(&mut self, s: &UnitState<T, E>, tendon_velocity: T, f_max: T) {
+        let fiber_force = f_max * s.normalized_fiber_force;
         self.fiber_length.push(s.fiber_length);
         self.fiber_velocity.push(s.fiber_velocity);
         self.pennation.push(s.pennation);
@@ -398,36 +403,62 @@ where
             }
         };
         let constants = self.constants();
-        for k in first..n {
+        // The activation depends on the excitation only: all of it first, as a
+        // chain of its own that the processor overlaps with the balances'.
+        // (Where a step fails, the balances run up to it, so that the first
+        // failing sample is the one reported.)
+        let mut failed = None;
+        {
+            let mut known = history.known;
+            for k in first..n {
+                let [c0, c1, c2] = coefficients::<T>(settings.order, known);
+                let [a1, a2] = history.activation;
+                let second = c2 != T::zero();
+                let u = trial.excitation[k];
+                let mut activation = a1;
+                for i in 0..elements {
+                    let rest = c1 * a1.get(i) + if second { c2 * a2.get(i) } else { T::zero() };
+                    match self.activation_step(
+                        k,
+                        i,
+                        (c0, rest),
+                        history.warm_activation[i].predict(),
+                        usable(history.slope_activation[i]),
+                        u.get(i),
+                        dt,
+                        &settings.solver,
+                    ) {
+                        Ok((a, slope)) => {
+                            activation.set(i, a);
+                            history.warm_activation[i].update(a);
+                            // (A solve that ended at its first point has no slope: keep the last.)
+                            if slope.is_finite() {
+                                history.slope_activation[i] = [slope, history.slope_activation[i][0]];
+                            }
+                        }
+                        Err(e) => {
+                            failed = Some((k, e));
+                            break;
+                        }
+                    }
+                }
+                if failed.is_some() {
+                    break;
+                }
+                out.activation.push(activation);
+                history.activation = [activation, a1];
+                known = (known + 1).min(2);
+            }
+        }
+        let end = failed.as_ref().map_or(n, |(k, _)| *k);
+        for k in first..end {
             let [c0, c1, c2] = coefficients::<T>(settings.order, history.known);
-            let [a1, a2] = history.activation;
             let [l1, l2] = history.fiber_length;
             let [t1, t2] = history.tendon_length;
             // BDF1 reads one sample back: the unknown second is never touched.
             let second = c2 != T::zero();
             let (l2, t2) = if second { (l2, t2) } else { (T::zero(), T::zero()) };
-            let u = trial.excitation[k];
-            // Each element's activation is its own implicit step.
-            let mut activation = a1;
-            for i in 0..elements {
-                let rest = c1 * a1.get(i) + if second { c2 * a2.get(i) } else { T::zero() };
-                let (a, slope) = self.activation_step(
-                    k,
-                    i,
-                    (c0, rest),
-                    history.warm_activation[i].predict(),
-                    usable(history.slope_activation[i]),
-                    u.get(i),
-                    dt,
-                    &settings.solver,
-                )?;
-                activation.set(i, a);
-                history.warm_activation[i].update(a);
-                // (A solve that ended at its first point has no slope: keep the last.)
-                if slope.is_finite() {
-                    history.slope_activation[i] = [slope, history.slope_activation[i][0]];
-                }
-            }
+            let activation = out.activation[k];
             let slope = c0 * inv_dt;
             let offset = (c1 * l1 + c2 * l2) * inv_dt;
             let (start, step) = history.warm.predict();
@@ -442,15 +473,17 @@ where
                 .solve(k, start, step, usable(history.slope), &settings.solver)?;
             let state = self.state(activation, &balanced);
             let tendon_velocity = (c0 * state.tendon_length + c1 * t1 + c2 * t2) * inv_dt;
-            out.push(&state, tendon_velocity, f_max);
+            out.push_balanced(&state, tendon_velocity, f_max);
             history.warm.update(balanced.line_force);
             if balanced.slope.is_finite() {
                 history.slope = [balanced.slope, history.slope[0]];
             }
-            history.activation = [activation, a1];
             history.fiber_length = [state.fiber_length, l1];
             history.tendon_length = [state.tendon_length, t1];
             history.known = (history.known + 1).min(2);
+        }
+        if let Some((_, e)) = failed {
+            return Err(e);
         }
         out.checkpoint = Some(history);
         Ok(out)
