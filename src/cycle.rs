@@ -9,7 +9,8 @@
 //! points holds angles 2π j / N, j = 0 … N − 1 (the last does not repeat the first).
 
 use crate::error::{Error, Result};
-use crate::num::{lit, report, wrap_signed};
+use crate::linalg;
+use crate::num::{lit, max_abs, power_of_two_scale, report, wrap_positive, wrap_signed};
 use crate::series::{
     check_finite, check_input, check_min_len, check_nonempty, check_positive_parameter, check_same_len,
 };
@@ -23,6 +24,27 @@ pub const THESIS_HARMONICS: usize = 2;
 
 fn two_pi<T: Float + FloatConst>() -> T {
     T::PI() + T::PI()
+}
+
+/// The largest crank angle the cycle tools accept, in rad (|θ| ≤ 10⁹, about
+/// 1.6·10⁸ revolutions): f64 resolves it to 1.2·10⁻⁷ rad, and a cycle count
+/// derived from it fits any integer the tools use. (f32 resolves 10⁹ rad only
+/// to 64 rad: keep f32 angles within a few thousand rad.)
+pub const MAX_CRANK_ANGLE: f64 = 1e9;
+
+const ANGLE_DOMAIN: &str = "|θ| ≤ MAX_CRANK_ANGLE (1e9 rad)";
+
+fn within_angle_domain<T: Float>(angle: T) -> bool {
+    angle.abs() <= lit(MAX_CRANK_ANGLE)
+}
+
+/// Finite angles within [`MAX_CRANK_ANGLE`], the first offender named.
+fn check_angles<T: Float>(series: &'static str, values: &[T]) -> Result<()> {
+    crate::series::check_each(series, values, ANGLE_DOMAIN, within_angle_domain)
+}
+
+fn check_angle<T: Float>(name: &'static str, angle: T) -> Result<()> {
+    check_input(name, angle, ANGLE_DOMAIN, within_angle_domain)
 }
 
 fn check_increasing<T: Float>(series: &'static str, values: &[T]) -> Result<()> {
@@ -52,7 +74,9 @@ pub fn angular_velocity_from_cadence<T: Float + FloatConst>(cadence_rpm: T) -> R
 /// θ_i = initial_angle + ω i Δt.
 ///
 /// # Errors
-/// Δt or ω not finite or ≤ 0; `initial_angle` not finite.
+/// Δt or ω not finite or ≤ 0; `initial_angle` not finite; more than
+/// [`MAX_SAMPLES`](crate::series::MAX_SAMPLES) samples; a last angle beyond
+/// [`MAX_CRANK_ANGLE`].
 pub fn crank_angle_from_cadence<T: Float + FloatConst>(
     samples: usize,
     sample_interval: T,
@@ -61,8 +85,16 @@ pub fn crank_angle_from_cadence<T: Float + FloatConst>(
 ) -> Result<Vec<T>> {
     crate::series::check_sample_interval(sample_interval)?;
     check_positive_parameter("angular_velocity", angular_velocity)?;
-    check_input("initial_angle", initial_angle, "finite (rad)", |_| true)?;
-    Ok((0..samples).map(|i| initial_angle + angular_velocity * sample_interval * lit(i as f64)).collect())
+    check_angle("initial_angle", initial_angle)?;
+    crate::series::check_count("samples", samples, 0, "at most MAX_SAMPLES (2^28)")?;
+    let angle = |i: usize| initial_angle + angular_velocity * sample_interval * lit(i as f64);
+    if samples > 0 {
+        check_angle(
+            "the last crank angle (initial_angle + angular_velocity · sample_interval · (samples − 1))",
+            angle(samples - 1),
+        )?;
+    }
+    Ok((0..samples).map(angle).collect())
 }
 
 /// Unwrapped crank angle at each of `sample_times` (s) from the times of
@@ -82,7 +114,7 @@ pub fn crank_angle_from_events<T: Float + FloatConst>(sample_times: &[T], tdc_ti
     check_increasing("tdc_times", tdc_times)?;
     let last = tdc_times.len() - 1;
     let mut k = 0;
-    Ok(sample_times
+    let angles: Vec<T> = sample_times
         .iter()
         .map(|&t| {
             while k + 1 < last && t >= tdc_times[k + 1] {
@@ -96,7 +128,10 @@ pub fn crank_angle_from_events<T: Float + FloatConst>(sample_times: &[T], tdc_ti
             };
             two_pi::<T>() * (lit::<T>(base as f64) + (t - start) / period)
         })
-        .collect())
+        .collect();
+    // Far outside the events with a short period, the extrapolation leaves the domain.
+    check_angles("crank angle (extrapolated from tdc_times)", &angles)?;
+    Ok(angles)
 }
 
 /// Angles wrapped to [0, 2π) (or any 2π window), unwrapped by adding 2π at every
@@ -130,14 +165,27 @@ pub struct CycleSpan {
 /// angles: those with a sample at or before their start and one at or after their end.
 ///
 /// # Errors
-/// Fewer than 2 samples; non-finite or non-increasing angles; no complete cycle.
+/// Fewer than 2 samples; non-finite or non-increasing angles, or angles beyond
+/// [`MAX_CRANK_ANGLE`]; an increase of 2π or more between two samples (a crank
+/// sampled less than once per revolution: each cycle must hold a sample);
+/// no complete cycle.
 pub fn split_cycles<T: Float + FloatConst>(crank_angle: &[T]) -> Result<Vec<CycleSpan>> {
     check_min_len("crank_angle", crank_angle, 2)?;
-    check_finite("crank_angle", crank_angle)?;
+    check_angles("crank_angle", crank_angle)?;
     check_increasing("crank_angle", crank_angle)?;
     let tau = two_pi::<T>();
-    let first = (crank_angle[0] / tau).ceil().to_i64().unwrap_or(i64::MAX);
-    let last = (crank_angle[crank_angle.len() - 1] / tau).floor().to_i64().unwrap_or(i64::MIN) - 1;
+    // Each cycle then holds a sample: at most as many cycles as samples.
+    if let Some(i) = (1..crank_angle.len()).find(|&i| crank_angle[i] - crank_angle[i - 1] >= tau) {
+        return Err(Error::OutOfRange {
+            series: "crank_angle (its increase to this sample)",
+            index: i,
+            value: report(crank_angle[i] - crank_angle[i - 1]),
+            expected: "[0, 2π) rad: a crank sampled at least once per revolution",
+        });
+    }
+    // Within the angle domain these are a few hundred million at most.
+    let first = (crank_angle[0] / tau).ceil().to_i64().unwrap_or(0);
+    let last = (crank_angle[crank_angle.len() - 1] / tau).floor().to_i64().unwrap_or(0) - 1;
     let spans: Vec<CycleSpan> = (first..=last)
         .map(|c| {
             let (lo, hi) = (tau * lit(c as f64), tau * lit((c + 1) as f64));
@@ -164,14 +212,16 @@ pub fn resample_cycles<T: Float + FloatConst>(
 ) -> Result<Vec<Vec<T>>> {
     check_same_len("values", values, "crank_angle", crank_angle)?;
     check_finite("values", values)?;
-    if points_per_cycle < 2 {
+    let expected = "at least 2 and, over all complete cycles, at most MAX_SAMPLES (2^28) points";
+    crate::series::check_count("points_per_cycle", points_per_cycle, 2, expected)?;
+    let spans = split_cycles(crank_angle)?;
+    if spans.len().checked_mul(points_per_cycle).is_none_or(|total| total > crate::series::MAX_SAMPLES) {
         return Err(Error::InvalidInput {
             name: "points_per_cycle",
             value: points_per_cycle as f64,
-            expected: "at least 2",
+            expected,
         });
     }
-    let spans = split_cycles(crank_angle)?;
     let tau = two_pi::<T>();
     Ok(spans
         .iter()
@@ -215,17 +265,23 @@ pub fn cycle_statistics<T: Float>(cycles: &[Vec<T>]) -> Result<CycleStatistics<T
     }
     let n = cycles.len();
     let count: T = lit(n as f64);
-    let mean: Vec<T> =
-        (0..cycles[0].len()).map(|j| cycles.iter().fold(T::zero(), |a, c| a + c[j]) / count).collect();
-    let standard_error = (n > 1).then(|| {
-        mean.iter()
-            .enumerate()
-            .map(|(j, &m)| {
-                let ss = cycles.iter().fold(T::zero(), |a, c| a + (c[j] - m) * (c[j] - m));
-                (ss / lit((n - 1) as f64)).sqrt() / count.sqrt()
-            })
-            .collect()
-    });
+    // In each grid point's scaled values (a power of two), so that neither the
+    // sum nor the squares overflow or underflow.
+    let points = cycles[0].len();
+    let mut mean = Vec::with_capacity(points);
+    let mut standard_error = (n > 1).then(|| Vec::with_capacity(points));
+    let mut column = Vec::with_capacity(n);
+    for j in 0..points {
+        column.clear();
+        column.extend(cycles.iter().map(|c| c[j]));
+        let scale = power_of_two_scale(max_abs(&column));
+        let m = column.iter().fold(T::zero(), |a, &v| a + v * scale) / count;
+        mean.push(m / scale);
+        if let Some(se) = standard_error.as_mut() {
+            let ss = column.iter().fold(T::zero(), |a, &v| a + (v * scale - m) * (v * scale - m));
+            se.push((ss / lit((n - 1) as f64)).sqrt() / count.sqrt() / scale);
+        }
+    }
     Ok(CycleStatistics { mean, standard_error, cycles: n })
 }
 
@@ -233,11 +289,11 @@ pub fn cycle_statistics<T: Float>(cycles: &[Vec<T>]) -> Result<CycleStatistics<T
 /// multiple of 2π), by periodic linear interpolation.
 ///
 /// # Errors
-/// Empty cycle; non-finite values or angle.
+/// Empty cycle; non-finite values; an angle beyond [`MAX_CRANK_ANGLE`].
 pub fn periodic_interpolate<T: Float + FloatConst>(cycle: &[T], angle: T) -> Result<T> {
     check_nonempty("cycle", cycle)?;
     check_finite("cycle", cycle)?;
-    check_input("angle", angle, "finite (rad)", |_| true)?;
+    check_angle("angle", angle)?;
     Ok(interpolate_unchecked(cycle, angle))
 }
 
@@ -257,7 +313,7 @@ fn interpolate_unchecked<T: Float + FloatConst>(cycle: &[T], angle: T) -> T {
 pub fn shift_cycle<T: Float + FloatConst>(cycle: &[T], shift: T) -> Result<Vec<T>> {
     check_nonempty("cycle", cycle)?;
     check_finite("cycle", cycle)?;
-    check_input("shift", shift, "finite (rad)", |_| true)?;
+    check_angle("shift", shift)?;
     let n = cycle.len();
     let steps = shift / two_pi::<T>() * lit(n as f64);
     if steps == steps.round() {
@@ -303,15 +359,16 @@ impl<T: Float + FloatConst> FourierSeries<T> {
     /// nalgebra's SVD (in f64).
     ///
     /// # Errors
-    /// Empty, mismatched or non-finite series; fewer than 2H + 1 samples, or
+    /// Empty, mismatched or non-finite series; angles beyond
+    /// [`MAX_CRANK_ANGLE`]; fewer than 2H + 1 samples, or
     /// angles that cannot determine 2H + 1 coefficients (rank-deficient design:
     /// [`Error::InvalidParameter`] naming `harmonics`).
     pub fn fit(angle: &[T], values: &[T], harmonics: usize) -> Result<Self> {
         check_nonempty("angle", angle)?;
         check_same_len("values", values, "angle", angle)?;
-        check_finite("angle", angle)?;
+        check_angles("angle", angle)?;
         check_finite("values", values)?;
-        let unknowns = 2 * harmonics + 1;
+        let unknowns = harmonics.saturating_mul(2).saturating_add(1);
         if angle.len() < unknowns {
             return Err(Error::TooFewPoints {
                 fit: "Fourier series fit",
@@ -319,18 +376,20 @@ impl<T: Float + FloatConst> FourierSeries<T> {
                 found: angle.len(),
             });
         }
+        // The harmonics' phases from the angle reduced to one turn: hθ of an
+        // unreduced angle overflows (and its cosine is NaN) long before θ does.
         let design = DMatrix::from_fn(angle.len(), unknowns, |i, j| {
-            let theta = report(angle[i]);
+            let theta = report(wrap_positive(angle[i]));
             match j {
                 0 => 1.0,
                 j if j % 2 == 1 => (j.div_ceil(2) as f64 * theta).cos(),
                 j => ((j / 2) as f64 * theta).sin(),
             }
         });
-        let svd = design.svd(true, true);
-        let largest = svd.singular_values.max();
-        let smallest = svd.singular_values.min();
-        if smallest.is_nan() || smallest <= 1e-9 * largest {
+        let procedure = "the Fourier series fit";
+        let decomposition = linalg::svd(design, true, true, procedure)?;
+        let (largest, smallest) = decomposition.extremes();
+        if smallest <= 1e-9 * largest {
             return Err(Error::InvalidParameter {
                 name: "harmonics",
                 value: harmonics as f64,
@@ -338,15 +397,23 @@ impl<T: Float + FloatConst> FourierSeries<T> {
             });
         }
         let b = DVector::from_iterator(values.len(), values.iter().map(|&v| report(v)));
-        let x = svd.solve(&b, 0.0).map_err(|_| Error::InvalidParameter {
-            name: "harmonics",
-            value: harmonics as f64,
-            expected: "no more than the sampled angles can determine",
-        })?;
+        let x = linalg::least_squares(&decomposition, &b, 0.0, procedure)?;
+        let coefficient = |i: usize| -> Result<T> {
+            let c: T = lit(x[i]);
+            if c.is_finite() {
+                Ok(c)
+            } else {
+                Err(Error::InvalidInput {
+                    name: "values",
+                    value: x[i],
+                    expected: "magnitudes whose Fourier coefficients are finite in the working float",
+                })
+            }
+        };
         Ok(Self {
-            mean: lit(x[0]),
-            cosine: (1..=harmonics).map(|h| lit(x[2 * h - 1])).collect(),
-            sine: (1..=harmonics).map(|h| lit(x[2 * h])).collect(),
+            mean: coefficient(0)?,
+            cosine: (1..=harmonics).map(|h| coefficient(2 * h - 1)).collect::<Result<_>>()?,
+            sine: (1..=harmonics).map(|h| coefficient(2 * h)).collect::<Result<_>>()?,
         })
     }
 
@@ -370,16 +437,19 @@ impl<T: Float + FloatConst> FourierSeries<T> {
         &self.sine
     }
 
-    /// f(θ).
+    /// f(θ), θ in rad (reduced to one turn first, so that hθ stays finite;
+    /// beyond [`MAX_CRANK_ANGLE`] the reduction loses the phase).
     pub fn evaluate(&self, angle: T) -> T {
+        let angle = wrap_positive(angle);
         self.cosine.iter().zip(&self.sine).enumerate().fold(self.mean, |acc, (i, (&a, &b))| {
             let (s, c) = (lit::<T>((i + 1) as f64) * angle).sin_cos();
             acc + a * c + b * s
         })
     }
 
-    /// df/dθ = Σₕ h (bₕ cos hθ − aₕ sin hθ), per rad.
+    /// df/dθ = Σₕ h (bₕ cos hθ − aₕ sin hθ), per rad (θ reduced as in [`evaluate`](Self::evaluate)).
     pub fn derivative(&self, angle: T) -> T {
+        let angle = wrap_positive(angle);
         self.cosine.iter().zip(&self.sine).enumerate().fold(T::zero(), |acc, (i, (&a, &b))| {
             let h: T = lit((i + 1) as f64);
             let (s, c) = (h * angle).sin_cos();
@@ -394,9 +464,13 @@ impl<T: Float + FloatConst> FourierSeries<T> {
     }
 
     /// f on a grid of `points` angles 2π j / points, j = 0 … points − 1.
-    pub fn sample(&self, points: usize) -> Vec<T> {
+    ///
+    /// # Errors
+    /// More than [`MAX_SAMPLES`](crate::series::MAX_SAMPLES) points.
+    pub fn sample(&self, points: usize) -> Result<Vec<T>> {
+        crate::series::check_count("points", points, 0, "at most MAX_SAMPLES (2^28)")?;
         let step = two_pi::<T>() / lit(points.max(1) as f64);
-        (0..points).map(|j| self.evaluate(step * lit(j as f64))).collect()
+        Ok((0..points).map(|j| self.evaluate(step * lit(j as f64))).collect())
     }
 }
 

@@ -255,6 +255,19 @@ pub enum Error {
         reason: &'static str,
     },
 
+    /// A result is not finite in the float type although every input was: the
+    /// inputs are too large in magnitude for it (a difference or a ratio
+    /// overflows), or too nearly degenerate (a slope of nearly zero divides).
+    #[error(
+        "{quantity} is not finite in the float type ({value}): the inputs are too large in magnitude, or too nearly degenerate, for it"
+    )]
+    NotRepresentable {
+        /// The quantity that overflowed.
+        quantity: &'static str,
+        /// Its value (±∞ or NaN).
+        value: f64,
+    },
+
     /// An iterative procedure did not reach its tolerance within its iteration limit.
     #[error("{procedure} did not converge in {iterations} iterations (residual {residual})")]
     NoConvergence {

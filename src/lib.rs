@@ -107,6 +107,7 @@ pub mod fastmath;
 pub mod force_length;
 pub mod force_velocity;
 pub mod geometry;
+mod linalg;
 pub mod mujoco;
 pub mod muscle;
 pub mod musculotendon;

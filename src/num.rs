@@ -19,6 +19,37 @@ pub(crate) fn report<T: Float>(x: T) -> f64 {
     x.to_f64().unwrap_or(f64::NAN)
 }
 
+/// The power of two that takes `largest` (≥ 0, finite) into [½, 1); 1 for 0.
+/// (A subnormal `largest` is taken to the largest power of two there is,
+/// into the normal range though not up to ½.)
+///
+/// Multiplying by it is exact (subnormal and huge values alike), so a series
+/// scaled by it can be squared and summed without overflow or underflow to
+/// zero, and unscaled after: the crate's metrics and fits work in the scaled
+/// series.
+pub(crate) fn power_of_two_scale<T: Float>(largest: T) -> T {
+    if largest == T::zero() || !largest.is_finite() {
+        return T::one();
+    }
+    // frexp from the bits: largest = m · 2^e with m in [½, 1).
+    let (mantissa, exponent, _) = largest.integer_decode();
+    let exponent_of = |(mantissa, exponent, _): (u64, i16, i8)| {
+        i32::from(exponent) + (64 - mantissa.leading_zeros()) as i32
+    };
+    // 2^(max exponent − 1) is the largest power of two (2^1023 in f64).
+    let least = 1 - exponent_of(T::max_value().integer_decode());
+    let e = exponent_of((mantissa, exponent, 0)).max(least);
+    // 2^(−e) in two representable factors (e reaches 1024 in f64).
+    let half = -e / 2;
+    let two = T::one() + T::one();
+    two.powi(half) * two.powi(-e - half)
+}
+
+/// The largest |x| of a series (0 for an empty one).
+pub(crate) fn max_abs<T: Float>(x: &[T]) -> T {
+    x.iter().fold(T::zero(), |m, v| m.max(v.abs()))
+}
+
 /// π/2 in the working precision.
 #[inline(always)]
 pub(crate) fn half_pi<T: Float>() -> T {
@@ -91,7 +122,29 @@ pub(crate) fn atan_of_ratio<T: Float>(y: T, x: T) -> T {
 
 #[cfg(test)]
 mod tests {
-    use super::atan_of_ratio;
+    use super::{atan_of_ratio, power_of_two_scale};
+
+    #[test]
+    fn scale_takes_the_largest_entry_into_half_to_one() {
+        for largest in [1.0, 0.75, 3.0, 0.5, 1e-300, 1e308, f64::MAX, f64::MIN_POSITIVE] {
+            let scaled = largest * power_of_two_scale(largest);
+            assert!((0.5..1.0).contains(&scaled), "{largest:e} → {scaled}");
+        }
+        for largest in [1.0f32, 3.0, 1e-37, f32::MAX] {
+            let scaled = largest * power_of_two_scale(largest);
+            assert!((0.5..1.0).contains(&scaled), "{largest:e} → {scaled}");
+        }
+        // Subnormals: into the normal range, by 2^1023 (2^127).
+        for largest in [1e-310f64, 5e-324] {
+            let scaled = largest * power_of_two_scale(largest);
+            assert!(scaled.is_normal() && scaled < 1.0, "{largest:e} → {scaled}");
+        }
+        for largest in [1e-40f32, 1e-45] {
+            let scaled = largest * power_of_two_scale(largest);
+            assert!(scaled.is_normal() && scaled < 1.0, "{largest:e} → {scaled}");
+        }
+        assert_eq!(power_of_two_scale(0.0f64), 1.0);
+    }
 
     /// Against libm's atan2 over a dense grid of angles in (0, π/2), both sides
     /// of each reduction boundary included: within 2 ulp of the angle, in f64 and

@@ -209,9 +209,30 @@ impl<T: Float> CubicSpline<T> {
     }
 }
 
+/// The most samples (or grid points) the crate generates from a count a caller
+/// passes: 2²⁸ (268 435 456; 2 GiB of f64, a day and a half at 2 kHz). A
+/// larger count is an [`Error::InvalidInput`] before anything is allocated,
+/// not an allocation that aborts the process.
+pub const MAX_SAMPLES: usize = 1 << 28;
+
 // ---------------------------------------------------------------------------
 // Validation helpers (crate-wide). Each names the series and the sample.
 // ---------------------------------------------------------------------------
+
+/// A count of samples to generate: in `least ..= MAX_SAMPLES` ([`MAX_SAMPLES`]),
+/// `expected` saying so in words.
+pub(crate) fn check_count(
+    name: &'static str,
+    count: usize,
+    least: usize,
+    expected: &'static str,
+) -> Result<()> {
+    if (least..=MAX_SAMPLES).contains(&count) {
+        Ok(())
+    } else {
+        Err(Error::InvalidInput { name, value: count as f64, expected })
+    }
+}
 
 pub(crate) fn check_sample_interval<T: Float>(dt: T) -> Result<()> {
     if dt.is_finite() && dt > T::zero() { Ok(()) } else { Err(Error::InvalidTimeStep { value: report(dt) }) }
@@ -330,6 +351,15 @@ pub(crate) fn check_parameter<T: Float>(
 /// `Ok` when `value` is finite and satisfies `ok`; else the value to report.
 fn check_scalar<T: Float>(value: T, ok: impl Fn(T) -> bool) -> core::result::Result<(), f64> {
     if value.is_finite() && ok(value) { Ok(()) } else { Err(report(value)) }
+}
+
+/// A computed result, `Ok` where finite, else [`Error::NotRepresentable`] naming it.
+pub(crate) fn finite_result<T: Float>(quantity: &'static str, value: T) -> Result<T> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(Error::NotRepresentable { quantity, value: report(value) })
+    }
 }
 
 /// A parameter that must be finite and strictly positive.

@@ -12,8 +12,8 @@
 //! non-zero lengths; finite samples) and names the offending sample.
 
 use crate::error::{Error, Result};
-use crate::num::report;
-use crate::series::{check_finite, check_nonempty, check_same_len};
+use crate::num::{max_abs, power_of_two_scale, report};
+use crate::series::{check_finite, check_nonempty, check_same_len, finite_result};
 use num_traits::Float;
 
 fn check_pair<T: Float>(predicted: &[T], reference: &[T]) -> Result<()> {
@@ -31,22 +31,32 @@ fn count<T: Float>(n: usize) -> T {
     T::from(n).unwrap_or_else(T::nan)
 }
 
-fn mean<T: Float>(x: &[T]) -> T {
-    x.iter().fold(T::zero(), |acc, &v| acc + v) / count(x.len())
+/// The power of two (exact) that takes both series' largest magnitude into
+/// [½, 1): every metric works in the scaled series, where no sum, difference
+/// or square overflows or underflows to zero (1e-160 and 1e160 data score as
+/// data of order 1 do), and unscales what carries units.
+fn common_scale<T: Float>(a: &[T], b: &[T]) -> T {
+    power_of_two_scale(max_abs(a).max(max_abs(b)))
+}
+
+fn scaled_mean<T: Float>(x: &[T], scale: T) -> T {
+    x.iter().fold(T::zero(), |acc, &v| acc + v * scale) / count(x.len())
 }
 
 /// Whether Σ (x − x̄)² = `sum_of_squares` is zero to rounding: an RMS deviation
 /// of at most 1024 ε max |x| (2.3e-13 relative in f64), the scatter that
 /// rounding and a solver's tolerance leave on a quantity that is constant in
 /// exact arithmetic (the geometry solver's pennation at n = 1, C_apo = 0
-/// scatters by 5e-15). Its r² would be the correlation of that noise.
-fn constant_to_rounding<T: Float>(x: &[T], sum_of_squares: T) -> bool {
-    let peak = x.iter().fold(T::zero(), |m, v| m.max(v.abs()));
+/// scatters by 5e-15). Its r² would be the correlation of that noise. (`x`
+/// and the sum in one scale.)
+fn constant_to_rounding<T: Float>(peak: T, n: usize, sum_of_squares: T) -> bool {
     let floor = T::epsilon() * T::from(1024.0).unwrap_or_else(T::nan) * peak;
-    sum_of_squares <= count::<T>(x.len()) * floor * floor
+    sum_of_squares <= count::<T>(n) * floor * floor
 }
 
 /// Pearson's correlation coefficient r between `predicted` and `reference`.
+/// Computed in each series scaled by a power of two (exact), so that it is the
+/// same for data of any magnitude the float holds.
 ///
 /// # Errors
 /// Empty, unequal-length or non-finite series; [`Error::ZeroVariance`] when
@@ -55,16 +65,19 @@ fn constant_to_rounding<T: Float>(x: &[T], sum_of_squares: T) -> bool {
 /// rounding noise).
 pub fn pearson_r<T: Float>(predicted: &[T], reference: &[T]) -> Result<T> {
     check_pair(predicted, reference)?;
-    let (mp, mr) = (mean(predicted), mean(reference));
+    let (peak_p, peak_r) = (max_abs(predicted), max_abs(reference));
+    let (sp, sr) = (power_of_two_scale(peak_p), power_of_two_scale(peak_r));
+    let (mp, mr) = (scaled_mean(predicted, sp), scaled_mean(reference, sr));
     let (mut spp, mut srr, mut spr) = (T::zero(), T::zero(), T::zero());
     for (&p, &r) in predicted.iter().zip(reference) {
-        let (dp, dr) = (p - mp, r - mr);
+        let (dp, dr) = (p * sp - mp, r * sr - mr);
         spp = spp + dp * dp;
         srr = srr + dr * dr;
         spr = spr + dp * dr;
     }
-    for (series, x, s) in [("predicted", predicted, spp), ("reference", reference, srr)] {
-        if constant_to_rounding(x, s) {
+    let n = predicted.len();
+    for (series, peak, s) in [("predicted", peak_p * sp, spp), ("reference", peak_r * sr, srr)] {
+        if constant_to_rounding(peak, n, s) {
             return Err(Error::ZeroVariance { series, metric: "Pearson's r" });
         }
     }
@@ -94,52 +107,67 @@ pub fn r_squared<T: Float>(predicted: &[T], reference: &[T]) -> Result<T> {
 /// The coefficient of determination R² = 1 − SS_res / SS_tot, with
 /// SS_res = Σ (predicted − reference)² and SS_tot = Σ (reference − mean)².
 /// 1 for a perfect prediction; negative when worse than the reference mean.
+/// Computed in both series scaled by one power of two (exact).
 ///
 /// # Errors
 /// Empty, unequal-length or non-finite series; [`Error::ZeroVariance`] when
-/// `reference` is constant (to rounding, as in [`pearson_r`]).
+/// `reference` is constant (to rounding, as in [`pearson_r`]);
+/// [`Error::NotRepresentable`] where the prediction is so much worse than the
+/// reference's scatter that R² overflows.
 pub fn coefficient_of_determination<T: Float>(predicted: &[T], reference: &[T]) -> Result<T> {
     check_pair(predicted, reference)?;
-    let mr = mean(reference);
+    let scale = common_scale(predicted, reference);
+    let mr = scaled_mean(reference, scale);
     let (mut ss_res, mut ss_tot) = (T::zero(), T::zero());
     for (&p, &r) in predicted.iter().zip(reference) {
+        let (p, r) = (p * scale, r * scale);
         ss_res = ss_res + (p - r) * (p - r);
         ss_tot = ss_tot + (r - mr) * (r - mr);
     }
-    if constant_to_rounding(reference, ss_tot) {
+    if constant_to_rounding(max_abs(reference) * scale, reference.len(), ss_tot) {
         return Err(Error::ZeroVariance { series: "reference", metric: "the coefficient of determination" });
     }
-    Ok(T::one() - ss_res / ss_tot)
+    finite_result("the coefficient of determination", T::one() - ss_res / ss_tot)
 }
 
-/// Root mean square error sqrt(mean((predicted − reference)²)), in the units of the series.
+/// Root mean square error sqrt(mean((predicted − reference)²)), in the units
+/// of the series. Computed in both series scaled by one power of two (exact).
 ///
 /// # Errors
-/// Empty, unequal-length or non-finite series.
+/// Empty, unequal-length or non-finite series; [`Error::NotRepresentable`]
+/// where the RMSE itself exceeds the float's range (differences near its maximum).
 pub fn rmse<T: Float>(predicted: &[T], reference: &[T]) -> Result<T> {
     check_pair(predicted, reference)?;
-    let ss = predicted.iter().zip(reference).fold(T::zero(), |acc, (&p, &r)| acc + (p - r) * (p - r));
-    Ok((ss / count(predicted.len())).sqrt())
+    let scale = common_scale(predicted, reference);
+    let ss = predicted
+        .iter()
+        .zip(reference)
+        .fold(T::zero(), |acc, (&p, &r)| acc + (p * scale - r * scale) * (p * scale - r * scale));
+    finite_result("the RMSE", (ss / count(predicted.len())).sqrt() / scale)
 }
 
 /// RMSE divided by `scale`, e.g. F_max for the thesis's "RMSE (% F_max)"
 /// (multiply by 100 for per cent).
 ///
 /// # Errors
-/// As [`rmse`]; `scale` not finite or ≤ 0.
+/// As [`rmse`]; `scale` not finite or ≤ 0; a ratio that overflows.
 pub fn normalized_rmse<T: Float>(predicted: &[T], reference: &[T], scale: T) -> Result<T> {
     check_scale(scale)?;
-    Ok(rmse(predicted, reference)? / scale)
+    finite_result("the normalised RMSE", rmse(predicted, reference)? / scale)
 }
 
-/// Mean absolute error mean(|predicted − reference|).
+/// Mean absolute error mean(|predicted − reference|). Computed in both series
+/// scaled by one power of two (exact).
 ///
 /// # Errors
-/// Empty, unequal-length or non-finite series.
+/// Empty, unequal-length or non-finite series; [`Error::NotRepresentable`]
+/// where the error itself exceeds the float's range.
 pub fn mean_absolute_error<T: Float>(predicted: &[T], reference: &[T]) -> Result<T> {
     check_pair(predicted, reference)?;
-    let s = predicted.iter().zip(reference).fold(T::zero(), |acc, (&p, &r)| acc + (p - r).abs());
-    Ok(s / count(predicted.len()))
+    let scale = common_scale(predicted, reference);
+    let s =
+        predicted.iter().zip(reference).fold(T::zero(), |acc, (&p, &r)| acc + (p * scale - r * scale).abs());
+    finite_result("the mean absolute error", s / count(predicted.len()) / scale)
 }
 
 /// Difference of the peaks, max(predicted) − max(reference): positive when the
@@ -147,11 +175,12 @@ pub fn mean_absolute_error<T: Float>(predicted: &[T], reference: &[T]) -> Result
 /// The peaks may fall at different samples.
 ///
 /// # Errors
-/// Empty, unequal-length or non-finite series.
+/// Empty, unequal-length or non-finite series; [`Error::NotRepresentable`]
+/// where the difference exceeds the float's range.
 pub fn peak_difference<T: Float>(predicted: &[T], reference: &[T]) -> Result<T> {
     check_pair(predicted, reference)?;
     let peak = |x: &[T]| x.iter().copied().fold(T::neg_infinity(), T::max);
-    Ok(peak(predicted) - peak(reference))
+    finite_result("the peak difference", peak(predicted) - peak(reference))
 }
 
 /// Every metric of this module for one prediction, with RMSE, MAE and peak
@@ -199,10 +228,13 @@ impl<T: Float> Comparison<T> {
             r_squared: r_squared(predicted, reference)?,
             coefficient_of_determination: coefficient_of_determination(predicted, reference)?,
             rmse,
-            normalized_rmse: rmse / scale,
+            normalized_rmse: finite_result("the normalised RMSE", rmse / scale)?,
             mean_absolute_error: mean_absolute_error(predicted, reference)?,
             peak_difference,
-            normalized_peak_difference: peak_difference / scale,
+            normalized_peak_difference: finite_result(
+                "the normalised peak difference",
+                peak_difference / scale,
+            )?,
         })
     }
 }
@@ -251,6 +283,36 @@ mod tests {
             0.0075f64.sqrt(),
             epsilon = 1e-15
         );
+    }
+
+    /// The hand-computed case scaled to 1e-150, 1e150, 1e-300 and 1e300 (and
+    /// subnormal): r, R² unchanged, RMSE and MAE scaled (3.2.6's metrics).
+    #[test]
+    fn metrics_are_scale_free() {
+        let reference = [1.0f64, 2.0, 3.0, 4.0];
+        let predicted = [2.0f64, 2.0, 2.0, 5.0];
+        let r = 4.5 / 33.75f64.sqrt();
+        for s in [1e-150, 1e150, 1e-300, 1e300, 1e-310] {
+            let (p, q): (Vec<f64>, Vec<f64>) =
+                predicted.iter().zip(&reference).map(|(a, b)| (a * s, b * s)).unzip();
+            assert_relative_eq!(pearson_r(&p, &q).unwrap(), r, max_relative = 1e-12);
+            assert_relative_eq!(coefficient_of_determination(&p, &q).unwrap(), 0.4, max_relative = 1e-12);
+            let tolerance = if s < 1e-300 { 1e-8 } else { 1e-14 };
+            assert_relative_eq!(rmse(&p, &q).unwrap() / s, 0.75f64.sqrt(), max_relative = tolerance);
+            assert_relative_eq!(mean_absolute_error(&p, &q).unwrap() / s, 0.75, max_relative = tolerance);
+        }
+        // r(x, x) = 1 at any magnitude (it was −1 at 1e160: the squares overflowed).
+        let x = [1e160f64, 2e160, 4e160];
+        assert_relative_eq!(pearson_r(&x, &x).unwrap(), 1.0, epsilon = 1e-15);
+        // A difference beyond f64::MAX is an error, not ∞.
+        assert!(matches!(
+            rmse(&[f64::MAX, 0.0], &[-f64::MAX, 0.0]),
+            Err(Error::NotRepresentable { quantity: "the RMSE", .. })
+        ));
+        assert!(matches!(peak_difference(&[f64::MAX], &[-f64::MAX]), Err(Error::NotRepresentable { .. })));
+        // f32 too.
+        let x32 = [1e-30f32, 2e-30, 4e-30];
+        assert_relative_eq!(pearson_r(&x32, &x32).unwrap(), 1.0, epsilon = 1e-6);
     }
 
     #[test]

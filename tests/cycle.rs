@@ -115,7 +115,7 @@ fn contralateral_shift_and_periodic_interpolation() {
     // Fourier sampling on the same grid reproduces it.
     let fit =
         FourierSeries::fit(&(0..360).map(|j| TAU * j as f64 / 360.0).collect::<Vec<_>>(), &grid, 2).unwrap();
-    for (a, b) in fit.sample(360).iter().zip(&grid) {
+    for (a, b) in fit.sample(360).unwrap().iter().zip(&grid) {
         assert_relative_eq!(a, b, epsilon = 1e-13);
     }
 }

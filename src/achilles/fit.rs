@@ -2,8 +2,9 @@
 //! by linear least squares (nalgebra).
 
 use crate::error::{Error, Result};
-use crate::num::{lit, report};
-use crate::series::{check_finite, check_input, check_nonempty, check_same_len};
+use crate::linalg;
+use crate::num::{lit, max_abs, power_of_two_scale, report};
+use crate::series::{check_finite, check_input, check_nonempty, check_same_len, finite_result};
 use nalgebra::{DMatrix, DVector};
 use num_traits::Float;
 
@@ -25,7 +26,8 @@ pub struct LineFit<T> {
 }
 
 impl<T: Float> LineFit<T> {
-    /// x where the line crosses zero: −intercept / slope.
+    /// x where the line crosses zero: −intercept / slope (±∞ or NaN for a
+    /// horizontal line).
     pub fn zero_crossing(&self) -> T {
         -self.intercept / self.slope
     }
@@ -49,32 +51,39 @@ fn fit_points<T: Float>(points: impl Iterator<Item = (T, T)>, fit: &'static str)
     if n < 2 {
         return Err(Error::TooFewPoints { fit, needed: 2, found: n });
     }
-    // Centre x for conditioning (lengths ~0.2 m with mm-scale spread).
-    let mean_x = xs.iter().sum::<f64>() / n as f64;
     if xs.iter().all(|&x| x == xs[0]) {
         return Err(Error::ZeroVariance { series: "x", metric: "a line fit" });
     }
+    // In x and y scaled by powers of two (exact) to a largest magnitude in
+    // [½, 1): no sum, mean or square below overflows or underflows.
+    let (sx, sy) = (power_of_two_scale(max_abs(&xs)), power_of_two_scale(max_abs(&ys)));
+    let xs: Vec<f64> = xs.iter().map(|x| x * sx).collect();
+    let ys: Vec<f64> = ys.iter().map(|y| y * sy).collect();
+    let count = n as f64;
+    // Centre x for conditioning (lengths ~0.2 m with mm-scale spread).
+    let mean_x = xs.iter().sum::<f64>() / count;
     let a = DMatrix::from_fn(n, 2, |i, j| if j == 0 { xs[i] - mean_x } else { 1.0 });
-    let b = DVector::from_column_slice(&ys);
-    let solution = a
-        .svd(true, true)
-        .solve(&b, 1e-14)
-        .map_err(|_| Error::ZeroVariance { series: "x", metric: "a line fit" })?;
+    let decomposition = linalg::svd(a, true, true, fit)?;
+    let (largest, smallest) = decomposition.extremes();
+    // x constant to rounding about its mean: no slope to fit.
+    if smallest <= 1e-13 * largest {
+        return Err(Error::ZeroVariance { series: "x", metric: "a line fit" });
+    }
+    let solution = linalg::least_squares(&decomposition, &DVector::from_column_slice(&ys), 0.0, fit)?;
     let (slope, centred_intercept) = (solution[0], solution[1]);
-    let mean_y = ys.iter().sum::<f64>() / n as f64;
+    let mean_y = ys.iter().sum::<f64>() / count;
     let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
     for (&x, &y) in xs.iter().zip(&ys) {
         sxy += (x - mean_x) * (y - mean_y);
         sxx += (x - mean_x) * (x - mean_x);
         syy += (y - mean_y) * (y - mean_y);
     }
-    let r_squared = if syy > 0.0 { sxy * sxy / (sxx * syy) } else { 1.0 };
-    Ok(LineFit {
-        slope: lit(slope),
-        intercept: lit(centred_intercept - slope * mean_x),
-        r_squared: lit(r_squared),
-        points: n,
-    })
+    let r_squared = if syy > 0.0 { (sxy * sxy / (sxx * syy)).min(1.0) } else { 1.0 };
+    // Unscaled: y = slope (sx/sy) x + (c − slope m)/sy; each factor apart.
+    let slope_out = finite_result("the fitted slope", lit::<T>(slope * sx / sy))?;
+    let intercept =
+        finite_result("the fitted intercept", lit::<T>((centred_intercept - slope * mean_x) / sy))?;
+    Ok(LineFit { slope: slope_out, intercept, r_squared: lit(r_squared), points: n })
 }
 
 /// Which samples of an isometric ramp form its "rising linear region".
@@ -143,7 +152,9 @@ pub fn isometric_stiffness<T: Float>(
         .iter()
         .map(|(length, force)| linear_region_stiffness(length, force, selection))
         .collect::<Result<Vec<_>>>()?;
-    let stiffness = per_ramp.iter().fold(T::zero(), |a, f| a + f.slope) / lit(per_ramp.len() as f64);
+    let count: T = lit(per_ramp.len() as f64);
+    // Each slope divided first: the mean of finite slopes stays finite.
+    let stiffness = per_ramp.iter().fold(T::zero(), |a, f| a + f.slope / count);
     Ok(IsometricStiffness { per_ramp, stiffness })
 }
 
@@ -191,8 +202,11 @@ pub fn two_segment_fit<T: Float>(length: &[T], force: &[T], force_threshold: T) 
         linear,
         toe_stiffness: toe.slope,
         linear_stiffness: linear.slope,
-        toe_start_length: toe.zero_crossing(),
-        linear_start_length: (toe.intercept - linear.intercept) / denominator,
+        toe_start_length: finite_result("the toe line's zero crossing", toe.zero_crossing())?,
+        linear_start_length: finite_result(
+            "the toe and linear lines' intersection",
+            (toe.intercept - linear.intercept) / denominator,
+        )?,
     })
 }
 

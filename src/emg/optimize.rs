@@ -5,7 +5,7 @@
 use super::wavelet::{OptimizedWavelets, Wavelet};
 use crate::error::{Error, Result};
 use crate::num::{lit, report};
-use crate::series::{check_each, check_finite, check_nonempty, check_same_len};
+use crate::series::{check_each, check_finite, check_nonempty, check_same_len, finite_result};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 use num_traits::Float;
 
@@ -49,7 +49,10 @@ pub fn principal_components<T: Float>(spectra: &[Vec<T>]) -> Result<PrincipalCom
         check_finite("spectrum", row)?;
     }
     let x = DMatrix::from_fn(spectra.len(), p, |i, j| report(spectra[i][j]));
-    let svd = x.clone().svd(false, true);
+    let procedure = "the principal component analysis (SVD of the spectra)";
+    let decomposition = crate::linalg::svd(x.clone(), false, true, procedure)?;
+    let scale = decomposition.scale;
+    let svd = decomposition.svd;
     let v_t = svd.v_t.ok_or(Error::ZeroVariance { series: "spectra", metric: "the SVD" })?;
     let k = v_t.nrows();
     let mut components = Vec::with_capacity(k);
@@ -60,15 +63,18 @@ pub fn principal_components<T: Float>(spectra: &[Vec<T>]) -> Result<PrincipalCom
             v.iter_mut().for_each(|x| *x = -*x);
         }
         for (i, row) in scores.iter_mut().enumerate() {
-            row.push(lit((0..p).map(|j| x[(i, j)] * v[j]).sum::<f64>()));
+            // In the scaled spectra, unscaled after (no overflow on the way).
+            let score = (0..p).map(|j| x[(i, j)] * scale * v[j]).sum::<f64>() / scale;
+            row.push(finite_result("a principal component score", lit(score))?);
         }
         components.push(v.into_iter().map(lit).collect());
     }
-    Ok(PrincipalComponents {
-        components,
-        singular_values: svd.singular_values.iter().map(|&s| lit(s)).collect(),
-        scores,
-    })
+    let singular_values = svd
+        .singular_values
+        .iter()
+        .map(|&s| finite_result("a singular value of the spectra", lit(s / scale)))
+        .collect::<Result<_>>()?;
+    Ok(PrincipalComponents { components, singular_values, scores })
 }
 
 /// The extreme low- and high-frequency spectra spanned by the first two
