@@ -64,7 +64,7 @@ fn measured<'a, M>(data: &'a [SyntheticTrial], muscles: &'a [M]) -> Vec<Measured
         .zip(muscles)
         .map(|(t, m)| MeasuredTrial {
             muscle: m,
-            trial: t.geometry_trial(),
+            trial: t.geometry_trial().expect("a generated trial"),
             fascicle_length: &t.measured_fascicle_length,
             pennation: &t.measured_pennation,
         })

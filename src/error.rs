@@ -93,8 +93,11 @@ pub enum Error {
         expected: &'static str,
     },
 
-    /// The sample interval is zero, negative or not finite.
-    #[error("sample interval must be positive and finite, got {value} s")]
+    /// The sample interval is zero, negative, not finite, or so small (or
+    /// large) that its reciprocal is not a normal float.
+    #[error(
+        "sample interval must be positive and finite, with a finite sample rate (2.2e-308 to 4.5e307 s in f64), got {value} s"
+    )]
     InvalidTimeStep {
         /// The interval that was passed, in s.
         value: f64,

@@ -378,11 +378,14 @@ impl<T: Float> QuadraticPassiveForceLength<T> {
     /// Builds F̂_p(l̂) = max(0, c₂ l̂² + c₁ l̂ + c₀) for l̂ > 1, 0 otherwise.
     ///
     /// # Errors
-    /// Non-finite coefficients, or c₂ < 0 (the curve must stiffen with stretch).
+    /// Coefficients beyond ±10⁶ (a curve that would reach 10⁶ F_max within
+    /// one l₀ of optimum: a units slip, not a muscle), or c₂ < 0 (the curve
+    /// must stiffen with stretch).
     pub fn new(quadratic: T, linear: T, constant: T) -> Result<Self> {
-        check_parameter("quadratic", quadratic, "finite and ≥ 0", |c| c >= T::zero())?;
-        check_parameter("linear", linear, "finite", |_| true)?;
-        check_parameter("constant", constant, "finite", |_| true)?;
+        let bound = lit::<T>(1e6);
+        check_parameter("quadratic", quadratic, "in [0, 1e6]", |c| c >= T::zero() && c <= bound)?;
+        check_parameter("linear", linear, "in [−1e6, 1e6]", |c| c.abs() <= bound)?;
+        check_parameter("constant", constant, "in [−1e6, 1e6]", |c| c.abs() <= bound)?;
         Ok(Self { quadratic, linear, constant })
     }
 

@@ -96,10 +96,13 @@ impl<T: Float> HillForceVelocity<T> {
     /// (positive, in l_0/s) and the curvature α.
     ///
     /// # Errors
-    /// v0 or α not finite or ≤ 0.
+    /// v0 not a positive normal float (with a normal reciprocal); α outside
+    /// (0, 10] (the thesis's are 0.18 to 0.26; beyond about 22.7 the
+    /// eccentric plateau 1.5 − 0.5 α/7.56 would be negative).
     pub fn new(max_velocity: T, curvature: T) -> Result<Self> {
         check_positive_parameter("max_velocity", max_velocity)?;
         check_positive_parameter("curvature", curvature)?;
+        crate::series::check_parameter("curvature", curvature, "in (0, 10]", |a| a <= lit(10.0))?;
         Ok(Self::unchecked(max_velocity, curvature))
     }
 
@@ -149,11 +152,22 @@ impl<T: Float> ForceVelocity<T> for HillForceVelocity<T> {
     fn force(&self, normalized_velocity: T) -> T {
         let r = -normalized_velocity * self.inv_max_velocity;
         if normalized_velocity <= T::zero() {
+            // Faster than v0 (r ≥ 1) the floor: also where r overflows.
+            if r >= T::one() {
+                return T::zero();
+            }
             ((T::one() - r) / (T::one() + r * self.inv_curvature)).max(T::zero())
         } else {
-            lit::<T>(ECCENTRIC_ASYMPTOTE)
-                - lit::<T>(ECCENTRIC_SCALE) * (T::one() - r)
-                    / (T::one() - lit::<T>(ECCENTRIC_SLOPE) * r * self.inv_curvature)
+            let slope = lit::<T>(ECCENTRIC_SLOPE);
+            // (1 − r)/(1 − 7.56 r/α), divided through by r where |r| > 1 so
+            // that a huge (or overflowed) r gives the plateau, not ∞/∞.
+            let ratio = if r < -T::one() {
+                let q = r.recip();
+                (q - T::one()) / (q - slope * self.inv_curvature)
+            } else {
+                (T::one() - r) / (T::one() - slope * r * self.inv_curvature)
+            };
+            lit::<T>(ECCENTRIC_ASYMPTOTE) - lit::<T>(ECCENTRIC_SCALE) * ratio
         }
     }
 }

@@ -54,8 +54,13 @@ pub(crate) fn svd(
     let values = matrix.nrows().min(matrix.ncols()).max(1);
     let cap = SWEEPS_PER_VALUE.saturating_mul(values);
     let scaled = matrix * scale;
-    match scaled.try_svd(compute_u, compute_v, f64::EPSILON, cap) {
-        Some(svd) if svd.singular_values.iter().all(|s| s.is_finite()) => Ok(ScaledSvd { svd, scale }),
+    // Unordered first: nalgebra's ordering panics on a NaN singular value
+    // (which an extremely ill-scaled matrix can leave), so check, then order.
+    match SVD::try_new_unordered(scaled, compute_u, compute_v, f64::EPSILON, cap) {
+        Some(mut svd) if svd.singular_values.iter().all(|s| s.is_finite()) => {
+            svd.sort_by_singular_values();
+            Ok(ScaledSvd { svd, scale })
+        }
         _ => Err(Error::NoConvergence { procedure, iterations: cap, residual: f64::NAN }),
     }
 }

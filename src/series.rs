@@ -234,8 +234,9 @@ pub(crate) fn check_count(
     }
 }
 
+/// A sample interval: [`positive_normal`] (its reciprocal, the sample rate, finite).
 pub(crate) fn check_sample_interval<T: Float>(dt: T) -> Result<()> {
-    if dt.is_finite() && dt > T::zero() { Ok(()) } else { Err(Error::InvalidTimeStep { value: report(dt) }) }
+    if positive_normal(dt) { Ok(()) } else { Err(Error::InvalidTimeStep { value: report(dt) }) }
 }
 
 pub(crate) fn check_nonempty<T>(series: &'static str, values: &[T]) -> Result<()> {
@@ -362,9 +363,21 @@ pub(crate) fn finite_result<T: Float>(quantity: &'static str, value: T) -> Resul
     }
 }
 
-/// A parameter that must be finite and strictly positive.
+/// Whether `v` is a positive number whose reciprocal is one too: a normal
+/// float from the least normal number (2.2e-308 in f64, 1.2e-38 in f32) to its
+/// reciprocal (4.5e307, 8.5e37). A subnormal passes "finite and > 0" but its
+/// reciprocal overflows, and turns a curve's documented value (F̂_v(0) = 1)
+/// into NaN.
+pub(crate) fn positive_normal<T: Float>(v: T) -> bool {
+    v >= T::min_positive_value() && v <= T::one() / T::min_positive_value()
+}
+
+/// The domain of [`positive_normal`], in words.
+pub(crate) const POSITIVE_NORMAL: &str = "finite and > 0, a normal float whose reciprocal is too (2.2e-308 to 4.5e307 in f64, 1.2e-38 to 8.5e37 in f32)";
+
+/// A parameter that must be strictly positive: [`positive_normal`].
 pub(crate) fn check_positive_parameter<T: Float>(name: &'static str, value: T) -> Result<()> {
-    check_parameter(name, value, "finite and > 0", |v| v > T::zero())
+    check_parameter(name, value, POSITIVE_NORMAL, positive_normal)
 }
 
 #[cfg(test)]

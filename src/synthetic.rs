@@ -167,15 +167,28 @@ impl SyntheticTrial {
     /// The trial as a geometric model sees it (4.2.3): belly length, total
     /// activation, and the initial state read from the *measured* fascicle length
     /// and pennation at 270° (the truth when the lab has no noise).
-    pub fn geometry_trial(&self) -> GeometryTrial<'_, f64> {
-        GeometryTrial {
-            belly_length: &self.belly_length,
-            activation: &self.activation.total,
-            sample_interval: self.sample_interval,
-            boundary: Boundary::Periodic,
-            start: self.initial_index,
-            initial_fascicle_length: self.measured_fascicle_length[self.initial_index],
-            initial_pennation: self.measured_pennation[self.initial_index],
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`](crate::Error::InvalidInput) where the public
+    /// fields were changed so that `initial_index` is not a sample of the
+    /// measured series.
+    pub fn geometry_trial(&self) -> crate::Result<GeometryTrial<'_, f64>> {
+        let i = self.initial_index;
+        match (self.measured_fascicle_length.get(i), self.measured_pennation.get(i)) {
+            (Some(&initial_fascicle_length), Some(&initial_pennation)) => Ok(GeometryTrial {
+                belly_length: &self.belly_length,
+                activation: &self.activation.total,
+                sample_interval: self.sample_interval,
+                boundary: Boundary::Periodic,
+                start: i,
+                initial_fascicle_length,
+                initial_pennation,
+            }),
+            _ => Err(crate::Error::InvalidInput {
+                name: "initial_index",
+                value: i as f64,
+                expected: "an index of measured_fascicle_length and measured_pennation",
+            }),
         }
     }
 }
@@ -240,7 +253,7 @@ pub fn generate(
     check_input("cadence_rpm", condition.cadence_rpm, "finite and > 0", |c| c > 0.0)?;
     check_input("crank_torque", condition.crank_torque, "finite and > 0", |c| c > 0.0)?;
     let n = settings.samples_per_cycle;
-    check_input("samples_per_cycle", n as f64, "at least 36", |v| v >= 36.0)?;
+    crate::series::check_count("samples_per_cycle", n, 36, "at least 36 and at most MAX_SAMPLES (2^28)")?;
     let period = 60.0 / condition.cadence_rpm;
     let dt = period / n as f64;
     let crank_angle: Vec<f64> = (0..n).map(|i| TAU * i as f64 / n as f64).collect();

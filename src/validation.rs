@@ -24,7 +24,7 @@ fn check_pair<T: Float>(predicted: &[T], reference: &[T]) -> Result<()> {
 }
 
 fn check_scale<T: Float>(scale: T) -> Result<()> {
-    crate::series::check_input("scale", scale, "finite and > 0", |s| s > T::zero())
+    crate::series::check_input("scale", scale, crate::series::POSITIVE_NORMAL, crate::series::positive_normal)
 }
 
 fn count<T: Float>(n: usize) -> T {

@@ -192,7 +192,7 @@ fn kernels_take_the_formula_outside_their_table() {
     let mut rng = Rng(5);
     let n = 100_000;
     let length: Vec<f64> = (0..n)
-        .map(|i| L0 * if i % 7 == 0 { 0.01 + 6.0 * rng.next() } else { 0.6 + 0.8 * rng.next() })
+        .map(|i| L0 * if i % 7 == 0 { 0.01 + 4.9 * rng.next() } else { 0.6 + 0.8 * rng.next() })
         .collect();
     let velocity: Vec<f64> = (0..n).map(|_| L0 * (-5.0 + 8.0 * rng.next())).collect();
     let pennation: Vec<f64> = (0..n).map(|_| 1.2 * rng.next()).collect();

@@ -31,7 +31,7 @@ fn geometry_force_and_tendon_are_recovered_without_noise() {
     let g = solve_trial(
         &ConstantVolume::new(truth.compliance, truth.shape_factor).unwrap(),
         &force_model,
-        &t.geometry_trial(),
+        &t.geometry_trial().unwrap(),
         &SolverSettings::default(),
     )
     .unwrap();

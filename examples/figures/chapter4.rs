@@ -18,7 +18,7 @@ fn lab(seed: u64) -> LabSettings {
     LabSettings { noise: Noise::thesis_like(), seed, ..LabSettings::default() }
 }
 
-fn geometry_trial(trial: &SyntheticTrial) -> GeometryTrial<'_, f64> {
+fn geometry_trial(trial: &SyntheticTrial) -> musculotendon::Result<GeometryTrial<'_, f64>> {
     // The initial state as measured at 270° (with its noise, as in the thesis).
     trial.geometry_trial()
 }
@@ -62,7 +62,7 @@ pub fn fig_4_7(options: &Options) -> FigureResult {
         ];
         for (name, model, colour) in &models {
             let out =
-                solve_trial(model.as_ref(), &muscle, &geometry_trial(&trial), &SolverSettings::default())?;
+                solve_trial(model.as_ref(), &muscle, &geometry_trial(&trial)?, &SolverSettings::default())?;
             let (r2b, eb) = (
                 r_squared(&out.pennation, &trial.measured_pennation)?,
                 rmse(&out.pennation, &trial.measured_pennation)?.to_degrees(),
@@ -143,13 +143,15 @@ pub fn fig_4_9(options: &Options) -> FigureResult {
     let trials: Vec<MeasuredTrial<'_, f64, ThesisOneElementMuscle<f64>>> = trials_data
         .iter()
         .zip(&muscles)
-        .map(|(t, m)| MeasuredTrial {
-            muscle: m,
-            trial: geometry_trial(t),
-            fascicle_length: &t.measured_fascicle_length,
-            pennation: &t.measured_pennation,
+        .map(|(t, m)| {
+            Ok(MeasuredTrial {
+                muscle: m,
+                trial: geometry_trial(t)?,
+                fascicle_length: &t.measured_fascicle_length,
+                pennation: &t.measured_pennation,
+            })
         })
-        .collect();
+        .collect::<musculotendon::Result<_>>()?;
     let result = sweep(&compliances, &shapes, &trials, &SolverSettings::default())?;
     let grid = |f: fn(&musculotendon::geometry::TrialScore<f64>) -> f64| -> Vec<Vec<f64>> {
         (0..compliances.len())

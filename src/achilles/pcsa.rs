@@ -121,7 +121,7 @@ pub fn scaled_tendon_force<T: Float, D: Tendon<T> + ?Sized>(
 ) -> Result<Vec<T>> {
     check_nonempty("tendon_length", tendon_length)?;
     check_each("tendon_length", tendon_length, "(0, ∞) m", |l| l > T::zero())?;
-    check_input("emg_scale", emg_scale, "finite and > 0", |c| c > T::zero())?;
+    check_input("emg_scale", emg_scale, crate::series::POSITIVE_NORMAL, crate::series::positive_normal)?;
     Ok(tendon_length.iter().map(|&l| emg_scale * tendon.force(l)).collect())
 }
 

@@ -89,11 +89,8 @@ pub struct Sensitivity<T> {
 impl<T: Copy> Sensitivity<T> {
     /// Peak-force change at slack index `i` and stiffness index `j`.
     pub fn peak_force_change_at(&self, i: usize, j: usize) -> Option<T> {
-        if j < self.stiffness_changes.len() {
-            self.peak_force_change.get(i * self.stiffness_changes.len() + j).copied()
-        } else {
-            None
-        }
+        let index = i.checked_mul(self.stiffness_changes.len())?.checked_add(j)?;
+        if j < self.stiffness_changes.len() { self.peak_force_change.get(index).copied() } else { None }
     }
 }
 

@@ -93,7 +93,11 @@ macro_rules! batch_impl {
                 )?;
                 let p = self.parameters();
                 let (inv_l0, f_max) = (1.0 / p.normalizing_length(), p.max_isometric_force());
-                let k = Kernel::<$t>::new(self.active_force_length(), self.passive_force_length());
+                let k = Kernel::<$t>::new(
+                    self.active_force_length(),
+                    self.passive_force_length(),
+                    p.normalizing_length(),
+                );
                 let fv = FvKernel::<$t>::new(self.force_velocity());
                 let n = out.len();
                 let inputs = [
@@ -112,7 +116,7 @@ macro_rules! batch_impl {
                     <$t as Loops>::one::<false, true>(&k, table, &fv, inv_l0, f_max, inputs, out)
                 );
                 if !checked {
-                    <$t as Validate>::kinematics(inputs[0], inputs[1], inputs[2])?;
+                    <$t as Validate>::kinematics(inputs[0], k.max_length, inputs[1], inputs[2])?;
                     <$t as Validate>::activation("activation", inputs[3])?;
                     dispatch!(
                         $one::<false>(&k, table, &fv, inv_l0, f_max, inputs, out),
@@ -243,7 +247,8 @@ macro_rules! batch_impl {
                     let mut bad = 0u64;
                     if CHECK {
                         for (((&l, &v), &b), &a) in l.iter().zip(v).zip(b).zip(a) {
-                            let ok = <$t as Validate>::kinematic_state_ok(l, v, b) & activation_ok(a);
+                            let ok = <$t as Validate>::kinematic_state_ok(l, k.max_length, v, b)
+                                & activation_ok(a);
                             bad |= u64::from(!ok);
                         }
                     }
@@ -299,7 +304,7 @@ macro_rules! batch_impl {
                     // Checked after the force, from L1, as in `one`.
                     if CHECK {
                         for i in 0..n {
-                            let ok = <$t as Validate>::kinematic_state_ok(l[i], v[i], b[i])
+                            let ok = <$t as Validate>::kinematic_state_ok(l[i], k.max_length, v[i], b[i])
                                 & activation_ok(a_s[i])
                                 & activation_ok(a_f[i]);
                             bad |= u64::from(!ok);
@@ -394,7 +399,11 @@ macro_rules! batch_impl {
                 let p = self.parameters();
                 let (inv_l0, f_max, c1) =
                     (1.0 / p.normalizing_length(), p.max_isometric_force(), self.fast_scale());
-                let k = Kernel::<$t>::new(self.active_force_length(), self.passive_force_length());
+                let k = Kernel::<$t>::new(
+                    self.active_force_length(),
+                    self.passive_force_length(),
+                    p.normalizing_length(),
+                );
                 let (slow, fast) = (
                     FvKernel::<$t>::new(self.slow_force_velocity()),
                     FvKernel::<$t>::new(self.fast_force_velocity()),
@@ -414,7 +423,7 @@ macro_rules! batch_impl {
                     <$t as Loops>::two::<false, true>(&k, table, fv, c1, inv_l0, f_max, inputs, out)
                 );
                 if !checked {
-                    <$t as Validate>::kinematics(inputs[0], inputs[1], inputs[2])?;
+                    <$t as Validate>::kinematics(inputs[0], k.max_length, inputs[1], inputs[2])?;
                     <$t as Validate>::activation("slow_activation", inputs[3])?;
                     <$t as Validate>::activation("fast_activation", inputs[4])?;
                     dispatch!(
@@ -505,6 +514,7 @@ macro_rules! batch_impl {
             fn new(
                 fl: &crate::force_length::OttenForceLength<$t>,
                 fp: &crate::force_length::QuadraticPassiveForceLength<$t>,
+                l0: $t,
             ) -> Self {
                 let (c2, c1, c0) = fp.coefficients();
                 Self {
@@ -514,6 +524,7 @@ macro_rules! batch_impl {
                     c2,
                     c1,
                     c0,
+                    max_length: l0 * crate::muscle::MAX_NORMALIZED_LENGTH as $t,
                 }
             }
 
@@ -617,20 +628,22 @@ macro_rules! batch_impl {
 
         impl Validate for $t {
             #[inline(always)]
-            fn kinematic_state_ok(length: $t, velocity: $t, pennation: $t) -> bool {
+            fn kinematic_state_ok(length: $t, max_length: $t, velocity: $t, pennation: $t) -> bool {
                 // Exactly what the named checks accept: NaN fails every comparison, and the
                 // smallest subnormal is the least positive length.
                 let half_pi = core::f64::consts::FRAC_PI_2 as $t;
                 (length >= <$t>::from_bits(1))
-                    & (length <= <$t>::MAX)
+                    & (length <= max_length)
                     & (velocity.abs() <= <$t>::MAX)
                     & (pennation >= 0.0)
                     & (pennation < half_pi)
             }
 
-            fn kinematics(length: &[$t], velocity: &[$t], pennation: &[$t]) -> Result<()> {
+            fn kinematics(length: &[$t], max_length: $t, velocity: &[$t], pennation: &[$t]) -> Result<()> {
                 let half_pi = core::f64::consts::FRAC_PI_2 as $t;
-                check_each("fascicle_length", length, "(0, ∞) m", |v| v > 0.0)?;
+                check_each("fascicle_length", length, crate::muscle::FASCICLE_LENGTH_DOMAIN, |v| {
+                    v > 0.0 && v <= max_length
+                })?;
                 crate::series::check_finite("fascicle_velocity", velocity)?;
                 check_each("pennation", pennation, "[0, π/2) rad", |v| v >= 0.0 && v < half_pi)
             }
@@ -797,6 +810,8 @@ struct Kernel<T> {
     c2: T,
     c1: T,
     c0: T,
+    /// The longest fascicle length the muscle accepts, MAX_NORMALIZED_LENGTH · l_0, in m.
+    max_length: T,
 }
 
 /// Hoisted constants of a Hill force-velocity curve.
@@ -808,9 +823,9 @@ struct FvKernel<T> {
 
 trait Validate: Sized {
     /// One state's kinematics in range (exactly what the named checks accept)?
-    fn kinematic_state_ok(length: Self, velocity: Self, pennation: Self) -> bool;
+    fn kinematic_state_ok(length: Self, max_length: Self, velocity: Self, pennation: Self) -> bool;
     /// The named checks: the first non-finite or out-of-range sample, as an error.
-    fn kinematics(length: &[Self], velocity: &[Self], pennation: &[Self]) -> Result<()>;
+    fn kinematics(length: &[Self], max_length: Self, velocity: &[Self], pennation: &[Self]) -> Result<()>;
     fn activation(name: &'static str, activation: &[Self]) -> Result<()>;
 }
 

@@ -31,7 +31,12 @@ pub fn reference_peak<T: Float>(reference_intensity: &[T]) -> Result<T> {
 pub fn normalized_intensity<T: Float>(intensity: &[T], reference_peak: T) -> Result<Vec<T>> {
     check_nonempty("intensity", intensity)?;
     check_each("intensity", intensity, "[0, ∞)", |v| v >= T::zero())?;
-    check_input("reference_peak", reference_peak, "finite and > 0", |p| p > T::zero())?;
+    check_input(
+        "reference_peak",
+        reference_peak,
+        crate::series::POSITIVE_NORMAL,
+        crate::series::positive_normal,
+    )?;
     Ok(intensity.iter().map(|&i| i / reference_peak).collect())
 }
 

@@ -65,7 +65,8 @@ pub struct Sweep<T> {
 impl<T> Sweep<T> {
     /// The point at compliance index `i` and shape-factor index `j`, if in range.
     pub fn at(&self, i: usize, j: usize) -> Option<&SweepPoint<T>> {
-        if j < self.shape_factors.len() { self.points.get(i * self.shape_factors.len() + j) } else { None }
+        let index = i.checked_mul(self.shape_factors.len())?.checked_add(j)?;
+        if j < self.shape_factors.len() { self.points.get(index) } else { None }
     }
 }
 

@@ -18,7 +18,10 @@ mod parameters;
 mod two_element;
 
 pub use one_element::{MuscleForce, OneElementMuscle, OneElementState, OneElementTrial};
-pub use parameters::{MuscleParameters, THESIS_SPECIFIC_TENSION, max_isometric_force_from_volume};
+pub use parameters::{
+    MAX_ISOMETRIC_FORCE, MAX_NORMALIZED_LENGTH, MuscleParameters, NORMALIZING_LENGTH_RANGE,
+    THESIS_SPECIFIC_TENSION, max_isometric_force_from_volume,
+};
 pub use two_element::{
     THESIS_FAST_SCALE, TwoElementForce, TwoElementMuscle, TwoElementState, TwoElementTrial,
 };
@@ -28,8 +31,8 @@ use crate::force_length::{LocalExpansion, OttenForceLength, QuadraticPassiveForc
 use crate::force_velocity::HillForceVelocity;
 use crate::num::half_pi;
 use crate::series::{
-    Boundary, central_difference, check_buffer, check_input, check_min_len, check_pennations,
-    check_positive_lengths, check_same_len, check_sample_interval,
+    Boundary, central_difference, check_buffer, check_input, check_min_len, check_pennations, check_same_len,
+    check_sample_interval,
 };
 use num_traits::Float;
 
@@ -182,9 +185,22 @@ pub type ThesisTwoElementMuscle<T> = TwoElementMuscle<
     HillForceVelocity<T>,
 >;
 
+/// What a fascicle length must be, in words.
+pub(crate) const FASCICLE_LENGTH_DOMAIN: &str =
+    "in (0, 5 l_0] (MAX_NORMALIZED_LENGTH; a length in mm with l_0 in m?)";
+
+fn fascicle_length_ok<T: Float>(length: T, l0: T) -> bool {
+    length > T::zero() && length <= l0 * crate::num::lit(parameters::MAX_NORMALIZED_LENGTH)
+}
+
 /// Validates the kinematic part of a single state.
-fn check_state_kinematics<T: Float>(fascicle_length: T, fascicle_velocity: T, pennation: T) -> Result<()> {
-    check_input("fascicle_length", fascicle_length, "finite and > 0 m", |l| l > T::zero())?;
+fn check_state_kinematics<T: Float>(
+    l0: T,
+    fascicle_length: T,
+    fascicle_velocity: T,
+    pennation: T,
+) -> Result<()> {
+    check_input("fascicle_length", fascicle_length, FASCICLE_LENGTH_DOMAIN, |l| fascicle_length_ok(l, l0))?;
     check_input("fascicle_velocity", fascicle_velocity, "finite", |_| true)?;
     check_input("pennation", pennation, "in [0, π/2) rad", |b| b >= T::zero() && b < half_pi())
 }
@@ -195,6 +211,7 @@ fn check_state_activation<T: Float>(name: &'static str, activation: T) -> Result
 
 /// Validates the kinematic series of a trial (shared by both muscles).
 fn check_trial_kinematics<T: Float>(
+    l0: T,
     fascicle_length: &[T],
     pennation: &[T],
     sample_interval: T,
@@ -203,7 +220,9 @@ fn check_trial_kinematics<T: Float>(
     check_sample_interval(sample_interval)?;
     check_min_len("fascicle_length", fascicle_length, boundary.min_samples())?;
     check_same_len("pennation", pennation, "fascicle_length", fascicle_length)?;
-    check_positive_lengths("fascicle_length", fascicle_length)?;
+    crate::series::check_each("fascicle_length", fascicle_length, FASCICLE_LENGTH_DOMAIN, |l| {
+        fascicle_length_ok(l, l0)
+    })?;
     check_pennations("pennation", pennation)
 }
 

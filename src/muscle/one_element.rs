@@ -220,7 +220,12 @@ where
     /// Fascicle length ≤ 0, pennation outside [0, π/2), activation outside [0, 1],
     /// or any value not finite.
     pub fn force(&self, state: &OneElementState<T>) -> Result<MuscleForce<T>> {
-        check_state_kinematics(state.fascicle_length, state.fascicle_velocity, state.pennation)?;
+        check_state_kinematics(
+            self.parameters.normalizing_length(),
+            state.fascicle_length,
+            state.fascicle_velocity,
+            state.pennation,
+        )?;
         check_state_activation("activation", state.activation)?;
         let inv_l0 = T::one() / self.parameters.normalizing_length();
         let (active, passive) = self.normalized_parts(
@@ -245,6 +250,7 @@ where
     /// non-positive sample interval; a wrongly sized `out`.
     pub fn force_series_into(&self, trial: &OneElementTrial<'_, T>, out: &mut [T]) -> Result<()> {
         check_trial_kinematics(
+            self.parameters.normalizing_length(),
             trial.fascicle_length,
             trial.pennation,
             trial.sample_interval,

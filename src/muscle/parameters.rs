@@ -32,14 +32,38 @@ pub struct MuscleParameters<T> {
     normalizing_length: T,
 }
 
+/// The largest F_max a muscle may have, in N (10⁶: several times any muscle's).
+pub const MAX_ISOMETRIC_FORCE: f64 = 1e6;
+
+/// The range of a normalising length l_0, in m: 0.1 mm to 10 m.
+pub const NORMALIZING_LENGTH_RANGE: [f64; 2] = [1e-4, 10.0];
+
+/// The longest normalised fascicle length the muscles' trial and state APIs
+/// accept: 5 l_0. No fascicle stretches to five times its optimum (the curves'
+/// physiological range ends near 2); a length in mm with l_0 in m gives about
+/// 1000, and is an error, not a force of 10⁹ N.
+pub const MAX_NORMALIZED_LENGTH: f64 = 5.0;
+
 impl<T: Float> MuscleParameters<T> {
     /// From F_max (N) and the normalising fascicle length l_0 (m).
     ///
     /// # Errors
-    /// Either value not finite or ≤ 0.
+    /// F_max outside (0, 10⁶] N ([`MAX_ISOMETRIC_FORCE`]; no muscle is
+    /// stronger, and forces then stay finite); l_0 outside
+    /// [10⁻⁴, 10] m ([`NORMALIZING_LENGTH_RANGE`]: 0.1 mm to 10 m, so that
+    /// an l_0 typed in mm is caught).
     pub fn new(max_isometric_force: T, normalizing_length: T) -> Result<Self> {
         check_positive_parameter("max_isometric_force", max_isometric_force)?;
-        check_positive_parameter("normalizing_length", normalizing_length)?;
+        crate::series::check_parameter("max_isometric_force", max_isometric_force, "in (0, 1e6] N", |f| {
+            f <= lit(MAX_ISOMETRIC_FORCE)
+        })?;
+        let [lo, hi] = NORMALIZING_LENGTH_RANGE;
+        crate::series::check_parameter(
+            "normalizing_length",
+            normalizing_length,
+            "in [1e-4, 10] m (an l_0 in mm?)",
+            |l| l >= lit(lo) && l <= lit(hi),
+        )?;
         Ok(Self { max_isometric_force, normalizing_length })
     }
 
@@ -59,10 +83,15 @@ impl<T: Float> MuscleParameters<T> {
     /// # Errors
     /// Any argument not finite or ≤ 0.
     pub fn from_volume_and_stress(volume: T, optimal_fibre_length: T, specific_tension: T) -> Result<Self> {
-        Self::new(
-            max_isometric_force_from_volume(volume, optimal_fibre_length, specific_tension)?,
-            optimal_fibre_length,
-        )
+        let f_max = max_isometric_force_from_volume(volume, optimal_fibre_length, specific_tension)?;
+        // Name the inputs where the F_max they give is out of range, not F_max as if passed.
+        crate::series::check_parameter(
+            "volume / optimal_fibre_length × specific_tension (the F_max they give)",
+            f_max,
+            "in (0, 1e6] N",
+            |f| crate::series::positive_normal(f) && f <= lit(MAX_ISOMETRIC_FORCE),
+        )?;
+        Self::new(f_max, optimal_fibre_length)
     }
 
     /// The same F_max with another normalising length l_0 (m), e.g. the thesis's

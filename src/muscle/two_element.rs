@@ -146,7 +146,12 @@ where
         fast_force_velocity: FF,
         fast_scale: T,
     ) -> Result<Self> {
-        check_parameter("fast_scale", fast_scale, "finite and > 0", |c| c > T::zero())?;
+        check_parameter(
+            "fast_scale",
+            fast_scale,
+            crate::series::POSITIVE_NORMAL,
+            crate::series::positive_normal,
+        )?;
         Ok(Self {
             parameters,
             active_force_length,
@@ -218,7 +223,12 @@ where
     /// Fascicle length ≤ 0, pennation outside [0, π/2), either activation outside
     /// [0, 1], or any value not finite.
     pub fn force(&self, state: &TwoElementState<T>) -> Result<TwoElementForce<T>> {
-        check_state_kinematics(state.fascicle_length, state.fascicle_velocity, state.pennation)?;
+        check_state_kinematics(
+            self.parameters.normalizing_length(),
+            state.fascicle_length,
+            state.fascicle_velocity,
+            state.pennation,
+        )?;
         check_state_activation("slow_activation", state.slow_activation)?;
         check_state_activation("fast_activation", state.fast_activation)?;
         let inv_l0 = T::one() / self.parameters.normalizing_length();
@@ -246,6 +256,7 @@ where
     /// for both activation series.
     pub fn force_series_into(&self, trial: &TwoElementTrial<'_, T>, out: &mut [T]) -> Result<()> {
         check_trial_kinematics(
+            self.parameters.normalizing_length(),
             trial.fascicle_length,
             trial.pennation,
             trial.sample_interval,

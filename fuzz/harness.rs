@@ -1,0 +1,339 @@
+//! The hostile-input harness: one function per family of public entry points,
+//! each taking arbitrary bytes, decoding them into hostile arguments (NaN, ±∞,
+//! ±0, subnormals, ±MAX, π/2 ± 1 ulp, 1e±150, huge counts, and plausible
+//! values so that the deeper code is reached) and checking the crate's
+//! promise: no panic, and `Ok` means finite (and in range where the API says
+//! so). A violated promise panics, which the fuzzer (`cargo fuzz`, nightly)
+//! and the stable runner (`tests/hostile.rs`) both report.
+//!
+//! Shared by `fuzz/fuzz_targets/*.rs` and `tests/hostile.rs` through `#[path]`.
+#![allow(dead_code)]
+
+use musculotendon::activation::{ActivationDynamics, ZajacActivation, activation_from_excitation};
+use musculotendon::cycle::{FourierSeries, cycle_statistics, resample_cycles, split_cycles};
+use musculotendon::force_length::{
+    ForceLength, GaussianForceLength, OttenForceLength, QuadraticPassiveForceLength,
+};
+use musculotendon::force_velocity::{ForceVelocity, HillForceVelocity};
+use musculotendon::muscle::{MuscleParameters, OneElementMuscle, OneElementTrial};
+use musculotendon::series::Boundary;
+use musculotendon::tendon::{PiecewiseLinearTendon, Tendon};
+use musculotendon::validation::Comparison;
+
+/// A reader of hostile values from fuzzer bytes (zeros once they run out).
+pub struct Input<'a> {
+    data: &'a [u8],
+    at: usize,
+}
+
+const SPECIALS: [f64; 24] = [
+    f64::NAN,
+    f64::INFINITY,
+    f64::NEG_INFINITY,
+    0.0,
+    -0.0,
+    f64::MIN_POSITIVE,
+    5e-324,
+    1e-310,
+    f64::MAX,
+    -f64::MAX,
+    core::f64::consts::FRAC_PI_2,
+    -2.0, // π/2 − 1 ulp (replaced in `special`)
+    -3.0, // π/2 + 1 ulp (replaced in `special`)
+    1e-150,
+    1e150,
+    -1e150,
+    1.0,
+    -1.0,
+    0.5,
+    2.5,
+    1e-3,
+    1e3,
+    1e300,
+    -1e-300,
+];
+
+fn special(i: usize) -> f64 {
+    let half_pi = core::f64::consts::FRAC_PI_2;
+    match i {
+        11 => f64::from_bits(half_pi.to_bits() - 1),
+        12 => f64::from_bits(half_pi.to_bits() + 1),
+        _ => SPECIALS[i],
+    }
+}
+
+impl<'a> Input<'a> {
+    pub fn new(data: &'a [u8]) -> Self {
+        Self { data, at: 0 }
+    }
+
+    pub fn byte(&mut self) -> u8 {
+        let b = self.data.get(self.at).copied().unwrap_or(0);
+        self.at += 1;
+        b
+    }
+
+    fn bits(&mut self) -> u64 {
+        (0..8).fold(0u64, |acc, _| (acc << 8) | u64::from(self.byte()))
+    }
+
+    /// A value: a special, one of the plausible physiological scales, or raw bits.
+    pub fn f64(&mut self) -> f64 {
+        let tag = self.byte();
+        match tag {
+            0..=71 => special(usize::from(tag) % SPECIALS.len()),
+            72..=199 => {
+                // Plausible: uniform in [0, 1) times a scale from 1e-3 to 1e3, either sign.
+                let u = (self.bits() >> 11) as f64 / (1u64 << 53) as f64;
+                let scale = [1e-3, 0.01, 0.05, 0.1, 0.3, 1.0, 2.0, 10.0, 100.0, 1e3][usize::from(tag % 10)];
+                if tag.is_multiple_of(3) { -u * scale } else { u * scale }
+            }
+            _ => f64::from_bits(self.bits()),
+        }
+    }
+
+    pub fn f32(&mut self) -> f32 {
+        self.f64() as f32
+    }
+
+    /// A count: mostly small, sometimes huge.
+    pub fn count(&mut self) -> usize {
+        match self.byte() {
+            0..=199 => usize::from(self.byte() % 64),
+            200..=239 => usize::from(self.byte()) * 16,
+            240..=247 => usize::MAX,
+            248..=251 => 1 << 40,
+            _ => (self.bits() as usize) | (1 << 30),
+        }
+    }
+
+    /// A series of up to `max` values.
+    pub fn series(&mut self, max: usize) -> Vec<f64> {
+        let n = usize::from(self.byte()) % (max + 1);
+        self.series_of(n)
+    }
+
+    pub fn series_of(&mut self, n: usize) -> Vec<f64> {
+        (0..n).map(|_| self.f64()).collect()
+    }
+}
+
+fn finite(what: &str, x: f64) {
+    assert!(x.is_finite(), "{what} = {x} returned Ok");
+}
+
+fn all_finite(what: &str, x: &[f64]) {
+    if let Some((i, v)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        panic!("{what}[{i}] = {v} returned Ok");
+    }
+}
+
+/// The curves and their constructors: a curve that constructs gives finite,
+/// non-negative forces at finite arguments, and its documented values.
+pub fn curves(data: &[u8]) {
+    let mut input = Input::new(data);
+    let (a, b, c) = (input.f64(), input.f64(), input.f64());
+    let x = input.f64();
+    // The curves' domain: a normalised length in [0, 10] (the trial APIs check
+    // lengths > 0; the plausibility report flags those beyond 2.5).
+    let length = (0.0..=10.0).contains(&x);
+    if let Ok(curve) = OttenForceLength::new(a, b, c) {
+        assert!(
+            (curve.force(1.0) - 1.0).abs() < 1e-12,
+            "Otten F̂_a(1) = {} for {a:e}, {b:e}, {c:e}",
+            curve.force(1.0)
+        );
+        if length {
+            let f = curve.force(x);
+            assert!(f.is_finite() && f >= 0.0, "Otten({a:e}, {b:e}, {c:e}).force({x:e}) = {f}");
+        }
+    }
+    if let (Ok(curve), true) = (GaussianForceLength::new(a), length) {
+        let f = curve.force(x);
+        assert!(f.is_finite() && f >= 0.0, "Gaussian({a:e}).force({x:e}) = {f}");
+    }
+    if let (Ok(curve), true) = (QuadraticPassiveForceLength::new(a, b, c), length) {
+        let f = curve.force(x);
+        assert!(f.is_finite() && f >= 0.0, "Quadratic({a:e}, {b:e}, {c:e}).force({x:e}) = {f}");
+    }
+    if let Ok(curve) = HillForceVelocity::new(a, b) {
+        assert!(
+            (curve.force(0.0) - 1.0).abs() < 1e-12,
+            "Hill F̂_v(0) = {} for {a:e}, {b:e}",
+            curve.force(0.0)
+        );
+        if x.is_finite() {
+            let f = curve.force(x);
+            assert!(f.is_finite() && f >= 0.0, "Hill({a:e}, {b:e}).force({x:e}) = {f}");
+        }
+    }
+    let d = input.f64();
+    if let (Ok(tendon), true) = (PiecewiseLinearTendon::new(a, b, c, d), length) {
+        let f = tendon.force(x);
+        assert!(f.is_finite() && f >= 0.0, "tendon({a:e}, {b:e}, {c:e}, {d:e}).force({x:e}) = {f}");
+    }
+}
+
+/// Activation dynamics and a whole trial of them.
+pub fn activation(data: &[u8]) {
+    let mut input = Input::new(data);
+    let (tau, beta) = (input.f64(), input.f64());
+    let excitation = input.series(64);
+    let (dt, a0) = (input.f64(), input.f64());
+    if let Ok(dynamics) = ZajacActivation::new(tau, beta) {
+        if let Ok(a) = activation_from_excitation(&dynamics, &excitation, dt, a0) {
+            assert!(a.iter().all(|v| (0.0..=1.0).contains(v)), "Zajac({tau:e}, {beta:e}) gave {a:?}");
+        }
+        let (u, x) = (input.f64(), input.f64());
+        if (0.0..=1.0).contains(&u) && (0.0..=1.0).contains(&x) {
+            finite("Zajac derivative", dynamics.derivative(x, u));
+        }
+    }
+}
+
+/// The one-element muscle over a trial.
+pub fn muscles(data: &[u8]) {
+    let mut input = Input::new(data);
+    let (f_max, l0) = (input.f64(), input.f64());
+    let n = usize::from(input.byte() % 16);
+    let length = input.series_of(n);
+    let pennation = input.series_of(n);
+    let activation = input.series_of(n);
+    let dt = input.f64();
+    if let Ok(parameters) = MuscleParameters::new(f_max, l0) {
+        let muscle = OneElementMuscle::thesis(parameters);
+        let trial = OneElementTrial {
+            fascicle_length: &length,
+            pennation: &pennation,
+            activation: &activation,
+            sample_interval: dt,
+            boundary: Boundary::Open,
+        };
+        if let Ok(force) = muscle.force_series(&trial) {
+            all_finite("one-element force", &force);
+        }
+    }
+}
+
+/// The cycle tools.
+pub fn cycle(data: &[u8]) {
+    let mut input = Input::new(data);
+    let angle = input.series(32);
+    let values = input.series_of(angle.len());
+    let harmonics = input.count();
+    let points = input.count();
+    if let Ok(spans) = split_cycles(&angle) {
+        assert!(spans.len() <= angle.len(), "{} cycles from {} samples", spans.len(), angle.len());
+    }
+    if let Ok(cycles) = resample_cycles(&angle, &values, points) {
+        for c in &cycles {
+            all_finite("resampled cycle", c);
+        }
+        if let Ok(stats) = cycle_statistics(&cycles) {
+            all_finite("cycle mean", &stats.mean);
+        }
+    }
+    if let Ok(fit) = FourierSeries::fit(&angle, &values, harmonics) {
+        finite("Fourier mean", fit.mean());
+        all_finite("Fourier cosines", fit.cosine());
+        all_finite("Fourier sines", fit.sine());
+        // evaluate is finite where the coefficients' magnitudes sum to a finite number.
+        let total = fit.mean().abs() + fit.cosine().iter().chain(fit.sine()).map(|c| c.abs()).sum::<f64>();
+        let angle = input.f64();
+        if total.is_finite() && angle.is_finite() {
+            finite("Fourier value", fit.evaluate(angle.clamp(-1e9, 1e9)));
+        }
+    }
+}
+
+/// The validation metrics.
+pub fn validation(data: &[u8]) {
+    let mut input = Input::new(data);
+    let predicted = input.series(16);
+    let reference = input.series_of(predicted.len());
+    let scale = input.f64();
+    if let Ok(c) = Comparison::new(&predicted, &reference, scale) {
+        for (name, v) in [
+            ("r²", c.r_squared),
+            ("R²", c.coefficient_of_determination),
+            ("RMSE", c.rmse),
+            ("normalised RMSE", c.normalized_rmse),
+            ("MAE", c.mean_absolute_error),
+            ("peak difference", c.peak_difference),
+            ("normalised peak difference", c.normalized_peak_difference),
+        ] {
+            finite(name, v);
+        }
+        assert!((0.0..=1.0).contains(&c.r_squared), "r² = {}", c.r_squared);
+    }
+}
+
+/// The Achilles tendon fits.
+pub fn achilles(data: &[u8]) {
+    let mut input = Input::new(data);
+    let x = input.series(24);
+    let y = input.series_of(x.len());
+    if let Ok(fit) = musculotendon::achilles::line_fit(&x, &y) {
+        finite("slope", fit.slope);
+        finite("intercept", fit.intercept);
+        assert!((0.0..=1.0).contains(&fit.r_squared), "line fit r² = {}", fit.r_squared);
+    }
+    let threshold = input.f64();
+    if let Ok(fit) = musculotendon::achilles::two_segment_fit(&x, &y, threshold) {
+        finite("toe start", fit.toe_start_length);
+        finite("linear start", fit.linear_start_length);
+    }
+}
+
+/// The EMG principal components.
+pub fn emg(data: &[u8]) {
+    let mut input = Input::new(data);
+    let rows = usize::from(input.byte() % 6);
+    let columns = usize::from(input.byte() % 6);
+    let spectra: Vec<Vec<f64>> = (0..rows).map(|_| input.series_of(columns)).collect();
+    if let Ok(pca) = musculotendon::emg::principal_components(&spectra) {
+        all_finite("singular values", &pca.singular_values);
+        for s in &pca.scores {
+            all_finite("scores", s);
+        }
+    }
+}
+
+/// Every family, for the stable runner's random inputs.
+/// A family's harness function.
+pub type Family = fn(&[u8]);
+
+pub const FAMILIES: [(&str, Family); 8] = [
+    ("curves", curves),
+    ("activation", activation),
+    ("muscles", muscles),
+    ("cycle", cycle),
+    ("validation", validation),
+    ("achilles", achilles),
+    ("emg", emg),
+    ("f32", curves_f32),
+];
+
+/// The curves in f32.
+pub fn curves_f32(data: &[u8]) {
+    let mut input = Input::new(data);
+    let (a, b) = (input.f32(), input.f32());
+    let x = input.f32();
+    if let Ok(curve) = HillForceVelocity::new(a, b) {
+        assert!(
+            (curve.force(0.0) - 1.0).abs() < 1e-5,
+            "f32 Hill F̂_v(0) = {} for {a:e}, {b:e}",
+            curve.force(0.0)
+        );
+        if x.is_finite() {
+            let f = curve.force(x);
+            assert!(f.is_finite() && f >= 0.0, "f32 Hill({a:e}, {b:e}).force({x:e}) = {f}");
+        }
+    }
+    if let Ok(dynamics) = ZajacActivation::new(a, b) {
+        let a1 = dynamics.step(0.5, 1.0, x);
+        if x.is_finite() && x > 0.0 {
+            assert!((0.0..=1.0).contains(&a1), "f32 Zajac step = {a1}");
+        }
+    }
+}
