@@ -146,12 +146,18 @@ impl<T: Float> PiecewiseLinearTendon<T> {
     /// k_lin (N/m), toe-region stiffness k_toe (N/m) and toe-region strain ε_toe.
     ///
     /// # Errors
-    /// A length or stiffness not finite or ≤ 0; ε_toe outside (0, 0.1) (a toe
-    /// region of 10 % strain or more is beyond any reported tendon).
+    /// A slack length outside [10⁻⁴, 10] m (0.1 mm to 10 m: a length in mm is
+    /// caught); a stiffness outside (0, 10⁹] N/m (an Achilles tendon's is about
+    /// 2·10⁵); ε_toe outside (0, 0.1) (a toe region of 10 %
+    /// strain or more is beyond any reported tendon).
     pub fn new(slack_length: T, linear_stiffness: T, toe_stiffness: T, toe_strain: T) -> Result<Self> {
-        check_positive_parameter("slack_length", slack_length)?;
-        check_positive_parameter("linear_stiffness", linear_stiffness)?;
-        check_positive_parameter("toe_stiffness", toe_stiffness)?;
+        check_parameter("slack_length", slack_length, "in [1e-4, 10] m (a length in mm?)", |l| {
+            l >= lit(1e-4) && l <= lit(10.0)
+        })?;
+        for (name, k) in [("linear_stiffness", linear_stiffness), ("toe_stiffness", toe_stiffness)] {
+            check_positive_parameter(name, k)?;
+            check_parameter(name, k, "in (0, 1e9] N/m", |k| k <= lit(1e9))?;
+        }
         check_parameter("toe_strain", toe_strain, "in (0, 0.1)", |e| e > T::zero() && e < lit(0.1))?;
         let toe_end_length = slack_length * (T::one() + toe_strain);
         let toe_end_force = toe_stiffness * toe_strain * slack_length;
