@@ -4,6 +4,36 @@
 //! series name the series and, where one sample is at fault, its index, so a
 //! researcher can find the offending frame in their own data.
 
+/// A value as an error message prints it: shortest round-trip digits, in
+/// exponent form outside 10⁻⁴ … 10⁷ (so 1e300 is not printed in 301 digits).
+struct Compact(f64);
+
+impl core::fmt::Display for Compact {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let v = self.0;
+        let magnitude = v.abs();
+        if v == 0.0 || !v.is_finite() || (1e-4..1e7).contains(&magnitude) {
+            write!(f, "{v}")
+        } else {
+            write!(f, "{v:e}")
+        }
+    }
+}
+
+fn compact(v: &f64) -> Compact {
+    Compact(*v)
+}
+
+/// "1 sample", "2 samples".
+fn count(n: &usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if *n == 1 { one } else { many })
+}
+
+/// "1 is", "2 are".
+fn count_is(n: &usize) -> String {
+    format!("{n} {}", if *n == 1 { "is" } else { "are" })
+}
+
 /// Result alias used throughout the crate.
 pub type Result<T> = core::result::Result<T, Error>;
 
@@ -16,7 +46,7 @@ pub type Result<T> = core::result::Result<T, Error>;
 pub enum Error {
     /// A model parameter is outside its valid range (τ ≤ 0, β outside (0, 1],
     /// v0 ≤ 0, α ≤ 0, F_max ≤ 0, …).
-    #[error("invalid parameter `{name}` = {value}: must be {expected}")]
+    #[error("invalid parameter `{name}` = {value_}: must be {expected}", value_ = compact(.value))]
     InvalidParameter {
         /// Parameter name as it appears in the API.
         name: &'static str,
@@ -27,7 +57,7 @@ pub enum Error {
     },
 
     /// A single input value (not part of a series) is outside its valid range.
-    #[error("invalid input `{name}` = {value}: must be {expected}")]
+    #[error("invalid input `{name}` = {value_}: must be {expected}", value_ = compact(.value))]
     InvalidInput {
         /// Argument or field name as it appears in the API.
         name: &'static str,
@@ -45,7 +75,7 @@ pub enum Error {
     },
 
     /// A series is too short for the operation (e.g. a derivative needs two samples).
-    #[error("series `{series}` has {found} samples; at least {needed} are needed")]
+    #[error("series `{series}` has {found_}; at least {needed_} needed", found_ = count(.found, "sample", "samples"), needed_ = count_is(.needed))]
     SeriesTooShort {
         /// Name of the series.
         series: &'static str,
@@ -56,7 +86,7 @@ pub enum Error {
     },
 
     /// Two series that must be sampled together have different lengths.
-    #[error("series `{series}` has {found} samples but `{reference}` has {expected}")]
+    #[error("series `{series}` has {found_} but `{reference}` has {expected}", found_ = count(.found, "sample", "samples"))]
     LengthMismatch {
         /// Name of the series with the unexpected length.
         series: &'static str,
@@ -69,7 +99,7 @@ pub enum Error {
     },
 
     /// A sample of a series is NaN or infinite.
-    #[error("sample {index} of `{series}` is not finite ({value})")]
+    #[error("sample {index} of `{series}` is not finite ({value_})", value_ = compact(.value))]
     NonFinite {
         /// Name of the series.
         series: &'static str,
@@ -81,7 +111,7 @@ pub enum Error {
 
     /// A sample of a series is finite but outside the range the model accepts
     /// (a non-positive length, pennation outside [0, π/2), activation outside [0, 1]).
-    #[error("sample {index} of `{series}` = {value} is outside {expected}")]
+    #[error("sample {index} of `{series}` = {value_} is outside {expected}", value_ = compact(.value))]
     OutOfRange {
         /// Name of the series.
         series: &'static str,
@@ -96,8 +126,7 @@ pub enum Error {
     /// The sample interval is zero, negative, not finite, or so small (or
     /// large) that its reciprocal is not a normal float.
     #[error(
-        "sample interval must be positive and finite, with a finite sample rate (2.2e-308 to 4.5e307 s in f64), got {value} s"
-    )]
+        "sample interval must be positive and finite, with a finite sample rate (2.2e-308 to 4.5e307 s in f64), got {value_} s", value_ = compact(.value))]
     InvalidTimeStep {
         /// The interval that was passed, in s.
         value: f64,
@@ -114,7 +143,7 @@ pub enum Error {
     },
 
     /// A series whose peak is used as a scale has a peak of zero (or below).
-    #[error("series `{series}` has a non-positive peak ({value}); it cannot be used as a scale")]
+    #[error("series `{series}` has a non-positive peak ({value_}); it cannot be used as a scale", value_ = compact(.value))]
     NonPositivePeak {
         /// Name of the series.
         series: &'static str,
@@ -123,7 +152,7 @@ pub enum Error {
     },
 
     /// A caller-owned output buffer has the wrong length.
-    #[error("output buffer `{buffer}` has {found} elements; {expected} are needed")]
+    #[error("output buffer `{buffer}` has {found_}; {expected_} needed", found_ = count(.found, "element", "elements"), expected_ = count_is(.expected))]
     BufferLength {
         /// Name of the buffer argument.
         buffer: &'static str,
@@ -136,7 +165,7 @@ pub enum Error {
     /// A geometry admits no valid state at a sample: the belly is shorter than
     /// the aponeurosis, cos β would exceed 1, pennation would reach π/2, or no
     /// fascicle length satisfies the model's constraint (Eq. 4-3, 4-7, 4-12).
-    #[error("infeasible geometry at sample {sample}: {reason} (value {value})")]
+    #[error("infeasible geometry at sample {sample}: {reason} (value {value_})", value_ = compact(.value))]
     InfeasibleGeometry {
         /// Index of the sample.
         sample: usize,
@@ -151,7 +180,10 @@ pub enum Error {
     /// of the force model, leaving a large residual).
     #[error(
         "geometry solve at sample {sample} did not converge in {iterations} iterations \
-         (residual {residual}, fascicle length bracket [{lower}, {upper}] m)"
+         (residual {residual_}, fascicle length bracket [{lower_}, {upper_}] m)",
+        residual_ = compact(.residual),
+        lower_ = compact(.lower),
+        upper_ = compact(.upper)
     )]
     SolverNoConvergence {
         /// Index of the sample.
@@ -171,7 +203,7 @@ pub enum Error {
     /// shorter than any feasible state, or the fibre would have to reach a
     /// pennation of π/2), or a component returned a non-finite value.
     /// Single-state calls report sample 0.
-    #[error("infeasible musculotendon state at sample {sample}: {reason} (value {value})")]
+    #[error("infeasible musculotendon state at sample {sample}: {reason} (value {value_})", value_ = compact(.value))]
     InfeasibleMusculotendon {
         /// Index of the sample.
         sample: usize,
@@ -187,7 +219,10 @@ pub enum Error {
     /// component, leaving a large residual). Single-state calls report sample 0.
     #[error(
         "musculotendon equilibrium at sample {sample} did not converge in {iterations} evaluations \
-         (residual {residual} F_max, normalised tendon force bracket [{lower}, {upper}])"
+         (residual {residual_} F_max, normalised tendon force bracket [{lower_}, {upper_}])",
+        residual_ = compact(.residual),
+        lower_ = compact(.lower),
+        upper_ = compact(.upper)
     )]
     MusculotendonNoConvergence {
         /// Index of the sample.
@@ -206,7 +241,7 @@ pub enum Error {
     /// float's resolution of the time (the system too stiff for an explicit
     /// method there, or its right-hand side undefined nearby), or it used up
     /// its step limit.
-    #[error("adaptive integration stopped at t = {time} s: {reason} (step {step} s)")]
+    #[error("adaptive integration stopped at t = {time_} s: {reason} (step {step_} s)", time_ = compact(.time), step_ = compact(.step))]
     IntegrationFailed {
         /// Time reached, in s.
         time: f64,
@@ -228,7 +263,7 @@ pub enum Error {
     },
 
     /// A series that must increase strictly (event times, crank angles) does not.
-    #[error("series `{series}` does not increase at sample {index} ({value} after {previous})")]
+    #[error("series `{series}` does not increase at sample {index} ({value_} after {previous_})", value_ = compact(.value), previous_ = compact(.previous))]
     NotIncreasing {
         /// Name of the series.
         series: &'static str,
@@ -262,8 +297,7 @@ pub enum Error {
     /// inputs are too large in magnitude for it (a difference or a ratio
     /// overflows), or too nearly degenerate (a slope of nearly zero divides).
     #[error(
-        "{quantity} is not finite in the float type ({value}): the inputs are too large in magnitude, or too nearly degenerate, for it"
-    )]
+        "{quantity} is not finite in the float type ({value_}): the inputs are too large in magnitude, or too nearly degenerate, for it", value_ = compact(.value))]
     NotRepresentable {
         /// The quantity that overflowed.
         quantity: &'static str,
@@ -272,7 +306,7 @@ pub enum Error {
     },
 
     /// An iterative procedure did not reach its tolerance within its iteration limit.
-    #[error("{procedure} did not converge in {iterations} iterations (residual {residual})")]
+    #[error("{procedure} did not converge in {iterations} iterations (residual {residual_})", residual_ = compact(.residual))]
     NoConvergence {
         /// What was being solved.
         procedure: &'static str,

@@ -209,3 +209,37 @@ fn invalid_parameters() {
     bad(ConstantArea::new(-0.05).map(drop), "compliance");
     bad(PiecewiseLinearTendon::with_thesis_toe(0.2, 0.0).map(drop), "linear_stiffness");
 }
+
+/// Messages print values compactly (exponent form outside 1e-4 … 1e7) and
+/// counts with the right number.
+#[test]
+fn messages_are_compact_and_counted() {
+    use musculotendon::Error;
+    let huge = Error::InvalidInput { name: "x", value: 1e300, expected: "small" }.to_string();
+    assert!(huge.contains("= 1e300:"), "{huge}");
+    let tiny = Error::InvalidInput { name: "x", value: 5e-324, expected: "normal" }.to_string();
+    assert!(tiny.contains("= 5e-324:"), "{tiny}");
+    let plain = Error::InvalidInput { name: "x", value: 0.055, expected: "m" }.to_string();
+    assert!(plain.contains("= 0.055:"), "{plain}");
+    let one = Error::SeriesTooShort { series: "x", needed: 2, found: 1 }.to_string();
+    assert_eq!(one, "series `x` has 1 sample; at least 2 are needed");
+    let needed_one = Error::SeriesTooShort { series: "x", needed: 1, found: 0 }.to_string();
+    assert_eq!(needed_one, "series `x` has 0 samples; at least 1 is needed");
+    let buffer = Error::BufferLength { buffer: "out", expected: 1, found: 3 }.to_string();
+    assert_eq!(buffer, "output buffer `out` has 3 elements; 1 is needed");
+}
+
+/// A negative marker height is reported as the value passed (it was NaN).
+#[test]
+fn a_negative_marker_height_is_reported_as_passed() {
+    use musculotendon::Error;
+    use nalgebra::{Point3, Vector3};
+    let e = musculotendon::achilles::calcaneus_insertion(
+        &Point3::new(0.0f64, 0.0, 0.0),
+        &Vector3::new(0.0, 0.0, 1.0),
+        -0.01,
+        0.005,
+    )
+    .unwrap_err();
+    assert!(matches!(e, Error::InvalidInput { name: "marker_height", value, .. } if value == -0.01), "{e}");
+}

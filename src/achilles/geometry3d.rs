@@ -10,11 +10,19 @@
 use crate::error::{Error, Result};
 use nalgebra::{Isometry3, Point2, Point3, RealField, Rotation3, Translation3, UnitQuaternion, Vector3};
 
+/// The value as passed, in f64 for the error.
+fn report<T: RealField + Copy>(v: T) -> f64 {
+    v.to_subset().unwrap_or(f64::NAN)
+}
+
 fn check_point<T: RealField + Copy>(name: &'static str, p: &Point3<T>) -> Result<()> {
-    if p.coords.iter().all(|c| c.is_finite()) {
-        Ok(())
-    } else {
-        Err(Error::InvalidInput { name, value: f64::NAN, expected: "a point with finite coordinates" })
+    match p.coords.iter().find(|c| !c.is_finite()) {
+        None => Ok(()),
+        Some(&c) => Err(Error::InvalidInput {
+            name,
+            value: report(c),
+            expected: "a point with finite coordinates (the value is the first that is not)",
+        }),
     }
 }
 
@@ -24,7 +32,7 @@ fn check_scalar<T: RealField + Copy>(
     expected: &'static str,
     ok: bool,
 ) -> Result<()> {
-    if v.is_finite() && ok { Ok(()) } else { Err(Error::InvalidInput { name, value: f64::NAN, expected }) }
+    if v.is_finite() && ok { Ok(()) } else { Err(Error::InvalidInput { name, value: report(v), expected }) }
 }
 
 /// The AT insertion on the calcaneus: `marker` moved by −(marker_height +
@@ -94,11 +102,11 @@ pub fn image_point_to_lab<T: RealField + Copy>(
     calibration: &Isometry3<T>,
     probe_pose: &Isometry3<T>,
 ) -> Result<Point3<T>> {
-    if !(image_point.x.is_finite() && image_point.y.is_finite()) {
+    if let Some(&c) = [image_point.x, image_point.y].iter().find(|c| !c.is_finite()) {
         return Err(Error::InvalidInput {
             name: "image_point",
-            value: f64::NAN,
-            expected: "finite image coordinates (m)",
+            value: report(c),
+            expected: "finite image coordinates (m; the value is the first that is not)",
         });
     }
     let in_image = Point3::new(image_point.x, image_point.y, T::zero());
