@@ -20,6 +20,16 @@ use musculotendon::series::Boundary;
 use musculotendon::tendon::{PiecewiseLinearTendon, Tendon};
 use musculotendon::validation::Comparison;
 
+/// How many inputs of each family got past validation to an `Ok` (reported
+/// by the stable runner, so that a harness that never reaches the code under
+/// test shows).
+pub static REACHED: [std::sync::atomic::AtomicUsize; 16] =
+    [const { std::sync::atomic::AtomicUsize::new(0) }; 16];
+
+fn reached(family: usize) {
+    REACHED[family].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+}
+
 /// A reader of hostile values from fuzzer bytes (zeros once they run out).
 pub struct Input<'a> {
     data: &'a [u8],
@@ -113,8 +123,35 @@ impl<'a> Input<'a> {
         self.series_of(n)
     }
 
+    /// `n` values: hostile one by one, or (half the time) a smooth series of
+    /// one plausible scale, with at most one hostile sample put in, so that
+    /// the code past the validation is reached too.
     pub fn series_of(&mut self, n: usize) -> Vec<f64> {
-        (0..n).map(|_| self.f64()).collect()
+        let mode = self.byte();
+        if mode < 128 {
+            return (0..n).map(|_| self.f64()).collect();
+        }
+        let scale = [1e-3, 0.01, 0.05, 0.1, 0.3, 0.5, 1.0, 10.0][usize::from(mode % 8)];
+        let base = self.unit() * scale;
+        let amplitude = self.unit() * scale * 0.5;
+        let phase = self.unit() * 6.0;
+        let mut series: Vec<f64> =
+            (0..n).map(|i| base + amplitude * (0.3 * i as f64 + phase).sin().abs()).collect();
+        if mode >= 224 && n > 0 {
+            let at = usize::from(self.byte()) % n;
+            series[at] = self.f64();
+        }
+        series
+    }
+
+    /// A value in [0, 1).
+    pub fn unit(&mut self) -> f64 {
+        (self.bits() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// A plausible value in [lo, hi), or (an eighth of the time) a hostile one.
+    pub fn between(&mut self, lo: f64, hi: f64) -> f64 {
+        if self.byte() < 32 { self.f64() } else { lo + (hi - lo) * self.unit() }
     }
 }
 
@@ -194,7 +231,7 @@ pub fn activation(data: &[u8]) {
 /// The one-element muscle over a trial.
 pub fn muscles(data: &[u8]) {
     let mut input = Input::new(data);
-    let (f_max, l0) = (input.f64(), input.f64());
+    let (f_max, l0) = (input.between(1.0, 5000.0), input.between(0.01, 0.2));
     let n = usize::from(input.byte() % 16);
     let length = input.series_of(n);
     let pennation = input.series_of(n);
@@ -210,6 +247,7 @@ pub fn muscles(data: &[u8]) {
             boundary: Boundary::Open,
         };
         if let Ok(force) = muscle.force_series(&trial) {
+            reached(7);
             all_finite("one-element force", &force);
         }
     }
@@ -234,6 +272,7 @@ pub fn cycle(data: &[u8]) {
         }
     }
     if let Ok(fit) = FourierSeries::fit(&angle, &values, harmonics) {
+        reached(8);
         finite("Fourier mean", fit.mean());
         all_finite("Fourier cosines", fit.cosine());
         all_finite("Fourier sines", fit.sine());
@@ -253,6 +292,7 @@ pub fn validation(data: &[u8]) {
     let reference = input.series_of(predicted.len());
     let scale = input.f64();
     if let Ok(c) = Comparison::new(&predicted, &reference, scale) {
+        reached(9);
         for (name, v) in [
             ("r²", c.r_squared),
             ("R²", c.coefficient_of_determination),
@@ -274,6 +314,7 @@ pub fn achilles(data: &[u8]) {
     let x = input.series(24);
     let y = input.series_of(x.len());
     if let Ok(fit) = musculotendon::achilles::line_fit(&x, &y) {
+        reached(10);
         finite("slope", fit.slope);
         finite("intercept", fit.intercept);
         assert!((0.0..=1.0).contains(&fit.r_squared), "line fit r² = {}", fit.r_squared);
@@ -292,6 +333,7 @@ pub fn emg(data: &[u8]) {
     let columns = usize::from(input.byte() % 6);
     let spectra: Vec<Vec<f64>> = (0..rows).map(|_| input.series_of(columns)).collect();
     if let Ok(pca) = musculotendon::emg::principal_components(&spectra) {
+        reached(11);
         all_finite("singular values", &pca.singular_values);
         for s in &pca.scores {
             all_finite("scores", s);
@@ -300,10 +342,240 @@ pub fn emg(data: &[u8]) {
 }
 
 /// Every family, for the stable runner's random inputs.
+/// OpenSim's De Groote curves and MuJoCo's muscle: finite at finite arguments.
+pub fn peers(data: &[u8]) {
+    use musculotendon::opensim::{DeGrooteActiveForceLength, DeGrooteForceVelocity};
+    let mut input = Input::new(data);
+    let (a, b, c) = (input.f64(), input.f64(), input.f64());
+    let (x, v) = (input.f64(), input.f64());
+    let length = (0.0..=10.0).contains(&x);
+    if let (Ok(curve), true) = (DeGrooteActiveForceLength::new(a), length) {
+        let f = curve.force(x);
+        assert!(f.is_finite() && f >= 0.0, "De Groote active({a:e}).force({x:e}) = {f}");
+    }
+    // (Physiological lengths, up to 2.5 l₀, for the exponential passive curve.)
+    if let (Ok(curve), true) =
+        (musculotendon::opensim::DeGrootePassiveForceLength::new(a), x <= 2.5 && length)
+    {
+        finite("De Groote passive force", curve.force(x));
+    }
+    if let Ok(curve) = DeGrooteForceVelocity::new(a) {
+        assert!((curve.force(0.0) - 1.0).abs() < 1e-12, "De Groote F̂_v(0) = {}", curve.force(0.0));
+        if !v.is_nan() {
+            finite("De Groote force-velocity", curve.force(v));
+        }
+    }
+    // (Tendon strains up to 300 e_T, or 2 l_s.)
+    if let (Ok(tendon), true) = (musculotendon::opensim::DeGrooteTendon::new(a, b, c), length) {
+        let strain = (x * 0.2).min(300.0 * c);
+        finite("De Groote tendon force", tendon.force((1.0 + strain) * a));
+    }
+    let prm = [
+        input.f64(),
+        input.f64(),
+        input.f64(),
+        input.f64(),
+        input.f64(),
+        input.f64(),
+        input.f64(),
+        input.f64(),
+        input.f64(),
+    ];
+    let range = [input.f64(), input.f64()];
+    if let Ok(muscle) = musculotendon::mujoco::MujocoMuscle::new(prm, range, input.f64()) {
+        let act = input.f64();
+        let [lo, hi] = muscle.lengthrange();
+        if x.is_finite()
+            && v.is_finite()
+            && (0.0..=1.0).contains(&act)
+            && x >= lo * 0.5
+            && x <= hi * 2.0
+            && v.abs() < 1e6
+        {
+            finite("MuJoCo actuator force", muscle.actuator_force(x, v, act));
+        }
+    }
+}
+
+/// The two-element muscle over a trial, and the batch kernels against the scalar API.
+pub fn two_element_and_batch(data: &[u8]) {
+    use musculotendon::batch::{OneElementBatch, TwoElementBatch};
+    use musculotendon::muscle::{OneElementState, TwoElementMuscle, TwoElementTrial};
+    let mut input = Input::new(data);
+    let (f_max, l0) = (input.between(1.0, 5000.0), input.between(0.01, 0.2));
+    let n = usize::from(input.byte() % 12) + 1;
+    let length = input.series_of(n);
+    let velocity = input.series_of(n);
+    let pennation = input.series_of(n);
+    let slow = input.series_of(n);
+    let fast = input.series_of(n);
+    let dt = input.f64();
+    let Ok(parameters) = MuscleParameters::new(f_max, l0) else { return };
+    let two = TwoElementMuscle::thesis(parameters);
+    let trial = TwoElementTrial {
+        fascicle_length: &length,
+        pennation: &pennation,
+        slow_activation: &slow,
+        fast_activation: &fast,
+        sample_interval: dt,
+        boundary: Boundary::Open,
+    };
+    if let Ok(force) = two.force_series(&trial) {
+        reached(1);
+        all_finite("two-element force", &force);
+    }
+    let mut out = vec![0.0; n];
+    let batch = TwoElementBatch {
+        fascicle_length: &length,
+        fascicle_velocity: &velocity,
+        pennation: &pennation,
+        slow_activation: &slow,
+        fast_activation: &fast,
+    };
+    if two.force_batch_into(&batch, &mut out).is_ok() {
+        all_finite("two-element batch force", &out);
+    }
+    // The one-element batch and kernel agree with the scalar API (1e-12
+    // relative, or 1e-9 F_max absolute where cos β → 0 or the force is tiny).
+    // The kernel (its table takes milliseconds to build) is built once, for
+    // F_max = 1000 N and l_0 = 0.05 m.
+    static KERNEL: std::sync::OnceLock<musculotendon::batch::OneElementKernel<f64>> =
+        std::sync::OnceLock::new();
+    let kernel = KERNEL.get_or_init(|| {
+        OneElementMuscle::thesis(MuscleParameters::<f64>::new(1000.0, 0.05).unwrap()).batch_kernel()
+    });
+    let one = kernel.muscle();
+    let f_max = 1000.0;
+    let batch = OneElementBatch {
+        fascicle_length: &length,
+        fascicle_velocity: &velocity,
+        pennation: &pennation,
+        activation: &slow,
+    };
+    let batch_result = one.force_batch_into(&batch, &mut out);
+    let mut kernel_out = vec![0.0; n];
+    let kernel_result = kernel.force_into(&batch, &mut kernel_out);
+    assert_eq!(batch_result.is_ok(), kernel_result.is_ok(), "batch and kernel disagree on validity");
+    for i in 0..n {
+        let scalar = one.force(&OneElementState {
+            fascicle_length: length[i],
+            fascicle_velocity: velocity[i],
+            pennation: pennation[i],
+            activation: slow[i],
+        });
+        match (&batch_result, scalar) {
+            (Ok(()), Ok(force)) => {
+                let expected = force.along_tendon;
+                for (name, got) in [("batch", out[i]), ("kernel", kernel_out[i])] {
+                    let error = (got - expected).abs();
+                    assert!(
+                        error <= 1e-12 * expected.abs() + 1e-9 * f_max,
+                        "{name} force {got} against the scalar {expected} at state {i}"
+                    );
+                }
+            }
+            (Ok(()), Err(e)) => panic!("the batch accepted state {i} that the scalar API rejects: {e}"),
+            _ => {}
+        }
+    }
+}
+
+/// The geometry solver over a short trial.
+pub fn geometry(data: &[u8]) {
+    use musculotendon::geometry::{ConstantVolume, GeometryTrial, SolverSettings, solve_trial};
+    let mut input = Input::new(data);
+    let (compliance, shape) = (input.between(0.0, 0.2), input.between(0.0, 1.0));
+    let n = usize::from(input.byte() % 10) + 3;
+    let belly = input.series_of(n);
+    let activation = input.series_of(n);
+    let (dt, l_init, beta_init) =
+        (input.between(1e-3, 0.02), input.between(0.02, 0.08), input.between(0.1, 0.6));
+    let start = input.count() % (n + 2);
+    let Ok(geometry) = ConstantVolume::new(compliance, shape) else { return };
+    let muscle = OneElementMuscle::thesis(MuscleParameters::new(1000.0, 0.05).unwrap());
+    let trial = GeometryTrial {
+        belly_length: &belly,
+        activation: &activation,
+        sample_interval: dt,
+        boundary: Boundary::Open,
+        start,
+        initial_fascicle_length: l_init,
+        initial_pennation: beta_init,
+    };
+    if let Ok(out) = solve_trial(&geometry, &muscle, &trial, &SolverSettings::default()) {
+        reached(2);
+        all_finite("geometry fascicle length", &out.fascicle_length);
+        all_finite("geometry pennation", &out.pennation);
+        assert!(
+            out.pennation.iter().all(|b| (0.0..core::f64::consts::FRAC_PI_2).contains(b)),
+            "pennation outside [0, π/2): {:?}",
+            out.pennation
+        );
+    }
+}
+
+/// A De Groote musculotendon unit over a short trial.
+pub fn units(data: &[u8]) {
+    use musculotendon::musculotendon::{
+        DeGrooteParameters, FixedStep, MusculotendonTrial, MusculotendonUnit, Start,
+    };
+    let mut input = Input::new(data);
+    let parameters = DeGrooteParameters {
+        pennation_angle_at_optimal: input.between(0.0, 0.5),
+        ..DeGrooteParameters::new(
+            input.between(10.0, 5000.0),
+            input.between(0.02, 0.2),
+            input.between(0.05, 0.4),
+        )
+    };
+    let n = usize::from(input.byte() % 8) + 1;
+    let mtu = input.series_of(n);
+    let excitation = input.series_of(n);
+    let (dt, a0) = (input.between(1e-4, 0.01), input.between(0.0, 1.0));
+    let Ok(unit) = MusculotendonUnit::de_groote(&parameters) else { return };
+    let trial = MusculotendonTrial {
+        mtu_length: &mtu,
+        excitation: &excitation,
+        sample_interval: dt,
+        start: Start::Equilibrium { activation: a0 },
+    };
+    if let Ok(out) = unit.simulate(&trial, &FixedStep::default()) {
+        reached(3);
+        all_finite("unit tendon force", &out.tendon_force);
+        all_finite("unit fibre length", &out.fiber_length);
+        all_finite("unit fibre velocity", &out.fiber_velocity);
+    }
+}
+
+/// EMG intensity analysis.
+pub fn emg_intensity(data: &[u8]) {
+    use musculotendon::emg::IntensityAnalysis;
+    let mut input = Input::new(data);
+    let rate = input.between(500.0, 4000.0);
+    let signal = input.series(255);
+    if let Ok(mut analysis) = IntensityAnalysis::von_tscharner(rate) {
+        if analysis.min_samples() > 4096 {
+            return;
+        }
+        if let Ok(intensities) = analysis.analyze(&signal) {
+            reached(4);
+            for w in &intensities.per_wavelet {
+                all_finite("wavelet intensity", w);
+                assert!(w.iter().all(|&x| x >= 0.0), "negative intensity");
+            }
+        }
+    }
+}
+
 /// A family's harness function.
 pub type Family = fn(&[u8]);
 
-pub const FAMILIES: [(&str, Family); 8] = [
+pub const FAMILIES: [(&str, Family); 14] = [
+    ("peers", peers),
+    ("two_element_and_batch", two_element_and_batch),
+    ("geometry", geometry),
+    ("units", units),
+    ("emg_intensity", emg_intensity),
     ("curves", curves),
     ("activation", activation),
     ("muscles", muscles),
@@ -312,7 +584,21 @@ pub const FAMILIES: [(&str, Family); 8] = [
     ("achilles", achilles),
     ("emg", emg),
     ("f32", curves_f32),
+    ("fv_extremes", fv_extremes),
 ];
+
+/// Force-velocity curves at the velocities that used to overflow or cancel.
+pub fn fv_extremes(data: &[u8]) {
+    use musculotendon::opensim::DeGrooteForceVelocity;
+    let mut input = Input::new(data);
+    let v = input.f64();
+    if v.is_finite() {
+        let f = DeGrooteForceVelocity::<f64>::multiplier(v);
+        assert!(f.is_finite(), "De Groote multiplier({v:e}) = {f}");
+        let h = HillForceVelocity::<f64>::one_element().force(v);
+        assert!(h.is_finite() && h >= 0.0, "Hill({v:e}) = {h}");
+    }
+}
 
 /// The curves in f32.
 pub fn curves_f32(data: &[u8]) {

@@ -97,12 +97,14 @@ impl<T: Float> HillForceVelocity<T> {
     ///
     /// # Errors
     /// v0 not a positive normal float (with a normal reciprocal); α outside
-    /// (0, 10] (the thesis's are 0.18 to 0.26; beyond about 22.7 the
-    /// eccentric plateau 1.5 − 0.5 α/7.56 would be negative).
+    /// [0.001, 10] (the thesis's are 0.18 to 0.26; beyond about 22.7 the
+    /// eccentric plateau 1.5 − 0.5 α/7.56 would be negative, and below 0.001
+    /// the hyperbola is a step).
     pub fn new(max_velocity: T, curvature: T) -> Result<Self> {
         check_positive_parameter("max_velocity", max_velocity)?;
-        check_positive_parameter("curvature", curvature)?;
-        crate::series::check_parameter("curvature", curvature, "in (0, 10]", |a| a <= lit(10.0))?;
+        crate::series::check_parameter("curvature", curvature, "in [0.001, 10]", |a| {
+            a >= lit(0.001) && a <= lit(10.0)
+        })?;
         Ok(Self::unchecked(max_velocity, curvature))
     }
 

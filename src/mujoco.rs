@@ -143,10 +143,23 @@ impl<T: Float> MujocoMuscle<T> {
     /// when the peak force is `scale / acc0`, as in MuJoCo).
     ///
     /// # Errors
-    /// A value not finite; range₀ ≥ range₁ or lengthrange₀ ≥ lengthrange₁;
+    /// A value not finite or beyond ±10⁶ (a peak force `scale / acc0` above
+    /// 10⁶ N too); range₀ ≥ range₁ or lengthrange₀ ≥ lengthrange₁;
     /// lmin outside [0, 1) or lmax ≤ 1; vmax ≤ 0; fpmax < 0; fvmax < 1; and for
     /// `force` < 0, `scale` < 0 or `acc0` ≤ 0.
     pub fn new(prm: [T; 9], lengthrange: [T; 2], acc0: T) -> Result<Self> {
+        // Every value within ±10⁶ (MuJoCo's models use order 1 to 10⁴; beyond,
+        // products such as force · fpmax overflow): then every force is finite.
+        const NAMES: [&str; 9] =
+            ["range[0]", "range[1]", "force", "scale", "lmin", "lmax", "vmax", "fpmax", "fvmax"];
+        let bound = lit::<T>(1e6);
+        for (name, value) in NAMES.iter().zip(prm).chain(
+            [("lengthrange[0]", lengthrange[0]), ("lengthrange[1]", lengthrange[1])]
+                .iter()
+                .map(|(n, v)| (n, *v)),
+        ) {
+            check_parameter(name, value, "within ±1e6", |v| v.abs() <= bound)?;
+        }
         let [r0, r1, force, scale, lmin, lmax, vmax, fpmax, fvmax] = prm;
         check_parameter("range[0]", r0, "finite", |_| true)?;
         check_parameter("range[1]", r1, "finite and > range[0]", |r| r > r0)?;
@@ -160,7 +173,11 @@ impl<T: Float> MujocoMuscle<T> {
                 s >= T::zero()
             })?;
             check_positive_parameter("acc0", acc0)?;
-            scale / floor_min(acc0)
+            let derived = scale / floor_min(acc0);
+            check_parameter("scale / acc0 (the peak force it gives)", derived, "at most 1e6 N", |f| {
+                f <= bound
+            })?;
+            derived
         } else {
             force
         };

@@ -198,9 +198,12 @@ impl<T: Float> DeGrootePassiveForceLength<T> {
     /// The curve reaching one normalised force at strain e₀ (> 0).
     ///
     /// # Errors
-    /// e₀ not finite or ≤ 0.
+    /// e₀ outside [0.01, 10] (OpenSim's default is 0.6; at e₀ = 0.01 the curve
+    /// is finite up to l̂ ≈ 2.8, at 0.6 up to about 107).
     pub fn new(strain_at_one_norm_force: T) -> Result<Self> {
-        check_positive_parameter("strain_at_one_norm_force", strain_at_one_norm_force)?;
+        check_parameter("strain_at_one_norm_force", strain_at_one_norm_force, "in [0.01, 10]", |e| {
+            e >= lit(0.01) && e <= lit(10.0)
+        })?;
         let k = lit::<T>(K_PE);
         let offset = (k * (lit::<T>(MIN_NORM_FIBER_LENGTH) - T::one()) / strain_at_one_norm_force).exp();
         Ok(Self { strain_at_one_norm_force, offset, denominator: k.exp() - offset })
@@ -269,10 +272,23 @@ impl<T: Float> DeGrooteForceVelocity<T> {
 
     /// OpenSim's `calcForceVelocityMultiplier`: the multiplier at a velocity
     /// already divided by v_max.
+    ///
+    /// Within |t| ≤ 9, t = d₂ v/v_max + d₃ (the working range |v| ≤ v_max is
+    /// |t| ≤ 8.53), this is OpenSim's formula d₁ ln(t + √(t² + 1)) + d₄ term
+    /// for term. Beyond, that formula cancels on the lengthening side
+    /// (t → −∞: t + √(t² + 1) → 0; 7e-13 off at t = −64, −∞ from t ≈ −1e8)
+    /// and overflows on both (t² from |t| ≈ 1.3e154), so the same asinh is
+    /// taken in its stable form (`Float::asinh`; the two differ by 4e-15 at
+    /// the switch): finite for every velocity but NaN (beyond ±10³⁰ v_max the
+    /// velocity is taken as ±10³⁰ v_max).
     #[inline]
     pub fn multiplier(velocity_over_max: T) -> T {
-        let t = lit::<T>(D2) * velocity_over_max + lit::<T>(D3);
-        lit::<T>(D1) * (t + (t * t + T::one()).sqrt()).ln() + lit::<T>(D4)
+        // (Clamped to ±1e30, where the asinh is within 1e-30 of its limit
+        // slope, so that no product overflows: finite for any non-NaN input.)
+        let bound = lit::<T>(1e30);
+        let t = lit::<T>(D2) * velocity_over_max.max(-bound).min(bound) + lit::<T>(D3);
+        let asinh = if t.abs() <= lit(9.0) { (t + (t * t + T::one()).sqrt()).ln() } else { t.asinh() };
+        lit::<T>(D1) * asinh + lit::<T>(D4)
     }
 
     /// OpenSim's `calcForceVelocityInverseCurve`: the velocity over v_max at
@@ -337,11 +353,21 @@ impl<T: Float> DeGrooteTendon<T> {
     /// muscle, and strain e_T at F_max (OpenSim's default is 0.049).
     ///
     /// # Errors
-    /// Any parameter not finite or ≤ 0.
+    /// l_s outside [10⁻⁴, 10] m (a length in mm is caught); F_max outside
+    /// (0, 10⁶] N (as a muscle's); e_T outside [10⁻⁴, 1]. The force is finite
+    /// up to a strain of about 390 e_T (19 at the default 0.049; the
+    /// exponential overflows beyond).
     pub fn new(slack_length: T, max_isometric_force: T, strain_at_one_norm_force: T) -> Result<Self> {
-        check_positive_parameter("slack_length", slack_length)?;
+        check_parameter("slack_length", slack_length, "in [1e-4, 10] m (a length in mm?)", |l| {
+            l >= lit(1e-4) && l <= lit(10.0)
+        })?;
         check_positive_parameter("max_isometric_force", max_isometric_force)?;
-        check_positive_parameter("strain_at_one_norm_force", strain_at_one_norm_force)?;
+        check_parameter("max_isometric_force", max_isometric_force, "in (0, 1e6] N", |f| {
+            f <= lit(crate::muscle::MAX_ISOMETRIC_FORCE)
+        })?;
+        check_parameter("strain_at_one_norm_force", strain_at_one_norm_force, "in [1e-4, 1]", |e| {
+            e >= lit(1e-4) && e <= T::one()
+        })?;
         let k_t = ((T::one() + lit(C3)) / lit(C1)).ln() / (T::one() + strain_at_one_norm_force - lit(C2));
         Ok(Self { slack_length, max_isometric_force, strain_at_one_norm_force, k_t })
     }

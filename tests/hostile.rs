@@ -51,11 +51,19 @@ fn every_family_keeps_its_promise_on_hostile_input() {
             }
         }
         let mut rng = SplitMix(seed() ^ family.len() as u64);
-        for _ in 0..cases() {
+        let start = Instant::now();
+        // (The intensity analysis plans FFTs for each input: a tenth as many.)
+        let count = if family == "emg_intensity" { cases() / 10 } else { cases() };
+        for _ in 0..count {
             let len = (rng.next() % 513) as usize;
             let data = rng.bytes(len);
             run(&data);
         }
+        eprintln!("{family}: {count} inputs in {:.2?}", start.elapsed());
+    }
+    for (i, (family, _)) in harness::FAMILIES.iter().enumerate() {
+        let reached = harness::REACHED[i].load(std::sync::atomic::Ordering::Relaxed);
+        eprintln!("{family}: {reached} reached an Ok");
     }
 }
 

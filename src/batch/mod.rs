@@ -596,6 +596,15 @@ macro_rules! batch_impl {
         }
 
         impl FvKernel<$t> {
+            /// r = −v̂/v0 clamped to ±10¹⁵: beyond, the curve equals its limit (0
+            /// shortening, the plateau lengthening) to 10⁻¹⁵, and with α ≥ 0.001
+            /// the denominators stay below 10¹⁹, so the product of two (the
+            /// two-element kernel's shared division) is finite even in f32.
+            #[inline(always)]
+            fn clamp_r(r: $t) -> $t {
+                r.max(-1e15).min(1e15)
+            }
+
             fn new(fv: &crate::force_velocity::HillForceVelocity<$t>) -> Self {
                 Self { inv_v0: 1.0 / fv.max_velocity(), inv_alpha: 1.0 / fv.curvature() }
             }
@@ -604,7 +613,7 @@ macro_rules! batch_impl {
             /// denominator and final form are selected by the sign of v̂.
             #[inline(always)]
             fn eval(&self, v_hat: $t) -> $t {
-                let r = -v_hat * self.inv_v0;
+                let r = Self::clamp_r(-v_hat * self.inv_v0);
                 let shortening = v_hat <= 0.0;
                 let slope = if shortening { self.inv_alpha } else { -7.56 * self.inv_alpha };
                 let ratio = (1.0 - r) / (1.0 + r * slope);
@@ -617,7 +626,7 @@ macro_rules! batch_impl {
             /// lengthening: 1.5 − ½ (1 − r)/d = (1.5 d − ½ (1 − r))/d.
             #[inline(always)]
             fn parts(&self, v_hat: $t) -> ($t, $t) {
-                let r = -v_hat * self.inv_v0;
+                let r = Self::clamp_r(-v_hat * self.inv_v0);
                 let shortening = v_hat <= 0.0;
                 let slope = if shortening { self.inv_alpha } else { -7.56 * self.inv_alpha };
                 let d = 1.0 + r * slope;

@@ -172,11 +172,18 @@ impl<T: Float + FftNum> IntensityAnalysis<T> {
 
     /// Intensities of `signal` (sampled at the analysis's rate) for every wavelet.
     ///
+    /// The signal is scaled by a power of two (exact) before the transforms and
+    /// the intensities unscaled after, so that signals of any magnitude give
+    /// the intensities of a signal of order 1, scaled.
+    ///
     /// # Errors
-    /// A signal shorter than [`min_samples`](Self::min_samples); non-finite samples (by index).
+    /// A signal shorter than [`min_samples`](Self::min_samples); non-finite
+    /// samples (by index); [`Error::NotRepresentable`](crate::Error::NotRepresentable)
+    /// where an intensity (the signal's square) exceeds the float's range.
     pub fn analyze(&mut self, signal: &[T]) -> Result<Intensities<T>> {
         check_min_len("signal", signal, self.min_samples())?;
         check_finite("signal", signal)?;
+        let scale = crate::num::power_of_two_scale(crate::num::max_abs(signal));
         let n = signal.len();
         let pad = (lit::<T>(PADDING_SECONDS) * self.sampling_rate).to_usize().unwrap_or(0).min(n - 1);
         let len = n + 2 * pad;
@@ -188,7 +195,7 @@ impl<T: Float + FftNum> IntensityAnalysis<T> {
         ];
 
         let mut spectrum: Vec<Complex<T>> =
-            mirrored(signal, pad).map(|x| Complex::new(x, T::zero())).collect();
+            mirrored(signal, pad).map(|x| Complex::new(x * scale, T::zero())).collect();
         fft.process_with_scratch(&mut spectrum, &mut scratch);
 
         let bin_width = self.sampling_rate / lit(len as f64);
@@ -212,7 +219,7 @@ impl<T: Float + FftNum> IntensityAnalysis<T> {
 
         let mut work = vec![Complex::new(T::zero(), T::zero()); len];
         let mut packed = vec![Complex::new(T::zero(), T::zero()); len];
-        let mut per_wavelet = Vec::with_capacity(self.wavelets.len());
+        let mut per_wavelet: Vec<Vec<T>> = Vec::with_capacity(self.wavelets.len());
         let two: T = lit(2.0);
         // Wavelets in pairs: both intensities are real, so one complex FFT smooths both
         // (first in the real part, second in the imaginary part; the Gaussian is real
@@ -243,9 +250,16 @@ impl<T: Float + FftNum> IntensityAnalysis<T> {
                 *z = *z * (g * inv_len);
             }
             ifft.process_with_scratch(&mut packed, &mut scratch);
-            per_wavelet.push(packed[pad..pad + n].iter().map(|z| z.re.max(T::zero())).collect());
+            // Unscaled by two exact divisions (1/scale² may not be representable).
+            let unscale = |x: T| x.max(T::zero()) / scale / scale;
+            per_wavelet.push(packed[pad..pad + n].iter().map(|z| unscale(z.re)).collect());
             if pair.len() == 2 {
-                per_wavelet.push(packed[pad..pad + n].iter().map(|z| z.im.max(T::zero())).collect());
+                per_wavelet.push(packed[pad..pad + n].iter().map(|z| unscale(z.im)).collect());
+            }
+        }
+        for w in &per_wavelet {
+            if let Some(&x) = w.iter().find(|x| !x.is_finite()) {
+                crate::series::finite_result("an EMG intensity (the signal's square)", x)?;
             }
         }
         Ok(Intensities { sampling_rate: self.sampling_rate, wavelets: self.wavelets.clone(), per_wavelet })
