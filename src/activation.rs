@@ -80,10 +80,11 @@ impl<T: Float> ZajacActivation<T> {
     /// Builds the dynamics from τ (s) and β.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) when τ ≤ 0 or
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) when τ is outside
+    /// [10⁻⁴, 10] s ([`TIME_CONSTANT_RANGE`](crate::series::TIME_CONSTANT_RANGE)) or
     /// not finite, or β outside (0, 1].
     pub fn new(time_constant: T, beta: T) -> Result<Self> {
-        check_positive_parameter("time_constant", time_constant)?;
+        crate::series::check_time_constant("time_constant", time_constant)?;
         check_parameter("beta", beta, "in (0, 1]", |b| b > T::zero() && b <= T::one())?;
         Ok(Self { time_constant, beta, inv_time_constant: T::one() / time_constant })
     }

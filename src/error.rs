@@ -25,7 +25,7 @@ fn compact(v: &f64) -> Compact {
 }
 
 /// "1 sample", "2 samples".
-fn count(n: &usize, one: &str, many: &str) -> String {
+fn counted(n: &usize, one: &str, many: &str) -> String {
     format!("{n} {}", if *n == 1 { one } else { many })
 }
 
@@ -75,7 +75,7 @@ pub enum Error {
     },
 
     /// A series is too short for the operation (e.g. a derivative needs two samples).
-    #[error("series `{series}` has {found_}; at least {needed_} needed", found_ = count(.found, "sample", "samples"), needed_ = count_is(.needed))]
+    #[error("series `{series}` has {found_}; at least {needed_} needed", found_ = counted(.found, "sample", "samples"), needed_ = count_is(.needed))]
     SeriesTooShort {
         /// Name of the series.
         series: &'static str,
@@ -86,7 +86,7 @@ pub enum Error {
     },
 
     /// Two series that must be sampled together have different lengths.
-    #[error("series `{series}` has {found_} but `{reference}` has {expected}", found_ = count(.found, "sample", "samples"))]
+    #[error("series `{series}` has {found_} but `{reference}` has {expected}", found_ = counted(.found, "sample", "samples"))]
     LengthMismatch {
         /// Name of the series with the unexpected length.
         series: &'static str,
@@ -152,7 +152,7 @@ pub enum Error {
     },
 
     /// A caller-owned output buffer has the wrong length.
-    #[error("output buffer `{buffer}` has {found_}; {expected_} needed", found_ = count(.found, "element", "elements"), expected_ = count_is(.expected))]
+    #[error("output buffer `{buffer}` has {found_}; {expected_} needed", found_ = counted(.found, "element", "elements"), expected_ = count_is(.expected))]
     BufferLength {
         /// Name of the buffer argument.
         buffer: &'static str,
@@ -303,6 +303,27 @@ pub enum Error {
         quantity: &'static str,
         /// Its value (±∞ or NaN).
         value: f64,
+    },
+
+    /// The strict option of a plausibility report
+    /// ([`Report::strict`](crate::plausibility::Report::strict)): a sample that
+    /// looks like a units slip.
+    #[error(
+        "sample {index} of `{series}` = {value_} is implausible ({count_} of concern): expected {expected}",
+        value_ = compact(.value),
+        count_ = counted(.count, "sample", "samples")
+    )]
+    Implausible {
+        /// The series or parameter.
+        series: &'static str,
+        /// The first sample of concern.
+        index: usize,
+        /// Its value.
+        value: f64,
+        /// The plausible range, in words.
+        expected: &'static str,
+        /// How many samples are of concern.
+        count: usize,
     },
 
     /// An iterative procedure did not reach its tolerance within its iteration limit.

@@ -114,6 +114,7 @@ pub mod musculotendon;
 mod num;
 mod ode;
 pub mod opensim;
+pub mod plausibility;
 pub mod roots;
 pub mod series;
 pub mod synthetic;

@@ -452,11 +452,11 @@ impl<T: Float> MujocoActivation<T> {
     /// width ≥ 0 (0: hard switching).
     ///
     /// # Errors
-    /// A time constant not finite or ≤ 0; a negative or non-finite width.
+    /// A time constant outside [10⁻⁴, 10] s ([`TIME_CONSTANT_RANGE`](crate::series::TIME_CONSTANT_RANGE)); a negative or non-finite width.
     pub fn new(dynprm: [T; 3]) -> Result<Self> {
         let [tau_act, tau_deact, smoothing_width] = dynprm;
-        check_positive_parameter("tau_act", tau_act)?;
-        check_positive_parameter("tau_deact", tau_deact)?;
+        crate::series::check_time_constant("tau_act", tau_act)?;
+        crate::series::check_time_constant("tau_deact", tau_deact)?;
         check_parameter("smoothing_width", smoothing_width, "finite and ≥ 0", |w| w >= T::zero())?;
         Ok(Self { tau_act, tau_deact, smoothing_width })
     }

@@ -259,7 +259,7 @@ impl<T: Float> DeGrooteForceVelocity<T> {
     /// The curve for a maximum contraction velocity v_max (l₀/s, > 0).
     ///
     /// # Errors
-    /// v_max not finite or ≤ 0.
+    /// v_max not a positive normal float.
     pub fn new(max_contraction_velocity: T) -> Result<Self> {
         check_positive_parameter("max_contraction_velocity", max_contraction_velocity)?;
         Ok(Self { max_contraction_velocity })
@@ -459,14 +459,14 @@ impl<T: Float> FirstOrderActivation<T> {
     /// From τ_a and τ_d (s, > 0) and the minimum activation a_min ∈ [0, 1).
     ///
     /// # Errors
-    /// A time constant not finite or ≤ 0; a_min outside [0, 1).
+    /// A time constant outside [10⁻⁴, 10] s ([`TIME_CONSTANT_RANGE`](crate::series::TIME_CONSTANT_RANGE)); a_min outside [0, 1).
     pub fn new(
         activation_time_constant: T,
         deactivation_time_constant: T,
         minimum_activation: T,
     ) -> Result<Self> {
-        check_positive_parameter("activation_time_constant", activation_time_constant)?;
-        check_positive_parameter("deactivation_time_constant", deactivation_time_constant)?;
+        crate::series::check_time_constant("activation_time_constant", activation_time_constant)?;
+        crate::series::check_time_constant("deactivation_time_constant", deactivation_time_constant)?;
         check_parameter("minimum_activation", minimum_activation, "in [0, 1)", |a| {
             a >= T::zero() && a < T::one()
         })?;
@@ -579,10 +579,10 @@ impl<T: Float> DeGrooteActivation<T> {
     /// From τ_a and τ_d (s, > 0) and the smoothing b (≥ 0).
     ///
     /// # Errors
-    /// A time constant not finite or ≤ 0; b negative or not finite.
+    /// A time constant outside [10⁻⁴, 10] s ([`TIME_CONSTANT_RANGE`](crate::series::TIME_CONSTANT_RANGE)); b negative or not finite.
     pub fn new(activation_time_constant: T, deactivation_time_constant: T, smoothing: T) -> Result<Self> {
-        check_positive_parameter("activation_time_constant", activation_time_constant)?;
-        check_positive_parameter("deactivation_time_constant", deactivation_time_constant)?;
+        crate::series::check_time_constant("activation_time_constant", activation_time_constant)?;
+        crate::series::check_time_constant("deactivation_time_constant", deactivation_time_constant)?;
         check_parameter("smoothing", smoothing, "finite and ≥ 0", |b| b >= T::zero())?;
         Ok(Self { activation_time_constant, deactivation_time_constant, smoothing })
     }

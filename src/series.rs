@@ -375,6 +375,19 @@ pub(crate) fn positive_normal<T: Float>(v: T) -> bool {
 /// The domain of [`positive_normal`], in words.
 pub(crate) const POSITIVE_NORMAL: &str = "finite and > 0, a normal float whose reciprocal is too (2.2e-308 to 4.5e307 in f64, 1.2e-38 to 8.5e37 in f32)";
 
+/// The hard domain of an activation or deactivation time constant: 0.1 ms
+/// to 10 s (activation dynamics run at 10 to 100 ms; 35 typed for 35 ms is
+/// caught). The plausibility report flags those outside 1 ms to 1 s.
+pub const TIME_CONSTANT_RANGE: [f64; 2] = [1e-4, 10.0];
+
+/// A time constant within [`TIME_CONSTANT_RANGE`].
+pub(crate) fn check_time_constant<T: Float>(name: &'static str, value: T) -> Result<()> {
+    let [lo, hi] = TIME_CONSTANT_RANGE;
+    check_parameter(name, value, "in [1e-4, 10] s (a value in ms typed as s?)", |t| {
+        t >= lit(lo) && t <= lit(hi)
+    })
+}
+
 /// A parameter that must be strictly positive: [`positive_normal`].
 pub(crate) fn check_positive_parameter<T: Float>(name: &'static str, value: T) -> Result<()> {
     check_parameter(name, value, POSITIVE_NORMAL, positive_normal)

@@ -226,6 +226,33 @@ fn check_trial_kinematics<T: Float>(
     check_pennations("pennation", pennation)
 }
 
+/// The plausibility report of a validated trial (shared by both muscles):
+/// the fibre checks, and shortening where `floored(v̂)` (the force-velocity
+/// curve gives no force there).
+fn trial_report<T: Float>(
+    parameters: &MuscleParameters<T>,
+    fascicle_length: &[T],
+    pennation: &[T],
+    sample_interval: T,
+    boundary: Boundary,
+    floored: impl Fn(T) -> bool,
+) -> crate::plausibility::Report {
+    let mut report = crate::plausibility::Report::default();
+    let inv_l0 = T::one() / parameters.normalizing_length();
+    report.fibre("fascicle_length", fascicle_length, inv_l0, pennation);
+    let velocity_scale = inv_l0 / (sample_interval + sample_interval);
+    report.scan(
+        crate::plausibility::Concern::BeyondMaxShorteningVelocity,
+        "fascicle velocity (from fascicle_length)",
+        fascicle_length,
+        |i, _| {
+            central_difference(fascicle_length, i, velocity_scale, boundary) * parameters.normalizing_length()
+        },
+        |_, v| v < T::zero() && floored(v * inv_l0),
+    );
+    report
+}
+
 /// The unchecked trial loop shared by both muscles.
 ///
 /// For each sample it hands `fascicle_force(i, l̂, v̂)` the normalised length and

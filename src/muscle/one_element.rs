@@ -249,15 +249,7 @@ where
     /// sample not finite or out of range (named by series and index); a
     /// non-positive sample interval; a wrongly sized `out`.
     pub fn force_series_into(&self, trial: &OneElementTrial<'_, T>, out: &mut [T]) -> Result<()> {
-        check_trial_kinematics(
-            self.parameters.normalizing_length(),
-            trial.fascicle_length,
-            trial.pennation,
-            trial.sample_interval,
-            trial.boundary,
-        )?;
-        check_same_len("activation", trial.activation, "fascicle_length", trial.fascicle_length)?;
-        check_unit_interval("activation", trial.activation)?;
+        self.validate(trial)?;
         let activation = trial.activation;
         run_trial(
             &self.parameters,
@@ -268,6 +260,59 @@ where
             out,
             |i, l_hat, v_hat| self.normalized_fascicle_force(l_hat, v_hat, activation[i]),
         )
+    }
+
+    fn validate(&self, trial: &OneElementTrial<'_, T>) -> Result<()> {
+        check_trial_kinematics(
+            self.parameters.normalizing_length(),
+            trial.fascicle_length,
+            trial.pennation,
+            trial.sample_interval,
+            trial.boundary,
+        )?;
+        check_same_len("activation", trial.activation, "fascicle_length", trial.fascicle_length)?;
+        check_unit_interval("activation", trial.activation)
+    }
+
+    /// What in the trial looks like a units slip
+    /// ([`plausibility`](crate::plausibility)): normalised lengths outside
+    /// [0.3, 2], shortening where the force-velocity curve gives no force
+    /// (at or beyond v0), pennation above 60°. The trial is validated as by
+    /// [`force_series_into`](Self::force_series_into).
+    ///
+    /// # Errors
+    /// As [`force_series_into`](Self::force_series_into).
+    ///
+    /// # Example
+    /// ```
+    /// use musculotendon::muscle::{MuscleParameters, OneElementMuscle, OneElementTrial};
+    /// use musculotendon::series::Boundary;
+    /// let muscle = OneElementMuscle::thesis(MuscleParameters::new(1000.0, 0.05)?);
+    /// // Lengths in cm with l_0 in m would be an error (beyond 5 l_0); lengths of
+    /// // 0.12 m are 2.4 l_0: valid, but outside the curves' range.
+    /// let length = [0.12, 0.121, 0.122];
+    /// let trial = OneElementTrial {
+    ///     fascicle_length: &length,
+    ///     pennation: &[0.3; 3],
+    ///     activation: &[0.5; 3],
+    ///     sample_interval: 0.01,
+    ///     boundary: Boundary::Open,
+    /// };
+    /// let report = muscle.plausibility(&trial)?;
+    /// assert_eq!(report.findings[0].count, 3);
+    /// assert!(report.strict().is_err());
+    /// # Ok::<(), musculotendon::Error>(())
+    /// ```
+    pub fn plausibility(&self, trial: &OneElementTrial<'_, T>) -> Result<crate::plausibility::Report> {
+        self.validate(trial)?;
+        Ok(super::trial_report(
+            &self.parameters,
+            trial.fascicle_length,
+            trial.pennation,
+            trial.sample_interval,
+            trial.boundary,
+            |v_hat| self.force_velocity.force(v_hat) <= T::zero(),
+        ))
     }
 
     /// As [`force_series_into`](Self::force_series_into), returning a new vector.

@@ -255,17 +255,7 @@ where
     /// As [`OneElementMuscle::force_series_into`](super::OneElementMuscle::force_series_into),
     /// for both activation series.
     pub fn force_series_into(&self, trial: &TwoElementTrial<'_, T>, out: &mut [T]) -> Result<()> {
-        check_trial_kinematics(
-            self.parameters.normalizing_length(),
-            trial.fascicle_length,
-            trial.pennation,
-            trial.sample_interval,
-            trial.boundary,
-        )?;
-        check_same_len("slow_activation", trial.slow_activation, "fascicle_length", trial.fascicle_length)?;
-        check_same_len("fast_activation", trial.fast_activation, "fascicle_length", trial.fascicle_length)?;
-        check_unit_interval("slow_activation", trial.slow_activation)?;
-        check_unit_interval("fast_activation", trial.fast_activation)?;
+        self.validate(trial)?;
         let (slow_activation, fast_activation) = (trial.slow_activation, trial.fast_activation);
         run_trial(
             &self.parameters,
@@ -280,6 +270,39 @@ where
                 slow + fast + passive
             },
         )
+    }
+
+    fn validate(&self, trial: &TwoElementTrial<'_, T>) -> Result<()> {
+        check_trial_kinematics(
+            self.parameters.normalizing_length(),
+            trial.fascicle_length,
+            trial.pennation,
+            trial.sample_interval,
+            trial.boundary,
+        )?;
+        check_same_len("slow_activation", trial.slow_activation, "fascicle_length", trial.fascicle_length)?;
+        check_same_len("fast_activation", trial.fast_activation, "fascicle_length", trial.fascicle_length)?;
+        check_unit_interval("slow_activation", trial.slow_activation)?;
+        check_unit_interval("fast_activation", trial.fast_activation)
+    }
+
+    /// What in the trial looks like a units slip
+    /// ([`plausibility`](crate::plausibility)), as
+    /// [`OneElementMuscle::plausibility`](super::OneElementMuscle::plausibility);
+    /// the shortening check flags where even the fast fibres give no force.
+    ///
+    /// # Errors
+    /// As [`force_series_into`](Self::force_series_into).
+    pub fn plausibility(&self, trial: &TwoElementTrial<'_, T>) -> Result<crate::plausibility::Report> {
+        self.validate(trial)?;
+        Ok(super::trial_report(
+            &self.parameters,
+            trial.fascicle_length,
+            trial.pennation,
+            trial.sample_interval,
+            trial.boundary,
+            |v_hat| self.fast_force_velocity.force(v_hat) <= T::zero(),
+        ))
     }
 
     /// As [`force_series_into`](Self::force_series_into), returning a new vector.

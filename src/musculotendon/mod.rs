@@ -237,6 +237,25 @@ where
         self.tendon.slack_length()
     }
 
+    /// What in a simulated trial looks like a units slip
+    /// ([`plausibility`](crate::plausibility)): fibre lengths outside
+    /// [0.3, 2] l_0, pennation above 60°, tendon strain above 10 %.
+    pub fn plausibility<E: Copy>(&self, output: &MusculotendonOutput<T, E>) -> crate::plausibility::Report {
+        let mut report = crate::plausibility::Report::default();
+        let inv_l0 = T::one() / self.muscle.parameters().normalizing_length();
+        report.fibre("fiber_length", &output.fiber_length, inv_l0, &output.pennation);
+        let slack = self.tendon.slack_length();
+        let limit = lit::<T>(1.1) * slack;
+        report.scan(
+            crate::plausibility::Concern::TendonStrainBeyondLinearRegion,
+            "tendon_length",
+            &output.tendon_length,
+            |_, &l| l,
+            |_, l| self.tendon_compliance() == TendonCompliance::Compliant && l > limit,
+        );
+        report
+    }
+
     fn balance(
         &self,
         mtu_length: T,
