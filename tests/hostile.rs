@@ -173,3 +173,27 @@ fn child_huge_counts() {
     assert!(matches!(resample_cycles(&angle, &angle, 1 << 27), Err(Error::InvalidInput { .. })));
     assert!(matches!(FourierSeries::fit(&angle, &angle, usize::MAX), Err(Error::TooFewPoints { .. })));
 }
+
+/// Structs with public fields, changed by hand so that their series disagree,
+/// give `None` or an error from their methods, not a panic.
+#[test]
+fn hand_edited_public_fields_do_not_panic() {
+    use musculotendon::emg::{Intensities, PrincipalComponents, WaveletBank, extreme_spectra};
+    let intensities = Intensities {
+        sampling_rate: 2000.0,
+        wavelets: WaveletBank::<f64>::von_tscharner().wavelets()[..2].to_vec(),
+        per_wavelet: vec![vec![1.0, 2.0, 3.0], vec![1.0]],
+    };
+    assert_eq!(intensities.spectrum_at(2), None);
+    assert_eq!(intensities.spectrum_at(0), Some(vec![1.0, 1.0]));
+    assert!(matches!(intensities.mean_spectrum(0..3), Err(Error::InvalidInput { name: "range", .. })));
+    assert_eq!(intensities.total(), vec![2.0, 2.0, 3.0]);
+    let pca = PrincipalComponents {
+        components: vec![vec![0.6, 0.8], vec![0.8, -0.6]],
+        singular_values: vec![2.0, 1.0],
+        scores: vec![vec![], vec![1.0]],
+    };
+    assert!(matches!(extreme_spectra(&pca, &[10.0, 20.0]), Err(Error::EmptySeries { .. })));
+    let ragged = PrincipalComponents { components: vec![vec![0.6, 0.8], vec![0.8]], ..pca };
+    assert!(matches!(extreme_spectra(&ragged, &[10.0, 20.0]), Err(Error::LengthMismatch { .. })));
+}

@@ -66,7 +66,11 @@ impl<T: Float> Intensities<T> {
 
     /// The intensity spectrum at sample `index` (one value per wavelet), if in range.
     pub fn spectrum_at(&self, index: usize) -> Option<Vec<T>> {
-        (index < self.len()).then(|| self.per_wavelet.iter().map(|s| s[index]).collect())
+        // (`per_wavelet` is public: a series shorter than the first gives None.)
+        if index >= self.len() {
+            return None;
+        }
+        self.per_wavelet.iter().map(|s| s.get(index).copied()).collect()
     }
 
     /// The mean intensity spectrum over samples `range` (one value per wavelet).
@@ -82,11 +86,17 @@ impl<T: Float> Intensities<T> {
             });
         }
         let n: T = lit((range.end - range.start) as f64);
-        Ok(self
-            .per_wavelet
+        self.per_wavelet
             .iter()
-            .map(|s| s[range.clone()].iter().fold(T::zero(), |a, &b| a + b) / n)
-            .collect())
+            .map(|s| {
+                let window = s.get(range.clone()).ok_or(Error::InvalidInput {
+                    name: "range",
+                    value: range.end as f64,
+                    expected: "a window within every wavelet's series (per_wavelet has one shorter than the first)",
+                })?;
+                Ok(window.iter().fold(T::zero(), |a, &b| a + b / n))
+            })
+            .collect()
     }
 }
 

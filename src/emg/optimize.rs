@@ -99,10 +99,21 @@ pub fn extreme_spectra<T: Float>(
     }
     let v1 = &components.components[0];
     let v2 = &components.components[1];
+    // (The fields are public: check what a hand-built value could get wrong.)
+    check_same_len("components[1]", v2, "components[0]", v1)?;
+    check_finite("components[0]", v1)?;
+    check_finite("components[1]", v2)?;
     check_same_len("frequencies", frequencies, "components", v1)?;
     check_finite("frequencies", frequencies)?;
-    let c1 = components.scores.iter().map(|s| s[0]).fold(T::zero(), |a, b| a + b)
-        / lit(components.scores.len() as f64);
+    check_nonempty("scores", &components.scores)?;
+    let first_scores = components
+        .scores
+        .iter()
+        .map(|s| s.first().copied().ok_or(Error::EmptySeries { series: "scores (a spectrum's row)" }))
+        .collect::<Result<Vec<T>>>()?;
+    check_finite("scores (first component)", &first_scores)?;
+    let count: T = lit(first_scores.len() as f64);
+    let c1 = first_scores.iter().fold(T::zero(), |a, &b| a + b / count);
     // Non-negativity c1 v1_j + w v2_j ≥ 0 bounds w from below where v2_j > 0 and from above where v2_j < 0.
     let (mut w_min, mut w_max) = (T::neg_infinity(), T::infinity());
     for (&a, &b) in v1.iter().zip(v2) {
