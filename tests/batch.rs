@@ -437,3 +437,94 @@ fn long_excitation_series_name_the_bad_sample() {
         assert_eq!(found, index);
     }
 }
+
+/// At the edges of the domain: pennation up to π/2 − 1 ulp (where cos β ≈ 6e-17
+/// and the agreement is absolute: within 1e-12 F_max) and velocities up to
+/// ±10¹⁵ l0/s (the curves' limits: 0 shortening, the plateau lengthening),
+/// lengths from the least positive to 5 l0: the one- and two-element batches
+/// and kernels agree with the scalar API to 1e-12 relative, or 1e-12 F_max.
+#[test]
+fn batches_agree_with_the_scalar_api_at_the_edges_of_the_domain() {
+    let half_pi = std::f64::consts::FRAC_PI_2;
+    let pennations = [0.0, 1.0, half_pi - 1e-9, f64::from_bits(half_pi.to_bits() - 1)];
+    let velocities = [-1e15, -1e6, -7.5 * L0, -1e-300, 0.0, 1e-300, 7.5 * L0, 1e6, 1e15];
+    let lengths = [5e-324, 0.3 * L0, L0, 2.0 * L0, 5.0 * L0];
+    let (mut length, mut velocity, mut pennation, mut slow, mut fast) =
+        (vec![], vec![], vec![], vec![], vec![]);
+    for &l in &lengths {
+        for &v in &velocities {
+            for &b in &pennations {
+                for &a in &[0.0, 0.37, 1.0] {
+                    length.push(l);
+                    velocity.push(v);
+                    pennation.push(b);
+                    slow.push(a);
+                    fast.push(1.0 - a);
+                }
+            }
+        }
+    }
+    let n = length.len();
+    let p = MuscleParameters::new(F_MAX, L0).unwrap();
+    let agree = |name: &str, got: &[f64], expected: &[f64]| {
+        for (i, (g, e)) in got.iter().zip(expected).enumerate() {
+            let error = (g - e).abs();
+            assert!(
+                g.is_finite() && error <= 1e-12 * e.abs().max(F_MAX),
+                "{name}: {g} against {e} at l = {:e}, v = {:e}, β = {}",
+                length[i],
+                velocity[i],
+                pennation[i]
+            );
+        }
+    };
+    let one = OneElementMuscle::thesis(p);
+    let batch = OneElementBatch {
+        fascicle_length: &length,
+        fascicle_velocity: &velocity,
+        pennation: &pennation,
+        activation: &slow,
+    };
+    let scalar: Vec<f64> = (0..n)
+        .map(|i| {
+            one.force(&OneElementState {
+                fascicle_length: length[i],
+                fascicle_velocity: velocity[i],
+                pennation: pennation[i],
+                activation: slow[i],
+            })
+            .unwrap()
+            .along_tendon
+        })
+        .collect();
+    let mut out = vec![0.0; n];
+    one.force_batch_into(&batch, &mut out).unwrap();
+    agree("one-element batch", &out, &scalar);
+    one.batch_kernel().force_into(&batch, &mut out).unwrap();
+    agree("one-element kernel", &out, &scalar);
+    let two = TwoElementMuscle::thesis(p);
+    let batch = TwoElementBatch {
+        fascicle_length: &length,
+        fascicle_velocity: &velocity,
+        pennation: &pennation,
+        slow_activation: &slow,
+        fast_activation: &fast,
+    };
+    let scalar: Vec<f64> = (0..n)
+        .map(|i| {
+            two.force(&TwoElementState {
+                fascicle_length: length[i],
+                fascicle_velocity: velocity[i],
+                pennation: pennation[i],
+                slow_activation: slow[i],
+                fast_activation: fast[i],
+            })
+            .unwrap()
+            .along_tendon
+        })
+        .collect();
+    two.force_batch_into(&batch, &mut out).unwrap();
+    agree("two-element batch", &out, &scalar);
+    two.batch_kernel().force_into(&batch, &mut out).unwrap();
+    agree("two-element kernel", &out, &scalar);
+}

@@ -12,7 +12,12 @@
 //! batches of one muscle. The results agree with the scalar
 //! API ([`OneElementMuscle::force`](crate::muscle::OneElementMuscle::force) and
 //! friends) to 1e-12 relative in f64 and 1e-5 in f32 (`tests/batch.rs`, 1 M
-//! random states).
+//! random states), over the scalar API's whole domain: fascicle lengths from
+//! the least positive float to 5 l_0, any finite velocity (beyond
+//! |v̂| = 10¹⁵ v0 the force-velocity curve is at its limit, to 10⁻¹⁵),
+//! pennation up to π/2 − 1 ulp, where cos β ≈ 6e-17 and the agreement is
+//! absolute, within 1e-12 F_max (`tests/batch.rs`, the edges of the domain;
+//! the hostile-input harness over random states).
 //!
 //! The kernels are for the thesis's components (Otten active curve, quadratic
 //! passive curve, Hill force-velocity, Zajac activation): other components use
