@@ -198,6 +198,9 @@ pub fn activation_from_excitation_into<T: Float, A: ActivationDynamics<T> + ?Siz
     Ok(())
 }
 
+/// The most cycles [`periodic_activation`] may be asked to run: 10 000.
+pub const MAX_PERIODIC_CYCLES: usize = 10_000;
+
 /// Activation over one full period of a periodic excitation (a crank cycle),
 /// started from its periodic steady state: the activation at the end of the
 /// cycle equals the activation at its start.
@@ -208,7 +211,8 @@ pub fn activation_from_excitation_into<T: Float, A: ActivationDynamics<T> + ?Siz
 /// of the float type, whichever is larger), at most `max_cycles` times.
 ///
 /// # Errors
-/// As [`activation_from_excitation`]; a `tolerance` that is not positive; and
+/// As [`activation_from_excitation`]; a `tolerance` that is not positive;
+/// `max_cycles` outside [1, [`MAX_PERIODIC_CYCLES`]]; and
 /// [`Error::NoConvergence`](crate::Error::NoConvergence) when `max_cycles`
 /// repetitions do not reach the tolerance.
 ///
@@ -235,6 +239,15 @@ pub fn periodic_activation<T: Float, A: ActivationDynamics<T> + ?Sized>(
     crate::series::check_nonempty("excitation", excitation)?;
     check_unit_interval("excitation", excitation)?;
     check_positive_parameter("tolerance", tolerance)?;
+    // A bound on the work a count can ask for (a trial converges in a few
+    // cycles; usize::MAX cycles would be a hang).
+    if !(1..=MAX_PERIODIC_CYCLES).contains(&max_cycles) {
+        return Err(crate::Error::InvalidInput {
+            name: "max_cycles",
+            value: max_cycles as f64,
+            expected: "in [1, 10 000] (MAX_PERIODIC_CYCLES)",
+        });
+    }
     let n = excitation.len();
     let mut out = vec![T::zero(); n];
     let mut start = T::zero();

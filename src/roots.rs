@@ -35,7 +35,6 @@
 
 use crate::error::{Error, Result};
 use crate::num::lit;
-use crate::series::check_parameter;
 use num_traits::Float;
 
 /// Tolerances and limits of the root finder.
@@ -61,6 +60,9 @@ pub struct SolverSettings<T> {
     max_bracket_steps: usize,
 }
 
+/// The largest iteration or bracket-step limit [`SolverSettings::new`] accepts: 10 000.
+pub const MAX_SOLVER_ITERATIONS: usize = 10_000;
+
 impl<T: Float> Default for SolverSettings<T> {
     fn default() -> Self {
         Self {
@@ -77,18 +79,24 @@ impl<T: Float> SolverSettings<T> {
     /// `residual_tolerance` on |f|, and the iteration limits.
     ///
     /// # Errors
-    /// A tolerance not finite or ≤ 0; a limit of 0.
+    /// A tolerance that is not a positive normal float; a limit of 0 or above
+    /// [`MAX_SOLVER_ITERATIONS`] (Brent converges in tens; the bracket search
+    /// doubles its step, so 1024 steps span any float range).
     pub fn new(
         tolerance: T,
         residual_tolerance: T,
         max_iterations: usize,
         max_bracket_steps: usize,
     ) -> Result<Self> {
-        check_parameter("tolerance", tolerance, "finite and > 0", |t| t > T::zero())?;
-        check_parameter("residual_tolerance", residual_tolerance, "finite and > 0", |t| t > T::zero())?;
+        crate::series::check_positive_parameter("tolerance", tolerance)?;
+        crate::series::check_positive_parameter("residual_tolerance", residual_tolerance)?;
         for (name, n) in [("max_iterations", max_iterations), ("max_bracket_steps", max_bracket_steps)] {
-            if n == 0 {
-                return Err(Error::InvalidParameter { name, value: 0.0, expected: "at least 1" });
+            if !(1..=MAX_SOLVER_ITERATIONS).contains(&n) {
+                return Err(Error::InvalidParameter {
+                    name,
+                    value: n as f64,
+                    expected: "in [1, 10 000] (MAX_SOLVER_ITERATIONS)",
+                });
             }
         }
         Ok(Self { tolerance, residual_tolerance, max_iterations, max_bracket_steps })

@@ -81,15 +81,28 @@ impl<T: Float> WaveletBank<T> {
     /// A bank of `count` wavelets with the given scale, q and r.
     ///
     /// # Errors
-    /// `count` = 0; a parameter not finite or ≤ 0 (q may be 0).
+    /// `count` outside [1, 1024] (the thesis's bank has 11); a parameter not
+    /// a positive normal float (q may be 0); a highest centre frequency that is
+    /// not a finite positive number (a positive normal float).
     pub fn new(count: usize, scale: T, offset: T, exponent: T) -> Result<Self> {
-        if count == 0 {
-            return Err(crate::Error::InvalidParameter { name: "count", value: 0.0, expected: "at least 1" });
+        if !(1..=1024).contains(&count) {
+            return Err(crate::Error::InvalidParameter {
+                name: "count",
+                value: count as f64,
+                expected: "in [1, 1024]",
+            });
         }
         check_positive_parameter("scale", scale)?;
         check_parameter("offset", offset, "finite and ≥ 0", |q| q >= T::zero())?;
         check_positive_parameter("exponent", exponent)?;
-        Ok(Self { count, scale, offset, exponent })
+        let bank = Self { count, scale, offset, exponent };
+        check_parameter(
+            "the highest centre frequency ((q + count − 1)^r / scale)",
+            bank.centre_frequency(count - 1),
+            "a finite frequency > 0 Hz",
+            crate::series::positive_normal,
+        )?;
+        Ok(bank)
     }
 
     /// Number of wavelets.
