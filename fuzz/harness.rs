@@ -23,8 +23,8 @@ use musculotendon::validation::Comparison;
 /// How many inputs of each family got past validation to an `Ok` (reported
 /// by the stable runner, so that a harness that never reaches the code under
 /// test shows).
-pub static REACHED: [std::sync::atomic::AtomicUsize; 16] =
-    [const { std::sync::atomic::AtomicUsize::new(0) }; 16];
+pub static REACHED: [std::sync::atomic::AtomicUsize; 24] =
+    [const { std::sync::atomic::AtomicUsize::new(0) }; 24];
 
 fn reached(family: usize) {
     REACHED[family].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
@@ -567,10 +567,84 @@ pub fn emg_intensity(data: &[u8]) {
     }
 }
 
+/// The Achilles tendon tools: moments, PCSA, the EMG scale factor, the scaled force.
+pub fn achilles_tools(data: &[u8]) {
+    use musculotendon::achilles::{
+        TricepsSurae, emg_scale_factor, muscle_specific_stiffness, pcsa, peak_moment_ratio,
+        scaled_tendon_force, tendon_moment,
+    };
+    let mut input = Input::new(data);
+    let force = input.series(16);
+    let arm = input.series_of(force.len());
+    if let Ok(m) = tendon_moment(&force, &arm) {
+        all_finite("tendon moment", &m);
+        let net = input.series_of(m.len());
+        if let Ok(r) = peak_moment_ratio(&m, &net) {
+            finite("peak moment ratio", r);
+        }
+    }
+    if let Ok(a) = pcsa(input.f64(), input.f64()) {
+        finite("PCSA", a);
+    }
+    let triad = |input: &mut Input| TricepsSurae {
+        medial_gastrocnemius: input.f64(),
+        lateral_gastrocnemius: input.f64(),
+        soleus: input.f64(),
+    };
+    let (e, f) = (triad(&mut input), triad(&mut input));
+    if let Ok(c) = emg_scale_factor(&e, &f) {
+        finite("EMG scale factor", c);
+    }
+    if let Ok(k) = muscle_specific_stiffness(input.f64(), input.f64(), input.f64()) {
+        finite("muscle-specific stiffness", k);
+    }
+    let length = input.series(16);
+    if let (Ok(tendon), Ok(forces)) = (
+        PiecewiseLinearTendon::with_thesis_toe(0.2, 2e5),
+        scaled_tendon_force(&PiecewiseLinearTendon::with_thesis_toe(0.2, 2e5).unwrap(), &length, input.f64()),
+    ) {
+        let _ = tendon;
+        all_finite("scaled tendon force", &forces);
+    }
+}
+
+/// A De Groote unit by the adaptive integrator over a short trial.
+pub fn adaptive_units(data: &[u8]) {
+    use musculotendon::musculotendon::{
+        Adaptive, DeGrooteParameters, MusculotendonTrial, MusculotendonUnit, Start,
+    };
+    let mut input = Input::new(data);
+    let parameters = DeGrooteParameters {
+        pennation_angle_at_optimal: input.between(0.0, 0.5),
+        ..DeGrooteParameters::new(
+            input.between(10.0, 5000.0),
+            input.between(0.02, 0.2),
+            input.between(0.05, 0.4),
+        )
+    };
+    let n = usize::from(input.byte() % 6) + 1;
+    let mtu = input.series_of(n);
+    let excitation = input.series_of(n);
+    let (dt, a0) = (input.between(1e-4, 0.01), input.between(0.0, 1.0));
+    let Ok(unit) = MusculotendonUnit::de_groote(&parameters) else { return };
+    let trial = MusculotendonTrial {
+        mtu_length: &mtu,
+        excitation: &excitation,
+        sample_interval: dt,
+        start: Start::Equilibrium { activation: a0 },
+    };
+    let settings = Adaptive { max_steps: 20_000, ..Adaptive::default() };
+    if let Ok(out) = unit.simulate_adaptive(&trial, &settings) {
+        reached(15);
+        all_finite("adaptive tendon force", &out.tendon_force);
+        all_finite("adaptive fibre velocity", &out.fiber_velocity);
+    }
+}
+
 /// A family's harness function.
 pub type Family = fn(&[u8]);
 
-pub const FAMILIES: [(&str, Family); 14] = [
+pub const FAMILIES: [(&str, Family); 16] = [
     ("peers", peers),
     ("two_element_and_batch", two_element_and_batch),
     ("geometry", geometry),
@@ -585,6 +659,8 @@ pub const FAMILIES: [(&str, Family); 14] = [
     ("emg", emg),
     ("f32", curves_f32),
     ("fv_extremes", fv_extremes),
+    ("achilles_tools", achilles_tools),
+    ("adaptive_units", adaptive_units),
 ];
 
 /// Force-velocity curves at the velocities that used to overflow or cancel.

@@ -52,8 +52,13 @@ fn every_family_keeps_its_promise_on_hostile_input() {
         }
         let mut rng = SplitMix(seed() ^ family.len() as u64);
         let start = Instant::now();
-        // (The intensity analysis plans FFTs for each input: a tenth as many.)
-        let count = if family == "emg_intensity" { cases() / 10 } else { cases() };
+        // (The intensity analysis plans FFTs for each input, the adaptive
+        // integrator takes about 0.2 ms per trial: fewer inputs for those.)
+        let count = match family {
+            "emg_intensity" => cases() / 10,
+            "adaptive_units" => cases() / 50,
+            _ => cases(),
+        };
         for _ in 0..count {
             let len = (rng.next() % 513) as usize;
             let data = rng.bytes(len);

@@ -71,13 +71,18 @@ pub fn effective_moment_arm_series<T: Float>(
 /// AT plantarflexion moment = AT force × effective moment arm, per sample, in N·m.
 ///
 /// # Errors
-/// Empty, mismatched or non-finite series.
+/// Empty, mismatched or non-finite series; a product that overflows
+/// ([`Error::NotRepresentable`]).
 pub fn tendon_moment<T: Float>(force: &[T], moment_arm: &[T]) -> Result<Vec<T>> {
     check_nonempty("force", force)?;
     check_same_len("moment_arm", moment_arm, "force", force)?;
     check_finite("force", force)?;
     check_finite("moment_arm", moment_arm)?;
-    Ok(force.iter().zip(moment_arm).map(|(&f, &r)| f * r).collect())
+    force
+        .iter()
+        .zip(moment_arm)
+        .map(|(&f, &r)| crate::series::finite_result("a tendon moment (force × moment arm)", f * r))
+        .collect()
 }
 
 /// Ratio of the peak AT moment to the peak net ankle moment from inverse dynamics
@@ -95,7 +100,7 @@ pub fn peak_moment_ratio<T: Float>(tendon_moment: &[T], net_ankle_moment: &[T]) 
     if net <= T::zero() {
         return Err(Error::NonPositivePeak { series: "net_ankle_moment", value: crate::num::report(net) });
     }
-    Ok(peak(tendon_moment) / net)
+    crate::series::finite_result("the peak moment ratio", peak(tendon_moment) / net)
 }
 
 /// The classification of 2.2.5: is the peak AT moment within `share ± tolerance`

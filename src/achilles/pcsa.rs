@@ -41,7 +41,7 @@ impl<T: Float> TricepsSurae<T> {
             check_input(name, v, "finite and ≥ 0", |x| x >= T::zero())?;
         }
         let sum = self.medial_gastrocnemius + self.lateral_gastrocnemius + self.soleus;
-        check_input("sum", sum, "> 0", |s| s > T::zero())?;
+        check_input("sum", sum, "finite and > 0", |s| s > T::zero())?;
         Ok(Self {
             medial_gastrocnemius: self.medial_gastrocnemius / sum,
             lateral_gastrocnemius: self.lateral_gastrocnemius / sum,
@@ -58,7 +58,7 @@ impl<T: Float> TricepsSurae<T> {
 pub fn pcsa<T: Float>(volume: T, optimal_fibre_length: T) -> Result<T> {
     check_positive_parameter("volume", volume)?;
     check_positive_parameter("optimal_fibre_length", optimal_fibre_length)?;
-    Ok(volume / optimal_fibre_length)
+    crate::series::finite_result("the PCSA (volume / optimal_fibre_length)", volume / optimal_fibre_length)
 }
 
 /// The EMG scale factor of Eq. 2-2:
@@ -106,7 +106,7 @@ pub fn emg_scale_factor<T: Float>(
     let weighted = excitations.medial_gastrocnemius * pcsa_fractions.medial_gastrocnemius
         + excitations.lateral_gastrocnemius * pcsa_fractions.lateral_gastrocnemius
         + excitations.soleus * pcsa_fractions.soleus;
-    Ok(weighted / excitations.medial_gastrocnemius)
+    crate::series::finite_result("the EMG scale factor", weighted / excitations.medial_gastrocnemius)
 }
 
 /// AT force over a trial, c_e · F(l_AT) (Eq. 2-1 scaled by Eq. 2-2 as the thesis
@@ -122,7 +122,15 @@ pub fn scaled_tendon_force<T: Float, D: Tendon<T> + ?Sized>(
     check_nonempty("tendon_length", tendon_length)?;
     check_each("tendon_length", tendon_length, "(0, ∞) m", |l| l > T::zero())?;
     check_input("emg_scale", emg_scale, crate::series::POSITIVE_NORMAL, crate::series::positive_normal)?;
-    Ok(tendon_length.iter().map(|&l| emg_scale * tendon.force(l)).collect())
+    tendon_length
+        .iter()
+        .map(|&l| {
+            crate::series::finite_result(
+                "a scaled tendon force (emg_scale × F_T)",
+                emg_scale * tendon.force(l),
+            )
+        })
+        .collect()
 }
 
 /// A muscle's share of the AT linear stiffness (3.2.5, Table 3-1 footnote):
@@ -146,7 +154,8 @@ pub fn muscle_specific_stiffness<T: Float>(
             expected: "no more than the triceps surae's F_max",
         });
     }
-    Ok(total_linear_stiffness * max_isometric_force_muscle / max_isometric_force_triceps_surae)
+    // The ratio first (≤ 1): the product cannot overflow.
+    Ok(total_linear_stiffness * (max_isometric_force_muscle / max_isometric_force_triceps_surae))
 }
 
 #[cfg(test)]
