@@ -641,10 +641,62 @@ pub fn adaptive_units(data: &[u8]) {
     }
 }
 
+/// The synthetic lab: a cycle and its EMG trace from hostile settings.
+pub fn synthetic(data: &[u8]) {
+    use musculotendon::synthetic::{LabSettings, Muscle, Noise, TruthParameters, emg_trace, generate};
+    use musculotendon::thesis::{PedallingCondition, TABLE_3_1};
+    let mut input = Input::new(data);
+    let subject = &TABLE_3_1[usize::from(input.byte()) % TABLE_3_1.len()];
+    let muscle = if input.byte() < 128 { Muscle::MedialGastrocnemius } else { Muscle::LateralGastrocnemius };
+    let condition = PedallingCondition {
+        cadence_rpm: input.between(40.0, 140.0),
+        crank_torque: input.between(5.0, 50.0),
+        power: None,
+    };
+    let truth = TruthParameters {
+        slow_force_velocity: (input.between(3.0, 6.0), input.between(0.1, 0.3)),
+        fast_force_velocity: (input.between(8.0, 14.0), input.between(0.2, 0.4)),
+        fast_scale: input.between(1.0, 2.0),
+        compliance: input.between(0.0, 0.1),
+        shape_factor: input.between(0.0, 1.0),
+    };
+    let noise = Noise {
+        fascicle_length: input.between(0.0, 2e-3),
+        pennation: input.between(0.0, 0.03),
+        tendon_length: input.between(0.0, 1e-3),
+        cadence_exponent: input.between(0.0, 2.0),
+    };
+    // (Counts beyond the limit only where they are rejected at once: a cycle of
+    // 2^20 samples takes seconds.)
+    let samples_per_cycle = match input.byte() {
+        0..=223 => 36 + usize::from(input.byte()),
+        224..=239 => usize::MAX,
+        _ => (1 << 20) + 1,
+    };
+    let settings = LabSettings { samples_per_cycle, noise, truth, seed: u64::from(input.byte()) };
+    if let Ok(trial) = generate(subject, muscle, &condition, &settings) {
+        reached(16);
+        for (name, series) in [
+            ("force", &trial.force),
+            ("fascicle length", &trial.fascicle_length),
+            ("measured fascicle length", &trial.measured_fascicle_length),
+            ("measured pennation", &trial.measured_pennation),
+        ] {
+            all_finite(name, series);
+        }
+        // (A huge count only where it is rejected at once: a trace of 2^28
+        // samples is valid but takes a minute.)
+        let cycles = if input.byte() < 240 { 1 } else { usize::MAX };
+        if let Ok(trace) = emg_trace(&trial, input.between(1000.0, 2000.0), cycles, 1, false) {
+            all_finite("EMG trace", &trace);
+        }
+    }
+}
+
 /// A family's harness function.
 pub type Family = fn(&[u8]);
 
-pub const FAMILIES: [(&str, Family); 16] = [
+pub const FAMILIES: [(&str, Family); 17] = [
     ("peers", peers),
     ("two_element_and_batch", two_element_and_batch),
     ("geometry", geometry),
@@ -661,6 +713,7 @@ pub const FAMILIES: [(&str, Family); 16] = [
     ("fv_extremes", fv_extremes),
     ("achilles_tools", achilles_tools),
     ("adaptive_units", adaptive_units),
+    ("synthetic", synthetic),
 ];
 
 /// Force-velocity curves at the velocities that used to overflow or cancel.

@@ -241,8 +241,9 @@ pub fn excitation_peaks(condition: &PedallingCondition) -> (f64, f64) {
 /// Generates one synthetic cycle (see the module doc).
 ///
 /// # Errors
-/// Fewer than 36 samples per cycle; a cadence or torque that is not finite and
-/// positive; any error of the crate's own models (none for the thesis's
+/// Fewer than 36 or more than 2²⁰ samples per cycle; noise standard
+/// deviations outside [0, 1] or a cadence exponent outside [−4, 4]; a cadence
+/// outside [1, 500] r.p.m. or a torque outside (0, 1000] N·m; any error of the crate's own models (none for the thesis's
 /// subjects and conditions).
 pub fn generate(
     subject: &ChapterThreeSubject,
@@ -250,10 +251,26 @@ pub fn generate(
     condition: &PedallingCondition,
     settings: &LabSettings,
 ) -> Result<SyntheticTrial> {
-    check_input("cadence_rpm", condition.cadence_rpm, "finite and > 0", |c| c > 0.0)?;
-    check_input("crank_torque", condition.crank_torque, "finite and > 0", |c| c > 0.0)?;
+    check_input("cadence_rpm", condition.cadence_rpm, "in [1, 500] r.p.m.", |c| (1.0..=500.0).contains(&c))?;
+    check_input("crank_torque", condition.crank_torque, "in (0, 1000] N·m", |c| c > 0.0 && c <= 1000.0)?;
     let n = settings.samples_per_cycle;
-    crate::series::check_count("samples_per_cycle", n, 36, "at least 36 and at most MAX_SAMPLES (2^28)")?;
+    // Twenty series of this length are generated: at most 2^20 samples each.
+    if !(36..=1 << 20).contains(&n) {
+        return Err(crate::Error::InvalidInput {
+            name: "samples_per_cycle",
+            value: n as f64,
+            expected: "at least 36 and at most 2^20 (1 048 576)",
+        });
+    }
+    let noise = &settings.noise;
+    for (name, sd) in [
+        ("noise.fascicle_length", noise.fascicle_length),
+        ("noise.pennation", noise.pennation),
+        ("noise.tendon_length", noise.tendon_length),
+    ] {
+        check_input(name, sd, "finite, ≥ 0 and at most 1 (m or rad)", |v| (0.0..=1.0).contains(&v))?;
+    }
+    check_input("noise.cadence_exponent", noise.cadence_exponent, "in [−4, 4]", |e| e.abs() <= 4.0)?;
     let period = 60.0 / condition.cadence_rpm;
     let dt = period / n as f64;
     let crank_angle: Vec<f64> = (0..n).map(|i| TAU * i as f64 / n as f64).collect();
@@ -380,7 +397,9 @@ pub fn generate(
 /// recovers the excitations' shape but reads their size low (by about 0.6 here).
 ///
 /// # Errors
-/// `sampling_rate` not above 700 Hz (the fast band needs it); `cycles` = 0.
+/// `sampling_rate` not above 700 Hz (the fast band needs it); `cycles` = 0; a
+/// trace longer than [`MAX_SAMPLES`](crate::series::MAX_SAMPLES); a trial
+/// whose (public) sample interval or excitations were made invalid.
 pub fn emg_trace(
     trial: &SyntheticTrial,
     sampling_rate: f64,
@@ -390,6 +409,21 @@ pub fn emg_trace(
 ) -> Result<Vec<f64>> {
     check_input("sampling_rate", sampling_rate, "finite and > 700 Hz", |f| f > 700.0)?;
     check_input("cycles", cycles as f64, "at least 1", |c| c >= 1.0)?;
+    // (The trial's fields are public: its interval and excitations are checked here.)
+    crate::series::check_sample_interval(trial.sample_interval)?;
+    crate::series::check_nonempty("trial.excitation.slow", &trial.excitation.slow)?;
+    crate::series::check_nonempty("trial.excitation.fast", &trial.excitation.fast)?;
+    crate::series::check_finite("trial.excitation.slow", &trial.excitation.slow)?;
+    crate::series::check_finite("trial.excitation.fast", &trial.excitation.fast)?;
+    let total = cycles as f64 * trial.sample_interval * trial.crank_angle.len() as f64 * sampling_rate;
+    let within = total <= crate::series::MAX_SAMPLES as f64; // (false for NaN)
+    if !within {
+        return Err(crate::Error::InvalidInput {
+            name: "cycles",
+            value: cycles as f64,
+            expected: "a trace of at most MAX_SAMPLES (2^28) samples (cycles × period × sampling_rate)",
+        });
+    }
     let mut rng = Normal(seed);
     let tones = |lo: f64, hi: f64, rng: &mut Normal| -> Vec<(f64, f64)> {
         (0..16).map(|k| (lo + (hi - lo) * k as f64 / 15.0, TAU * rng.uniform())).collect()

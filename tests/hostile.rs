@@ -57,12 +57,18 @@ fn every_family_keeps_its_promise_on_hostile_input() {
         let count = match family {
             "emg_intensity" => cases() / 10,
             "adaptive_units" => cases() / 50,
+            "synthetic" => cases() / 1000,
             _ => cases(),
         };
-        for _ in 0..count {
+        for case in 0..count {
             let len = (rng.next() % 513) as usize;
             let data = rng.bytes(len);
-            run(&data);
+            // On a failure, the input that caused it, to add to fuzz/corpus/<family>/.
+            if let Err(panic) = std::panic::catch_unwind(|| run(&data)) {
+                let hex: String = data.iter().map(|b| format!("{b:02x}")).collect();
+                eprintln!("{family}: case {case} (seed {}) failed on input {hex}", seed());
+                std::panic::resume_unwind(panic);
+            }
         }
         eprintln!("{family}: {count} inputs in {:.2?}", start.elapsed());
     }

@@ -240,14 +240,12 @@ fn trial_report<T: Float>(
     let mut report = crate::plausibility::Report::default();
     let inv_l0 = T::one() / parameters.normalizing_length();
     report.fibre("fascicle_length", fascicle_length, inv_l0, pennation);
-    let velocity_scale = inv_l0 / (sample_interval + sample_interval);
+    let inv_two_dt = T::one() / (sample_interval + sample_interval);
     report.scan(
         crate::plausibility::Concern::BeyondMaxShorteningVelocity,
         "fascicle velocity (from fascicle_length)",
         fascicle_length,
-        |i, _| {
-            central_difference(fascicle_length, i, velocity_scale, boundary) * parameters.normalizing_length()
-        },
+        |i, _| central_difference(fascicle_length, i, inv_two_dt, boundary),
         |_, v| v < T::zero() && floored(v * inv_l0),
     );
     report
@@ -270,12 +268,12 @@ fn run_trial<T: Float>(
 ) -> Result<()> {
     check_buffer("out", out, fascicle_length.len())?;
     let inv_l0 = T::one() / parameters.normalizing_length();
-    let two = T::one() + T::one();
-    // Velocity normalised by l0 straight from the length differences.
-    let velocity_scale = inv_l0 / (two * sample_interval);
+    // 1/(2Δt) is finite for a normal Δt, but inv_l0/(2Δt) need not be: the
+    // two factors are applied apart (a zero difference stays 0, not 0 · ∞).
+    let inv_two_dt = T::one() / (sample_interval + sample_interval);
     let f_max = parameters.max_isometric_force();
     for (i, (o, (&l, &beta))) in out.iter_mut().zip(fascicle_length.iter().zip(pennation)).enumerate() {
-        let v_hat = central_difference(fascicle_length, i, velocity_scale, boundary);
+        let v_hat = central_difference(fascicle_length, i, inv_two_dt, boundary) * inv_l0;
         *o = f_max * fascicle_force(i, l * inv_l0, v_hat) * beta.cos();
     }
     Ok(())
