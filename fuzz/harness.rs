@@ -26,8 +26,10 @@ use musculotendon::validation::Comparison;
 pub static REACHED: [std::sync::atomic::AtomicUsize; 24] =
     [const { std::sync::atomic::AtomicUsize::new(0) }; 24];
 
-fn reached(family: usize) {
-    REACHED[family].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+fn reached(family: &str) {
+    if let Some(i) = FAMILIES.iter().position(|(name, _)| *name == family) {
+        REACHED[i].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    }
 }
 
 /// A reader of hostile values from fuzzer bytes (zeros once they run out).
@@ -175,6 +177,7 @@ pub fn curves(data: &[u8]) {
     // lengths > 0; the plausibility report flags those beyond 2.5).
     let length = (0.0..=10.0).contains(&x);
     if let Ok(curve) = OttenForceLength::new(a, b, c) {
+        reached("curves");
         assert!(
             (curve.force(1.0) - 1.0).abs() < 1e-12,
             "Otten F̂_a(1) = {} for {a:e}, {b:e}, {c:e}",
@@ -219,6 +222,7 @@ pub fn activation(data: &[u8]) {
     let (dt, a0) = (input.f64(), input.f64());
     if let Ok(dynamics) = ZajacActivation::new(tau, beta) {
         if let Ok(a) = activation_from_excitation(&dynamics, &excitation, dt, a0) {
+            reached("activation");
             assert!(a.iter().all(|v| (0.0..=1.0).contains(v)), "Zajac({tau:e}, {beta:e}) gave {a:?}");
         }
         let (u, x) = (input.f64(), input.f64());
@@ -247,7 +251,7 @@ pub fn muscles(data: &[u8]) {
             boundary: Boundary::Open,
         };
         if let Ok(force) = muscle.force_series(&trial) {
-            reached(7);
+            reached("muscles");
             all_finite("one-element force", &force);
         }
     }
@@ -272,7 +276,7 @@ pub fn cycle(data: &[u8]) {
         }
     }
     if let Ok(fit) = FourierSeries::fit(&angle, &values, harmonics) {
-        reached(8);
+        reached("cycle");
         finite("Fourier mean", fit.mean());
         all_finite("Fourier cosines", fit.cosine());
         all_finite("Fourier sines", fit.sine());
@@ -292,7 +296,7 @@ pub fn validation(data: &[u8]) {
     let reference = input.series_of(predicted.len());
     let scale = input.f64();
     if let Ok(c) = Comparison::new(&predicted, &reference, scale) {
-        reached(9);
+        reached("validation");
         for (name, v) in [
             ("r²", c.r_squared),
             ("R²", c.coefficient_of_determination),
@@ -314,7 +318,7 @@ pub fn achilles(data: &[u8]) {
     let x = input.series(24);
     let y = input.series_of(x.len());
     if let Ok(fit) = musculotendon::achilles::line_fit(&x, &y) {
-        reached(10);
+        reached("achilles");
         finite("slope", fit.slope);
         finite("intercept", fit.intercept);
         assert!((0.0..=1.0).contains(&fit.r_squared), "line fit r² = {}", fit.r_squared);
@@ -333,7 +337,7 @@ pub fn emg(data: &[u8]) {
     let columns = usize::from(input.byte() % 6);
     let spectra: Vec<Vec<f64>> = (0..rows).map(|_| input.series_of(columns)).collect();
     if let Ok(pca) = musculotendon::emg::principal_components(&spectra) {
-        reached(11);
+        reached("emg");
         all_finite("singular values", &pca.singular_values);
         for s in &pca.scores {
             all_finite("scores", s);
@@ -360,6 +364,7 @@ pub fn peers(data: &[u8]) {
         finite("De Groote passive force", curve.force(x));
     }
     if let Ok(curve) = DeGrooteForceVelocity::new(a) {
+        reached("peers");
         assert!((curve.force(0.0) - 1.0).abs() < 1e-12, "De Groote F̂_v(0) = {}", curve.force(0.0));
         if !v.is_nan() {
             finite("De Groote force-velocity", curve.force(v));
@@ -421,7 +426,7 @@ pub fn two_element_and_batch(data: &[u8]) {
         boundary: Boundary::Open,
     };
     if let Ok(force) = two.force_series(&trial) {
-        reached(1);
+        reached("two_element_and_batch");
         all_finite("two-element force", &force);
     }
     let mut out = vec![0.0; n];
@@ -503,7 +508,7 @@ pub fn geometry(data: &[u8]) {
         initial_pennation: beta_init,
     };
     if let Ok(out) = solve_trial(&geometry, &muscle, &trial, &SolverSettings::default()) {
-        reached(2);
+        reached("geometry");
         all_finite("geometry fascicle length", &out.fascicle_length);
         all_finite("geometry pennation", &out.pennation);
         assert!(
@@ -540,7 +545,7 @@ pub fn units(data: &[u8]) {
         start: Start::Equilibrium { activation: a0 },
     };
     if let Ok(out) = unit.simulate(&trial, &FixedStep::default()) {
-        reached(3);
+        reached("units");
         all_finite("unit tendon force", &out.tendon_force);
         all_finite("unit fibre length", &out.fiber_length);
         all_finite("unit fibre velocity", &out.fiber_velocity);
@@ -558,7 +563,7 @@ pub fn emg_intensity(data: &[u8]) {
             return;
         }
         if let Ok(intensities) = analysis.analyze(&signal) {
-            reached(4);
+            reached("emg_intensity");
             for w in &intensities.per_wavelet {
                 all_finite("wavelet intensity", w);
                 assert!(w.iter().all(|&x| x >= 0.0), "negative intensity");
@@ -577,6 +582,7 @@ pub fn achilles_tools(data: &[u8]) {
     let force = input.series(16);
     let arm = input.series_of(force.len());
     if let Ok(m) = tendon_moment(&force, &arm) {
+        reached("achilles_tools");
         all_finite("tendon moment", &m);
         let net = input.series_of(m.len());
         if let Ok(r) = peak_moment_ratio(&m, &net) {
@@ -635,7 +641,7 @@ pub fn adaptive_units(data: &[u8]) {
     };
     let settings = Adaptive { max_steps: 20_000, ..Adaptive::default() };
     if let Ok(out) = unit.simulate_adaptive(&trial, &settings) {
-        reached(15);
+        reached("adaptive_units");
         all_finite("adaptive tendon force", &out.tendon_force);
         all_finite("adaptive fibre velocity", &out.fiber_velocity);
     }
@@ -675,7 +681,7 @@ pub fn synthetic(data: &[u8]) {
     };
     let settings = LabSettings { samples_per_cycle, noise, truth, seed: u64::from(input.byte()) };
     if let Ok(trial) = generate(subject, muscle, &condition, &settings) {
-        reached(16);
+        reached("synthetic");
         for (name, series) in [
             ("force", &trial.force),
             ("fascicle length", &trial.fascicle_length),
@@ -722,6 +728,7 @@ pub fn fv_extremes(data: &[u8]) {
     let mut input = Input::new(data);
     let v = input.f64();
     if v.is_finite() {
+        reached("fv_extremes");
         let f = DeGrooteForceVelocity::<f64>::multiplier(v);
         assert!(f.is_finite(), "De Groote multiplier({v:e}) = {f}");
         let h = HillForceVelocity::<f64>::one_element().force(v);
@@ -735,6 +742,7 @@ pub fn curves_f32(data: &[u8]) {
     let (a, b) = (input.f32(), input.f32());
     let x = input.f32();
     if let Ok(curve) = HillForceVelocity::new(a, b) {
+        reached("f32");
         assert!(
             (curve.force(0.0) - 1.0).abs() < 1e-5,
             "f32 Hill F̂_v(0) = {} for {a:e}, {b:e}",
