@@ -389,7 +389,7 @@ where
             });
         }
         match result {
-            Ok(_) if out.len() == n => Ok(out),
+            Ok(_) if out.len() == n => out.check_finite().map(|()| out),
             Ok(_) => Err(Error::IntegrationFailed {
                 time: report(t_end),
                 step: report(dt),

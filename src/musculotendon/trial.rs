@@ -227,6 +227,39 @@ impl<T: Float, E: Copy> MusculotendonOutput<T, E> {
         self.checkpoint
     }
 
+    /// The guard after a trial's loop (which does not check): every output
+    /// finite, else the first sample where one is not (a velocity or power
+    /// that overflowed: lengths changing too fast for the sample interval).
+    pub(super) fn check_finite(&self) -> Result<()> {
+        let series: [(&'static str, &[T]); 11] = [
+            ("fiber_length", &self.fiber_length),
+            ("fiber_velocity", &self.fiber_velocity),
+            ("pennation", &self.pennation),
+            ("muscle_length", &self.muscle_length),
+            ("tendon_length", &self.tendon_length),
+            ("tendon_velocity", &self.tendon_velocity),
+            ("tendon_force", &self.tendon_force),
+            ("fiber_force", &self.fiber_force),
+            ("fiber_power", &self.fiber_power),
+            ("tendon_power", &self.tendon_power),
+            ("residual", &self.residual),
+        ];
+        let first = series
+            .iter()
+            .filter_map(|(name, values)| {
+                values.iter().position(|v| !v.is_finite()).map(|i| (i, *name, values[i]))
+            })
+            .min_by_key(|(i, _, _)| *i);
+        match first {
+            None => Ok(()),
+            Some((sample, _, value)) => Err(Error::InfeasibleMusculotendon {
+                sample,
+                reason: "an output (a velocity, power or force) is not finite: the lengths change too fast for the sample interval, or the state is far outside the curves; value",
+                value: report(value),
+            }),
+        }
+    }
+
     pub(super) fn with_capacity(n: usize) -> Self {
         let v = || Vec::with_capacity(n);
         Self {
@@ -273,6 +306,11 @@ impl<T: Float, E: Copy> MusculotendonOutput<T, E> {
 /// Validates a trial's series (named by series, element and sample) and sample interval.
 pub(super) fn validate<T: Float, E: ActivationState<T>>(trial: &MusculotendonTrial<'_, T, E>) -> Result<()> {
     check_sample_interval(trial.sample_interval)?;
+    // A unit's step: 0.1 µs to 10 s (below, velocities of a real MTU's length
+    // changes overflow; activation dynamics run at 10 to 100 ms).
+    crate::series::check_input("sample_interval", trial.sample_interval, "in [1e-7, 10] s", |dt| {
+        dt >= lit(1e-7) && dt <= lit(10.0)
+    })?;
     check_min_len("mtu_length", trial.mtu_length, 1)?;
     check_same_len("excitation", trial.excitation, "mtu_length", trial.mtu_length)?;
     check_positive_lengths("mtu_length", trial.mtu_length)?;
@@ -339,9 +377,10 @@ where
     /// # Errors
     /// Series empty, of unequal length, not finite,
     /// MTU lengths ≤ 0 or excitations outside [0, 1] (named by series and
-    /// sample); Δt ≤ 0; a start activation outside [0, 1]; a checkpoint of
-    /// another sample interval; per sample,
-    /// [`Error::InfeasibleMusculotendon`] or [`Error::MusculotendonNoConvergence`].
+    /// sample); Δt outside [10⁻⁷, 10] s; a start activation outside [0, 1]; a
+    /// checkpoint of another sample interval; per sample,
+    /// [`Error::InfeasibleMusculotendon`] (also where an output is not finite,
+    /// checked once after the loop) or [`Error::MusculotendonNoConvergence`].
     pub fn simulate(
         &self,
         trial: &MusculotendonTrial<'_, T, A::State>,
@@ -486,6 +525,7 @@ where
             return Err(e);
         }
         out.checkpoint = Some(history);
+        out.check_finite()?;
         Ok(out)
     }
 
