@@ -188,7 +188,7 @@ impl<T: Float + FftNum> IntensityAnalysis<T> {
     ///
     /// # Errors
     /// A signal shorter than [`min_samples`](Self::min_samples); non-finite
-    /// samples (by index); [`Error::NotRepresentable`](crate::Error::NotRepresentable)
+    /// samples (by index); [`Error::NotRepresentable`]
     /// where an intensity (the signal's square) exceeds the float's range.
     pub fn analyze(&mut self, signal: &[T]) -> Result<Intensities<T>> {
         check_min_len("signal", signal, self.min_samples())?;
