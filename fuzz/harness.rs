@@ -699,10 +699,51 @@ pub fn synthetic(data: &[u8]) {
     }
 }
 
+/// Whole-trial functions in f32: the metrics, the one-element muscle, activation.
+pub fn f32_trials(data: &[u8]) {
+    let mut input = Input::new(data);
+    let to32 = |v: Vec<f64>| v.into_iter().map(|x| x as f32).collect::<Vec<f32>>();
+    let predicted = to32(input.series(16));
+    let reference = to32(input.series_of(predicted.len()));
+    if let Ok(c) = Comparison::new(&predicted, &reference, input.f32()) {
+        reached("f32_trials");
+        for (name, v) in [("f32 r²", c.r_squared), ("f32 RMSE", c.rmse), ("f32 MAE", c.mean_absolute_error)]
+        {
+            assert!(v.is_finite(), "{name} = {v} returned Ok");
+        }
+        assert!((0.0..=1.0).contains(&c.r_squared), "f32 r² = {}", c.r_squared);
+    }
+    let (f_max, l0) = (input.between(1.0, 5000.0) as f32, input.between(0.01, 0.2) as f32);
+    let n = usize::from(input.byte() % 12);
+    let length = to32(input.series_of(n));
+    let pennation = to32(input.series_of(n));
+    let activation = to32(input.series_of(n));
+    let dt = input.between(1e-3, 0.02) as f32;
+    if let Ok(parameters) = MuscleParameters::new(f_max, l0) {
+        let muscle = OneElementMuscle::thesis(parameters);
+        let trial = OneElementTrial {
+            fascicle_length: &length,
+            pennation: &pennation,
+            activation: &activation,
+            sample_interval: dt,
+            boundary: Boundary::Open,
+        };
+        if let Ok(force) = muscle.force_series(&trial) {
+            assert!(force.iter().all(|f| f.is_finite()), "f32 one-element force {force:?}");
+        }
+    }
+    let (tau, beta, a0) = (input.between(0.01, 0.1) as f32, input.between(0.1, 1.0) as f32, input.f32());
+    if let Ok(a) = ZajacActivation::new(tau, beta)
+        .and_then(|dynamics| activation_from_excitation(&dynamics, &activation, dt, a0))
+    {
+        assert!(a.iter().all(|v| (0.0..=1.0).contains(v)), "f32 activation {a:?}");
+    }
+}
+
 /// A family's harness function.
 pub type Family = fn(&[u8]);
 
-pub const FAMILIES: [(&str, Family); 17] = [
+pub const FAMILIES: [(&str, Family); 18] = [
     ("peers", peers),
     ("two_element_and_batch", two_element_and_batch),
     ("geometry", geometry),
@@ -720,6 +761,7 @@ pub const FAMILIES: [(&str, Family); 17] = [
     ("achilles_tools", achilles_tools),
     ("adaptive_units", adaptive_units),
     ("synthetic", synthetic),
+    ("f32_trials", f32_trials),
 ];
 
 /// Force-velocity curves at the velocities that used to overflow or cancel.
