@@ -519,31 +519,50 @@ pub fn geometry(data: &[u8]) {
     }
 }
 
+/// A De Groote unit and a trial of up to `modulus` samples, decoded in one
+/// order for both unit families (the corpus depends on it).
+struct UnitCase {
+    unit: musculotendon::musculotendon::DeGrooteUnit<f64>,
+    mtu: Vec<f64>,
+    excitation: Vec<f64>,
+    dt: f64,
+    a0: f64,
+}
+
+impl UnitCase {
+    fn decode(input: &mut Input, modulus: u8) -> Option<Self> {
+        use musculotendon::musculotendon::{DeGrooteParameters, MusculotendonUnit};
+        let parameters = DeGrooteParameters {
+            pennation_angle_at_optimal: input.between(0.0, 0.5),
+            ..DeGrooteParameters::new(
+                input.between(10.0, 5000.0),
+                input.between(0.02, 0.2),
+                input.between(0.05, 0.4),
+            )
+        };
+        let n = usize::from(input.byte() % modulus) + 1;
+        let mtu = input.series_of(n);
+        let excitation = input.series_of(n);
+        let (dt, a0) = (input.between(1e-4, 0.01), input.between(0.0, 1.0));
+        let unit = MusculotendonUnit::de_groote(&parameters).ok()?;
+        Some(Self { unit, mtu, excitation, dt, a0 })
+    }
+
+    fn trial(&self) -> musculotendon::musculotendon::MusculotendonTrial<'_, f64> {
+        musculotendon::musculotendon::MusculotendonTrial {
+            mtu_length: &self.mtu,
+            excitation: &self.excitation,
+            sample_interval: self.dt,
+            start: musculotendon::musculotendon::Start::Equilibrium { activation: self.a0 },
+        }
+    }
+}
+
 /// A De Groote musculotendon unit over a short trial.
 pub fn units(data: &[u8]) {
-    use musculotendon::musculotendon::{
-        DeGrooteParameters, FixedStep, MusculotendonTrial, MusculotendonUnit, Start,
-    };
-    let mut input = Input::new(data);
-    let parameters = DeGrooteParameters {
-        pennation_angle_at_optimal: input.between(0.0, 0.5),
-        ..DeGrooteParameters::new(
-            input.between(10.0, 5000.0),
-            input.between(0.02, 0.2),
-            input.between(0.05, 0.4),
-        )
-    };
-    let n = usize::from(input.byte() % 8) + 1;
-    let mtu = input.series_of(n);
-    let excitation = input.series_of(n);
-    let (dt, a0) = (input.between(1e-4, 0.01), input.between(0.0, 1.0));
-    let Ok(unit) = MusculotendonUnit::de_groote(&parameters) else { return };
-    let trial = MusculotendonTrial {
-        mtu_length: &mtu,
-        excitation: &excitation,
-        sample_interval: dt,
-        start: Start::Equilibrium { activation: a0 },
-    };
+    use musculotendon::musculotendon::FixedStep;
+    let Some(case) = UnitCase::decode(&mut Input::new(data), 8) else { return };
+    let (unit, trial) = (&case.unit, case.trial());
     if let Ok(out) = unit.simulate(&trial, &FixedStep::default()) {
         reached("units");
         all_finite("unit tendon force", &out.tendon_force);
@@ -616,29 +635,9 @@ pub fn achilles_tools(data: &[u8]) {
 
 /// A De Groote unit by the adaptive integrator over a short trial.
 pub fn adaptive_units(data: &[u8]) {
-    use musculotendon::musculotendon::{
-        Adaptive, DeGrooteParameters, MusculotendonTrial, MusculotendonUnit, Start,
-    };
-    let mut input = Input::new(data);
-    let parameters = DeGrooteParameters {
-        pennation_angle_at_optimal: input.between(0.0, 0.5),
-        ..DeGrooteParameters::new(
-            input.between(10.0, 5000.0),
-            input.between(0.02, 0.2),
-            input.between(0.05, 0.4),
-        )
-    };
-    let n = usize::from(input.byte() % 6) + 1;
-    let mtu = input.series_of(n);
-    let excitation = input.series_of(n);
-    let (dt, a0) = (input.between(1e-4, 0.01), input.between(0.0, 1.0));
-    let Ok(unit) = MusculotendonUnit::de_groote(&parameters) else { return };
-    let trial = MusculotendonTrial {
-        mtu_length: &mtu,
-        excitation: &excitation,
-        sample_interval: dt,
-        start: Start::Equilibrium { activation: a0 },
-    };
+    use musculotendon::musculotendon::Adaptive;
+    let Some(case) = UnitCase::decode(&mut Input::new(data), 6) else { return };
+    let (unit, trial) = (&case.unit, case.trial());
     let settings = Adaptive { max_steps: 20_000, ..Adaptive::default() };
     if let Ok(out) = unit.simulate_adaptive(&trial, &settings) {
         reached("adaptive_units");

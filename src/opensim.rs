@@ -358,13 +358,8 @@ impl<T: Float> DeGrooteTendon<T> {
     /// up to a strain of about 390 e_T (19 at the default 0.049; the
     /// exponential overflows beyond).
     pub fn new(slack_length: T, max_isometric_force: T, strain_at_one_norm_force: T) -> Result<Self> {
-        check_parameter("slack_length", slack_length, "in [1e-4, 10] m (a length in mm?)", |l| {
-            l >= lit(1e-4) && l <= lit(10.0)
-        })?;
-        check_positive_parameter("max_isometric_force", max_isometric_force)?;
-        check_parameter("max_isometric_force", max_isometric_force, "in (0, 1e6] N", |f| {
-            f <= lit(crate::muscle::MAX_ISOMETRIC_FORCE)
-        })?;
+        crate::series::check_length_parameter("slack_length", slack_length)?;
+        crate::series::check_max_isometric_force("max_isometric_force", max_isometric_force)?;
         check_parameter("strain_at_one_norm_force", strain_at_one_norm_force, "in [1e-4, 1]", |e| {
             e >= lit(1e-4) && e <= T::one()
         })?;

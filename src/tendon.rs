@@ -151,9 +151,7 @@ impl<T: Float> PiecewiseLinearTendon<T> {
     /// 2·10⁵); ε_toe outside (0, 0.1) (a toe region of 10 %
     /// strain or more is beyond any reported tendon).
     pub fn new(slack_length: T, linear_stiffness: T, toe_stiffness: T, toe_strain: T) -> Result<Self> {
-        check_parameter("slack_length", slack_length, "in [1e-4, 10] m (a length in mm?)", |l| {
-            l >= lit(1e-4) && l <= lit(10.0)
-        })?;
+        crate::series::check_length_parameter("slack_length", slack_length)?;
         for (name, k) in [("linear_stiffness", linear_stiffness), ("toe_stiffness", toe_stiffness)] {
             check_positive_parameter(name, k)?;
             check_parameter(name, k, "in (0, 1e9] N/m", |k| k <= lit(1e9))?;

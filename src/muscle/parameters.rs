@@ -53,17 +53,8 @@ impl<T: Float> MuscleParameters<T> {
     /// [10⁻⁴, 10] m ([`NORMALIZING_LENGTH_RANGE`]: 0.1 mm to 10 m, so that
     /// an l_0 typed in mm is caught).
     pub fn new(max_isometric_force: T, normalizing_length: T) -> Result<Self> {
-        check_positive_parameter("max_isometric_force", max_isometric_force)?;
-        crate::series::check_parameter("max_isometric_force", max_isometric_force, "in (0, 1e6] N", |f| {
-            f <= lit(MAX_ISOMETRIC_FORCE)
-        })?;
-        let [lo, hi] = NORMALIZING_LENGTH_RANGE;
-        crate::series::check_parameter(
-            "normalizing_length",
-            normalizing_length,
-            "in [1e-4, 10] m (an l_0 in mm?)",
-            |l| l >= lit(lo) && l <= lit(hi),
-        )?;
+        crate::series::check_max_isometric_force("max_isometric_force", max_isometric_force)?;
+        crate::series::check_length_parameter("normalizing_length", normalizing_length)?;
         Ok(Self { max_isometric_force, normalizing_length })
     }
 
@@ -85,11 +76,9 @@ impl<T: Float> MuscleParameters<T> {
     pub fn from_volume_and_stress(volume: T, optimal_fibre_length: T, specific_tension: T) -> Result<Self> {
         let f_max = max_isometric_force_from_volume(volume, optimal_fibre_length, specific_tension)?;
         // Name the inputs where the F_max they give is out of range, not F_max as if passed.
-        crate::series::check_parameter(
+        crate::series::check_max_isometric_force(
             "volume / optimal_fibre_length × specific_tension (the F_max they give)",
             f_max,
-            "in (0, 1e6] N",
-            |f| crate::series::positive_normal(f) && f <= lit(MAX_ISOMETRIC_FORCE),
         )?;
         Self::new(f_max, optimal_fibre_length)
     }
