@@ -85,7 +85,7 @@ impl<'a> Input<'a> {
         b
     }
 
-    fn bits(&mut self) -> u64 {
+    pub fn bits(&mut self) -> u64 {
         (0..8).fold(0u64, |acc, _| (acc << 8) | u64::from(self.byte()))
     }
 
@@ -139,6 +139,32 @@ impl<'a> Input<'a> {
         let phase = self.unit() * 6.0;
         let mut series: Vec<f64> =
             (0..n).map(|i| base + amplitude * (0.3 * i as f64 + phase).sin().abs()).collect();
+        if mode >= 224 && n > 0 {
+            let at = usize::from(self.byte()) % n;
+            series[at] = self.f64();
+        }
+        series
+    }
+
+    /// `n` values of a physical series in [lo, hi): three times in four a
+    /// smooth series there (a sixth of those with one hostile sample put in),
+    /// else as [`series_of`](Self::series_of). For the families whose entry
+    /// points need every sample plausible before they compute anything.
+    pub fn series_in(&mut self, n: usize, lo: f64, hi: f64) -> Vec<f64> {
+        let mode = self.byte();
+        // (Bounds derived from a hostile parameter may be no interval at all.)
+        let interval = lo.is_finite() && hi.is_finite() && lo < hi;
+        if mode < 64 || !interval {
+            return self.series_of(n);
+        }
+        let (a, b) = (lo + (hi - lo) * self.unit(), lo + (hi - lo) * self.unit());
+        let (period, phase) = (2.0 + 30.0 * self.unit(), self.unit() * 6.3);
+        let mut series: Vec<f64> = (0..n)
+            .map(|i| {
+                let w = 0.5 + 0.5 * (core::f64::consts::TAU * i as f64 / period + phase).sin();
+                (a + (b - a) * w).clamp(lo, hi)
+            })
+            .collect();
         if mode >= 224 && n > 0 {
             let at = usize::from(self.byte()) % n;
             series[at] = self.f64();
@@ -409,12 +435,13 @@ pub fn two_element_and_batch(data: &[u8]) {
     let mut input = Input::new(data);
     let (f_max, l0) = (input.between(1.0, 5000.0), input.between(0.01, 0.2));
     let n = usize::from(input.byte() % 12) + 1;
-    let length = input.series_of(n);
-    let velocity = input.series_of(n);
-    let pennation = input.series_of(n);
-    let slow = input.series_of(n);
-    let fast = input.series_of(n);
-    let dt = input.f64();
+    let scale = if l0.is_finite() && l0 > 0.0 { l0.min(0.2) } else { 0.05 };
+    let length = input.series_in(n, 0.3 * scale, 2.0 * scale);
+    let velocity = input.series_in(n, -10.0 * scale, 10.0 * scale);
+    let pennation = input.series_in(n, 0.0, 1.2);
+    let slow = input.series_in(n, 0.0, 1.0);
+    let fast = input.series_in(n, 0.0, 1.0);
+    let dt = input.between(1e-3, 0.02);
     let Ok(parameters) = MuscleParameters::new(f_max, l0) else { return };
     let two = TwoElementMuscle::thesis(parameters);
     let trial = TwoElementTrial {
@@ -491,11 +518,11 @@ pub fn geometry(data: &[u8]) {
     let mut input = Input::new(data);
     let (compliance, shape) = (input.between(0.0, 0.2), input.between(0.0, 1.0));
     let n = usize::from(input.byte() % 10) + 3;
-    let belly = input.series_of(n);
-    let activation = input.series_of(n);
+    let belly = input.series_in(n, 0.15, 0.3);
+    let activation = input.series_in(n, 0.0, 1.0);
     let (dt, l_init, beta_init) =
         (input.between(1e-3, 0.02), input.between(0.02, 0.08), input.between(0.1, 0.6));
-    let start = input.count() % (n + 2);
+    let start = if input.byte() < 224 { 0 } else { input.count() % (n + 2) };
     let Ok(geometry) = ConstantVolume::new(compliance, shape) else { return };
     let muscle = OneElementMuscle::thesis(MuscleParameters::new(1000.0, 0.05).unwrap());
     let trial = GeometryTrial {
@@ -532,17 +559,18 @@ struct UnitCase {
 impl UnitCase {
     fn decode(input: &mut Input, modulus: u8) -> Option<Self> {
         use musculotendon::musculotendon::{DeGrooteParameters, MusculotendonUnit};
+        let pennation = input.between(0.0, 0.5);
+        let (f_max, optimal, slack) =
+            (input.between(10.0, 5000.0), input.between(0.02, 0.2), input.between(0.05, 0.4));
         let parameters = DeGrooteParameters {
-            pennation_angle_at_optimal: input.between(0.0, 0.5),
-            ..DeGrooteParameters::new(
-                input.between(10.0, 5000.0),
-                input.between(0.02, 0.2),
-                input.between(0.05, 0.4),
-            )
+            pennation_angle_at_optimal: pennation,
+            ..DeGrooteParameters::new(f_max, optimal, slack)
         };
         let n = usize::from(input.byte() % modulus) + 1;
-        let mtu = input.series_of(n);
-        let excitation = input.series_of(n);
+        // MTU lengths from a slack tendon with a short fibre to a stretched one with a long fibre.
+        let (l, s) = (optimal.abs().min(1.0), slack.abs().min(1.0));
+        let mtu = input.series_in(n, s + 0.4 * l, 1.05 * s + 1.6 * l);
+        let excitation = input.series_in(n, 0.0, 1.0);
         let (dt, a0) = (input.between(1e-4, 0.01), input.between(0.0, 1.0));
         let unit = MusculotendonUnit::de_groote(&parameters).ok()?;
         Some(Self { unit, mtu, excitation, dt, a0 })
@@ -742,7 +770,7 @@ pub fn f32_trials(data: &[u8]) {
 /// A family's harness function.
 pub type Family = fn(&[u8]);
 
-pub const FAMILIES: [(&str, Family); 18] = [
+pub const FAMILIES: [(&str, Family); 22] = [
     ("peers", peers),
     ("two_element_and_batch", two_element_and_batch),
     ("geometry", geometry),
@@ -761,6 +789,10 @@ pub const FAMILIES: [(&str, Family); 18] = [
     ("adaptive_units", adaptive_units),
     ("synthetic", synthetic),
     ("f32_trials", f32_trials),
+    ("achilles_analysis", achilles_analysis),
+    ("achilles_geometry", achilles_geometry),
+    ("geometry_tools", geometry_tools),
+    ("unit_forms", unit_forms),
 ];
 
 /// Force-velocity curves at the velocities that used to overflow or cancel.
@@ -798,6 +830,296 @@ pub fn curves_f32(data: &[u8]) {
         let a1 = dynamics.step(0.5, 1.0, x);
         if x.is_finite() && x > 0.0 {
             assert!((0.0..=1.0).contains(&a1), "f32 Zajac step = {a1}");
+        }
+    }
+}
+
+/// The Achilles analysis: Fisher's test, the effective moment arm, PCSA
+/// fractions, the ramp stiffness fits, the force onset, the sensitivity grid
+/// (Figure 2-14), the slack length from cycling.
+pub fn achilles_analysis(data: &[u8]) {
+    use musculotendon::achilles::{
+        RampSelection, TricepsSurae, effective_moment_arm, effective_moment_arm_series, fisher_exact,
+        force_onset_angle, isometric_stiffness, linear_onset_shift_force_change, linear_region_stiffness,
+        sensitivity, slack_change_force_change, slack_length_from_cycling, tendon_length_at_crank_angle,
+    };
+    let mut input = Input::new(data);
+    let count = |input: &mut Input| match input.byte() {
+        0..=239 => u64::from(input.byte() % 40),
+        240..=247 => u64::MAX,
+        _ => input.bits(),
+    };
+    let table = [count(&mut input), count(&mut input), count(&mut input), count(&mut input)];
+    if let Ok(p) = fisher_exact(table[0], table[1], table[2], table[3]) {
+        assert!((0.0..=1.0).contains(&p), "Fisher p = {p} for {table:?}");
+    }
+    let triad = |input: &mut Input, lo: f64, hi: f64| TricepsSurae {
+        medial_gastrocnemius: input.between(lo, hi),
+        lateral_gastrocnemius: input.between(lo, hi),
+        soleus: input.between(lo, hi),
+    };
+    let (arms, volumes) = (triad(&mut input, 0.03, 0.06), triad(&mut input, 1e-4, 1e-3));
+    if let Ok(fractions) = volumes.fractions() {
+        let sum = fractions.to_array().iter().sum::<f64>();
+        assert!((sum - 1.0).abs() < 1e-12, "PCSA fractions sum to {sum}");
+        if let Ok(r) = effective_moment_arm(&arms, &fractions) {
+            finite("effective moment arm", r);
+        }
+        let n = usize::from(input.byte() % 8);
+        let (mg, lg, sol) =
+            (input.series_in(n, 0.03, 0.06), input.series_in(n, 0.03, 0.06), input.series_in(n, 0.03, 0.06));
+        let series =
+            TricepsSurae { medial_gastrocnemius: &mg[..], lateral_gastrocnemius: &lg[..], soleus: &sol[..] };
+        if let Ok(r) = effective_moment_arm_series(&series, &fractions) {
+            all_finite("effective moment arm series", &r);
+        }
+    }
+    // A ramp: length and force rising together, as an isometric ramp contraction.
+    let n = usize::from(input.byte() % 24);
+    let length = input.series_in(n, 0.18, 0.22);
+    let force = input.series_in(n, 0.0, 3000.0);
+    let selection =
+        RampSelection { min_force: input.between(0.0, 500.0), max_fraction_of_peak: input.between(0.5, 1.0) };
+    if let Ok(fit) = linear_region_stiffness(&length, &force, &selection) {
+        finite("ramp stiffness", fit.slope);
+        finite("ramp intercept", fit.intercept);
+    }
+    let (length2, force2) = (input.series_in(n, 0.18, 0.22), input.series_in(n, 0.0, 3000.0));
+    if let Ok(s) = isometric_stiffness(&[(&length, &force), (&length2, &force2)], &selection) {
+        finite("isometric stiffness", s.stiffness);
+    }
+    // A cycle: crank angle rising through a revolution, tendon length rising and falling.
+    // (At least one revolution where the step is plausible, so that every
+    // crank angle is passed.)
+    let m = usize::from(input.byte() % 40) + 2;
+    let step =
+        input.between(core::f64::consts::TAU / m as f64, 1.2 * core::f64::consts::TAU / m as f64 + 0.1);
+    let offset = input.between(0.0, 6.3);
+    let crank: Vec<f64> = (0..m).map(|i| offset + step * i as f64).collect();
+    let tendon = input.series_in(m, 0.18, 0.22);
+    let (slack, from) = (input.between(0.19, 0.21), input.between(0.0, 6.3));
+    if let Ok(angle) = force_onset_angle(&crank, &tendon, slack, from) {
+        assert!((0.0..core::f64::consts::TAU).contains(&angle), "onset angle {angle}");
+    }
+    if let Ok(lengths) = tendon_length_at_crank_angle(&crank, &tendon, input.between(0.0, 6.3)) {
+        all_finite("tendon length at crank angle", &lengths);
+    }
+    if let Ok(l) = slack_length_from_cycling(&crank, &tendon, input.between(0.0, 6.3)) {
+        finite("slack length from cycling", l);
+    }
+    let Ok(at) = PiecewiseLinearTendon::with_thesis_toe(input.between(0.19, 0.2), input.between(1e5, 3e5))
+    else {
+        return;
+    };
+    let grid = |input: &mut Input| {
+        let k = usize::from(input.byte() % 5);
+        input.series_in(k, -0.3, 0.3)
+    };
+    let (slack_changes, stiffness_changes) = (grid(&mut input), grid(&mut input));
+    if let Ok(s) = sensitivity(&at, &crank, &tendon, &slack_changes, &stiffness_changes, from) {
+        reached("achilles_analysis");
+        all_finite("sensitivity peak force change", &s.peak_force_change);
+        all_finite("sensitivity onset shift", &s.onset_shift);
+        finite("sensitivity baseline peak", s.baseline_peak_force);
+        assert_eq!(s.peak_force_change.len(), slack_changes.len() * stiffness_changes.len());
+    }
+    if let Ok(df) = linear_onset_shift_force_change(input.f64(), input.f64()) {
+        finite("linear onset shift force change", df);
+    }
+    if let Ok(df) = slack_change_force_change(&at, input.between(0.18, 0.22), input.between(-0.01, 0.01)) {
+        finite("slack change force change", df);
+    }
+}
+
+/// The 3D tendon geometry (2.2.2): the calcaneus insertion, the probe's pose,
+/// an image point in the lab frame, the tendon length.
+pub fn achilles_geometry(data: &[u8]) {
+    use musculotendon::achilles::{calcaneus_insertion, image_point_to_lab, probe_pose, tendon_length};
+    use nalgebra::{Isometry3, Point2, Point3, Vector3};
+    let mut input = Input::new(data);
+    let point = |input: &mut Input| {
+        Point3::new(input.between(-1.0, 1.0), input.between(-1.0, 1.0), input.between(0.0, 1.0))
+    };
+    let (marker, a, b, c) = (point(&mut input), point(&mut input), point(&mut input), point(&mut input));
+    let outward = Vector3::new(input.between(-1.0, 1.0), input.between(-1.0, 1.0), input.between(-1.0, 1.0));
+    let check = |what: &str, p: &Point3<f64>| {
+        assert!(p.coords.iter().all(|x| x.is_finite()), "{what} = {p:?} returned Ok");
+    };
+    if let Ok(insertion) =
+        calcaneus_insertion(&marker, &outward, input.between(0.0, 0.05), input.between(0.0, 0.01))
+    {
+        check("calcaneus insertion", &insertion);
+        if let Ok(pose) = probe_pose(&a, &b, &c) {
+            reached("achilles_geometry");
+            let rotation = pose.rotation.to_rotation_matrix();
+            let orthonormal = (rotation.matrix() * rotation.matrix().transpose()
+                - nalgebra::Matrix3::identity())
+            .abs()
+            .max();
+            assert!(orthonormal < 1e-9, "probe pose not a rotation: {pose:?}");
+            let calibration = Isometry3::translation(input.between(-0.1, 0.1), input.between(-0.1, 0.1), 0.0);
+            let image = Point2::new(input.between(-0.05, 0.05), input.between(-0.05, 0.05));
+            if let Ok(junction) = image_point_to_lab(&image, &calibration, &pose) {
+                check("junction", &junction);
+                if let Ok(l) = tendon_length(&insertion, &junction) {
+                    assert!(l.is_finite() && l >= 0.0, "tendon length {l}");
+                }
+            }
+        }
+    }
+}
+
+/// The geometry tools: the shape change (Eq. 4-8/4-9), the constant-thickness
+/// pennation, the initial state, the 2D model's trial, the gearing, the
+/// (C_apo, n) sweep.
+pub fn geometry_tools(data: &[u8]) {
+    use musculotendon::geometry::{
+        ConstantArea, GeometryTrial, InitialState, MeasuredTrial, SolverSettings,
+        constant_thickness_pennation, gearing_at_max_belly_shortening, shape_change, solve_trial, sweep,
+    };
+    let mut input = Input::new(data);
+    if let Ok(s) = shape_change(input.between(-1.0, 1.0), input.between(-0.5, 0.5)) {
+        finite("width change", s.width_change);
+    }
+    if let Ok(beta) = constant_thickness_pennation(input.between(0.0, 0.03), input.between(0.02, 0.08)) {
+        assert!((0.0..=core::f64::consts::FRAC_PI_2).contains(&beta), "constant-thickness β = {beta}");
+    }
+    let (l, b, belly) = (input.between(0.02, 0.08), input.between(0.1, 0.6), input.between(0.15, 0.3));
+    if let Ok(state) = InitialState::new(l, b, belly) {
+        for (what, v) in [("aponeurosis", state.aponeurosis_length()), ("thickness", state.thickness())] {
+            assert!(v.is_finite() && v > 0.0, "initial {what} = {v}");
+        }
+        if let Ok(loaded) = state.with_fascicle_force(input.between(0.0, 1.5)) {
+            finite("initial fascicle force", loaded.normalized_fascicle_force());
+        }
+    }
+    let n = usize::from(input.byte() % 10) + 3;
+    let belly = input.series_in(n, 0.15, 0.3);
+    let activation = input.series_in(n, 0.0, 1.0);
+    let trial = GeometryTrial {
+        belly_length: &belly,
+        activation: &activation,
+        sample_interval: input.between(1e-3, 0.02),
+        boundary: if input.byte() < 128 { Boundary::Open } else { Boundary::Periodic },
+        start: 0,
+        initial_fascicle_length: input.between(0.02, 0.08),
+        initial_pennation: input.between(0.1, 0.6),
+    };
+    let muscle = OneElementMuscle::thesis(MuscleParameters::new(1000.0, 0.05).unwrap());
+    if let Ok(model) = ConstantArea::new(input.between(0.0, 0.2))
+        && let Ok(out) = solve_trial(&model, &muscle, &trial, &SolverSettings::default())
+    {
+        all_finite("2D fascicle length", &out.fascicle_length);
+        if let Ok(g) = out.gearing_at_max_belly_shortening() {
+            finite("gearing", g.value);
+        }
+    }
+    let (vb, vf) = (input.series(8), input.series(8));
+    if let Ok(g) = gearing_at_max_belly_shortening(&vb, &vf) {
+        finite("gearing of velocities", g.value);
+    }
+    let measured_length = input.series_in(n, 0.02, 0.08);
+    let measured_pennation = input.series_in(n, 0.1, 0.6);
+    let measured = [MeasuredTrial {
+        muscle: &muscle,
+        trial,
+        fascicle_length: &measured_length,
+        pennation: &measured_pennation,
+    }];
+    let axis = |input: &mut Input, lo: f64, hi: f64| {
+        let k = usize::from(input.byte() % 3);
+        input.series_in(k, lo, hi)
+    };
+    let (compliances, shapes) = (axis(&mut input, 0.0, 0.2), axis(&mut input, -1.0, 1.0));
+    if let Ok(s) = sweep(&compliances, &shapes, &measured, &SolverSettings::default()) {
+        reached("geometry_tools");
+        assert_eq!(s.points.len(), compliances.len() * shapes.len());
+        for p in &s.points {
+            finite("sweep fascicle RMSE", p.mean.fascicle_length_rmse);
+            finite("sweep pennation RMSE", p.mean.pennation_rmse);
+        }
+    }
+}
+
+/// The units' state-space forms and equilibria, and the thesis's unit presets
+/// (one- and two-element MG with its Achilles tendon) over a short trial.
+pub fn unit_forms(data: &[u8]) {
+    use musculotendon::geometry::{ConstantVolume, InitialState};
+    use musculotendon::musculotendon::{
+        EquilibriumVelocity, ExplicitState, FiberLengthState, FixedStep, FixedWidth, MusculotendonTrial,
+        MusculotendonUnit, Start, ThesisPennation, UnitInputs,
+    };
+    use musculotendon::roots::SolverSettings;
+    use musculotendon::thesis::TABLE_3_1;
+    let mut input = Input::new(data);
+    let Some(case) = UnitCase::decode(&mut input, 8) else { return };
+    let unit = &case.unit;
+    let inputs = UnitInputs {
+        excitation: input.between(0.0, 1.0),
+        mtu_length: case.mtu.first().copied().unwrap_or(0.3),
+        mtu_velocity: input.between(-1.0, 1.0),
+    };
+    let activation = input.between(0.0, 1.0);
+    let explicit = ExplicitState { activation, normalized_tendon_force: input.between(0.0, 1.5) };
+    if let Ok((d, s)) = unit.explicit_derivative(&explicit, &inputs) {
+        finite("explicit da/dt", d.activation);
+        finite("explicit df/dt", d.normalized_tendon_force);
+        finite("explicit fibre velocity", s.fiber_velocity);
+    }
+    let fiber = FiberLengthState { activation, fiber_length: input.between(0.01, 0.3) };
+    if let Ok((d, s)) = unit.fiber_length_derivative(&fiber, &inputs) {
+        finite("fibre-length dl/dt", d.fiber_length);
+        finite("fibre-length tendon force", s.tendon_force);
+    }
+    let velocity = if input.byte() < 128 {
+        EquilibriumVelocity::Fiber(input.between(-0.5, 0.5))
+    } else {
+        EquilibriumVelocity::Musculotendon(input.between(-0.5, 0.5))
+    };
+    if let Ok(s) = unit.equilibrium(inputs.mtu_length, activation, velocity, &SolverSettings::default()) {
+        finite("equilibrium tendon force", s.tendon_force);
+        finite("equilibrium fibre length", s.fiber_length);
+    }
+    // The thesis presets, with a fixed-width or the 3D pennation model.
+    let subject = &TABLE_3_1[usize::from(input.byte()) % TABLE_3_1.len()];
+    let slack = input.between(0.03, 0.07);
+    let beta = input.between(0.2, 0.5);
+    let n = case.mtu.len();
+    let mtu = input.series_in(n, 0.195 + 0.5 * slack, 0.205 + 1.2 * slack);
+    let trial = MusculotendonTrial {
+        mtu_length: &mtu,
+        excitation: &case.excitation,
+        sample_interval: case.dt,
+        start: Start::Equilibrium { activation: case.a0 },
+    };
+    let check = |what: &str, out: &musculotendon::musculotendon::MusculotendonOutput<f64>| {
+        all_finite(what, &out.tendon_force);
+        all_finite(what, &out.fiber_length);
+    };
+    if let Ok(width) = FixedWidth::at_optimal(slack, beta)
+        && let Ok(one) = MusculotendonUnit::thesis_medial_gastrocnemius(subject, slack, width)
+        && let Ok(out) = one.simulate(&trial, &FixedStep::default())
+    {
+        check("thesis one-element unit", &out);
+    }
+    let (compliance, shape) = (input.between(0.0, 0.2), input.between(-1.0, 1.0));
+    if let (Ok(model), Ok(reference)) =
+        (ConstantVolume::new(compliance, shape), InitialState::new(slack, beta, 0.5 * slack + 0.02))
+    {
+        let pennation = ThesisPennation::constant_volume(&model, &reference);
+        let excitation: Vec<[f64; 2]> = case.excitation.iter().map(|&u| [u, u * input.unit()]).collect();
+        let trial = MusculotendonTrial {
+            mtu_length: &mtu,
+            excitation: &excitation,
+            sample_interval: case.dt,
+            start: Start::Equilibrium { activation: [case.a0, case.a0] },
+        };
+        if let Ok(two) = MusculotendonUnit::thesis_two_element_medial_gastrocnemius(subject, slack, pennation)
+            && let Ok(out) = two.simulate(&trial, &FixedStep::default())
+        {
+            reached("unit_forms");
+            all_finite("thesis two-element tendon force", &out.tendon_force);
+            all_finite("thesis two-element fibre length", &out.fiber_length);
         }
     }
 }

@@ -39,11 +39,11 @@ fn within_angle_domain<T: Float>(angle: T) -> bool {
 }
 
 /// Finite angles within [`MAX_CRANK_ANGLE`], the first offender named.
-fn check_angles<T: Float>(series: &'static str, values: &[T]) -> Result<()> {
+pub(crate) fn check_angles<T: Float>(series: &'static str, values: &[T]) -> Result<()> {
     crate::series::check_each(series, values, ANGLE_DOMAIN, within_angle_domain)
 }
 
-fn check_angle<T: Float>(name: &'static str, angle: T) -> Result<()> {
+pub(crate) fn check_angle<T: Float>(name: &'static str, angle: T) -> Result<()> {
     check_input(name, angle, ANGLE_DOMAIN, within_angle_domain)
 }
 

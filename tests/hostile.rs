@@ -208,3 +208,59 @@ fn hand_edited_public_fields_do_not_panic() {
     let ragged = PrincipalComponents { components: vec![vec![0.6, 0.8], vec![0.8]], ..pca };
     assert!(matches!(extreme_spectra(&ragged, &[10.0, 20.0]), Err(Error::LengthMismatch { .. })));
 }
+
+/// The bugs the harness found, each as a direct check (the harness's decoding
+/// may change; these stay): a least-normal Δt in a muscle trial (its velocity
+/// overflowed to NaN) and in a unit, a Fisher table whose total overflows, and
+/// a 3D tendon geometry at the float's limits.
+#[test]
+fn the_bugs_the_harness_found_stay_fixed() {
+    use musculotendon::achilles::{MAX_FISHER_COUNT, fisher_exact, probe_pose, tendon_length};
+    use musculotendon::muscle::{MuscleParameters, OneElementMuscle, OneElementTrial};
+    use musculotendon::musculotendon::{
+        DeGrooteParameters, FixedStep, MusculotendonTrial, MusculotendonUnit, Start,
+    };
+    use nalgebra::Point3;
+    let muscle = OneElementMuscle::thesis(MuscleParameters::new(1000.0, 0.05).unwrap());
+    let (length, pennation, activation) = ([0.05, 0.051, 0.049], [0.3; 3], [0.5; 3]);
+    let trial = OneElementTrial {
+        fascicle_length: &length,
+        pennation: &pennation,
+        activation: &activation,
+        sample_interval: f64::MIN_POSITIVE,
+        boundary: musculotendon::series::Boundary::Open,
+    };
+    // Shortening and lengthening at about 10³⁰⁵ m/s: finite forces (the plateau and zero).
+    let force = muscle.force_series(&trial).unwrap();
+    assert!(force.iter().all(|f| f.is_finite()), "{force:?}");
+    let unit = MusculotendonUnit::de_groote(&DeGrooteParameters::new(1000.0, 0.1, 0.2)).unwrap();
+    let mtu = [0.3, 0.3001];
+    let unit_trial = MusculotendonTrial {
+        mtu_length: &mtu,
+        excitation: &[0.5, 0.5],
+        sample_interval: f64::MIN_POSITIVE,
+        start: Start::Equilibrium { activation: 0.5 },
+    };
+    assert!(matches!(
+        unit.simulate(&unit_trial, &FixedStep::default()),
+        Err(Error::InvalidInput { name: "sample_interval", .. })
+    ));
+    assert!(matches!(fisher_exact(u64::MAX, 1, 0, 0), Err(Error::InvalidInput { name: "table", .. })));
+    assert!(fisher_exact(MAX_FISHER_COUNT + 1, 0, 0, 0).is_err());
+    assert!((fisher_exact(3, 1, 1, 3).unwrap() - 34.0 / 70.0).abs() < 1e-12);
+    // A probe triad 10³⁰⁰ m across: its offsets' norms overflowed, and the pose was NaN.
+    let pose = probe_pose(
+        &Point3::new(0.0f64, 0.0, 0.0),
+        &Point3::new(1e300, 0.0, 0.0),
+        &Point3::new(0.0, 1e300, 0.0),
+    )
+    .unwrap();
+    assert!((pose.rotation.angle()).abs() < 1e-15, "{pose:?}");
+    // A tendon 10³⁰⁰ m long is represented; one of 10³⁰⁸ in each axis is not.
+    let far: f64 = tendon_length(&Point3::new(0.0, 0.0, 0.0), &Point3::new(3e300, 4e300, 0.0)).unwrap();
+    assert!((far / 5e300 - 1.0).abs() < 1e-15);
+    assert!(matches!(
+        tendon_length(&Point3::new(-1e308, -1e308, 0.0), &Point3::new(1e308, 1e308, 0.0)),
+        Err(Error::NotRepresentable { .. })
+    ));
+}

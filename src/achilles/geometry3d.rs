@@ -35,6 +35,21 @@ fn check_scalar<T: RealField + Copy>(
     if v.is_finite() && ok { Ok(()) } else { Err(Error::InvalidInput { name, value: report(v), expected }) }
 }
 
+/// `v` divided by its largest absolute component (`None` for a zero vector): a
+/// direction whose norm neither overflows nor underflows (it is in [1, √3]).
+fn direction<T: RealField + Copy>(v: &Vector3<T>) -> Option<Vector3<T>> {
+    let largest = v.amax();
+    (largest > T::zero()).then(|| v / largest)
+}
+
+/// A computed point or length: finite, or [`Error::NotRepresentable`].
+fn representable<T: RealField + Copy>(quantity: &'static str, values: &[T]) -> Result<()> {
+    match values.iter().find(|c| !c.is_finite()) {
+        None => Ok(()),
+        Some(&c) => Err(Error::NotRepresentable { quantity, value: report(c) }),
+    }
+}
+
 /// The AT insertion on the calcaneus: `marker` moved by −(marker_height +
 /// skin_thickness) along `outward` (the direction from the bone out through the
 /// marker, e.g. from the foot's orientation relative to the shank). Lengths in m.
@@ -50,9 +65,17 @@ pub fn calcaneus_insertion<T: RealField + Copy>(
     check_point("marker", marker)?;
     check_scalar("marker_height", marker_height, "finite and ≥ 0 m", marker_height >= T::zero())?;
     check_scalar("skin_thickness", skin_thickness, "finite and ≥ 0 m", skin_thickness >= T::zero())?;
-    let norm = outward.norm();
-    check_scalar("outward", norm, "a finite, non-zero direction", norm > T::zero())?;
-    Ok(marker - outward * ((marker_height + skin_thickness) / norm))
+    check_point("outward", &Point3::from(*outward))?;
+    let Some(unit) = direction(outward).map(|d| d.normalize()) else {
+        return Err(Error::InvalidInput {
+            name: "outward",
+            value: 0.0,
+            expected: "a finite, non-zero direction",
+        });
+    };
+    let insertion = marker - unit * (marker_height + skin_thickness);
+    representable("the calcaneus insertion", insertion.coords.as_slice())?;
+    Ok(insertion)
 }
 
 /// The probe's pose in the lab from its rigid three-marker triad: origin at
@@ -72,10 +95,14 @@ pub fn probe_pose<T: RealField + Copy>(
     }
     let ex = on_x_axis - origin;
     let ey = in_plane - origin;
-    let (lx, ly) = (ex.norm(), ey.norm());
-    if lx == T::zero() || ly == T::zero() {
+    representable("a marker's offset from the origin", ex.as_slice())?;
+    representable("a marker's offset from the origin", ey.as_slice())?;
+    // Only the directions matter: each offset scaled to its largest component,
+    // so that its norm neither overflows nor underflows.
+    let (Some(ex), Some(ey)) = (direction(&ex), direction(&ey)) else {
         return Err(Error::DegenerateTriad { reason: "two markers coincide" });
-    }
+    };
+    let (lx, ly) = (ex.norm(), ey.norm());
     let normal = ex.cross(&ey);
     // |x × y| = |x||y| sin θ: collinear when sin θ is at rounding level.
     let tolerance = T::default_epsilon() * nalgebra::convert::<f64, T>(1e3);
@@ -96,7 +123,9 @@ pub fn probe_pose<T: RealField + Copy>(
 /// `probe_pose` ∘ `calibration` applied to (u, v, 0).
 ///
 /// # Errors
-/// Non-finite image coordinates.
+/// Non-finite image coordinates; a point that is not finite in the lab (a
+/// pose or calibration with non-finite entries, or coordinates beyond the
+/// float's range: [`Error::NotRepresentable`]).
 pub fn image_point_to_lab<T: RealField + Copy>(
     image_point: &Point2<T>,
     calibration: &Isometry3<T>,
@@ -110,15 +139,26 @@ pub fn image_point_to_lab<T: RealField + Copy>(
         });
     }
     let in_image = Point3::new(image_point.x, image_point.y, T::zero());
-    Ok(probe_pose * (calibration * in_image))
+    let in_lab = probe_pose * (calibration * in_image);
+    representable("the image point in the lab", in_lab.coords.as_slice())?;
+    Ok(in_lab)
 }
 
 /// AT length: the distance from the insertion to the MTJ, in m.
 ///
 /// # Errors
-/// Non-finite coordinates.
+/// Non-finite coordinates; a distance beyond the float's range
+/// ([`Error::NotRepresentable`]).
 pub fn tendon_length<T: RealField + Copy>(insertion: &Point3<T>, junction: &Point3<T>) -> Result<T> {
     check_point("insertion", insertion)?;
     check_point("junction", junction)?;
-    Ok(nalgebra::distance(insertion, junction))
+    let offset = junction - insertion;
+    representable("the offset from insertion to junction", offset.as_slice())?;
+    // Scaled by the largest component, so that the norm neither overflows nor underflows.
+    let length = match direction(&offset) {
+        Some(d) => d.norm() * offset.amax(),
+        None => T::zero(),
+    };
+    representable("the tendon length", &[length])?;
+    Ok(length)
 }

@@ -134,6 +134,10 @@ impl<T: Float> MomentCriterion<T> {
     }
 }
 
+/// The largest total count [`fisher_exact`] accepts: 10⁶ (a table of ln k! of
+/// 8 MB; studies of subjects count far fewer).
+pub const MAX_FISHER_COUNT: u64 = 1_000_000;
+
 /// Fisher's exact test, two-sided, on the 2 × 2 table [[a, b], [c, d]]: the
 /// probability, under the hypergeometric distribution with the table's margins,
 /// of a table at most as probable as the observed one (tables within a relative
@@ -142,7 +146,8 @@ impl<T: Float> MomentCriterion<T> {
 /// each refinement.
 ///
 /// # Errors
-/// An empty table (all counts 0).
+/// An empty table (all counts 0), or more than [`MAX_FISHER_COUNT`] counts in
+/// all (the test tabulates ln k! up to the total).
 ///
 /// # Example
 /// ```
@@ -152,7 +157,14 @@ impl<T: Float> MomentCriterion<T> {
 /// # Ok::<(), musculotendon::Error>(())
 /// ```
 pub fn fisher_exact(a: u64, b: u64, c: u64, d: u64) -> Result<f64> {
-    let n = a + b + c + d;
+    let n = [b, c, d].iter().try_fold(a, |sum, &k| sum.checked_add(k)).filter(|&n| n <= MAX_FISHER_COUNT);
+    let Some(n) = n else {
+        return Err(Error::InvalidInput {
+            name: "table",
+            value: [a, b, c, d].iter().map(|&k| k as f64).sum(),
+            expected: "at most 10⁶ counts in all (`MAX_FISHER_COUNT`)",
+        });
+    };
     if n == 0 {
         return Err(Error::InvalidInput { name: "table", value: 0.0, expected: "at least one count" });
     }

@@ -2,7 +2,7 @@
 
 use crate::error::{Error, Result};
 use crate::num::{report, wrap_positive, wrap_signed};
-use crate::series::{check_each, check_finite, check_input, check_min_len, check_nonempty, check_same_len};
+use crate::series::{check_each, check_input, check_min_len, check_nonempty, check_same_len};
 use crate::tendon::{PiecewiseLinearTendon, Tendon};
 use num_traits::{Float, FloatConst};
 
@@ -15,8 +15,10 @@ use num_traits::{Float, FloatConst};
 /// from 315° ± 5° to 260° ± 10°, so searching from 270° finds the onset.)
 ///
 /// # Errors
-/// Fewer than 2 samples; mismatched or non-finite series; `slack_length` ≤ 0;
-/// no rise through the slack length after `search_from`.
+/// Fewer than 2 samples; mismatched series; angles (and `search_from`) beyond
+/// [`MAX_CRANK_ANGLE`](crate::cycle::MAX_CRANK_ANGLE) or not finite; tendon
+/// lengths outside (0, 10] m; `slack_length` ≤ 0; no rise through the slack
+/// length after `search_from`.
 pub fn force_onset_angle<T: Float + FloatConst>(
     crank_angle: &[T],
     tendon_length: &[T],
@@ -25,10 +27,10 @@ pub fn force_onset_angle<T: Float + FloatConst>(
 ) -> Result<T> {
     check_min_len("crank_angle", crank_angle, 2)?;
     check_same_len("tendon_length", tendon_length, "crank_angle", crank_angle)?;
-    check_finite("crank_angle", crank_angle)?;
-    check_finite("tendon_length", tendon_length)?;
+    crate::cycle::check_angles("crank_angle", crank_angle)?;
+    super::check_tendon_lengths("tendon_length", tendon_length)?;
     check_input("slack_length", slack_length, "finite and > 0 m", |l| l > T::zero())?;
-    check_input("search_from", search_from, "finite (rad)", |_| true)?;
+    crate::cycle::check_angle("search_from", search_from)?;
     // The first sample at or just past the crank's first forward pass through `search_from`.
     let start = if wrap_signed(crank_angle[0] - search_from) == T::zero() {
         Some(0)
@@ -101,9 +103,10 @@ impl<T: Copy> Sensitivity<T> {
 /// [`force_onset_angle`]).
 ///
 /// # Errors
-/// Empty grids; changes that are not finite or make the slack length or
-/// stiffness non-positive; series errors as in [`force_onset_angle`]; a
-/// baseline force that never rises above zero.
+/// Empty grids, or more than 2^28 points; changes that are not finite or make the slack length or
+/// stiffness leave the tendon's domain; a tendon length outside (0, 10] m;
+/// series errors as in [`force_onset_angle`]; a baseline force that never
+/// rises above zero.
 pub fn sensitivity<T: Float + FloatConst>(
     tendon: &PiecewiseLinearTendon<T>,
     crank_angle: &[T],
@@ -116,7 +119,7 @@ pub fn sensitivity<T: Float + FloatConst>(
     check_nonempty("stiffness_changes", stiffness_changes)?;
     check_each("slack_changes", slack_changes, "(−1, ∞)", |s| s > -T::one())?;
     check_each("stiffness_changes", stiffness_changes, "(−1, ∞)", |k| k > -T::one())?;
-    check_each("tendon_length", tendon_length, "(0, ∞) m", |l| l > T::zero())?;
+    super::check_tendon_lengths("tendon_length", tendon_length)?;
     let peak =
         |t: &PiecewiseLinearTendon<T>| tendon_length.iter().map(|&l| t.force(l)).fold(T::zero(), T::max);
     let baseline_peak_force = peak(tendon);
@@ -127,7 +130,9 @@ pub fn sensitivity<T: Float + FloatConst>(
         });
     }
     let baseline_onset = force_onset_angle(crank_angle, tendon_length, tendon.slack_length(), search_from)?;
-    let mut peak_force_change = Vec::with_capacity(slack_changes.len() * stiffness_changes.len());
+    let points = slack_changes.len().saturating_mul(stiffness_changes.len());
+    crate::series::check_count("slack_changes × stiffness_changes", points, 1, "at most 2^28 grid points")?;
+    let mut peak_force_change = Vec::with_capacity(points);
     let mut onset_shift = Vec::with_capacity(slack_changes.len());
     for &s in slack_changes {
         let slack = tendon.slack_length() * (T::one() + s);
@@ -161,11 +166,12 @@ pub fn sensitivity<T: Float + FloatConst>(
 /// moves the toe region too; [`slack_change_force_change`] gives that exactly.
 ///
 /// # Errors
-/// Stiffness not finite or ≤ 0; shift not finite.
+/// Stiffness not a positive normal float; shift not finite; a product beyond
+/// the float's range ([`Error::NotRepresentable`]).
 pub fn linear_onset_shift_force_change<T: Float>(linear_stiffness: T, shift: T) -> Result<T> {
     crate::series::check_positive_parameter("linear_stiffness", linear_stiffness)?;
     check_input("shift", shift, "finite (m)", |_| true)?;
-    Ok(-linear_stiffness * shift)
+    crate::series::finite_result("the force change −k_lin · shift", -linear_stiffness * shift)
 }
 
 /// The exact change in Eq. 2-1 force at tendon length `length` (m) when the slack
@@ -173,7 +179,8 @@ pub fn linear_onset_shift_force_change<T: Float>(linear_stiffness: T, shift: T) 
 /// the linear region −(k_lin (1 + ε_toe) − k_toe ε_toe) · Δl_0.
 ///
 /// # Errors
-/// Non-finite arguments; a changed slack length ≤ 0.
+/// Non-finite arguments; a changed slack length outside the tendon's domain;
+/// forces beyond the float's range at an absurd length ([`Error::NotRepresentable`]).
 pub fn slack_change_force_change<T: Float>(
     tendon: &PiecewiseLinearTendon<T>,
     length: T,
@@ -187,5 +194,8 @@ pub fn slack_change_force_change<T: Float>(
         tendon.toe_stiffness(),
         tendon.toe_strain(),
     )?;
-    Ok(changed.force(length) - tendon.force(length))
+    crate::series::finite_result(
+        "the force change at this length",
+        changed.force(length) - tendon.force(length),
+    )
 }

@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::num::{lit, report, wrap_signed};
-use crate::series::{check_each, check_finite, check_input, check_min_len, check_same_len};
+use crate::series::{check_min_len, check_same_len};
 use num_traits::{Float, FloatConst};
 
 /// The crank angle at which the thesis reads slack length: 310° (Gregor et al.
@@ -17,8 +17,9 @@ pub const THESIS_SLACK_CRANK_ANGLE: f64 = 310.0 * core::f64::consts::PI / 180.0;
 /// per sample.
 ///
 /// # Errors
-/// Fewer than 2 samples; mismatched series; non-finite angles or lengths,
-/// lengths ≤ 0 (by index); `crank_angle` not finite; no pass through `crank_angle`.
+/// Fewer than 2 samples; mismatched series; angles (and `target`) beyond
+/// [`MAX_CRANK_ANGLE`](crate::cycle::MAX_CRANK_ANGLE) or not finite, lengths
+/// outside (0, 10] m (by index); no pass through `target`.
 pub fn tendon_length_at_crank_angle<T: Float + FloatConst>(
     crank_angle: &[T],
     tendon_length: &[T],
@@ -26,9 +27,9 @@ pub fn tendon_length_at_crank_angle<T: Float + FloatConst>(
 ) -> Result<Vec<T>> {
     check_min_len("crank_angle", crank_angle, 2)?;
     check_same_len("tendon_length", tendon_length, "crank_angle", crank_angle)?;
-    check_finite("crank_angle", crank_angle)?;
-    check_each("tendon_length", tendon_length, "(0, ∞) m", |l| l > T::zero())?;
-    check_input("target", target, "finite (rad)", |_| true)?;
+    crate::cycle::check_angles("crank_angle", crank_angle)?;
+    super::check_tendon_lengths("tendon_length", tendon_length)?;
+    crate::cycle::check_angle("target", target)?;
     let mut passes = Vec::new();
     for i in 0..crank_angle.len() - 1 {
         let before = wrap_signed(crank_angle[i] - target);

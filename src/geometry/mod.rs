@@ -71,19 +71,24 @@ impl<T: Float> InitialState<T> {
     /// From initial fascicle length l_f,i (m), pennation β_i (rad) and belly length l_b,i (m).
     ///
     /// # Errors
-    /// [`Error::InvalidInput`](crate::Error::InvalidInput): a length not finite or ≤ 0; β_i outside
-    /// (0, π/2); a belly no longer than the fascicle's projection (l_apo,i ≤ 0).
+    /// [`Error::InvalidInput`](crate::Error::InvalidInput): a length outside [10⁻⁴, 10] m (the
+    /// domain of the crate's length parameters); β_i outside (0, π/2) or
+    /// subnormal; a belly no longer than the fascicle's projection (l_apo,i ≤ 0).
     pub fn new(fascicle_length: T, pennation: T, belly_length: T) -> Result<Self> {
-        check_input("initial_fascicle_length", fascicle_length, "finite and > 0 m", |l| l > T::zero())?;
-        check_input("initial_pennation", pennation, "in (0, π/2) rad", |b| b > T::zero() && b < half_pi())?;
-        check_input("initial_belly_length", belly_length, "finite and > 0 m", |l| l > T::zero())?;
+        let [lo, hi] = crate::muscle::NORMALIZING_LENGTH_RANGE;
+        let length = |l: T| l >= crate::num::lit(lo) && l <= crate::num::lit(hi);
+        check_input("initial_fascicle_length", fascicle_length, "in [1e-4, 10] m (a length in mm?)", length)?;
+        check_input("initial_pennation", pennation, "in (0, π/2) rad, and not subnormal", |b| {
+            b >= T::min_positive_value() && b < half_pi()
+        })?;
+        check_input("initial_belly_length", belly_length, "in [1e-4, 10] m (a length in mm?)", length)?;
         let (sin_pennation, cos_pennation) = pennation.sin_cos();
         let aponeurosis_length = belly_length - fascicle_length * cos_pennation;
         check_input(
             "initial_belly_length",
             belly_length,
             "longer than l_f,i cos β_i (the aponeurosis length l_b,i − l_f,i cos β_i must be > 0)",
-            |_| aponeurosis_length > T::zero(),
+            |_| aponeurosis_length >= T::min_positive_value(),
         )?;
         Ok(Self {
             fascicle_length,

@@ -133,6 +133,8 @@ where
     check_nonempty("compliances", compliances)?;
     check_nonempty("shape_factors", shape_factors)?;
     check_nonempty("trials", trials)?;
+    let points = compliances.len().saturating_mul(shape_factors.len());
+    crate::series::check_count("compliances × shape_factors", points, 1, "at most 2^28 grid points")?;
     let models = compliances
         .iter()
         .flat_map(|&c| shape_factors.iter().map(move |&n| (c, n)))
@@ -142,6 +144,9 @@ where
     for t in trials {
         check_same_len("fascicle_length", t.fascicle_length, "belly_length", t.trial.belly_length)?;
         check_same_len("pennation", t.pennation, "belly_length", t.trial.belly_length)?;
+        let l0 = t.muscle.parameters().normalizing_length();
+        crate::muscle::check_fascicle_lengths("fascicle_length", t.fascicle_length, l0)?;
+        crate::series::check_pennations("pennation", t.pennation)?;
         let v_f = derivative(t.fascicle_length, t.trial.sample_interval, t.trial.boundary)?;
         let v_b = derivative(t.trial.belly_length, t.trial.sample_interval, t.trial.boundary)?;
         measured_gearing.push(super::gearing_at_max_belly_shortening(&v_b, &v_f)?.value);
@@ -183,8 +188,9 @@ where
 /// the measurements: the computation behind Figure 4-9.
 ///
 /// # Errors
-/// An empty axis or trial list; invalid C_apo or n; measured series that are
-/// empty, mismatched or not finite; any trial's solver error (naming the sample);
+/// An empty axis or trial list, or more than 2^28 grid points; invalid C_apo
+/// or n; measured series that are empty or mismatched, fascicle lengths
+/// outside (0, 5 l_0], pennation outside [0, π/2); any trial's solver error (naming the sample);
 /// metrics that are undefined for the data (a constant measured series, a belly
 /// that never shortens). An r² undefined because the *prediction* is constant is
 /// reported as NaN in the score, not as an error.

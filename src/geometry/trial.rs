@@ -305,7 +305,9 @@ pub struct Gearing<T> {
 ///
 /// # Errors
 /// Empty, mismatched or non-finite series; a belly that never shortens
-/// (no negative velocity); a fascicle velocity of exactly 0 at that instant.
+/// (no negative velocity); a fascicle velocity of exactly 0 at that instant;
+/// a ratio beyond the float's range ([`Error::NotRepresentable`](crate::Error::NotRepresentable): a fascicle
+/// velocity negligible against the belly's).
 ///
 /// # Example
 /// ```
@@ -334,5 +336,6 @@ pub fn gearing_at_max_belly_shortening<T: Float>(
     check_input("fascicle_velocity", v_f, "non-zero at the time of maximum belly shortening", |v| {
         v != T::zero()
     })?;
-    Ok(Gearing { index, belly_velocity: v_b, fascicle_velocity: v_f, value: v_b / v_f })
+    let value = crate::series::finite_result("the gearing v_b / v_f", v_b / v_f)?;
+    Ok(Gearing { index, belly_velocity: v_b, fascicle_velocity: v_f, value })
 }

@@ -220,10 +220,13 @@ fn check_trial_kinematics<T: Float>(
     check_sample_interval(sample_interval)?;
     check_min_len("fascicle_length", fascicle_length, boundary.min_samples())?;
     check_same_len("pennation", pennation, "fascicle_length", fascicle_length)?;
-    crate::series::check_each("fascicle_length", fascicle_length, FASCICLE_LENGTH_DOMAIN, |l| {
-        fascicle_length_ok(l, l0)
-    })?;
+    check_fascicle_lengths("fascicle_length", fascicle_length, l0)?;
     check_pennations("pennation", pennation)
+}
+
+/// Fascicle lengths in (0, 5 l_0] ([`FASCICLE_LENGTH_DOMAIN`]), the first offender named.
+pub(crate) fn check_fascicle_lengths<T: Float>(series: &'static str, values: &[T], l0: T) -> Result<()> {
+    crate::series::check_each(series, values, FASCICLE_LENGTH_DOMAIN, |l| fascicle_length_ok(l, l0))
 }
 
 /// The plausibility report of a validated trial (shared by both muscles):
