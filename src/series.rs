@@ -316,9 +316,22 @@ pub(crate) fn check_each_of<T: Float, S>(
     Ok(())
 }
 
-pub(crate) fn check_positive_lengths<T: Float>(series: &'static str, values: &[T]) -> Result<()> {
-    check_each(series, values, "(0, ∞) m", |v| v > T::zero())
+/// Lengths of a body's parts (MTU, belly, tendon): in (0, 10] m
+/// ([`MAX_BODY_LENGTH`]), the first offender named (a length in mm is caught;
+/// forces and sums of lengths stay finite).
+pub(crate) fn check_body_lengths<T: Float>(series: &'static str, values: &[T]) -> Result<()> {
+    let longest = lit(MAX_BODY_LENGTH);
+    check_each(series, values, "in (0, 10] m (a length in mm?)", |v| v > T::zero() && v <= longest)
 }
+
+/// One length of a body's part: as [`check_body_lengths`].
+pub(crate) fn check_body_length<T: Float>(name: &'static str, value: T) -> Result<()> {
+    let longest = lit(MAX_BODY_LENGTH);
+    check_input(name, value, "in (0, 10] m (a length in mm?)", |v| v > T::zero() && v <= longest)
+}
+
+/// The longest MTU, belly or tendon length a series may hold: 10 m.
+pub const MAX_BODY_LENGTH: f64 = 10.0;
 
 pub(crate) fn check_pennations<T: Float>(series: &'static str, values: &[T]) -> Result<()> {
     let limit = half_pi::<T>();

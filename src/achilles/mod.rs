@@ -57,15 +57,3 @@ pub use sensitivity::{
     Sensitivity, force_onset_angle, linear_onset_shift_force_change, sensitivity, slack_change_force_change,
 };
 pub use slack::{THESIS_SLACK_CRANK_ANGLE, slack_length_from_cycling, tendon_length_at_crank_angle};
-
-/// Measured tendon lengths: in (0, 10] m, the first offender named (a length
-/// in mm is caught; forces and sums of lengths stay finite).
-pub(crate) fn check_tendon_lengths<T: num_traits::Float>(
-    series: &'static str,
-    values: &[T],
-) -> crate::Result<()> {
-    let longest = crate::num::lit(crate::muscle::NORMALIZING_LENGTH_RANGE[1]);
-    crate::series::check_each(series, values, "in (0, 10] m (a length in mm?)", |l| {
-        l > T::zero() && l <= longest
-    })
-}

@@ -28,7 +28,7 @@ pub fn force_onset_angle<T: Float + FloatConst>(
     check_min_len("crank_angle", crank_angle, 2)?;
     check_same_len("tendon_length", tendon_length, "crank_angle", crank_angle)?;
     crate::cycle::check_angles("crank_angle", crank_angle)?;
-    super::check_tendon_lengths("tendon_length", tendon_length)?;
+    crate::series::check_body_lengths("tendon_length", tendon_length)?;
     check_input("slack_length", slack_length, "finite and > 0 m", |l| l > T::zero())?;
     crate::cycle::check_angle("search_from", search_from)?;
     // The first sample at or just past the crank's first forward pass through `search_from`.
@@ -119,7 +119,7 @@ pub fn sensitivity<T: Float + FloatConst>(
     check_nonempty("stiffness_changes", stiffness_changes)?;
     check_each("slack_changes", slack_changes, "(−1, ∞)", |s| s > -T::one())?;
     check_each("stiffness_changes", stiffness_changes, "(−1, ∞)", |k| k > -T::one())?;
-    super::check_tendon_lengths("tendon_length", tendon_length)?;
+    crate::series::check_body_lengths("tendon_length", tendon_length)?;
     let peak =
         |t: &PiecewiseLinearTendon<T>| tendon_length.iter().map(|&l| t.force(l)).fold(T::zero(), T::max);
     let baseline_peak_force = peak(tendon);

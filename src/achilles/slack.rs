@@ -28,7 +28,7 @@ pub fn tendon_length_at_crank_angle<T: Float + FloatConst>(
     check_min_len("crank_angle", crank_angle, 2)?;
     check_same_len("tendon_length", tendon_length, "crank_angle", crank_angle)?;
     crate::cycle::check_angles("crank_angle", crank_angle)?;
-    super::check_tendon_lengths("tendon_length", tendon_length)?;
+    crate::series::check_body_lengths("tendon_length", tendon_length)?;
     crate::cycle::check_angle("target", target)?;
     let mut passes = Vec::new();
     for i in 0..crank_angle.len() - 1 {

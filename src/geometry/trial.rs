@@ -6,7 +6,7 @@ use crate::muscle::{FascicleForce, NearbyForce};
 use crate::num::{lit, report};
 use crate::roots::WarmStart;
 use crate::series::{
-    Boundary, check_input, check_min_len, check_positive_lengths, check_same_len, check_sample_interval,
+    Boundary, check_body_lengths, check_input, check_min_len, check_same_len, check_sample_interval,
     check_unit_interval, derivative_into,
 };
 use num_traits::Float;
@@ -139,7 +139,7 @@ impl<T: Float> GeometryOutput<T> {
 /// exactly. The integration in time is backward Euler: first order in Δt.
 ///
 /// # Errors
-/// Empty, too short, mismatched or non-finite series, belly lengths ≤ 0 and
+/// Empty, too short, mismatched or non-finite series, belly lengths outside (0, 10] m and
 /// activations outside [0, 1] (named by index); Δt ≤ 0; `start` out of range,
 /// or ≠ 0 for an open trial; an invalid initial state; and per sample
 /// [`Error::InfeasibleGeometry`] or [`Error::SolverNoConvergence`] naming the sample.
@@ -180,7 +180,7 @@ where
     check_sample_interval(trial.sample_interval)?;
     check_min_len("belly_length", trial.belly_length, trial.boundary.min_samples())?;
     check_same_len("activation", trial.activation, "belly_length", trial.belly_length)?;
-    check_positive_lengths("belly_length", trial.belly_length)?;
+    check_body_lengths("belly_length", trial.belly_length)?;
     check_unit_interval("activation", trial.activation)?;
     let start = trial.start;
     if start >= n || (trial.boundary == Boundary::Open && start != 0) {

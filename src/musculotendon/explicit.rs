@@ -123,7 +123,7 @@ where
     /// state there (the force balance holds by construction).
     ///
     /// # Errors
-    /// A value not finite ([`Error::InvalidInput`]);
+    /// A value not finite, or an MTU length outside (0, 10] m ([`Error::InvalidInput`]);
     /// [`Error::InfeasibleMusculotendon`] (sample 0) where the state has no
     /// fibre (l_M ≤ 0, a tendon force below the tendon's least), or the
     /// force-velocity curve has no velocity for the multiplier the balance
@@ -136,7 +136,7 @@ where
         check_input("activation", state.activation, "finite", |_| true)?;
         check_input("normalized_tendon_force", state.normalized_tendon_force, "finite", |_| true)?;
         check_input("excitation", inputs.excitation, "finite", |_| true)?;
-        check_input("mtu_length", inputs.mtu_length, "finite and > 0 m", |l| l > T::zero())?;
+        crate::series::check_body_length("mtu_length", inputs.mtu_length)?;
         check_input("mtu_velocity", inputs.mtu_velocity, "finite", |_| true)?;
         self.explicit_unchecked(state, inputs).map(|(d, s, _)| (d, s)).ok_or(Error::InfeasibleMusculotendon {
             sample: 0,
@@ -156,7 +156,7 @@ where
     /// stiffness over a F̂_a).
     ///
     /// # Errors
-    /// A value not finite ([`Error::InvalidInput`]);
+    /// A value not finite, or a fibre or MTU length outside (0, 10] m ([`Error::InvalidInput`]);
     /// [`Error::InfeasibleMusculotendon`] (sample 0) where the fibre has no
     /// configuration or the force-velocity curve no velocity for the balance
     /// (a F̂_a = 0; with the thesis's curve, a slack tendon under an active
@@ -167,9 +167,9 @@ where
         inputs: &UnitInputs<T>,
     ) -> Result<(FiberLengthDerivative<T>, UnitState<T>)> {
         check_input("activation", state.activation, "finite", |_| true)?;
-        check_input("fiber_length", state.fiber_length, "finite and > 0 m", |l| l > T::zero())?;
+        crate::series::check_body_length("fiber_length", state.fiber_length)?;
         check_input("excitation", inputs.excitation, "finite", |_| true)?;
-        check_input("mtu_length", inputs.mtu_length, "finite and > 0 m", |l| l > T::zero())?;
+        crate::series::check_body_length("mtu_length", inputs.mtu_length)?;
         check_input("mtu_velocity", inputs.mtu_velocity, "finite", |_| true)?;
         let undefined = Error::InfeasibleMusculotendon {
             sample: 0,

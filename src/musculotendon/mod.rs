@@ -293,7 +293,7 @@ where
     /// an inactive fibre; the maximum speed for an active Hill fibre).
     ///
     /// # Errors
-    /// MTU length not finite or ≤ 0, activation outside [0, 1], a velocity not
+    /// MTU length outside (0, 10] m, activation outside [0, 1], a velocity not
     /// finite: [`Error::InvalidInput`](crate::Error::InvalidInput).
     /// [`Error::InfeasibleMusculotendon`](crate::Error::InfeasibleMusculotendon)
     /// where no state exists, and
@@ -306,7 +306,7 @@ where
         velocity: EquilibriumVelocity<T>,
         settings: &SolverSettings<T>,
     ) -> Result<UnitState<T, A::State>> {
-        check_input("mtu_length", mtu_length, "finite and > 0 m", |l| l > T::zero())?;
+        crate::series::check_body_length("mtu_length", mtu_length)?;
         for i in 0..A::State::COUNT {
             check_input("activation", activation.get(i), "in [0, 1]", |a| a >= T::zero() && a <= T::one())?;
         }

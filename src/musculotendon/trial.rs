@@ -7,7 +7,7 @@ use crate::error::{Error, Result};
 use crate::num::{lit, report};
 use crate::roots::{Search, SolverSettings, WarmStart, find_root, same};
 use crate::series::{
-    Boundary, central_difference, check_each_of, check_input, check_min_len, check_positive_lengths,
+    Boundary, central_difference, check_body_lengths, check_each_of, check_input, check_min_len,
     check_same_len, check_sample_interval,
 };
 use crate::tendon::Tendon;
@@ -313,7 +313,7 @@ pub(super) fn validate<T: Float, E: ActivationState<T>>(trial: &MusculotendonTri
     })?;
     check_min_len("mtu_length", trial.mtu_length, 1)?;
     check_same_len("excitation", trial.excitation, "mtu_length", trial.mtu_length)?;
-    check_positive_lengths("mtu_length", trial.mtu_length)?;
+    check_body_lengths("mtu_length", trial.mtu_length)?;
     for (element, &series) in E::NAMES.iter().enumerate() {
         check_each_of(
             series,
@@ -376,7 +376,7 @@ where
     ///
     /// # Errors
     /// Series empty, of unequal length, not finite,
-    /// MTU lengths ≤ 0 or excitations outside [0, 1] (named by series and
+    /// MTU lengths outside (0, 10] m or excitations outside [0, 1] (named by series and
     /// sample); Δt outside [10⁻⁷, 10] s; a start activation outside [0, 1]; a
     /// checkpoint of another sample interval; per sample,
     /// [`Error::InfeasibleMusculotendon`] (also where an output is not finite,
