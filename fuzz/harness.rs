@@ -243,9 +243,10 @@ pub fn curves(data: &[u8]) {
 /// Activation dynamics and a whole trial of them.
 pub fn activation(data: &[u8]) {
     let mut input = Input::new(data);
-    let (tau, beta) = (input.f64(), input.f64());
-    let excitation = input.series(64);
-    let (dt, a0) = (input.f64(), input.f64());
+    let (tau, beta) = (input.between(0.01, 0.1), input.between(0.1, 1.0));
+    let n = usize::from(input.byte() % 65);
+    let excitation = input.series_in(n, 0.0, 1.0);
+    let (dt, a0) = (input.between(1e-4, 0.02), input.between(0.0, 1.0));
     if let Ok(dynamics) = ZajacActivation::new(tau, beta) {
         if let Ok(a) = activation_from_excitation(&dynamics, &excitation, dt, a0) {
             reached("activation");
@@ -263,10 +264,11 @@ pub fn muscles(data: &[u8]) {
     let mut input = Input::new(data);
     let (f_max, l0) = (input.between(1.0, 5000.0), input.between(0.01, 0.2));
     let n = usize::from(input.byte() % 16);
-    let length = input.series_of(n);
-    let pennation = input.series_of(n);
-    let activation = input.series_of(n);
-    let dt = input.f64();
+    let scale = if l0.is_finite() && l0 > 0.0 { l0.min(0.2) } else { 0.05 };
+    let length = input.series_in(n, 0.3 * scale, 2.0 * scale);
+    let pennation = input.series_in(n, 0.0, 1.2);
+    let activation = input.series_in(n, 0.0, 1.0);
+    let dt = input.between(1e-3, 0.02);
     if let Ok(parameters) = MuscleParameters::new(f_max, l0) {
         let muscle = OneElementMuscle::thesis(parameters);
         let trial = OneElementTrial {
@@ -367,6 +369,19 @@ pub fn emg(data: &[u8]) {
         all_finite("singular values", &pca.singular_values);
         for s in &pca.scores {
             all_finite("scores", s);
+        }
+    }
+    // The EMG pipeline's plausibility reports: a finding names a sample of the series.
+    let signal = input.series(64);
+    for report in [
+        musculotendon::emg::signal_plausibility(&signal),
+        musculotendon::emg::excitation_plausibility(&signal),
+    ]
+    .into_iter()
+    .flatten()
+    {
+        for f in &report.findings {
+            assert!(f.first < signal.len() && f.count <= signal.len(), "{f:?} for {} samples", signal.len());
         }
     }
 }
@@ -543,6 +558,9 @@ pub fn geometry(data: &[u8]) {
             "pennation outside [0, π/2): {:?}",
             out.pennation
         );
+        for f in &out.plausibility(muscle.parameters()).findings {
+            assert!(f.first < n && f.count <= n, "{f:?} for {n} samples");
+        }
     }
 }
 
@@ -770,7 +788,7 @@ pub fn f32_trials(data: &[u8]) {
 /// A family's harness function.
 pub type Family = fn(&[u8]);
 
-pub const FAMILIES: [(&str, Family); 22] = [
+pub const FAMILIES: [(&str, Family); 23] = [
     ("peers", peers),
     ("two_element_and_batch", two_element_and_batch),
     ("geometry", geometry),
@@ -793,6 +811,7 @@ pub const FAMILIES: [(&str, Family); 22] = [
     ("achilles_geometry", achilles_geometry),
     ("geometry_tools", geometry_tools),
     ("unit_forms", unit_forms),
+    ("f32_models", f32_models),
 ];
 
 /// Force-velocity curves at the velocities that used to overflow or cancel.
@@ -1121,5 +1140,77 @@ pub fn unit_forms(data: &[u8]) {
             all_finite("thesis two-element tendon force", &out.tendon_force);
             all_finite("thesis two-element fibre length", &out.fiber_length);
         }
+    }
+}
+
+/// The models in f32, where overflow comes at 3.4e38: the geometry solver,
+/// the De Groote unit, the Achilles line fit, the cycle tools.
+pub fn f32_models(data: &[u8]) {
+    use musculotendon::geometry::{ConstantVolume, GeometryTrial, SolverSettings, solve_trial};
+    use musculotendon::musculotendon::{
+        DeGrooteParameters, FixedStep, MusculotendonTrial, MusculotendonUnit, Start,
+    };
+    let mut input = Input::new(data);
+    let to32 = |v: Vec<f64>| v.into_iter().map(|x| x as f32).collect::<Vec<f32>>();
+    let n = usize::from(input.byte() % 10) + 3;
+    let belly = to32(input.series_in(n, 0.15, 0.3));
+    let activation = to32(input.series_in(n, 0.0, 1.0));
+    let trial = GeometryTrial {
+        belly_length: &belly,
+        activation: &activation,
+        sample_interval: input.between(1e-3, 0.02) as f32,
+        boundary: Boundary::Open,
+        start: 0,
+        initial_fascicle_length: input.between(0.02, 0.08) as f32,
+        initial_pennation: input.between(0.1, 0.6) as f32,
+    };
+    let muscle = OneElementMuscle::thesis(MuscleParameters::<f32>::new(1000.0, 0.05).unwrap());
+    if let Ok(model) = ConstantVolume::new(input.between(0.0, 0.2) as f32, input.between(-1.0, 1.0) as f32)
+        && let Ok(out) = solve_trial(&model, &muscle, &trial, &SolverSettings::default())
+    {
+        reached("f32_models");
+        assert!(
+            out.fascicle_length.iter().chain(&out.pennation).all(|v| v.is_finite()),
+            "f32 geometry {out:?}"
+        );
+    }
+    let (f_max, optimal, slack) = (
+        input.between(10.0, 5000.0) as f32,
+        input.between(0.02, 0.2) as f32,
+        input.between(0.05, 0.4) as f32,
+    );
+    let parameters = DeGrooteParameters {
+        pennation_angle_at_optimal: input.between(0.0, 0.5) as f32,
+        ..DeGrooteParameters::new(f_max, optimal, slack)
+    };
+    let (l, s) = (f64::from(optimal.abs().min(1.0)), f64::from(slack.abs().min(1.0)));
+    let m = usize::from(input.byte() % 8) + 1;
+    let mtu = to32(input.series_in(m, s + 0.4 * l, 1.05 * s + 1.6 * l));
+    let excitation = to32(input.series_in(m, 0.0, 1.0));
+    let unit_trial = MusculotendonTrial {
+        mtu_length: &mtu,
+        excitation: &excitation,
+        sample_interval: input.between(1e-4, 0.01) as f32,
+        start: Start::Equilibrium { activation: input.between(0.0, 1.0) as f32 },
+    };
+    if let Ok(unit) = MusculotendonUnit::de_groote(&parameters)
+        && let Ok(out) = unit.simulate(&unit_trial, &FixedStep::default())
+    {
+        assert!(out.tendon_force.iter().chain(&out.fiber_length).all(|v| v.is_finite()), "f32 unit {out:?}");
+    }
+    let x = to32(input.series(16));
+    let y = to32(input.series_of(x.len()));
+    if let Ok(fit) = musculotendon::achilles::line_fit(&x, &y) {
+        assert!(fit.slope.is_finite() && fit.intercept.is_finite(), "f32 line fit {fit:?}");
+    }
+    let angle = to32(input.series(32));
+    let values = to32(input.series_of(angle.len()));
+    if let Ok(cycles) = split_cycles(&angle) {
+        assert!(cycles.len() <= angle.len(), "f32: {} cycles of {} samples", cycles.len(), angle.len());
+    }
+    if let Ok(series) = FourierSeries::fit(&angle, &values, usize::from(input.byte() % 4)) {
+        // (Checked for no panic only: the series is finite where the sum of
+        // its coefficients' magnitudes is.)
+        let _ = series.evaluate(input.f32());
     }
 }

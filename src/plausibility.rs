@@ -10,8 +10,15 @@
 //! strains beyond the linear region, time constants outside 1 ms to 1 s.
 //!
 //! A [`Report`] lists each concern with its count and first sample;
-//! [`Report::strict`] turns the first into [`Error::Implausible`]. The
-//! muscles' and units' `plausibility` methods build one for a trial.
+//! [`Report::strict`] turns the first into [`Error::Implausible`]. Built by:
+//! the muscles' `plausibility` for a trial
+//! ([`OneElementMuscle::plausibility`](crate::muscle::OneElementMuscle::plausibility),
+//! [`TwoElementMuscle::plausibility`](crate::muscle::TwoElementMuscle::plausibility)),
+//! [`MusculotendonUnit::plausibility`](crate::musculotendon::MusculotendonUnit::plausibility)
+//! and [`GeometryOutput::plausibility`](crate::geometry::GeometryOutput::plausibility)
+//! for a simulated or solved trial, [`emg::signal_plausibility`](crate::emg::signal_plausibility)
+//! and [`emg::excitation_plausibility`](crate::emg::excitation_plausibility) for the EMG
+//! pipeline, and [`time_constants`].
 
 use crate::error::{Error, Result};
 use crate::num::report;
@@ -33,6 +40,16 @@ pub enum Concern {
     TendonStrainBeyondLinearRegion,
     /// An activation or deactivation time constant outside 1 ms to 1 s.
     TimeConstantOutsideRange,
+    /// Runs of three or more samples at the signal's extreme value (an
+    /// amplifier or converter saturated: the EMG's power is underestimated there).
+    SignalClipped,
+    /// A trial whose peak excitation is below 5 % of the reference's (a
+    /// reference recorded in other units, at another gain, or of another
+    /// muscle: the force comes out near zero and looks valid).
+    ExcitationFarBelowReference,
+    /// An excitation above 1: the trial is more intense than its reference
+    /// (the activation functions reject it; the report names every sample).
+    ExcitationAboveReference,
 }
 
 impl Concern {
@@ -46,6 +63,9 @@ impl Concern {
             Concern::PennationAboveSixtyDegrees => "pennation at most 60° (1.047 rad)",
             Concern::TendonStrainBeyondLinearRegion => "tendon strain at most 10 %",
             Concern::TimeConstantOutsideRange => "a time constant in [1 ms, 1 s]",
+            Concern::SignalClipped => "no runs of 3 or more samples at the signal's extreme",
+            Concern::ExcitationFarBelowReference => "a peak excitation of at least 0.05 of the reference's",
+            Concern::ExcitationAboveReference => "an excitation of at most 1 (the reference's peak)",
         }
     }
 }

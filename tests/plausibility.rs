@@ -151,3 +151,84 @@ fn tendon_strain_beyond_ten_percent_is_reported() {
     let f = report.findings.iter().find(|f| f.concern == Concern::TendonStrainBeyondLinearRegion).unwrap();
     assert_eq!(f.count, strained);
 }
+
+/// A geometry trial solved with another subject's l_0 (a fascicle of 55 mm
+/// read against an l_0 of 0.2 m: 0.275 l_0) is reported at every sample; with
+/// the right l_0 the report is empty; and an initial pennation of 1.2 rad
+/// (69°: 1.2 typed for a ratio?) is named at the start.
+#[test]
+fn geometry_trials_report_the_wrong_subject_and_steep_pennation() {
+    use musculotendon::geometry::{ConstantVolume, GeometryTrial, SolverSettings, solve_trial};
+    let belly: Vec<f64> = (0..20).map(|i| 0.25 - 0.002 * (i as f64 * 0.3).sin()).collect();
+    let activation = vec![0.3; 20];
+    let trial = |initial_pennation| GeometryTrial {
+        belly_length: &belly,
+        activation: &activation,
+        sample_interval: 0.01,
+        boundary: Boundary::Open,
+        start: 0,
+        initial_fascicle_length: L0,
+        initial_pennation,
+    };
+    let model = ConstantVolume::new(0.05, 0.5).unwrap();
+    let settings = SolverSettings::default();
+    let right = MuscleParameters::new(1179.0, L0).unwrap();
+    let out = solve_trial(&model, &OneElementMuscle::thesis(right), &trial(0.35), &settings).unwrap();
+    assert!(out.plausibility(&right).is_plausible());
+    let wrong = MuscleParameters::new(1179.0, 0.2).unwrap();
+    let out = solve_trial(&model, &OneElementMuscle::thesis(wrong), &trial(0.35), &settings).unwrap();
+    let report = out.plausibility(&wrong);
+    assert_eq!(report.findings.len(), 1);
+    let finding = &report.findings[0];
+    assert_eq!((finding.concern, finding.count, finding.first), (Concern::LengthOutsideCurves, 20, 0));
+    assert!((finding.first_value - L0).abs() < 1e-12);
+    let steep = solve_trial(&model, &OneElementMuscle::thesis(right), &trial(1.2), &settings).unwrap();
+    let report = steep.plausibility(&right);
+    let finding = report.findings.iter().find(|f| f.concern == Concern::PennationAboveSixtyDegrees).unwrap();
+    assert_eq!((finding.first, finding.first_value), (0, 1.2));
+    assert!(matches!(report.strict(), Err(Error::Implausible { .. })));
+}
+
+/// A saturated amplifier: runs of three or more samples at the extreme are
+/// counted (both signs, at either end); a pair at the extreme is not.
+#[test]
+fn clipped_emg_is_reported() {
+    use musculotendon::emg::signal_plausibility;
+    let clean: Vec<f64> = (0..200).map(|i| (i as f64 * 0.37).sin() * (i as f64 * 0.05).cos()).collect();
+    assert!(signal_plausibility(&clean).unwrap().is_plausible());
+    let mut clipped = clean.clone();
+    let rail = 1.5;
+    for i in [0, 1, 2, 50, 51, 100, 101, 102, 103, 197, 198, 199] {
+        clipped[i] = if i > 90 && i < 110 { -rail } else { rail };
+    }
+    let report = signal_plausibility(&clipped).unwrap();
+    assert_eq!(report.findings.len(), 1);
+    let finding = &report.findings[0];
+    // 0–2, 100–103 and 197–199: 10 samples; the pair at 50–51 is not a run.
+    assert_eq!((finding.concern, finding.count, finding.first), (Concern::SignalClipped, 10, 0));
+    assert!(matches!(signal_plausibility(&[0.0, f64::NAN]), Err(Error::NonFinite { index: 1, .. })));
+    assert!(signal_plausibility(&[0.0f64; 8]).unwrap().is_plausible());
+}
+
+/// The trial's EMG in V normalised by a reference in mV: excitations of about
+/// 10⁻³ come out, a force near zero would follow; the report names the peak.
+/// A reference too weak gives excitations above 1, each counted.
+#[test]
+fn excitation_normalised_by_a_reference_in_other_units_is_reported() {
+    use musculotendon::emg::{excitation, excitation_plausibility, reference_peak};
+    let reference_in_mv2 = [0.2, 0.8, 0.5];
+    let trial_in_v2: Vec<f64> = [0.1, 0.6, 0.3, 0.2].iter().map(|i| i * 1e-6).collect();
+    let peak = reference_peak(&reference_in_mv2).unwrap();
+    let e = excitation(&trial_in_v2, peak).unwrap();
+    let report = excitation_plausibility(&e).unwrap();
+    assert_eq!(report.findings.len(), 1);
+    let finding = &report.findings[0];
+    assert_eq!((finding.concern, finding.first), (Concern::ExcitationFarBelowReference, 1));
+    assert!((finding.first_value - (0.6e-6f64 / 0.8).sqrt()).abs() < 1e-15);
+    let same_units: Vec<f64> = [0.1, 0.6, 0.3, 0.2].to_vec();
+    assert!(excitation_plausibility(&excitation(&same_units, peak).unwrap()).unwrap().is_plausible());
+    let weak = excitation(&same_units, 0.2).unwrap();
+    let report = excitation_plausibility(&weak).unwrap();
+    let finding = &report.findings[0];
+    assert_eq!((finding.concern, finding.count, finding.first), (Concern::ExcitationAboveReference, 2, 1));
+}

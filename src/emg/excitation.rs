@@ -70,6 +70,94 @@ pub fn trial_excitation<T: Float>(normalized_intensity: &[T]) -> Result<T> {
     Ok((sum / lit(normalized_intensity.len() as f64)).sqrt())
 }
 
+/// What in a raw EMG signal looks like a recording fault
+/// ([`plausibility`](crate::plausibility)): runs of three or more samples at
+/// the signal's extreme (|value| equal to the largest), where the amplifier or
+/// converter saturated ([`Concern::SignalClipped`](crate::plausibility::Concern::SignalClipped):
+/// the count is the samples in such runs, the first sample the start of the first run).
+///
+/// # Errors
+/// Empty series; non-finite samples (by index).
+///
+/// # Example
+/// ```
+/// use musculotendon::emg::signal_plausibility;
+/// let clipped = [0.1, 0.5, 1.0, 1.0, 1.0, -0.3, -1.0, 0.2f64];
+/// let report = signal_plausibility(&clipped)?;
+/// assert_eq!((report.findings[0].first, report.findings[0].count), (2, 3));
+/// # Ok::<(), musculotendon::Error>(())
+/// ```
+pub fn signal_plausibility<T: Float>(signal: &[T]) -> Result<crate::plausibility::Report> {
+    check_nonempty("signal", signal)?;
+    crate::series::check_finite("signal", signal)?;
+    let extreme = crate::num::max_abs(signal);
+    let mut report = crate::plausibility::Report::default();
+    if extreme == T::zero() {
+        return Ok(report);
+    }
+    // A sample is in a clipped run where it and its neighbours within a run of
+    // three sit at the extreme.
+    let at_extreme = |i: usize| signal.get(i).is_some_and(|v| v.abs() == extreme);
+    let in_run = |i: usize| {
+        at_extreme(i)
+            && ((at_extreme(i + 1) && at_extreme(i + 2))
+                || (i >= 1 && at_extreme(i - 1) && at_extreme(i + 1))
+                || (i >= 2 && at_extreme(i - 1) && at_extreme(i - 2)))
+    };
+    report.scan(crate::plausibility::Concern::SignalClipped, "signal", signal, |_, &v| v, |i, _| in_run(i));
+    Ok(report)
+}
+
+/// What in a trial's excitation (from [`excitation`]) looks like a slip in its
+/// normalisation ([`plausibility`](crate::plausibility)): a peak below 0.05 of
+/// the reference's (one finding at the peak's sample:
+/// [`Concern::ExcitationFarBelowReference`](crate::plausibility::Concern::ExcitationFarBelowReference)),
+/// and excitations above 1
+/// ([`Concern::ExcitationAboveReference`](crate::plausibility::Concern::ExcitationAboveReference)).
+/// (A trial of a resting muscle has a low peak too: the finding is then expected.)
+///
+/// # Errors
+/// Empty series; negative or non-finite samples (by index).
+///
+/// # Example
+/// ```
+/// use musculotendon::emg::{excitation, excitation_plausibility};
+/// use musculotendon::plausibility::Concern;
+/// // The trial in V, its reference in mV: intensities 10⁻⁶ of the reference's.
+/// let e = excitation(&[1e-7, 4e-7, 2e-7], 0.4)?;
+/// let report = excitation_plausibility(&e)?;
+/// assert_eq!(report.findings[0].concern, Concern::ExcitationFarBelowReference);
+/// assert_eq!(report.findings[0].first, 1);
+/// # Ok::<(), musculotendon::Error>(())
+/// ```
+pub fn excitation_plausibility<T: Float>(excitation: &[T]) -> Result<crate::plausibility::Report> {
+    check_nonempty("excitation", excitation)?;
+    check_each("excitation", excitation, "[0, ∞)", |v| v >= T::zero())?;
+    let (peak_index, peak) = excitation
+        .iter()
+        .copied()
+        .enumerate()
+        .fold((0, T::zero()), |best, (i, v)| if v > best.1 { (i, v) } else { best });
+    let mut out = crate::plausibility::Report::default();
+    if peak < lit(0.05) {
+        out.findings.push(crate::plausibility::Finding {
+            concern: crate::plausibility::Concern::ExcitationFarBelowReference,
+            series: "excitation",
+            count: 1,
+            first: peak_index,
+            first_value: report(peak),
+        });
+    }
+    out.scan(
+        crate::plausibility::Concern::ExcitationAboveReference,
+        "excitation",
+        excitation,
+        |_, &v| v,
+        |_, v| v > T::one(),
+    );
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

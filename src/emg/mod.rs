@@ -29,7 +29,10 @@ mod intensity;
 mod optimize;
 mod wavelet;
 
-pub use excitation::{excitation, normalized_intensity, reference_peak, trial_excitation};
+pub use excitation::{
+    excitation, excitation_plausibility, normalized_intensity, reference_peak, signal_plausibility,
+    trial_excitation,
+};
 pub use intensity::{Intensities, IntensityAnalysis, THESIS_TIME_RESOLUTION, gaussian_smooth};
 pub use optimize::{
     PrincipalComponents, WaveletFit, extreme_spectra, fit_wavelet, optimized_wavelets, principal_components,

@@ -123,6 +123,43 @@ impl<T: Float> GeometryOutput<T> {
     pub fn gearing_at_max_belly_shortening(&self) -> Result<Gearing<T>> {
         gearing_at_max_belly_shortening(&self.belly_velocity, &self.fascicle_velocity)
     }
+
+    /// What in a solved trial looks like a slip ([`plausibility`](crate::plausibility)):
+    /// fascicle lengths outside [0.3, 2] l_0 of the muscle the trial was
+    /// solved with (an initial fascicle length or a belly in other units, or
+    /// the wrong subject's l_0), and pennation above 60° (an initial pennation
+    /// typed in degrees, or a geometry that drifted there).
+    ///
+    /// # Example
+    /// ```
+    /// use musculotendon::geometry::{ConstantThickness, GeometryTrial, SolverSettings, solve_trial};
+    /// use musculotendon::muscle::{MuscleParameters, OneElementMuscle};
+    /// use musculotendon::series::Boundary;
+    /// let parameters = MuscleParameters::new(1000.0, 0.05)?;
+    /// let muscle = OneElementMuscle::thesis(parameters);
+    /// let trial = GeometryTrial {
+    ///     belly_length: &[0.25, 0.249, 0.248],
+    ///     activation: &[0.2; 3],
+    ///     sample_interval: 0.01,
+    ///     boundary: Boundary::Open,
+    ///     start: 0,
+    ///     initial_fascicle_length: 0.012, // 12 mm for a 50 mm fascicle: 0.24 l_0
+    ///     initial_pennation: 0.4,
+    /// };
+    /// let out = solve_trial(&ConstantThickness, &muscle, &trial, &SolverSettings::default())?;
+    /// let report = out.plausibility(&parameters);
+    /// assert_eq!(report.findings[0].first, 0);
+    /// # Ok::<(), musculotendon::Error>(())
+    /// ```
+    pub fn plausibility(
+        &self,
+        parameters: &crate::muscle::MuscleParameters<T>,
+    ) -> crate::plausibility::Report {
+        let mut report = crate::plausibility::Report::default();
+        let inv_l0 = T::one() / parameters.normalizing_length();
+        report.fibre("fascicle_length", &self.fascicle_length, inv_l0, &self.pennation);
+        report
+    }
 }
 
 /// Runs geometric model `geometry` with fascicle force model `muscle` over a
