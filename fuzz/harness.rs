@@ -481,6 +481,26 @@ pub fn two_element_and_batch(data: &[u8]) {
     };
     if two.force_batch_into(&batch, &mut out).is_ok() {
         all_finite("two-element batch force", &out);
+        // Each state of an accepted batch is a state of the scalar API, and
+        // the forces agree (1e-12 relative, or 1e-9 F_max absolute).
+        let f_max = two.parameters().max_isometric_force();
+        for i in 0..n {
+            let state = musculotendon::muscle::TwoElementState {
+                fascicle_length: length[i],
+                fascicle_velocity: velocity[i],
+                pennation: pennation[i],
+                slow_activation: slow[i],
+                fast_activation: fast[i],
+            };
+            let expected = two.force(&state).map(|f| f.along_tendon);
+            let expected = expected.unwrap_or_else(|e| panic!("the two-element batch accepted state {i}: {e}"));
+            let error = (out[i] - expected).abs();
+            assert!(
+                error <= 1e-12 * expected.abs() + 1e-9 * f_max,
+                "two-element batch force {} against the scalar {expected} at state {i}",
+                out[i]
+            );
+        }
     }
     // The one-element batch and kernel agree with the scalar API (1e-12
     // relative, or 1e-9 F_max absolute where cos β → 0 or the force is tiny).
