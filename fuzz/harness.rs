@@ -493,7 +493,8 @@ pub fn two_element_and_batch(data: &[u8]) {
                 fast_activation: fast[i],
             };
             let expected = two.force(&state).map(|f| f.along_tendon);
-            let expected = expected.unwrap_or_else(|e| panic!("the two-element batch accepted state {i}: {e}"));
+            let expected =
+                expected.unwrap_or_else(|e| panic!("the two-element batch accepted state {i}: {e}"));
             let error = (out[i] - expected).abs();
             assert!(
                 error <= 1e-12 * expected.abs() + 1e-9 * f_max,
