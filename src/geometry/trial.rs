@@ -343,7 +343,7 @@ pub struct Gearing<T> {
 /// # Errors
 /// Empty, mismatched or non-finite series; a belly that never shortens
 /// (no negative velocity); a fascicle velocity of exactly 0 at that instant;
-/// a ratio beyond the float's range ([`Error::NotRepresentable`](crate::Error::NotRepresentable): a fascicle
+/// a ratio beyond the float's range ([`Error::NotRepresentable`]: a fascicle
 /// velocity negligible against the belly's).
 ///
 /// # Example
