@@ -100,6 +100,7 @@ pub mod achilles;
 pub mod activation;
 #[allow(unsafe_code)]
 pub mod batch;
+mod bezier;
 pub mod cycle;
 pub mod emg;
 pub mod error;

@@ -44,6 +44,13 @@
 //! # Ok::<(), musculotendon::Error>(())
 //! ```
 
+mod millard;
+pub use millard::{
+    MillardActiveForceLength, MillardActiveForceLengthParameters, MillardFiberForceLength,
+    MillardFiberForceLengthParameters, MillardForceVelocity, MillardForceVelocityParameters,
+    MillardPassiveShape, MillardTendon, MillardTendonCurve, MillardTendonParameters, MillardTendonShape,
+};
+
 use crate::activation::ActivationDynamics;
 use crate::error::Result;
 use crate::force_length::{ForceLength, LocalExpansion};
