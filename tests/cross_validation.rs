@@ -21,7 +21,10 @@ use musculotendon::mujoco::{
 };
 use musculotendon::opensim::{
     DeGrooteActivation, DeGrooteActiveForceLength, DeGrooteForceVelocity, DeGrootePassiveForceLength,
-    DeGrooteTendon, FirstOrderActivation,
+    DeGrooteTendon, FirstOrderActivation, MillardActiveForceLength, MillardActiveForceLengthParameters,
+    MillardFiberForceLength, MillardFiberForceLengthParameters, MillardForceVelocity,
+    MillardForceVelocityParameters, MillardPassiveShape, MillardTendonCurve, MillardTendonParameters,
+    MillardTendonShape,
 };
 use musculotendon::{ActivationDynamics, ForceLength, ForceVelocity, Tendon};
 
@@ -77,6 +80,22 @@ impl Agreement {
     }
 }
 
+impl Agreement {
+    /// As [`check`](Self::check), with `extra` added to the allowed absolute
+    /// difference (a bound that comes from how the reference was computed).
+    fn check_within(&mut self, ours: f64, reference: f64, extra: f64, at: &str) {
+        let allowed = RELATIVE * reference.abs().max(self.scale) + extra;
+        let diff = (ours - reference).abs();
+        assert!(
+            diff <= allowed,
+            "{}: {ours} vs reference {reference} at {at} (allowed {allowed:.1e})",
+            self.what
+        );
+        self.worst = self.worst.max(diff / reference.abs().max(self.scale));
+        self.count += 1;
+    }
+}
+
 impl Drop for Agreement {
     fn drop(&mut self) {
         if !std::thread::panicking() {
@@ -107,6 +126,116 @@ fn de_groote_force_length_curves_match_opensim() {
         checks[1].check(passive.force(r[x]), r[p], &at);
         checks[2].check(active_wide.force(r[x]), r[aw], &at);
         checks[3].check(passive_stiff.force(r[x]), r[pw], &at);
+    }
+}
+
+/// Millard's force-velocity parameters from OpenSim's constructor order
+/// (concentric slope at and near v_max, isometric slope, eccentric slope at and
+/// near v_max, eccentric force, concentric and eccentric curviness).
+fn millard_force_velocity(p: [f64; 8]) -> MillardForceVelocity<f64> {
+    MillardForceVelocity::new(&MillardForceVelocityParameters {
+        concentric_slope_at_vmax: p[0],
+        concentric_slope_near_vmax: p[1],
+        isometric_slope: p[2],
+        eccentric_slope_at_vmax: p[3],
+        eccentric_slope_near_vmax: p[4],
+        max_eccentric_velocity_force_multiplier: p[5],
+        concentric_curviness: p[6],
+        eccentric_curviness: p[7],
+        ..MillardForceVelocityParameters::default()
+    })
+    .unwrap()
+}
+
+/// Millard2012's curves against OpenSim's (`millard_curves.csv`; the parameter
+/// sets are `MILLARD_SETS` in the generator). OpenSim solves the Bézier
+/// parameter to |x(u) − x| ≤ 100 ε, the crate to the last bit: the values may
+/// differ by 100 ε |dy/dx| beyond the 10⁻¹² relative, the derivatives by
+/// that step in x times the curvature |d²y/dx²| (estimated nearby).
+#[test]
+fn millard_curves_match_opensim() {
+    let (h, rows) = table("millard_curves.csv");
+    let [curve, set, x, value, derivative] =
+        columns(&h, ["curve", "parameter_set", "x", "value", "derivative"]);
+    let active = [
+        MillardActiveForceLength::default(),
+        MillardActiveForceLength::new(&MillardActiveForceLengthParameters {
+            min_norm_active_fiber_length: 0.5,
+            transition_norm_fiber_length: 0.8,
+            max_norm_active_fiber_length: 1.6,
+            shallow_ascending_slope: 0.5,
+            minimum_value: 0.0,
+        })
+        .unwrap(),
+    ];
+    let passive = [
+        MillardFiberForceLength::default(),
+        MillardFiberForceLength::new(&MillardFiberForceLengthParameters {
+            strain_at_zero_force: 0.1,
+            strain_at_one_norm_force: 0.5,
+            shape: Some(MillardPassiveShape {
+                stiffness_at_low_force: 0.3,
+                stiffness_at_one_norm_force: 5.0,
+                curviness: 0.4,
+            }),
+        })
+        .unwrap(),
+    ];
+    let velocity =
+        [MillardForceVelocity::default(), millard_force_velocity([0.05, 0.3, 4.0, 0.05, 0.2, 1.6, 0.3, 0.7])];
+    let inverse = [
+        millard_force_velocity([0.1, 0.25, 5.0, 0.1, 0.15, 1.4, 0.6, 0.9]),
+        millard_force_velocity([0.05, 0.3, 4.0, 0.05, 0.2, 1.6, 0.3, 0.7]),
+    ];
+    let tendon = [
+        MillardTendonCurve::default(),
+        MillardTendonCurve::new(&MillardTendonParameters {
+            strain_at_one_norm_force: 0.1,
+            shape: Some(MillardTendonShape {
+                stiffness_at_one_norm_force: 20.0,
+                norm_force_at_toe_end: 0.5,
+                curviness: 0.7,
+            }),
+        })
+        .unwrap(),
+    ];
+    let names = [
+        "active force-length",
+        "fibre force-length",
+        "force-velocity",
+        "force-velocity inverse",
+        "tendon force-length",
+    ];
+    let slope_names = [
+        "active force-length, derivative",
+        "fibre force-length, derivative",
+        "force-velocity, derivative",
+        "force-velocity inverse, derivative",
+        "tendon force-length, derivative",
+    ];
+    let mut values: Vec<Agreement> = names.iter().map(|n| Agreement::new(n, 1.0)).collect();
+    let mut slopes: Vec<Agreement> = slope_names.iter().map(|n| Agreement::new(n, 1.0)).collect();
+    let u_tolerance = 100.0 * f64::EPSILON;
+    for r in &rows {
+        let (c, s, x) = (r[curve] as usize, r[set] as usize, r[x]);
+        let ours = |x: f64| match c {
+            0 => active[s].value_and_derivative(x),
+            1 => passive[s].value_and_derivative(x),
+            2 => velocity[s].multiplier_and_derivative(x),
+            3 => {
+                let v = inverse[s].inverse_multiplier(x);
+                (v, 1.0 / inverse[s].multiplier_and_derivative(v).1)
+            }
+            _ => tendon[s].normalized_force_and_stiffness(x),
+        };
+        let (y, dy) = ours(x);
+        // The curvature nearby, by a difference of the derivative.
+        let h = 1e-6;
+        let curvature = (ours(x + h).1 - ours(x - h).1).abs() / (2.0 * h);
+        let at = format!("set {s}, x = {x}");
+        let slope = r[derivative].abs();
+        values[c].check_within(y, r[value], u_tolerance * slope, &at);
+        slopes[c].check_within(dy, r[derivative], u_tolerance * curvature, &at);
     }
 }
 
@@ -351,6 +480,33 @@ fn f32_components_track_the_references() {
             "f32 active at {}: {ours} vs {}",
             r[x],
             r[a]
+        );
+    }
+    // Millard's default curves in f32: the Bézier parameter solved in f32 is
+    // off by the rounding of x(u) (a few ε at the control points' scale, about
+    // 1), which moves the value by its slope.
+    let (h, rows) = table("millard_curves.csv");
+    let [curve, set, x, value, derivative] =
+        columns(&h, ["curve", "parameter_set", "x", "value", "derivative"]);
+    let (fl, fp) = (MillardActiveForceLength::<f32>::default(), MillardFiberForceLength::<f32>::default());
+    let (fv, ft) = (MillardForceVelocity::<f32>::default(), MillardTendonCurve::<f32>::default());
+    for r in rows.iter().filter(|r| r[set] == 0.0 && r[curve] != 3.0) {
+        let at = r[x] as f32;
+        let ours = f64::from(match r[curve] as usize {
+            0 => fl.force(at),
+            1 => fp.force(at),
+            2 => fv.multiplier(at),
+            _ => ft.normalized_force(at),
+        });
+        let allowed = 8.0
+            * f64::from(f32::EPSILON)
+            * (r[value].abs().max(1.0) + r[derivative].abs() * r[x].abs().max(1.0));
+        assert!(
+            (ours - r[value]).abs() <= allowed,
+            "f32 Millard curve {} at {}: {ours} vs {}",
+            r[curve],
+            r[x],
+            r[value]
         );
     }
     let (h, rows) = table("mujoco_gain_bias.csv");

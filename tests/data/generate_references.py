@@ -21,6 +21,11 @@ Libraries and the functions sampled
   (explicit tendon compliance, and rigid) on a SliderJoint whose coordinate,
   the MTU length, is prescribed, driven by a PrescribedController
   (`degroote_forward_*.csv`, one fresh interpreter per case).
+- OpenSim 4.6, Millard2012EquilibriumMuscle's curves: ActiveForceLengthCurve,
+  FiberForceLengthCurve, ForceVelocityCurve, ForceVelocityInverseCurve,
+  TendonForceLengthCurve (calcValue, calcDerivative), defaults and one
+  non-default parameter set each (`millard_curves.csv`; alone:
+  `generate_references.py millard-curves` inside the venv).
 - MuJoCo (4.0.1 when these files were written): mju_muscleGain,
   mju_muscleBias, mju_muscleDynamics.
 Each grid covers the curve's working range, its breakpoints and a margin
@@ -215,6 +220,8 @@ def main():
         "mju_muscleGain and mju_muscleBias; parameter sets (prm, lengthrange, acc0) listed in tests/cross_validation.rs",
     )
 
+    millard_curves(versions)
+
     rows = []
     for dynprm in ([0.01, 0.04, 0.0], [0.01, 0.04, 0.3], [0.02, 0.08, 1.0]):
         d = np.array(dynprm, dtype=np.float64)
@@ -227,6 +234,50 @@ def main():
         rows,
         versions,
         "mju_muscleDynamics(ctrl, act, dynprm)",
+    )
+
+
+# Millard2012EquilibriumMuscle's curves (tests/cross_validation.rs): each with OpenSim's defaults (set 0)
+# and non-default parameters (set 1), at grids over the curve, its joints and a margin beyond, and at
+# random points. Curves: 0 ActiveForceLengthCurve, 1 FiberForceLengthCurve, 2 ForceVelocityCurve,
+# 3 ForceVelocityInverseCurve, 4 TendonForceLengthCurve. The parameter sets are listed in
+# tests/cross_validation.rs too.
+MILLARD_SETS = {
+    0: [(), (0.5, 0.8, 1.6, 0.5, 0.0)],
+    1: [(), (0.1, 0.5, 0.3, 5.0, 0.4)],
+    2: [(), (0.05, 0.3, 4.0, 0.05, 0.2, 1.6, 0.3, 0.7)],
+    3: [(0.1, 0.25, 5.0, 0.1, 0.15, 1.4, 0.6, 0.9), (0.05, 0.3, 4.0, 0.05, 0.2, 1.6, 0.3, 0.7)],
+    4: [(), (0.1, 20.0, 0.5, 0.7)],
+}
+
+
+def millard_curves(versions):
+    import numpy as np
+    import opensim as osim
+
+    classes = [osim.ActiveForceLengthCurve, osim.FiberForceLengthCurve, osim.ForceVelocityCurve,
+               osim.ForceVelocityInverseCurve, osim.TendonForceLengthCurve]
+    grids = [np.linspace(0.2, 2.2, 401), np.linspace(0.8, 2.0, 241), np.linspace(-1.2, 1.2, 481),
+             np.linspace(-0.2, 1.8, 401), np.linspace(0.95, 1.15, 401)]
+    rng = np.random.default_rng(2012)
+    rows = []
+    for curve, cls in enumerate(classes):
+        for set_index, params in enumerate(MILLARD_SETS[curve]):
+            # (Constructors with every parameter: in the Python bindings a set_ call after
+            # construction does not rebuild the curve.)
+            c = cls(*params) if params else cls()
+            lo, hi = grids[curve][0], grids[curve][-1]
+            xs = np.unique(np.concatenate([grids[curve], rng.uniform(lo, hi, 200)]))
+            for x in xs:
+                rows.append((curve, set_index, x, c.calcValue(x), c.calcDerivative(x, 1)))
+    write(
+        "millard_curves.csv",
+        ["curve", "parameter_set", "x", "value", "derivative"],
+        rows,
+        versions,
+        "Millard2012 curves: calcValue and calcDerivative(x, 1); curves 0 active force-length, 1 fiber "
+        "force-length, 2 force-velocity, 3 force-velocity inverse, 4 tendon force-length; parameter sets in "
+        "MILLARD_SETS",
     )
 
 
@@ -350,6 +401,11 @@ if __name__ == "__main__":
         degroote_forward(sys.argv[2])
     elif in_venv() and len(sys.argv) == 5 and sys.argv[1] == "degroote-activation":
         degroote_activation(*map(float, sys.argv[2:]))
+    elif in_venv() and len(sys.argv) == 2 and sys.argv[1] == "millard-curves":
+        import mujoco
+        import numpy as np
+        import opensim as osim
+        millard_curves(f"opensim {osim.__version__}, mujoco {mujoco.__version__}, numpy {np.__version__}")
     elif in_venv():
         main()
     else:
