@@ -45,11 +45,13 @@
 //! ```
 
 mod millard;
+mod thelen;
 pub use millard::{
     MillardActiveForceLength, MillardActiveForceLengthParameters, MillardFiberForceLength,
     MillardFiberForceLengthParameters, MillardForceVelocity, MillardForceVelocityParameters,
     MillardPassiveShape, MillardTendon, MillardTendonCurve, MillardTendonParameters, MillardTendonShape,
 };
+pub use thelen::{ThelenFiber, ThelenForceVelocity, ThelenPassiveForceLength, ThelenTendon};
 
 use crate::activation::ActivationDynamics;
 use crate::error::Result;
