@@ -826,3 +826,116 @@ mod musculotendon_adaptive {
         }
     }
 }
+
+/// Thelen2003Muscle and Millard2012EquilibriumMuscle at random states
+/// (`opensim_muscle_states.csv`: F_max 1000 N, l₀ 0.1 m, l_s 0.2 m, 0.17 rad
+/// at l₀): the pennation, the tendon length and force, the multipliers, and
+/// the fibre velocity OpenSim solves for from the force balance, from the
+/// crate's components. Closed forms agree to 10⁻¹²; the damped Millard fibre's
+/// velocity to OpenSim's Newton tolerance (a force error of 10⁻¹⁰ F_max,
+/// 10⁻¹⁰/β v_max l₀ in velocity), and its reported multiplier (from the
+/// iteration before the last) to the same step times the curve's slope.
+#[test]
+fn thelen_and_millard_muscles_match_opensim_at_random_states() {
+    use musculotendon::force_length::GaussianForceLength;
+    use musculotendon::muscle::{FascicleForce, MuscleParameters};
+    use musculotendon::opensim::{MillardFiber, MillardTendon, ThelenFiber, ThelenTendon};
+    let (h, rows) = table("opensim_muscle_states.csv");
+    let [kind, a, lce, mtu, phi, tl, fal, fpe, fv, ft, ff, vf] = columns(
+        &h,
+        [
+            "muscle",
+            "activation",
+            "fiber_length",
+            "mtu_length",
+            "pennation",
+            "tendon_length",
+            "active_force_length",
+            "passive_force",
+            "force_velocity",
+            "tendon_force",
+            "fiber_force",
+            "fiber_velocity",
+        ],
+    );
+    let (f_max, l0, l_s, alpha) = (1000.0, 0.1, 0.2, 0.17);
+    let parameters = MuscleParameters::new(f_max, l0).unwrap();
+    let thelen = ThelenFiber::opensim(parameters);
+    let thelen_tendon = ThelenTendon::new(l_s, f_max, 0.04).unwrap();
+    let millard =
+        [MillardFiber::opensim(parameters, 0.1).unwrap(), MillardFiber::opensim(parameters, 0.0).unwrap()];
+    let millard_tendon = MillardTendon::new(MillardTendonCurve::default(), l_s, f_max).unwrap();
+    let names = ["Thelen2003Muscle", "Millard2012 (damped)", "Millard2012 (no damping)"];
+    let mut geometry = Agreement::new("Thelen/Millard pennation and tendon length", 1.0);
+    let mut forces: Vec<Agreement> = names.iter().map(|n| Agreement::new(n, f_max)).collect();
+    let mut multipliers = Agreement::new("Thelen/Millard multipliers", 1.0);
+    let mut velocities = Agreement::new("Thelen/Millard fibre velocity (m/s)", 1.0);
+    let thickness = l0 * f64::sin(alpha);
+    for r in &rows {
+        let at = format!("{} at a = {}, l_f = {}, l_MTU = {}", names[r[kind] as usize], r[a], r[lce], r[mtu]);
+        let pennation = constant_thickness_pennation(thickness, r[lce]).unwrap();
+        geometry.check(pennation, r[phi], &at);
+        let tendon_length = r[mtu] - r[lce] * pennation.cos();
+        geometry.check(tendon_length, r[tl], &at);
+        let l_hat = r[lce] / l0;
+        let k = r[kind] as usize;
+        let (active, passive, tendon_force) = if k == 0 {
+            (
+                GaussianForceLength::thelen2003().force(l_hat),
+                thelen.passive_force_length().force(l_hat),
+                thelen_tendon.force(tendon_length),
+            )
+        } else {
+            let m = &millard[k - 1];
+            (
+                m.active_force_length().force(l_hat),
+                m.passive_force_length().force(l_hat),
+                millard_tendon.force(tendon_length),
+            )
+        };
+        multipliers.check(active, r[fal], &at);
+        multipliers.check(passive, r[fpe], &at);
+        forces[k].check(tendon_force, r[ft], &at);
+        let fiber_force = tendon_force / (f_max * pennation.cos());
+        let v_hat = if k == 0 {
+            thelen.velocity_carrying(l_hat, fiber_force, r[a])
+        } else {
+            millard[k - 1].velocity_carrying(l_hat, fiber_force, r[a])
+        };
+        // Damped: 10⁻¹⁰ F_max of force error over dF̂/dx ≥ β, in m/s (v_max l₀
+        // = 1 m/s). Undamped: the multiplier OpenSim inverts carries its
+        // curves' differences (below 10⁻¹³, `millard_curves_match_opensim`)
+        // and its inverse curve solves the Bézier parameter to 100 ε: both
+        // divided by the curve's slope F̂_v′ in x.
+        let velocity_bound = match k {
+            1 => 1e-10 / 0.1,
+            2 => {
+                (1e-13 + 100.0 * f64::EPSILON)
+                    / millard[1].force_velocity().multiplier_and_derivative(v_hat / 10.0).1
+            }
+            _ => 0.0,
+        };
+        velocities.check_within(v_hat * l0, r[vf], velocity_bound, &at);
+        let x = v_hat / 10.0;
+        let multiplier = if k == 0 {
+            thelen.force_velocity().multiplier(x, r[a])
+        } else {
+            millard[k - 1].force_velocity().multiplier(x)
+        };
+        // OpenSim's state dynamics use Thelen's multiplier unfloored (negative
+        // where the tendon pulls less than the passive fibre: the velocity is
+        // then that of the linear extension); the crate's multiplier and fibre
+        // force floor it at 0, as OpenSim's calcfvInv does.
+        if r[fv] >= 0.0 {
+            let slope =
+                if k == 0 { 0.0 } else { millard[k - 1].force_velocity().multiplier_and_derivative(x).1 };
+            multipliers.check_within(multiplier, r[fv], velocity_bound * slope, &at);
+            let ours = if k == 0 {
+                thelen.normalized_fascicle_force(l_hat, v_hat, r[a])
+            } else {
+                millard[k - 1].normalized_fascicle_force(l_hat, v_hat, r[a])
+            };
+            forces[k].check_within(ours * f_max, r[ff], velocity_bound * f_max, &at);
+        }
+    }
+}

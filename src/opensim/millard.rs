@@ -675,6 +675,206 @@ impl<T: Float> Tendon<T> for MillardTendon<T> {
     }
 }
 
+/// The smallest fibre damping OpenSim's `Millard2012EquilibriumMuscle` treats
+/// as damped (`MIN_NONZERO_DAMPING_COEFFICIENT`); below it, the classic Hill
+/// model without damping.
+pub const MILLARD_MIN_DAMPING: f64 = 0.001;
+
+/// `Millard2012EquilibriumMuscle`'s fibre as a fascicle force model:
+///
+/// F̂ = ã F̂_a(l̂) F̂_v(v̂) + F̂_p(l̂) + β v̂/v_max,
+///
+/// with Millard's curves, the fibre damping β (`fiber_damping`) and the
+/// activation clamped to ã ∈ [a_min, 1] as OpenSim clamps it. With β = 0 it
+/// is a [`OneElementMuscle`](crate::muscle::OneElementMuscle) of the same
+/// curves (and the activation clamp).
+///
+/// [`opensim`](Self::opensim) and [`adjusted`](Self::adjusted) apply the
+/// changes OpenSim 4.6 makes to the curves when it builds the muscle: damped
+/// (β ≥ [`MILLARD_MIN_DAMPING`]), the active curve's minimum value becomes 0 and
+/// the force-velocity curve's slopes at ±v_max become 0; classic (β below it),
+/// the minimum value is raised to at least 0.1, the slopes at ±v_max to at
+/// least half the slopes near them, and a_min must be at least 0.01.
+///
+/// # Example
+/// ```
+/// use musculotendon::muscle::{FascicleForce, MuscleParameters};
+/// use musculotendon::opensim::MillardFiber;
+/// let fiber = MillardFiber::opensim(MuscleParameters::new(1000.0f64, 0.1)?, 0.1)?;
+/// // Isometric at l₀ and full activation: F_max (no passive force at l₀).
+/// assert!((fiber.normalized_fascicle_force(1.0, 0.0, 1.0) - 1.0).abs() < 1e-15);
+/// // Damping adds β v̂/v_max: 0.1 × 0.5 at half of v_max lengthening (a = 0 is clamped to 0.01).
+/// let fv = fiber.force_velocity().multiplier(0.5);
+/// assert!((fiber.normalized_fascicle_force(1.0, 5.0, 0.0) - (0.01 * fv + 0.05)).abs() < 1e-15);
+/// # Ok::<(), musculotendon::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MillardFiber<T> {
+    parameters: crate::muscle::MuscleParameters<T>,
+    active_force_length: MillardActiveForceLength<T>,
+    passive_force_length: MillardFiberForceLength<T>,
+    force_velocity: MillardForceVelocity<T>,
+    damping: T,
+    minimum_activation: T,
+}
+
+impl<T: Float> MillardFiber<T> {
+    /// The fibre of F_max and l₀ (`parameters`) with these curves, damping β
+    /// and minimum activation a_min, as given (no adjustment).
+    ///
+    /// # Errors
+    /// β outside [0, 10]; a_min outside [0, 1).
+    pub fn new(
+        parameters: crate::muscle::MuscleParameters<T>,
+        active_force_length: MillardActiveForceLength<T>,
+        passive_force_length: MillardFiberForceLength<T>,
+        force_velocity: MillardForceVelocity<T>,
+        damping: T,
+        minimum_activation: T,
+    ) -> Result<Self> {
+        check_parameter("fiber_damping", damping, "in [0, 10]", |b| b >= T::zero() && b <= lit(10.0))?;
+        check_parameter("minimum_activation", minimum_activation, "in [0, 1)", |a| {
+            a >= T::zero() && a < T::one()
+        })?;
+        Ok(Self {
+            parameters,
+            active_force_length,
+            passive_force_length,
+            force_velocity,
+            damping,
+            minimum_activation,
+        })
+    }
+
+    /// The fibre OpenSim builds from these curve parameters, damping β and
+    /// minimum activation a_min (see the type's doc for the adjustments).
+    ///
+    /// # Errors
+    /// As [`new`](Self::new) and the curves' constructors; a_min below 0.01
+    /// without damping (OpenSim's condition: the classic model is singular at
+    /// a = 0).
+    pub fn adjusted(
+        parameters: crate::muscle::MuscleParameters<T>,
+        active_force_length: &MillardActiveForceLengthParameters<T>,
+        passive_force_length: &MillardFiberForceLengthParameters<T>,
+        force_velocity: &MillardForceVelocityParameters<T>,
+        damping: T,
+        minimum_activation: T,
+    ) -> Result<Self> {
+        let (mut active, mut velocity) = (*active_force_length, *force_velocity);
+        if damping >= lit(MILLARD_MIN_DAMPING) {
+            active.minimum_value = T::zero();
+            velocity.concentric_slope_at_vmax = T::zero();
+            velocity.eccentric_slope_at_vmax = T::zero();
+        } else {
+            check_parameter(
+                "minimum_activation",
+                minimum_activation,
+                "at least 0.01 without fibre damping",
+                |a| a >= lit(0.01),
+            )?;
+            active.minimum_value = active.minimum_value.max(lit(0.1));
+            let half = lit::<T>(0.5);
+            velocity.concentric_slope_at_vmax =
+                velocity.concentric_slope_at_vmax.max(half * velocity.concentric_slope_near_vmax);
+            velocity.eccentric_slope_at_vmax =
+                velocity.eccentric_slope_at_vmax.max(half * velocity.eccentric_slope_near_vmax);
+        }
+        Self::new(
+            parameters,
+            MillardActiveForceLength::new(&active)?,
+            MillardFiberForceLength::new(passive_force_length)?,
+            MillardForceVelocity::new(&velocity)?,
+            damping,
+            minimum_activation,
+        )
+    }
+
+    /// OpenSim's default curves with damping β (OpenSim's default 0.1) and
+    /// a_min = 0.01, adjusted as OpenSim adjusts them.
+    ///
+    /// # Errors
+    /// β outside [0, 10].
+    pub fn opensim(parameters: crate::muscle::MuscleParameters<T>, damping: T) -> Result<Self> {
+        Self::adjusted(
+            parameters,
+            &MillardActiveForceLengthParameters::default(),
+            &MillardFiberForceLengthParameters::default(),
+            &MillardForceVelocityParameters::default(),
+            damping,
+            lit(0.01),
+        )
+    }
+
+    /// The active curve in use.
+    pub fn active_force_length(&self) -> &MillardActiveForceLength<T> {
+        &self.active_force_length
+    }
+
+    /// The passive curve.
+    pub fn passive_force_length(&self) -> &MillardFiberForceLength<T> {
+        &self.passive_force_length
+    }
+
+    /// The force-velocity curve in use.
+    pub fn force_velocity(&self) -> &MillardForceVelocity<T> {
+        &self.force_velocity
+    }
+
+    /// β.
+    pub fn damping(&self) -> T {
+        self.damping
+    }
+
+    /// a_min.
+    pub fn minimum_activation(&self) -> T {
+        self.minimum_activation
+    }
+
+    /// The normalised fibre velocity v̂ (l₀/s) at which the fibre at
+    /// normalised length `normalized_length` and activation `activation`
+    /// carries normalised fibre force `normalized_fiber_force` (OpenSim's
+    /// `calcFiberVelocityInfo`): without damping the force-velocity curve's
+    /// inverse at (F̂ − F̂_p)/(ã F̂_a); with damping the root of ã F̂_a F̂_v(x) +
+    /// β x = F̂ − F̂_p, x = v̂/v_max, by the crate's bracketed root finder
+    /// (OpenSim's Newton iteration stops at a force error of 10⁻¹⁰ F_max). NaN
+    /// where no velocity carries the force (without damping, beyond the
+    /// curve's range).
+    pub fn velocity_carrying(&self, normalized_length: T, normalized_fiber_force: T, activation: T) -> T {
+        let a = activation.max(self.minimum_activation).min(T::one());
+        let (fal, _) = self.active_force_length.value_and_derivative(normalized_length);
+        let target = normalized_fiber_force - self.passive_force_length.force(normalized_length);
+        let v_max = self.force_velocity.parameters().max_contraction_velocity;
+        if self.damping < lit(MILLARD_MIN_DAMPING) {
+            return self.force_velocity.inverse_multiplier(target / (a * fal)) * v_max;
+        }
+        let beta = self.damping;
+        let residual = |x: T| a * fal * self.force_velocity.multiplier(x) + beta * x - target;
+        // OpenSim's start: the undamped velocity, within ±1.
+        let start = self.force_velocity.inverse_multiplier(target / (a * fal)).max(-T::one()).min(T::one());
+        let start = if start.is_finite() { start } else { T::zero() };
+        let search = crate::roots::Search { step: lit(0.05), ..crate::roots::Search::new(start) };
+        crate::roots::find_root(residual, &search, &crate::roots::SolverSettings::default(), |_, _, _| false)
+            .map_or(T::nan(), |root| root.x * v_max)
+    }
+}
+
+impl<T: Float> crate::muscle::FascicleForce<T> for MillardFiber<T> {
+    #[inline]
+    fn parameters(&self) -> &crate::muscle::MuscleParameters<T> {
+        &self.parameters
+    }
+
+    #[inline]
+    fn normalized_fascicle_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T {
+        let a = activation.max(self.minimum_activation).min(T::one());
+        let v_max = self.force_velocity.parameters().max_contraction_velocity;
+        a * self.active_force_length.force(normalized_length) * self.force_velocity.force(normalized_velocity)
+            + self.passive_force_length.force(normalized_length)
+            + self.damping * normalized_velocity / v_max
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -47,9 +47,10 @@
 mod millard;
 mod thelen;
 pub use millard::{
-    MillardActiveForceLength, MillardActiveForceLengthParameters, MillardFiberForceLength,
-    MillardFiberForceLengthParameters, MillardForceVelocity, MillardForceVelocityParameters,
-    MillardPassiveShape, MillardTendon, MillardTendonCurve, MillardTendonParameters, MillardTendonShape,
+    MILLARD_MIN_DAMPING, MillardActiveForceLength, MillardActiveForceLengthParameters, MillardFiber,
+    MillardFiberForceLength, MillardFiberForceLengthParameters, MillardForceVelocity,
+    MillardForceVelocityParameters, MillardPassiveShape, MillardTendon, MillardTendonCurve,
+    MillardTendonParameters, MillardTendonShape,
 };
 pub use thelen::{ThelenFiber, ThelenForceVelocity, ThelenPassiveForceLength, ThelenTendon};
 

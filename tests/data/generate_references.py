@@ -25,7 +25,9 @@ Libraries and the functions sampled
   FiberForceLengthCurve, ForceVelocityCurve, ForceVelocityInverseCurve,
   TendonForceLengthCurve (calcValue, calcDerivative), defaults and one
   non-default parameter set each (`millard_curves.csv`; alone:
-  `generate_references.py millard-curves` inside the venv).
+  `generate_references.py millard-curves` inside the venv); Thelen2003Muscle
+  and Millard2012EquilibriumMuscle at random states in a one-muscle model
+  (`opensim_muscle_states.csv`; `generate_references.py muscle-states`).
 - MuJoCo (4.0.1 when these files were written): mju_muscleGain,
   mju_muscleBias, mju_muscleDynamics.
 Each grid covers the curve's working range, its breakpoints and a margin
@@ -221,6 +223,7 @@ def main():
     )
 
     millard_curves(versions)
+    muscle_states(versions)
 
     rows = []
     for dynprm in ([0.01, 0.04, 0.0], [0.01, 0.04, 0.3], [0.02, 0.08, 1.0]):
@@ -278,6 +281,61 @@ def millard_curves(versions):
         "Millard2012 curves: calcValue and calcDerivative(x, 1); curves 0 active force-length, 1 fiber "
         "force-length, 2 force-velocity, 3 force-velocity inverse, 4 tendon force-length; parameter sets in "
         "MILLARD_SETS",
+    )
+
+
+# Thelen2003Muscle and Millard2012EquilibriumMuscle at random states (tests/cross_validation.rs): one
+# muscle (F_max 1000 N, l_opt 0.1 m, l_s 0.2 m, 0.17 rad at optimal length) in a one-slider model whose
+# coordinate is the MTU length; activation, fibre length and MTU length (tendon strain -1 % to 6 %) drawn
+# at random; OpenSim's multipliers, pennation, tendon length and force, fibre force and the fibre velocity
+# it solves for from the force balance. Muscles: 0 Thelen2003Muscle, 1 Millard2012EquilibriumMuscle
+# (fiber_damping 0.1, its default), 2 Millard2012EquilibriumMuscle with fiber_damping 0.
+def muscle_states(versions):
+    import numpy as np
+    import opensim as osim
+
+    rng = np.random.default_rng(2003)
+    rows = []
+    for kind in range(3):
+        model = osim.Model()
+        body = osim.Body("b", 1.0, osim.Vec3(0), osim.Inertia(1))
+        model.addBody(body)
+        joint = osim.SliderJoint("j", model.getGround(), osim.Vec3(0), osim.Vec3(0), body, osim.Vec3(0),
+                                 osim.Vec3(0))
+        model.addJoint(joint)
+        if kind == 0:
+            m = osim.Thelen2003Muscle("m", 1000.0, 0.1, 0.2, 0.17)
+        else:
+            m = osim.Millard2012EquilibriumMuscle("m", 1000.0, 0.1, 0.2, 0.17)
+            m.set_fiber_damping(0.1 if kind == 1 else 0.0)
+        m.addNewPathPoint("p0", model.getGround(), osim.Vec3(0, 0, 0))
+        m.addNewPathPoint("p1", body, osim.Vec3(0, 0, 0))
+        model.addForce(m)
+        s = model.initSystem()
+        coord = joint.getCoordinate()
+        for _ in range(300):
+            a = rng.uniform(0.02, 1.0)
+            lce = rng.uniform(0.6, 1.5) * 0.1
+            phi = np.arcsin(0.1 * np.sin(0.17) / lce)
+            strain = rng.uniform(-0.01, 0.06)
+            length = 0.2 * (1.0 + strain) + lce * np.cos(phi)
+            coord.setValue(s, length)
+            coord.setSpeedValue(s, 0.0)
+            m.setActivation(s, a)
+            m.setFiberLength(s, lce)
+            model.realizeDynamics(s)
+            rows.append((kind, a, lce, m.getLength(s), m.getPennationAngle(s), m.getTendonLength(s),
+                         m.getActiveForceLengthMultiplier(s), m.getPassiveForceMultiplier(s),
+                         m.getForceVelocityMultiplier(s), m.getTendonForce(s), m.getFiberForce(s),
+                         m.getFiberVelocity(s)))
+    write(
+        "opensim_muscle_states.csv",
+        ["muscle", "activation", "fiber_length", "mtu_length", "pennation", "tendon_length", "active_force_length",
+         "passive_force", "force_velocity", "tendon_force", "fiber_force", "fiber_velocity"],
+        rows,
+        versions,
+        "Thelen2003Muscle (0) and Millard2012EquilibriumMuscle (1: fiber_damping 0.1, 2: 0) at random states; "
+        "F_max 1000 N, l_opt 0.1 m, l_s 0.2 m, pennation at optimal 0.17 rad, OpenSim's other defaults",
     )
 
 
@@ -401,11 +459,12 @@ if __name__ == "__main__":
         degroote_forward(sys.argv[2])
     elif in_venv() and len(sys.argv) == 5 and sys.argv[1] == "degroote-activation":
         degroote_activation(*map(float, sys.argv[2:]))
-    elif in_venv() and len(sys.argv) == 2 and sys.argv[1] == "millard-curves":
+    elif in_venv() and len(sys.argv) == 2 and sys.argv[1] in ("millard-curves", "muscle-states"):
         import mujoco
         import numpy as np
         import opensim as osim
-        millard_curves(f"opensim {osim.__version__}, mujoco {mujoco.__version__}, numpy {np.__version__}")
+        versions = f"opensim {osim.__version__}, mujoco {mujoco.__version__}, numpy {np.__version__}"
+        (millard_curves if sys.argv[1] == "millard-curves" else muscle_states)(versions)
     elif in_venv():
         main()
     else:
