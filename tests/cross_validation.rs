@@ -689,16 +689,32 @@ fn forward_unit(
 
 mod musculotendon_forward {
     use super::{columns, forward_unit, parameters, table};
-    use musculotendon::musculotendon::{FixedStep, MusculotendonTrial, Start, StepOrder};
+    use musculotendon::musculotendon::{
+        FixedStep, MusculotendonOutput, MusculotendonTrial, Start, StepOrder,
+    };
 
     /// Worst |Δ tendon force| / F_max and |Δ fibre length| / l_opt of the
     /// fixed-step integrator at `refine` steps per sample against OpenSim.
     fn errors(case: &str, refine: usize) -> (f64, f64) {
         let name = format!("degroote_forward_{case}.csv");
-        let p = parameters(&name);
-        let (header, rows) = table(&name);
+        let unit = forward_unit(&parameters(&name));
+        errors_of(&name, refine, false, 0.0, |trial, settings| unit.simulate(trial, settings).unwrap())
+    }
+
+    /// As [`errors`], for the forward simulation `name` and the unit that
+    /// `simulate` runs, started at equilibrium or (`at_rest`) at rest, from
+    /// time `from` on.
+    pub(super) fn errors_of(
+        name: &str,
+        refine: usize,
+        at_rest: bool,
+        from: f64,
+        simulate: impl Fn(&MusculotendonTrial<'_, f64>, &FixedStep<f64>) -> MusculotendonOutput<f64>,
+    ) -> (f64, f64) {
+        let p = parameters(name);
+        let case = name;
+        let (header, rows) = table(name);
         let [t, l_f, f_t, mtu] = columns(&header, ["time", "fiber_length", "tendon_force", "mtu_length"]);
-        let unit = forward_unit(&p);
         let dt = p["dt"] / refine as f64;
         let n = (rows.len() - 1) * refine + 1;
         let time = |i: usize| i as f64 * dt;
@@ -706,17 +722,19 @@ mod musculotendon_forward {
             (0..n).map(|i| p["mtu_offset"] + p["mtu_amp"] * (p["mtu_omega"] * time(i)).sin()).collect();
         let excitation: Vec<f64> =
             (0..n).map(|i| p["u_offset"] + p["u_amp"] * (p["u_omega"] * time(i)).sin()).collect();
-        let out = unit
-            .simulate(
-                &MusculotendonTrial {
-                    mtu_length: &mtu_length,
-                    excitation: &excitation,
-                    sample_interval: dt,
-                    start: Start::Equilibrium { activation: p["a0"] },
+        let out = simulate(
+            &MusculotendonTrial {
+                mtu_length: &mtu_length,
+                excitation: &excitation,
+                sample_interval: dt,
+                start: if at_rest {
+                    Start::AtRest { activation: p["a0"] }
+                } else {
+                    Start::Equilibrium { activation: p["a0"] }
                 },
-                &FixedStep { order: StepOrder::Second, ..FixedStep::default() },
-            )
-            .unwrap();
+            },
+            &FixedStep { order: StepOrder::Second, ..FixedStep::default() },
+        );
         let (mut force, mut length) = (0.0f64, 0.0f64);
         for (k, row) in rows.iter().enumerate() {
             assert!((row[t] - time(k * refine)).abs() < 1e-12, "{case}: {} at sample {k}", row[t]);
@@ -728,8 +746,10 @@ mod musculotendon_forward {
                 mtu_length[k * refine],
                 row[t]
             );
-            force = force.max((out.tendon_force[k * refine] - row[f_t]).abs() / p["fmax"]);
-            length = length.max((out.fiber_length[k * refine] - row[l_f]).abs() / p["lopt"]);
+            if row[t] >= from {
+                force = force.max((out.tendon_force[k * refine] - row[f_t]).abs() / p["fmax"]);
+                length = length.max((out.fiber_length[k * refine] - row[l_f]).abs() / p["lopt"]);
+            }
         }
         (force, length)
     }
@@ -936,6 +956,74 @@ fn thelen_and_millard_muscles_match_opensim_at_random_states() {
                 millard[k - 1].normalized_fascicle_force(l_hat, v_hat, r[a])
             };
             forces[k].check_within(ours * f_max, r[ff], velocity_bound * f_max, &at);
+        }
+    }
+}
+
+/// The Thelen2003Muscle and Millard2012EquilibriumMuscle presets against
+/// OpenSim 4.6's forward simulations of the same muscles (OpenSim's defaults,
+/// F_max 1000 N, l_opt 0.1 m, l_s 0.2 m, 10° at l_opt; the DeGroote cases'
+/// drive): the fixed-step integrator (BDF2) at the data's 1 kHz and refined,
+/// converging to OpenSim's answer at second order as for the DeGroote muscle.
+/// (OpenSim integrates the fibre length of these equilibrium muscles; Thelen's
+/// has no rigid-tendon mode.)
+#[test]
+fn thelen_and_millard_presets_converge_to_opensim() {
+    use musculotendon::musculotendon::{
+        Millard2012Parameters, MusculotendonUnit, TendonCompliance, Thelen2003Parameters,
+    };
+    for case in [
+        "thelen_forward_pennate",
+        "millard_forward_pennate",
+        "millard_forward_classic",
+        "millard_forward_rigid",
+    ] {
+        let name = format!("{case}.csv");
+        let p = parameters(&name);
+        let compliance =
+            if p["rigid"] == 1.0 { TendonCompliance::Rigid } else { TendonCompliance::Compliant };
+        // OpenSim's Thelen2003Muscle starts from an equilibrium that splits the
+        // MTU velocity between fibre and tendon by their stiffnesses; the
+        // crate's start gives it to the fibre: 2.6e-4 F_max apart at t = 0, a
+        // difference that has decayed below 1e-6 F_max by 0.2 s.
+        let from = if p["muscle"] == 1.0 { 0.2 } else { 0.0 };
+        let errors: Vec<(f64, f64)> = [1, 2, 4]
+            .iter()
+            .map(|&refine| {
+                if p["muscle"] == 1.0 {
+                    let unit = MusculotendonUnit::thelen2003(&Thelen2003Parameters {
+                        pennation_angle_at_optimal: p["alpha_deg"].to_radians(),
+                        fmax_tendon_strain: p["strain"],
+                        ..Thelen2003Parameters::new(p["fmax"], p["lopt"], p["ls"])
+                    })
+                    .unwrap();
+                    musculotendon_forward::errors_of(&name, refine, false, from, |t, s| {
+                        unit.simulate(t, s).unwrap()
+                    })
+                } else {
+                    let mut q = Millard2012Parameters::new(p["fmax"], p["lopt"], p["ls"]);
+                    q.pennation_angle_at_optimal = p["alpha_deg"].to_radians();
+                    q.fiber_damping = p["damping"];
+                    q.tendon_force_length.strain_at_one_norm_force = p["strain"];
+                    let unit = MusculotendonUnit::millard2012(&q).unwrap().with_tendon_compliance(compliance);
+                    musculotendon_forward::errors_of(&name, refine, true, from, |t, s| {
+                        unit.simulate(t, s).unwrap()
+                    })
+                }
+            })
+            .collect();
+        println!("{case}: {errors:?}");
+        // At 1 kHz (measured: Millard 2.2–2.5e-4 F_max and 2e-5 l_opt, Thelen
+        // after its start 1.8e-5 and 3.2e-6), and each halving of the step
+        // cutting the force error about fourfold.
+        let (force, length) = errors[0];
+        assert!(force < 3e-4 && length < 2.5e-5, "{case} at 1 kHz: {errors:?}");
+        for pair in errors.windows(2) {
+            let ratio = pair[0].0 / pair[1].0;
+            assert!((3.0..4.8).contains(&ratio), "{case}: {errors:?}");
+        }
+        if compliance == TendonCompliance::Rigid {
+            assert!(errors.iter().all(|e| e.1 < 1e-11), "{case}: {errors:?}");
         }
     }
 }

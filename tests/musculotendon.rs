@@ -659,3 +659,46 @@ proptest! {
         prop_assert_eq!(&joined, &whole.fiber_length);
     }
 }
+
+/// `Start::AtRest`: the first sample's fibre is at rest (OpenSim's Millard
+/// initialisation), where `Start::Equilibrium` gives it the MTU's velocity;
+/// for a rigid unit the two are the same. The Thelen and Millard presets run
+/// in f32 too.
+#[test]
+fn at_rest_starts_with_the_fibre_at_rest_and_the_presets_run_in_f32() {
+    use musculotendon::musculotendon::{
+        FixedStep, Millard2012Parameters, MusculotendonTrial, MusculotendonUnit, Start, TendonCompliance,
+        Thelen2003Parameters,
+    };
+    let n = 200;
+    let mtu: Vec<f64> = (0..n).map(|i| 0.3 + 0.01 * (i as f64 * 0.01).sin()).collect();
+    let u = vec![0.4; n];
+    let trial = |start| MusculotendonTrial { mtu_length: &mtu, excitation: &u, sample_interval: 1e-3, start };
+    let unit = MusculotendonUnit::millard2012(&Millard2012Parameters::new(1000.0, 0.1, 0.2)).unwrap();
+    let settings = FixedStep::default();
+    let rest = unit.simulate(&trial(Start::AtRest { activation: 0.4 }), &settings).unwrap();
+    let moving = unit.simulate(&trial(Start::Equilibrium { activation: 0.4 }), &settings).unwrap();
+    assert_eq!(rest.fiber_velocity[0], 0.0);
+    assert!(moving.fiber_velocity[0] > 1e-3, "{}", moving.fiber_velocity[0]);
+    let rigid = unit.with_tendon_compliance(TendonCompliance::Rigid);
+    let a = rigid.simulate(&trial(Start::AtRest { activation: 0.4 }), &settings).unwrap();
+    let b = rigid.simulate(&trial(Start::Equilibrium { activation: 0.4 }), &settings).unwrap();
+    assert_eq!(a.tendon_force, b.tendon_force);
+    // f32: the presets' trials are finite and within 10⁻⁴ F_max of f64's
+    // (f32 solves each step to 64 ε ≈ 8·10⁻⁶ F_max).
+    let mtu32: Vec<f32> = mtu.iter().map(|&x| x as f32).collect();
+    let u32s = vec![0.4f32; n];
+    let trial32 = MusculotendonTrial {
+        mtu_length: &mtu32,
+        excitation: &u32s,
+        sample_interval: 1e-3f32,
+        start: Start::Equilibrium { activation: 0.4f32 },
+    };
+    let thelen32 = MusculotendonUnit::thelen2003(&Thelen2003Parameters::new(1000.0f32, 0.1, 0.2)).unwrap();
+    let thelen64 = MusculotendonUnit::thelen2003(&Thelen2003Parameters::new(1000.0f64, 0.1, 0.2)).unwrap();
+    let out32 = thelen32.simulate(&trial32, &FixedStep::default()).unwrap();
+    let out64 = thelen64.simulate(&trial(Start::Equilibrium { activation: 0.4 }), &settings).unwrap();
+    for (a, b) in out32.tendon_force.iter().zip(&out64.tendon_force) {
+        assert!((f64::from(*a) - b).abs() < 1e-4 * 1000.0, "f32 {a} vs f64 {b}");
+    }
+}

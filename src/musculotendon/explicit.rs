@@ -299,7 +299,8 @@ where
     /// the excitation are read between samples from clamped cubic splines of
     /// the samples (the excitation's clamped to [0, 1]), and the outputs are
     /// reported at the sample times. It starts at equilibrium
-    /// ([`Start::Equilibrium`]) at the spline's MTU velocity.
+    /// ([`Start::Equilibrium`]) at the spline's MTU velocity, or at rest
+    /// ([`Start::AtRest`]).
     ///
     /// `fiber_velocity` and `tendon_velocity` are the explicit form's; the
     /// balance holds by construction (`residual` 0); `evaluations` counts the
@@ -316,12 +317,16 @@ where
         settings: &Adaptive<T>,
     ) -> Result<MusculotendonOutput<T>> {
         validate(trial)?;
-        let Start::Equilibrium { activation } = trial.start else {
-            return Err(Error::InvalidInput {
-                name: "start",
-                value: f64::NAN,
-                expected: "an equilibrium start (a checkpoint belongs to the fixed-step integrator)",
-            });
+        let (activation, at_rest) = match trial.start {
+            Start::Equilibrium { activation } => (activation, false),
+            Start::AtRest { activation } => (activation, true),
+            Start::Continue(_) => {
+                return Err(Error::InvalidInput {
+                    name: "start",
+                    value: f64::NAN,
+                    expected: "an equilibrium start (a checkpoint belongs to the fixed-step integrator)",
+                });
+            }
         };
         check_input("start activation", activation, "in [0, 1]", |a| a >= T::zero() && a <= T::one())?;
         for (name, value) in [
@@ -340,12 +345,12 @@ where
             UnitInputs { excitation: u, mtu_length, mtu_velocity }
         };
         let first = inputs(T::zero());
-        let start = self.equilibrium(
-            trial.mtu_length[0],
-            activation,
-            super::EquilibriumVelocity::Musculotendon(first.mtu_velocity),
-            &settings.solver,
-        )?;
+        let velocity = if at_rest && self.compliance == TendonCompliance::Compliant {
+            super::EquilibriumVelocity::Fiber(T::zero())
+        } else {
+            super::EquilibriumVelocity::Musculotendon(first.mtu_velocity)
+        };
+        let start = self.equilibrium(trial.mtu_length[0], activation, velocity, &settings.solver)?;
         let f_max = self.max_isometric_force();
         let mut out = MusculotendonOutput::with_capacity(n);
         out.push(&start, T::zero(), f_max);

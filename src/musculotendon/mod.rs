@@ -56,6 +56,7 @@
 mod balance;
 mod explicit;
 mod fiber;
+mod opensim_presets;
 mod pennation;
 mod set;
 mod trial;
@@ -64,6 +65,7 @@ pub use explicit::{
     Adaptive, ExplicitDerivative, ExplicitState, FiberLengthDerivative, FiberLengthState, UnitInputs,
 };
 pub use fiber::{ActivationState, Dynamics, Fascicle, SlowFast, UnitActivation, UnitFiber};
+pub use opensim_presets::{Millard2012Parameters, Millard2012Unit, Thelen2003Parameters, Thelen2003Unit};
 pub use pennation::{
     FiberConfiguration, FixedWidth, PennationModel, ThesisPennation, UncoupledPennation, Unpennated,
 };

@@ -67,6 +67,16 @@ pub enum Start<T, E = T> {
         /// Activation at the first sample.
         activation: E,
     },
+    /// At equilibrium at the first sample, with this activation, and the
+    /// fibre at rest (velocity 0, whatever the MTU's): OpenSim's
+    /// `Millard2012EquilibriumMuscle` starts so (its
+    /// `computeInitialFiberEquilibrium` equilibrates at zero path speed). A
+    /// rigid tendon's fibre moves with the MTU: for a rigid unit this is
+    /// [`Start::Equilibrium`].
+    AtRest {
+        /// Activation at the first sample.
+        activation: E,
+    },
     /// Continuing a previous trial ([`MusculotendonOutput::checkpoint`]): the
     /// first sample is the step after the checkpoint's, at the same sample
     /// interval, and the result is the one an unsplit trial gives.
@@ -77,6 +87,7 @@ impl<T: Float, E: ActivationState<T>> PartialEq for Start<T, E> {
     fn eq(&self, other: &Self) -> bool {
         match (self, other) {
             (Start::Equilibrium { activation: a }, Start::Equilibrium { activation: b }) => a == b,
+            (Start::AtRest { activation: a }, Start::AtRest { activation: b }) => a == b,
             (Start::Continue(a), Start::Continue(b)) => a == b,
             _ => false,
         }
@@ -394,24 +405,28 @@ where
         let elements = A::State::COUNT;
         let mut out = MusculotendonOutput::with_capacity(n);
         let (mut history, first) = match trial.start {
-            Start::Equilibrium { activation } => {
+            Start::Equilibrium { activation } | Start::AtRest { activation } => {
                 for i in 0..elements {
                     check_input("start activation", activation.get(i), "in [0, 1]", |a| {
                         a >= T::zero() && a <= T::one()
                     })?;
                 }
                 let l = trial.mtu_length;
-                let velocity = if n == 1 {
-                    T::zero()
+                // (A rigid tendon's fibre moves with the MTU: at rest only where the MTU is.)
+                let rigid = self.compliance == super::TendonCompliance::Rigid;
+                let velocity = if matches!(trial.start, Start::AtRest { .. }) && !rigid {
+                    EquilibriumVelocity::Fiber(T::zero())
+                } else if n == 1 {
+                    EquilibriumVelocity::Musculotendon(T::zero())
                 } else {
-                    central_difference(l, 0, inv_dt * lit(0.5), Boundary::Open)
+                    EquilibriumVelocity::Musculotendon(central_difference(
+                        l,
+                        0,
+                        inv_dt * lit(0.5),
+                        Boundary::Open,
+                    ))
                 };
-                let state = self.equilibrium(
-                    l[0],
-                    activation,
-                    EquilibriumVelocity::Musculotendon(velocity),
-                    &settings.solver,
-                )?;
+                let state = self.equilibrium(l[0], activation, velocity, &settings.solver)?;
                 out.push(&state, T::zero(), f_max);
                 let line_force = state.tendon_force / f_max;
                 let warm = |i: usize| {

@@ -179,6 +179,8 @@ def main():
         "MuscleFixedWidthPennationModel.calcPennationAngle(fiber_length) and calcFiberLength(muscle_length, tendon_length)",
     )
 
+    opensim_forward(versions)
+
     # --- DeGrooteFregly2016Muscle forward simulations (a fresh interpreter per case) ---
     for case in FORWARD_CASES:
         out = subprocess.check_output([sys.executable, os.path.abspath(__file__), "degroote-forward", case],
@@ -284,6 +286,35 @@ def millard_curves(versions):
     )
 
 
+# Forward simulations of Thelen2003Muscle (muscle 1) and Millard2012EquilibriumMuscle (muscle 2) as
+# the DeGrooteFregly2016Muscle's below (`<case>.csv`, the same drive), with OpenSim's defaults for the
+# rest of their parameters. (OpenSim's Thelen2003Muscle has no rigid-tendon mode.)
+OPENSIM_FORWARD_CASES = {
+    "thelen_forward_pennate": dict(muscle=1, strain=0.04),
+    "millard_forward_pennate": dict(muscle=2, damping=0.1),
+    "millard_forward_classic": dict(muscle=2, damping=0.0),
+    "millard_forward_rigid": dict(muscle=2, damping=0.1, rigid=1),
+}
+
+
+def opensim_forward(versions):
+    for case, extra in OPENSIM_FORWARD_CASES.items():
+        out = subprocess.check_output([sys.executable, os.path.abspath(__file__), "opensim-forward", case],
+                                      text=True)
+        rows = [tuple(float(x) for x in line.split(",")[1:]) for line in out.splitlines() if line.startswith("row,")]
+        p = dict(FORWARD_DEFAULTS, **extra)
+        names = {1: "Thelen2003Muscle", 2: "Millard2012EquilibriumMuscle"}
+        write(
+            f"{case}.csv",
+            ["time", "mtu_length", "activation", "fiber_length", "fiber_velocity", "pennation", "tendon_length",
+             "tendon_force"],
+            rows,
+            versions,
+            f"{names[extra['muscle']]} forward simulation; parameters: "
+            + " ".join(f"{k}={v!r}" for k, v in p.items()),
+        )
+
+
 # Thelen2003Muscle and Millard2012EquilibriumMuscle at random states (tests/cross_validation.rs): one
 # muscle (F_max 1000 N, l_opt 0.1 m, l_s 0.2 m, 0.17 rad at optimal length) in a one-slider model whose
 # coordinate is the MTU length; activation, fibre length and MTU length (tendon strain -1 % to 6 %) drawn
@@ -365,14 +396,14 @@ def forward_parameters(case):
     return p
 
 
-def degroote_forward(case):
-    """Prints one forward simulation as lines `row,<time>,<mtu_length>,<activation>,<fiber_length>,
-    <fiber_velocity>,<pennation>,<tendon_length>,<tendon_force>`, then `cpu,<seconds>`."""
+def degroote_forward(p):
+    """Prints one forward simulation (parameters `p`, the muscle `p["muscle"]`: 0 DeGrooteFregly2016Muscle,
+    1 Thelen2003Muscle, 2 Millard2012EquilibriumMuscle) as lines `row,<time>,<mtu_length>,<activation>,
+    <fiber_length>,<fiber_velocity>,<pennation>,<tendon_length>,<tendon_force>`, then `cpu,<seconds>`."""
     import math
     import time
     import opensim as osim
 
-    p = forward_parameters(case)
     model = osim.Model()
     body = osim.Body("b", 1.0, osim.Vec3(0), osim.Inertia(1))
     model.addBody(body)
@@ -385,13 +416,22 @@ def degroote_forward(case):
     coord.setPrescribedFunction(osim.Sine(p["mtu_amp"], p["mtu_omega"], 0.0, p["mtu_offset"]))
     coord.setDefaultIsPrescribed(True)
     coord.setDefaultValue(p["mtu_offset"])
-    m = osim.DeGrooteFregly2016Muscle()
-    m.setName("m")
-    m.set_max_isometric_force(p["fmax"])
-    m.set_optimal_fiber_length(p["lopt"])
-    m.set_tendon_slack_length(p["ls"])
-    m.set_pennation_angle_at_optimal(math.radians(p["alpha_deg"]))
-    m.set_tendon_strain_at_one_norm_force(p["strain"])
+    muscle = p.get("muscle", 0)
+    if muscle == 0:
+        m = osim.DeGrooteFregly2016Muscle()
+        m.setName("m")
+        m.set_max_isometric_force(p["fmax"])
+        m.set_optimal_fiber_length(p["lopt"])
+        m.set_tendon_slack_length(p["ls"])
+        m.set_pennation_angle_at_optimal(math.radians(p["alpha_deg"]))
+        m.set_tendon_strain_at_one_norm_force(p["strain"])
+    elif muscle == 1:
+        m = osim.Thelen2003Muscle("m", p["fmax"], p["lopt"], p["ls"], math.radians(p["alpha_deg"]))
+        m.set_FmaxTendonStrain(p["strain"])
+    else:
+        m = osim.Millard2012EquilibriumMuscle("m", p["fmax"], p["lopt"], p["ls"], math.radians(p["alpha_deg"]))
+        m.set_fiber_damping(p["damping"])
+        m.set_TendonForceLengthCurve(osim.TendonForceLengthCurve(p["strain"]))
     m.set_ignore_tendon_compliance(bool(p["rigid"]))
     m.set_default_activation(p["a0"])
     # The path runs from the ground's origin to the body's: its length is the coordinate.
@@ -456,15 +496,18 @@ def degroote_activation(ta, td, b):
 
 if __name__ == "__main__":
     if in_venv() and len(sys.argv) == 3 and sys.argv[1] == "degroote-forward":
-        degroote_forward(sys.argv[2])
+        degroote_forward(forward_parameters(sys.argv[2]))
+    elif in_venv() and len(sys.argv) == 3 and sys.argv[1] == "opensim-forward":
+        degroote_forward(dict(FORWARD_DEFAULTS, **OPENSIM_FORWARD_CASES[sys.argv[2]]))
     elif in_venv() and len(sys.argv) == 5 and sys.argv[1] == "degroote-activation":
         degroote_activation(*map(float, sys.argv[2:]))
-    elif in_venv() and len(sys.argv) == 2 and sys.argv[1] in ("millard-curves", "muscle-states"):
+    elif in_venv() and len(sys.argv) == 2 and sys.argv[1] in ("millard-curves", "muscle-states", "opensim-forward"):
         import mujoco
         import numpy as np
         import opensim as osim
         versions = f"opensim {osim.__version__}, mujoco {mujoco.__version__}, numpy {np.__version__}"
-        (millard_curves if sys.argv[1] == "millard-curves" else muscle_states)(versions)
+        {"millard-curves": millard_curves, "muscle-states": muscle_states,
+         "opensim-forward": opensim_forward}[sys.argv[1]](versions)
     elif in_venv():
         main()
     else:
