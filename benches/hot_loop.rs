@@ -65,11 +65,60 @@ fn bench_one_element<T: Float>(
     });
 }
 
+/// The same trial through a one-element muscle of other curves (f64).
+fn bench_curves<FL, FP, FV>(
+    c_: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    name: &str,
+    muscle: OneElementMuscle<f64, FL, FP, FV>,
+) where
+    FL: ForceLength<f64>,
+    FP: ForceLength<f64>,
+    FV: ForceVelocity<f64>,
+{
+    let t = trial::<f64>();
+    let mut out = vec![0.0; SAMPLES];
+    c_.bench_function(BenchmarkId::new(name, SAMPLES), |b| {
+        b.iter(|| {
+            let trial = OneElementTrial {
+                fascicle_length: black_box(&t.length),
+                pennation: &t.pennation,
+                activation: &t.total,
+                sample_interval: t.dt,
+                boundary: Boundary::Open,
+            };
+            muscle.force_series_into(&trial, &mut out).unwrap();
+            black_box(&out);
+        })
+    });
+}
+
 fn one_element(c: &mut Criterion) {
+    use musculotendon::opensim::{
+        DeGrooteActiveForceLength, DeGrooteForceVelocity, DeGrootePassiveForceLength,
+        MillardActiveForceLength, MillardFiberForceLength, MillardForceVelocity,
+    };
     let mut group = c.benchmark_group("one_element_force");
     group.throughput(Throughput::Elements(SAMPLES as u64));
     bench_one_element::<f64>(&mut group, "f64");
     bench_one_element::<f32>(&mut group, "f32");
+    // The thesis's curves (Otten's) above; OpenSim's De Groote (closed forms)
+    // and Millard (quintic Bézier: a solve for the curve parameter per curve
+    // per sample) on the same trial.
+    let parameters = MuscleParameters::new(F_MAX, L0).unwrap();
+    let de_groote = OneElementMuscle::new(
+        parameters,
+        DeGrooteActiveForceLength::default(),
+        DeGrootePassiveForceLength::default(),
+        DeGrooteForceVelocity::default(),
+    );
+    bench_curves(&mut group, "f64_de_groote", de_groote);
+    let millard = OneElementMuscle::new(
+        parameters,
+        MillardActiveForceLength::default(),
+        MillardFiberForceLength::default(),
+        MillardForceVelocity::default(),
+    );
+    bench_curves(&mut group, "f64_millard", millard);
     group.finish();
 }
 

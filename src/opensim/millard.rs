@@ -75,7 +75,7 @@ impl<T: Float> Default for MillardActiveForceLengthParameters<T> {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MillardActiveForceLength<T> {
     parameters: MillardActiveForceLengthParameters<T>,
-    curve: SegmentedCurve<T, 5>,
+    pub(crate) curve: SegmentedCurve<T, 5>,
 }
 
 impl<T: Float> MillardActiveForceLength<T> {
@@ -212,7 +212,7 @@ impl<T: Float> Default for MillardFiberForceLengthParameters<T> {
 pub struct MillardFiberForceLength<T> {
     parameters: MillardFiberForceLengthParameters<T>,
     shape: MillardPassiveShape<T>,
-    curve: SegmentedCurve<T, 2>,
+    pub(crate) curve: SegmentedCurve<T, 2>,
 }
 
 impl<T: Float> MillardFiberForceLength<T> {
@@ -366,7 +366,7 @@ impl<T: Float> Default for MillardForceVelocityParameters<T> {
 pub struct MillardForceVelocity<T> {
     parameters: MillardForceVelocityParameters<T>,
     inverse_max_velocity: T,
-    curve: SegmentedCurve<T, 4>,
+    pub(crate) curve: SegmentedCurve<T, 4>,
 }
 
 impl<T: Float> MillardForceVelocity<T> {
@@ -527,7 +527,7 @@ impl<T: Float> Default for MillardTendonParameters<T> {
 pub struct MillardTendonCurve<T> {
     parameters: MillardTendonParameters<T>,
     shape: MillardTendonShape<T>,
-    curve: SegmentedCurve<T, 2>,
+    pub(crate) curve: SegmentedCurve<T, 2>,
 }
 
 impl<T: Float> MillardTendonCurve<T> {
