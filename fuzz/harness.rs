@@ -809,7 +809,7 @@ pub fn f32_trials(data: &[u8]) {
 /// A family's harness function.
 pub type Family = fn(&[u8]);
 
-pub const FAMILIES: [(&str, Family); 23] = [
+pub const FAMILIES: [(&str, Family); 24] = [
     ("peers", peers),
     ("two_element_and_batch", two_element_and_batch),
     ("geometry", geometry),
@@ -833,6 +833,7 @@ pub const FAMILIES: [(&str, Family); 23] = [
     ("geometry_tools", geometry_tools),
     ("unit_forms", unit_forms),
     ("f32_models", f32_models),
+    ("opensim_muscles", opensim_muscles),
 ];
 
 /// Force-velocity curves at the velocities that used to overflow or cancel.
@@ -1233,5 +1234,162 @@ pub fn f32_models(data: &[u8]) {
         // (Checked for no panic only: the series is finite where the sum of
         // its coefficients' magnitudes is.)
         let _ = series.evaluate(input.f32());
+    }
+}
+
+/// OpenSim's Millard2012 and Thelen2003 components: constructors with
+/// hostile parameters keep the curves' documented values; the curves are
+/// finite at finite arguments; the fibres' forces and velocities, and the
+/// presets over a short trial.
+pub fn opensim_muscles(data: &[u8]) {
+    use musculotendon::muscle::FascicleForce;
+    use musculotendon::musculotendon::{
+        FixedStep, Millard2012Parameters, MusculotendonUnit, Thelen2003Parameters,
+    };
+    use musculotendon::opensim::{
+        MillardActiveForceLength, MillardActiveForceLengthParameters, MillardFiber, MillardFiberForceLength,
+        MillardFiberForceLengthParameters, MillardForceVelocity, MillardForceVelocityParameters,
+        MillardTendonCurve, MillardTendonParameters, ThelenFiber, ThelenForceVelocity,
+        ThelenPassiveForceLength, ThelenTendon,
+    };
+    let mut input = Input::new(data);
+    let x = input.f64();
+    let close = |what: &str, got: f64, want: f64| {
+        assert!((got - want).abs() <= 1e-9 * want.abs().max(1.0), "{what} = {got}, documented {want}");
+    };
+    let active = MillardActiveForceLengthParameters {
+        min_norm_active_fiber_length: input.between(0.3, 0.6),
+        transition_norm_fiber_length: input.between(0.65, 0.9),
+        max_norm_active_fiber_length: input.between(1.5, 2.0),
+        shallow_ascending_slope: input.between(0.0, 1.0),
+        minimum_value: input.between(0.0, 0.2),
+    };
+    if let Ok(c) = MillardActiveForceLength::new(&active) {
+        reached("opensim_muscles");
+        close("Millard F̂_a(1)", c.force(1.0), 1.0);
+        if x.is_finite() {
+            let (v, d) = c.value_and_derivative(x);
+            assert!(v.is_finite() && d.is_finite() && v >= 0.0, "Millard active({x:e}) = {v}, {d}");
+        }
+    }
+    let passive = MillardFiberForceLengthParameters {
+        strain_at_zero_force: input.between(-0.1, 0.2),
+        strain_at_one_norm_force: input.between(0.3, 1.0),
+        shape: None,
+    };
+    if let Ok(c) = MillardFiberForceLength::new(&passive) {
+        close("Millard F̂_p(1 + e₁)", c.force(1.0 + passive.strain_at_one_norm_force), 1.0);
+        if x.is_finite() && x.abs() < 1e300 {
+            let v = c.force(x);
+            assert!(v.is_finite() && v >= 0.0, "Millard passive({x:e}) = {v}");
+        }
+    }
+    let velocity = MillardForceVelocityParameters {
+        concentric_slope_near_vmax: input.between(0.05, 0.5),
+        isometric_slope: input.between(2.0, 8.0),
+        eccentric_slope_near_vmax: input.between(0.0, 0.3),
+        max_eccentric_velocity_force_multiplier: input.between(1.2, 1.8),
+        concentric_curviness: input.between(0.0, 1.0),
+        eccentric_curviness: input.between(0.0, 1.0),
+        max_contraction_velocity: input.between(5.0, 15.0),
+        ..MillardForceVelocityParameters::default()
+    };
+    if let Ok(c) = MillardForceVelocity::new(&velocity) {
+        close("Millard F̂_v(0)", c.multiplier(0.0), 1.0);
+        if x.is_finite() && x.abs() < 1e300 {
+            let v = c.multiplier(x);
+            assert!(v.is_finite() && v >= 0.0, "Millard F̂_v({x:e}) = {v}");
+        }
+    }
+    let tendon = MillardTendonParameters { strain_at_one_norm_force: input.between(0.01, 0.1), shape: None };
+    if let Ok(c) = MillardTendonCurve::new(&tendon) {
+        close("Millard f_T(1 + e)", c.normalized_force(1.0 + tendon.strain_at_one_norm_force), 1.0);
+        if x.is_finite() && x.abs() < 1e300 {
+            let v = c.normalized_force(x);
+            assert!(v.is_finite() && v >= 0.0, "Millard tendon({x:e}) = {v}");
+        }
+    }
+    let (strain, shape) = (input.between(0.3, 1.0), input.between(1.0, 8.0));
+    if let Ok(c) = ThelenPassiveForceLength::new(strain, shape) {
+        close("Thelen F̂_p(1 + ε₀)", c.force(1.0 + strain), 1.0);
+        if (0.0..=10.0).contains(&x) {
+            assert!(c.force(x).is_finite(), "Thelen passive({x:e})");
+        }
+    }
+    if let Ok(t) =
+        ThelenTendon::new(input.between(0.05, 0.4), input.between(10.0, 5000.0), input.between(0.02, 0.1))
+    {
+        let (l, f) = (input.between(0.0, 0.5), input.between(0.0, 2.0) * t.max_isometric_force());
+        if (0.0..=10.0).contains(&l) {
+            assert!(t.force(l).is_finite() && t.stiffness(l).is_finite(), "Thelen tendon at {l:e}");
+        }
+        if f >= 0.0 && f.is_finite() {
+            assert!(t.length_at_force(f).is_finite(), "Thelen tendon length at {f:e}");
+        }
+    }
+    if let Ok(fv) = ThelenForceVelocity::new(
+        input.between(0.1, 0.5),
+        input.between(1.2, 1.8),
+        input.between(0.9, 0.99),
+        10.0,
+    ) {
+        let a = input.between(0.01, 1.0);
+        if x.is_finite() && x.abs() < 1e300 && (0.01..=1.0).contains(&a) {
+            let f = fv.multiplier(x, a);
+            assert!(f.is_finite() && f >= 0.0, "Thelen f({x:e}, {a}) = {f}");
+        }
+    }
+    // The fibres at hostile states: finite where the state is finite.
+    let parameters = MuscleParameters::new(1000.0, 0.1).unwrap();
+    let (l, v, a) = (input.between(0.3, 2.0), input.between(-12.0, 12.0), input.between(0.0, 1.0));
+    let finite_state =
+        [l, v, a].iter().all(|s| s.is_finite() && s.abs() < 1e300) && (0.0..=10.0).contains(&l);
+    if let Ok(millard) = MillardFiber::opensim(parameters, input.between(0.0, 0.5)) {
+        let thelen = ThelenFiber::opensim(parameters);
+        if finite_state {
+            for (name, f) in [
+                ("Millard", millard.normalized_fascicle_force(l, v, a)),
+                ("Thelen", thelen.normalized_fascicle_force(l, v, a)),
+            ] {
+                assert!(f.is_finite(), "{name} fibre force at ({l}, {v}, {a}) = {f}");
+            }
+            let force = input.between(0.0, 1.5);
+            if force.is_finite() && force.abs() < 1e300 && (0.5..=1.6).contains(&l) {
+                let velocity = thelen.velocity_carrying(l, force, a);
+                assert!(!velocity.is_infinite(), "Thelen velocity carrying {force} at {l}: {velocity}");
+                let _ = millard.velocity_carrying(l, force, a);
+            }
+        }
+    }
+    // The presets over a short trial.
+    let n = usize::from(input.byte() % 6) + 1;
+    let mtu = input.series_in(n, 0.25, 0.33);
+    let excitation = input.series_in(n, 0.0, 1.0);
+    let trial = musculotendon::musculotendon::MusculotendonTrial {
+        mtu_length: &mtu,
+        excitation: &excitation,
+        sample_interval: input.between(1e-4, 0.01),
+        start: musculotendon::musculotendon::Start::AtRest { activation: input.between(0.0, 1.0) },
+    };
+    let check = |what: &str, out: &musculotendon::musculotendon::MusculotendonOutput<f64>| {
+        all_finite(what, &out.tendon_force);
+        all_finite(what, &out.fiber_velocity);
+    };
+    // (Built once: a Millard curve tabulates its parameter when it is built.)
+    static UNITS: std::sync::OnceLock<(
+        musculotendon::musculotendon::Thelen2003Unit<f64>,
+        musculotendon::musculotendon::Millard2012Unit<f64>,
+    )> = std::sync::OnceLock::new();
+    let (thelen_unit, millard_unit) = UNITS.get_or_init(|| {
+        (
+            MusculotendonUnit::thelen2003(&Thelen2003Parameters::new(1000.0, 0.1, 0.2)).unwrap(),
+            MusculotendonUnit::millard2012(&Millard2012Parameters::new(1000.0, 0.1, 0.2)).unwrap(),
+        )
+    });
+    if let Ok(out) = thelen_unit.simulate(&trial, &FixedStep::default()) {
+        check("Thelen unit", &out);
+    }
+    if let Ok(out) = millard_unit.simulate(&trial, &FixedStep::default()) {
+        check("Millard unit", &out);
     }
 }

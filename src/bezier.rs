@@ -135,8 +135,8 @@ impl<T: Float> Segment<T> {
         // Newton's error after a step of size h is about (x″/2x′) h²: bound
         // the ratio on a fine grid (with a factor 4 for what the grid misses).
         let (mut most_curved, mut least_slope) = (T::zero(), T::infinity());
-        for k in 0..=256 {
-            let u = lit::<T>(k as f64 / 256.0);
+        for k in 0..=64 {
+            let u = lit::<T>(k as f64 / 64.0);
             let s = T::one() - u;
             let (a, b, c) = (x[1] - x[0], x[2] - x[1], x[3] - x[2]);
             let second =

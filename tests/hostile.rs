@@ -52,10 +52,11 @@ fn every_family_keeps_its_promise_on_hostile_input() {
         }
         let mut rng = SplitMix(seed() ^ family.len() as u64);
         let start = Instant::now();
-        // (The intensity analysis plans FFTs for each input, the adaptive
-        // integrator takes about 0.2 ms per trial: fewer inputs for those.)
+        // (The intensity analysis plans FFTs for each input, Millard's curves
+        // tabulate their parameter when built, the adaptive integrator takes
+        // about 0.2 ms per trial: fewer inputs for those.)
         let count = match family {
-            "emg_intensity" => cases() / 10,
+            "emg_intensity" | "opensim_muscles" => cases() / 10,
             "adaptive_units" => cases() / 50,
             "synthetic" => cases() / 1000,
             _ => cases(),

@@ -36,15 +36,18 @@ impl<T: Float> ThelenPassiveForceLength<T> {
     /// From ε₀ (`FmaxMuscleStrain`) and k_PE (`KshapePassive`).
     ///
     /// # Errors
-    /// ε₀ outside [0.01, 10]; k_PE outside [0.01, 50] (the exponential stays
-    /// finite over the lengths the muscles accept, up to 5 l₀).
+    /// ε₀ outside [0.01, 10]; k_PE outside [0.01, 50]; k_PE/ε₀ above 75 (the
+    /// exponential then stays finite over the curves' domain, l̂ up to 10).
     pub fn new(strain_at_one_norm_force: T, shape_factor: T) -> Result<Self> {
         check_parameter("FmaxMuscleStrain", strain_at_one_norm_force, "in [0.01, 10]", |e| {
             e >= lit(0.01) && e <= lit(10.0)
         })?;
-        check_parameter("KshapePassive", shape_factor, "in [0.01, 50]", |k| {
-            k >= lit(0.01) && k <= lit(50.0)
-        })?;
+        check_parameter(
+            "KshapePassive",
+            shape_factor,
+            "in [0.01, 50], and at most 75 FmaxMuscleStrain",
+            |k| k >= lit(0.01) && k <= lit(50.0) && k <= lit::<T>(75.0) * strain_at_one_norm_force,
+        )?;
         Ok(Self { strain_at_one_norm_force, shape_factor })
     }
 
@@ -394,7 +397,7 @@ mod tests {
 
 /// `Thelen2003Muscle`'s fibre as a fascicle force model: F̂ = ã F̂_a(l̂)
 /// f(v̂, ã) + F̂_p(l̂), with the Gaussian active curve, [`ThelenPassiveForceLength`],
-/// [`ThelenForceVelocity`] and the activation clamped to ã = max(a, a_min)
+/// [`ThelenForceVelocity`] and the activation clamped to ã ∈ [a_min, 1]
 /// as OpenSim clamps it (a_min = `minimum_activation`, 0.01). The force-velocity
 /// multiplier depends on activation, so this is a [`FascicleForce`](crate::muscle::FascicleForce)
 /// of its own rather than a [`OneElementMuscle`](crate::muscle::OneElementMuscle);
@@ -476,7 +479,7 @@ impl<T: Float> ThelenFiber<T> {
     /// `calcFiberVelocityInfo`: `calcdlceN` at ã F̂_a f = F̂ − F̂_p, times v_max).
     #[inline]
     pub fn velocity_carrying(&self, normalized_length: T, normalized_fiber_force: T, activation: T) -> T {
-        let a = activation.max(self.minimum_activation);
+        let a = activation.max(self.minimum_activation).min(T::one());
         let fal = self.active_force_length.force(normalized_length);
         let active = normalized_fiber_force - self.passive_force_length.force(normalized_length);
         self.force_velocity.velocity(a, fal, active) * self.force_velocity.max_contraction_velocity()
@@ -491,7 +494,7 @@ impl<T: Float> crate::muscle::FascicleForce<T> for ThelenFiber<T> {
 
     #[inline]
     fn normalized_fascicle_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T {
-        let a = activation.max(self.minimum_activation);
+        let a = activation.max(self.minimum_activation).min(T::one());
         a * self.active_force_length.force(normalized_length)
             * self.force_velocity.force(normalized_velocity, a)
             + self.passive_force_length.force(normalized_length)
