@@ -274,3 +274,53 @@ fn f32_trial_tracks_f64() {
         assert!((a - *b as f64).abs() < 1e-3 * F_MAX, "{a} vs {b}");
     }
 }
+
+/// `muscle::force_series` runs any fascicle force model over a trial: for a
+/// `OneElementMuscle` it is the muscle's own `force_series`, bit for bit; an
+/// undamped `MillardFiber` at activations above a_min is the one-element
+/// muscle of its curves; a `ThelenFiber`'s force is its normalised force at
+/// the trial's velocity.
+#[test]
+fn any_fascicle_force_model_runs_over_a_trial() {
+    use musculotendon::muscle::{FascicleForce, force_series};
+    use musculotendon::opensim::{MillardFiber, ThelenFiber};
+    let n = 50;
+    let length: Vec<f64> = (0..n).map(|i| 0.1 * (1.0 + 0.2 * (i as f64 * 0.2).sin())).collect();
+    let pennation = vec![0.2; n];
+    let activation: Vec<f64> = (0..n).map(|i| 0.3 + 0.5 * (i as f64 * 0.1).cos().abs()).collect();
+    let trial = OneElementTrial {
+        fascicle_length: &length,
+        pennation: &pennation,
+        activation: &activation,
+        sample_interval: 0.01,
+        boundary: Boundary::Open,
+    };
+    let parameters = MuscleParameters::new(1000.0, 0.1).unwrap();
+    let thesis = OneElementMuscle::thesis(parameters);
+    assert_eq!(force_series(&thesis, &trial).unwrap(), thesis.force_series(&trial).unwrap());
+    let millard = MillardFiber::opensim(parameters, 0.0).unwrap();
+    let as_one_element = OneElementMuscle::new(
+        parameters,
+        *millard.active_force_length(),
+        *millard.passive_force_length(),
+        *millard.force_velocity(),
+    );
+    assert_eq!(force_series(&millard, &trial).unwrap(), as_one_element.force_series(&trial).unwrap());
+    let thelen = ThelenFiber::opensim(parameters);
+    let forces = force_series(&thelen, &trial).unwrap();
+    let velocity = musculotendon::series::derivative(&length, 0.01, Boundary::Open).unwrap();
+    for i in 0..n {
+        let expected = 1000.0
+            * thelen.normalized_fascicle_force(length[i] / 0.1, velocity[i] / 0.1, activation[i])
+            * pennation[i].cos();
+        approx::assert_relative_eq!(forces[i], expected, max_relative = 1e-12);
+    }
+    // Bad samples are named as for the one-element muscle.
+    let mut bad = activation.clone();
+    bad[7] = 1.5;
+    let trial = OneElementTrial { activation: &bad, ..trial };
+    assert!(matches!(
+        force_series(&thelen, &trial),
+        Err(musculotendon::Error::OutOfRange { series: "activation", index: 7, .. })
+    ));
+}

@@ -17,7 +17,9 @@ mod one_element;
 mod parameters;
 mod two_element;
 
-pub use one_element::{MuscleForce, OneElementMuscle, OneElementState, OneElementTrial};
+pub use one_element::{
+    MuscleForce, OneElementMuscle, OneElementState, OneElementTrial, force_series, force_series_into,
+};
 pub use parameters::{
     MAX_ISOMETRIC_FORCE, MAX_NORMALIZED_LENGTH, MuscleParameters, NORMALIZING_LENGTH_RANGE,
     THESIS_SPECIFIC_TENSION, max_isometric_force_from_volume,

@@ -249,29 +249,11 @@ where
     /// sample not finite or out of range (named by series and index); a
     /// non-positive sample interval; a wrongly sized `out`.
     pub fn force_series_into(&self, trial: &OneElementTrial<'_, T>, out: &mut [T]) -> Result<()> {
-        self.validate(trial)?;
-        let activation = trial.activation;
-        run_trial(
-            &self.parameters,
-            trial.fascicle_length,
-            trial.pennation,
-            trial.sample_interval,
-            trial.boundary,
-            out,
-            |i, l_hat, v_hat| self.normalized_fascicle_force(l_hat, v_hat, activation[i]),
-        )
+        force_series_into(self, trial, out)
     }
 
     fn validate(&self, trial: &OneElementTrial<'_, T>) -> Result<()> {
-        check_trial_kinematics(
-            self.parameters.normalizing_length(),
-            trial.fascicle_length,
-            trial.pennation,
-            trial.sample_interval,
-            trial.boundary,
-        )?;
-        check_same_len("activation", trial.activation, "fascicle_length", trial.fascicle_length)?;
-        check_unit_interval("activation", trial.activation)
+        validate_trial(&self.parameters, trial)
     }
 
     /// What in the trial looks like a units slip
@@ -324,4 +306,78 @@ where
         self.force_series_into(trial, &mut out)?;
         Ok(out)
     }
+}
+
+/// The checks of a one-element trial (shared by every fascicle force model).
+fn validate_trial<T: Float>(parameters: &MuscleParameters<T>, trial: &OneElementTrial<'_, T>) -> Result<()> {
+    check_trial_kinematics(
+        parameters.normalizing_length(),
+        trial.fascicle_length,
+        trial.pennation,
+        trial.sample_interval,
+        trial.boundary,
+    )?;
+    check_same_len("activation", trial.activation, "fascicle_length", trial.fascicle_length)?;
+    check_unit_interval("activation", trial.activation)
+}
+
+/// Force along the line of action, in N, of any fascicle force model over a
+/// one-element trial, written into `out`: F_max F̂_f(l̂, v̂, â) cos β at every
+/// sample (Eq. 3-1 with the model's F̂_f, Eq. 4-5), the velocity the time
+/// derivative of the fascicle length as in
+/// [`OneElementMuscle::force_series_into`] (which is this for its own
+/// curves). For models that are not a [`OneElementMuscle`]: OpenSim's
+/// [`ThelenFiber`](crate::opensim::ThelenFiber) and
+/// [`MillardFiber`](crate::opensim::MillardFiber), or one's own.
+///
+/// # Errors
+/// As [`OneElementMuscle::force_series_into`].
+///
+/// # Example
+/// ```
+/// use musculotendon::muscle::{MuscleParameters, OneElementTrial, force_series};
+/// use musculotendon::opensim::MillardFiber;
+/// use musculotendon::series::Boundary;
+/// let fiber = MillardFiber::opensim(MuscleParameters::new(1000.0, 0.1)?, 0.1)?;
+/// let trial = OneElementTrial {
+///     fascicle_length: &[0.1, 0.1, 0.1],
+///     pennation: &[0.0; 3],
+///     activation: &[1.0; 3],
+///     sample_interval: 0.01,
+///     boundary: Boundary::Open,
+/// };
+/// // Isometric at l_opt, full activation: F_max.
+/// assert!(force_series(&fiber, &trial)?.iter().all(|f| (f - 1000.0f64).abs() < 1e-9));
+/// # Ok::<(), musculotendon::Error>(())
+/// ```
+pub fn force_series_into<T: Float, M: super::FascicleForce<T> + ?Sized>(
+    muscle: &M,
+    trial: &OneElementTrial<'_, T>,
+    out: &mut [T],
+) -> Result<()> {
+    let parameters = muscle.parameters();
+    validate_trial(parameters, trial)?;
+    let activation = trial.activation;
+    run_trial(
+        parameters,
+        trial.fascicle_length,
+        trial.pennation,
+        trial.sample_interval,
+        trial.boundary,
+        out,
+        |i, l_hat, v_hat| muscle.normalized_fascicle_force(l_hat, v_hat, activation[i]),
+    )
+}
+
+/// As [`force_series_into`], returning a new vector.
+///
+/// # Errors
+/// As [`force_series_into`].
+pub fn force_series<T: Float, M: super::FascicleForce<T> + ?Sized>(
+    muscle: &M,
+    trial: &OneElementTrial<'_, T>,
+) -> Result<Vec<T>> {
+    let mut out = vec![T::zero(); trial.fascicle_length.len()];
+    force_series_into(muscle, trial, &mut out)?;
+    Ok(out)
 }
