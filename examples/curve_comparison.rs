@@ -1,8 +1,8 @@
 //! How much does the choice of curves change the predicted force? The thesis's
 //! one-element MG model (Otten force-length, quadratic passive curve, Hill
 //! force-velocity with v0 = 7.5 l₀/s) against the same model built from
-//! OpenSim's De Groote et al. (2016) curves and from MuJoCo's curves, on one
-//! synthetic crank cycle.
+//! OpenSim's De Groote et al. (2016), Millard (2012) and Thelen (2003) fibres
+//! and from MuJoCo's curves, on one synthetic crank cycle.
 //!
 //! Run with `cargo run --release --example curve_comparison`.
 //!
@@ -17,8 +17,10 @@
 use musculotendon::force_length::{ForceLength, OttenForceLength, QuadraticPassiveForceLength};
 use musculotendon::force_velocity::{ForceVelocity, HillForceVelocity};
 use musculotendon::mujoco::{MujocoForceLength, MujocoForceVelocity, MujocoPassiveForceLength};
-use musculotendon::muscle::{OneElementMuscle, OneElementTrial};
-use musculotendon::opensim::{DeGrooteActiveForceLength, DeGrooteForceVelocity, DeGrootePassiveForceLength};
+use musculotendon::muscle::{OneElementMuscle, OneElementTrial, force_series};
+use musculotendon::opensim::{
+    DeGrooteActiveForceLength, DeGrooteForceVelocity, DeGrootePassiveForceLength, MillardFiber, ThelenFiber,
+};
 use musculotendon::series::Boundary;
 use musculotendon::synthetic::{LabSettings, Muscle, generate};
 use musculotendon::thesis::{CHAPTER_3_CONDITIONS, TABLE_3_1};
@@ -72,6 +74,12 @@ pub fn compare() -> musculotendon::Result<((f64, f64), f64, Vec<Row>)> {
             predict(&de_groote_fl, &de_groote_fp, &DeGrooteForceVelocity::default())?,
         ),
         ("De Groote, v_max = 7.5", predict(&de_groote_fl, &de_groote_fp, &DeGrooteForceVelocity::new(7.5)?)?),
+        // OpenSim's Millard2012 fibre (damped, its default) and Thelen2003 fibre.
+        (
+            "Millard (OpenSim defaults, v_max = 10)",
+            force_series(&MillardFiber::opensim(params, 0.1)?, &inputs)?,
+        ),
+        ("Thelen (OpenSim defaults, v_max = 10)", force_series(&ThelenFiber::opensim(params), &inputs)?),
         ("MuJoCo (defaults, v_max = 1.5)", predict(&mujoco_fl, &mujoco_fp, &MujocoForceVelocity::default())?),
         ("MuJoCo, v_max = 7.5", predict(&mujoco_fl, &mujoco_fp, &MujocoForceVelocity::new(7.5, 1.2)?)?),
     ];

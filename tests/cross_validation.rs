@@ -653,6 +653,8 @@ fn curve_comparison_example_supports_docs_validation_md() {
         (r2("De Groote (OpenSim") - 0.94).abs() < 0.01 && (rmse("De Groote (OpenSim") - 0.037).abs() < 0.002
     );
     assert!((r2("De Groote, v_max") - 0.96).abs() < 0.01 && (rmse("De Groote, v_max") - 0.026).abs() < 0.002);
+    assert!((r2("Millard (OpenSim") - 0.98).abs() < 0.01 && (rmse("Millard (OpenSim") - 0.010).abs() < 0.002);
+    assert!((r2("Thelen (OpenSim") - 0.95).abs() < 0.01 && (rmse("Thelen (OpenSim") - 0.023).abs() < 0.002);
     assert!(r2("MuJoCo (defaults") < 0.05);
     assert!((r2("MuJoCo, v_max") - 0.85).abs() < 0.01 && (rmse("MuJoCo, v_max") - 0.044).abs() < 0.002);
 }
