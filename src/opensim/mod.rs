@@ -1,14 +1,24 @@
 //! OpenSim's curves as components: the De Groote et al. (2016) muscle
 //! (`DeGrooteFregly2016Muscle`: force-length, passive, force-velocity and
-//! tendon curves, and its activation dynamics) and the first-order activation
-//! dynamics of Thelen (2003) (`MuscleFirstOrderActivationDynamicModel`).
+//! tendon curves, and its activation dynamics), the first-order activation
+//! dynamics of Thelen (2003) (`MuscleFirstOrderActivationDynamicModel`),
+//! `Millard2012EquilibriumMuscle`'s quintic Bézier curves and its damped or
+//! classic fibre ([`MillardActiveForceLength`], [`MillardFiberForceLength`],
+//! [`MillardForceVelocity`], [`MillardTendon`], [`MillardFiber`]), and
+//! `Thelen2003Muscle`'s curves and fibre ([`ThelenPassiveForceLength`],
+//! [`ThelenTendon`], [`ThelenForceVelocity`], [`ThelenFiber`]). The units that
+//! reproduce the three muscles are [`MusculotendonUnit::de_groote`](crate::musculotendon::MusculotendonUnit::de_groote),
+//! [`thelen2003`](crate::musculotendon::MusculotendonUnit::thelen2003) and
+//! [`millard2012`](crate::musculotendon::MusculotendonUnit::millard2012).
 //!
 //! They implement the crate's traits, so they drop into [`OneElementMuscle`](crate::muscle::OneElementMuscle)
 //! and every trial function in place of the thesis's curves. Each one evaluates
 //! OpenSim 4.6's expression with its constants and default parameters; the
 //! tests in `tests/cross_validation.rs` compare them with values written by
 //! OpenSim itself (`tests/data/generate_references.py`, see `docs/validation.md`)
-//! and agree to 10⁻¹² relative.
+//! and agree to 10⁻¹² relative (Millard's Bézier curves and the fibre
+//! velocities OpenSim solves for: to the bound OpenSim's own solver
+//! tolerances set, `docs/validation.md`).
 //!
 //! Conventions are the crate's: lengths normalised by the optimal fibre length
 //! l₀ (OpenSim's "normalized fiber length"), velocities in l₀/s with shortening

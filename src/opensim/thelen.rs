@@ -285,7 +285,8 @@ impl<T: Float> ThelenForceVelocity<T> {
     /// active force-length multiplier `active_force_length` and active force
     /// a F̂_a f = `active_force` (all normalised by F_max): OpenSim's
     /// `calcdlceN`, linear extensions included. Activation is used as given
-    /// (OpenSim clamps it to its minimum first).
+    /// (OpenSim clamps it to [a_min, 1] first, as [`ThelenFiber`] does); the
+    /// map divides by a F̂_a, and is not finite where that is 0.
     #[inline]
     pub fn velocity(&self, activation: T, active_force_length: T, active_force: T) -> T {
         let (a, afl, fm) = (activation, activation * active_force_length, active_force);
