@@ -273,10 +273,38 @@ fn batch(c: &mut Criterion) {
     group.finish();
 }
 
+/// One active force-length curve over 1 M lengths (0.5 to 1.5 l₀): Otten's
+/// (the thesis's), De Groote's closed form and Millard's quintic Bézier
+/// curve, each through `ForceLength::force` (the crate's batch kernels are the
+/// thesis's muscles only).
+fn curves(c: &mut Criterion) {
+    use musculotendon::opensim::{DeGrooteActiveForceLength, MillardActiveForceLength};
+    const M: usize = 1_000_000;
+    let lengths: Vec<f64> = (0..M).map(|i| 1.0 + 0.5 * ((i as f64) * 0.001).sin()).collect();
+    let mut group = c.benchmark_group("active_force_length");
+    group.throughput(Throughput::Elements(M as u64));
+    group.sample_size(20);
+    let mut out = vec![0.0f64; M];
+    let mut run = |name: &str, curve: &dyn ForceLength<f64>| {
+        group.bench_function(name, |bch| {
+            bch.iter(|| {
+                for (o, &l) in out.iter_mut().zip(black_box(&lengths)) {
+                    *o = curve.force(l);
+                }
+                black_box(&out);
+            })
+        });
+    };
+    run("otten", &OttenForceLength::thesis());
+    run("de_groote", &DeGrooteActiveForceLength::default());
+    run("millard", &MillardActiveForceLength::default());
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     // Sized for a 2-core machine: a few seconds per benchmark.
     config = Criterion::default().sample_size(30).measurement_time(std::time::Duration::from_secs(3));
-    targets = one_element, two_element, activation, batch
+    targets = one_element, two_element, activation, batch, curves
 }
 criterion_main!(benches);
