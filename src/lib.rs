@@ -118,6 +118,7 @@ pub mod opensim;
 pub mod plausibility;
 pub mod roots;
 pub mod series;
+pub mod signal;
 pub mod synthetic;
 pub mod tendon;
 pub mod thesis;

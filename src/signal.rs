@@ -1,0 +1,366 @@
+//! Signal conditioning for lab data: zero-lag Butterworth filters of any
+//! order (low-, high-, band-pass and band-stop, as second-order sections),
+//! the notch, full-wave rectification and the linear envelope, each as
+//! scipy.signal computes it (`butter(…, output="sos")`, `sosfilt`,
+//! `sosfiltfilt` with its odd padding, `iirnotch`), checked against scipy in
+//! `tests/signal.rs` to 10⁻¹⁰ relative.
+//!
+//! A filter is designed once ([`Sos::butterworth`], [`Sos::notch`]) for a
+//! sampling rate and applied to any number of series: [`Sos::filter`] runs it
+//! forward (causal, with its lag), [`Sos::filtfilt`] forward and backward
+//! (zero lag, the order doubled), as biomechanics filters kinematics and EMG
+//! envelopes.
+//!
+//! # Example
+//! ```
+//! use musculotendon::signal::{Band, Sos};
+//! // A 4th-order 6 Hz low-pass for 100 Hz kinematics, zero lag.
+//! let lowpass = Sos::butterworth(4, Band::LowPass(6.0), 100.0)?;
+//! let noisy: Vec<f64> = (0..200).map(|i| (i as f64 * 0.05).sin() + 0.01 * (i as f64 * 2.9).sin()).collect();
+//! let smooth = lowpass.filtfilt(&noisy)?;
+//! assert_eq!(smooth.len(), noisy.len());
+//! # Ok::<(), musculotendon::Error>(())
+//! ```
+
+use crate::error::{Error, Result};
+use crate::num::lit;
+use crate::series::{check_finite, check_parameter};
+use num_traits::Float;
+use rustfft::num_complex::Complex;
+
+/// The pass band of a Butterworth filter, in Hz.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Band<T> {
+    /// Passes below the cut-off.
+    LowPass(T),
+    /// Passes above the cut-off.
+    HighPass(T),
+    /// Passes between the two cut-offs (low, high).
+    BandPass(T, T),
+    /// Stops between the two cut-offs (low, high).
+    BandStop(T, T),
+}
+
+/// The most sections a designed filter may have (a Butterworth of order 64,
+/// or a band filter of order 32 per edge): beyond, the design's poles crowd
+/// the unit circle and the sections lose precision.
+pub const MAX_SECTIONS: usize = 32;
+
+/// An IIR filter as a cascade of second-order sections, each
+/// [b₀, b₁, b₂, 1, a₁, a₂] (scipy's `sos` rows with a₀ = 1).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sos<T> {
+    sections: Vec<[T; 6]>,
+}
+
+/// The analogue prototype's poles, (−exp(iπm/2N), m = −N+1, −N+3, …, N−1;
+/// scipy's `buttap`).
+fn butterworth_poles<T: Float>(order: usize) -> Vec<Complex<T>> {
+    let n = lit::<T>(order as f64);
+    (0..order)
+        .map(|k| {
+            let m = lit::<T>(2.0 * k as f64 + 1.0) - n;
+            let angle = lit::<T>(core::f64::consts::PI) * m / (lit::<T>(2.0) * n);
+            Complex::new(-angle.cos(), -angle.sin())
+        })
+        .collect()
+}
+
+fn product<T: Float>(values: impl Iterator<Item = Complex<T>>) -> Complex<T> {
+    values.fold(Complex::new(T::one(), T::zero()), |a, b| a * b)
+}
+
+impl<T: Float> Sos<T> {
+    /// The sections, [b₀, b₁, b₂, 1, a₁, a₂] each.
+    pub fn sections(&self) -> &[[T; 6]] {
+        &self.sections
+    }
+
+    /// A digital Butterworth filter of order `order` for `band` (cut-offs in
+    /// Hz) at `sampling_rate` (Hz), designed as scipy's `butter(order, Wn,
+    /// btype, output="sos", fs=sampling_rate)`: the analogue prototype,
+    /// prewarped cut-offs, the low-pass-to-band transform, the bilinear
+    /// transform, and sections of conjugate pole pairs (a first-order section
+    /// for the real pole of an odd order). A band filter has 2 × order poles.
+    ///
+    /// # Errors
+    /// An order of 0 or more sections than [`MAX_SECTIONS`]; a sampling rate
+    /// that is not a positive normal float; a cut-off not in (0, Nyquist),
+    /// or band edges not increasing.
+    pub fn butterworth(order: usize, band: Band<T>, sampling_rate: T) -> Result<Self> {
+        crate::series::check_positive_parameter("sampling_rate", sampling_rate)?;
+        let nyquist = sampling_rate / lit(2.0);
+        let cut = |name: &'static str, f: T| {
+            check_parameter(name, f, "in (0, sampling_rate / 2) Hz", |f| f > T::zero() && f < nyquist)
+        };
+        let (edges, two_sided) = match band {
+            Band::LowPass(f) | Band::HighPass(f) => {
+                cut("cutoff", f)?;
+                ([f, f], false)
+            }
+            Band::BandPass(lo, hi) | Band::BandStop(lo, hi) => {
+                cut("low_cutoff", lo)?;
+                cut("high_cutoff", hi)?;
+                check_parameter("high_cutoff", hi, "above low_cutoff", |h| h > lo)?;
+                ([lo, hi], true)
+            }
+        };
+        let sections = if two_sided { order } else { order.div_ceil(2) };
+        if order == 0 || sections > MAX_SECTIONS {
+            return Err(Error::InvalidParameter {
+                name: "order",
+                value: order as f64,
+                expected: "at least 1, and at most MAX_SECTIONS second-order sections",
+            });
+        }
+        // scipy works in the normalised frequency Wn = f / Nyquist with fs = 2:
+        // the prewarped analogue edges 4 tan(π Wn / 2).
+        let fs2 = lit::<T>(4.0);
+        let warp = |f: T| fs2 * (lit::<T>(core::f64::consts::FRAC_PI_2) * f / nyquist).tan();
+        let prototype = butterworth_poles::<T>(order);
+        let zero = Complex::new(T::zero(), T::zero());
+        let (zeros, poles, gain) = match band {
+            Band::LowPass(_) => {
+                let wo = warp(edges[0]);
+                (Vec::new(), prototype.iter().map(|p| p * wo).collect::<Vec<_>>(), wo.powi(order as i32))
+            }
+            Band::HighPass(_) => {
+                let wo = warp(edges[0]);
+                let poles: Vec<_> = prototype.iter().map(|p| Complex::new(wo, T::zero()) / p).collect();
+                let gain = (Complex::new(T::one(), T::zero()) / product(prototype.iter().map(|p| -p))).re;
+                (vec![zero; order], poles, gain)
+            }
+            Band::BandPass(..) | Band::BandStop(..) => {
+                let (w1, w2) = (warp(edges[0]), warp(edges[1]));
+                let (bw, wo) = (w2 - w1, (w1 * w2).sqrt());
+                let half = bw / lit(2.0);
+                let stop = matches!(band, Band::BandStop(..));
+                let centre: Vec<Complex<T>> = prototype
+                    .iter()
+                    .map(|p| if stop { Complex::new(half, T::zero()) / p } else { p * half })
+                    .collect();
+                let mut poles = Vec::with_capacity(2 * order);
+                let wo2 = Complex::new(wo * wo, T::zero());
+                poles.extend(centre.iter().map(|c| c + (c * c - wo2).sqrt()));
+                poles.extend(centre.iter().map(|c| c - (c * c - wo2).sqrt()));
+                if stop {
+                    let mut zeros = vec![Complex::new(T::zero(), wo); order];
+                    zeros.extend(vec![Complex::new(T::zero(), -wo); order]);
+                    let gain = (Complex::new(T::one(), T::zero()) / product(prototype.iter().map(|p| -p))).re;
+                    (zeros, poles, gain)
+                } else {
+                    (vec![zero; order], poles, bw.powi(order as i32))
+                }
+            }
+        };
+        // The bilinear transform at fs = 2: s → (4 + s)/(4 − s); zeros at −1
+        // for the poles without a finite zero.
+        let four = Complex::new(fs2, T::zero());
+        let gain =
+            gain * (product(zeros.iter().map(|z| four - z)) / product(poles.iter().map(|p| four - p))).re;
+        let mut z_d: Vec<Complex<T>> = zeros.iter().map(|z| (four + z) / (four - z)).collect();
+        z_d.resize(poles.len(), Complex::new(-T::one(), T::zero()));
+        let p_d: Vec<Complex<T>> = poles.iter().map(|p| (four + p) / (four - p)).collect();
+        Ok(Self { sections: sections_of(&z_d, &p_d, gain) })
+    }
+
+    /// scipy's `iirnotch(f0, Q, fs)`: a second-order notch at `frequency` (Hz)
+    /// with quality factor `quality` (the −3 dB width is f₀/Q).
+    ///
+    /// # Errors
+    /// A frequency not in (0, Nyquist); a quality factor that is not a
+    /// positive normal float; a sampling rate that is not one.
+    pub fn notch(frequency: T, quality: T, sampling_rate: T) -> Result<Self> {
+        crate::series::check_positive_parameter("sampling_rate", sampling_rate)?;
+        crate::series::check_positive_parameter("quality", quality)?;
+        let nyquist = sampling_rate / lit(2.0);
+        check_parameter("frequency", frequency, "in (0, sampling_rate / 2) Hz", |f| {
+            f > T::zero() && f < nyquist
+        })?;
+        let pi = lit::<T>(core::f64::consts::PI);
+        let w0 = frequency / nyquist;
+        let bw = w0 / quality * pi;
+        let w0 = w0 * pi;
+        // The −3 dB gain 1/√2 makes β = tan(bw/2).
+        let gain = T::one() / (T::one() + (bw / lit(2.0)).tan());
+        let c = lit::<T>(2.0) * w0.cos();
+        Ok(Self {
+            sections: vec![[gain, -c * gain, gain, T::one(), -c * gain, lit::<T>(2.0) * gain - T::one()]],
+        })
+    }
+
+    /// The filter run forward over `signal` from rest (scipy's `sosfilt`,
+    /// direct form II transposed): causal, with the filter's phase lag.
+    ///
+    /// # Errors
+    /// A non-finite sample (by index).
+    pub fn filter(&self, signal: &[T]) -> Result<Vec<T>> {
+        check_finite("signal", signal)?;
+        let mut out = signal.to_vec();
+        let mut state = vec![[T::zero(); 2]; self.sections.len()];
+        self.run(&mut out, &mut state);
+        Ok(out)
+    }
+
+    /// The filter run forward and backward (scipy's `sosfiltfilt` with its
+    /// defaults): the signal extended at each end by its odd reflection about
+    /// the end sample (3 × (2 × sections + 1) samples, less one per section
+    /// of first order), each pass started at the steady state of its first
+    /// sample (`sosfilt_zi`), the extension dropped. Zero phase; the
+    /// magnitude response squared.
+    ///
+    /// # Errors
+    /// A non-finite sample (by index); a signal no longer than the padding.
+    pub fn filtfilt(&self, signal: &[T]) -> Result<Vec<T>> {
+        check_finite("signal", signal)?;
+        let first_order = self
+            .sections
+            .iter()
+            .filter(|s| s[2] == T::zero())
+            .count()
+            .min(self.sections.iter().filter(|s| s[5] == T::zero()).count());
+        let pad = 3 * (2 * self.sections.len() + 1 - first_order);
+        let n = signal.len();
+        if n <= pad {
+            return Err(Error::SeriesTooShort { series: "signal", found: n, needed: pad + 1 });
+        }
+        let two = lit::<T>(2.0);
+        let (head, tail) = (signal[0], signal[n - 1]);
+        let mut extended = Vec::with_capacity(n + 2 * pad);
+        extended.extend((1..=pad).rev().map(|i| two * head - signal[i]));
+        extended.extend_from_slice(signal);
+        extended.extend((1..=pad).map(|i| two * tail - signal[n - 1 - i]));
+        let zi = self.steady_state();
+        let mut state: Vec<[T; 2]> = zi.iter().map(|z| [z[0] * extended[0], z[1] * extended[0]]).collect();
+        self.run(&mut extended, &mut state);
+        extended.reverse();
+        let start = extended[0];
+        let mut state: Vec<[T; 2]> = zi.iter().map(|z| [z[0] * start, z[1] * start]).collect();
+        self.run(&mut extended, &mut state);
+        extended.reverse();
+        let out = extended[pad..pad + n].to_vec();
+        crate::series::check_each("filtered signal", &out, "finite", |v| v.is_finite())?;
+        Ok(out)
+    }
+
+    /// Each section's state at rest under a unit step (scipy's `sosfilt_zi`):
+    /// section k's `lfilter_zi` scaled by the DC gain of the sections before it.
+    fn steady_state(&self) -> Vec<[T; 2]> {
+        let mut scale = T::one();
+        self.sections
+            .iter()
+            .map(|&[b0, b1, b2, _, a1, a2]| {
+                // (I − Aᵀ) z = b[1:] − a[1:] b₀ with the companion matrix of a.
+                let (r0, r1) = (b1 - a1 * b0, b2 - a2 * b0);
+                let det = (T::one() + a1) + a2;
+                let z0 = (r0 + r1) / det;
+                let z1 = r1 - a2 * z0;
+                let zi = [scale * z0, scale * z1];
+                scale = scale * (b0 + b1 + b2) / (T::one() + a1 + a2);
+                zi
+            })
+            .collect()
+    }
+
+    /// The cascade over `data` in place (direct form II transposed).
+    fn run(&self, data: &mut [T], state: &mut [[T; 2]]) {
+        for (&[b0, b1, b2, _, a1, a2], z) in self.sections.iter().zip(state.iter_mut()) {
+            let [mut z0, mut z1] = *z;
+            for x in data.iter_mut() {
+                let y = b0 * *x + z0;
+                z0 = b1 * *x - a1 * y + z1;
+                z1 = b2 * *x - a2 * y;
+                *x = y;
+            }
+            *z = [z0, z1];
+        }
+    }
+}
+
+/// Second-order sections from digital zeros, poles and gain: conjugate pole
+/// pairs (and the real poles two by two, or one with a zero at the origin),
+/// each with the two zeros nearest to it; the gain in the first section.
+fn sections_of<T: Float>(zeros: &[Complex<T>], poles: &[Complex<T>], gain: T) -> Vec<[T; 6]> {
+    // Upper-half-plane poles stand for their pairs; real poles alone.
+    let tiny = lit::<T>(1e-12);
+    let mut pairs: Vec<Complex<T>> = Vec::new();
+    let mut reals: Vec<T> = Vec::new();
+    for p in poles {
+        if p.im.abs() <= tiny * p.norm().max(T::one()) {
+            reals.push(p.re);
+        } else if p.im > T::zero() {
+            pairs.push(*p);
+        }
+    }
+    let mut zeros: Vec<Complex<T>> = zeros.to_vec();
+    let mut sections = Vec::new();
+    for p in &pairs {
+        let [c1, c2] = take_zero_pair(&mut zeros, *p);
+        sections.push([T::one(), c1, c2, T::one(), -lit::<T>(2.0) * p.re, p.norm_sqr()]);
+    }
+    let mut i = 0;
+    while i < reals.len() {
+        if i + 1 < reals.len() {
+            let (p1, p2) = (reals[i], reals[i + 1]);
+            let [c1, c2] = take_zero_pair(&mut zeros, Complex::new(p1, T::zero()));
+            sections.push([T::one(), c1, c2, T::one(), -(p1 + p2), p1 * p2]);
+            i += 2;
+        } else {
+            // One real pole: a first-order section with one real zero.
+            let p = reals[i];
+            let z = if zeros.is_empty() { T::zero() } else { zeros.swap_remove(0).re };
+            sections.push([T::one(), -z, T::zero(), T::one(), -p, T::zero()]);
+            i += 1;
+        }
+    }
+    if let Some(first) = sections.first_mut() {
+        for b in first.iter_mut().take(3) {
+            *b = *b * gain;
+        }
+    }
+    sections
+}
+
+/// The zero of `zeros` nearest to `near`, with its conjugate (or another real
+/// zero), removed and returned as the coefficients (c₁, c₂) of z² + c₁ z + c₂.
+fn take_zero_pair<T: Float>(zeros: &mut Vec<Complex<T>>, near: Complex<T>) -> [T; 2] {
+    let tiny = lit::<T>(1e-12);
+    if zeros.is_empty() {
+        return [T::zero(), T::zero()];
+    }
+    let distance = |z: &Complex<T>| (z - near).norm();
+    let nearest = (0..zeros.len())
+        .min_by(|&a, &b| {
+            distance(&zeros[a]).partial_cmp(&distance(&zeros[b])).unwrap_or(core::cmp::Ordering::Equal)
+        })
+        .unwrap_or(0);
+    let z = zeros.swap_remove(nearest);
+    let partner = if z.im.abs() > tiny {
+        zeros.iter().position(|w| (w - z.conj()).norm() <= tiny * z.norm().max(T::one()))
+    } else {
+        zeros.iter().position(|w| w.im.abs() <= tiny)
+    };
+    let w = partner.map(|i| zeros.swap_remove(i)).unwrap_or(Complex::new(T::zero(), T::zero()));
+    // (z − z₁)(z − z₂) = z² − (z₁ + z₂) z + z₁ z₂
+    [-(z + w).re, (z * w).re]
+}
+
+/// Full-wave rectification |x| of a (band-passed, mean-free) EMG signal.
+///
+/// # Errors
+/// A non-finite sample (by index).
+pub fn rectify<T: Float>(signal: &[T]) -> Result<Vec<T>> {
+    check_finite("signal", signal)?;
+    Ok(signal.iter().map(|x| x.abs()).collect())
+}
+
+/// The linear envelope of an EMG signal: full-wave rectified, then low-passed
+/// forward and backward by a Butterworth filter of order `order` at `cutoff`
+/// Hz (the classical route: band-pass the raw EMG first, e.g. 20–450 Hz).
+///
+/// # Errors
+/// As [`rectify`], [`Sos::butterworth`] and [`Sos::filtfilt`].
+pub fn linear_envelope<T: Float>(signal: &[T], sampling_rate: T, cutoff: T, order: usize) -> Result<Vec<T>> {
+    let lowpass = Sos::butterworth(order, Band::LowPass(cutoff), sampling_rate)?;
+    lowpass.filtfilt(&rectify(signal)?)
+}

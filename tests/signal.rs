@@ -1,0 +1,120 @@
+//! Signal conditioning against scipy.signal (`tests/data/signal_*.csv`,
+//! written by `tests/data/generate_signal_references.py`): Butterworth
+//! designs of orders 2 to 5, low-, high-, band-pass and band-stop, run
+//! forward (`sosfilt`) and forward-backward (`sosfiltfilt`), and the notch.
+//! The designs are the same algorithm; the sections may pair poles and zeros
+//! differently, which changes the rounding only: 10⁻¹⁰ relative to the
+//! signal's scale.
+
+use musculotendon::Error;
+use musculotendon::signal::{Band, Sos, linear_envelope, rectify};
+
+fn rows(name: &str) -> Vec<Vec<f64>> {
+    let path = format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    text.lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with(|c: char| c.is_alphabetic()))
+        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect())
+        .collect()
+}
+
+/// The filters of the reference file, in its order.
+fn filters() -> Vec<(usize, Band<f64>, f64)> {
+    vec![
+        (2, Band::LowPass(6.0), 100.0),
+        (4, Band::LowPass(6.0), 100.0),
+        (3, Band::LowPass(10.0), 1000.0),
+        (4, Band::HighPass(20.0), 2000.0),
+        (5, Band::HighPass(30.0), 2000.0),
+        (2, Band::BandPass(20.0, 450.0), 2000.0),
+        (4, Band::BandPass(10.0, 500.0), 2000.0),
+        (2, Band::BandStop(45.0, 55.0), 1000.0),
+    ]
+}
+
+#[test]
+fn butterworth_filters_match_scipy() {
+    let data = rows("signal_butterworth.csv");
+    for (index, (order, band, fs)) in filters().into_iter().enumerate() {
+        let mine: Vec<&Vec<f64>> = data.iter().filter(|r| r[0] as usize == index).collect();
+        let input: Vec<f64> = mine.iter().map(|r| r[2]).collect();
+        let sos = Sos::butterworth(order, band, fs).unwrap();
+        let forward = sos.filter(&input).unwrap();
+        let both = sos.filtfilt(&input).unwrap();
+        let scale = input.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let (mut worst_f, mut worst_b) = (0.0f64, 0.0f64);
+        for (i, r) in mine.iter().enumerate() {
+            worst_f = worst_f.max((forward[i] - r[3]).abs() / scale);
+            worst_b = worst_b.max((both[i] - r[4]).abs() / scale);
+        }
+        println!("{band:?} order {order}: sosfilt {worst_f:.1e}, sosfiltfilt {worst_b:.1e}");
+        assert!(worst_f < 1e-10 && worst_b < 1e-10, "{band:?} order {order}: {worst_f:e}, {worst_b:e}");
+    }
+}
+
+#[test]
+fn the_notch_matches_scipy() {
+    let data = rows("signal_notch.csv");
+    let input: Vec<f64> = data.iter().map(|r| r[1]).collect();
+    let out = Sos::notch(50.0, 30.0, 1000.0).unwrap().filtfilt(&input).unwrap();
+    let scale = input.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for (i, r) in data.iter().enumerate() {
+        assert!((out[i] - r[2]).abs() <= 1e-10 * scale, "sample {i}: {} vs {}", out[i], r[2]);
+    }
+}
+
+/// A 4th-order low-pass passes DC with gain 1 and kills the Nyquist tone;
+/// zero lag: filtfilt of a symmetric pulse stays symmetric; f32 tracks f64.
+#[test]
+fn filters_keep_their_documented_properties() {
+    let sos = Sos::butterworth(4, Band::LowPass(5.0), 100.0).unwrap();
+    let constant = vec![2.5; 200];
+    for v in sos.filtfilt(&constant).unwrap() {
+        approx::assert_relative_eq!(v, 2.5, max_relative = 1e-12);
+    }
+    // (The ends' transients decay with the poles, radius about 0.9 here.)
+    let alternating: Vec<f64> = (0..1000).map(|i| if i % 2 == 0 { 1.0 } else { -1.0 }).collect();
+    let out = sos.filtfilt(&alternating).unwrap();
+    assert!(out[400..600].iter().all(|v| v.abs() < 1e-10), "{:?}", &out[400..410]);
+    // (Away from the ends, whose padding transients differ between the passes.)
+    let pulse: Vec<f64> = (0..801).map(|i| (-((i as f64 - 400.0) / 8.0).powi(2)).exp()).collect();
+    let out = sos.filtfilt(&pulse).unwrap();
+    for i in 0..100 {
+        approx::assert_relative_eq!(out[400 - i], out[400 + i], epsilon = 1e-12);
+    }
+    let sos32 = Sos::<f32>::butterworth(4, Band::LowPass(5.0), 100.0).unwrap();
+    let pulse32: Vec<f32> = pulse.iter().map(|&v| v as f32).collect();
+    for (a, b) in sos32.filtfilt(&pulse32).unwrap().iter().zip(&out) {
+        assert!((f64::from(*a) - b).abs() < 1e-5, "{a} vs {b}");
+    }
+    // The linear envelope of a rectified burst rises and falls with it.
+    let emg: Vec<f64> =
+        (0..2000).map(|i| if (500..1500).contains(&i) { (i as f64 * 1.7).sin() } else { 0.0 }).collect();
+    let envelope = linear_envelope(&emg, 2000.0, 6.0, 4).unwrap();
+    assert!(envelope[1000] > 0.5 && envelope[100].abs() < 0.05 && envelope[1900].abs() < 0.05);
+    assert_eq!(rectify(&[-1.0, 2.0, -0.5]).unwrap(), vec![1.0, 2.0, 0.5]);
+}
+
+#[test]
+fn bad_designs_and_signals_are_errors() {
+    assert!(matches!(
+        Sos::butterworth(4, Band::LowPass(60.0), 100.0),
+        Err(Error::InvalidParameter { name: "cutoff", .. })
+    ));
+    assert!(matches!(
+        Sos::butterworth(0, Band::LowPass(6.0), 100.0),
+        Err(Error::InvalidParameter { name: "order", .. })
+    ));
+    assert!(Sos::butterworth(200, Band::LowPass(6.0), 100.0).is_err());
+    assert!(matches!(
+        Sos::butterworth(2, Band::BandPass(450.0, 20.0), 2000.0),
+        Err(Error::InvalidParameter { name: "high_cutoff", .. })
+    ));
+    assert!(Sos::butterworth(2, Band::LowPass(6.0), f64::NAN).is_err());
+    let sos = Sos::butterworth(4, Band::LowPass(6.0), 100.0).unwrap();
+    // Two sections: 3 × 5 samples of padding at each end.
+    assert!(matches!(sos.filtfilt(&[1.0; 15]), Err(Error::SeriesTooShort { needed: 16, .. })));
+    assert!(sos.filtfilt(&[1.0; 16]).is_ok());
+    assert!(matches!(sos.filter(&[1.0, f64::NAN]), Err(Error::NonFinite { index: 1, .. })));
+    assert!(Sos::notch(600.0, 30.0, 1000.0).is_err());
+}
