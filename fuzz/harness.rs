@@ -23,8 +23,8 @@ use musculotendon::validation::Comparison;
 /// How many inputs of each family got past validation to an `Ok` (reported
 /// by the stable runner, so that a harness that never reaches the code under
 /// test shows).
-pub static REACHED: [std::sync::atomic::AtomicUsize; 24] =
-    [const { std::sync::atomic::AtomicUsize::new(0) }; 24];
+pub static REACHED: [std::sync::atomic::AtomicUsize; 32] =
+    [const { std::sync::atomic::AtomicUsize::new(0) }; 32];
 
 fn reached(family: &str) {
     if let Some(i) = FAMILIES.iter().position(|(name, _)| *name == family) {
@@ -809,7 +809,7 @@ pub fn f32_trials(data: &[u8]) {
 /// A family's harness function.
 pub type Family = fn(&[u8]);
 
-pub const FAMILIES: [(&str, Family); 24] = [
+pub const FAMILIES: [(&str, Family); 25] = [
     ("peers", peers),
     ("two_element_and_batch", two_element_and_batch),
     ("geometry", geometry),
@@ -834,6 +834,7 @@ pub const FAMILIES: [(&str, Family); 24] = [
     ("unit_forms", unit_forms),
     ("f32_models", f32_models),
     ("opensim_muscles", opensim_muscles),
+    ("signal", signal),
 ];
 
 /// Force-velocity curves at the velocities that used to overflow or cancel.
@@ -1391,5 +1392,54 @@ pub fn opensim_muscles(data: &[u8]) {
     }
     if let Ok(out) = millard_unit.simulate(&trial, &FixedStep::default()) {
         check("Millard unit", &out);
+    }
+}
+
+/// Signal conditioning: Butterworth designs from hostile orders, cut-offs and
+/// rates; forward and forward-backward filtering, the notch and the envelope
+/// of hostile series: `Ok` is finite, and a stable design's sections have
+/// poles inside the unit circle.
+pub fn signal(data: &[u8]) {
+    use musculotendon::signal::{Band, Sos, linear_envelope};
+    let mut input = Input::new(data);
+    let order = match input.byte() {
+        0..=239 => usize::from(input.byte() % 9),
+        _ => input.count(),
+    };
+    let fs = input.between(50.0, 4000.0);
+    let (a, b) = (input.between(0.0, 0.5) * fs, input.between(0.0, 0.5) * fs);
+    let band = match input.byte() % 4 {
+        0 => Band::LowPass(a),
+        1 => Band::HighPass(a),
+        2 => Band::BandPass(a.min(b), a.max(b)),
+        _ => Band::BandStop(a.min(b), a.max(b)),
+    };
+    let n = usize::from(input.byte());
+    let x = input.series_in(n, -1.0, 1.0);
+    if let Ok(sos) = Sos::butterworth(order, band, fs) {
+        reached("signal");
+        for s in sos.sections() {
+            let (a1, a2) = (s[4], s[5]);
+            // Jury's conditions for a stable second-order denominator.
+            assert!(
+                a2.abs() < 1.0 + 1e-9 && a1.abs() < 1.0 + a2 + 1e-9,
+                "unstable section {s:?} of {band:?}"
+            );
+            assert!(s.iter().all(|c| c.is_finite()), "section {s:?}");
+        }
+        if let Ok(y) = sos.filter(&x) {
+            all_finite("sosfilt", &y);
+        }
+        if let Ok(y) = sos.filtfilt(&x) {
+            all_finite("sosfiltfilt", &y);
+        }
+    }
+    if let Ok(notch) = Sos::notch(a, input.between(1.0, 50.0), fs)
+        && let Ok(y) = notch.filtfilt(&x)
+    {
+        all_finite("notch", &y);
+    }
+    if let Ok(y) = linear_envelope(&x, fs, a, order) {
+        all_finite("linear envelope", &y);
     }
 }

@@ -193,13 +193,16 @@ impl<T: Float> Sos<T> {
     /// direct form II transposed): causal, with the filter's phase lag.
     ///
     /// # Errors
-    /// A non-finite sample (by index).
+    /// A non-finite sample (by index); a result beyond the float's range
+    /// ([`Error::NotRepresentable`]).
     pub fn filter(&self, signal: &[T]) -> Result<Vec<T>> {
         check_finite("signal", signal)?;
-        let mut out = signal.to_vec();
+        // In the signal scaled by a power of two (exact: the filter is linear).
+        let scale = crate::num::power_of_two_scale(crate::num::max_abs(signal));
+        let mut out: Vec<T> = signal.iter().map(|&x| x * scale).collect();
         let mut state = vec![[T::zero(); 2]; self.sections.len()];
         self.run(&mut out, &mut state);
-        Ok(out)
+        unscale(out, scale)
     }
 
     /// The filter run forward and backward (scipy's `sosfiltfilt` with its
@@ -210,7 +213,8 @@ impl<T: Float> Sos<T> {
     /// magnitude response squared.
     ///
     /// # Errors
-    /// A non-finite sample (by index); a signal no longer than the padding.
+    /// A non-finite sample (by index); a signal no longer than the padding; a
+    /// result beyond the float's range ([`Error::NotRepresentable`]).
     pub fn filtfilt(&self, signal: &[T]) -> Result<Vec<T>> {
         check_finite("signal", signal)?;
         let first_order = self
@@ -225,11 +229,15 @@ impl<T: Float> Sos<T> {
             return Err(Error::SeriesTooShort { series: "signal", found: n, needed: pad + 1 });
         }
         let two = lit::<T>(2.0);
-        let (head, tail) = (signal[0], signal[n - 1]);
+        // In the signal scaled by a power of two (exact: the filter is linear),
+        // with room for the odd extension's 2 x₀ − x.
+        let scale = crate::num::power_of_two_scale(crate::num::max_abs(signal)) / lit(4.0);
+        let x = |i: usize| signal[i] * scale;
+        let (head, tail) = (x(0), x(n - 1));
         let mut extended = Vec::with_capacity(n + 2 * pad);
-        extended.extend((1..=pad).rev().map(|i| two * head - signal[i]));
-        extended.extend_from_slice(signal);
-        extended.extend((1..=pad).map(|i| two * tail - signal[n - 1 - i]));
+        extended.extend((1..=pad).rev().map(|i| two * head - x(i)));
+        extended.extend((0..n).map(x));
+        extended.extend((1..=pad).map(|i| two * tail - x(n - 1 - i)));
         let zi = self.steady_state();
         let mut state: Vec<[T; 2]> = zi.iter().map(|z| [z[0] * extended[0], z[1] * extended[0]]).collect();
         self.run(&mut extended, &mut state);
@@ -238,9 +246,7 @@ impl<T: Float> Sos<T> {
         let mut state: Vec<[T; 2]> = zi.iter().map(|z| [z[0] * start, z[1] * start]).collect();
         self.run(&mut extended, &mut state);
         extended.reverse();
-        let out = extended[pad..pad + n].to_vec();
-        crate::series::check_each("filtered signal", &out, "finite", |v| v.is_finite())?;
-        Ok(out)
+        unscale(extended[pad..pad + n].to_vec(), scale)
     }
 
     /// Each section's state at rest under a unit step (scipy's `sosfilt_zi`):
@@ -275,6 +281,15 @@ impl<T: Float> Sos<T> {
             *z = [z0, z1];
         }
     }
+}
+
+/// A filtered series computed in a signal scaled by `scale`, unscaled: an
+/// error where it does not fit the float's range.
+fn unscale<T: Float>(mut out: Vec<T>, scale: T) -> Result<Vec<T>> {
+    for y in &mut out {
+        *y = crate::series::finite_result("the filtered signal (beyond the float's range)", *y / scale)?;
+    }
+    Ok(out)
 }
 
 /// Second-order sections from digital zeros, poles and gain: conjugate pole
