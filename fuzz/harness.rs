@@ -1396,8 +1396,8 @@ pub fn opensim_muscles(data: &[u8]) {
 }
 
 /// Signal conditioning: Butterworth designs from hostile orders, cut-offs and
-/// rates; forward and forward-backward filtering, the notch and the envelope
-/// of hostile series: `Ok` is finite, and a stable design's sections have
+/// rates; forward and forward-backward filtering, the notch, the envelope and
+/// Savitzky–Golay filters of hostile series: `Ok` is finite, and a stable design's sections have
 /// poles inside the unit circle.
 pub fn signal(data: &[u8]) {
     use musculotendon::signal::{Band, Sos, linear_envelope};
@@ -1441,5 +1441,13 @@ pub fn signal(data: &[u8]) {
     }
     if let Ok(y) = linear_envelope(&x, fs, a, order) {
         all_finite("linear envelope", &y);
+    }
+    let window = usize::from(input.byte() % 32) * 2 + 1;
+    let (polynomial, derivative) = (usize::from(input.byte() % 6), usize::from(input.byte() % 3));
+    if let Ok(sg) =
+        musculotendon::signal::SavitzkyGolay::new(window, polynomial, derivative, input.between(1e-4, 0.01))
+        && let Ok(y) = sg.apply(&x)
+    {
+        all_finite("Savitzky-Golay", &y);
     }
 }

@@ -379,3 +379,136 @@ pub fn linear_envelope<T: Float>(signal: &[T], sampling_rate: T, cutoff: T, orde
     let lowpass = Sos::butterworth(order, Band::LowPass(cutoff), sampling_rate)?;
     lowpass.filtfilt(&rectify(signal)?)
 }
+
+/// The longest Savitzky–Golay window [`SavitzkyGolay::new`] accepts.
+pub const MAX_SAVITZKY_GOLAY_WINDOW: usize = 1001;
+
+/// A Savitzky–Golay smoother or differentiator (scipy's `savgol_filter` with
+/// its default `mode="interp"`): each sample is the value, or a derivative,
+/// at that sample of the least-squares polynomial of order `polynomial_order`
+/// over the `window` samples centred on it; within half a window of either
+/// end, of the polynomial fitted to the first or last window. The weights are
+/// computed once, by the crate's bounded SVD (`linalg`), and a filtered
+/// sample is a weighted sum.
+///
+/// # Example
+/// ```
+/// use musculotendon::signal::SavitzkyGolay;
+/// // The first derivative of a quadratic sampled at 100 Hz is exact (order 2).
+/// let sg = SavitzkyGolay::new(7, 2, 1, 0.01)?;
+/// let x: Vec<f64> = (0..50).map(|i| { let t = i as f64 * 0.01; 3.0 * t * t - t }).collect();
+/// let v = sg.apply(&x)?;
+/// assert!(v.iter().enumerate().all(|(i, v)| (v - (6.0 * i as f64 * 0.01 - 1.0)).abs() < 1e-9));
+/// # Ok::<(), musculotendon::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct SavitzkyGolay<T> {
+    window: usize,
+    /// Weights of the centred fit, over the window.
+    interior: Vec<T>,
+    /// Weights for the first and last half windows, over the first and last windows.
+    start: Vec<Vec<T>>,
+    end: Vec<Vec<T>>,
+}
+
+impl<T: Float> SavitzkyGolay<T> {
+    /// The filter of odd window length `window` (samples), polynomial order
+    /// `polynomial_order`, derivative `derivative` (0: smoothing), for samples
+    /// `sample_interval` (s) apart (a derivative is per second).
+    ///
+    /// # Errors
+    /// A window even, shorter than polynomial order + 1 or longer than
+    /// [`MAX_SAVITZKY_GOLAY_WINDOW`]; a derivative above the polynomial order
+    /// (it would be 0); a sample interval that is not a positive normal float.
+    pub fn new(
+        window: usize,
+        polynomial_order: usize,
+        derivative: usize,
+        sample_interval: T,
+    ) -> Result<Self> {
+        crate::series::check_sample_interval(sample_interval)?;
+        if window.is_multiple_of(2) || window <= polynomial_order || window > MAX_SAVITZKY_GOLAY_WINDOW {
+            return Err(Error::InvalidParameter {
+                name: "window",
+                value: window as f64,
+                expected: "odd, above the polynomial order, and at most 1001 samples",
+            });
+        }
+        if derivative > polynomial_order {
+            return Err(Error::InvalidParameter {
+                name: "derivative",
+                value: derivative as f64,
+                expected: "at most the polynomial order (above it the derivative is 0)",
+            });
+        }
+        let half = (window / 2) as f64;
+        // The design V[j][k] = u_jᵏ at u_j = (j − half)/half, centred and
+        // scaled to [−1, 1] (well conditioned), its pseudo-inverse column by column.
+        let design = nalgebra::DMatrix::from_fn(window, polynomial_order + 1, |j, k| {
+            ((j as f64 - half) / half).powi(k as i32)
+        });
+        let svd = crate::linalg::svd(design, true, true, "Savitzky-Golay design")?;
+        let mut pinv = nalgebra::DMatrix::<f64>::zeros(polynomial_order + 1, window);
+        for j in 0..window {
+            let mut e = nalgebra::DVector::<f64>::zeros(window);
+            e[j] = 1.0;
+            let column = crate::linalg::least_squares(&svd, &e, 1e-13, "Savitzky-Golay design")?;
+            pinv.set_column(j, &column);
+        }
+        // The derivative-th derivative of Σ c_k uᵏ at u = τ/half, per
+        // (sample interval × half)^derivative.
+        let h = sample_interval.to_f64().unwrap_or(f64::NAN);
+        let factor = 1.0 / (h * half).powi(derivative as i32);
+        let weights_at = |tau: f64| -> Vec<T> {
+            (0..window)
+                .map(|j| {
+                    let w: f64 = (derivative..=polynomial_order)
+                        .map(|k| {
+                            let falling: f64 = (0..derivative).map(|m| (k - m) as f64).product();
+                            pinv[(k, j)] * falling * (tau / half).powi((k - derivative) as i32)
+                        })
+                        .sum();
+                    lit(w * factor)
+                })
+                .collect()
+        };
+        let interior = weights_at(0.0);
+        let start = (0..window / 2).map(|i| weights_at(i as f64 - half)).collect();
+        let end = (0..window / 2).map(|i| weights_at(i as f64 + 1.0)).collect();
+        let filter = Self { window, interior, start, end };
+        if filter.interior.iter().chain(filter.start.iter().flatten()).all(|w| w.is_finite()) {
+            Ok(filter)
+        } else {
+            Err(Error::NotRepresentable {
+                quantity: "Savitzky-Golay weights (sample interval too small?)",
+                value: h,
+            })
+        }
+    }
+
+    /// The window length, in samples.
+    pub fn window(&self) -> usize {
+        self.window
+    }
+
+    /// The filtered (smoothed or differentiated) signal, as long as `signal`.
+    ///
+    /// # Errors
+    /// A signal shorter than the window; a non-finite sample (by index); a
+    /// result beyond the float's range.
+    pub fn apply(&self, signal: &[T]) -> Result<Vec<T>> {
+        let (n, w, half) = (signal.len(), self.window, self.window / 2);
+        crate::series::check_min_len("signal", signal, w)?;
+        check_finite("signal", signal)?;
+        let scale = crate::num::power_of_two_scale(crate::num::max_abs(signal));
+        let x: Vec<T> = signal.iter().map(|&v| v * scale).collect();
+        let dot = |weights: &[T], from: usize| {
+            weights.iter().zip(&x[from..from + w]).fold(T::zero(), |a, (&c, &v)| a + c * v)
+        };
+        let mut out = Vec::with_capacity(n);
+        out.extend(self.start.iter().map(|weights| dot(weights, 0)));
+        out.extend((half..n - half).map(|i| dot(&self.interior, i - half)));
+        out.extend(self.end.iter().map(|weights| dot(weights, n - w)));
+        unscale(out, scale)
+    }
+}

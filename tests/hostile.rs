@@ -56,7 +56,7 @@ fn every_family_keeps_its_promise_on_hostile_input() {
         // tabulate their parameter when built, the adaptive integrator takes
         // about 0.2 ms per trial: fewer inputs for those.)
         let count = match family {
-            "emg_intensity" | "opensim_muscles" => cases() / 10,
+            "emg_intensity" | "opensim_muscles" | "signal" => cases() / 10,
             "adaptive_units" => cases() / 50,
             "synthetic" => cases() / 1000,
             _ => cases(),

@@ -118,3 +118,30 @@ fn bad_designs_and_signals_are_errors() {
     assert!(matches!(sos.filter(&[1.0, f64::NAN]), Err(Error::NonFinite { index: 1, .. })));
     assert!(Sos::notch(600.0, 30.0, 1000.0).is_err());
 }
+
+/// Savitzky–Golay smoothing and derivatives against scipy's `savgol_filter`
+/// (mode "interp"): windows 5 to 51, orders 2 to 5, derivatives 0 to 2.
+#[test]
+fn savitzky_golay_matches_scipy() {
+    use musculotendon::signal::SavitzkyGolay;
+    let data = rows("signal_savgol.csv");
+    let settings = [(5, 2, 0, 1.0), (11, 3, 0, 1.0), (21, 4, 1, 0.01), (9, 2, 2, 0.005), (51, 5, 1, 0.001)];
+    for (k, &(w, p, d, delta)) in settings.iter().enumerate() {
+        let mine: Vec<&Vec<f64>> = data.iter().filter(|r| r[0] as usize == k).collect();
+        let input: Vec<f64> = mine.iter().map(|r| r[2]).collect();
+        let out = SavitzkyGolay::new(w, p, d, delta).unwrap().apply(&input).unwrap();
+        let scale = mine.iter().fold(0.0f64, |m, r| m.max(r[3].abs()));
+        let worst = mine.iter().enumerate().fold(0.0f64, |m, (i, r)| m.max((out[i] - r[3]).abs() / scale));
+        let interior = mine
+            .iter()
+            .enumerate()
+            .skip(w / 2)
+            .take(input.len() - w + 1)
+            .fold(0.0f64, |m, (i, r)| m.max((out[i] - r[3]).abs() / scale));
+        println!("window {w}, order {p}, derivative {d}: {worst:.1e} (interior {interior:.1e})");
+        assert!(worst < 1e-10, "window {w}, order {p}, derivative {d}: {worst:e}");
+    }
+    assert!(SavitzkyGolay::<f64>::new(6, 2, 0, 1.0).is_err());
+    assert!(SavitzkyGolay::<f64>::new(5, 2, 3, 1.0).is_err());
+    assert!(SavitzkyGolay::new(5, 2, 0, 1.0).unwrap().apply(&[1.0, 2.0, 3.0]).is_err());
+}
