@@ -1442,6 +1442,13 @@ pub fn signal(data: &[u8]) {
     if let Ok(y) = linear_envelope(&x, fs, a, order) {
         all_finite("linear envelope", &y);
     }
+    if let Ok(r) = musculotendon::signal::residual_analysis(&x, fs, 8 + usize::from(input.byte() % 24), a) {
+        finite("residual analysis cut-off", r.cutoff);
+        finite("residual analysis noise", r.noise_rms);
+    }
+    if let Ok(v) = musculotendon::signal::filtered_derivative(&x, fs, a, order) {
+        all_finite("filtered derivative", &v);
+    }
     let window = usize::from(input.byte() % 32) * 2 + 1;
     let (polynomial, derivative) = (usize::from(input.byte() % 6), usize::from(input.byte() % 3));
     if let Ok(sg) =

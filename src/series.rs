@@ -44,7 +44,8 @@ impl Boundary {
 ///
 /// # Errors
 /// Empty or too-short series, non-finite samples (with their index), and a
-/// non-positive or non-finite `sample_interval`.
+/// non-positive or non-finite `sample_interval`; a derivative beyond the
+/// float's range ([`Error::NotRepresentable`]).
 ///
 /// # Example
 /// ```
@@ -78,7 +79,10 @@ pub fn derivative_into<T: Float>(
     check_buffer("out", out, values.len())?;
     let inv_two_dt = T::one() / (lit::<T>(2.0) * sample_interval);
     for (i, o) in out.iter_mut().enumerate() {
-        *o = central_difference(values, i, inv_two_dt, boundary);
+        *o = finite_result(
+            "a derivative (differences over the sample interval)",
+            central_difference(values, i, inv_two_dt, boundary),
+        )?;
     }
     Ok(())
 }

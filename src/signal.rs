@@ -512,3 +512,127 @@ impl<T: Float> SavitzkyGolay<T> {
         unscale(out, scale)
     }
 }
+
+/// The time derivative of an open (non-cyclic) trial after a zero-lag
+/// Butterworth low-pass of order `order` at `cutoff` Hz: [`Sos::filtfilt`],
+/// then [`series::derivative`](crate::series::derivative) with open ends (a
+/// second-order difference at the ends). What a fascicle velocity from raw
+/// ultrasound lengths needs: differentiating unfiltered lengths amplifies
+/// their noise by 2π f per frequency f.
+///
+/// # Errors
+/// As [`Sos::butterworth`] and [`Sos::filtfilt`]; a derivative beyond the
+/// float's range.
+pub fn filtered_derivative<T: Float>(
+    signal: &[T],
+    sampling_rate: T,
+    cutoff: T,
+    order: usize,
+) -> Result<Vec<T>> {
+    let smooth = Sos::butterworth(order, Band::LowPass(cutoff), sampling_rate)?.filtfilt(signal)?;
+    crate::series::derivative(&smooth, T::one() / sampling_rate, crate::series::Boundary::Open)
+}
+
+/// Winter's residual analysis (Winter 2009, Biomechanics and Motor Control of
+/// Human Movement, 4th ed., §3.4.4.3), the residual at each cut-off and the
+/// cut-off it chooses.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResidualAnalysis<T> {
+    /// The cut-offs tried, in Hz (increasing).
+    pub cutoffs: Vec<T>,
+    /// R(f_c) = √(mean (x − x̂)²), x̂ the signal low-passed at f_c (a
+    /// second-order Butterworth run forward and backward, as Winter's).
+    pub residuals: Vec<T>,
+    /// The intercept at f_c = 0 of the line fitted to the residuals of the
+    /// upper cut-offs (the noise's RMS, where the noise is white).
+    pub noise_rms: T,
+    /// The cut-off where the residual falls to the intercept, interpolated
+    /// between the two cut-offs around it: Winter's choice.
+    pub cutoff: T,
+}
+
+/// Winter's residual analysis of `signal` sampled at `sampling_rate` Hz over
+/// `steps` cut-offs equally spaced from `sampling_rate`/`steps`/4 up to 0.4 ×
+/// the sampling rate; the line is fitted to the residuals of the cut-offs
+/// above `noise_from` Hz (where only noise is left: Winter takes the upper
+/// part of the spectrum).
+///
+/// # Errors
+/// Fewer than 8 or more than 1000 steps; `noise_from` not inside the range
+/// tried, or leaving fewer than 3 cut-offs above it; the signal's errors as
+/// in [`Sos::filtfilt`]; no cut-off whose residual falls to the intercept.
+///
+/// # Example
+/// ```
+/// use musculotendon::signal::residual_analysis;
+/// // A 2 Hz movement at 100 Hz with small high-frequency noise.
+/// let x: Vec<f64> = (0..500)
+///     .map(|i| (i as f64 * 0.02 * std::f64::consts::TAU).sin() + 0.01 * ((i * 7919 % 101) as f64 / 50.0 - 1.0))
+///     .collect();
+/// let analysis = residual_analysis(&x, 100.0, 40, 20.0)?;
+/// assert!(analysis.cutoff > 2.0 && analysis.cutoff < 20.0);
+/// # Ok::<(), musculotendon::Error>(())
+/// ```
+pub fn residual_analysis<T: Float>(
+    signal: &[T],
+    sampling_rate: T,
+    steps: usize,
+    noise_from: T,
+) -> Result<ResidualAnalysis<T>> {
+    crate::series::check_positive_parameter("sampling_rate", sampling_rate)?;
+    if !(8..=1000).contains(&steps) {
+        return Err(Error::InvalidParameter {
+            name: "steps",
+            value: steps as f64,
+            expected: "8 to 1000 cut-offs",
+        });
+    }
+    let top = lit::<T>(0.4) * sampling_rate;
+    let step = top / lit(steps as f64);
+    let cutoffs: Vec<T> = (0..steps).map(|k| step * (lit::<T>(k as f64) + lit(0.25))).collect();
+    let above: Vec<usize> = (0..steps).filter(|&k| cutoffs[k] >= noise_from).collect();
+    check_parameter("noise_from", noise_from, "inside the cut-offs tried, with 3 or more above it", |_| {
+        above.len() >= 3 && noise_from > T::zero()
+    })?;
+    check_finite("signal", signal)?;
+    // In the signal scaled by a power of two (exact; the residuals scale with it).
+    let signal_scale = crate::num::power_of_two_scale(crate::num::max_abs(signal));
+    let scaled: Vec<T> = signal.iter().map(|&v| v * signal_scale).collect();
+    let n = lit::<T>(signal.len() as f64);
+    let mut residuals = Vec::with_capacity(steps);
+    for &fc in &cutoffs {
+        let smooth = Sos::butterworth(2, Band::LowPass(fc), sampling_rate)?.filtfilt(&scaled)?;
+        // In the differences scaled by a power of two, so that squares neither overflow nor vanish.
+        let d: Vec<T> = scaled.iter().zip(&smooth).map(|(a, b)| *a - *b).collect();
+        let scale = crate::num::power_of_two_scale(crate::num::max_abs(&d));
+        let ss = d.iter().fold(T::zero(), |s, v| s + (*v * scale) * (*v * scale));
+        residuals.push((ss / n).sqrt() / scale);
+    }
+    // The line through the upper residuals (ordinary least squares in f_c).
+    let m = lit::<T>(above.len() as f64);
+    let mean_f = above.iter().fold(T::zero(), |s, &k| s + cutoffs[k]) / m;
+    let mean_r = above.iter().fold(T::zero(), |s, &k| s + residuals[k]) / m;
+    let (sxy, sxx) = above.iter().fold((T::zero(), T::zero()), |(sxy, sxx), &k| {
+        let (df, dr) = (cutoffs[k] - mean_f, residuals[k] - mean_r);
+        (sxy + df * dr, sxx + df * df)
+    });
+    let slope = sxy / sxx;
+    let noise_rms = mean_r - slope * mean_f;
+    // The first cut-off whose residual is at or below the intercept.
+    let cutoff = (1..steps)
+        .find(|&k| residuals[k] <= noise_rms && residuals[k - 1] > noise_rms)
+        .map(|k| {
+            let (r0, r1) = (residuals[k - 1], residuals[k]);
+            cutoffs[k - 1] + (cutoffs[k] - cutoffs[k - 1]) * (r0 - noise_rms) / (r0 - r1)
+        })
+        .filter(|c| c.is_finite())
+        .ok_or(Error::InvalidInput {
+            name: "signal",
+            value: crate::num::report(noise_rms / signal_scale),
+            expected: "a residual that falls to the noise line's intercept (the value) at some cut-off: more steps, or a lower noise_from",
+        })?;
+    let unscaled =
+        |v: T| crate::series::finite_result("a residual (beyond the float's range)", v / signal_scale);
+    let residuals = residuals.into_iter().map(unscaled).collect::<Result<Vec<T>>>()?;
+    Ok(ResidualAnalysis { cutoffs, residuals, noise_rms: unscaled(noise_rms)?, cutoff })
+}

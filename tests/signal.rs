@@ -145,3 +145,51 @@ fn savitzky_golay_matches_scipy() {
     assert!(SavitzkyGolay::<f64>::new(5, 2, 3, 1.0).is_err());
     assert!(SavitzkyGolay::new(5, 2, 0, 1.0).unwrap().apply(&[1.0, 2.0, 3.0]).is_err());
 }
+
+/// Deterministic white noise of standard deviation `sd` (SplitMix64, the sum
+/// of four uniforms).
+fn noise(n: usize, sd: f64, seed: u64) -> Vec<f64> {
+    let mut state = seed;
+    let mut next = || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    // The sum of four U(0, 1) has variance 4/12.
+    (0..n).map(|_| (next() + next() + next() + next() - 2.0) * sd / (1.0f64 / 3.0).sqrt()).collect()
+}
+
+/// Winter's residual analysis on a 3 Hz movement sampled at 200 Hz with white
+/// noise of RMS 0.02: the line's intercept recovers the noise's RMS (within
+/// 15 %), the chosen cut-off lies above the movement and well below the
+/// noise; the filtered derivative beats differences of the raw signal.
+#[test]
+fn residual_analysis_finds_the_noise_and_a_cutoff() {
+    use musculotendon::signal::{filtered_derivative, residual_analysis};
+    let (n, fs, sd) = (2000, 200.0, 0.02);
+    let tau = std::f64::consts::TAU;
+    let clean: Vec<f64> = (0..n).map(|i| (tau * 3.0 * i as f64 / fs).sin()).collect();
+    let e = noise(n, sd, 7);
+    let noisy: Vec<f64> = clean.iter().zip(&e).map(|(a, b)| a + b).collect();
+    let actual_rms = (e.iter().map(|v| v * v).sum::<f64>() / n as f64).sqrt();
+    let analysis = residual_analysis(&noisy, fs, 80, 40.0).unwrap();
+    println!("noise {:.4} (actual {actual_rms:.4}), cut-off {:.2} Hz", analysis.noise_rms, analysis.cutoff);
+    assert!((analysis.noise_rms / actual_rms - 1.0).abs() < 0.15, "{}", analysis.noise_rms);
+    assert!(analysis.cutoff > 3.0 && analysis.cutoff < 20.0, "{}", analysis.cutoff);
+    // The residual falls as the cut-off rises.
+    assert!(analysis.residuals.windows(2).filter(|w| w[1] > w[0]).count() < 3);
+    let velocity: Vec<f64> = (0..n).map(|i| tau * 3.0 * (tau * 3.0 * i as f64 / fs).cos()).collect();
+    let filtered = filtered_derivative(&noisy, fs, analysis.cutoff, 4).unwrap();
+    let raw =
+        musculotendon::series::derivative(&noisy, 1.0 / fs, musculotendon::series::Boundary::Open).unwrap();
+    let rms = |x: &[f64]| {
+        (x[100..n - 100].iter().zip(&velocity[100..n - 100]).map(|(a, b)| (a - b).powi(2)).sum::<f64>()
+            / (n - 200) as f64)
+            .sqrt()
+    };
+    assert!(rms(&filtered) * 5.0 < rms(&raw), "filtered {} vs raw {}", rms(&filtered), rms(&raw));
+    assert!(residual_analysis(&noisy, fs, 80, 90.0).is_err());
+    assert!(residual_analysis(&noisy, fs, 4, 40.0).is_err());
+}
