@@ -10,7 +10,9 @@ use crate::num::{lit, report};
 use crate::series::{check_each, check_input, check_nonempty};
 use num_traits::Float;
 
-/// The peak of a reference (maximum-effort) trial's intensity, the normalising value.
+/// The peak of a reference (maximum-effort) trial's intensity, the normalising
+/// value (or of any non-negative amplitude measure: the classical route's
+/// envelope, [`emg_envelope`](super::emg_envelope)).
 ///
 /// # Errors
 /// Empty series; negative or non-finite samples (by index); a peak of zero.
@@ -24,7 +26,8 @@ pub fn reference_peak<T: Float>(reference_intensity: &[T]) -> Result<T> {
     Ok(peak)
 }
 
-/// Intensity normalised by the reference peak, I / I_ref,max.
+/// Intensity (or another amplitude measure, as an envelope) normalised by the
+/// reference peak, I / I_ref,max.
 ///
 /// # Errors
 /// Empty series; negative or non-finite samples (by index); `reference_peak` not finite or ≤ 0.

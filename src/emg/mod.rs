@@ -19,16 +19,22 @@
 //!    by the peak of a maximum-effort reference trial ([`reference_peak`]);
 //!    the trial-mean excitation ([`trial_excitation`]) feeds c_e (Eq. 2-2).
 //!
+//! 5. **The classical route** ([`emg_envelope`]): band-pass, rectification and
+//!    a low-pass linear envelope (`signal`), normalised to a reference's peak
+//!    as the intensities are: what pyomeca and CEINMS do.
+//!
 //! Parameters and defaults: sampling rate in Hz (the thesis records EMG at
 //! 2 kHz); time resolution in s ([`THESIS_TIME_RESOLUTION`] = 50 ms); the
 //! bank's scale 0.3, q = 1.45, r = 1.959. Signals are in the recording's units
 //! (V); intensities in units² (V²).
 
+mod envelope;
 mod excitation;
 mod intensity;
 mod optimize;
 mod wavelet;
 
+pub use envelope::{EnvelopeSettings, emg_envelope};
 pub use excitation::{
     excitation, excitation_plausibility, normalized_intensity, reference_peak, signal_plausibility,
     trial_excitation,
