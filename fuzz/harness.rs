@@ -1449,6 +1449,11 @@ pub fn signal(data: &[u8]) {
     if let Ok(v) = musculotendon::signal::filtered_derivative(&x, fs, a, order) {
         all_finite("filtered derivative", &v);
     }
+    let settings = musculotendon::emg::EnvelopeSettings { band: (a.min(b), a.max(b)), ..Default::default() };
+    if let Ok(e) = musculotendon::emg::emg_envelope(&x, fs, &settings) {
+        all_finite("EMG envelope", &e);
+        assert!(e.iter().all(|&v| v >= 0.0), "negative envelope");
+    }
     let window = usize::from(input.byte() % 32) * 2 + 1;
     let (polynomial, derivative) = (usize::from(input.byte() % 6), usize::from(input.byte() % 3));
     if let Ok(sg) =

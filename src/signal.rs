@@ -268,18 +268,56 @@ impl<T: Float> Sos<T> {
             .collect()
     }
 
-    /// The cascade over `data` in place (direct form II transposed).
+    /// The cascade over `data` in place (direct form II transposed). Sample
+    /// by sample through every section: each section's recurrence is a
+    /// dependent chain, and this order lets the processor run the sections'
+    /// chains side by side (section k on sample i while section k − 1 is on
+    /// sample i + 1), where section after section over the whole series runs
+    /// one chain at a time.
     fn run(&self, data: &mut [T], state: &mut [[T; 2]]) {
-        for (&[b0, b1, b2, _, a1, a2], z) in self.sections.iter().zip(state.iter_mut()) {
-            let [mut z0, mut z1] = *z;
-            for x in data.iter_mut() {
-                let y = b0 * *x + z0;
-                z0 = b1 * *x - a1 * y + z1;
-                z1 = b2 * *x - a2 * y;
-                *x = y;
-            }
-            *z = [z0, z1];
+        // (For up to 8 sections the states live in a fixed-size local array
+        // the compiler keeps in registers: a store and reload per sample
+        // would lengthen every section's chain.)
+        macro_rules! fixed {
+            ($($n:literal)*) => {
+                match self.sections.len() {
+                    $($n => return self.run_fixed::<$n>(data, state),)*
+                    _ => {}
+                }
+            };
         }
+        fixed!(1 2 3 4 5 6 7 8);
+        for x in data.iter_mut() {
+            let mut v = *x;
+            for (&[b0, b1, b2, _, a1, a2], z) in self.sections.iter().zip(state.iter_mut()) {
+                let y = b0 * v + z[0];
+                z[0] = b1 * v - a1 * y + z[1];
+                z[1] = b2 * v - a2 * y;
+                v = y;
+            }
+            *x = v;
+        }
+    }
+
+    /// [`run`](Self::run) for exactly `N` sections.
+    #[inline(always)]
+    fn run_fixed<const N: usize>(&self, data: &mut [T], state: &mut [[T; 2]]) {
+        let mut coefficients = [[T::zero(); 6]; N];
+        coefficients.copy_from_slice(&self.sections[..N]);
+        let mut z = [[T::zero(); 2]; N];
+        z.copy_from_slice(&state[..N]);
+        for x in data.iter_mut() {
+            let mut v = *x;
+            for k in 0..N {
+                let [b0, b1, b2, _, a1, a2] = coefficients[k];
+                let y = b0 * v + z[k][0];
+                z[k][0] = b1 * v - a1 * y + z[k][1];
+                z[k][1] = b2 * v - a2 * y;
+                v = y;
+            }
+            *x = v;
+        }
+        state[..N].copy_from_slice(&z);
     }
 }
 

@@ -185,11 +185,13 @@ fn the_classical_envelope_follows_the_amplitude() {
     use musculotendon::emg::{EnvelopeSettings, emg_envelope, normalized_intensity, reference_peak};
     let fs = 2000.0;
     let n = 4000;
-    let modulation: Vec<f64> = (0..n).map(|i| 0.5 - 0.45 * (std::f64::consts::TAU * i as f64 / fs).cos()).collect();
+    let modulation: Vec<f64> =
+        (0..n).map(|i| 0.5 - 0.45 * (std::f64::consts::TAU * i as f64 / fs).cos()).collect();
     // A broadband carrier: three tones in the EMG band.
     let carrier = |i: usize| {
         let t = i as f64 / fs;
-        (std::f64::consts::TAU * 83.0 * t).sin() + (std::f64::consts::TAU * 151.0 * t).sin() * 0.7
+        (std::f64::consts::TAU * 83.0 * t).sin()
+            + (std::f64::consts::TAU * 151.0 * t).sin() * 0.7
             + (std::f64::consts::TAU * 237.0 * t).sin() * 0.5
     };
     let raw: Vec<f64> = (0..n).map(|i| modulation[i] * carrier(i)).collect();
@@ -201,8 +203,13 @@ fn the_classical_envelope_follows_the_amplitude() {
     let mvc: Vec<f64> = (0..n).map(|i| 1.2 * carrier(i)).collect();
     let peak = reference_peak(&emg_envelope(&mvc, fs, &EnvelopeSettings::default()).unwrap()).unwrap();
     let excitation = normalized_intensity(&envelope, peak).unwrap();
-    assert!(excitation.iter().all(|&e| (0.0..=1.0).contains(&e)), "{:?}", excitation.iter().cloned().fold(0.0, f64::max));
-    let activation = activation_from_excitation(&ZajacActivation::total(), &excitation, 1.0 / fs, 0.05).unwrap();
+    assert!(
+        excitation.iter().all(|&e| (0.0..=1.0).contains(&e)),
+        "{:?}",
+        excitation.iter().cloned().fold(0.0, f64::max)
+    );
+    let activation =
+        activation_from_excitation(&ZajacActivation::total(), &excitation, 1.0 / fs, 0.05).unwrap();
     assert!(activation.iter().all(|a| (0.0..=1.0).contains(a)));
     // A band edge above Nyquist is an error naming it.
     assert!(emg_envelope(&raw, 800.0, &EnvelopeSettings::default()).is_err());
