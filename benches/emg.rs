@@ -50,6 +50,10 @@ fn filters(c: &mut Criterion) {
             }
         })
     });
+    let refs: Vec<&[f64]> = channels.iter().map(|c| c.as_slice()).collect();
+    group.bench_function("bandpass4_filtfilt_channels_8ch_15s_2kHz", |b| {
+        b.iter(|| black_box(band.filtfilt_channels(black_box(&refs)).unwrap()))
+    });
     group.throughput(Throughput::Elements(n as u64));
     group.bench_function("envelope_1ch_15s_2kHz", |b| {
         b.iter(|| black_box(emg_envelope(black_box(&channels[0]), fs, &EnvelopeSettings::default()).unwrap()))

@@ -216,7 +216,84 @@ impl<T: Float> Sos<T> {
     /// A non-finite sample (by index); a signal no longer than the padding; a
     /// result beyond the float's range ([`Error::NotRepresentable`]).
     pub fn filtfilt(&self, signal: &[T]) -> Result<Vec<T>> {
-        check_finite("signal", signal)?;
+        let (mut extended, scale, pad) = self.extend("signal", signal)?;
+        let zi = self.steady_state();
+        let mut state: Vec<[T; 2]> = zi.iter().map(|z| [z[0] * extended[0], z[1] * extended[0]]).collect();
+        self.run(&mut extended, &mut state);
+        extended.reverse();
+        let start = extended[0];
+        let mut state: Vec<[T; 2]> = zi.iter().map(|z| [z[0] * start, z[1] * start]).collect();
+        self.run(&mut extended, &mut state);
+        extended.reverse();
+        unscale(extended[pad..pad + signal.len()].to_vec(), scale)
+    }
+
+    /// [`filtfilt`](Self::filtfilt) of several channels (e.g. the EMG of a
+    /// trial's muscles), each result as that function gives it, bit for bit;
+    /// channels of equal length are filtered four at a time, their
+    /// recurrences side by side.
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`] naming the index of the first channel
+    /// [`filtfilt`](Self::filtfilt) would reject (a non-finite sample, too
+    /// short for the padding) or whose result is beyond the float's range.
+    pub fn filtfilt_channels(&self, channels: &[&[T]]) -> Result<Vec<Vec<T>>> {
+        const LANES: usize = 4;
+        let mut out: Vec<Option<Vec<T>>> = vec![None; channels.len()];
+        let zi = self.steady_state();
+        // Groups of four channels of one length; the rest one by one.
+        let mut pending: Vec<usize> = (0..channels.len()).collect();
+        while !pending.is_empty() {
+            let first = pending[0];
+            let group: Vec<usize> = pending
+                .iter()
+                .copied()
+                .filter(|&c| channels[c].len() == channels[first].len())
+                .take(LANES)
+                .collect();
+            pending.retain(|c| !group.contains(c));
+            if group.len() < LANES {
+                for c in group {
+                    out[c] = Some(self.filtfilt(channels[c]).map_err(|_| channel_error(c))?);
+                }
+                continue;
+            }
+            let mut parts = Vec::with_capacity(LANES);
+            for &c in &group {
+                parts.push(self.extend("channel", channels[c]).map_err(|_| channel_error(c))?);
+            }
+            let (m, pad, n) = (parts[0].0.len(), parts[0].2, channels[first].len());
+            let mut lanes: Vec<[T; LANES]> =
+                (0..m).map(|i| core::array::from_fn(|l| parts[l].0[i])).collect();
+            let starts = |lanes: &[[T; LANES]]| -> Vec<[[T; LANES]; 2]> {
+                zi.iter()
+                    .map(|z| {
+                        [
+                            core::array::from_fn(|l| z[0] * lanes[0][l]),
+                            core::array::from_fn(|l| z[1] * lanes[0][l]),
+                        ]
+                    })
+                    .collect()
+            };
+            let mut state = starts(&lanes);
+            self.run_lanes(&mut lanes, &mut state);
+            lanes.reverse();
+            let mut state = starts(&lanes);
+            self.run_lanes(&mut lanes, &mut state);
+            lanes.reverse();
+            for (l, &c) in group.iter().enumerate() {
+                let filtered: Vec<T> = lanes[pad..pad + n].iter().map(|v| v[l]).collect();
+                out[c] = Some(unscale(filtered, parts[l].1).map_err(|_| channel_error(c))?);
+            }
+        }
+        Ok(out.into_iter().map(|c| c.unwrap_or_default()).collect())
+    }
+
+    /// The signal checked, scaled by a power of two (exact: the filter is
+    /// linear; with room for the odd extension's 2 x₀ − x) and extended at
+    /// each end by its odd reflection: (extended, scale, padding).
+    fn extend(&self, series: &'static str, signal: &[T]) -> Result<(Vec<T>, T, usize)> {
+        check_finite(series, signal)?;
         let first_order = self
             .sections
             .iter()
@@ -226,11 +303,9 @@ impl<T: Float> Sos<T> {
         let pad = 3 * (2 * self.sections.len() + 1 - first_order);
         let n = signal.len();
         if n <= pad {
-            return Err(Error::SeriesTooShort { series: "signal", found: n, needed: pad + 1 });
+            return Err(Error::SeriesTooShort { series, found: n, needed: pad + 1 });
         }
         let two = lit::<T>(2.0);
-        // In the signal scaled by a power of two (exact: the filter is linear),
-        // with room for the odd extension's 2 x₀ − x.
         let scale = crate::num::power_of_two_scale(crate::num::max_abs(signal)) / lit(4.0);
         let x = |i: usize| signal[i] * scale;
         let (head, tail) = (x(0), x(n - 1));
@@ -238,15 +313,58 @@ impl<T: Float> Sos<T> {
         extended.extend((1..=pad).rev().map(|i| two * head - x(i)));
         extended.extend((0..n).map(x));
         extended.extend((1..=pad).map(|i| two * tail - x(n - 1 - i)));
-        let zi = self.steady_state();
-        let mut state: Vec<[T; 2]> = zi.iter().map(|z| [z[0] * extended[0], z[1] * extended[0]]).collect();
-        self.run(&mut extended, &mut state);
-        extended.reverse();
-        let start = extended[0];
-        let mut state: Vec<[T; 2]> = zi.iter().map(|z| [z[0] * start, z[1] * start]).collect();
-        self.run(&mut extended, &mut state);
-        extended.reverse();
-        unscale(extended[pad..pad + n].to_vec(), scale)
+        Ok((extended, scale, pad))
+    }
+
+    /// The cascade over interleaved channels in place (as [`run`](Self::run), per lane).
+    fn run_lanes<const L: usize>(&self, data: &mut [[T; L]], state: &mut [[[T; L]; 2]]) {
+        macro_rules! fixed {
+            ($($n:literal)*) => {
+                match self.sections.len() {
+                    $($n => return self.run_lanes_fixed::<$n, L>(data, state),)*
+                    _ => {}
+                }
+            };
+        }
+        fixed!(1 2 3 4 5 6 7 8);
+        for x in data.iter_mut() {
+            let mut v = *x;
+            for (&[b0, b1, b2, _, a1, a2], z) in self.sections.iter().zip(state.iter_mut()) {
+                for l in 0..L {
+                    let y = b0 * v[l] + z[0][l];
+                    z[0][l] = b1 * v[l] - a1 * y + z[1][l];
+                    z[1][l] = b2 * v[l] - a2 * y;
+                    v[l] = y;
+                }
+            }
+            *x = v;
+        }
+    }
+
+    #[inline(always)]
+    fn run_lanes_fixed<const N: usize, const L: usize>(
+        &self,
+        data: &mut [[T; L]],
+        state: &mut [[[T; L]; 2]],
+    ) {
+        let mut coefficients = [[T::zero(); 6]; N];
+        coefficients.copy_from_slice(&self.sections[..N]);
+        let mut z = [[[T::zero(); L]; 2]; N];
+        z.copy_from_slice(&state[..N]);
+        for x in data.iter_mut() {
+            let mut v = *x;
+            for k in 0..N {
+                let [b0, b1, b2, _, a1, a2] = coefficients[k];
+                for l in 0..L {
+                    let y = b0 * v[l] + z[k][0][l];
+                    z[k][0][l] = b1 * v[l] - a1 * y + z[k][1][l];
+                    z[k][1][l] = b2 * v[l] - a2 * y;
+                    v[l] = y;
+                }
+            }
+            *x = v;
+        }
+        state[..N].copy_from_slice(&z);
     }
 
     /// Each section's state at rest under a unit step (scipy's `sosfilt_zi`):
@@ -318,6 +436,15 @@ impl<T: Float> Sos<T> {
             *x = v;
         }
         state[..N].copy_from_slice(&z);
+    }
+}
+
+/// The error of channel `index` of a multi-channel call.
+fn channel_error(index: usize) -> Error {
+    Error::InvalidInput {
+        name: "channels",
+        value: index as f64,
+        expected: "channels of finite samples, each longer than the filter's padding (the value is the index of the first that is not: filtfilt it alone for the sample)",
     }
 }
 

@@ -193,3 +193,28 @@ fn residual_analysis_finds_the_noise_and_a_cutoff() {
     assert!(residual_analysis(&noisy, fs, 80, 90.0).is_err());
     assert!(residual_analysis(&noisy, fs, 4, 40.0).is_err());
 }
+
+/// Several channels at once are each channel's `filtfilt`, bit for bit
+/// (four of one length side by side, the rest alone); a bad channel is named.
+#[test]
+fn channels_at_once_are_each_channel_alone() {
+    let sos = Sos::butterworth(4, Band::BandPass(20.0, 450.0), 2000.0).unwrap();
+    let channels: Vec<Vec<f64>> = (0..6)
+        .map(|c| {
+            (0..(if c == 5 { 300 } else { 500 }))
+                .map(|i| ((i * (c + 3)) as f64 * 0.07).sin() * (c + 1) as f64)
+                .collect()
+        })
+        .collect();
+    let refs: Vec<&[f64]> = channels.iter().map(|c| c.as_slice()).collect();
+    let together = sos.filtfilt_channels(&refs).unwrap();
+    for (c, channel) in channels.iter().enumerate() {
+        assert_eq!(together[c], sos.filtfilt(channel).unwrap(), "channel {c}");
+    }
+    let mut bad = channels.clone();
+    bad[2][10] = f64::NAN;
+    let refs: Vec<&[f64]> = bad.iter().map(|c| c.as_slice()).collect();
+    assert!(
+        matches!(sos.filtfilt_channels(&refs), Err(Error::InvalidInput { name: "channels", value, .. }) if value == 2.0)
+    );
+}
