@@ -809,7 +809,7 @@ pub fn f32_trials(data: &[u8]) {
 /// A family's harness function.
 pub type Family = fn(&[u8]);
 
-pub const FAMILIES: [(&str, Family); 25] = [
+pub const FAMILIES: [(&str, Family); 26] = [
     ("peers", peers),
     ("two_element_and_batch", two_element_and_batch),
     ("geometry", geometry),
@@ -835,6 +835,7 @@ pub const FAMILIES: [(&str, Family); 25] = [
     ("f32_models", f32_models),
     ("opensim_muscles", opensim_muscles),
     ("signal", signal),
+    ("lab", lab),
 ];
 
 /// Force-velocity curves at the velocities that used to overflow or cancel.
@@ -1461,5 +1462,42 @@ pub fn signal(data: &[u8]) {
         && let Ok(y) = sg.apply(&x)
     {
         all_finite("Savitzky-Golay", &y);
+    }
+}
+
+/// The labelled lab trial: time columns, channels, trimming, resampling.
+pub fn lab(data: &[u8]) {
+    use musculotendon::lab::{Interpolation, LabTrial};
+    let mut input = Input::new(data);
+    let n = usize::from(input.byte() % 64);
+    let dt = input.between(1e-4, 0.05);
+    let time: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
+    let mut time = time;
+    if n > 0 && input.byte() > 200 {
+        let at = usize::from(input.byte()) % n;
+        time[at] = input.f64();
+    }
+    let Ok(mut trial) = LabTrial::from_time(&time, input.between(1e-6, 0.1)) else { return };
+    reached("lab");
+    let values = input.series_of(n);
+    let _ = trial.add_channel("x", "m", values);
+    let _ = trial.channel("y");
+    if let Ok(t) = trial.trim(input.f64(), input.f64()) {
+        assert!(t.len() <= trial.len());
+    }
+    // (Rates giving up to 2^28 samples are valid but take seconds: only those
+    // giving few samples, or too many to be accepted, are tried.)
+    let rate = input.between(1.0, 5000.0);
+    let samples = rate * trial.len() as f64 * trial.sample_interval();
+    let slow = (1e4..1e300).contains(&samples);
+    if slow {
+        return;
+    }
+    for interpolation in [Interpolation::Linear, Interpolation::Cubic] {
+        if let Ok(r) = trial.resample(rate, interpolation)
+            && let Ok(x) = r.channel("x")
+        {
+            all_finite("resampled channel", x);
+        }
     }
 }

@@ -326,6 +326,16 @@ pub enum Error {
         count: usize,
     },
 
+    /// A named channel of a lab trial ([`LabTrial`](crate::lab::LabTrial)) is
+    /// missing, duplicated, of the wrong length, or holds a bad sample.
+    #[error("channel `{channel}`: {reason}")]
+    Channel {
+        /// The channel's name, as given.
+        channel: String,
+        /// What is wrong, with the sample where one is at fault.
+        reason: String,
+    },
+
     /// An iterative procedure did not reach its tolerance within its iteration limit.
     #[error("{procedure} did not converge in {iterations} iterations (residual {residual_})", residual_ = compact(.residual))]
     NoConvergence {

@@ -108,6 +108,7 @@ pub mod fastmath;
 pub mod force_length;
 pub mod force_velocity;
 pub mod geometry;
+pub mod lab;
 mod linalg;
 pub mod mujoco;
 pub mod muscle;
