@@ -74,6 +74,12 @@ fn special(i: usize) -> f64 {
     }
 }
 
+/// The hostile specials, π/2 ± 1 ulp included (shared with the proptest
+/// suite, `tests/hostile_properties.rs`).
+pub fn specials() -> Vec<f64> {
+    (0..SPECIALS.len()).map(special).collect()
+}
+
 impl<'a> Input<'a> {
     pub fn new(data: &'a [u8]) -> Self {
         Self { data, at: 0 }

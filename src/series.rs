@@ -324,14 +324,18 @@ pub(crate) fn check_each_of<T: Float, S>(
 /// ([`MAX_BODY_LENGTH`]), the first offender named (a length in mm is caught;
 /// forces and sums of lengths stay finite).
 pub(crate) fn check_body_lengths<T: Float>(series: &'static str, values: &[T]) -> Result<()> {
-    let longest = lit(MAX_BODY_LENGTH);
-    check_each(series, values, "in (0, 10] m (a length in mm?)", |v| v > T::zero() && v <= longest)
+    check_each(series, values, BODY_LENGTH_DOMAIN, body_length_ok)
 }
 
 /// One length of a body's part: as [`check_body_lengths`].
 pub(crate) fn check_body_length<T: Float>(name: &'static str, value: T) -> Result<()> {
-    let longest = lit(MAX_BODY_LENGTH);
-    check_input(name, value, "in (0, 10] m (a length in mm?)", |v| v > T::zero() && v <= longest)
+    check_input(name, value, BODY_LENGTH_DOMAIN, body_length_ok)
+}
+
+const BODY_LENGTH_DOMAIN: &str = "in (0, 10] m (a length in mm?)";
+
+fn body_length_ok<T: Float>(length: T) -> bool {
+    length > T::zero() && length <= lit(MAX_BODY_LENGTH)
 }
 
 /// The longest MTU, belly or tendon length a series may hold: 10 m.

@@ -199,10 +199,10 @@ impl<T: Float> Sos<T> {
         check_finite("signal", signal)?;
         // In the signal scaled by a power of two (exact: the filter is linear).
         let scale = crate::num::power_of_two_scale(crate::num::max_abs(signal));
-        let mut out: Vec<T> = signal.iter().map(|&x| x * scale).collect();
-        let mut state = vec![[T::zero(); 2]; self.sections.len()];
-        self.run(&mut out, &mut state);
-        unscale(out, scale)
+        let mut out: Vec<[T; 1]> = signal.iter().map(|&x| [x * scale]).collect();
+        let mut state = vec![[[T::zero()]; 2]; self.sections.len()];
+        self.run_lanes(&mut out, &mut state);
+        unscale(out.into_iter().map(|[y]| y).collect(), scale)
     }
 
     /// The filter run forward and backward (scipy's `sosfiltfilt` with its
@@ -216,16 +216,9 @@ impl<T: Float> Sos<T> {
     /// A non-finite sample (by index); a signal no longer than the padding; a
     /// result beyond the float's range ([`Error::NotRepresentable`]).
     pub fn filtfilt(&self, signal: &[T]) -> Result<Vec<T>> {
-        let (mut extended, scale, pad) = self.extend("signal", signal)?;
-        let zi = self.steady_state();
-        let mut state: Vec<[T; 2]> = zi.iter().map(|z| [z[0] * extended[0], z[1] * extended[0]]).collect();
-        self.run(&mut extended, &mut state);
-        extended.reverse();
-        let start = extended[0];
-        let mut state: Vec<[T; 2]> = zi.iter().map(|z| [z[0] * start, z[1] * start]).collect();
-        self.run(&mut extended, &mut state);
-        extended.reverse();
-        unscale(extended[pad..pad + signal.len()].to_vec(), scale)
+        self.check_filtfilt("signal", signal)?;
+        let [out] = self.filtfilt_lanes([signal]);
+        out
     }
 
     /// [`filtfilt`](Self::filtfilt) of several channels (e.g. the EMG of a
@@ -240,7 +233,6 @@ impl<T: Float> Sos<T> {
     pub fn filtfilt_channels(&self, channels: &[&[T]]) -> Result<Vec<Vec<T>>> {
         const LANES: usize = 4;
         let mut out: Vec<Option<Vec<T>>> = vec![None; channels.len()];
-        let zi = self.steady_state();
         // Groups of four channels of one length; the rest one by one.
         let mut pending: Vec<usize> = (0..channels.len()).collect();
         while !pending.is_empty() {
@@ -258,65 +250,80 @@ impl<T: Float> Sos<T> {
                 }
                 continue;
             }
-            let mut parts = Vec::with_capacity(LANES);
             for &c in &group {
-                parts.push(self.extend("channel", channels[c]).map_err(|_| channel_error(c))?);
+                self.check_filtfilt("channel", channels[c]).map_err(|_| channel_error(c))?;
             }
-            let (m, pad, n) = (parts[0].0.len(), parts[0].2, channels[first].len());
-            let mut lanes: Vec<[T; LANES]> =
-                (0..m).map(|i| core::array::from_fn(|l| parts[l].0[i])).collect();
-            let starts = |lanes: &[[T; LANES]]| -> Vec<[[T; LANES]; 2]> {
-                zi.iter()
-                    .map(|z| {
-                        [
-                            core::array::from_fn(|l| z[0] * lanes[0][l]),
-                            core::array::from_fn(|l| z[1] * lanes[0][l]),
-                        ]
-                    })
-                    .collect()
-            };
-            let mut state = starts(&lanes);
-            self.run_lanes(&mut lanes, &mut state);
-            lanes.reverse();
-            let mut state = starts(&lanes);
-            self.run_lanes(&mut lanes, &mut state);
-            lanes.reverse();
-            for (l, &c) in group.iter().enumerate() {
-                let filtered: Vec<T> = lanes[pad..pad + n].iter().map(|v| v[l]).collect();
-                out[c] = Some(unscale(filtered, parts[l].1).map_err(|_| channel_error(c))?);
+            let results = self.filtfilt_lanes::<LANES>(core::array::from_fn(|l| channels[group[l]]));
+            for (result, &c) in results.into_iter().zip(&group) {
+                out[c] = Some(result.map_err(|_| channel_error(c))?);
             }
         }
         Ok(out.into_iter().map(|c| c.unwrap_or_default()).collect())
     }
 
-    /// The signal checked, scaled by a power of two (exact: the filter is
-    /// linear; with room for the odd extension's 2 x₀ − x) and extended at
-    /// each end by its odd reflection: (extended, scale, padding).
-    fn extend(&self, series: &'static str, signal: &[T]) -> Result<(Vec<T>, T, usize)> {
-        check_finite(series, signal)?;
+    /// The padding [`filtfilt`](Self::filtfilt) extends a signal by at each
+    /// end: 3 × (2 × sections + 1), less one per section of first order.
+    fn padding(&self) -> usize {
         let first_order = self
             .sections
             .iter()
             .filter(|s| s[2] == T::zero())
             .count()
             .min(self.sections.iter().filter(|s| s[5] == T::zero()).count());
-        let pad = 3 * (2 * self.sections.len() + 1 - first_order);
-        let n = signal.len();
+        3 * (2 * self.sections.len() + 1 - first_order)
+    }
+
+    /// A signal [`filtfilt`](Self::filtfilt) takes: finite, longer than the padding.
+    fn check_filtfilt(&self, series: &'static str, signal: &[T]) -> Result<()> {
+        check_finite(series, signal)?;
+        let (n, pad) = (signal.len(), self.padding());
         if n <= pad {
             return Err(Error::SeriesTooShort { series, found: n, needed: pad + 1 });
         }
-        let two = lit::<T>(2.0);
-        let scale = crate::num::power_of_two_scale(crate::num::max_abs(signal)) / lit(4.0);
-        let x = |i: usize| signal[i] * scale;
-        let (head, tail) = (x(0), x(n - 1));
-        let mut extended = Vec::with_capacity(n + 2 * pad);
-        extended.extend((1..=pad).rev().map(|i| two * head - x(i)));
-        extended.extend((0..n).map(x));
-        extended.extend((1..=pad).map(|i| two * tail - x(n - 1 - i)));
-        Ok((extended, scale, pad))
+        Ok(())
     }
 
-    /// The cascade over interleaved channels in place (as [`run`](Self::run), per lane).
+    /// The forward and backward passes over `L` checked signals of one
+    /// length, side by side: each scaled by a power of two (exact: the filter
+    /// is linear; with room for the odd extension's 2 x₀ − x), extended at
+    /// each end by its odd reflection, each pass started at its steady state;
+    /// the signals' samples of the result, unscaled.
+    fn filtfilt_lanes<const L: usize>(&self, signals: [&[T]; L]) -> [Result<Vec<T>>; L] {
+        let (n, pad) = (signals[0].len(), self.padding());
+        let two = lit::<T>(2.0);
+        let scales: [T; L] = core::array::from_fn(|l| {
+            crate::num::power_of_two_scale(crate::num::max_abs(signals[l])) / lit(4.0)
+        });
+        let x = |l: usize, i: usize| signals[l][i] * scales[l];
+        let mut lanes: Vec<[T; L]> = Vec::with_capacity(n + 2 * pad);
+        lanes.extend((1..=pad).rev().map(|i| core::array::from_fn(|l| two * x(l, 0) - x(l, i))));
+        lanes.extend((0..n).map(|i| core::array::from_fn(|l| x(l, i))));
+        lanes.extend((1..=pad).map(|i| core::array::from_fn(|l| two * x(l, n - 1) - x(l, n - 1 - i))));
+        let zi = self.steady_state();
+        let starts = |first: &[T; L]| -> Vec<[[T; L]; 2]> {
+            zi.iter()
+                .map(|z| {
+                    [core::array::from_fn(|l| z[0] * first[l]), core::array::from_fn(|l| z[1] * first[l])]
+                })
+                .collect()
+        };
+        let mut state = starts(&lanes[0]);
+        self.run_lanes(&mut lanes, &mut state);
+        lanes.reverse();
+        let mut state = starts(&lanes[0]);
+        self.run_lanes(&mut lanes, &mut state);
+        lanes.reverse();
+        core::array::from_fn(|l| unscale(lanes[pad..pad + n].iter().map(|v| v[l]).collect(), scales[l]))
+    }
+
+    /// The cascade over `L` interleaved signals in place (direct form II
+    /// transposed). Sample by sample through every section: each section's
+    /// recurrence is a dependent chain, and this order lets the processor run
+    /// the sections' (and lanes') chains side by side, where section after
+    /// section over the whole series runs one chain at a time. For up to 8
+    /// sections the states live in a fixed-size local array the compiler
+    /// keeps in registers (a store and reload per sample would lengthen every
+    /// chain).
     fn run_lanes<const L: usize>(&self, data: &mut [[T; L]], state: &mut [[[T; L]; 2]]) {
         macro_rules! fixed {
             ($($n:literal)*) => {
@@ -384,58 +391,6 @@ impl<T: Float> Sos<T> {
                 zi
             })
             .collect()
-    }
-
-    /// The cascade over `data` in place (direct form II transposed). Sample
-    /// by sample through every section: each section's recurrence is a
-    /// dependent chain, and this order lets the processor run the sections'
-    /// chains side by side (section k on sample i while section k − 1 is on
-    /// sample i + 1), where section after section over the whole series runs
-    /// one chain at a time.
-    fn run(&self, data: &mut [T], state: &mut [[T; 2]]) {
-        // (For up to 8 sections the states live in a fixed-size local array
-        // the compiler keeps in registers: a store and reload per sample
-        // would lengthen every section's chain.)
-        macro_rules! fixed {
-            ($($n:literal)*) => {
-                match self.sections.len() {
-                    $($n => return self.run_fixed::<$n>(data, state),)*
-                    _ => {}
-                }
-            };
-        }
-        fixed!(1 2 3 4 5 6 7 8);
-        for x in data.iter_mut() {
-            let mut v = *x;
-            for (&[b0, b1, b2, _, a1, a2], z) in self.sections.iter().zip(state.iter_mut()) {
-                let y = b0 * v + z[0];
-                z[0] = b1 * v - a1 * y + z[1];
-                z[1] = b2 * v - a2 * y;
-                v = y;
-            }
-            *x = v;
-        }
-    }
-
-    /// [`run`](Self::run) for exactly `N` sections.
-    #[inline(always)]
-    fn run_fixed<const N: usize>(&self, data: &mut [T], state: &mut [[T; 2]]) {
-        let mut coefficients = [[T::zero(); 6]; N];
-        coefficients.copy_from_slice(&self.sections[..N]);
-        let mut z = [[T::zero(); 2]; N];
-        z.copy_from_slice(&state[..N]);
-        for x in data.iter_mut() {
-            let mut v = *x;
-            for k in 0..N {
-                let [b0, b1, b2, _, a1, a2] = coefficients[k];
-                let y = b0 * v + z[k][0];
-                z[k][0] = b1 * v - a1 * y + z[k][1];
-                z[k][1] = b2 * v - a2 * y;
-                v = y;
-            }
-            *x = v;
-        }
-        state[..N].copy_from_slice(&z);
     }
 }
 

@@ -10,6 +10,9 @@
 //!   value at 1e±150;
 //! - counts beyond the documented limit are errors, not allocations.
 
+#[path = "../fuzz/harness.rs"]
+mod harness;
+
 use musculotendon::Error;
 use musculotendon::activation::{ZajacActivation, activation_from_excitation};
 use musculotendon::cycle::{FourierSeries, crank_angle_from_cadence};
@@ -29,28 +32,10 @@ fn around_right_angle() -> [f64; 2] {
     [f64::from_bits(FRAC_PI_2.to_bits() - 1), f64::from_bits(FRAC_PI_2.to_bits() + 1)]
 }
 
-/// A hostile float: a special value, any bit pattern, a plausible value, or a
-/// power of ten across the whole range.
+/// A hostile float: one of the harness's specials (`fuzz/harness.rs`), any
+/// bit pattern, a plausible value, or a power of ten across the whole range.
 fn hostile() -> impl Strategy<Value = f64> {
-    let [below, above] = around_right_angle();
-    let specials = vec![
-        f64::NAN,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        0.0,
-        -0.0,
-        f64::MIN_POSITIVE,
-        5e-324,
-        1e-310,
-        f64::MAX,
-        -f64::MAX,
-        FRAC_PI_2,
-        below,
-        above,
-        1e-150,
-        1e150,
-        -1e150,
-    ];
+    let specials = harness::specials();
     prop_oneof![
         3 => prop::sample::select(specials),
         2 => any::<f64>(),

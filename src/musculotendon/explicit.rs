@@ -317,9 +317,8 @@ where
         settings: &Adaptive<T>,
     ) -> Result<MusculotendonOutput<T>> {
         validate(trial)?;
-        let (activation, at_rest) = match trial.start {
-            Start::Equilibrium { activation } => (activation, false),
-            Start::AtRest { activation } => (activation, true),
+        let activation = match trial.start {
+            Start::Equilibrium { activation } | Start::AtRest { activation } => activation,
             Start::Continue(_) => {
                 return Err(Error::InvalidInput {
                     name: "start",
@@ -345,11 +344,7 @@ where
             UnitInputs { excitation: u, mtu_length, mtu_velocity }
         };
         let first = inputs(T::zero());
-        let velocity = if at_rest && self.compliance == TendonCompliance::Compliant {
-            super::EquilibriumVelocity::Fiber(T::zero())
-        } else {
-            super::EquilibriumVelocity::Musculotendon(first.mtu_velocity)
-        };
+        let velocity = self.start_velocity(&trial.start, first.mtu_velocity);
         let start = self.equilibrium(trial.mtu_length[0], activation, velocity, &settings.solver)?;
         let f_max = self.max_isometric_force();
         let mut out = MusculotendonOutput::with_capacity(n);

@@ -337,6 +337,21 @@ pub(super) fn validate<T: Float, E: ActivationState<T>>(trial: &MusculotendonTri
     Ok(())
 }
 
+impl<T: Float, A, M, Tn, P> MusculotendonUnit<T, A, M, Tn, P> {
+    /// The velocity an equilibrium start is solved at: the MTU's taken up by
+    /// the fibre ([`Start::Equilibrium`]), or the fibre at rest
+    /// ([`Start::AtRest`]) where the tendon is compliant (a rigid tendon's
+    /// fibre moves with the MTU).
+    pub(super) fn start_velocity<E>(&self, start: &Start<T, E>, mtu_velocity: T) -> EquilibriumVelocity<T> {
+        let rigid = self.compliance == super::TendonCompliance::Rigid;
+        if matches!(start, Start::AtRest { .. }) && !rigid {
+            EquilibriumVelocity::Fiber(T::zero())
+        } else {
+            EquilibriumVelocity::Musculotendon(mtu_velocity)
+        }
+    }
+}
+
 /// The slope for the next step's Newton probe, extrapolated linearly from the
 /// last two steps' (the slope drifts smoothly with the state: the
 /// extrapolation is about a hundred times closer than the last slope, enough
@@ -412,20 +427,12 @@ where
                     })?;
                 }
                 let l = trial.mtu_length;
-                // (A rigid tendon's fibre moves with the MTU: at rest only where the MTU is.)
-                let rigid = self.compliance == super::TendonCompliance::Rigid;
-                let velocity = if matches!(trial.start, Start::AtRest { .. }) && !rigid {
-                    EquilibriumVelocity::Fiber(T::zero())
-                } else if n == 1 {
-                    EquilibriumVelocity::Musculotendon(T::zero())
+                let mtu_velocity = if n == 1 {
+                    T::zero()
                 } else {
-                    EquilibriumVelocity::Musculotendon(central_difference(
-                        l,
-                        0,
-                        inv_dt * lit(0.5),
-                        Boundary::Open,
-                    ))
+                    central_difference(l, 0, inv_dt * lit(0.5), Boundary::Open)
                 };
+                let velocity = self.start_velocity(&trial.start, mtu_velocity);
                 let state = self.equilibrium(l[0], activation, velocity, &settings.solver)?;
                 out.push(&state, T::zero(), f_max);
                 let line_force = state.tendon_force / f_max;

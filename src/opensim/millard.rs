@@ -868,10 +868,9 @@ impl<T: Float> crate::muscle::FascicleForce<T> for MillardFiber<T> {
     #[inline]
     fn normalized_fascicle_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T {
         let a = activation.max(self.minimum_activation).min(T::one());
-        let v_max = self.force_velocity.parameters().max_contraction_velocity;
         a * self.active_force_length.force(normalized_length) * self.force_velocity.force(normalized_velocity)
             + self.passive_force_length.force(normalized_length)
-            + self.damping * normalized_velocity / v_max
+            + self.damping * normalized_velocity * self.force_velocity.inverse_max_velocity
     }
 }
 

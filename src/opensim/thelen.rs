@@ -243,12 +243,19 @@ pub struct ThelenForceVelocity<T> {
     flen: T,
     threshold: T,
     max_contraction_velocity: T,
+    inverse_max_velocity: T,
 }
 
 impl<T: Float> Default for ThelenForceVelocity<T> {
     /// OpenSim's A_f = 0.25, f_len = 1.4, θ = 0.95, v_max = 10 l₀/s.
     fn default() -> Self {
-        Self { af: lit(0.25), flen: lit(1.4), threshold: lit(0.95), max_contraction_velocity: lit(10.0) }
+        Self {
+            af: lit(0.25),
+            flen: lit(1.4),
+            threshold: lit(0.95),
+            max_contraction_velocity: lit(10.0),
+            inverse_max_velocity: lit(0.1),
+        }
     }
 }
 
@@ -267,7 +274,13 @@ impl<T: Float> ThelenForceVelocity<T> {
             t * flen > T::one() && t < T::one()
         })?;
         crate::series::check_positive_parameter("max_contraction_velocity", max_contraction_velocity)?;
-        Ok(Self { af, flen, threshold, max_contraction_velocity })
+        Ok(Self {
+            af,
+            flen,
+            threshold,
+            max_contraction_velocity,
+            inverse_max_velocity: T::one() / max_contraction_velocity,
+        })
     }
 
     /// v_max, in l₀/s.
@@ -344,7 +357,7 @@ impl<T: Float> ThelenForceVelocity<T> {
     /// [`multiplier`](Self::multiplier) at v̂ in l₀/s (shortening negative).
     #[inline]
     pub fn force(&self, normalized_velocity: T, activation: T) -> T {
-        self.multiplier(normalized_velocity / self.max_contraction_velocity, activation)
+        self.multiplier(normalized_velocity * self.inverse_max_velocity, activation)
     }
 }
 
