@@ -26,7 +26,7 @@ use musculotendon::muscle::{MuscleParameters, OneElementMuscle, OneElementTrial}
 use musculotendon::series::Boundary;
 use musculotendon::synthetic::{LabSettings, Muscle, SyntheticTrial, generate};
 use musculotendon::thesis::{CHAPTER_3_CONDITIONS, TABLE_3_1, TABLE_3_4};
-use plot::{BLACK_, BLUE_, GREY, Line, Panel, RED_};
+use plot::{BLACK, BLUE, Line, Marker, Panel, RED};
 use std::path::Path;
 
 /// The one-element force of `trial` with p = [F_max (N), l0 (m), v0 (l0/s), α].
@@ -127,7 +127,7 @@ fn main() -> std::result::Result<(), Box<dyn std::error::Error>> {
                 pub_r2,
                 pub_rmse
             );
-            let x = k as f64 + 1.0;
+            let x = k as f64;
             lines[0].push((x, t.comparison.r_squared));
             lines[1].push((x, c.comparison.r_squared));
             lines[2].push((x, pub_r2));
@@ -136,33 +136,43 @@ fn main() -> std::result::Result<(), Box<dyn std::error::Error>> {
             lines[5].push((x, pub_rmse));
         }
         let [r2_thesis, r2_cal, r2_pub, rmse_thesis, rmse_cal, rmse_pub] = lines;
-        panels.push(Panel {
-            title: format!("{label}: r² per condition (1–8, Table 3-4's order)"),
-            x_label: "condition".into(),
-            y_label: "r²".into(),
-            lines: vec![
-                Line::new("thesis parameters", r2_thesis, BLUE_),
-                Line::new("calibrated", r2_cal, RED_),
-                Line::new("published (Table 3-4)", r2_pub, GREY).dashed(),
-            ],
-        });
-        panels.push(Panel {
-            title: format!("{label}: RMSE per condition"),
-            x_label: "condition".into(),
-            y_label: "% F_max".into(),
-            lines: vec![
-                Line::new("thesis parameters", rmse_thesis, BLUE_),
-                Line::new("calibrated", rmse_cal, RED_),
-                Line::new("published (Table 3-4)", rmse_pub, BLACK_).dashed(),
-            ],
-        });
+        let conditions: Vec<String> = TABLE_3_4
+            .iter()
+            .map(|r| format!("{:.0}\n{:.0}", r.condition.cadence_rpm, r.condition.crank_torque))
+            .collect();
+        let axis = "condition: cadence (r.p.m.) over crank torque (N m)";
+        panels.push(
+            Panel::new(
+                &format!("{label}: r² per condition"),
+                axis,
+                "r²",
+                vec![
+                    Line::points("thesis parameters", r2_thesis, BLUE, Marker::Circle),
+                    Line::points("calibrated", r2_cal, RED, Marker::Square),
+                    Line::points("published (Table 3-4)", r2_pub, BLACK, Marker::Diamond).hollow(),
+                ],
+            )
+            .categories(conditions.clone()),
+        );
+        panels.push(
+            Panel::new(
+                &format!("{label}: RMSE per condition"),
+                axis,
+                "RMSE (% F_max)",
+                vec![
+                    Line::points("thesis parameters", rmse_thesis, BLUE, Marker::Circle),
+                    Line::points("calibrated", rmse_cal, RED, Marker::Square),
+                    Line::points("published (Table 3-4)", rmse_pub, BLACK, Marker::Diamond).hollow(),
+                ],
+            )
+            .categories(conditions),
+        );
     }
     std::fs::create_dir_all("figures")?;
     let path = Path::new("figures/calibration.svg");
     plot::panels(
         path,
-        "One-element model calibrated to a SYNTHETIC subject vs the thesis's parameters",
-        2,
+        "One-element model calibrated to a SYNTHETIC subject vs the thesis's parameters, scored per condition beside Table 3-4's published means",
         2,
         &panels,
     )?;

@@ -22,7 +22,7 @@ use musculotendon::emg::{EnvelopeSettings, emg_envelope, normalized_intensity, r
 use musculotendon::io::{self, MuscleAnalysis, Table};
 use musculotendon::lab::{Interpolation, LabTrial};
 use musculotendon::musculotendon::{FixedStep, MusculotendonTrial, MusculotendonUnit, Start};
-use plot::{BLACK_, BLUE_, GREEN_, Line, Panel, RED_};
+use plot::{BLACK, BLUE, GREEN, Line, Panel, RED};
 use std::path::{Path, PathBuf};
 
 fn data(name: &str) -> PathBuf {
@@ -118,35 +118,34 @@ fn main() -> std::result::Result<(), Box<dyn std::error::Error>> {
     plot::panels(
         path,
         "OpenSim model + MuscleAnalysis + C3D EMG (SYNTHETIC) through the crate's units",
-        1,
         3,
         &[
-            Panel {
-                title: "A: excitation (EMG envelope / peak)".into(),
-                x_label: "time (s)".into(),
-                y_label: "excitation".into(),
-                lines: vec![
-                    Line::new("mg", time(&mg_u, 1.0), RED_),
-                    Line::new("lg", time(&lg_u, 1.0), BLUE_),
-                    Line::new("sol", time(&sol_u, 1.0), GREEN_),
+            Panel::new(
+                "A: excitation (EMG envelope / peak)",
+                "time (s)",
+                "excitation (0–1)",
+                vec![
+                    Line::new("mg", time(&mg_u, 1.0), RED),
+                    Line::new("lg", time(&lg_u, 1.0), BLUE),
+                    Line::new("sol", time(&sol_u, 1.0), GREEN),
                 ],
-            },
-            Panel {
-                title: "B: tendon force".into(),
-                x_label: "time (s)".into(),
-                y_label: "N".into(),
-                lines: vec![
-                    Line::new("mg (De Groote)", time(&mg.tendon_force, 1.0), RED_),
-                    Line::new("lg (Millard)", time(&lg.tendon_force, 1.0), BLUE_),
-                    Line::new("sol (Thelen)", time(&sol.tendon_force, 1.0), GREEN_),
+            ),
+            Panel::new(
+                "B: tendon force",
+                "time (s)",
+                "tendon force (N)",
+                vec![
+                    Line::new("mg (De Groote)", time(&mg.tendon_force, 1.0), RED),
+                    Line::new("lg (Millard)", time(&lg.tendon_force, 1.0), BLUE),
+                    Line::new("sol (Thelen)", time(&sol.tendon_force, 1.0), GREEN),
                 ],
-            },
-            Panel {
-                title: "C: ankle moment, Σ F r".into(),
-                x_label: "time (s)".into(),
-                y_label: "N·m".into(),
-                lines: vec![Line::new("mg + lg + sol", time(&moment, 1.0), BLACK_)],
-            },
+            ),
+            Panel::new(
+                "C: ankle moment, Σ F r",
+                "time (s)",
+                "ankle moment (N m)",
+                vec![Line::new("mg + lg + sol", time(&moment, 1.0), BLACK)],
+            ),
         ],
     )?;
     println!("  wrote figures/lab_trial.sto, figures/lab_trial.csv, {}", path.display());

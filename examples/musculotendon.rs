@@ -26,7 +26,7 @@ use musculotendon::musculotendon::{
 use musculotendon::prelude::*;
 use musculotendon::synthetic::{LabSettings, Muscle, generate};
 use musculotendon::thesis::{CHAPTER_3_CONDITIONS, TABLE_3_1};
-use plot::{BLACK_, BLUE_, GREY, Line, Panel, RED_};
+use plot::{BLACK, BLUE, GREY, Line, Panel, RED};
 use std::path::Path;
 
 fn main() -> std::result::Result<(), Box<dyn std::error::Error>> {
@@ -123,37 +123,39 @@ fn main() -> std::result::Result<(), Box<dyn std::error::Error>> {
     plot::panels(
         path,
         "Musculotendon unit (thesis MG + Achilles tendon, 3D geometry) driven by SYNTHETIC MTU length and excitation",
-        1,
         3,
         &[
-            Panel {
-                title: "A: length changes about the mean".into(),
-                x_label: "crank angle (°)".into(),
-                y_label: "mm".into(),
-                lines: vec![
-                    Line::new("MTU", degrees(&centred(&lab.mtu_length), 1e3), BLACK_),
-                    Line::new("belly", degrees(&centred(&belly), 1e3), BLUE_),
-                    Line::new("tendon", degrees(&centred(&tendon_length), 1e3), RED_),
+            Panel::new(
+                "A: length changes about the mean",
+                "crank angle (°)",
+                "length change (mm)",
+                vec![
+                    Line::new("MTU", degrees(&centred(&lab.mtu_length), 1e3), BLACK),
+                    Line::new("belly", degrees(&centred(&belly), 1e3), BLUE),
+                    Line::new("tendon", degrees(&centred(&tendon_length), 1e3), RED),
                 ],
-            },
-            Panel {
-                title: "B: fibre length".into(),
-                x_label: "crank angle (°)".into(),
-                y_label: "mm".into(),
-                lines: vec![
-                    Line::new("unit", degrees(&fiber_length, 1e3), BLUE_),
+            )
+            .crank_angle(),
+            Panel::new(
+                "B: fibre length",
+                "crank angle (°)",
+                "fibre length (mm)",
+                vec![
+                    Line::new("unit", degrees(&fiber_length, 1e3), BLUE),
                     Line::new("lab truth", degrees(&lab.fascicle_length, 1e3), GREY).dashed(),
                 ],
-            },
-            Panel {
-                title: "C: tendon force".into(),
-                x_label: "crank angle (°)".into(),
-                y_label: "N".into(),
-                lines: vec![
-                    Line::new("unit", degrees(&tendon_force, 1.0), RED_),
+            )
+            .crank_angle(),
+            Panel::new(
+                "C: tendon force",
+                "crank angle (°)",
+                "tendon force (N)",
+                vec![
+                    Line::new("unit", degrees(&tendon_force, 1.0), RED),
                     Line::new("lab truth", degrees(&lab.force, 1.0), GREY).dashed(),
                 ],
-            },
+            )
+            .crank_angle(),
         ],
     )?;
     println!("  wrote {}", path.display());

@@ -57,3 +57,143 @@ fn every_figure_is_written_and_the_exact_numbers_match_the_thesis() {
     }
     let _ = std::fs::remove_dir_all(out_dir);
 }
+
+/// One layout fault of a figure file.
+fn layout_faults(svg: &str) -> Vec<String> {
+    use figures::plot::text_width;
+    let doc = match roxmltree::Document::parse(svg) {
+        Ok(d) => d,
+        Err(e) => return vec![format!("not XML: {e}")],
+    };
+    let root = doc.root_element();
+    let number = |n: roxmltree::Node, a: &str| n.attribute(a).and_then(|v| v.parse::<f64>().ok());
+    let (width, height) = (number(root, "width").unwrap_or(0.0), number(root, "height").unwrap_or(0.0));
+    let mut faults = Vec::new();
+    // Text: at least 8 px, and its box (advance widths, ascent 0.8 em, descent 0.25 em) inside the canvas.
+    for t in doc.descendants().filter(|n| n.has_tag_name("text")) {
+        let content: String = t.children().filter_map(|n| n.text()).collect();
+        let size = number(t, "font-size").unwrap_or(0.0);
+        if size < 8.0 {
+            faults.push(format!("text `{content}` is {size} px"));
+        }
+        let (x, y) = (number(t, "x").unwrap_or(f64::NAN), number(t, "y").unwrap_or(f64::NAN));
+        let w = text_width(&content, size);
+        let (start, end) = match t.attribute("text-anchor") {
+            Some("middle") => (-0.5 * w, 0.5 * w),
+            Some("end") => (-w, 0.0),
+            _ => (0.0, w),
+        };
+        let rotated = t.attribute("transform").is_some_and(|r| r.starts_with("rotate(-90"));
+        let (x0, x1, y0, y1) = if rotated {
+            (x - 0.8 * size, x + 0.25 * size, y - end, y - start)
+        } else {
+            (x + start, x + end, y - 0.8 * size, y + 0.25 * size)
+        };
+        if !(x0 >= 0.0 && x1 <= width && y0 >= 0.0 && y1 <= height) {
+            faults.push(format!(
+                "text `{content}` spans x {x0:.1}..{x1:.1}, y {y0:.1}..{y1:.1} outside the {width}×{height} canvas"
+            ));
+        }
+    }
+    // Plotted points: polyline vertices and marker centres.
+    let mut points = Vec::new();
+    let mut segments = Vec::new();
+    for n in doc.descendants().filter(|n| n.attribute("class") == Some("data")) {
+        if n.has_tag_name("polyline") {
+            let vertices: Vec<(f64, f64)> = n
+                .attribute("points")
+                .unwrap_or("")
+                .split_whitespace()
+                .filter_map(|p| p.split_once(','))
+                .filter_map(|(a, b)| Some((a.parse().ok()?, b.parse().ok()?)))
+                .collect();
+            segments.extend(vertices.windows(2).map(|w| (w[0], w[1])));
+            points.extend(vertices);
+        } else if let Some(t) = n.attribute("transform").and_then(|t| t.strip_prefix("translate(")) {
+            let mut it = t.trim_end_matches(')').split_whitespace().filter_map(|v| v.parse::<f64>().ok());
+            if let (Some(a), Some(b)) = (it.next(), it.next()) {
+                points.push((a, b));
+            }
+        }
+    }
+    // Legends: no plotted point inside a legend box, no plotted line through one.
+    for r in doc.descendants().filter(|n| n.has_tag_name("rect") && n.attribute("class") == Some("legend")) {
+        let (x, y) = (number(r, "x").unwrap_or(0.0), number(r, "y").unwrap_or(0.0));
+        let (w, h) = (number(r, "width").unwrap_or(0.0), number(r, "height").unwrap_or(0.0));
+        let inside = |(px, py): (f64, f64)| px > x && px < x + w && py > y && py < y + h;
+        if let Some(p) = points.iter().find(|p| inside(**p)) {
+            faults.push(format!("legend box at ({x:.0}, {y:.0}) covers the point ({:.1}, {:.1})", p.0, p.1));
+        }
+        // A segment crosses the box if a point along it (every 0.5 px) is inside.
+        let crossing = segments.iter().find(|(a, b)| {
+            let steps = ((b.0 - a.0).hypot(b.1 - a.1) / 0.5).ceil().max(1.0) as usize;
+            (0..=steps).any(|k| {
+                let f = k as f64 / steps as f64;
+                inside((a.0 + f * (b.0 - a.0), a.1 + f * (b.1 - a.1)))
+            })
+        });
+        if let Some((a, b)) = crossing {
+            faults.push(format!(
+                "legend box at ({x:.0}, {y:.0}) is crossed by the line ({:.1}, {:.1})-({:.1}, {:.1})",
+                a.0, a.1, b.0, b.1
+            ));
+        }
+    }
+    faults
+}
+
+#[test]
+fn every_figure_keeps_its_text_on_the_canvas_readable_and_its_legends_off_the_data() {
+    for quick in [true, false] {
+        let out_dir =
+            std::env::temp_dir().join(format!("musculotendon-figure-layout-{}-{quick}", std::process::id()));
+        // The full-size run draws the same layouts from more data; the cheap figures only.
+        let only: Vec<String> = if quick {
+            Vec::new()
+        } else {
+            ["fig_1_3", "table_3_3", "fig_2_3", "fig_2_14", "table_4_1"].map(String::from).to_vec()
+        };
+        let reports = figures::run(&figures::Options { out_dir: out_dir.clone(), quick }, &only)
+            .expect("figure pipeline");
+        for r in &reports {
+            let svg = std::fs::read_to_string(&r.file).unwrap();
+            let faults = layout_faults(&svg);
+            assert!(faults.is_empty(), "{}:\n  {}", r.file.display(), faults.join("\n  "));
+        }
+        let _ = std::fs::remove_dir_all(out_dir);
+    }
+}
+
+#[test]
+fn the_layout_check_finds_each_fault_it_names() {
+    let svg = |body: &str| {
+        format!(r#"<svg xmlns="http://www.w3.org/2000/svg" width="200" height="100">{body}</svg>"#)
+    };
+    assert!(layout_faults(&svg(r#"<text x="10" y="50" font-size="11">fits</text>"#)).is_empty());
+    // Running off the right edge (a title too long for its canvas).
+    let faults = layout_faults(&svg(
+        r#"<text x="10" y="50" font-size="14">a title far too long for a 200 px canvas</text>"#,
+    ));
+    assert!(faults.len() == 1 && faults[0].contains("outside"), "{faults:?}");
+    // Above the top, and a rotated label past the bottom.
+    assert_eq!(layout_faults(&svg(r#"<text x="10" y="5" font-size="11">top</text>"#)).len(), 1);
+    assert_eq!(
+        layout_faults(&svg(
+            r#"<text x="20" y="90" font-size="11" text-anchor="middle" transform="rotate(-90 20 90)">a long y label</text>"#
+        ))
+        .len(),
+        1
+    );
+    // Too small to read.
+    let faults = layout_faults(&svg(r#"<text x="10" y="50" font-size="1.6">0.5</text>"#));
+    assert!(faults.len() == 1 && faults[0].contains("1.6 px"), "{faults:?}");
+    // A legend on a marker, and on a line that passes through it with no vertex inside.
+    let legend = r#"<rect class="legend" x="50" y="20" width="60" height="30"/>"#;
+    let marker = r#"<path class="data" transform="translate(70 30)" d="M 0 0"/>"#;
+    assert_eq!(layout_faults(&svg(&format!("{legend}{marker}"))).len(), 1);
+    let line = r#"<polyline class="data" points="0,35 190,35"/>"#;
+    let faults = layout_faults(&svg(&format!("{legend}{line}")));
+    assert!(faults.len() == 1 && faults[0].contains("crossed"), "{faults:?}");
+    let clear = r#"<polyline class="data" points="0,80 190,80"/>"#;
+    assert!(layout_faults(&svg(&format!("{legend}{clear}"))).is_empty());
+}

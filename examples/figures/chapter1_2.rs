@@ -1,7 +1,7 @@
 //! Figures 1-3 / 3-1 C–D, Table 3-3, Figure 2-3 C, Figure 2-14 (and section 2.4).
 
 use super::plot::{
-    BLACK_, BLUE_, GREEN_, GREY, HeatMap, Line, ORANGE, PURPLE, Panel, RED_, heat_maps, panels,
+    BLACK, BLUE, Better, Cell, GREEN, GREY, HeatMap, Line, Marker, PURPLE, Panel, RED, figure, panels,
 };
 use super::{FigureResult, Options, Report};
 use musculotendon::achilles::{linear_onset_shift_force_change, sensitivity};
@@ -15,43 +15,42 @@ pub fn fig_1_3(options: &Options) -> FigureResult {
     let fp = QuadraticPassiveForceLength::<f64>::thesis();
     let lengths: Vec<f64> = (0..=140).map(|i| 0.4 + i as f64 * 0.01).collect();
     let curves = [
-        ("one-element (v0 7.5, α 0.235)", HillForceVelocity::<f64>::one_element(), BLACK_),
-        ("slow (v0 5, α 0.18)", HillForceVelocity::slow(), RED_),
-        ("fast (v0 10, α 0.29)", HillForceVelocity::fast(), BLUE_),
+        ("one-element (v0 7.5, α 0.235)", HillForceVelocity::<f64>::one_element(), BLACK),
+        ("slow (v0 5, α 0.18)", HillForceVelocity::slow(), RED),
+        ("fast (v0 10, α 0.29)", HillForceVelocity::fast(), BLUE),
     ];
     let velocities: Vec<f64> = (0..=130).map(|i| -10.0 + i as f64 * 0.1).collect();
     let file = options.out_dir.join("fig_1_3_force_length_velocity.svg");
     panels(
         &file,
         "Figure 1-3 / 3-1 C-D: force-length (Eq. 3-4 to 3-6) and force-velocity (Eq. 3-7, 3-8) - exact, from the equations",
-        1,
         2,
         &[
-            Panel {
-                title: "Force-length".into(),
-                x_label: "normalised fascicle length l/l0".into(),
-                y_label: "normalised force".into(),
-                lines: vec![
-                    Line::new("active (Otten)", lengths.iter().map(|&l| (l, fl.force(l))).collect(), BLACK_)
+            Panel::new(
+                "A: force-length",
+                "normalised fascicle length l / l0",
+                "normalised force F / F_max",
+                vec![
+                    Line::new("active (Otten)", lengths.iter().map(|&l| (l, fl.force(l))).collect(), BLACK)
                         .dashed(),
                     Line::new(
                         "passive (quadratic)",
                         lengths.iter().map(|&l| (l, fp.force(l))).collect(),
-                        BLACK_,
+                        BLACK,
                     ),
                 ],
-            },
-            Panel {
-                title: "Force-velocity".into(),
-                x_label: "normalised velocity (l0/s, shortening < 0)".into(),
-                y_label: "normalised force".into(),
-                lines: curves
+            ),
+            Panel::new(
+                "B: force-velocity",
+                "normalised velocity v / l0 (1/s, shortening < 0)",
+                "normalised force F / F_max",
+                curves
                     .iter()
                     .map(|(name, fv, c)| {
                         Line::new(name, velocities.iter().map(|&v| (v, fv.force(v))).collect(), *c)
                     })
                     .collect(),
-            },
+            ),
         ],
     )?;
     let mut lines = vec![
@@ -92,19 +91,21 @@ pub fn table_3_3(options: &Options) -> FigureResult {
     let n = 1200;
     let excitation: Vec<f64> = (0..n).map(|i| if (100..700).contains(&i) { 1.0 } else { 0.0 }).collect();
     let models = [
-        ("fast (25 ms)", ZajacActivation::fast(), BLUE_),
-        ("slow (45 ms)", ZajacActivation::slow(), RED_),
-        ("total (35 ms)", ZajacActivation::total(), BLACK_),
+        ("fast (25 ms)", ZajacActivation::fast(), BLUE),
+        ("slow (45 ms)", ZajacActivation::slow(), RED),
+        ("total (35 ms)", ZajacActivation::total(), BLACK),
     ];
     let mut lines =
         vec!["element   τ (ms)  β    rise to 63 % (ms)  fall to 37 % (ms)   τ/β (ms)".to_string()];
     let mut series = Vec::new();
     let mut values = Vec::new();
+    let mut published = Vec::new();
     for (name, z, colour) in &models {
         let a = activation_from_excitation(z, &excitation, dt, 0.0)?;
         let rise = (100..n)
             .find(|&i| a[i] >= 1.0 - (-1.0f64).exp())
             .map_or(f64::NAN, |i| (i - 100) as f64 * dt * 1e3);
+        published.push((100.0 * dt + z.time_constant(), 1.0 - (-1.0f64).exp()));
         let start = a[700];
         let fall = (700..n)
             .find(|&i| a[i] <= start * (-1.0f64).exp())
@@ -132,25 +133,20 @@ pub fn table_3_3(options: &Options) -> FigureResult {
         )
         .dashed(),
     );
+    series.push(Line::points("τ of Table 3-3 (63 % rise)", published, BLACK, Marker::Diamond).hollow());
     let file = options.out_dir.join("table_3_3_activation_steps.svg");
     panels(
         &file,
-        "Table 3-3: Zajac activation (Eq. 3-10) of fast, slow and total elements to a step of excitation - exact",
+        "Table 3-3: Zajac activation (Eq. 3-10) of fast, slow and total elements to a step of excitation (exact), with the table's activation time constants",
         1,
-        1,
-        &[Panel {
-            title: "Activation".into(),
-            x_label: "time (s)".into(),
-            y_label: "activation".into(),
-            lines: series,
-        }],
+        &[Panel::new("Activation after a step of excitation", "time (s)", "activation (0–1)", series)],
     )?;
     Ok(Report { name: "table_3_3", title: "Activation step responses".into(), file, lines, values })
 }
 
 /// Figure 2-3 C / Eq. 2-1: tendon force-length, subject vs group stiffness; Table 2-1's linear lengths recomputed (exact).
 pub fn fig_2_3(options: &Options) -> FigureResult {
-    let colours = [RED_, BLUE_, GREEN_, PURPLE];
+    let colours = [RED, BLUE, GREEN, PURPLE];
     let shown = [0usize, 4, 7, 9];
     let mut lines_plot = Vec::new();
     for (c, &i) in colours.iter().zip(&shown) {
@@ -173,13 +169,7 @@ pub fn fig_2_3(options: &Options) -> FigureResult {
         &file,
         "Figure 2-3 C / Eq. 2-1: AT force vs strain for Table 2-1 subjects, subject vs group stiffness - exact, from the published table",
         1,
-        1,
-        &[Panel {
-            title: "Achilles tendon".into(),
-            x_label: "AT strain (l - l0)/l0 (%)".into(),
-            y_label: "AT force (N)".into(),
-            lines: lines_plot,
-        }],
+        &[Panel::new("Achilles tendon", "AT strain (l − l_s) / l_s (%)", "AT force (N)", lines_plot)],
     )?;
     let mut lines =
         vec!["subject  slack (mm)  linear, Table 2-1 (mm)  1.0103 × slack (mm)  difference (mm)".to_string()];
@@ -253,19 +243,41 @@ pub fn fig_2_14(options: &Options) -> FigureResult {
         sum.iter().map(|r| r.iter().map(|v| 100.0 * v / count).collect()).collect();
     let onset: Vec<f64> = onset.iter().map(|v| v / count).collect();
     let file = options.out_dir.join("fig_2_14_sensitivity.svg");
-    heat_maps(
+    let slack_percent: Vec<f64> = slack_changes.iter().map(|v| 100.0 * v).collect();
+    figure(
         &file,
-        "Figure 2-14: change in peak AT force (% of peak) over slack ±1 % × stiffness ±20 % - Table 2-1 tendons, SYNTHETIC strain shaped after Figure 2-7",
-        1,
-        1,
-        &[HeatMap {
-            title: "peak force change (%)".into(),
-            x_label: "slack length change (%)".into(),
-            y_label: "stiffness change (%)".into(),
-            xs: slack_changes.iter().map(|v| 100.0 * v).collect(),
-            ys: stiffness_changes.iter().map(|v| 100.0 * v).collect(),
-            values: values_grid.clone(),
-        }],
+        "Figure 2-14: sensitivity of the ultrasound-based AT force to slack length and stiffness - Table 2-1 tendons with a SYNTHETIC strain cycle shaped after Figure 2-7 (onset 315°, peak 70°); the thesis's +30° onset delay for +1 % slack marked",
+        2,
+        &[
+            Cell::Chart(Panel::new(
+                "A: shift of AT force onset",
+                "slack length change (%)",
+                "onset shift (° of crank angle)",
+                vec![
+                    Line::new(
+                        "crate, mean over trials",
+                        slack_percent.iter().copied().zip(onset.iter().copied()).collect(),
+                        BLACK,
+                    )
+                    .marker(Marker::Circle),
+                    Line::points("thesis, +1 % slack (section 2.4)", vec![(1.0, 30.0)], RED, Marker::Diamond)
+                        .hollow(),
+                ],
+            )),
+            Cell::Map(HeatMap {
+                title: "B: change in peak AT force".into(),
+                x_label: "slack length change (%)".into(),
+                y_label: "stiffness change (%)".into(),
+                bar_label: "peak force change (% of peak)".into(),
+                xs: slack_percent.clone(),
+                ys: stiffness_changes.iter().map(|v| 100.0 * v).collect(),
+                values: values_grid.clone(),
+                better: Better::Neither,
+                masked_rows: Vec::new(),
+                masked_note: "no force (tendon slack)".into(),
+                marks: Vec::new(),
+            }),
+        ],
     )?;
     let mut lines = vec![format!(
         "mean over {count:.0} synthetic trials (Table 2-1 subjects × 4 loads); force onset (thesis: +1 % slack delays it by about +30°):"
@@ -293,6 +305,5 @@ pub fn fig_2_14(options: &Options) -> FigureResult {
         values.push((format!("section_2_4_{label}"), df));
     }
     values.push(("onset_shift_plus_1_percent_deg".into(), onset[onset.len() - 1]));
-    let _ = ORANGE;
     Ok(Report { name: "fig_2_14", title: "Sensitivity of AT force".into(), file, lines, values })
 }

@@ -1,6 +1,6 @@
 //! Figure 3-2, Table 3-4 / Figure 3-6, Figure 3-8 on the SYNTHETIC lab.
 
-use super::plot::{BLACK_, BLUE_, GREEN_, GREY, Line, ORANGE, Panel, RED_, panels};
+use super::plot::{BLACK, BLUE, GREEN, GREY, Line, Marker, ORANGE, Panel, RED, panels};
 use super::{FigureResult, Options, Report, smoothed};
 use musculotendon::achilles::slack_length_from_cycling;
 use musculotendon::activation::summed_activation_scale;
@@ -85,43 +85,42 @@ pub fn fig_3_2(options: &Options) -> FigureResult {
         &file,
         "Figure 3-2: inputs and outputs of the one-element model, MG, 80 r.p.m. at 14 N m - SYNTHETIC subject (synthetic lab, Table 3-1 subject 9)",
         2,
-        2,
         &[
-            Panel {
-                title: "A: fascicle length".into(),
-                x_label: "crank angle (°)".into(),
-                y_label: "l_f (mm)".into(),
-                lines: vec![Line::new("", series(&trial.measured_fascicle_length, 1e3), BLACK_)],
-            },
-            Panel {
-                title: "B: pennation".into(),
-                x_label: "crank angle (°)".into(),
-                y_label: "β (°)".into(),
-                lines: vec![Line::new(
-                    "",
-                    series(&trial.measured_pennation, 180.0 / std::f64::consts::PI),
-                    BLACK_,
-                )],
-            },
-            Panel {
-                title: "C: activation".into(),
-                x_label: "crank angle (°)".into(),
-                y_label: "normalised activation".into(),
-                lines: vec![
-                    Line::new("total", series(&trial.activation.total, 1.0), BLACK_),
-                    Line::new("slow", series(&trial.activation.slow, scale), RED_),
-                    Line::new("fast", series(&trial.activation.fast, scale), BLUE_),
+            Panel::new(
+                "A: fascicle length",
+                "crank angle (°)",
+                "fascicle length l_f (mm)",
+                vec![Line::new("", series(&trial.measured_fascicle_length, 1e3), BLACK)],
+            )
+            .crank_angle(),
+            Panel::new(
+                "B: pennation",
+                "crank angle (°)",
+                "pennation β (°)",
+                vec![Line::new("", series(&trial.measured_pennation, 180.0 / std::f64::consts::PI), BLACK)],
+            )
+            .crank_angle(),
+            Panel::new(
+                "C: activation",
+                "crank angle (°)",
+                "normalised activation (0–1)",
+                vec![
+                    Line::new("total", series(&trial.activation.total, 1.0), BLACK),
+                    Line::new("slow", series(&trial.activation.slow, scale), RED).dashed(),
+                    Line::new("fast", series(&trial.activation.fast, scale), BLUE).dotted(),
                 ],
-            },
-            Panel {
-                title: "D: force".into(),
-                x_label: "crank angle (°)".into(),
-                y_label: "F_m / F_max".into(),
-                lines: vec![
-                    Line::new("one-element model", series(&f1, 1.0 / f_max), GREY),
-                    Line::new("ultrasound-based estimate", series(&estimate, 1.0 / f_max), BLACK_),
+            )
+            .crank_angle(),
+            Panel::new(
+                "D: force",
+                "crank angle (°)",
+                "force F_m / F_max",
+                vec![
+                    Line::new("ultrasound-based estimate", series(&estimate, 1.0 / f_max), GREY),
+                    Line::new("one-element model", series(&f1, 1.0 / f_max), RED),
                 ],
-            },
+            )
+            .crank_angle(),
         ],
     )?;
     let c = Comparison::new(&f1, &estimate, f_max)?;
@@ -134,49 +133,63 @@ pub fn fig_3_2(options: &Options) -> FigureResult {
     })
 }
 
-/// Mean r² and RMSE (% F_max) over subjects: [r² one, r² two, RMSE one, RMSE two].
+/// Mean and standard error over subjects of r² and RMSE (% F_max): [r² one, r² two, RMSE one, RMSE two].
 fn condition_scores(
     muscle: Muscle,
     condition: &PedallingCondition,
     subjects: &[ChapterThreeSubject],
     scales: &[f64],
     one_fv: HillForceVelocity<f64>,
-) -> musculotendon::Result<[f64; 4]> {
-    let mut sums = [0.0; 4];
+) -> musculotendon::Result<([f64; 4], [f64; 4])> {
+    let mut samples: [Vec<f64>; 4] = Default::default();
     for (s, (subject, &scale)) in subjects.iter().zip(scales).enumerate() {
         let trial = smoothed(generate(subject, muscle, condition, &settings(100 + s as u64))?)?;
         let estimate = in_vivo_force(&trial)?;
         let (f1, f2) = predictions(&trial, scale, one_fv)?;
         let f_max = trial.parameters.max_isometric_force();
         let (c1, c2) = (Comparison::new(&f1, &estimate, f_max)?, Comparison::new(&f2, &estimate, f_max)?);
-        for (acc, v) in sums.iter_mut().zip([
+        for (acc, v) in samples.iter_mut().zip([
             c1.r_squared,
             c2.r_squared,
             100.0 * c1.normalized_rmse,
             100.0 * c2.normalized_rmse,
         ]) {
-            *acc += v / subjects.len() as f64;
+            acc.push(v);
         }
     }
-    Ok(sums)
+    let mut means = [0.0; 4];
+    let mut errors = [0.0; 4];
+    for (k, values) in samples.iter().enumerate() {
+        let n = values.len() as f64;
+        means[k] = values.iter().sum::<f64>() / n;
+        let variance = values.iter().map(|v| (v - means[k]).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
+        errors[k] = (variance / n).sqrt();
+    }
+    Ok((means, errors))
 }
 
 fn subjects(options: &Options) -> &'static [ChapterThreeSubject] {
     if options.quick { &TABLE_3_1[..3] } else { &TABLE_3_1[..] }
 }
 
+/// A condition as a two-line category: cadence over crank torque.
 fn condition_label(c: &PedallingCondition) -> String {
-    format!("{:.0}/{:.0}", c.cadence_rpm, c.crank_torque)
+    format!("{:.0}\n{:.0}", c.cadence_rpm, c.crank_torque)
 }
 
-/// Table 3-4 / Figure 3-6: one- vs two-element r² and RMSE for LG and MG across the eight conditions (SYNTHETIC).
+const CONDITION_AXIS: &str = "condition: cadence (r.p.m.) over crank torque (N m)";
+
+/// Table 3-4 / Figure 3-6: one- vs two-element r² and RMSE for LG and MG across the eight conditions
+/// (SYNTHETIC), with the table's published means.
 pub fn table_3_4(options: &Options) -> FigureResult {
     let subjects = subjects(options);
     let mut lines = vec![
         format!("SYNTHETIC lab, {} subjects of Table 3-1, thesis-like noise, fascicle data Fourier-fitted (H = 2); reference = ultrasound-based estimate (Eq. 3-11)", subjects.len()),
         "cadence load |  LG r² one  two | LG RMSE one   two |  MG r² one  two | MG RMSE one   two || thesis LG r² one/two, MG r² one/two".into(),
     ];
-    let mut panels_data: Vec<[Vec<(f64, f64)>; 4]> = vec![Default::default(), Default::default()];
+    // [muscle][score] → (means, standard errors) per condition.
+    let mut means: [[Vec<(f64, f64)>; 4]; 2] = Default::default();
+    let mut errors: [[Vec<f64>; 4]; 2] = Default::default();
     let mut values = Vec::new();
     let mut per_muscle_scales = Vec::new();
     for muscle in [Muscle::LateralGastrocnemius, Muscle::MedialGastrocnemius] {
@@ -188,14 +201,14 @@ pub fn table_3_4(options: &Options) -> FigureResult {
         );
     }
     for (ci, condition) in CHAPTER_3_CONDITIONS.iter().enumerate() {
-        let lg = condition_scores(
+        let (lg, lg_se) = condition_scores(
             Muscle::LateralGastrocnemius,
             condition,
             subjects,
             &per_muscle_scales[0],
             HillForceVelocity::one_element(),
         )?;
-        let mg = condition_scores(
+        let (mg, mg_se) = condition_scores(
             Muscle::MedialGastrocnemius,
             condition,
             subjects,
@@ -207,88 +220,104 @@ pub fn table_3_4(options: &Options) -> FigureResult {
             "{:>7} {:>4} |  {:>9.2} {:>4.2} | {:>11.2} {:>5.2} |  {:>9.2} {:>4.2} | {:>11.2} {:>5.2} || {:.2}/{:.2}, {:.2}/{:.2}",
             condition.cadence_rpm, condition.crank_torque, lg[0], lg[1], lg[2], lg[3], mg[0], mg[1], mg[2], mg[3], thesis.lg[0], thesis.lg[1], thesis.mg[0], thesis.mg[1]
         ));
-        for (m, scores) in [lg, mg].iter().enumerate() {
+        for (m, (scores, se)) in [(lg, lg_se), (mg, mg_se)].iter().enumerate() {
             for k in 0..4 {
-                panels_data[m][k].push((ci as f64, scores[k]));
+                means[m][k].push((ci as f64, scores[k]));
+                errors[m][k].push(se[k]);
             }
         }
         values.push((format!("mg_r2_one_{ci}"), mg[0]));
     }
     let file = options.out_dir.join("table_3_4_fig_3_6_one_vs_two_element.svg");
     let conditions: Vec<String> = CHAPTER_3_CONDITIONS.iter().map(condition_label).collect();
-    let x_label = format!("condition ({})", conditions.join(", "));
-    let make = |title: &str, m: usize, k: usize, y: &str| Panel {
-        title: title.into(),
-        x_label: x_label.clone(),
-        y_label: y.into(),
-        lines: vec![
-            Line::new("one-element", panels_data[m][k].clone(), GREY),
-            Line::new("two-element", panels_data[m][k + 1].clone(), BLACK_),
-        ],
+    let published = |m: usize, k: usize| -> Vec<(f64, f64)> {
+        TABLE_3_4
+            .iter()
+            .enumerate()
+            .map(|(ci, row)| (ci as f64, if m == 0 { row.lg[k] } else { row.mg[k] }))
+            .collect()
+    };
+    let make = |title: &str, m: usize, k: usize, y: &str| {
+        Panel::new(
+            title,
+            CONDITION_AXIS,
+            y,
+            vec![
+                Line::points("one-element ± SE", means[m][k].clone(), GREY, Marker::Circle)
+                    .errors(errors[m][k].clone()),
+                Line::points("two-element ± SE", means[m][k + 1].clone(), BLACK, Marker::Square)
+                    .errors(errors[m][k + 1].clone()),
+                Line::points("Table 3-4, one-element", published(m, k), BLUE, Marker::Circle).hollow(),
+                Line::points("Table 3-4, two-element", published(m, k + 1), BLUE, Marker::Square).hollow(),
+            ],
+        )
+        .categories(conditions.clone())
     };
     panels(
         &file,
-        "Table 3-4 / Figure 3-6: one- vs two-element models against ultrasound-based force, by condition - SYNTHETIC lab",
-        2,
+        "Table 3-4 / Figure 3-6: one- vs two-element models against the ultrasound-based force, by pedalling condition - SYNTHETIC lab (filled: the crate, mean ± SE over subjects; hollow: the thesis's published means)",
         2,
         &[
-            make("LG r²", 0, 0, "r²"),
-            make("LG RMSE", 0, 2, "RMSE (% F_max)"),
-            make("MG r²", 1, 0, "r²"),
-            make("MG RMSE", 1, 2, "RMSE (% F_max)"),
+            make("A: LG r²", 0, 0, "r²"),
+            make("B: LG RMSE", 0, 2, "RMSE (% F_max)"),
+            make("C: MG r²", 1, 0, "r²"),
+            make("D: MG RMSE", 1, 2, "RMSE (% F_max)"),
         ],
     )?;
     Ok(Report { name: "table_3_4", title: "One- vs two-element models".into(), file, lines, values })
 }
 
-/// Figure 3-8: sensitivity of the one-element model's r² and RMSE to α and v0 (SYNTHETIC).
+/// Figure 3-8: sensitivity of the one-element model's r² to α and v0 (SYNTHETIC), mean ± SE over subjects.
 pub fn fig_3_8(options: &Options) -> FigureResult {
     let subjects = subjects(options);
-    let alphas = [(0.155, RED_), (0.235, BLACK_), (0.315, BLUE_)];
-    let v0s = [(5.0, ORANGE), (7.5, BLACK_), (10.0, GREEN_)];
+    let alphas =
+        [(0.155, RED, Marker::Triangle), (0.235, BLACK, Marker::Circle), (0.315, BLUE, Marker::Square)];
+    let v0s = [(5.0, ORANGE, Marker::Triangle), (7.5, BLACK, Marker::Circle), (10.0, GREEN, Marker::Square)];
     let mut lines = vec![format!(
         "SYNTHETIC lab, {} subjects; one-element model, mean r² (RMSE % F_max) per condition",
         subjects.len()
     )];
     let mut plots: Vec<Panel> = Vec::new();
     let mut values = Vec::new();
-    for muscle in [Muscle::LateralGastrocnemius, Muscle::MedialGastrocnemius] {
-        let scales = vec![1.0; subjects.len()];
-        let name = if muscle == Muscle::LateralGastrocnemius { "LG" } else { "MG" };
-        for (param, set) in [("α", &alphas[..]), ("v0", &v0s[..])] {
+    let conditions: Vec<String> = CHAPTER_3_CONDITIONS.iter().map(condition_label).collect();
+    for (letter, (param, set)) in ["A", "B"].iter().zip([("α", &alphas[..]), ("v0", &v0s[..])]) {
+        for muscle in [Muscle::LateralGastrocnemius, Muscle::MedialGastrocnemius] {
+            let scales = vec![1.0; subjects.len()];
+            let name = if muscle == Muscle::LateralGastrocnemius { "LG" } else { "MG" };
             let mut panel_lines = Vec::new();
-            for &(value, colour) in set {
+            for &(value, colour, marker) in set {
                 let fv = if param == "α" {
                     HillForceVelocity::new(7.5, value)?
                 } else {
                     HillForceVelocity::new(value, 0.235)?
                 };
                 let mut pts = Vec::new();
+                let mut se = Vec::new();
                 let mut text = format!("{name} {param} = {value}:");
                 let mut mean_r2 = 0.0;
                 for (ci, condition) in CHAPTER_3_CONDITIONS.iter().enumerate() {
-                    let s = condition_scores(muscle, condition, subjects, &scales, fv)?;
+                    let (s, e) = condition_scores(muscle, condition, subjects, &scales, fv)?;
                     pts.push((ci as f64, s[0]));
+                    se.push(e[0]);
                     text.push_str(&format!(" {:.2} ({:.1})", s[0], s[2]));
                     mean_r2 += s[0] / CHAPTER_3_CONDITIONS.len() as f64;
                 }
                 values.push((format!("{name}_{param}_{value}_mean_r2"), mean_r2));
                 lines.push(text);
-                panel_lines.push(Line::new(&format!("{param} = {value}"), pts, colour));
+                let unit = if param == "v0" { " l0/s" } else { "" };
+                panel_lines
+                    .push(Line::points(&format!("{param} = {value}{unit}"), pts, colour, marker).errors(se));
             }
-            plots.push(Panel {
-                title: format!("{name}: r² vs {param}"),
-                x_label: "condition (Table 3-4 order)".into(),
-                y_label: "r²".into(),
-                lines: panel_lines,
-            });
+            plots.push(
+                Panel::new(&format!("{letter}: {name}, r² vs {param}"), CONDITION_AXIS, "r²", panel_lines)
+                    .categories(conditions.clone()),
+            );
         }
     }
     let file = options.out_dir.join("fig_3_8_force_velocity_sensitivity.svg");
     panels(
         &file,
-        "Figure 3-8: sensitivity of one-element r² to force-velocity curvature α and v0 - SYNTHETIC lab",
-        2,
+        "Figure 3-8: sensitivity of the one-element model's r² to the force-velocity curvature α (A) and maximum intrinsic speed v0 (B), mean ± SE over subjects - SYNTHETIC lab",
         2,
         &plots,
     )?;

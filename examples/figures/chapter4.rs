@@ -1,7 +1,8 @@
 //! Figure 4-7, Figure 4-9 (and 4-8) on the SYNTHETIC lab; Table 4-1 (exact).
 
 use super::plot::{
-    BLACK_, BLUE_, GREEN_, GREY, HeatMap, Line, ORANGE, PURPLE, Panel, RED_, heat_maps, panels,
+    BLACK, BLUE, Better, Cell, Colour, GREEN, GREY, HeatMap, Line, Mark, Marker, ORANGE, PURPLE, Panel, RED,
+    figure, panels,
 };
 use super::{FigureResult, Options, Report, smoothed};
 use musculotendon::geometry::{
@@ -27,11 +28,11 @@ fn geometry_trial(trial: &SyntheticTrial) -> musculotendon::Result<GeometryTrial
 pub fn fig_4_7(options: &Options) -> FigureResult {
     let subject = &TABLE_3_1[0];
     let conditions = [CHAPTER_4_CONDITIONS[0], CHAPTER_4_CONDITIONS[3], CHAPTER_4_CONDITIONS[8]];
-    let models: Vec<(&str, Box<dyn Geometry<f64>>, plotters::style::RGBColor)> = vec![
-        ("1D", Box::new(ConstantThickness), RED_),
+    let models: Vec<(&str, Box<dyn Geometry<f64>>, Colour)> = vec![
+        ("1D", Box::new(ConstantThickness), RED),
         ("2D C 0.05", Box::new(ConstantArea::new(0.05)?), ORANGE),
-        ("2D C 0.10", Box::new(ConstantArea::new(0.10)?), GREEN_),
-        ("3D C 0.05 n 0.25", Box::new(ConstantVolume::new(0.05, 0.25)?), BLUE_),
+        ("2D C 0.10", Box::new(ConstantArea::new(0.10)?), GREEN),
+        ("3D C 0.05 n 0.25", Box::new(ConstantVolume::new(0.05, 0.25)?), BLUE),
         ("3D C 0.10 n 0.50", Box::new(ConstantVolume::new(0.10, 0.5)?), PURPLE),
         ("3D C 0.10 n 0.05", Box::new(ConstantVolume::new(0.10, 0.05)?), GREY),
     ];
@@ -48,7 +49,7 @@ pub fn fig_4_7(options: &Options) -> FigureResult {
             Line::new(
                 "measured",
                 trial.measured_pennation.iter().enumerate().map(|(i, b)| (deg(i), b.to_degrees())).collect(),
-                BLACK_,
+                BLACK,
             )
             .dashed(),
         ];
@@ -56,7 +57,7 @@ pub fn fig_4_7(options: &Options) -> FigureResult {
             Line::new(
                 "measured",
                 trial.measured_fascicle_length.iter().enumerate().map(|(i, l)| (deg(i), 1e3 * l)).collect(),
-                BLACK_,
+                BLACK,
             )
             .dashed(),
         ];
@@ -91,25 +92,25 @@ pub fn fig_4_7(options: &Options) -> FigureResult {
             ));
         }
         let label = format!("{:.0} r.p.m. at {:.0} N m", condition.cadence_rpm, condition.crank_torque);
-        pennation_panels.push(Panel {
-            title: format!("pennation, {label}"),
-            x_label: "crank angle (°)".into(),
-            y_label: "β (°)".into(),
-            lines: beta_lines,
-        });
-        length_panels.push(Panel {
-            title: format!("fascicle length, {label}"),
-            x_label: "crank angle (°)".into(),
-            y_label: "l_f (mm)".into(),
-            lines: length_lines,
-        });
+        pennation_panels.push(
+            Panel::new(&format!("pennation, {label}"), "crank angle (°)", "pennation β (°)", beta_lines)
+                .crank_angle(),
+        );
+        length_panels.push(
+            Panel::new(
+                &format!("fascicle length, {label}"),
+                "crank angle (°)",
+                "fascicle length l_f (mm)",
+                length_lines,
+            )
+            .crank_angle(),
+        );
     }
     pennation_panels.extend(length_panels);
     let file = options.out_dir.join("fig_4_7_geometric_models.svg");
     panels(
         &file,
-        "Figure 4-7: measured vs 1D, 2D and 3D predicted pennation and fascicle length - SYNTHETIC lab (truth: 3D, C_apo 0.06, n 0.3)",
-        2,
+        "Figure 4-7: measured vs 1D, 2D and 3D predicted pennation and fascicle length at three pedalling conditions - SYNTHETIC lab (truth: 3D, C_apo 0.06, n 0.3)",
         3,
         &pennation_panels,
     )?;
@@ -158,35 +159,11 @@ pub fn fig_4_9(options: &Options) -> FigureResult {
             .map(|i| (0..shapes.len()).map(|j| result.at(i, j).map_or(f64::NAN, |p| f(&p.mean))).collect())
             .collect()
     };
-    let map = |title: &str, values: Vec<Vec<f64>>| HeatMap {
-        title: title.into(),
-        x_label: "aponeurosis compliance C_apo".into(),
-        y_label: "shape factor n".into(),
-        xs: compliances.clone(),
-        ys: shapes.clone(),
-        values,
-    };
-    let file = options.out_dir.join("fig_4_9_sweep.svg");
-    heat_maps(
-        &file,
-        &format!(
-            "Figure 4-9: mean over {} SYNTHETIC MG trials (truth: C_apo 0.06, n 0.3) of fit quality over C_apo × n",
-            trials.len()
-        ),
-        2,
-        3,
-        &[
-            map("A: r² pennation", grid(|s| s.pennation_r_squared)),
-            map("B: RMSE pennation (°)", grid(|s| s.pennation_rmse.to_degrees())),
-            map("C: r² fascicle length", grid(|s| s.fascicle_length_r_squared)),
-            map("D: RMSE fascicle length (% l0)", grid(|s| 100.0 * s.fascicle_length_rmse)),
-            map("E: gearing difference (measured - predicted)", grid(|s| s.gearing_difference)),
-        ],
-    )?;
     // Best grid point by pennation RMSE; and Figure 4-8's three models.
     let best = result
         .points
         .iter()
+        .filter(|p| p.mean.pennation_rmse.is_finite())
         .min_by(|a, b| a.mean.pennation_rmse.total_cmp(&b.mean.pennation_rmse))
         .map(|p| (p.compliance, p.shape_factor));
     let mut lines = vec![format!("{} trials × {} grid points", trials.len(), result.points.len())];
@@ -197,7 +174,9 @@ pub fn fig_4_9(options: &Options) -> FigureResult {
         "Figure 4-8 (mean over trials): r² β, r² l_f, RMSE β (°), RMSE l_f (% l0), gearing difference".into(),
     );
     let mut values = Vec::new();
-    for (name, c, n) in [("1D", 0.0, 0.0), ("2D", 0.05, 0.0), ("3D", 0.05, 0.5)] {
+    let mut figure_4_8 = [Vec::new(), Vec::new()];
+    for (k, (name, c, n)) in [("1D", 0.0, 0.0), ("2D", 0.05, 0.0), ("3D", 0.05, 0.5)].into_iter().enumerate()
+    {
         let single = sweep(&[c], &[n], &trials, &SolverSettings::default())?;
         let m = single.points[0].mean;
         lines.push(format!(
@@ -208,9 +187,89 @@ pub fn fig_4_9(options: &Options) -> FigureResult {
             100.0 * m.fascicle_length_rmse,
             m.gearing_difference
         ));
+        figure_4_8[0].push((k as f64, m.pennation_r_squared));
+        figure_4_8[1].push((k as f64, m.fascicle_length_r_squared));
         values.push((format!("{name}_pennation_r2"), m.pennation_r_squared));
     }
     lines.push("thesis (Figure 4-8): r² β 0.73 / 0.70 / 0.72, r² l_f 0.70 / 0.62 / 0.63, gearing difference 0.158-0.165".into());
+    // n = 1 is the limit where fascicles bulge only in width: with a stiff aponeurosis β stays at
+    // β_i, so r² of pennation is undefined and the row's scores dwarf the rest of the grid.
+    let masked_rows: Vec<usize> =
+        shapes.iter().enumerate().filter(|(_, n)| (**n - 1.0).abs() < 1e-9).map(|(j, _)| j).collect();
+    let mut marks = Vec::new();
+    if let Some((c, n)) = best {
+        marks.push(Mark {
+            label: format!("lowest RMSE of β ({c:.2}, {n:.1})"),
+            x: c,
+            y: n,
+            marker: Marker::Star,
+        });
+    }
+    marks.push(Mark { label: "truth (0.06, 0.3)".into(), x: 0.06, y: 0.3, marker: Marker::Ring });
+    let map = |title: &str, bar: &str, better: Better, values: Vec<Vec<f64>>| {
+        Cell::Map(HeatMap {
+            title: title.into(),
+            x_label: "aponeurosis compliance C_apo".into(),
+            y_label: "fascicle shape factor n".into(),
+            bar_label: bar.into(),
+            xs: compliances.clone(),
+            ys: shapes.clone(),
+            values,
+            better,
+            masked_rows: masked_rows.clone(),
+            masked_note: "n = 1: degenerate (β fixed), off the scale".into(),
+            marks: marks.clone(),
+        })
+    };
+    let published = |values: [f64; 3]| -> Vec<(f64, f64)> {
+        values.iter().enumerate().map(|(k, v)| (k as f64, *v)).collect()
+    };
+    let file = options.out_dir.join("fig_4_9_sweep.svg");
+    figure(
+        &file,
+        &format!(
+            "Figure 4-9 and 4-8: mean over {} SYNTHETIC MG trials (truth: 3D, C_apo 0.06, n 0.3) of the fit of 1D, 2D and 3D predictions over C_apo × n; bright = better fit in every map",
+            trials.len()
+        ),
+        3,
+        &[
+            map("A: r² of pennation", "r²", Better::Higher, grid(|s| s.pennation_r_squared)),
+            map("B: RMSE of pennation", "RMSE (°)", Better::Lower, grid(|s| s.pennation_rmse.to_degrees())),
+            map("C: r² of fascicle length", "r²", Better::Higher, grid(|s| s.fascicle_length_r_squared)),
+            map(
+                "D: RMSE of fascicle length",
+                "RMSE (% l0)",
+                Better::Lower,
+                grid(|s| 100.0 * s.fascicle_length_rmse),
+            ),
+            map(
+                "E: gearing difference |measured − predicted|",
+                "gearing difference",
+                Better::Lower,
+                grid(|s| s.gearing_difference.abs()),
+            ),
+            Cell::Chart(
+                Panel::new(
+                    "F (Figure 4-8): 1D, 2D and 3D models",
+                    "model",
+                    "r²",
+                    vec![
+                        Line::points("pennation β", figure_4_8[0].clone(), BLACK, Marker::Circle),
+                        Line::points("fascicle length", figure_4_8[1].clone(), GREY, Marker::Square),
+                        Line::points("β, Figure 4-8", published([0.73, 0.70, 0.72]), BLUE, Marker::Circle)
+                            .hollow(),
+                        Line::points("l_f, Figure 4-8", published([0.70, 0.62, 0.63]), BLUE, Marker::Square)
+                            .hollow(),
+                    ],
+                )
+                .categories(vec![
+                    "1D".into(),
+                    "2D\nC_apo 0.05".into(),
+                    "3D\nC_apo 0.05, n 0.5".into(),
+                ]),
+            ),
+        ],
+    )?;
     Ok(Report { name: "fig_4_9", title: "Sweep over C_apo and n".into(), file, lines, values })
 }
 
@@ -250,24 +309,35 @@ pub fn table_4_1(options: &Options) -> FigureResult {
     let curve = |f: fn(&musculotendon::geometry::ShapeChange<f64>) -> f64| -> Vec<(f64, f64)> {
         ns.iter().filter_map(|&n| shape_change(n, 0.1).ok().map(|c| (n, 100.0 * f(&c)))).collect()
     };
+    let published = |f: fn(&musculotendon::thesis::Table41Row) -> f64| -> Vec<(f64, f64)> {
+        TABLE_4_1.iter().map(|r| (r.shape_factor, f(r))).collect()
+    };
     let file = options.out_dir.join("table_4_1_shape_factor.svg");
     panels(
         &file,
-        "Table 4-1: fascicle width and thickness change for 10 % shortening vs shape factor n - exact (Eq. 4-8, 4-9) and small-strain",
+        "Table 4-1: fascicle width and thickness change for 10 % shortening vs shape factor n - exact (Eq. 4-8, 4-9) and small-strain, with the table's published values (hollow)",
         1,
-        1,
-        &[Panel {
-            title: "10 % fascicle shortening".into(),
-            x_label: "shape factor n".into(),
-            y_label: "change (%)".into(),
-            lines: vec![
-                Line::new("width, exact", curve(|c| c.width_change), BLUE_),
-                Line::new("width, small strain", curve(|c| c.width_change_small_strain), BLUE_).dashed(),
-                Line::new("thickness, exact", curve(|c| c.thickness_change), RED_),
-                Line::new("thickness, small strain", curve(|c| c.thickness_change_small_strain), RED_)
+        &[Panel::new(
+            "10 % fascicle shortening",
+            "shape factor n",
+            "change in fascicle size (%)",
+            vec![
+                Line::new("width, exact", curve(|c| c.width_change), BLUE),
+                Line::new("width, small strain", curve(|c| c.width_change_small_strain), BLUE).dashed(),
+                Line::new("thickness, exact", curve(|c| c.thickness_change), RED),
+                Line::new("thickness, small strain", curve(|c| c.thickness_change_small_strain), RED)
                     .dashed(),
+                Line::points("width, Table 4-1", published(|r| r.width_change_percent), BLUE, Marker::Circle)
+                    .hollow(),
+                Line::points(
+                    "thickness, Table 4-1",
+                    published(|r| r.thickness_change_percent),
+                    RED,
+                    Marker::Square,
+                )
+                .hollow(),
             ],
-        }],
+        )],
     )?;
     Ok(Report { name: "table_4_1", title: "Shape factor".into(), file, lines, values })
 }
