@@ -9,7 +9,9 @@
 //! Shared by `fuzz/fuzz_targets/*.rs` and `tests/hostile.rs` through `#[path]`.
 #![allow(dead_code)]
 
-use musculotendon::activation::{ActivationDynamics, ZajacActivation, activation_from_excitation};
+use musculotendon::activation::{
+    Activation, ActivationDynamics, Excitation, ZajacActivation, activation_from_excitation,
+};
 use musculotendon::cycle::{FourierSeries, cycle_statistics, resample_cycles, split_cycles};
 use musculotendon::force_length::{
     ForceLength, GaussianForceLength, OttenForceLength, QuadraticPassiveForceLength,
@@ -260,7 +262,7 @@ pub fn activation(data: &[u8]) {
         }
         let (u, x) = (input.f64(), input.f64());
         if (0.0..=1.0).contains(&u) && (0.0..=1.0).contains(&x) {
-            finite("Zajac derivative", dynamics.derivative(x, u));
+            finite("Zajac derivative", dynamics.derivative(Activation(x), Excitation(u)));
         }
     }
 }
@@ -879,7 +881,7 @@ pub fn curves_f32(data: &[u8]) {
         }
     }
     if let Ok(dynamics) = ZajacActivation::new(a, b) {
-        let a1 = dynamics.step(0.5, 1.0, x);
+        let a1 = dynamics.step(Activation(0.5), Excitation(1.0), x).0;
         if x.is_finite() && x > 0.0 {
             assert!((0.0..=1.0).contains(&a1), "f32 Zajac step = {a1}");
         }

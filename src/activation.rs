@@ -13,37 +13,80 @@ use crate::series::{
 };
 use num_traits::Float;
 
+/// A normalised activation a ∈ [0, 1]: the state of activation dynamics (the active state of
+/// Eq. 3-10).
+///
+/// A newtype, as is [`Excitation`]: an activation and an excitation are both floats in [0, 1],
+/// and MuJoCo's `mju_muscleDynamics(ctrl, act)` takes them in the opposite order to this
+/// crate's `(activation, excitation)`, so bare floats would let a swapped call compile and
+/// return a plausible wrong rate. There is deliberately no `From<T>`: `x.into()` would
+/// convert to either.
+///
+/// ```compile_fail,E0308
+/// use musculotendon::activation::{Activation, ActivationDynamics, Excitation, ZajacActivation};
+/// // Two bare floats no longer compile: which is which?
+/// ZajacActivation::<f64>::total().derivative(0.2, 0.5);
+/// ```
+///
+/// ```compile_fail,E0308
+/// use musculotendon::activation::{Activation, ActivationDynamics, Excitation, ZajacActivation};
+/// // Nor does the swapped order.
+/// ZajacActivation::<f64>::total().derivative(Excitation(0.5), Activation(0.2));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, PartialOrd, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[repr(transparent)]
+pub struct Activation<T>(pub T);
+
+/// A normalised neural excitation u ∈ [0, 1]: the input of activation dynamics (e(t) of
+/// Eq. 3-10, MuJoCo's `ctrl`). A newtype for the reason given at [`Activation`].
+#[derive(Debug, Clone, Copy, PartialEq, PartialOrd, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[repr(transparent)]
+pub struct Excitation<T>(pub T);
+
 /// First-order excitation → activation dynamics.
 ///
 /// Object-safe: a `Box<dyn ActivationDynamics<f64>>` can be chosen at run time.
-/// Excitation and activation are normalised to [0, 1]; time is in seconds.
+/// Excitation and activation are normalised to [0, 1] and typed ([`Activation`],
+/// [`Excitation`]) so that they cannot be passed in each other's place; time is in seconds.
+///
+/// ```
+/// use musculotendon::activation::{Activation, ActivationDynamics, Excitation, ZajacActivation};
+/// let z = ZajacActivation::<f64>::total();
+/// // Eq. 3-10 at a = 0.2, e = 0.5: (0.5 − (0.6 + 0.4·0.5)·0.2) / 0.035 s.
+/// let rate = z.derivative(Activation(0.2), Excitation(0.5));
+/// assert!((rate - 0.34 / 0.035).abs() < 1e-12);
+/// let Activation(next) = z.step(Activation(0.2), Excitation(0.5), 1e-3);
+/// assert!(next > 0.2);
+/// ```
 pub trait ActivationDynamics<T: Float> {
-    /// da/dt at activation `activation` and excitation `excitation`, in 1/s.
-    fn derivative(&self, activation: T, excitation: T) -> T;
+    /// da/dt at `activation` and `excitation`, in 1/s.
+    fn derivative(&self, activation: Activation<T>, excitation: Excitation<T>) -> T;
 
     /// Activation after `dt` seconds with `excitation` held constant over the step
     /// (zero-order hold). Implementations integrate exactly where they can.
-    fn step(&self, activation: T, excitation: T, dt: T) -> T;
+    fn step(&self, activation: Activation<T>, excitation: Excitation<T>, dt: T) -> Activation<T>;
 }
 
 impl<T: Float, A: ActivationDynamics<T> + ?Sized> ActivationDynamics<T> for &A {
     #[inline]
-    fn derivative(&self, activation: T, excitation: T) -> T {
+    fn derivative(&self, activation: Activation<T>, excitation: Excitation<T>) -> T {
         (**self).derivative(activation, excitation)
     }
     #[inline]
-    fn step(&self, activation: T, excitation: T, dt: T) -> T {
+    fn step(&self, activation: Activation<T>, excitation: Excitation<T>, dt: T) -> Activation<T> {
         (**self).step(activation, excitation, dt)
     }
 }
 
 impl<T: Float, A: ActivationDynamics<T> + ?Sized> ActivationDynamics<T> for Box<A> {
     #[inline]
-    fn derivative(&self, activation: T, excitation: T) -> T {
+    fn derivative(&self, activation: Activation<T>, excitation: Excitation<T>) -> T {
         (**self).derivative(activation, excitation)
     }
     #[inline]
-    fn step(&self, activation: T, excitation: T, dt: T) -> T {
+    fn step(&self, activation: Activation<T>, excitation: Excitation<T>, dt: T) -> Activation<T> {
         (**self).step(activation, excitation, dt)
     }
 }
@@ -63,10 +106,10 @@ impl<T: Float, A: ActivationDynamics<T> + ?Sized> ActivationDynamics<T> for Box<
 ///
 /// # Example
 /// ```
-/// use musculotendon::activation::{ActivationDynamics, ZajacActivation};
+/// use musculotendon::activation::{Activation, ActivationDynamics, Excitation, ZajacActivation};
 /// let fast = ZajacActivation::<f64>::fast(); // τ = 25 ms, β = 0.6 (Table 3-3)
 /// // Steady state at half excitation: 0.5 / (0.6 + 0.4 · 0.5) = 0.625.
-/// let a = fast.step(0.0, 0.5, 10.0);
+/// let a = fast.step(Activation(0.0), Excitation(0.5), 10.0).0;
 /// assert!((a - 0.625).abs() < 1e-12);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -134,16 +177,21 @@ impl<T: Float> ZajacActivation<T> {
 
 impl<T: Float> ActivationDynamics<T> for ZajacActivation<T> {
     #[inline]
-    fn derivative(&self, activation: T, excitation: T) -> T {
+    fn derivative(&self, Activation(activation): Activation<T>, Excitation(excitation): Excitation<T>) -> T {
         (excitation - (self.beta + (T::one() - self.beta) * excitation) * activation) * self.inv_time_constant
     }
 
     #[inline]
-    fn step(&self, activation: T, excitation: T, dt: T) -> T {
+    fn step(
+        &self,
+        Activation(activation): Activation<T>,
+        Excitation(excitation): Excitation<T>,
+        dt: T,
+    ) -> Activation<T> {
         let rate_scale = self.beta + (T::one() - self.beta) * excitation;
         let target = excitation / rate_scale;
         let decay = (-(rate_scale * self.inv_time_constant) * dt).exp();
-        target + (activation - target) * decay
+        Activation(target + (activation - target) * decay)
     }
 }
 
@@ -218,14 +266,15 @@ pub const MAX_PERIODIC_CYCLES: usize = 10_000;
 ///
 /// # Example
 /// ```
-/// use musculotendon::activation::{periodic_activation, ActivationDynamics, ZajacActivation};
+/// use musculotendon::activation::{periodic_activation, Activation, ActivationDynamics, Excitation, ZajacActivation};
 /// let n = 400;
 /// let dt = 0.75 / n as f64; // one crank cycle at 80 r.p.m.
 /// let e: Vec<f64> = (0..n).map(|i| if i < n / 2 { 0.8 } else { 0.05 }).collect();
 /// let dyn_total = ZajacActivation::total();
 /// let a = periodic_activation(&dyn_total, &e, dt, 1e-12, 100)?;
 /// // Stepping once more from the end comes back to the start.
-/// assert!((dyn_total.step(a[n - 1], e[n - 1], dt) - a[0]).abs() < 1e-10);
+/// let Activation(next) = dyn_total.step(Activation(a[n - 1]), Excitation(e[n - 1]), dt);
+/// assert!((next - a[0]).abs() < 1e-10);
 /// # Ok::<(), musculotendon::Error>(())
 /// ```
 pub fn periodic_activation<T: Float, A: ActivationDynamics<T> + ?Sized>(
@@ -254,7 +303,8 @@ pub fn periodic_activation<T: Float, A: ActivationDynamics<T> + ?Sized>(
     let mut change = T::infinity();
     for _ in 0..max_cycles {
         integrate(dynamics, excitation, sample_interval, start, &mut out);
-        let next = dynamics.step(out[n - 1], excitation[n - 1], sample_interval);
+        let Activation(next) =
+            dynamics.step(Activation(out[n - 1]), Excitation(excitation[n - 1]), sample_interval);
         change = (next - start).abs();
         start = next;
         // A tolerance below the float's resolution cannot be met by a rounding map; stop there too.
@@ -333,7 +383,7 @@ fn integrate<T: Float, A: ActivationDynamics<T> + ?Sized>(
     let mut a = initial;
     for (o, &e) in out.iter_mut().zip(excitation) {
         *o = a;
-        a = dynamics.step(a, e, dt);
+        a = dynamics.step(Activation(a), Excitation(e), dt).0;
     }
 }
 
@@ -368,16 +418,24 @@ mod tests {
         // τ = 35 ms, β = 0.6, e = 0.5, a = 0.2:
         // da/dt = (0.5 − (0.6 + 0.4·0.5)·0.2)/0.035 = (0.5 − 0.16)/0.035 = 9.714285…
         let z = ZajacActivation::<f64>::total();
-        assert_relative_eq!(z.derivative(0.2, 0.5), 0.34 / 0.035, epsilon = 1e-12);
+        assert_relative_eq!(z.derivative(Activation(0.2), Excitation(0.5)), 0.34 / 0.035, epsilon = 1e-12);
     }
 
     #[test]
     fn exact_step_by_hand() {
         // From a = 0 with e = 1: k = 1/τ, a∞ = 1 → a(Δt) = 1 − exp(−Δt/τ).
         let z = ZajacActivation::<f64>::fast();
-        assert_relative_eq!(z.step(0.0, 1.0, 0.025), 1.0 - (-1.0f64).exp(), epsilon = 1e-14);
+        assert_relative_eq!(
+            z.step(Activation(0.0), Excitation(1.0), 0.025).0,
+            1.0 - (-1.0f64).exp(),
+            epsilon = 1e-14
+        );
         // From a = 1 with e = 0: k = β/τ, a∞ = 0 → a(Δt) = exp(−β Δt/τ).
-        assert_relative_eq!(z.step(1.0, 0.0, 0.025), (-0.6f64).exp(), epsilon = 1e-14);
+        assert_relative_eq!(
+            z.step(Activation(1.0), Excitation(0.0), 0.025).0,
+            (-0.6f64).exp(),
+            epsilon = 1e-14
+        );
     }
 
     #[test]
@@ -439,7 +497,7 @@ mod tests {
         let z = ZajacActivation::<f32>::slow();
         let e: Vec<f32> = (0..200).map(|i| if i < 80 { 0.9 } else { 0.1 }).collect();
         let a = periodic_activation(&z, &e, 0.003, 1e-12, 100).unwrap();
-        assert!((z.step(a[199], e[199], 0.003) - a[0]).abs() < 1e-6);
+        assert!((z.step(Activation(a[199]), Excitation(e[199]), 0.003).0 - a[0]).abs() < 1e-6);
     }
 
     #[test]

@@ -135,7 +135,7 @@ pub mod tendon;
 pub mod thesis;
 pub mod validation;
 
-pub use activation::ActivationDynamics;
+pub use activation::{Activation, ActivationDynamics, Excitation};
 pub use error::{Error, Result};
 pub use force_length::ForceLength;
 pub use force_velocity::ForceVelocity;
@@ -177,8 +177,8 @@ pub struct LabDataGuideDoctests;
 /// ```
 pub mod prelude {
     pub use crate::activation::{
-        ActivationDynamics, ZajacActivation, activation_from_excitation, periodic_activation,
-        summed_activation_scale,
+        Activation, ActivationDynamics, Excitation, ZajacActivation, activation_from_excitation,
+        periodic_activation, summed_activation_scale,
     };
     pub use crate::error::Error;
     pub use crate::force_length::{

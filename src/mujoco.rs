@@ -37,7 +37,7 @@
 //! # Ok::<(), musculotendon::Error>(())
 //! ```
 
-use crate::activation::ActivationDynamics;
+use crate::activation::{Activation, ActivationDynamics, Excitation};
 use crate::error::Result;
 use crate::force_length::ForceLength;
 use crate::force_velocity::ForceVelocity;
@@ -441,10 +441,10 @@ impl<T: Float> ForceLength<T> for MujocoPassiveForceLength<T> {
 ///
 /// # Example
 /// ```
-/// use musculotendon::{ActivationDynamics, mujoco::MujocoActivation};
+/// use musculotendon::{Activation, ActivationDynamics, Excitation, mujoco::MujocoActivation};
 /// let dynamics = MujocoActivation::<f64>::default();
 /// // act = 0.2, ctrl = 0.7: τ = 0.01 (0.5 + 0.3) s.
-/// assert!((dynamics.derivative(0.2, 0.7) - 0.5 / 0.008).abs() < 1e-12);
+/// assert!((dynamics.derivative(Activation(0.2), Excitation(0.7)) - 0.5 / 0.008).abs() < 1e-12);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MujocoActivation<T> {
@@ -523,16 +523,21 @@ fn clip_unit<T: Float>(x: T) -> T {
 
 impl<T: Float> ActivationDynamics<T> for MujocoActivation<T> {
     #[inline]
-    fn derivative(&self, activation: T, excitation: T) -> T {
+    fn derivative(&self, Activation(activation): Activation<T>, Excitation(excitation): Excitation<T>) -> T {
         let dctrl = clip_unit(excitation) - activation;
         dctrl / floor_min(self.timescale(clip_unit(activation), dctrl))
     }
 
     #[inline]
-    fn step(&self, activation: T, excitation: T, dt: T) -> T {
+    fn step(
+        &self,
+        Activation(activation): Activation<T>,
+        Excitation(excitation): Excitation<T>,
+        dt: T,
+    ) -> Activation<T> {
         let u = clip_unit(excitation);
         let tau = floor_min(self.timescale(clip_unit(activation), u - activation));
-        u + (activation - u) * (-dt / tau).exp()
+        Activation(u + (activation - u) * (-dt / tau).exp())
     }
 }
 
@@ -610,17 +615,25 @@ mod tests {
         let hard = MujocoActivation::<f64>::default();
         let smooth = MujocoActivation::new([0.01, 0.04, 0.4]).unwrap();
         // Far from the switch (|ũ − a| > w/2) the two agree.
-        assert_relative_eq!(smooth.derivative(0.1, 0.9), hard.derivative(0.1, 0.9), max_relative = 1e-15);
-        assert_relative_eq!(smooth.derivative(0.9, 0.1), hard.derivative(0.9, 0.1), max_relative = 1e-15);
+        assert_relative_eq!(
+            smooth.derivative(Activation(0.1), Excitation(0.9)),
+            hard.derivative(Activation(0.1), Excitation(0.9)),
+            max_relative = 1e-15
+        );
+        assert_relative_eq!(
+            smooth.derivative(Activation(0.9), Excitation(0.1)),
+            hard.derivative(Activation(0.9), Excitation(0.1)),
+            max_relative = 1e-15
+        );
         // Near it the rate lies between the pure activation and deactivation rates.
         let (a, u) = (0.5, 0.55);
         let factor = 0.5 + 1.5 * a;
         let (fast, slow) = ((u - a) / (0.01 * factor), (u - a) * factor / 0.04);
-        let rate = smooth.derivative(a, u);
+        let rate = smooth.derivative(Activation(a), Excitation(u));
         assert!(rate < fast && rate > slow, "{slow} < {rate} < {fast}");
         let mut act = 0.0;
         for _ in 0..1000 {
-            act = smooth.step(act, 0.6, 1e-3);
+            act = smooth.step(Activation(act), Excitation(0.6), 1e-3).0;
         }
         assert_relative_eq!(act, 0.6, epsilon = 1e-12);
     }

@@ -5,6 +5,7 @@ use musculotendon::activation::{
     ActivationDynamics, ZajacActivation, activation_from_excitation, periodic_activation,
     summed_activation_scale,
 };
+use musculotendon::{Activation, Excitation};
 use proptest::prelude::*;
 
 /// Classic RK4 on da/dt = derivative(a, e) with e held, `substeps` steps over `dt`.
@@ -12,10 +13,10 @@ fn rk4<A: ActivationDynamics<f64>>(dynamics: &A, a0: f64, e: f64, dt: f64, subst
     let h = dt / substeps as f64;
     let mut a = a0;
     for _ in 0..substeps {
-        let k1 = dynamics.derivative(a, e);
-        let k2 = dynamics.derivative(a + 0.5 * h * k1, e);
-        let k3 = dynamics.derivative(a + 0.5 * h * k2, e);
-        let k4 = dynamics.derivative(a + h * k3, e);
+        let k1 = dynamics.derivative(Activation(a), Excitation(e));
+        let k2 = dynamics.derivative(Activation(a + 0.5 * h * k1), Excitation(e));
+        let k3 = dynamics.derivative(Activation(a + 0.5 * h * k2), Excitation(e));
+        let k4 = dynamics.derivative(Activation(a + h * k3), Excitation(e));
         a += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     }
     a
@@ -30,10 +31,10 @@ proptest! {
     #[test]
     fn step_stays_in_unit_interval(tau in 0.005f64..0.2, beta in 0.01f64..=1.0, a in 0.0f64..=1.0, e in 0.0f64..=1.0, dt in 1e-6f64..100.0) {
         let z = dynamics(tau, beta);
-        let next = z.step(a, e, dt);
+        let next = z.step(Activation(a), Excitation(e), dt).0;
         prop_assert!((0.0..=1.0).contains(&next), "a = {next}");
         let z32 = ZajacActivation::<f32>::new(tau as f32, beta as f32).unwrap();
-        let next32 = z32.step(a as f32, e as f32, dt as f32);
+        let next32 = z32.step(Activation(a as f32), Excitation(e as f32), dt as f32).0;
         prop_assert!((0.0..=1.0).contains(&next32), "a = {next32}");
     }
 
@@ -44,21 +45,21 @@ proptest! {
         let expected = e / (beta + (1.0 - beta) * e);
         // 60 deactivation time constants: exp(−60) is far below f64 resolution of a.
         let long = 60.0 * tau / beta;
-        assert_relative_eq!(z.step(a, e, long), expected, epsilon = 1e-12);
+        assert_relative_eq!(z.step(Activation(a), Excitation(e), long).0, expected, epsilon = 1e-12);
         // Many small steps land on the same value (the step composes exactly).
         let mut x = a;
-        for _ in 0..600 { x = z.step(x, e, long / 600.0); }
+        for _ in 0..600 { x = z.step(Activation(x), Excitation(e), long / 600.0).0; }
         assert_relative_eq!(x, expected, epsilon = 1e-12);
         prop_assert!((z.steady_state(e) - expected).abs() < 1e-15);
         // At the steady state the derivative vanishes.
-        prop_assert!(z.derivative(expected, e).abs() < 1e-9);
+        prop_assert!(z.derivative(Activation(expected), Excitation(e)).abs() < 1e-9);
     }
 
     // The exact step matches a fine RK4 integration of the ODE.
     #[test]
     fn matches_rk4_reference(tau in 0.01f64..0.1, beta in 0.1f64..=1.0, a in 0.0f64..=1.0, e in 0.0f64..=1.0, dt in 1e-4f64..0.05) {
         let z = dynamics(tau, beta);
-        let exact = z.step(a, e, dt);
+        let exact = z.step(Activation(a), Excitation(e), dt).0;
         let reference = rk4(&z, a, e, dt, 1000);
         prop_assert!((exact - reference).abs() < 1e-11, "exact {exact}, RK4 {reference}");
     }
@@ -68,7 +69,7 @@ proptest! {
     fn f32_tracks_f64(a in 0.0f64..=1.0, e in 0.0f64..=1.0, dt in 1e-4f64..0.05) {
         let z64 = ZajacActivation::<f64>::slow();
         let z32 = ZajacActivation::<f32>::slow();
-        prop_assert!((z32.step(a as f32, e as f32, dt as f32) as f64 - z64.step(a, e, dt)).abs() < 1e-6);
+        prop_assert!((z32.step(Activation(a as f32), Excitation(e as f32), dt as f32).0 as f64 - z64.step(Activation(a), Excitation(e), dt).0).abs() < 1e-6);
     }
 }
 
@@ -106,7 +107,7 @@ fn series_is_the_repeated_step() {
     let a = activation_from_excitation(&z, &e, 0.002, 0.1).unwrap();
     assert_eq!(a[0], 0.1);
     for i in 1..e.len() {
-        assert_eq!(a[i], z.step(a[i - 1], e[i - 1], 0.002));
+        assert_eq!(a[i], z.step(Activation(a[i - 1]), Excitation(e[i - 1]), 0.002).0);
     }
 }
 
@@ -119,7 +120,7 @@ fn periodic_activation_is_periodic_and_matches_long_run() {
         .collect();
     let z = ZajacActivation::slow();
     let a = periodic_activation(&z, &e, dt, 1e-13, 200).unwrap();
-    assert_relative_eq!(z.step(a[n - 1], e[n - 1], dt), a[0], epsilon = 1e-12);
+    assert_relative_eq!(z.step(Activation(a[n - 1]), Excitation(e[n - 1]), dt).0, a[0], epsilon = 1e-12);
     // Ten cycles from rest end on the same cycle.
     let ten: Vec<f64> = e.iter().cycle().take(10 * n).copied().collect();
     let long = activation_from_excitation(&z, &ten, dt, 0.0).unwrap();

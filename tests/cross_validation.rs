@@ -26,6 +26,7 @@ use musculotendon::opensim::{
     MillardForceVelocityParameters, MillardPassiveShape, MillardTendonCurve, MillardTendonParameters,
     MillardTendonShape,
 };
+use musculotendon::{Activation, Excitation};
 use musculotendon::{ActivationDynamics, ForceLength, ForceVelocity, Tendon};
 
 const RELATIVE: f64 = 1e-12;
@@ -317,7 +318,11 @@ fn first_order_activation_matches_opensim() {
     let mut check = Agreement::new("OpenSim first-order activation derivative", 100.0);
     for r in &rows {
         let dynamics = FirstOrderActivation::new(r[ta], r[td], r[amin]).unwrap();
-        check.check(dynamics.derivative(r[a], r[u]), r[d], &format!("a = {}, u = {}", r[a], r[u]));
+        check.check(
+            dynamics.derivative(Activation(r[a]), Excitation(r[u])),
+            r[d],
+            &format!("a = {}, u = {}", r[a], r[u]),
+        );
     }
 }
 
@@ -339,7 +344,7 @@ fn de_groote_activation_matches_opensim() {
     for r in &rows {
         let dynamics = DeGrooteActivation::new(r[ta], r[td], r[b]).unwrap();
         check.check(
-            dynamics.derivative(r[a], r[u]),
+            dynamics.derivative(Activation(r[a]), Excitation(r[u])),
             r[d],
             &format!("b = {}, a = {}, u = {}", r[b], r[a], r[u]),
         );
@@ -463,7 +468,7 @@ fn mujoco_activation_dynamics_match_mujoco() {
         let dynamics = MujocoActivation::new([r[ta], r[td], r[w]]).unwrap();
         let at = format!("dynprm = ({}, {}, {}), act = {}, ctrl = {}", r[ta], r[td], r[w], r[act], r[ctrl]);
         let check = if r[w] == 0.0 { &mut hard } else { &mut smooth };
-        check.check(dynamics.derivative(r[act], r[ctrl]), r[d], &at);
+        check.check(dynamics.derivative(Activation(r[act]), Excitation(r[ctrl])), r[d], &at);
     }
 }
 
@@ -609,7 +614,7 @@ macro_rules! peer_invariants {
                     let thelen = FirstOrderActivation::<F>::new(0.01, 0.04, 0.0).unwrap();
                     let de_groote = DeGrooteActivation::<F>::default();
                     let mujoco = MujocoActivation::<F>::new([0.01, 0.04, w as F]).unwrap();
-                    for next in [thelen.step(a, u, dt), de_groote.step(a, u, dt), mujoco.step(a, u, dt)] {
+                    for next in [thelen.step(Activation(a), Excitation(u), dt).0, de_groote.step(Activation(a), Excitation(u), dt).0, mujoco.step(Activation(a), Excitation(u), dt).0] {
                         prop_assert!((a.min(u) - $tol..=a.max(u) + $tol).contains(&next), "{a} → {next} towards {u}");
                     }
                 }

@@ -10,6 +10,7 @@ use musculotendon::opensim::{DeGrooteActiveForceLength, DeGrooteForceVelocity, D
 use musculotendon::prelude::*;
 use musculotendon::roots::SolverSettings;
 use musculotendon::thesis::TABLE_3_1;
+use musculotendon::{Activation, Excitation};
 use proptest::prelude::*;
 use std::f64::consts::PI;
 
@@ -423,7 +424,7 @@ fn explicit_form_inverts_the_balance() {
         );
         assert_relative_eq!(
             d.activation,
-            unit.activation_dynamics().derivative(a, 0.7),
+            unit.activation_dynamics().derivative(Activation(a), Excitation(0.7)),
             max_relative = 1e-14
         );
     }

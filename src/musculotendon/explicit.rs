@@ -22,6 +22,7 @@ use super::fiber::{ActivationState, UnitActivation};
 use super::pennation::UncoupledPennation;
 use super::trial::{MusculotendonOutput, Start, validate};
 use super::{MusculotendonTrial, MusculotendonUnit, TendonCompliance, UnitState};
+use crate::activation::{Activation, Excitation};
 use crate::error::{Error, Result};
 use crate::force_length::ForceLength;
 use crate::force_velocity::InvertibleForceVelocity;
@@ -215,7 +216,7 @@ where
         let line_force = tendon_force / f_max;
         let fiber_force = line_force / configuration.cos_pennation;
         let velocity = self.velocity_carrying(configuration.fiber_length / l0, fiber_force, a);
-        let da = self.activation.element_derivative(0, a, inputs.excitation);
+        let da = self.activation.element_derivative(0, Activation(a), Excitation(inputs.excitation));
         if !(velocity.is_finite() && da.is_finite() && tendon_force.is_finite()) {
             return Err(undefined);
         }
@@ -271,7 +272,7 @@ where
         let f_max = muscle.parameters().max_isometric_force();
         let l0 = muscle.parameters().normalizing_length();
         let a = state.activation;
-        let da = self.activation.element_derivative(0, a, inputs.excitation);
+        let da = self.activation.element_derivative(0, Activation(a), Excitation(inputs.excitation));
         let rigid = self.compliance == TendonCompliance::Rigid;
         let (tendon_length, line_force) = if rigid {
             (self.tendon.slack_length(), T::nan())

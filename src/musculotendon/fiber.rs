@@ -2,7 +2,7 @@
 //! activation, one value (the one-element muscle, Eq. 3-1) or one per
 //! element (the slow/fast two-element muscle, Eq. 3-2).
 
-use crate::activation::{ActivationDynamics, ZajacActivation};
+use crate::activation::{Activation, ActivationDynamics, Excitation, ZajacActivation};
 use crate::force_length::ForceLength;
 use crate::force_velocity::ForceVelocity;
 use crate::mujoco::MujocoActivation;
@@ -72,7 +72,7 @@ pub trait UnitActivation<T: Float> {
     /// The activation (and excitation) of the unit.
     type State: ActivationState<T>;
     /// da/dt of element `element` at its activation and excitation, in 1/s.
-    fn element_derivative(&self, element: usize, activation: T, excitation: T) -> T;
+    fn element_derivative(&self, element: usize, activation: Activation<T>, excitation: Excitation<T>) -> T;
 }
 
 macro_rules! single_dynamics {
@@ -80,7 +80,12 @@ macro_rules! single_dynamics {
         impl<T: Float + ActivationState<T>> UnitActivation<T> for $name<T> {
             type State = T;
             #[inline]
-            fn element_derivative(&self, _element: usize, activation: T, excitation: T) -> T {
+            fn element_derivative(
+                &self,
+                _element: usize,
+                activation: Activation<T>,
+                excitation: Excitation<T>,
+            ) -> T {
                 self.derivative(activation, excitation)
             }
         }
@@ -99,7 +104,7 @@ pub struct Dynamics<A>(pub A);
 impl<T: Float + ActivationState<T>, A: ActivationDynamics<T>> UnitActivation<T> for Dynamics<A> {
     type State = T;
     #[inline]
-    fn element_derivative(&self, _element: usize, activation: T, excitation: T) -> T {
+    fn element_derivative(&self, _element: usize, activation: Activation<T>, excitation: Excitation<T>) -> T {
         self.0.derivative(activation, excitation)
     }
 }
@@ -123,7 +128,7 @@ where
 {
     type State = [T; 2];
     #[inline]
-    fn element_derivative(&self, element: usize, activation: T, excitation: T) -> T {
+    fn element_derivative(&self, element: usize, activation: Activation<T>, excitation: Excitation<T>) -> T {
         if element == 0 {
             self.slow.derivative(activation, excitation)
         } else {

@@ -3,6 +3,7 @@
 use super::balance::VelocityRule;
 use super::fiber::{ActivationState, UnitActivation, UnitFiber};
 use super::{EquilibriumVelocity, MusculotendonUnit, PennationModel, UnitState};
+use crate::activation::{Activation, Excitation};
 use crate::error::{Error, Result};
 use crate::num::{lit, report};
 use crate::roots::{Search, SolverSettings, WarmStart, find_root, same};
@@ -582,7 +583,9 @@ where
         settings: &SolverSettings<T>,
     ) -> Result<(T, T)> {
         let dynamics = &self.activation;
-        let residual = |a: T| c0 * a + rest - dt * dynamics.element_derivative(element, a, excitation);
+        let residual = |a: T| {
+            c0 * a + rest - dt * dynamics.element_derivative(element, Activation(a), Excitation(excitation))
+        };
         let search = Search {
             step,
             floor: -T::one(),

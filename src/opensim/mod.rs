@@ -64,7 +64,7 @@ pub use millard::{
 };
 pub use thelen::{ThelenFiber, ThelenForceVelocity, ThelenPassiveForceLength, ThelenTendon};
 
-use crate::activation::ActivationDynamics;
+use crate::activation::{Activation, ActivationDynamics, Excitation};
 use crate::error::Result;
 use crate::force_length::{ForceLength, LocalExpansion};
 use crate::force_velocity::{ForceVelocity, InvertibleForceVelocity};
@@ -458,10 +458,10 @@ impl<T: Float> Tendon<T> for DeGrooteTendon<T> {
 ///
 /// # Example
 /// ```
-/// use musculotendon::{ActivationDynamics, opensim::FirstOrderActivation};
+/// use musculotendon::{Activation, ActivationDynamics, Excitation, opensim::FirstOrderActivation};
 /// let dynamics = FirstOrderActivation::<f64>::default();
 /// // a = 0.3, u = 0.8: τ = 0.01 (0.5 + 0.45) s.
-/// assert!((dynamics.derivative(0.3, 0.8) - 0.5 / 0.0095).abs() < 1e-12);
+/// assert!((dynamics.derivative(Activation(0.3), Excitation(0.8)) - 0.5 / 0.0095).abs() < 1e-12);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FirstOrderActivation<T> {
@@ -548,17 +548,22 @@ impl<T: Float> Default for FirstOrderActivation<T> {
 
 impl<T: Float> ActivationDynamics<T> for FirstOrderActivation<T> {
     #[inline]
-    fn derivative(&self, activation: T, excitation: T) -> T {
+    fn derivative(&self, Activation(activation): Activation<T>, Excitation(excitation): Excitation<T>) -> T {
         let a = self.clamp(activation);
         (excitation - a) / self.time_constant(a, excitation)
     }
 
     #[inline]
-    fn step(&self, activation: T, excitation: T, dt: T) -> T {
+    fn step(
+        &self,
+        Activation(activation): Activation<T>,
+        Excitation(excitation): Excitation<T>,
+        dt: T,
+    ) -> Activation<T> {
         let a = self.clamp(activation);
         let u = self.clamp(excitation);
         let tau = self.time_constant(a, u);
-        u + (a - u) * (-dt / tau).exp()
+        Activation(u + (a - u) * (-dt / tau).exp())
     }
 }
 
@@ -578,10 +583,10 @@ impl<T: Float> ActivationDynamics<T> for FirstOrderActivation<T> {
 ///
 /// # Example
 /// ```
-/// use musculotendon::{ActivationDynamics, opensim::DeGrooteActivation};
+/// use musculotendon::{Activation, ActivationDynamics, Excitation, opensim::DeGrooteActivation};
 /// let dynamics = DeGrooteActivation::<f64>::default();
-/// assert_eq!(dynamics.derivative(0.4, 0.4), 0.0);
-/// assert!(dynamics.derivative(0.3, 0.8) > 0.0 && dynamics.derivative(0.3, 0.1) < 0.0);
+/// assert_eq!(dynamics.derivative(Activation(0.4), Excitation(0.4)), 0.0);
+/// assert!(dynamics.derivative(Activation(0.3), Excitation(0.8)) > 0.0 && dynamics.derivative(Activation(0.3), Excitation(0.1)) < 0.0);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DeGrooteActivation<T> {
@@ -642,14 +647,19 @@ impl<T: Float> Default for DeGrooteActivation<T> {
 
 impl<T: Float> ActivationDynamics<T> for DeGrooteActivation<T> {
     #[inline]
-    fn derivative(&self, activation: T, excitation: T) -> T {
+    fn derivative(&self, Activation(activation): Activation<T>, Excitation(excitation): Excitation<T>) -> T {
         self.rate(activation, excitation) * (excitation - activation)
     }
 
     #[inline]
-    fn step(&self, activation: T, excitation: T, dt: T) -> T {
+    fn step(
+        &self,
+        Activation(activation): Activation<T>,
+        Excitation(excitation): Excitation<T>,
+        dt: T,
+    ) -> Activation<T> {
         let rate = self.rate(activation, excitation);
-        excitation + (activation - excitation) * (-rate * dt).exp()
+        Activation(excitation + (activation - excitation) * (-rate * dt).exp())
     }
 }
 
@@ -697,12 +707,12 @@ mod tests {
         let d = FirstOrderActivation::<f64>::thelen2003();
         let mut a = 0.01;
         for _ in 0..2000 {
-            a = d.step(a, 0.7, 1e-3);
+            a = d.step(Activation(a), Excitation(0.7), 1e-3).0;
         }
         assert_relative_eq!(a, 0.7, epsilon = 1e-12);
         // One small step agrees with the derivative to first order.
-        let da = d.step(0.3, 0.8, 1e-6) - 0.3;
-        assert_relative_eq!(da / 1e-6, d.derivative(0.3, 0.8), max_relative = 1e-4);
+        let da = d.step(Activation(0.3), Excitation(0.8), 1e-6).0 - 0.3;
+        assert_relative_eq!(da / 1e-6, d.derivative(Activation(0.3), Excitation(0.8)), max_relative = 1e-4);
         assert!(FirstOrderActivation::new(0.01f64, 0.04, 1.0).is_err());
         assert!(FirstOrderActivation::new(0.0f64, 0.04, 0.0).is_err());
     }
