@@ -9,6 +9,7 @@
 //! Shared by `fuzz/fuzz_targets/*.rs` and `tests/hostile.rs` through `#[path]`.
 #![allow(dead_code)]
 
+use musculotendon::TendonCurve;
 use musculotendon::activation::{
     Activation, ActivationDynamics, Excitation, ZajacActivation, activation_from_excitation,
 };
@@ -420,7 +421,9 @@ pub fn peers(data: &[u8]) {
         }
     }
     // (Tendon strains up to 300 e_T, or 2 l_s.)
-    if let (Ok(tendon), true) = (musculotendon::opensim::DeGrooteTendon::new(a, b, c), length) {
+    let tendon = musculotendon::opensim::DeGrooteTendonCurve::new(c)
+        .and_then(|curve| musculotendon::opensim::DeGrooteTendon::new(curve, a, b));
+    if let (Ok(tendon), true) = (tendon, length) {
         let strain = (x * 0.2).min(300.0 * c);
         finite("De Groote tendon force", tendon.force((1.0 + strain) * a));
     }
@@ -856,7 +859,7 @@ pub fn fv_extremes(data: &[u8]) {
     let v = input.f64();
     if v.is_finite() {
         reached("fv_extremes");
-        let f = DeGrooteForceVelocity::<f64>::multiplier(v);
+        let f = DeGrooteForceVelocity::<f64>::default().multiplier(v);
         assert!(f.is_finite(), "De Groote multiplier({v:e}) = {f}");
         let h = HillForceVelocity::<f64>::one_element().force(v);
         assert!(h.is_finite() && h >= 0.0, "Hill({v:e}) = {h}");
@@ -1329,8 +1332,10 @@ pub fn opensim_muscles(data: &[u8]) {
             assert!(c.force(x).is_finite(), "Thelen passive({x:e})");
         }
     }
-    if let Ok(t) =
-        ThelenTendon::new(input.between(0.05, 0.4), input.between(10.0, 5000.0), input.between(0.02, 0.1))
+    let (slack, f_max, strain) =
+        (input.between(0.05, 0.4), input.between(10.0, 5000.0), input.between(0.02, 0.1));
+    if let Ok(t) = musculotendon::opensim::ThelenTendonCurve::new(strain)
+        .and_then(|curve| ThelenTendon::new(curve, slack, f_max))
     {
         let (l, f) = (input.between(0.0, 0.5), input.between(0.0, 2.0) * t.max_isometric_force());
         if (0.0..=10.0).contains(&l) {

@@ -140,7 +140,7 @@ pub use error::{Error, Result};
 pub use force_length::ForceLength;
 pub use force_velocity::ForceVelocity;
 pub use geometry::Geometry;
-pub use tendon::Tendon;
+pub use tendon::{Tendon, TendonCurve};
 
 /// The README's example, compiled and run as a doc test so it stays true.
 #[cfg(doctest)]
@@ -195,6 +195,6 @@ pub mod prelude {
         TwoElementTrial,
     };
     pub use crate::series::{Boundary, derivative};
-    pub use crate::tendon::{PiecewiseLinearTendon, Tendon};
+    pub use crate::tendon::{PiecewiseLinearTendon, Tendon, TendonCurve};
     pub use crate::validation::{Comparison, r_squared, rmse};
 }

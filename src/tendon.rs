@@ -106,6 +106,125 @@ impl<T: Float, D: Tendon<T> + ?Sized> Tendon<T> for Box<D> {
     }
 }
 
+/// A normalised tendon force-length curve: F̃ = F_t/F_max at l̃ = l_t/l_s, its slope and its
+/// inverse. OpenSim's tendon curves are stated this way (`TendonForceLengthCurve`,
+/// `calcTendonForceMultiplier`, `calcfse`); a [`Tendon`] in SI is one of them with a slack
+/// length and F_max (the crate's [`DeGrooteTendon`](crate::opensim::DeGrooteTendon),
+/// [`ThelenTendon`](crate::opensim::ThelenTendon) and
+/// [`MillardTendon`](crate::opensim::MillardTendon)).
+///
+/// # Implementing it
+/// ```
+/// use musculotendon::tendon::TendonCurve;
+/// /// Linear from slack, F̃ = 1 at 4 % strain.
+/// struct Linear;
+/// impl TendonCurve<f64> for Linear {
+///     fn normalized_force(&self, l: f64) -> f64 { ((l - 1.0) / 0.04).max(0.0) }
+///     fn normalized_stiffness(&self, l: f64) -> f64 { if l > 1.0 { 25.0 } else { 0.0 } }
+///     fn normalized_length_at_force(&self, f: f64) -> f64 { if f < 0.0 { f64::NAN } else { 1.0 + 0.04 * f } }
+/// }
+/// assert_eq!(Linear.normalized_length_at_force(Linear.normalized_force(1.02)), 1.02);
+/// ```
+pub trait TendonCurve<T: Float> {
+    /// F_t/F_max at l̃ = l_t/l_s.
+    fn normalized_force(&self, normalized_length: T) -> T;
+
+    /// d(F_t/F_max)/dl̃ at l̃.
+    fn normalized_stiffness(&self, normalized_length: T) -> T;
+
+    /// Both at once (a curve that shares the work overrides it).
+    #[inline]
+    fn normalized_force_and_stiffness(&self, normalized_length: T) -> (T, T) {
+        (self.normalized_force(normalized_length), self.normalized_stiffness(normalized_length))
+    }
+
+    /// The inverse: the l̃ at which the curve gives F̃ = `normalized_force` (1, the slack
+    /// length, at 0 where the curve is 0 below slack; NaN where no length gives it).
+    fn normalized_length_at_force(&self, normalized_force: T) -> T;
+}
+
+/// A tendon in SI from a normalised [`TendonCurve`]: F_t = F_max F̃(l_t / l_s). Declares the
+/// struct, its constructor from (curve, slack length, F_max), its [`Tendon`] impl and its
+/// serde form, the same for every curve.
+macro_rules! scaled_tendon {
+    ($(#[$doc:meta])* $name:ident, $curve:ident) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        pub struct $name<T> {
+            curve: $curve<T>,
+            slack_length: T,
+            max_isometric_force: T,
+        }
+
+        impl<T: num_traits::Float> $name<T> {
+            /// `curve` for a tendon of slack length l_s (m) whose muscle has maximum
+            /// isometric force F_max (N).
+            ///
+            /// # Errors
+            /// l_s outside [10⁻⁴, 10] m (a length in mm is caught); F_max outside (0, 10⁶] N
+            /// (so that swapping the two is an error too).
+            pub fn new(curve: $curve<T>, slack_length: T, max_isometric_force: T) -> crate::Result<Self> {
+                crate::series::check_length_parameter("slack_length", slack_length)?;
+                crate::series::check_max_isometric_force("max_isometric_force", max_isometric_force)?;
+                Ok(Self { curve, slack_length, max_isometric_force })
+            }
+
+            /// OpenSim's default curve for a tendon of slack length l_s (m) whose muscle has
+            /// maximum isometric force F_max (N).
+            ///
+            /// # Errors
+            /// As [`new`](Self::new).
+            pub fn opensim(slack_length: T, max_isometric_force: T) -> crate::Result<Self> {
+                Self::new($curve::default(), slack_length, max_isometric_force)
+            }
+
+            /// The normalised curve.
+            pub fn curve(&self) -> &$curve<T> {
+                &self.curve
+            }
+
+            /// F_max, in N.
+            pub fn max_isometric_force(&self) -> T {
+                self.max_isometric_force
+            }
+        }
+
+        impl<T: num_traits::Float> crate::tendon::Tendon<T> for $name<T> {
+            #[inline]
+            fn force(&self, length: T) -> T {
+                use crate::tendon::TendonCurve;
+                self.max_isometric_force * self.curve.normalized_force(length / self.slack_length)
+            }
+
+            #[inline]
+            fn stiffness(&self, length: T) -> T {
+                use crate::tendon::TendonCurve;
+                self.max_isometric_force / self.slack_length * self.curve.normalized_stiffness(length / self.slack_length)
+            }
+
+            #[inline]
+            fn slack_length(&self) -> T {
+                self.slack_length
+            }
+
+            /// The curve's closed-form inverse, in SI.
+            #[inline]
+            fn length_at_force(&self, force: T) -> T {
+                use crate::tendon::TendonCurve;
+                self.slack_length * self.curve.normalized_length_at_force(force / self.max_isometric_force)
+            }
+        }
+
+        crate::persist::serde_via_constructor!(
+            $name { curve: $curve<T>, slack_length: T, max_isometric_force: T },
+            |s| Record { curve: s.curve, slack_length: s.slack_length, max_isometric_force: s.max_isometric_force },
+            |r| $name::new(r.curve, r.slack_length, r.max_isometric_force),
+        );
+    };
+}
+
+pub(crate) use scaled_tendon;
+
 /// Toe stiffness the thesis uses for every subject: 40 N/mm (Eq. 2-1), in N/m.
 pub const THESIS_TOE_STIFFNESS: f64 = 40_000.0;
 

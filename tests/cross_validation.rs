@@ -21,13 +21,13 @@ use musculotendon::mujoco::{
 };
 use musculotendon::opensim::{
     DeGrooteActivation, DeGrooteActiveForceLength, DeGrooteForceVelocity, DeGrootePassiveForceLength,
-    DeGrooteTendon, FirstOrderActivation, MillardActiveForceLength, MillardActiveForceLengthParameters,
-    MillardFiberForceLength, MillardFiberForceLengthParameters, MillardForceVelocity,
-    MillardForceVelocityParameters, MillardPassiveShape, MillardTendonCurve, MillardTendonParameters,
-    MillardTendonShape,
+    DeGrooteTendon, DeGrooteTendonCurve, FirstOrderActivation, MillardActiveForceLength,
+    MillardActiveForceLengthParameters, MillardFiberForceLength, MillardFiberForceLengthParameters,
+    MillardForceVelocity, MillardForceVelocityParameters, MillardPassiveShape, MillardTendonCurve,
+    MillardTendonParameters, MillardTendonShape,
 };
 use musculotendon::{Activation, Excitation};
-use musculotendon::{ActivationDynamics, ForceLength, ForceVelocity, Tendon};
+use musculotendon::{ActivationDynamics, ForceLength, ForceVelocity, Tendon, TendonCurve};
 
 const RELATIVE: f64 = 1e-12;
 
@@ -249,7 +249,7 @@ fn de_groote_force_velocity_matches_opensim() {
     let mut component = Agreement::new("De Groote force-velocity (v̂ in l₀/s)", 1.0);
     for r in &rows {
         let at = format!("v/v_max = {}", r[v]);
-        raw.check(DeGrooteForceVelocity::multiplier(r[v]), r[f], &at);
+        raw.check(DeGrooteForceVelocity::default().multiplier(r[v]), r[f], &at);
         // Through the trait, v̂ = 10 (v/v_max): one extra rounding in the scaling.
         component.check(curve.force(10.0 * r[v]), r[f], &at);
     }
@@ -257,7 +257,11 @@ fn de_groote_force_velocity_matches_opensim() {
     let [f, v] = columns(&h, ["multiplier", "velocity_over_vmax"]);
     let mut inverse = Agreement::new("De Groote force-velocity inverse", 1.0);
     for r in &rows {
-        inverse.check(DeGrooteForceVelocity::inverse_multiplier(r[f]), r[v], &format!("f = {}", r[f]));
+        inverse.check(
+            DeGrooteForceVelocity::default().inverse_multiplier(r[f]),
+            r[v],
+            &format!("f = {}", r[f]),
+        );
     }
 }
 
@@ -283,14 +287,14 @@ fn de_groote_tendon_matches_opensim() {
             "De Groote tendon stiffness, e_T = 0.1",
         ),
     ] {
-        let tendon = DeGrooteTendon::new(slack, f_max, strain).unwrap();
+        let tendon = DeGrooteTendon::new(DeGrooteTendonCurve::new(strain).unwrap(), slack, f_max).unwrap();
         let (f, k) = (column(&h, force), column(&h, derivative));
         let mut normalized = Agreement::new(what_f, 1.0);
         let mut stiffness = Agreement::new(what_k, 1.0);
         for r in &rows {
             let at = format!("l̃ = {}", r[x]);
-            normalized.check(tendon.normalized_force(r[x]), r[f], &at);
-            stiffness.check(tendon.normalized_stiffness(r[x]), r[k], &at);
+            normalized.check(tendon.curve().normalized_force(r[x]), r[f], &at);
+            stiffness.check(tendon.curve().normalized_stiffness(r[x]), r[k], &at);
             // In SI through the Tendon trait: F_max times the multiplier, to rounding.
             let si = tendon.force(slack * r[x]) / f_max;
             assert!((si - r[f]).abs() <= 1e-12 * r[f].abs().max(1.0), "SI force at {at}");
@@ -546,8 +550,9 @@ macro_rules! peer_invariants {
                 fn de_groote_force_velocity_increases(v in -1.0f64..1.0, dv in 1e-3f64..0.5) {
                     let fv = DeGrooteForceVelocity::<F>::default();
                     prop_assert!(fv.force((10.0 * (v + dv)) as F) >= fv.force((10.0 * v) as F) - $tol);
-                    let f = DeGrooteForceVelocity::<F>::multiplier(v as F);
-                    let back = DeGrooteForceVelocity::<F>::inverse_multiplier(f);
+                    let fv = DeGrooteForceVelocity::<F>::default();
+                    let f = fv.multiplier(v as F);
+                    let back = fv.inverse_multiplier(f);
                     prop_assert!((f64::from(back) - v).abs() < 1e3 * $tol);
                 }
 
@@ -584,11 +589,11 @@ macro_rules! peer_invariants {
                 fn de_groote_passive_and_tendon_increase(x in 0.2f64..2.0, dx in 1e-3f64..0.3, e in 0.02f64..0.2) {
                     let fp = DeGrootePassiveForceLength::<F>::default();
                     prop_assert!(fp.force((x + dx) as F) > fp.force(x as F));
-                    let tendon = DeGrooteTendon::<F>::new(0.3, 1000.0, e as F).unwrap();
+                    let tendon = DeGrooteTendon::<F>::new(DeGrooteTendonCurve::new(e as F).unwrap(), 0.3, 1000.0).unwrap();
                     let l = 0.3 * (0.95 + 0.1 * x / 2.0);
                     prop_assert!(tendon.force((l + 1e-3) as F) > tendon.force(l as F));
                     prop_assert!(tendon.stiffness(l as F) > 0.0);
-                    prop_assert!((tendon.normalized_force((1.0 + e) as F) - 1.0).abs() < 1e3 * $tol);
+                    prop_assert!((tendon.curve().normalized_force((1.0 + e) as F) - 1.0).abs() < 1e3 * $tol);
                 }
 
                 // MuJoCo's curves: length curve in [0, 1], velocity curve nondecreasing in [0, fvmax],
@@ -630,8 +635,10 @@ peer_invariants!(invariants_f32, f32, 1e-5);
 fn peer_constructors_reject_invalid_parameters() {
     assert!(DeGrootePassiveForceLength::new(0.0f64).is_err());
     assert!(DeGrooteForceVelocity::new(-1.0f64).is_err());
-    assert!(DeGrooteTendon::new(0.3f64, 1000.0, f64::INFINITY).is_err());
-    assert!(DeGrooteTendon::new(0.0f64, 1000.0, 0.049).is_err());
+    assert!(DeGrooteTendonCurve::new(f64::INFINITY).is_err());
+    assert!(DeGrooteTendon::opensim(0.0f64, 1000.0).is_err());
+    // The slack length and F_max swapped: 1000 m is no slack length.
+    assert!(DeGrooteTendon::opensim(1000.0f64, 0.3).is_err());
     assert!(DeGrooteActivation::new(0.015f64, 0.06, -0.1).is_err());
     assert!(FirstOrderActivation::new(0.01f64, f64::NAN, 0.01).is_err());
     assert!(MujocoActivation::new([0.01f64, 0.0, 0.0]).is_err());
@@ -888,7 +895,7 @@ fn thelen_and_millard_muscles_match_opensim_at_random_states() {
     let (f_max, l0, l_s, alpha) = (1000.0, 0.1, 0.2, 0.17);
     let parameters = MuscleParameters::new(f_max, l0).unwrap();
     let thelen = ThelenFiber::opensim(parameters);
-    let thelen_tendon = ThelenTendon::new(l_s, f_max, 0.04).unwrap();
+    let thelen_tendon = ThelenTendon::opensim(l_s, f_max).unwrap();
     let millard =
         [MillardFiber::opensim(parameters, 0.1).unwrap(), MillardFiber::opensim(parameters, 0.0).unwrap()];
     let millard_tendon = MillardTendon::new(MillardTendonCurve::default(), l_s, f_max).unwrap();

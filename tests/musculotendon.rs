@@ -118,7 +118,7 @@ fn equilibrium_by_hand() {
         * DeGrooteForceVelocity::<f64>::default().force(0.0)
         + DeGrootePassiveForceLength::<f64>::default().force(1.0);
     let line = fibre * beta.cos();
-    let tendon_length = 0.2 * unit.tendon().normalized_length_at(line);
+    let tendon_length = 0.2 * unit.tendon().curve().normalized_length_at_force(line);
     let mtu = tendon_length + 0.1 * beta.cos();
     let s = unit.equilibrium(mtu, 1.0, EquilibriumVelocity::Fiber(0.0), &SolverSettings::default()).unwrap();
     assert_relative_eq!(s.fiber_length, 0.1, max_relative = 1e-12);

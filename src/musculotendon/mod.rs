@@ -451,9 +451,9 @@ impl<T: Float> DeGrooteUnit<T> {
             DeGrooteForceVelocity::new(p.max_contraction_velocity)?,
         );
         let tendon = DeGrooteTendon::new(
+            crate::opensim::DeGrooteTendonCurve::new(p.tendon_strain_at_one_norm_force)?,
             p.tendon_slack_length,
             p.max_isometric_force,
-            p.tendon_strain_at_one_norm_force,
         )?;
         let activation = DeGrooteActivation::new(
             p.activation_time_constant,

@@ -118,7 +118,11 @@ impl<T: Float> Thelen2003Unit<T> {
             ThelenForceVelocity::new(p.af, p.flen, p.fv_linear_extrap_threshold, p.max_contraction_velocity)?,
             p.minimum_activation,
         )?;
-        let tendon = ThelenTendon::new(p.tendon_slack_length, p.max_isometric_force, p.fmax_tendon_strain)?;
+        let tendon = ThelenTendon::new(
+            crate::opensim::ThelenTendonCurve::new(p.fmax_tendon_strain)?,
+            p.tendon_slack_length,
+            p.max_isometric_force,
+        )?;
         let activation = FirstOrderActivation::new(
             p.activation_time_constant,
             p.deactivation_time_constant,

@@ -17,7 +17,7 @@ use crate::force_length::ForceLength;
 use crate::force_velocity::{ForceVelocity, InvertibleForceVelocity};
 use crate::num::lit;
 use crate::series::{check_parameter, check_positive_parameter};
-use crate::tendon::Tendon;
+use crate::tendon::TendonCurve;
 use num_traits::Float;
 
 /// A parameter's check, with the rule in words as OpenSim states it.
@@ -524,7 +524,7 @@ impl<T: Float> Default for MillardTendonParameters<T> {
 ///
 /// # Example
 /// ```
-/// use musculotendon::opensim::MillardTendonCurve;
+/// use musculotendon::{TendonCurve, opensim::MillardTendonCurve};
 /// let curve = MillardTendonCurve::<f64>::default();
 /// assert_eq!(curve.normalized_force(0.99), 0.0);
 /// assert!((curve.normalized_force(1.049) - 1.0).abs() < 1e-14);
@@ -588,23 +588,29 @@ impl<T: Float> MillardTendonCurve<T> {
     pub fn shape(&self) -> &MillardTendonShape<T> {
         &self.shape
     }
+}
 
-    /// F_t/F_max at l̃ = l_t/l_s (`TendonForceLengthCurve::calcValue`).
+impl<T: Float> TendonCurve<T> for MillardTendonCurve<T> {
+    /// `TendonForceLengthCurve::calcValue`.
     #[inline]
-    pub fn normalized_force(&self, normalized_length: T) -> T {
+    fn normalized_force(&self, normalized_length: T) -> T {
         self.curve.value(normalized_length)
     }
 
-    /// The normalised force and d/dl̃ at once.
+    /// `TendonForceLengthCurve::calcDerivative`.
     #[inline]
-    pub fn normalized_force_and_stiffness(&self, normalized_length: T) -> (T, T) {
+    fn normalized_stiffness(&self, normalized_length: T) -> T {
+        self.curve.value_and_derivative(normalized_length).1
+    }
+
+    #[inline]
+    fn normalized_force_and_stiffness(&self, normalized_length: T) -> (T, T) {
         self.curve.value_and_derivative(normalized_length)
     }
 
-    /// The normalised length at normalised force `normalized_force` (1, the
-    /// slack length, at 0; NaN below 0).
+    /// The curve read from force to length (1, the slack length, at 0; NaN below 0).
     #[inline]
-    pub fn normalized_length_at(&self, normalized_force: T) -> T {
+    fn normalized_length_at_force(&self, normalized_force: T) -> T {
         if normalized_force < T::zero() { T::nan() } else { self.curve.inverse(normalized_force) }
     }
 }
@@ -616,70 +622,22 @@ impl<T: Float> Default for MillardTendonCurve<T> {
     }
 }
 
-/// A tendon with Millard's curve, in SI: F_t = F_max f(l_t / l_s).
-///
-/// # Example
-/// ```
-/// use musculotendon::{Tendon, opensim::{MillardTendon, MillardTendonCurve}};
-/// let tendon = MillardTendon::new(MillardTendonCurve::default(), 0.3f64, 1000.0)?; // curve, l_s (m), F_max (N)
-/// assert_eq!(tendon.force(0.3), 0.0);
-/// assert!((tendon.force(0.3 * 1.049) - 1000.0).abs() < 1e-10);
-/// assert!((tendon.length_at_force(1000.0) - 0.3 * 1.049).abs() < 1e-13);
-/// # Ok::<(), musculotendon::Error>(())
-/// ```
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MillardTendon<T> {
-    curve: MillardTendonCurve<T>,
-    slack_length: T,
-    max_isometric_force: T,
-}
-
-impl<T: Float> MillardTendon<T> {
-    /// `curve` for a tendon of slack length l_s (m) whose muscle has maximum
-    /// isometric force F_max (N).
+crate::tendon::scaled_tendon!(
+    /// A tendon with Millard's curve, in SI: F_t = F_max f(l_t / l_s).
     ///
-    /// # Errors
-    /// l_s outside [10⁻⁴, 10] m (a length in mm is caught); F_max outside (0, 10⁶] N.
-    pub fn new(curve: MillardTendonCurve<T>, slack_length: T, max_isometric_force: T) -> Result<Self> {
-        crate::series::check_length_parameter("slack_length", slack_length)?;
-        crate::series::check_max_isometric_force("max_isometric_force", max_isometric_force)?;
-        Ok(Self { curve, slack_length, max_isometric_force })
-    }
-
-    /// The normalised curve.
-    pub fn curve(&self) -> &MillardTendonCurve<T> {
-        &self.curve
-    }
-
-    /// F_max, in N.
-    pub fn max_isometric_force(&self) -> T {
-        self.max_isometric_force
-    }
-}
-
-impl<T: Float> Tendon<T> for MillardTendon<T> {
-    #[inline]
-    fn force(&self, length: T) -> T {
-        self.max_isometric_force * self.curve.normalized_force(length / self.slack_length)
-    }
-
-    #[inline]
-    fn stiffness(&self, length: T) -> T {
-        let (_, k) = self.curve.normalized_force_and_stiffness(length / self.slack_length);
-        self.max_isometric_force / self.slack_length * k
-    }
-
-    #[inline]
-    fn slack_length(&self) -> T {
-        self.slack_length
-    }
-
-    /// The curve read from force to length (the slack length at 0 N; NaN below).
-    #[inline]
-    fn length_at_force(&self, force: T) -> T {
-        self.slack_length * self.curve.normalized_length_at(force / self.max_isometric_force)
-    }
-}
+    /// # Example
+    /// ```
+    /// use musculotendon::{Tendon, opensim::{MillardTendon, MillardTendonCurve}};
+    /// let tendon = MillardTendon::new(MillardTendonCurve::default(), 0.3f64, 1000.0)?; // curve, l_s (m), F_max (N)
+    /// assert_eq!(tendon.force(0.3), 0.0);
+    /// assert!((tendon.force(0.3 * 1.049) - 1000.0).abs() < 1e-10);
+    /// assert!((tendon.length_at_force(1000.0) - 0.3 * 1.049).abs() < 1e-13);
+    /// assert_eq!(MillardTendon::opensim(0.3, 1000.0)?, tendon);
+    /// # Ok::<(), musculotendon::Error>(())
+    /// ```
+    MillardTendon,
+    MillardTendonCurve
+);
 
 /// The smallest fibre damping OpenSim's `Millard2012EquilibriumMuscle` treats
 /// as damped (`MIN_NONZERO_DAMPING_COEFFICIENT`); below it, the classic Hill
@@ -884,6 +842,7 @@ impl<T: Float> crate::muscle::FascicleForce<T> for MillardFiber<T> {
 mod tests {
     use super::*;
     use crate::Error;
+    use crate::tendon::Tendon;
     use approx::assert_relative_eq;
 
     /// The documented points of each default curve: the joints' values, and
@@ -1013,12 +972,6 @@ crate::persist::serde_via_constructor!(
     MillardTendonCurve { parameters: MillardTendonParameters<T> },
     |s| Record { parameters: s.parameters },
     |r| MillardTendonCurve::new(&r.parameters),
-);
-
-crate::persist::serde_via_constructor!(
-    MillardTendon { curve: MillardTendonCurve<T>, slack_length: T, max_isometric_force: T },
-    |s| Record { curve: s.curve, slack_length: s.slack_length, max_isometric_force: s.max_isometric_force },
-    |r| MillardTendon::new(r.curve, r.slack_length, r.max_isometric_force),
 );
 
 crate::persist::serde_via_constructor!(

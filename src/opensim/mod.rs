@@ -62,7 +62,9 @@ pub use millard::{
     MillardForceVelocityParameters, MillardPassiveShape, MillardTendon, MillardTendonCurve,
     MillardTendonParameters, MillardTendonShape,
 };
-pub use thelen::{ThelenFiber, ThelenForceVelocity, ThelenPassiveForceLength, ThelenTendon};
+pub use thelen::{
+    ThelenFiber, ThelenForceVelocity, ThelenPassiveForceLength, ThelenTendon, ThelenTendonCurve,
+};
 
 use crate::activation::{Activation, ActivationDynamics, Excitation};
 use crate::error::Result;
@@ -70,7 +72,7 @@ use crate::force_length::{ForceLength, LocalExpansion};
 use crate::force_velocity::{ForceVelocity, InvertibleForceVelocity};
 use crate::num::lit;
 use crate::series::{check_parameter, check_positive_parameter};
-use crate::tendon::Tendon;
+use crate::tendon::TendonCurve;
 use num_traits::Float;
 
 // De Groote et al. (2016) constants as OpenSim 4.6 defines them
@@ -290,8 +292,11 @@ impl<T: Float> DeGrooteForceVelocity<T> {
         self.max_contraction_velocity
     }
 
-    /// OpenSim's `calcForceVelocityMultiplier`: the multiplier at a velocity
-    /// already divided by v_max.
+    /// OpenSim's `calcForceVelocityMultiplier`: the multiplier at OpenSim's
+    /// normalised velocity v/(l₀ v_max) (the same for every v_max), where
+    /// [`force`](ForceVelocity::force) takes the crate's v/l₀. A method, as
+    /// [`MillardForceVelocity::multiplier`] is, so that the argument's convention
+    /// is the name's.
     ///
     /// Within |t| ≤ 9, t = d₂ v/v_max + d₃ (the working range |v| ≤ v_max is
     /// |t| ≤ 8.53), this is OpenSim's formula d₁ ln(t + √(t² + 1)) + d₄ term
@@ -302,19 +307,19 @@ impl<T: Float> DeGrooteForceVelocity<T> {
     /// the switch): finite for every velocity but NaN (beyond ±10³⁰ v_max the
     /// velocity is taken as ±10³⁰ v_max).
     #[inline]
-    pub fn multiplier(velocity_over_max: T) -> T {
+    pub fn multiplier(&self, velocity_over_vmax: T) -> T {
         // (Clamped to ±1e30, where the asinh is within 1e-30 of its limit
         // slope, so that no product overflows: finite for any non-NaN input.)
         let bound = lit::<T>(1e30);
-        let t = lit::<T>(D2) * velocity_over_max.max(-bound).min(bound) + lit::<T>(D3);
+        let t = lit::<T>(D2) * velocity_over_vmax.max(-bound).min(bound) + lit::<T>(D3);
         let asinh = if t.abs() <= lit(9.0) { (t + (t * t + T::one()).sqrt()).ln() } else { t.asinh() };
         lit::<T>(D1) * asinh + lit::<T>(D4)
     }
 
-    /// OpenSim's `calcForceVelocityInverseCurve`: the velocity over v_max at
+    /// OpenSim's `calcForceVelocityInverseCurve`: the velocity v/(l₀ v_max) at
     /// which the multiplier is `multiplier`, (sinh((f − d₄)/d₁) − d₃)/d₂.
     #[inline]
-    pub fn inverse_multiplier(multiplier: T) -> T {
+    pub fn inverse_multiplier(&self, multiplier: T) -> T {
         ((T::one() / lit::<T>(D1) * (multiplier - lit::<T>(D4))).sinh() - lit::<T>(D3)) / lit::<T>(D2)
     }
 }
@@ -329,7 +334,7 @@ impl<T: Float> Default for DeGrooteForceVelocity<T> {
 impl<T: Float> ForceVelocity<T> for DeGrooteForceVelocity<T> {
     #[inline]
     fn force(&self, normalized_velocity: T) -> T {
-        Self::multiplier(normalized_velocity / self.max_contraction_velocity)
+        self.multiplier(normalized_velocity / self.max_contraction_velocity)
     }
 }
 
@@ -338,107 +343,112 @@ impl<T: Float> InvertibleForceVelocity<T> for DeGrooteForceVelocity<T> {
     /// (the curve is a scaled asinh), and steep beyond its working range.
     #[inline]
     fn velocity_at(&self, force: T) -> T {
-        Self::inverse_multiplier(force) * self.max_contraction_velocity
+        self.inverse_multiplier(force) * self.max_contraction_velocity
     }
 }
 
-/// De Groote et al.'s (2016) tendon force-length curve as OpenSim 4.6 defines it
+/// De Groote et al.'s (2016) normalised tendon force-length curve as OpenSim 4.6 defines it
 /// (`calcTendonForceMultiplier`):
 ///
-/// F_t = F_max (c₁ exp(k_T (l̃ − c₂)) − c₃),  l̃ = l_t / l_s,  k_T = ln((1 + c₃)/c₁) / e_T
+/// F̃ = c₁ exp(k_T (l̃ − c₂)) − c₃,  l̃ = l_t / l_s,  k_T = ln((1 + c₃)/c₁) / e_T
 ///
-/// with c₁ = c₃ = 0.2, c₂ = 1, and e_T = `tendon_strain_at_one_norm_force`
-/// (0.049 by default): zero at the slack length l_s, F_max at strain e_T. Below
-/// the slack length it is OpenSim's curve unchanged, slightly negative
-/// (tending to −0.2 F_max), not zero.
+/// with c₁ = c₃ = 0.2, c₂ = 1, and e_T = `tendon_strain_at_one_norm_force` (OpenSim's
+/// default 0.049, [`Default`]): zero at the slack length, 1 at strain e_T. Below the slack
+/// length it is OpenSim's curve unchanged, slightly negative (tending to −0.2), not zero.
+/// [`DeGrooteTendon`] puts it in SI.
 ///
 /// # Example
 /// ```
-/// use musculotendon::{Tendon, opensim::DeGrooteTendon};
-/// let tendon = DeGrooteTendon::new(0.30f64, 5000.0, 0.049)?; // l_s (m), F_max (N), e_T
-/// assert!(tendon.force(0.30).abs() < 1e-9);
-/// assert!((tendon.force(0.30 * 1.049) - 5000.0).abs() < 1e-8);
-/// # Ok::<(), musculotendon::Error>(())
+/// use musculotendon::{opensim::DeGrooteTendonCurve, tendon::TendonCurve};
+/// let curve = DeGrooteTendonCurve::<f64>::default(); // e_T = 0.049
+/// assert!(curve.normalized_force(1.0).abs() < 1e-15);
+/// assert!((curve.normalized_force(1.049) - 1.0).abs() < 1e-14);
+/// assert!((curve.normalized_length_at_force(1.0) - 1.049).abs() < 1e-14);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DeGrooteTendon<T> {
-    slack_length: T,
-    max_isometric_force: T,
+pub struct DeGrooteTendonCurve<T> {
     strain_at_one_norm_force: T,
     k_t: T,
 }
 
-impl<T: Float> DeGrooteTendon<T> {
-    /// A tendon of slack length l_s (m), maximum isometric force F_max (N) of its
-    /// muscle, and strain e_T at F_max (OpenSim's default is 0.049).
+impl<T: Float> DeGrooteTendonCurve<T> {
+    /// The curve with strain e_T at one normalised force (`tendon_strain_at_one_norm_force`).
     ///
     /// # Errors
-    /// l_s outside [10⁻⁴, 10] m (a length in mm is caught); F_max outside
-    /// (0, 10⁶] N (as a muscle's); e_T outside [10⁻⁴, 1]. The force is finite
-    /// up to a strain of about 390 e_T (19 at the default 0.049; the
-    /// exponential overflows beyond).
-    pub fn new(slack_length: T, max_isometric_force: T, strain_at_one_norm_force: T) -> Result<Self> {
-        crate::series::check_length_parameter("slack_length", slack_length)?;
-        crate::series::check_max_isometric_force("max_isometric_force", max_isometric_force)?;
+    /// e_T outside [10⁻⁴, 1]. The force is finite up to a strain of about 390 e_T (19 at
+    /// the default 0.049; the exponential overflows beyond).
+    pub fn new(strain_at_one_norm_force: T) -> Result<Self> {
         check_parameter("strain_at_one_norm_force", strain_at_one_norm_force, "in [1e-4, 1]", |e| {
             e >= lit(1e-4) && e <= T::one()
         })?;
-        let k_t = ((T::one() + lit(C3)) / lit(C1)).ln() / (T::one() + strain_at_one_norm_force - lit(C2));
-        Ok(Self { slack_length, max_isometric_force, strain_at_one_norm_force, k_t })
+        Ok(Self::with_strain(strain_at_one_norm_force))
     }
 
-    /// F_max, in N.
-    pub fn max_isometric_force(&self) -> T {
-        self.max_isometric_force
+    /// The curve of a strain already checked.
+    fn with_strain(strain_at_one_norm_force: T) -> Self {
+        let k_t = ((T::one() + lit(C3)) / lit(C1)).ln() / (T::one() + strain_at_one_norm_force - lit(C2));
+        Self { strain_at_one_norm_force, k_t }
     }
 
     /// Strain e_T at one normalised force.
     pub fn strain_at_one_norm_force(&self) -> T {
         self.strain_at_one_norm_force
     }
+}
 
-    /// The normalised curve F_t/F_max at l̃ = l_t/l_s (`calcTendonForceMultiplier`).
+impl<T: Float> Default for DeGrooteTendonCurve<T> {
+    /// OpenSim's default, e_T = 0.049.
+    fn default() -> Self {
+        Self::with_strain(lit(0.049))
+    }
+}
+
+impl<T: Float> TendonCurve<T> for DeGrooteTendonCurve<T> {
     #[inline]
-    pub fn normalized_force(&self, normalized_length: T) -> T {
+    fn normalized_force(&self, normalized_length: T) -> T {
         lit::<T>(C1) * (self.k_t * (normalized_length - lit(C2))).exp() - lit(C3)
     }
 
-    /// d(F_t/F_max)/dl̃ (`calcTendonForceMultiplierDerivative`).
+    /// `calcTendonForceMultiplierDerivative`.
     #[inline]
-    pub fn normalized_stiffness(&self, normalized_length: T) -> T {
+    fn normalized_stiffness(&self, normalized_length: T) -> T {
         lit::<T>(C1) * self.k_t * (self.k_t * (normalized_length - lit(C2))).exp()
     }
 
-    /// The normalised length l̃ at normalised force F_t/F_max
-    /// (`calcTendonForceLengthInverseCurve`); NaN at or below −0.2.
+    /// `calcTendonForceLengthInverseCurve`; NaN at or below −0.2.
     #[inline]
-    pub fn normalized_length_at(&self, normalized_force: T) -> T {
+    fn normalized_length_at_force(&self, normalized_force: T) -> T {
         (T::one() / lit::<T>(C1) * (normalized_force + lit(C3))).ln() / self.k_t + lit(C2)
     }
 }
 
-impl<T: Float> Tendon<T> for DeGrooteTendon<T> {
-    #[inline]
-    fn force(&self, length: T) -> T {
-        self.max_isometric_force * self.normalized_force(length / self.slack_length)
-    }
-
-    #[inline]
-    fn stiffness(&self, length: T) -> T {
-        self.max_isometric_force / self.slack_length * self.normalized_stiffness(length / self.slack_length)
-    }
-
-    #[inline]
-    fn slack_length(&self) -> T {
-        self.slack_length
-    }
-
-    /// Closed form (`calcTendonForceLengthInverseCurve`); NaN at or below −0.2 F_max.
-    #[inline]
-    fn length_at_force(&self, force: T) -> T {
-        self.slack_length * self.normalized_length_at(force / self.max_isometric_force)
-    }
-}
+crate::tendon::scaled_tendon!(
+    /// The De Groote tendon in SI, F_t = F_max F̃(l_t / l_s), with the curve of
+    /// [`DeGrooteTendonCurve`]; its inverse is OpenSim's closed form (NaN at or below
+    /// −0.2 F_max).
+    ///
+    /// # Example
+    /// ```
+    /// use musculotendon::{Tendon, opensim::{DeGrooteTendon, DeGrooteTendonCurve}};
+    /// // OpenSim's curve (e_T = 0.049), l_s = 0.30 m, F_max = 5000 N.
+    /// let tendon = DeGrooteTendon::<f64>::opensim(0.30, 5000.0)?;
+    /// assert!(tendon.force(0.30).abs() < 1e-9);
+    /// assert!((tendon.force(0.30 * 1.049) - 5000.0).abs() < 1e-8);
+    /// // Another strain at F_max: the curve says which number is which.
+    /// let stiffer = DeGrooteTendon::new(DeGrooteTendonCurve::<f64>::new(0.033)?, 0.30, 5000.0)?;
+    /// assert!((stiffer.length_at_force(5000.0) - 0.30 * 1.033).abs() < 1e-12);
+    /// # Ok::<(), musculotendon::Error>(())
+    /// ```
+    ///
+    /// Three bare floats, where a swapped slack length (0.3) and strain (0.049) both
+    /// passed the checks, no longer build one:
+    /// ```compile_fail,E0061
+    /// use musculotendon::opensim::DeGrooteTendon;
+    /// let tendon = DeGrooteTendon::<f64>::new(0.049, 5000.0, 0.30);
+    /// ```
+    DeGrooteTendon,
+    DeGrooteTendonCurve
+);
 
 /// OpenSim's first-order activation dynamics (`MuscleFirstOrderActivationDynamicModel`,
 /// the form of Thelen 2003 after Winters 1995):
@@ -678,14 +688,15 @@ mod tests {
         assert_relative_eq!(fv.force(-10.0), 0.0, epsilon = 1e-15);
         // The inverse undoes the curve.
         for v in [-0.9, -0.3, 0.0, 0.4, 0.95] {
-            let f = DeGrooteForceVelocity::<f64>::multiplier(v);
-            assert_relative_eq!(DeGrooteForceVelocity::<f64>::inverse_multiplier(f), v, epsilon = 1e-13);
+            let fv = DeGrooteForceVelocity::<f64>::default();
+            let f = fv.multiplier(v);
+            assert_relative_eq!(fv.inverse_multiplier(f), v, epsilon = 1e-13);
         }
-        let tendon = DeGrooteTendon::new(0.3, 1000.0, 0.049).unwrap();
+        let tendon = DeGrooteTendonCurve::<f64>::default();
         assert_relative_eq!(tendon.normalized_force(1.0), 0.0, epsilon = 1e-16);
         assert_relative_eq!(tendon.normalized_force(1.049), 1.0, epsilon = 1e-14);
         assert_relative_eq!(
-            tendon.normalized_length_at(0.5),
+            tendon.normalized_length_at_force(0.5),
             1.0 + 0.049 * (3.5f64).ln() / 6f64.ln(),
             epsilon = 1e-14
         );
@@ -737,13 +748,9 @@ crate::persist::serde_via_constructor!(
 );
 
 crate::persist::serde_via_constructor!(
-    DeGrooteTendon { slack_length: T, max_isometric_force: T, strain_at_one_norm_force: T },
-    |s| Record {
-        slack_length: s.slack_length,
-        max_isometric_force: s.max_isometric_force,
-        strain_at_one_norm_force: s.strain_at_one_norm_force,
-    },
-    |r| DeGrooteTendon::new(r.slack_length, r.max_isometric_force, r.strain_at_one_norm_force),
+    DeGrooteTendonCurve { strain_at_one_norm_force: T },
+    |s| Record { strain_at_one_norm_force: s.strain_at_one_norm_force },
+    |r| DeGrooteTendonCurve::new(r.strain_at_one_norm_force),
 );
 
 crate::persist::serde_via_constructor!(

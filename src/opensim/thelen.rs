@@ -9,7 +9,7 @@ use crate::error::Result;
 use crate::force_length::ForceLength;
 use crate::num::lit;
 use crate::series::check_parameter;
-use crate::tendon::Tendon;
+use crate::tendon::TendonCurve;
 use num_traits::Float;
 
 /// Thelen's passive fibre force-length curve (OpenSim `Thelen2003Muscle::calcfpe`):
@@ -84,7 +84,7 @@ impl<T: Float> ForceLength<T> for ThelenPassiveForceLength<T> {
     }
 }
 
-/// Thelen's tendon (OpenSim `Thelen2003Muscle::calcfse`), in SI: with strain
+/// Thelen's normalised tendon curve (OpenSim `Thelen2003Muscle::calcfse`): with strain
 /// x = l_t/l_s − 1 and e₀ = `FmaxTendonStrain` (0.04),
 ///
 /// f = F_toe (exp(k_toe x/e_toe) − 1)/(exp(k_toe) − 1) for 0 < x ≤ e_toe,
@@ -93,21 +93,17 @@ impl<T: Float> ForceLength<T> for ThelenPassiveForceLength<T> {
 /// with k_toe = 3, F_toe = 0.33, and OpenSim's exact e_toe = 99 e₀ e³/(166 e³ −
 /// 67) and k_lin = 0.67/(e₀ − e_toe) (the paper's rounded 0.609 e₀ and 1.712/e₀).
 /// The exponential toe meets the linear region with the same value and slope.
-/// F_t = F_max f.
+/// [`ThelenTendon`] puts it in SI.
 ///
 /// # Example
 /// ```
-/// use musculotendon::{Tendon, opensim::ThelenTendon};
-/// let tendon = ThelenTendon::new(0.25f64, 1000.0, 0.04)?; // l_s (m), F_max (N), e₀
-/// assert_eq!(tendon.force(0.25), 0.0);
-/// assert!((tendon.force(0.25 * 1.04) - 1000.0).abs() < 1e-9);
-/// assert!((tendon.length_at_force(1000.0) - 0.26).abs() < 1e-14);
-/// # Ok::<(), musculotendon::Error>(())
+/// use musculotendon::{opensim::ThelenTendonCurve, tendon::TendonCurve};
+/// let curve = ThelenTendonCurve::<f64>::default(); // e₀ = 0.04
+/// assert_eq!(curve.normalized_force(1.0), 0.0);
+/// assert!((curve.normalized_force(1.04) - 1.0).abs() < 1e-12);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ThelenTendon<T> {
-    slack_length: T,
-    max_isometric_force: T,
+pub struct ThelenTendonCurve<T> {
     strain_at_one_norm_force: T,
     toe_strain: T,
     linear_stiffness: T,
@@ -116,39 +112,44 @@ pub struct ThelenTendon<T> {
 const K_TOE: f64 = 3.0;
 const F_TOE: f64 = 0.33;
 
-impl<T: Float> ThelenTendon<T> {
-    /// A tendon of slack length l_s (m) whose muscle has maximum isometric
-    /// force F_max (N), with strain e₀ at F_max (`FmaxTendonStrain`; OpenSim's
-    /// default is 0.04).
+impl<T: Float> ThelenTendonCurve<T> {
+    /// The curve with strain e₀ at one normalised force (`FmaxTendonStrain`; OpenSim's
+    /// default 0.04, [`Default`]).
     ///
     /// # Errors
-    /// l_s outside [10⁻⁴, 10] m; F_max outside (0, 10⁶] N; e₀ outside [10⁻⁴, 1].
-    pub fn new(slack_length: T, max_isometric_force: T, strain_at_one_norm_force: T) -> Result<Self> {
-        crate::series::check_length_parameter("slack_length", slack_length)?;
-        crate::series::check_max_isometric_force("max_isometric_force", max_isometric_force)?;
+    /// e₀ outside [10⁻⁴, 1].
+    pub fn new(strain_at_one_norm_force: T) -> Result<Self> {
         check_parameter("FmaxTendonStrain", strain_at_one_norm_force, "in [1e-4, 1]", |e| {
             e >= lit(1e-4) && e <= T::one()
         })?;
-        let e0 = strain_at_one_norm_force;
+        Ok(Self::with_strain(strain_at_one_norm_force))
+    }
+
+    /// The curve of a strain already checked.
+    fn with_strain(e0: T) -> Self {
         let t1 = lit::<T>(3.0).exp();
         let toe_strain = lit::<T>(99.0) * e0 * t1 / (lit::<T>(166.0) * t1 - lit(67.0));
         let linear_stiffness = lit::<T>(0.67) / (e0 - toe_strain);
-        Ok(Self { slack_length, max_isometric_force, strain_at_one_norm_force, toe_strain, linear_stiffness })
+        Self { strain_at_one_norm_force: e0, toe_strain, linear_stiffness }
     }
 
-    /// F_max, in N.
-    pub fn max_isometric_force(&self) -> T {
-        self.max_isometric_force
-    }
-
-    /// e₀, the strain at F_max.
+    /// e₀, the strain at one normalised force.
     pub fn strain_at_one_norm_force(&self) -> T {
         self.strain_at_one_norm_force
     }
+}
 
-    /// The normalised curve f at l̃ = l_t/l_s (`calcfse`).
+impl<T: Float> Default for ThelenTendonCurve<T> {
+    /// OpenSim's default, e₀ = 0.04.
+    fn default() -> Self {
+        Self::with_strain(lit(0.04))
+    }
+}
+
+impl<T: Float> TendonCurve<T> for ThelenTendonCurve<T> {
+    /// `calcfse`.
     #[inline]
-    pub fn normalized_force(&self, normalized_length: T) -> T {
+    fn normalized_force(&self, normalized_length: T) -> T {
         let x = normalized_length - T::one();
         let (k_toe, f_toe) = (lit::<T>(K_TOE), lit::<T>(F_TOE));
         if x > self.toe_strain {
@@ -160,9 +161,9 @@ impl<T: Float> ThelenTendon<T> {
         }
     }
 
-    /// df/dl̃ (`calcDfseDtlN`).
+    /// `calcDfseDtlN`.
     #[inline]
-    pub fn normalized_stiffness(&self, normalized_length: T) -> T {
+    fn normalized_stiffness(&self, normalized_length: T) -> T {
         let x = normalized_length - T::one();
         let (k_toe, f_toe) = (lit::<T>(K_TOE), lit::<T>(F_TOE));
         if x > self.toe_strain {
@@ -174,10 +175,9 @@ impl<T: Float> ThelenTendon<T> {
         }
     }
 
-    /// The normalised length at normalised force f (1 at 0; NaN below 0):
-    /// the toe's logarithm, or the linear region's line.
+    /// The toe's logarithm, or the linear region's line (1 at 0; NaN below 0).
     #[inline]
-    pub fn normalized_length_at(&self, normalized_force: T) -> T {
+    fn normalized_length_at_force(&self, normalized_force: T) -> T {
         let (k_toe, f_toe) = (lit::<T>(K_TOE), lit::<T>(F_TOE));
         if normalized_force > f_toe {
             T::one() + self.toe_strain + (normalized_force - f_toe) / self.linear_stiffness
@@ -190,28 +190,24 @@ impl<T: Float> ThelenTendon<T> {
     }
 }
 
-impl<T: Float> Tendon<T> for ThelenTendon<T> {
-    #[inline]
-    fn force(&self, length: T) -> T {
-        self.max_isometric_force * self.normalized_force(length / self.slack_length)
-    }
-
-    #[inline]
-    fn stiffness(&self, length: T) -> T {
-        self.max_isometric_force / self.slack_length * self.normalized_stiffness(length / self.slack_length)
-    }
-
-    #[inline]
-    fn slack_length(&self) -> T {
-        self.slack_length
-    }
-
-    /// Closed form (the slack length at 0 N; NaN below).
-    #[inline]
-    fn length_at_force(&self, force: T) -> T {
-        self.slack_length * self.normalized_length_at(force / self.max_isometric_force)
-    }
-}
+crate::tendon::scaled_tendon!(
+    /// Thelen's (2003) tendon in SI, F_t = F_max f(l_t / l_s), with the curve of
+    /// [`ThelenTendonCurve`].
+    ///
+    /// # Example
+    /// ```
+    /// use musculotendon::{Tendon, opensim::{ThelenTendon, ThelenTendonCurve}};
+    /// // l_s = 0.25 m, F_max = 1000 N, OpenSim's e₀ = 0.04.
+    /// let tendon = ThelenTendon::new(ThelenTendonCurve::new(0.04)?, 0.25f64, 1000.0)?;
+    /// assert_eq!(tendon.force(0.25), 0.0);
+    /// assert!((tendon.force(0.25 * 1.04) - 1000.0).abs() < 1e-9);
+    /// assert!((tendon.length_at_force(1000.0) - 0.26).abs() < 1e-14);
+    /// assert_eq!(ThelenTendon::opensim(0.25, 1000.0)?, tendon);
+    /// # Ok::<(), musculotendon::Error>(())
+    /// ```
+    ThelenTendon,
+    ThelenTendonCurve
+);
 
 /// Thelen's force-velocity relation (Thelen 2003 Eq. 6–7; OpenSim
 /// `Thelen2003Muscle::calcdlceN`), which depends on activation. OpenSim states
@@ -395,13 +391,15 @@ mod tests {
     /// slope, F_max at e₀; the inverse inverts.
     #[test]
     fn tendon_regions_meet() {
-        let t = ThelenTendon::new(0.2, 500.0, 0.04).unwrap();
-        let toe = 1.0 + t.toe_strain;
-        assert_relative_eq!(t.normalized_force(toe), 0.33, epsilon = 1e-13);
-        assert_relative_eq!(t.normalized_force(toe + 1e-12), 0.33, epsilon = 1e-10);
-        let toe_slope = 0.33 / (3f64.exp() - 1.0) * 3.0 / t.toe_strain * 3f64.exp();
-        assert_relative_eq!(toe_slope, t.linear_stiffness, max_relative = 1e-12);
-        assert_relative_eq!(t.normalized_force(1.04), 1.0, epsilon = 1e-14);
+        use crate::tendon::Tendon;
+        let t = ThelenTendon::new(ThelenTendonCurve::new(0.04).unwrap(), 0.2, 500.0).unwrap();
+        let c = t.curve();
+        let toe = 1.0 + c.toe_strain;
+        assert_relative_eq!(c.normalized_force(toe), 0.33, epsilon = 1e-13);
+        assert_relative_eq!(c.normalized_force(toe + 1e-12), 0.33, epsilon = 1e-10);
+        let toe_slope = 0.33 / (3f64.exp() - 1.0) * 3.0 / c.toe_strain * 3f64.exp();
+        assert_relative_eq!(toe_slope, c.linear_stiffness, max_relative = 1e-12);
+        assert_relative_eq!(c.normalized_force(1.04), 1.0, epsilon = 1e-14);
         for l in [0.2, 0.2001, 0.203, 0.206, 0.21] {
             assert_relative_eq!(t.length_at_force(t.force(l)), l, epsilon = 1e-15);
         }
@@ -522,13 +520,9 @@ crate::persist::serde_via_constructor!(
 );
 
 crate::persist::serde_via_constructor!(
-    ThelenTendon { slack_length: T, max_isometric_force: T, strain_at_one_norm_force: T },
-    |s| Record {
-        slack_length: s.slack_length,
-        max_isometric_force: s.max_isometric_force,
-        strain_at_one_norm_force: s.strain_at_one_norm_force,
-    },
-    |r| ThelenTendon::new(r.slack_length, r.max_isometric_force, r.strain_at_one_norm_force),
+    ThelenTendonCurve { strain_at_one_norm_force: T },
+    |s| Record { strain_at_one_norm_force: s.strain_at_one_norm_force },
+    |r| ThelenTendonCurve::new(r.strain_at_one_norm_force),
 );
 
 crate::persist::serde_via_constructor!(
