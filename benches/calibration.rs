@@ -39,7 +39,7 @@ fn inputs(rpm: f64) -> Inputs {
 /// [F_max (N), l0 (m), v0 (l0/s), curvature, τ (s), c_e].
 fn force(p: &[f64], x: &Inputs) -> musculotendon::Result<Vec<f64>> {
     let muscle = OneElementMuscle::new(
-        MuscleParameters::new(p[0], p[1])?,
+        MuscleParameters::from_fascicle_slack_length(p[0], p[1])?,
         OttenForceLength::thesis(),
         QuadraticPassiveForceLength::thesis(),
         HillForceVelocity::new(p[2], p[3])?,

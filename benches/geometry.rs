@@ -23,7 +23,8 @@ fn cycle() -> (Vec<f64>, Vec<f64>) {
 }
 
 fn step(c: &mut Criterion) {
-    let muscle = OneElementMuscle::thesis(MuscleParameters::new(1100.0, 0.05).unwrap());
+    let muscle =
+        OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(1100.0, 0.05).unwrap());
     let initial = InitialState::new(0.055, 18f64.to_radians(), 0.25).unwrap();
     let settings = SolverSettings::default();
     let (l_prev, dt, activation) = (0.0545, 0.75 / N as f64, 0.4);
@@ -63,7 +64,7 @@ fn step(c: &mut Criterion) {
 fn tabulated_muscle()
 -> OneElementMuscle<f64, TabulatedOtten<f64>, QuadraticPassiveForceLength<f64>, HillForceVelocity<f64>> {
     OneElementMuscle::new(
-        MuscleParameters::new(1100.0, 0.05).unwrap(),
+        MuscleParameters::from_fascicle_slack_length(1100.0, 0.05).unwrap(),
         TabulatedOtten::new(OttenForceLength::thesis()),
         QuadraticPassiveForceLength::thesis(),
         HillForceVelocity::one_element(),
@@ -71,7 +72,8 @@ fn tabulated_muscle()
 }
 
 fn full_cycle(c: &mut Criterion) {
-    let muscle = OneElementMuscle::thesis(MuscleParameters::new(1100.0, 0.05).unwrap());
+    let muscle =
+        OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(1100.0, 0.05).unwrap());
     let (belly, activation) = cycle();
     let trial = GeometryTrial {
         belly_length: &belly,

@@ -48,7 +48,8 @@ fn bench_one_element<T: Float>(
     name: &str,
 ) {
     let t = trial::<T>();
-    let mg = OneElementMuscle::thesis(MuscleParameters::new(c::<T>(F_MAX), c(L0)).unwrap());
+    let mg =
+        OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(c::<T>(F_MAX), c(L0)).unwrap());
     let mut out = vec![T::zero(); SAMPLES];
     c_.bench_function(BenchmarkId::new(name, SAMPLES), |b| {
         b.iter(|| {
@@ -104,7 +105,7 @@ fn one_element(c: &mut Criterion) {
     // The thesis's curves (Otten's) above; OpenSim's De Groote (closed forms)
     // and Millard (quintic Bézier: a solve for the curve parameter per curve
     // per sample) on the same trial.
-    let parameters = MuscleParameters::new(F_MAX, L0).unwrap();
+    let parameters = MuscleParameters::from_fascicle_slack_length(F_MAX, L0).unwrap();
     let de_groote = OneElementMuscle::new(
         parameters,
         DeGrooteActiveForceLength::default(),
@@ -126,7 +127,7 @@ fn two_element(c: &mut Criterion) {
     let mut group = c.benchmark_group("two_element_force");
     group.throughput(Throughput::Elements(SAMPLES as u64));
     let t = trial::<f64>();
-    let mg = TwoElementMuscle::thesis(MuscleParameters::new(F_MAX, L0).unwrap());
+    let mg = TwoElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(F_MAX, L0).unwrap());
     let mut out = vec![0.0f64; SAMPLES];
     group.bench_function(BenchmarkId::new("f64", SAMPLES), |b| {
         b.iter(|| {
@@ -179,7 +180,7 @@ fn batch(c: &mut Criterion) {
     let mut group = c.benchmark_group("batch");
     group.throughput(Throughput::Elements(M as u64));
     group.sample_size(20);
-    let one = OneElementMuscle::thesis(MuscleParameters::new(F_MAX, L0).unwrap());
+    let one = OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(F_MAX, L0).unwrap());
     let mut out = vec![0.0f64; M];
     group.bench_function("one_element_f64", |bch| {
         bch.iter(|| {
@@ -208,7 +209,9 @@ fn batch(c: &mut Criterion) {
     });
     let to32 = |x: &[f64]| x.iter().map(|&y| y as f32).collect::<Vec<f32>>();
     let (l32, v32, b32, a32) = (to32(&l), to32(&v), to32(&b), to32(&a));
-    let one32 = OneElementMuscle::thesis(MuscleParameters::new(F_MAX as f32, L0 as f32).unwrap());
+    let one32 = OneElementMuscle::thesis(
+        MuscleParameters::from_fascicle_slack_length(F_MAX as f32, L0 as f32).unwrap(),
+    );
     let mut out32 = vec![0.0f32; M];
     group.bench_function("one_element_f32", |bch| {
         bch.iter(|| {
@@ -235,7 +238,7 @@ fn batch(c: &mut Criterion) {
             black_box(&out32);
         })
     });
-    let two = TwoElementMuscle::thesis(MuscleParameters::new(F_MAX, L0).unwrap());
+    let two = TwoElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(F_MAX, L0).unwrap());
     group.bench_function("two_element_f64", |bch| {
         bch.iter(|| {
             let batch = musculotendon::batch::TwoElementBatch {

@@ -32,7 +32,7 @@ use std::path::Path;
 /// The one-element force of `trial` with p = [F_max (N), l0 (m), v0 (l0/s), α].
 fn force(p: &[f64], trial: &SyntheticTrial) -> musculotendon::Result<Vec<f64>> {
     OneElementMuscle::new(
-        MuscleParameters::new(p[0], p[1])?,
+        MuscleParameters::from_fascicle_slack_length(p[0], p[1])?,
         OttenForceLength::thesis(),
         QuadraticPassiveForceLength::thesis(),
         HillForceVelocity::new(p[2], p[3])?,

@@ -32,7 +32,7 @@ fn main() -> musculotendon::Result<()> {
         Condition { cadence_rpm: 140.0, torque_nm: 13.0, peak_activation: 0.45, belly_amplitude: 0.010 },
     ];
     let n = 360;
-    let muscle = OneElementMuscle::thesis(MuscleParameters::new(1100.0, 0.05)?);
+    let muscle = OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(1100.0, 0.05)?);
     let settings = SolverSettings::default();
     let models: [(&str, Box<dyn Geometry<f64>>); 3] = [
         ("1D (C_apo = 0, n = 0)", Box::new(ConstantThickness)),

@@ -20,7 +20,7 @@ fn main() -> musculotendon::Result<()> {
     let velocity: Vec<f64> = (0..n).map(|i| l0 * (-5.0 + 7.0 * t(i, 0.0013))).collect();
     let pennation: Vec<f64> = (0..n).map(|i| 0.2 + 0.3 * t(i, 0.0007)).collect();
     let activation: Vec<f64> = (0..n).map(|i| t(i, 0.0011)).collect();
-    let muscle = OneElementMuscle::thesis(MuscleParameters::<f64>::new(1179.0, l0)?);
+    let muscle = OneElementMuscle::thesis(MuscleParameters::<f64>::from_fascicle_slack_length(1179.0, l0)?);
     let mut out = vec![0.0; n];
     let best_of = |f: &mut dyn FnMut()| {
         (0..5)

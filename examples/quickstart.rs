@@ -47,7 +47,7 @@ fn main() -> musculotendon::Result<()> {
     let a_slow: Vec<f64> = a_slow.iter().map(|a| k * a).collect();
     let a_fast: Vec<f64> = a_fast.iter().map(|a| k * a).collect();
 
-    let params = MuscleParameters::new(1179.0, l0)?;
+    let params = MuscleParameters::from_fascicle_slack_length(1179.0, l0)?;
     let one = OneElementMuscle::thesis(params);
     let two = TwoElementMuscle::thesis(params);
 

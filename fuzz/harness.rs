@@ -278,7 +278,7 @@ pub fn muscles(data: &[u8]) {
     let pennation = input.series_in(n, 0.0, 1.2);
     let activation = input.series_in(n, 0.0, 1.0);
     let dt = input.between(1e-3, 0.02);
-    if let Ok(parameters) = MuscleParameters::new(f_max, l0) {
+    if let Ok(parameters) = MuscleParameters::from_fascicle_slack_length(f_max, l0) {
         let muscle = OneElementMuscle::thesis(parameters);
         let trial = OneElementTrial {
             fascicle_length: &length,
@@ -468,7 +468,7 @@ pub fn two_element_and_batch(data: &[u8]) {
     let slow = input.series_in(n, 0.0, 1.0);
     let fast = input.series_in(n, 0.0, 1.0);
     let dt = input.between(1e-3, 0.02);
-    let Ok(parameters) = MuscleParameters::new(f_max, l0) else { return };
+    let Ok(parameters) = MuscleParameters::from_fascicle_slack_length(f_max, l0) else { return };
     let two = TwoElementMuscle::thesis(parameters);
     let trial = TwoElementTrial {
         fascicle_length: &length,
@@ -521,7 +521,8 @@ pub fn two_element_and_batch(data: &[u8]) {
     static KERNEL: std::sync::OnceLock<musculotendon::batch::OneElementKernel<f64>> =
         std::sync::OnceLock::new();
     let kernel = KERNEL.get_or_init(|| {
-        OneElementMuscle::thesis(MuscleParameters::<f64>::new(1000.0, 0.05).unwrap()).batch_kernel()
+        OneElementMuscle::thesis(MuscleParameters::<f64>::from_fascicle_slack_length(1000.0, 0.05).unwrap())
+            .batch_kernel()
     });
     let one = kernel.muscle();
     let f_max = 1000.0;
@@ -571,7 +572,8 @@ pub fn geometry(data: &[u8]) {
         (input.between(1e-3, 0.02), input.between(0.02, 0.08), input.between(0.1, 0.6));
     let start = if input.byte() < 224 { 0 } else { input.count() % (n + 2) };
     let Ok(geometry) = ConstantVolume::new(compliance, shape) else { return };
-    let muscle = OneElementMuscle::thesis(MuscleParameters::new(1000.0, 0.05).unwrap());
+    let muscle =
+        OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(1000.0, 0.05).unwrap());
     let trial = GeometryTrial {
         belly_length: &belly,
         activation: &activation,
@@ -796,7 +798,7 @@ pub fn f32_trials(data: &[u8]) {
     let pennation = to32(input.series_of(n));
     let activation = to32(input.series_of(n));
     let dt = input.between(1e-3, 0.02) as f32;
-    if let Ok(parameters) = MuscleParameters::new(f_max, l0) {
+    if let Ok(parameters) = MuscleParameters::from_fascicle_slack_length(f_max, l0) {
         let muscle = OneElementMuscle::thesis(parameters);
         let trial = OneElementTrial {
             fascicle_length: &length,
@@ -1062,7 +1064,8 @@ pub fn geometry_tools(data: &[u8]) {
         initial_fascicle_length: input.between(0.02, 0.08),
         initial_pennation: input.between(0.1, 0.6),
     };
-    let muscle = OneElementMuscle::thesis(MuscleParameters::new(1000.0, 0.05).unwrap());
+    let muscle =
+        OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(1000.0, 0.05).unwrap());
     if let Ok(model) = ConstantArea::new(input.between(0.0, 0.2))
         && let Ok(out) = solve_trial(&model, &muscle, &trial, &SolverSettings::default())
     {
@@ -1202,7 +1205,8 @@ pub fn f32_models(data: &[u8]) {
         initial_fascicle_length: input.between(0.02, 0.08) as f32,
         initial_pennation: input.between(0.1, 0.6) as f32,
     };
-    let muscle = OneElementMuscle::thesis(MuscleParameters::<f32>::new(1000.0, 0.05).unwrap());
+    let muscle =
+        OneElementMuscle::thesis(MuscleParameters::<f32>::from_fascicle_slack_length(1000.0, 0.05).unwrap());
     if let Ok(model) = ConstantVolume::new(input.between(0.0, 0.2) as f32, input.between(-1.0, 1.0) as f32)
         && let Ok(out) = solve_trial(&model, &muscle, &trial, &SolverSettings::default())
     {
@@ -1358,7 +1362,7 @@ pub fn opensim_muscles(data: &[u8]) {
         }
     }
     // The fibres at hostile states: finite where the state is finite.
-    let parameters = MuscleParameters::new(1000.0, 0.1).unwrap();
+    let parameters = MuscleParameters::from_optimal_fibre_length(1000.0, 0.1).unwrap();
     let (l, v, a) = (input.between(0.3, 2.0), input.between(-12.0, 12.0), input.between(0.0, 1.0));
     let finite_state =
         [l, v, a].iter().all(|s| s.is_finite() && s.abs() < 1e300) && (0.0..=10.0).contains(&l);

@@ -13,7 +13,7 @@
 //! use musculotendon::prelude::*;
 //!
 //! // Medial gastrocnemius, Table 3-1 subject 1: F_max = 1179 N; l0 = 55 mm (assumed).
-//! let mg = OneElementMuscle::thesis(MuscleParameters::new(1179.0, 0.055)?);
+//! let mg = OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(1179.0, 0.055)?);
 //! // One synthetic crank cycle at 80 r.p.m., 100 samples (0.75 s).
 //! let n = 100;
 //! let dt = 0.75 / n as f64;
@@ -171,7 +171,7 @@ pub struct LabDataGuideDoctests;
 /// fn parse(text: &str) -> Result<f64, std::num::ParseFloatError> {
 ///     text.parse()
 /// }
-/// let mg = OneElementMuscle::thesis(MuscleParameters::new(1179.0, 0.055).unwrap());
+/// let mg = OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(1179.0, 0.055).unwrap());
 /// assert_eq!(parse("1.5"), Ok(1.5));
 /// # let _ = mg;
 /// ```

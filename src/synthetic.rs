@@ -309,7 +309,7 @@ pub fn generate(
                 (subject.mg_max_isometric_force, subject.mg_tendon_stiffness, 0.05, 20.0, 0.20, 0.25)
             }
         };
-    let parameters = MuscleParameters::new(f_max, l0)?;
+    let parameters = MuscleParameters::from_fascicle_slack_length(f_max, l0)?;
     let tendon = PiecewiseLinearTendon::with_thesis_toe(tendon_slack, stiffness)?;
 
     // 1–2. Excitations and activations.

@@ -54,7 +54,7 @@ fn worst_error(fast: &[f64], scalar: &[f64]) -> f64 {
 #[test]
 fn one_element_batch_matches_scalar_f64_and_f32() {
     let s = states();
-    let m = OneElementMuscle::thesis(MuscleParameters::new(F_MAX, L0).unwrap());
+    let m = OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(F_MAX, L0).unwrap());
     let mut out = vec![0.0; N];
     m.force_batch_into(
         &OneElementBatch {
@@ -99,7 +99,9 @@ fn one_element_batch_matches_scalar_f64_and_f32() {
 
     let to32 = |v: &[f64]| v.iter().map(|&x| x as f32).collect::<Vec<f32>>();
     let (l, v, b, a) = (to32(&s.length), to32(&s.velocity), to32(&s.pennation), to32(&s.slow));
-    let m32 = OneElementMuscle::thesis(MuscleParameters::new(F_MAX as f32, L0 as f32).unwrap());
+    let m32 = OneElementMuscle::thesis(
+        MuscleParameters::from_fascicle_slack_length(F_MAX as f32, L0 as f32).unwrap(),
+    );
     let mut out32 = vec![0.0f32; N];
     m32.force_batch_into(
         &OneElementBatch { fascicle_length: &l, fascicle_velocity: &v, pennation: &b, activation: &a },
@@ -141,7 +143,7 @@ fn one_element_batch_matches_scalar_f64_and_f32() {
 #[test]
 fn two_element_batch_matches_scalar() {
     let s = states();
-    let m = TwoElementMuscle::thesis(MuscleParameters::new(F_MAX, L0).unwrap());
+    let m = TwoElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(F_MAX, L0).unwrap());
     let mut out = vec![0.0; N];
     m.force_batch_into(
         &TwoElementBatch {
@@ -197,7 +199,7 @@ fn kernels_take_the_formula_outside_their_table() {
     let velocity: Vec<f64> = (0..n).map(|_| L0 * (-5.0 + 8.0 * rng.next())).collect();
     let pennation: Vec<f64> = (0..n).map(|_| 1.2 * rng.next()).collect();
     let activation: Vec<f64> = (0..n).map(|_| rng.next()).collect();
-    let m = OneElementMuscle::thesis(MuscleParameters::new(F_MAX, L0).unwrap());
+    let m = OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(F_MAX, L0).unwrap());
     let (lo, hi) = m.batch_kernel().table_domain().unwrap();
     let outside = length.iter().filter(|&&l| l / L0 <= lo || l / L0 >= hi).count();
     assert!(outside > 1000, "{outside} samples outside the table");
@@ -231,7 +233,7 @@ fn kernels_take_the_formula_outside_their_table() {
 fn kernels_of_curves_without_a_table_use_the_formula() {
     use musculotendon::force_length::{OttenForceLength, QuadraticPassiveForceLength};
     use musculotendon::force_velocity::HillForceVelocity;
-    let p = MuscleParameters::new(F_MAX, L0).unwrap();
+    let p = MuscleParameters::from_fascicle_slack_length(F_MAX, L0).unwrap();
     let m = OneElementMuscle::new(
         p,
         OttenForceLength::new(0.6, 0.3, 0.5).unwrap(),
@@ -268,7 +270,7 @@ fn activation_batch_matches_the_exact_step() {
 
 #[test]
 fn batches_validate_once_and_name_the_sample() {
-    let m = OneElementMuscle::thesis(MuscleParameters::new(F_MAX, L0).unwrap());
+    let m = OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(F_MAX, L0).unwrap());
     let good = vec![L0; 8];
     let zeros = vec![0.0; 8];
     let mut bad_pennation = vec![0.2; 8];
@@ -360,8 +362,10 @@ fn long_batches_name_every_kind_of_bad_sample() {
             }
         }
     }
-    check(&OneElementMuscle::thesis(MuscleParameters::new(F_MAX, L0).unwrap()));
-    check(&OneElementMuscle::thesis(MuscleParameters::new(F_MAX as f32, L0 as f32).unwrap()));
+    check(&OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(F_MAX, L0).unwrap()));
+    check(&OneElementMuscle::thesis(
+        MuscleParameters::from_fascicle_slack_length(F_MAX as f32, L0 as f32).unwrap(),
+    ));
 }
 
 /// The batch entry point for either float type.
@@ -465,7 +469,7 @@ fn batches_agree_with_the_scalar_api_at_the_edges_of_the_domain() {
         }
     }
     let n = length.len();
-    let p = MuscleParameters::new(F_MAX, L0).unwrap();
+    let p = MuscleParameters::from_fascicle_slack_length(F_MAX, L0).unwrap();
     let agree = |name: &str, got: &[f64], expected: &[f64]| {
         for (i, (g, e)) in got.iter().zip(expected).enumerate() {
             let error = (g - e).abs();

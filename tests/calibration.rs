@@ -162,7 +162,7 @@ mod trials {
 
     fn force(p: &[f64], rpm: f64) -> musculotendon::Result<Vec<f64>> {
         let muscle = OneElementMuscle::new(
-            MuscleParameters::new(p[0], L0)?,
+            MuscleParameters::from_fascicle_slack_length(p[0], L0)?,
             OttenForceLength::thesis(),
             QuadraticPassiveForceLength::thesis(),
             HillForceVelocity::new(p[1], HillForceVelocity::<f64>::one_element().curvature())?,
@@ -467,13 +467,15 @@ fn the_emg_driven_chain_is_calibrated_with_the_muscle() {
             shape: ActivationShape::exponential(p[2])?,
         };
         let activation = chain.activation(&emg, dt(rpm))?;
-        OneElementMuscle::thesis(MuscleParameters::new(p[0], 0.055)?).force_series(&OneElementTrial {
-            fascicle_length: &length,
-            pennation: &pennation,
-            activation: &activation,
-            sample_interval: dt(rpm),
-            boundary: Boundary::Periodic,
-        })
+        OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(p[0], 0.055)?).force_series(
+            &OneElementTrial {
+                fascicle_length: &length,
+                pennation: &pennation,
+                activation: &activation,
+                sample_interval: dt(rpm),
+                boundary: Boundary::Periodic,
+            },
+        )
     };
     let truth = [1179.0, 0.04, -1.8];
     let sigma = 5.0;

@@ -893,7 +893,7 @@ fn thelen_and_millard_muscles_match_opensim_at_random_states() {
         ],
     );
     let (f_max, l0, l_s, alpha) = (1000.0, 0.1, 0.2, 0.17);
-    let parameters = MuscleParameters::new(f_max, l0).unwrap();
+    let parameters = MuscleParameters::from_optimal_fibre_length(f_max, l0).unwrap();
     let thelen = ThelenFiber::opensim(parameters);
     let thelen_tendon = ThelenTendon::opensim(l_s, f_max).unwrap();
     let millard =

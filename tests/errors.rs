@@ -13,7 +13,7 @@ fn good() -> (Vec<f64>, Vec<f64>, Vec<f64>) {
 }
 
 fn one() -> ThesisOneElementMuscle<f64> {
-    OneElementMuscle::thesis(MuscleParameters::new(1000.0, 0.05).unwrap())
+    OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(1000.0, 0.05).unwrap())
 }
 
 fn run_one(
@@ -99,7 +99,8 @@ fn activation_outside_unit_interval() {
             run_one(&l, &p, &a, 0.01),
             Err(Error::OutOfRange { series: "activation", index: 9, .. })
         ));
-        let two = TwoElementMuscle::thesis(MuscleParameters::new(1000.0, 0.05).unwrap());
+        let two =
+            TwoElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(1000.0, 0.05).unwrap());
         let state = TwoElementState {
             fascicle_length: 0.05,
             fascicle_velocity: 0.0,
@@ -192,12 +193,12 @@ fn invalid_parameters() {
     bad(HillForceVelocity::new(-7.5, 0.2).map(drop), "max_velocity");
     bad(HillForceVelocity::new(7.5, 0.0).map(drop), "curvature");
     bad(HillForceVelocity::new(7.5, -0.1).map(drop), "curvature");
-    bad(MuscleParameters::new(0.0, 0.05).map(drop), "max_isometric_force");
-    bad(MuscleParameters::new(-1.0, 0.05).map(drop), "max_isometric_force");
-    bad(MuscleParameters::new(1000.0, -0.05).map(drop), "normalizing_length");
+    bad(MuscleParameters::from_fascicle_slack_length(0.0, 0.05).map(drop), "max_isometric_force");
+    bad(MuscleParameters::from_fascicle_slack_length(-1.0, 0.05).map(drop), "max_isometric_force");
+    bad(MuscleParameters::from_fascicle_slack_length(1000.0, -0.05).map(drop), "fascicle_slack_length");
     bad(MuscleParameters::from_volume(0.0, 0.05).map(drop), "volume");
     bad(OttenForceLength::new(0.6, 0.0, 2.3).map(drop), "width");
-    let p = MuscleParameters::new(1000.0, 0.05).unwrap();
+    let p = MuscleParameters::from_fascicle_slack_length(1000.0, 0.05).unwrap();
     bad(
         TwoElementMuscle::new(
             p,

@@ -41,13 +41,13 @@ fn cycle(n: usize, amplitude: f64, peak_activation: f64) -> Cycle {
 }
 
 fn muscle() -> ThesisOneElementMuscle<f64> {
-    OneElementMuscle::thesis(MuscleParameters::new(1000.0, L0).unwrap())
+    OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(1000.0, L0).unwrap())
 }
 
 /// The thesis's muscle with Otten's curve read from its table (`TabulatedOtten`).
 fn tabulated_muscle() -> impl FascicleForce<f64> {
     OneElementMuscle::new(
-        MuscleParameters::new(1000.0, L0).unwrap(),
+        MuscleParameters::from_fascicle_slack_length(1000.0, L0).unwrap(),
         musculotendon::force_length::TabulatedOtten::new(OttenForceLength::thesis()),
         QuadraticPassiveForceLength::thesis(),
         HillForceVelocity::one_element(),
@@ -248,7 +248,7 @@ fn the_active_curve_expansion_changes_nothing_but_rounding() {
     // step; a muscle whose curve has none gets the direct evaluation throughout.
     let c = cycle(360, 0.015, 0.45);
     let plain = OneElementMuscle::new(
-        MuscleParameters::new(1000.0, L0).unwrap(),
+        MuscleParameters::from_fascicle_slack_length(1000.0, L0).unwrap(),
         PlainOtten(OttenForceLength::thesis()),
         QuadraticPassiveForceLength::thesis(),
         HillForceVelocity::one_element(),
@@ -300,7 +300,9 @@ fn f32_tracks_f64() {
     let out64 = run(&ConstantVolume::new(0.05, 0.5).unwrap(), &c);
     let to32 = |x: &[f64]| x.iter().map(|&v| v as f32).collect::<Vec<f32>>();
     let (belly, activation) = (to32(&c.belly), to32(&c.activation));
-    let m32 = OneElementMuscle::thesis(MuscleParameters::<f32>::new(1000.0, L0 as f32).unwrap());
+    let m32 = OneElementMuscle::thesis(
+        MuscleParameters::<f32>::from_fascicle_slack_length(1000.0, L0 as f32).unwrap(),
+    );
     let out32 = solve_trial(
         &ConstantVolume::new(0.05f32, 0.5).unwrap(),
         &m32,
@@ -333,7 +335,9 @@ fn f32_every_sample_is_the_root_to_f32_tolerance() {
     let c = cycle(360, 0.015, 0.45);
     let to32 = |x: &[f64]| x.iter().map(|&v| v as f32).collect::<Vec<f32>>();
     let (belly, activation) = (to32(&c.belly), to32(&c.activation));
-    let m32 = OneElementMuscle::thesis(MuscleParameters::<f32>::new(1000.0, L0 as f32).unwrap());
+    let m32 = OneElementMuscle::thesis(
+        MuscleParameters::<f32>::from_fascicle_slack_length(1000.0, L0 as f32).unwrap(),
+    );
     let m64 = muscle();
     let dt = c.dt as f32;
     for (compliance, n) in [(0.05f32, 0.5f32), (0.15, -0.2), (0.1, 0.9)] {
@@ -537,7 +541,7 @@ fn a_broken_force_model_is_an_error_not_nan() {
         }
     }
     let c = cycle(360, 0.015, 0.45);
-    let broken = Broken(MuscleParameters::new(1000.0, L0).unwrap());
+    let broken = Broken(MuscleParameters::from_fascicle_slack_length(1000.0, L0).unwrap());
     let r = solve_trial(&ConstantArea::new(0.05).unwrap(), &broken, &trial(&c), &SolverSettings::default());
     assert!(matches!(r, Err(Error::InfeasibleGeometry { .. })), "{r:?}");
     // Broken already at the initial state: the initial load is rejected.

@@ -222,7 +222,8 @@ fn the_bugs_the_harness_found_stay_fixed() {
         DeGrooteParameters, FixedStep, MusculotendonTrial, MusculotendonUnit, Start,
     };
     use nalgebra::Point3;
-    let muscle = OneElementMuscle::thesis(MuscleParameters::new(1000.0, 0.05).unwrap());
+    let muscle =
+        OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(1000.0, 0.05).unwrap());
     let (length, pennation, activation) = ([0.05, 0.051, 0.049], [0.3; 3], [0.5; 3]);
     let trial = OneElementTrial {
         fascicle_length: &length,

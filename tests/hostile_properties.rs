@@ -60,7 +60,7 @@ fn thesis_muscle() -> OneElementMuscle<
     musculotendon::force_length::QuadraticPassiveForceLength<f64>,
     HillForceVelocity<f64>,
 > {
-    OneElementMuscle::thesis(MuscleParameters::new(1000.0, 0.05).unwrap())
+    OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(1000.0, 0.05).unwrap())
 }
 
 proptest! {

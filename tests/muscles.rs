@@ -10,7 +10,7 @@ const F_MAX: f64 = 1179.0; // Table 3-1, subject 1, MG
 const L0: f64 = 0.055;
 
 fn params() -> MuscleParameters<f64> {
-    MuscleParameters::new(F_MAX, L0).unwrap()
+    MuscleParameters::from_fascicle_slack_length(F_MAX, L0).unwrap()
 }
 
 #[test]
@@ -91,7 +91,7 @@ macro_rules! reduction {
                 a in 0.0f64..=1.0, share in 0.0f64..=1.0, c1 in 0.5f64..4.0,
             ) {
                 type F = $t;
-                let p = MuscleParameters::<F>::new(F_MAX as F, L0 as F).unwrap();
+                let p = MuscleParameters::<F>::from_fascicle_slack_length(F_MAX as F, L0 as F).unwrap();
                 let fv = HillForceVelocity::<F>::one_element();
                 let one = OneElementMuscle::new(p, OttenForceLength::thesis(), QuadraticPassiveForceLength::thesis(), fv);
                 let two = TwoElementMuscle::new(
@@ -250,7 +250,9 @@ fn f32_trial_tracks_f64() {
     let to32 = |x: &[f64]| x.iter().map(|&v| v as f32).collect::<Vec<f32>>();
     let (l32, p32, a32) = (to32(&length), to32(&pennation), to32(&activation));
     let m64 = OneElementMuscle::thesis(params());
-    let m32 = OneElementMuscle::thesis(MuscleParameters::<f32>::new(F_MAX as f32, L0 as f32).unwrap());
+    let m32 = OneElementMuscle::thesis(
+        MuscleParameters::<f32>::from_fascicle_slack_length(F_MAX as f32, L0 as f32).unwrap(),
+    );
     let f64s = m64
         .force_series(&OneElementTrial {
             fascicle_length: &length,
@@ -295,7 +297,7 @@ fn any_fascicle_force_model_runs_over_a_trial() {
         sample_interval: 0.01,
         boundary: Boundary::Open,
     };
-    let parameters = MuscleParameters::new(1000.0, 0.1).unwrap();
+    let parameters = MuscleParameters::from_fascicle_slack_length(1000.0, 0.1).unwrap();
     let thesis = OneElementMuscle::thesis(parameters);
     assert_eq!(force_series(&thesis, &trial).unwrap(), thesis.force_series(&trial).unwrap());
     let millard = MillardFiber::opensim(parameters, 0.0).unwrap();

@@ -52,12 +52,13 @@ fn opensim_units_round_trip_and_compute_the_same() {
 
 #[test]
 fn thesis_models_round_trip_in_f64_and_f32() {
-    let parameters = MuscleParameters::new(1179.0, 0.055).unwrap();
+    let parameters = MuscleParameters::from_fascicle_slack_length(1179.0, 0.055).unwrap();
     let one = OneElementMuscle::thesis(parameters);
     assert_eq!(json_round_trip(&one), one);
     let two = TwoElementMuscle::thesis(parameters);
     assert_eq!(toml_round_trip(&two), two);
-    let one_f32 = OneElementMuscle::thesis(MuscleParameters::new(1179.0f32, 0.055).unwrap());
+    let one_f32 =
+        OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(1179.0f32, 0.055).unwrap());
     assert_eq!(json_round_trip(&one_f32), one_f32);
 
     // The thesis's unit with its 3D geometry: the reference state is stored
@@ -76,7 +77,7 @@ fn thesis_models_round_trip_in_f64_and_f32() {
 #[test]
 fn out_of_range_models_are_errors_with_the_crates_message() {
     let e = serde_json::from_str::<MuscleParameters<f64>>(
-        r#"{"max_isometric_force": -5.0, "normalizing_length": 0.05}"#,
+        r#"{"max_isometric_force": -5.0, "normalizing_length": 0.05, "normalizing_length_kind": "FascicleSlack"}"#,
     )
     .unwrap_err();
     assert!(e.to_string().contains("max_isometric_force"), "{e}");

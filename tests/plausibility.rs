@@ -21,7 +21,7 @@ fn muscle() -> OneElementMuscle<
     impl musculotendon::ForceLength<f64>,
     impl musculotendon::ForceVelocity<f64>,
 > {
-    OneElementMuscle::thesis(MuscleParameters::new(1179.0, L0).unwrap())
+    OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(1179.0, L0).unwrap())
 }
 
 fn trial<'a>(length: &'a [f64], pennation: &'a [f64], activation: &'a [f64]) -> OneElementTrial<'a, f64> {
@@ -44,8 +44,8 @@ fn lengths_in_mm_are_an_error() {
     assert!(e.to_string().contains("mm"), "{e}");
     // l_0 typed in mm is caught at construction.
     assert!(matches!(
-        MuscleParameters::new(1179.0, 55.0),
-        Err(Error::InvalidParameter { name: "normalizing_length", .. })
+        MuscleParameters::from_fascicle_slack_length(1179.0, 55.0),
+        Err(Error::InvalidParameter { name: "fascicle_slack_length", .. })
     ));
 }
 
@@ -84,7 +84,7 @@ fn shortening_beyond_v0_is_reported() {
     assert_eq!(f.first, 4, "{report:?}");
     assert!(f.count >= 3 && f.first_value < -7.5 * L0, "{report:?}");
     // The two-element muscle: flagged only where even the fast fibres give no force.
-    let two = TwoElementMuscle::thesis(MuscleParameters::new(1179.0, L0).unwrap());
+    let two = TwoElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(1179.0, L0).unwrap());
     let t2 = TwoElementTrial {
         fascicle_length: &length,
         pennation: &b,
@@ -172,10 +172,10 @@ fn geometry_trials_report_the_wrong_subject_and_steep_pennation() {
     };
     let model = ConstantVolume::new(0.05, 0.5).unwrap();
     let settings = SolverSettings::default();
-    let right = MuscleParameters::new(1179.0, L0).unwrap();
+    let right = MuscleParameters::from_fascicle_slack_length(1179.0, L0).unwrap();
     let out = solve_trial(&model, &OneElementMuscle::thesis(right), &trial(0.35), &settings).unwrap();
     assert!(out.plausibility(&right).is_plausible());
-    let wrong = MuscleParameters::new(1179.0, 0.2).unwrap();
+    let wrong = MuscleParameters::from_fascicle_slack_length(1179.0, 0.2).unwrap();
     let out = solve_trial(&model, &OneElementMuscle::thesis(wrong), &trial(0.35), &settings).unwrap();
     let report = out.plausibility(&wrong);
     assert_eq!(report.findings.len(), 1);

@@ -820,7 +820,7 @@ const BLOCK: usize = 256;
 /// ```
 /// use musculotendon::batch::OneElementBatch;
 /// use musculotendon::muscle::{MuscleParameters, OneElementMuscle};
-/// let muscle = OneElementMuscle::thesis(MuscleParameters::new(1179.0_f64, 0.055)?);
+/// let muscle = OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(1179.0_f64, 0.055)?);
 /// let kernel = muscle.batch_kernel();
 /// let (length, velocity) = ([0.05, 0.055, 0.06], [-0.1, 0.0, 0.1]);
 /// let (pennation, activation) = ([0.3, 0.3, 0.3], [1.0, 0.5, 0.0]);

@@ -136,7 +136,7 @@ impl<T: Float> GeometryOutput<T> {
     /// use musculotendon::geometry::{ConstantThickness, GeometryTrial, SolverSettings, solve_trial};
     /// use musculotendon::muscle::{MuscleParameters, OneElementMuscle};
     /// use musculotendon::series::Boundary;
-    /// let parameters = MuscleParameters::new(1000.0, 0.05)?;
+    /// let parameters = MuscleParameters::from_fascicle_slack_length(1000.0, 0.05)?;
     /// let muscle = OneElementMuscle::thesis(parameters);
     /// let trial = GeometryTrial {
     ///     belly_length: &[0.25, 0.249, 0.248],
@@ -192,7 +192,7 @@ impl<T: Float> GeometryOutput<T> {
 /// let theta = |i: usize| std::f64::consts::TAU * i as f64 / n as f64;
 /// let belly: Vec<f64> = (0..n).map(|i| 0.25 + 0.008 * (theta(i) - 0.5).cos()).collect();
 /// let activation: Vec<f64> = (0..n).map(|i| 0.05 + 0.3 * (0.5 * (1.0 + (theta(i) - 2.1).cos())).powi(4)).collect();
-/// let muscle = OneElementMuscle::thesis(MuscleParameters::new(1000.0, 0.05)?);
+/// let muscle = OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(1000.0, 0.05)?);
 /// let trial = GeometryTrial {
 ///     belly_length: &belly,
 ///     activation: &activation,

@@ -22,7 +22,7 @@ pub use one_element::{
 };
 pub use parameters::{
     MAX_ISOMETRIC_FORCE, MAX_NORMALIZED_LENGTH, MuscleParameters, NORMALIZING_LENGTH_RANGE,
-    THESIS_SPECIFIC_TENSION, max_isometric_force_from_volume,
+    NormalizingLength, THESIS_SPECIFIC_TENSION, max_isometric_force_from_volume,
 };
 pub use two_element::{
     THESIS_FAST_SCALE, TwoElementForce, TwoElementMuscle, TwoElementState, TwoElementTrial,

@@ -70,7 +70,7 @@ pub struct OneElementTrial<'a, T> {
 /// # Example
 /// ```
 /// use musculotendon::muscle::{MuscleParameters, OneElementMuscle, OneElementState};
-/// let mg = OneElementMuscle::thesis(MuscleParameters::new(1179.0, 0.055)?);
+/// let mg = OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(1179.0, 0.055)?);
 /// let f = mg.force(&OneElementState {
 ///     fascicle_length: 0.055, fascicle_velocity: 0.0, pennation: 0.0, activation: 1.0,
 /// })?;
@@ -279,7 +279,7 @@ where
     /// ```
     /// use musculotendon::muscle::{MuscleParameters, OneElementMuscle, OneElementTrial};
     /// use musculotendon::series::Boundary;
-    /// let muscle = OneElementMuscle::thesis(MuscleParameters::new(1000.0, 0.05)?);
+    /// let muscle = OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(1000.0, 0.05)?);
     /// // Lengths in cm with l_0 in m would be an error (beyond 5 l_0); lengths of
     /// // 0.12 m are 2.4 l_0: valid, but outside the curves' range.
     /// let length = [0.12, 0.121, 0.122];
@@ -348,7 +348,7 @@ fn validate_trial<T: Float>(parameters: &MuscleParameters<T>, trial: &OneElement
 /// use musculotendon::muscle::{MuscleParameters, OneElementTrial, force_series};
 /// use musculotendon::opensim::MillardFiber;
 /// use musculotendon::series::Boundary;
-/// let fiber = MillardFiber::opensim(MuscleParameters::new(1000.0, 0.1)?, 0.1)?;
+/// let fiber = MillardFiber::opensim(MuscleParameters::from_optimal_fibre_length(1000.0, 0.1)?, 0.1)?;
 /// let trial = OneElementTrial {
 ///     fascicle_length: &[0.1, 0.1, 0.1],
 ///     pennation: &[0.0; 3],

@@ -86,7 +86,7 @@ pub struct TwoElementTrial<'a, T> {
 /// # Example
 /// ```
 /// use musculotendon::muscle::{MuscleParameters, TwoElementMuscle, TwoElementState};
-/// let mg = TwoElementMuscle::thesis(MuscleParameters::new(1179.0, 0.055)?);
+/// let mg = TwoElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(1179.0, 0.055)?);
 /// let f = mg.force(&TwoElementState {
 ///     fascicle_length: 0.055, fascicle_velocity: 0.0, pennation: 0.0,
 ///     slow_activation: 0.2, fast_activation: 0.1,

@@ -445,7 +445,7 @@ impl<T: Float> DeGrooteUnit<T> {
             |b| b >= T::zero() && b < half_pi(),
         )?;
         let muscle = OneElementMuscle::new(
-            MuscleParameters::new(p.max_isometric_force, p.optimal_fiber_length)?,
+            MuscleParameters::from_optimal_fibre_length(p.max_isometric_force, p.optimal_fiber_length)?,
             DeGrooteActiveForceLength::new(p.active_force_width_scale)?,
             DeGrootePassiveForceLength::new(p.passive_fiber_strain_at_one_norm_force)?,
             DeGrooteForceVelocity::new(p.max_contraction_velocity)?,
@@ -510,7 +510,10 @@ fn thesis_mg<T: Float>(
     fascicle_slack_length: T,
 ) -> Result<(MuscleParameters<T>, PiecewiseLinearTendon<T>)> {
     check_positive_parameter("fascicle_slack_length", fascicle_slack_length)?;
-    let parameters = MuscleParameters::new(lit(subject.mg_max_isometric_force), fascicle_slack_length)?;
+    let parameters = MuscleParameters::from_fascicle_slack_length(
+        lit(subject.mg_max_isometric_force),
+        fascicle_slack_length,
+    )?;
     let tendon = PiecewiseLinearTendon::with_thesis_toe(
         lit(THESIS_TENDON_SLACK_LENGTH),
         lit(subject.mg_tendon_stiffness),

@@ -38,7 +38,7 @@
 //! ```
 //! use musculotendon::prelude::*;
 //! use musculotendon::opensim::{DeGrooteActiveForceLength, DeGrooteForceVelocity, DeGrootePassiveForceLength};
-//! let params = MuscleParameters::new(1179.0, 0.055)?; // F_max (N), l₀ (m)
+//! let params = MuscleParameters::from_fascicle_slack_length(1179.0, 0.055)?; // F_max (N), l₀ (m)
 //! let muscle = OneElementMuscle::new(
 //!     params,
 //!     DeGrooteActiveForceLength::default(),
