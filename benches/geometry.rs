@@ -4,6 +4,7 @@
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use musculotendon::force_length::{OttenForceLength, QuadraticPassiveForceLength, TabulatedOtten};
 use musculotendon::force_velocity::HillForceVelocity;
+use musculotendon::geometry::InitialLoad;
 use musculotendon::geometry::{
     ConstantArea, ConstantThickness, ConstantVolume, Geometry, GeometryOutput, GeometryTrial, InitialState,
     SolverSettings, StepProblem, solve_trial_into,
@@ -83,6 +84,7 @@ fn full_cycle(c: &mut Criterion) {
         start: 270,
         initial_fascicle_length: 0.055,
         initial_pennation: 18f64.to_radians(),
+        initial_load: InitialLoad::FascicleForce,
     };
     let settings = SolverSettings::default();
     let mut out = GeometryOutput::default();

@@ -11,6 +11,7 @@
 //! three conditions of Figure 4-7. The printed numbers show what the crate
 //! computes; they are not the thesis's results.
 
+use musculotendon::geometry::InitialLoad;
 use musculotendon::geometry::{
     ConstantArea, ConstantThickness, ConstantVolume, Geometry, GeometryTrial, SolverSettings, solve_trial,
 };
@@ -61,6 +62,7 @@ fn main() -> musculotendon::Result<()> {
             start: 3 * n / 4, // 270° of the crank cycle
             initial_fascicle_length: 0.055,
             initial_pennation: 18f64.to_radians(),
+            initial_load: InitialLoad::FascicleForce,
         };
         let truth = solve_trial(&truth_model, &muscle, &trial, &settings)?;
         let measured_length: Vec<f64> =

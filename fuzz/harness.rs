@@ -18,6 +18,7 @@ use musculotendon::force_length::{
     ForceLength, GaussianForceLength, OttenForceLength, QuadraticPassiveForceLength,
 };
 use musculotendon::force_velocity::{ForceVelocity, HillForceVelocity};
+use musculotendon::geometry::InitialLoad;
 use musculotendon::muscle::{MuscleParameters, OneElementMuscle, OneElementTrial};
 use musculotendon::series::Boundary;
 use musculotendon::tendon::{PiecewiseLinearTendon, Tendon};
@@ -582,6 +583,7 @@ pub fn geometry(data: &[u8]) {
         start,
         initial_fascicle_length: l_init,
         initial_pennation: beta_init,
+        initial_load: InitialLoad::FascicleForce,
     };
     if let Ok(out) = solve_trial(&geometry, &muscle, &trial, &SolverSettings::default()) {
         reached("geometry");
@@ -1063,6 +1065,7 @@ pub fn geometry_tools(data: &[u8]) {
         start: 0,
         initial_fascicle_length: input.between(0.02, 0.08),
         initial_pennation: input.between(0.1, 0.6),
+        initial_load: if input.byte() < 128 { InitialLoad::FascicleForce } else { InitialLoad::Unloaded },
     };
     let muscle =
         OneElementMuscle::thesis(MuscleParameters::from_fascicle_slack_length(1000.0, 0.05).unwrap());
@@ -1204,6 +1207,7 @@ pub fn f32_models(data: &[u8]) {
         start: 0,
         initial_fascicle_length: input.between(0.02, 0.08) as f32,
         initial_pennation: input.between(0.1, 0.6) as f32,
+        initial_load: InitialLoad::FascicleForce,
     };
     let muscle =
         OneElementMuscle::thesis(MuscleParameters::<f32>::from_fascicle_slack_length(1000.0, 0.05).unwrap());

@@ -188,6 +188,7 @@ impl SyntheticTrial {
                 start: i,
                 initial_fascicle_length,
                 initial_pennation,
+                initial_load: crate::geometry::InitialLoad::FascicleForce,
             }),
             _ => Err(crate::Error::InvalidInput {
                 name: "initial_index",
@@ -349,6 +350,7 @@ pub fn generate(
             start: initial_index,
             initial_fascicle_length: 0.97 * l0,
             initial_pennation: beta_i_deg.to_radians(),
+            initial_load: crate::geometry::InitialLoad::FascicleForce,
         },
         &SolverSettings::default(),
     )?;

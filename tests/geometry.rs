@@ -3,10 +3,11 @@
 //! gearing, convergence in Δt, feasibility and errors.
 
 use approx::assert_relative_eq;
+
 use musculotendon::geometry::{
     ConstantArea, ConstantThickness, ConstantVolume, FixedPennation, Geometry, GeometryOutput, GeometryTrial,
-    InitialState, MeasuredTrial, SolverSettings, StepProblem, gearing_at_max_belly_shortening, shape_change,
-    solve_trial, sweep,
+    InitialLoad, InitialState, MeasuredTrial, SolverSettings, StepProblem, gearing_at_max_belly_shortening,
+    shape_change, solve_trial, sweep,
 };
 use musculotendon::muscle::{FascicleForce, MuscleParameters, ThesisOneElementMuscle};
 use musculotendon::prelude::*;
@@ -63,6 +64,7 @@ fn trial(c: &Cycle) -> GeometryTrial<'_, f64> {
         start: c.start,
         initial_fascicle_length: LF_I,
         initial_pennation: BETA_I_DEG.to_radians(),
+        initial_load: InitialLoad::FascicleForce,
     }
 }
 
@@ -314,6 +316,7 @@ fn f32_tracks_f64() {
             start: c.start,
             initial_fascicle_length: LF_I as f32,
             initial_pennation: BETA_I_DEG.to_radians() as f32,
+            initial_load: InitialLoad::FascicleForce,
         },
         &SolverSettings::default(),
     )
@@ -349,6 +352,7 @@ fn f32_every_sample_is_the_root_to_f32_tolerance() {
             start: c.start,
             initial_fascicle_length: LF_I as f32,
             initial_pennation: (BETA_I_DEG as f32).to_radians(),
+            initial_load: InitialLoad::FascicleForce,
         };
         let out =
             solve_trial(&ConstantVolume::new(compliance, n).unwrap(), &m32, &t, &SolverSettings::default())
@@ -751,4 +755,99 @@ fn parallel_sweep_is_identical_to_the_serial_one() {
     let parallel =
         musculotendon::geometry::sweep_parallel(&cs, &ns, &trials, &SolverSettings::default()).unwrap();
     assert_eq!(serial, parallel);
+}
+
+/// Eq. 4-6/4-7 at every sample: l_apo = l_apo,0 (1 + C F̂ cos β), with the unloaded length
+/// l_apo,0 = l_apo,i / (1 + C F̂_i cos β_i) for an initial state loaded by the fascicle force,
+/// and l_apo,0 = l_apo,i for one the trial says was unloaded.
+#[test]
+fn the_initial_load_option_fixes_the_unloaded_aponeurosis() {
+    let c = cycle(360, 0.008, 0.6);
+    let compliance = 0.1;
+    let model = ConstantArea::new(compliance).unwrap();
+    // Start where the muscle is active, so that the two readings differ.
+    let active = Cycle { start: 120, ..cycle(360, 0.008, 0.6) };
+    let mut differences = Vec::new();
+    for cycle in [&c, &active] {
+        let base = GeometryTrial { start: cycle.start, ..trial(cycle) };
+        let loaded = solve_trial(&model, &muscle(), &base, &SolverSettings::default()).unwrap();
+        let unloaded = solve_trial(
+            &model,
+            &muscle(),
+            &GeometryTrial { initial_load: InitialLoad::Unloaded, ..base },
+            &SolverSettings::default(),
+        )
+        .unwrap();
+        let i = cycle.start;
+        let apo_i = cycle.belly[i] - LF_I * BETA_I_DEG.to_radians().cos();
+        let stretch = |out: &GeometryOutput<f64>, k: usize| {
+            1.0 + compliance * out.normalized_fascicle_force[k] * out.pennation[k].cos()
+        };
+        for k in (0..360).step_by(7) {
+            assert_relative_eq!(
+                loaded.aponeurosis_length[k],
+                apo_i / stretch(&loaded, i) * stretch(&loaded, k),
+                max_relative = 1e-8
+            );
+            assert_relative_eq!(
+                unloaded.aponeurosis_length[k],
+                apo_i * stretch(&unloaded, k),
+                max_relative = 1e-8
+            );
+        }
+        // Both hold the measured initial state at the start sample.
+        assert_eq!(unloaded.fascicle_length[i], LF_I);
+        let largest = (0..360)
+            .map(|k| (loaded.fascicle_length[k] - unloaded.fascicle_length[k]).abs())
+            .fold(0.0, f64::max);
+        differences.push(largest);
+    }
+    // The readings differ, and more where the initial state is active (the passive force
+    // loads the aponeurosis at 270° too: l_f,i = 1.1 l_0).
+    assert!(differences[0] > 1e-5 && differences[1] > 2.0 * differences[0], "{differences:?}");
+    // With a rigid aponeurosis the load changes nothing.
+    let rigid = ConstantArea::new(0.0).unwrap();
+    let a = solve_trial(&rigid, &muscle(), &trial(&active), &SolverSettings::default()).unwrap();
+    let b = solve_trial(
+        &rigid,
+        &muscle(),
+        &GeometryTrial { initial_load: InitialLoad::Unloaded, ..trial(&active) },
+        &SolverSettings::default(),
+    )
+    .unwrap();
+    assert_eq!(a.fascicle_length, b.fascicle_length);
+}
+
+/// The force-free geometries run without a muscle, and give what `solve_trial` gives them with one.
+#[test]
+fn force_free_geometries_need_no_muscle() {
+    use musculotendon::geometry::{KinematicTrial, solve_kinematics};
+    let c = cycle(360, 0.008, 0.6);
+    let kinematic = KinematicTrial {
+        belly_length: &c.belly,
+        sample_interval: c.dt,
+        boundary: Boundary::Periodic,
+        start: c.start,
+        initial_fascicle_length: LF_I,
+        initial_pennation: BETA_I_DEG.to_radians(),
+    };
+    let with_muscle =
+        |g: &dyn Geometry<f64>| solve_trial(g, &muscle(), &trial(&c), &SolverSettings::default()).unwrap();
+    let pairs = [
+        (solve_kinematics(&ConstantThickness, &kinematic).unwrap(), with_muscle(&ConstantThickness)),
+        (solve_kinematics(&FixedPennation, &kinematic).unwrap(), with_muscle(&FixedPennation)),
+    ];
+    for (k, full) in &pairs {
+        assert_eq!(k.fascicle_length, full.fascicle_length);
+        assert_eq!(k.pennation, full.pennation);
+        assert_eq!(k.aponeurosis_length, full.aponeurosis_length);
+        assert_eq!(k.gearing, full.gearing);
+    }
+    // (And the two are different models.)
+    assert_ne!(pairs[0].0.pennation, pairs[1].0.pennation);
+    // Its errors are solve_trial's.
+    let bad = KinematicTrial { initial_pennation: 1.6, ..kinematic };
+    assert!(solve_kinematics(&ConstantThickness, &bad).is_err());
+    let empty = KinematicTrial { belly_length: &[], ..kinematic };
+    assert!(solve_kinematics(&ConstantThickness, &empty).is_err());
 }

@@ -4,6 +4,7 @@
 
 use musculotendon::Error;
 use musculotendon::activation::ZajacActivation;
+use musculotendon::geometry::InitialLoad;
 use musculotendon::muscle::{
     MuscleParameters, OneElementMuscle, OneElementTrial, TwoElementMuscle, TwoElementTrial,
 };
@@ -169,6 +170,7 @@ fn geometry_trials_report_the_wrong_subject_and_steep_pennation() {
         start: 0,
         initial_fascicle_length: L0,
         initial_pennation,
+        initial_load: InitialLoad::FascicleForce,
     };
     let model = ConstantVolume::new(0.05, 0.5).unwrap();
     let settings = SolverSettings::default();

@@ -44,7 +44,8 @@ pub use shape::{ShapeChange, shape_change};
 pub use sweep::sweep_parallel;
 pub use sweep::{MeasuredTrial, Sweep, SweepPoint, TrialScore, sweep};
 pub use trial::{
-    Gearing, GeometryOutput, GeometryTrial, gearing_at_max_belly_shortening, solve_trial, solve_trial_into,
+    ForceFree, Gearing, GeometryOutput, GeometryTrial, InitialLoad, KinematicTrial, Kinematics,
+    gearing_at_max_belly_shortening, solve_kinematics, solve_trial, solve_trial_into,
 };
 
 use crate::error::Result;

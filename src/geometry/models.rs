@@ -60,6 +60,8 @@ impl<T: Float> Geometry<T> for ConstantThickness {
     }
 }
 
+impl<T: Float> super::ForceFree<T> for ConstantThickness {}
+
 /// Pennation from fascicle length under constant thickness (Eq. 4-3):
 /// sin β = t / l_f. With t = l_opt sin β_opt this is OpenSim's
 /// `MuscleFixedWidthPennationModel`.
@@ -185,6 +187,8 @@ impl<T: Float> Geometry<T> for FixedPennation {
         })
     }
 }
+
+impl<T: Float> super::ForceFree<T> for FixedPennation {}
 
 fn check_compliance<T: Float>(compliance: T) -> Result<()> {
     check_parameter("compliance", compliance, "finite and ≥ 0", |c| c >= T::zero())

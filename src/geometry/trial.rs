@@ -31,6 +31,22 @@ pub struct GeometryTrial<'a, T> {
     pub initial_fascicle_length: T,
     /// β_i, in rad, in (0, π/2), at sample `start`.
     pub initial_pennation: T,
+    /// How the aponeurosis was loaded when l_f,i and β_i were measured.
+    pub initial_load: InitialLoad,
+}
+
+/// The load on the aponeurosis in a trial's initial state, which fixes its unloaded length
+/// (Eq. 4-6, 4-7: l_apo = l_apo,0 (1 + C_apo F̂ cos β)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum InitialLoad {
+    /// Loaded by the fascicle force there at zero velocity (at the start sample's activation):
+    /// l_apo,i is stretched by K_i = 1 + C_apo F̂_i cos β_i. The choice for an initial state read
+    /// off an active trial.
+    FascicleForce,
+    /// Unloaded: l_apo,i is the unloaded length (K_i = 1), as for an image taken at rest, or the
+    /// thesis's initial state at 270° where it takes the muscle as relaxed (4.2.3).
+    Unloaded,
 }
 
 /// Everything a geometric model predicts over a trial, one entry per sample
@@ -133,7 +149,7 @@ impl<T: Float> GeometryOutput<T> {
     ///
     /// # Example
     /// ```
-    /// use musculotendon::geometry::{ConstantThickness, GeometryTrial, SolverSettings, solve_trial};
+    /// use musculotendon::geometry::{ConstantThickness, GeometryTrial, InitialLoad, SolverSettings, solve_trial};
     /// use musculotendon::muscle::{MuscleParameters, OneElementMuscle};
     /// use musculotendon::series::Boundary;
     /// let parameters = MuscleParameters::from_fascicle_slack_length(1000.0, 0.05)?;
@@ -146,6 +162,7 @@ impl<T: Float> GeometryOutput<T> {
     ///     start: 0,
     ///     initial_fascicle_length: 0.012, // 12 mm for a 50 mm fascicle: 0.24 l_0
     ///     initial_pennation: 0.4,
+    ///     initial_load: InitialLoad::FascicleForce,
     /// };
     /// let out = solve_trial(&ConstantThickness, &muscle, &trial, &SolverSettings::default())?;
     /// let report = out.plausibility(&parameters);
@@ -163,6 +180,135 @@ impl<T: Float> GeometryOutput<T> {
     }
 }
 
+/// A geometry whose solution needs no fascicle force: fascicle length and pennation follow from
+/// the belly length and the initial state alone ([`ConstantThickness`](super::ConstantThickness),
+/// Eq. 4-2/4-3, and [`FixedPennation`](super::FixedPennation)). [`solve_kinematics`] runs one
+/// over a trial without a muscle; [`solve_trial`] still runs it with one, for the forces.
+pub trait ForceFree<T: Float>: Geometry<T> {}
+
+impl<T: Float, G: ForceFree<T> + ?Sized> ForceFree<T> for &G {}
+impl<T: Float, G: ForceFree<T> + ?Sized> ForceFree<T> for Box<G> {}
+
+/// A trial for a [`ForceFree`] geometry: belly length, time base and the initial state (no
+/// activation, no muscle).
+#[derive(Debug, Clone, Copy)]
+pub struct KinematicTrial<'a, T> {
+    /// Belly length l_b, in m.
+    pub belly_length: &'a [T],
+    /// Sample interval Δt, in s (for the velocities and gearing).
+    pub sample_interval: T,
+    /// As [`GeometryTrial::boundary`].
+    pub boundary: Boundary,
+    /// Index of the sample at which the initial state holds.
+    pub start: usize,
+    /// l_f,i, in m, at sample `start`.
+    pub initial_fascicle_length: T,
+    /// β_i, in rad, in (0, π/2), at sample `start`.
+    pub initial_pennation: T,
+}
+
+/// What a [`ForceFree`] geometry predicts over a trial (the kinematic part of
+/// [`GeometryOutput`], with the same meanings).
+#[derive(Debug, Clone, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Kinematics<T> {
+    /// Fascicle length l_f, in m.
+    pub fascicle_length: Vec<T>,
+    /// Pennation β, in rad.
+    pub pennation: Vec<T>,
+    /// Fascicle velocity dl_f/dt, in m/s.
+    pub fascicle_velocity: Vec<T>,
+    /// Aponeurosis length l_b − l_f cos β, in m.
+    pub aponeurosis_length: Vec<T>,
+    /// Muscle thickness l_f sin β, in m.
+    pub muscle_thickness: Vec<T>,
+    /// Belly velocity dl_b/dt, in m/s.
+    pub belly_velocity: Vec<T>,
+    /// Gearing v_b / v_f; `None` where v_f is exactly 0.
+    pub gearing: Vec<Option<T>>,
+}
+
+/// No force at all: what a force-free geometry is solved with.
+struct NoForce<T> {
+    parameters: crate::muscle::MuscleParameters<T>,
+}
+
+impl<T: Float> FascicleForce<T> for NoForce<T> {
+    fn parameters(&self) -> &crate::muscle::MuscleParameters<T> {
+        &self.parameters
+    }
+
+    fn normalized_fascicle_force(&self, _: T, _: T, _: T) -> T {
+        T::zero()
+    }
+}
+
+/// Runs a [`ForceFree`] geometry over a trial: the kinematics of [`solve_trial`] without a
+/// muscle or activation.
+///
+/// # Errors
+/// As [`solve_trial`] (for the series, `start` and the initial state).
+///
+/// # Example
+/// ```
+/// use musculotendon::geometry::{ConstantThickness, KinematicTrial, solve_kinematics};
+/// use musculotendon::series::Boundary;
+/// let belly: Vec<f64> = (0..100).map(|i| 0.25 + 0.008 * (i as f64 / 100.0 * std::f64::consts::TAU).cos()).collect();
+/// let trial = KinematicTrial {
+///     belly_length: &belly,
+///     sample_interval: 0.0075,
+///     boundary: Boundary::Periodic,
+///     start: 75,
+///     initial_fascicle_length: 0.055,
+///     initial_pennation: 18f64.to_radians(),
+/// };
+/// let out = solve_kinematics(&ConstantThickness, &trial)?;
+/// // Eq. 4-3: the thickness l_f sin β stays that of the initial state.
+/// let thickness = 0.055 * 18f64.to_radians().sin();
+/// assert!(out.muscle_thickness.iter().all(|t| (t - thickness).abs() < 1e-12));
+/// # Ok::<(), musculotendon::Error>(())
+/// ```
+///
+/// A geometry that needs the fascicle force does not compile here:
+/// ```compile_fail,E0277
+/// use musculotendon::geometry::{ConstantVolume, KinematicTrial, solve_kinematics};
+/// use musculotendon::series::Boundary;
+/// let trial = KinematicTrial { belly_length: &[0.25; 4], sample_interval: 0.01, boundary: Boundary::Open,
+///     start: 0, initial_fascicle_length: 0.055, initial_pennation: 0.3 };
+/// let out = solve_kinematics(&ConstantVolume::new(0.06, 0.3).unwrap(), &trial);
+/// ```
+pub fn solve_kinematics<T, G>(geometry: &G, trial: &KinematicTrial<'_, T>) -> Result<Kinematics<T>>
+where
+    T: Float,
+    G: ForceFree<T> + ?Sized,
+{
+    // F_max and l_0 of the stand-in scale a force that is zero: any valid pair will do.
+    let muscle = NoForce {
+        parameters: crate::muscle::MuscleParameters::from_fascicle_slack_length(T::one(), T::one())?,
+    };
+    let activation = vec![T::zero(); trial.belly_length.len()];
+    let full = GeometryTrial {
+        belly_length: trial.belly_length,
+        activation: &activation,
+        sample_interval: trial.sample_interval,
+        boundary: trial.boundary,
+        start: trial.start,
+        initial_fascicle_length: trial.initial_fascicle_length,
+        initial_pennation: trial.initial_pennation,
+        initial_load: InitialLoad::Unloaded,
+    };
+    let out = solve_trial(geometry, &muscle, &full, &SolverSettings::default())?;
+    Ok(Kinematics {
+        fascicle_length: out.fascicle_length,
+        pennation: out.pennation,
+        fascicle_velocity: out.fascicle_velocity,
+        aponeurosis_length: out.aponeurosis_length,
+        muscle_thickness: out.muscle_thickness,
+        belly_velocity: out.belly_velocity,
+        gearing: out.gearing,
+    })
+}
+
 /// Runs geometric model `geometry` with fascicle force model `muscle` over a
 /// trial: at every sample, the fascicle length and pennation that satisfy the
 /// model at the measured belly length, with the fascicle force (Eq. 4-5) at
@@ -171,10 +317,11 @@ impl<T: Float> GeometryOutput<T> {
 /// proceeds forward from it (wrapping around for a periodic trial), each solve
 /// warm-started from the sample before.
 ///
-/// The initial state's aponeurosis is taken as loaded by the fascicle force
-/// there at zero velocity ([`InitialState::with_fascicle_force`]); for an
-/// unloaded initial state, as the thesis chooses it, this is Eq. 4-6 to 4-12
-/// exactly. The integration in time is backward Euler: first order in Δt.
+/// The initial state's aponeurosis is loaded as the trial's
+/// [`initial_load`](GeometryTrial::initial_load) says: by the fascicle force there at zero
+/// velocity ([`InitialState::with_fascicle_force`]), or not at all. For an unloaded initial
+/// state this is Eq. 4-6 to 4-12 exactly. The integration in time is backward Euler: first
+/// order in Δt.
 ///
 /// # Errors
 /// Empty, too short, mismatched or non-finite series, belly lengths outside (0, 10] m and
@@ -184,7 +331,7 @@ impl<T: Float> GeometryOutput<T> {
 ///
 /// # Example
 /// ```
-/// use musculotendon::geometry::{solve_trial, ConstantVolume, GeometryTrial, SolverSettings};
+/// use musculotendon::geometry::{solve_trial, ConstantVolume, GeometryTrial, InitialLoad, SolverSettings};
 /// use musculotendon::muscle::{MuscleParameters, OneElementMuscle};
 /// use musculotendon::series::Boundary;
 /// // One pedal cycle at 80 r.p.m.: a belly shortening by up to 8 mm, activation bursting.
@@ -201,6 +348,7 @@ impl<T: Float> GeometryOutput<T> {
 ///     start: n * 3 / 4,                    // the initial state at 270° of the crank
 ///     initial_fascicle_length: 0.055,
 ///     initial_pennation: 18f64.to_radians(),
+///     initial_load: InitialLoad::FascicleForce, // l_apo,i loaded by the fascicle force there
 /// };
 /// // The thesis's 3D model (Eq. 4-8 to 4-12) with C_apo = 0.06, n = 0.3.
 /// let out = solve_trial(&ConstantVolume::new(0.06, 0.3)?, &muscle, &trial, &SolverSettings::default())?;
@@ -261,15 +409,20 @@ where
     let inv_dt = T::one() / trial.sample_interval;
     let f_max = parameters.max_isometric_force();
 
-    // The start sample is the initial state, loaded by its fascicle force at zero velocity.
+    // The start sample is the initial state; its fascicle force at zero velocity is the
+    // output there, and loads the aponeurosis unless the trial says it was unloaded.
     let initial_force = muscle.normalized_fascicle_force(
         trial.initial_fascicle_length * inv_l0,
         T::zero(),
         trial.activation[start],
     );
+    let load = match trial.initial_load {
+        InitialLoad::FascicleForce => initial_force,
+        InitialLoad::Unloaded => T::zero(),
+    };
     let initial =
         InitialState::new(trial.initial_fascicle_length, trial.initial_pennation, trial.belly_length[start])?
-            .with_fascicle_force(initial_force)?;
+            .with_fascicle_force(load)?;
     out.resize(n);
     out.fascicle_length[start] = initial.fascicle_length();
     out.pennation[start] = initial.pennation();
