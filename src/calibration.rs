@@ -576,9 +576,9 @@ where
             if o.len() != s.values.len() {
                 return Err(Error::Fit {
                     reason: format!(
-                        "trial `{}`: the model predicted {} samples of series `{}`, measured {}",
+                        "trial `{}`: the model predicted {} of series `{}`, measured {}",
                         trial.name,
-                        o.len(),
+                        crate::error::counted(&o.len(), "sample", "samples"),
                         s.name,
                         s.values.len()
                     ),
@@ -733,7 +733,13 @@ where
 {
     let fail = |reason: String| Error::Fit { reason, parameters: Vec::new() };
     if let Some(&k) = training.iter().find(|&&k| k >= trials.len()) {
-        return Err(fail(format!("training index {k}: there are {} trials", trials.len())));
+        return Err(fail(format!(
+            "training index {k}: there {}",
+            match trials.len() {
+                1 => "is 1 trial".to_string(),
+                n => format!("are {n} trials"),
+            }
+        )));
     }
     if let Some(i) = (1..training.len()).find(|&i| training[..i].contains(&training[i])) {
         return Err(fail(format!("training index {} is given twice", training[i])));

@@ -25,7 +25,7 @@ fn compact(v: &f64) -> Compact {
 }
 
 /// "1 sample", "2 samples".
-fn counted(n: &usize, one: &str, many: &str) -> String {
+pub(crate) fn counted(n: &usize, one: &str, many: &str) -> String {
     format!("{n} {}", if *n == 1 { one } else { many })
 }
 

@@ -108,7 +108,11 @@ impl<T: Float> LabTrial<T> {
         if values.len() != self.samples {
             return Err(channel_error(
                 name,
-                format!("{} samples, the trial has {}", values.len(), self.samples),
+                format!(
+                    "{}, the trial has {}",
+                    crate::error::counted(&values.len(), "sample", "samples"),
+                    self.samples
+                ),
             ));
         }
         if let Some(i) = values.iter().position(|v| !v.is_finite()) {
