@@ -28,6 +28,11 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 VENV = os.path.join(ROOT, "benches", "peers", ".venv")
 
 
+# Where benches/peers/guide.md takes this run's tables, and the first of them.
+GUIDE_MARKER = "<!-- the peer tables, written by run.py -->"
+FIRST_TABLE = "## The thesis's one-element force (Eq. 3-1, 3-4 to 3-8), time per sample"
+
+
 def ensure_venv():
     python = os.path.join(VENV, "bin", "python")
     if not os.path.exists(python):
@@ -295,15 +300,16 @@ def main():
     lines = [
         "# Performance",
         "",
-        "Written by `python3 benches/peers/run.py` (it installs its peers into its own",
-        "virtual environment). One run, one machine: ratios are comparable, absolute",
-        "times depend on the machine.",
+        "What the crate's models cost, how to pick the fast path, and how to measure it.",
+        "The tables were written by `python3 benches/peers/run.py` (it installs its peers",
+        "into its own virtual environment) in one run on one machine: ratios are",
+        "comparable, absolute times depend on the machine.",
         "",
         f"- Date: {datetime.date.today().isoformat()}",
         f"- Machine: {cpu}, {os.cpu_count()} cores, {platform.system()} {platform.release()}",
         f"- Peers: numpy {versions['numpy']}, mujoco {versions['mujoco']}, opensim {versions['opensim']}",
         "",
-        "## The thesis's one-element force (Eq. 3-1, 3-4 to 3-8), time per sample",
+        FIRST_TABLE,
         "",
         "numpy, C and musculotendon evaluate the thesis's curves over 1 M states (the C",
         "results sum to musculotendon's to 1e-9); MuJoCo's and OpenSim's own (cheaper or",
@@ -387,7 +393,13 @@ def main():
         lines.append(f"| {work} | {peer} | {tp * 1e3:.2f} | {mine} | {tm * 1e3:.2f} | {tp / tm:.1f} |")
     import shutil
     shutil.rmtree(lab_dir, ignore_errors=True)
-    lines += open(os.path.join(ROOT, "benches", "peers", "limits.md")).read().splitlines()
+    # The page for users: the guide (benches/peers/guide.md) with this run's tables where it
+    # says; the development record stays in benches/peers/limits.md, linked from the guide.
+    guide = open(os.path.join(ROOT, "benches", "peers", "guide.md")).read()
+    before, after = guide.split(GUIDE_MARKER)
+    split = lines.index(FIRST_TABLE)
+    header, tables = lines[:split], lines[split:]
+    lines = header + before.rstrip().splitlines() + [""] + tables + [""] + after.strip().splitlines()
     with open(os.path.join(ROOT, "docs", "performance.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))
