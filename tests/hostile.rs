@@ -1,4 +1,4 @@
-//! Hostile input: the fuzz harness (`fuzz/harness.rs`) run on stable over its
+//! Hostile input: the fuzz harness (`tests/harness/mod.rs`) run on stable over its
 //! seed corpus and bounded random inputs, and child-process tests for the
 //! cases that once hung or aborted (a hang cannot be caught in-process).
 //!
@@ -6,7 +6,7 @@
 //! 20 000; `.ci/run` runs more in release) and `MUSCULOTENDON_HOSTILE_SEED`
 //! their seed.
 
-#[path = "../fuzz/harness.rs"]
+#[path = "harness/mod.rs"]
 mod harness;
 
 use musculotendon::Error;
@@ -43,6 +43,10 @@ fn cases() -> usize {
 #[test]
 fn every_family_keeps_its_promise_on_hostile_input() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus");
+    if !root.is_dir() {
+        // The crates.io package leaves the fuzz corpus out (a clone has it).
+        eprintln!("note: {} is absent: random inputs only, no corpus replay", root.display());
+    }
     for (family, run) in harness::FAMILIES {
         if let Ok(entries) = std::fs::read_dir(root.join(family)) {
             for entry in entries.flatten() {

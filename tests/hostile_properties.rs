@@ -1,6 +1,6 @@
 //! Proptests with hostile strategies (NaN, ±∞, ±0, subnormals, ±MAX, π/2 ± 1
 //! ulp, 1e±150, huge counts, mixed with plausible values): beyond "no panic"
-//! (the harness in `fuzz/harness.rs` checks that over millions of inputs,
+//! (the harness in `tests/harness/mod.rs` checks that over millions of inputs,
 //! `tests/hostile.rs`), the properties a user relies on at the edges, with
 //! proptest's shrinking to the smallest failing case:
 //! - constructors that accept a parameter keep the curve's documented values;
@@ -10,7 +10,7 @@
 //!   value at 1e±150;
 //! - counts beyond the documented limit are errors, not allocations.
 
-#[path = "../fuzz/harness.rs"]
+#[path = "harness/mod.rs"]
 mod harness;
 
 use musculotendon::Error;
@@ -32,7 +32,7 @@ fn around_right_angle() -> [f64; 2] {
     [f64::from_bits(FRAC_PI_2.to_bits() - 1), f64::from_bits(FRAC_PI_2.to_bits() + 1)]
 }
 
-/// A hostile float: one of the harness's specials (`fuzz/harness.rs`), any
+/// A hostile float: one of the harness's specials (`tests/harness/mod.rs`), any
 /// bit pattern, a plausible value, or a power of ten across the whole range.
 fn hostile() -> impl Strategy<Value = f64> {
     let specials = harness::specials();

@@ -1,11 +1,11 @@
 //! Fuzzing the lab-file readers: mutated bytes of each committed file
 //! (tests/data/io/, one per format) never panic, and what parses keeps its
-//! shape (`fuzz/harness.rs`, `lab_files`; the same family runs under
+//! shape (`tests/harness/mod.rs`, `lab_files`; the same family runs under
 //! `cargo fuzz` and `tests/hostile.rs`). Proptest shrinks a failure to the
 //! fewest mutations; every truncation of each file is tried as well.
 #![cfg(feature = "io")]
 
-#[path = "../fuzz/harness.rs"]
+#[path = "harness/mod.rs"]
 mod harness;
 
 use proptest::prelude::*;

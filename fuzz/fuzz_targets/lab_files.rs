@@ -1,6 +1,6 @@
 #![no_main]
-//! Fuzz target: the `lab_files` family of the harness (see ../harness.rs).
-#[path = "../harness.rs"]
+//! Fuzz target: the `lab_files` family of the harness (see ../../tests/harness/mod.rs).
+#[path = "../../tests/harness/mod.rs"]
 mod harness;
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| harness::lab_files(data));

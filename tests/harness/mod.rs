@@ -1529,15 +1529,15 @@ pub fn lab(data: &[u8]) {
 /// The committed lab files the `lab_files` family mutates: one of each
 /// format the readers take (tests/data/io/, written by OpenSim and ezc3d).
 pub const LAB_FILES: [(&str, &[u8]); 9] = [
-    ("motion.mot", include_bytes!("../tests/data/io/motion.mot")),
-    ("leg_MuscleAnalysis_Length.sto", include_bytes!("../tests/data/io/leg_MuscleAnalysis_Length.sto")),
-    ("markers.trc", include_bytes!("../tests/data/io/markers.trc")),
-    ("float.c3d", include_bytes!("../tests/data/io/float.c3d")),
-    ("integer_intel.c3d", include_bytes!("../tests/data/io/integer_intel.c3d")),
-    ("integer_dec.c3d", include_bytes!("../tests/data/io/integer_dec.c3d")),
-    ("float_mips.c3d", include_bytes!("../tests/data/io/float_mips.c3d")),
-    ("leg.osim", include_bytes!("../tests/data/io/leg.osim")),
-    ("opensim_read_back.csv", include_bytes!("../tests/data/io/opensim_read_back.csv")),
+    ("motion.mot", include_bytes!("../data/io/motion.mot")),
+    ("leg_MuscleAnalysis_Length.sto", include_bytes!("../data/io/leg_MuscleAnalysis_Length.sto")),
+    ("markers.trc", include_bytes!("../data/io/markers.trc")),
+    ("float.c3d", include_bytes!("../data/io/float.c3d")),
+    ("integer_intel.c3d", include_bytes!("../data/io/integer_intel.c3d")),
+    ("integer_dec.c3d", include_bytes!("../data/io/integer_dec.c3d")),
+    ("float_mips.c3d", include_bytes!("../data/io/float_mips.c3d")),
+    ("leg.osim", include_bytes!("../data/io/leg.osim")),
+    ("opensim_read_back.csv", include_bytes!("../data/io/opensim_read_back.csv")),
 ];
 
 /// `original` with up to eight mutations read from `input`: a byte changed
