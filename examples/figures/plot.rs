@@ -444,6 +444,13 @@ struct Frame {
 }
 
 impl Frame {
+    /// The same frame in a panel placed at `origin`.
+    fn shifted(mut self, origin: (f64, f64)) -> Self {
+        self.area.x += origin.0;
+        self.area.y += origin.1;
+        self
+    }
+
     fn px(&self, x: f64) -> f64 {
         self.area.x + (x - self.x.0) / (self.x.1 - self.x.0) * self.area.w
     }
@@ -714,23 +721,17 @@ fn draw_axis_labels(
     svg.vertical_text(left + 10.0 + 0.8 * LABEL_SIZE, a.y + 0.5 * a.h, LABEL_SIZE, y_label);
 }
 
-fn draw_chart(svg: &mut Svg, panel: &Panel, layout: &ChartLayout, origin: (f64, f64)) {
-    let shift = |mut f: Frame| {
-        f.area.x += origin.0;
-        f.area.y += origin.1;
-        f
-    };
-    let frame = shift(layout.frame);
-    for (k, line) in layout.title.iter().enumerate() {
-        svg.text(
-            origin.0 + PANEL_WIDTH / 2.0,
-            origin.1 + 8.0 + 13.0 + 16.0 * k as f64,
-            TITLE_SIZE,
-            "middle",
-            line,
-            r#" font-weight="bold""#,
-        );
+/// A panel's title lines, bold and centred at the top of the panel.
+fn draw_title(svg: &mut Svg, title: &[String], origin: (f64, f64)) {
+    for (k, line) in title.iter().enumerate() {
+        let y = origin.1 + 8.0 + TITLE_SIZE + 16.0 * k as f64;
+        svg.text(origin.0 + PANEL_WIDTH / 2.0, y, TITLE_SIZE, "middle", line, r#" font-weight="bold""#);
     }
+}
+
+fn draw_chart(svg: &mut Svg, panel: &Panel, layout: &ChartLayout, origin: (f64, f64)) {
+    let frame = layout.frame.shifted(origin);
+    draw_title(svg, &layout.title, origin);
     draw_grid(svg, &frame, &layout.y_ticks);
     let clip = svg.clip(Rect {
         x: frame.area.x - 6.0,
@@ -893,20 +894,9 @@ fn layout_map(map: &HeatMap, width: f64, own_legend: bool) -> MapLayout {
 }
 
 fn draw_map(svg: &mut Svg, map: &HeatMap, layout: &MapLayout, origin: (f64, f64)) {
-    let mut frame = layout.frame;
-    frame.area.x += origin.0;
-    frame.area.y += origin.1;
+    let frame = layout.frame.shifted(origin);
     let a = frame.area;
-    for (k, line) in layout.title.iter().enumerate() {
-        svg.text(
-            origin.0 + PANEL_WIDTH / 2.0,
-            origin.1 + 8.0 + 13.0 + 16.0 * k as f64,
-            TITLE_SIZE,
-            "middle",
-            line,
-            r#" font-weight="bold""#,
-        );
-    }
+    draw_title(svg, &layout.title, origin);
     let (lo, hi) = layout.range;
     let shade = |v: f64| {
         let t = (v - lo) / (hi - lo);
