@@ -60,6 +60,24 @@ pub struct Excitation<T>(pub T);
 /// let Activation(next) = z.step(Activation(0.2), Excitation(0.5), 1e-3);
 /// assert!(next > 0.2);
 /// ```
+///
+/// # Implementing it
+/// `derivative` is da/dt; `step` integrates it over one step with the excitation held (the
+/// crate's models integrate exactly). One time constant, 20 ms, for rise and fall:
+/// ```
+/// use musculotendon::activation::{Activation, ActivationDynamics, Excitation};
+/// struct FirstOrder;
+/// impl ActivationDynamics<f64> for FirstOrder {
+///     fn derivative(&self, Activation(a): Activation<f64>, Excitation(u): Excitation<f64>) -> f64 {
+///         (u - a) / 0.02
+///     }
+///     fn step(&self, Activation(a): Activation<f64>, Excitation(u): Excitation<f64>, dt: f64) -> Activation<f64> {
+///         Activation(u + (a - u) * (-dt / 0.02).exp())
+///     }
+/// }
+/// musculotendon::testing::check_activation_dynamics(&FirstOrder, &Default::default())?;
+/// # Ok::<(), musculotendon::testing::Nonconformance>(())
+/// ```
 pub trait ActivationDynamics<T: Float> {
     /// da/dt at `activation` and `excitation`, in 1/s.
     fn derivative(&self, activation: Activation<T>, excitation: Excitation<T>) -> T;

@@ -14,6 +14,26 @@ use num_traits::Float;
 ///
 /// Object-safe, so `Box<dyn ForceLength<f64>>` works where the curve is chosen
 /// at run time.
+///
+/// # Implementing it
+/// Only [`force`](Self::force) is required. A Gaussian active curve of width 0.45 (Thelen's
+/// form), generic over the float like the crate's curves, and checked by the crate's
+/// conformance checker:
+/// ```
+/// use musculotendon::ForceLength;
+/// use num_traits::Float;
+/// struct Gaussian;
+/// impl<T: Float> ForceLength<T> for Gaussian {
+///     fn force(&self, l: T) -> T {
+///         let d = l - T::one();
+///         (-(d * d) / T::from(0.45).unwrap()).exp()
+///     }
+/// }
+/// assert_eq!(ForceLength::<f64>::force(&Gaussian, 1.0), 1.0);
+/// musculotendon::testing::check_force_length::<f64, _>(&Gaussian, &Default::default())?;
+/// musculotendon::testing::check_force_length::<f32, _>(&Gaussian, &Default::default())?;
+/// # Ok::<(), musculotendon::testing::Nonconformance>(())
+/// ```
 pub trait ForceLength<T: Float> {
     /// Normalised force at `normalized_length` = l_f / l_0.
     fn force(&self, normalized_length: T) -> T;

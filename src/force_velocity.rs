@@ -12,6 +12,20 @@ use num_traits::Float;
 /// `normalized_velocity` = v_f / l_0 (in l_0 per second; shortening negative).
 ///
 /// Object-safe.
+///
+/// # Implementing it
+/// A curve must give 1 at v̂ = 0 and not decrease with velocity. A linear one, zero at
+/// 10 l_0/s of shortening and flat at 1.5 when lengthening:
+/// ```
+/// use musculotendon::ForceVelocity;
+/// struct Linear;
+/// impl ForceVelocity<f64> for Linear {
+///     fn force(&self, v: f64) -> f64 { (1.0 + v / 10.0).clamp(0.0, 1.5) }
+/// }
+/// assert_eq!(Linear.force(-5.0), 0.5);
+/// musculotendon::testing::check_force_velocity(&Linear, &Default::default())?;
+/// # Ok::<(), musculotendon::testing::Nonconformance>(())
+/// ```
 pub trait ForceVelocity<T: Float> {
     /// Normalised force at `normalized_velocity` (l_0/s, shortening < 0).
     fn force(&self, normalized_velocity: T) -> T;

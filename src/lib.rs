@@ -132,6 +132,7 @@ pub mod series;
 pub mod signal;
 pub mod synthetic;
 pub mod tendon;
+pub mod testing;
 pub mod thesis;
 pub mod validation;
 

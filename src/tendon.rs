@@ -143,6 +143,44 @@ pub trait TendonCurve<T: Float> {
     fn normalized_length_at_force(&self, normalized_force: T) -> T;
 }
 
+impl<T: Float, C: TendonCurve<T> + ?Sized> TendonCurve<T> for &C {
+    #[inline]
+    fn normalized_force(&self, normalized_length: T) -> T {
+        (**self).normalized_force(normalized_length)
+    }
+    #[inline]
+    fn normalized_stiffness(&self, normalized_length: T) -> T {
+        (**self).normalized_stiffness(normalized_length)
+    }
+    #[inline]
+    fn normalized_force_and_stiffness(&self, normalized_length: T) -> (T, T) {
+        (**self).normalized_force_and_stiffness(normalized_length)
+    }
+    #[inline]
+    fn normalized_length_at_force(&self, normalized_force: T) -> T {
+        (**self).normalized_length_at_force(normalized_force)
+    }
+}
+
+impl<T: Float, C: TendonCurve<T> + ?Sized> TendonCurve<T> for Box<C> {
+    #[inline]
+    fn normalized_force(&self, normalized_length: T) -> T {
+        (**self).normalized_force(normalized_length)
+    }
+    #[inline]
+    fn normalized_stiffness(&self, normalized_length: T) -> T {
+        (**self).normalized_stiffness(normalized_length)
+    }
+    #[inline]
+    fn normalized_force_and_stiffness(&self, normalized_length: T) -> (T, T) {
+        (**self).normalized_force_and_stiffness(normalized_length)
+    }
+    #[inline]
+    fn normalized_length_at_force(&self, normalized_force: T) -> T {
+        (**self).normalized_length_at_force(normalized_force)
+    }
+}
+
 /// A tendon in SI from a normalised [`TendonCurve`]: F_t = F_max F̃(l_t / l_s). Declares the
 /// struct, its constructor from (curve, slack length, F_max), its [`Tendon`] impl and its
 /// serde form, the same for every curve.

@@ -209,6 +209,33 @@ pub struct StepSolution<T> {
 /// A geometric muscle model: finds the fascicle length and pennation that
 /// satisfy its constraint at a given belly length (and, for force-coupled
 /// models, fascicle force). Object-safe; implement it to add a model.
+///
+/// # Implementing it
+/// A model solves one sample: from the [`StepProblem`] (belly length, initial state, the
+/// fascicle force as a function of fascicle length, a warm start and the settings) to a
+/// [`StepSolution`]. At the initial belly length it must return the initial state. A model
+/// that keeps the aponeurosis at its initial length and the pennation at β_i (the crate's
+/// [`FixedPennation`]):
+/// ```
+/// use musculotendon::geometry::{Geometry, StepProblem, StepSolution};
+/// struct Rigid;
+/// impl Geometry<f64> for Rigid {
+///     fn solve(&self, p: &StepProblem<'_, f64>) -> musculotendon::Result<StepSolution<f64>> {
+///         let projection = p.belly_length - p.initial.aponeurosis_length();
+///         Ok(StepSolution {
+///             fascicle_length: projection / p.initial.cos_pennation(),
+///             pennation: p.initial.pennation(),
+///             iterations: 0,
+///             residual: 0.0,
+///             normalized_fascicle_force: None,
+///         })
+///     }
+/// }
+/// musculotendon::testing::check_geometry(&Rigid, &Default::default())?;
+/// # Ok::<(), musculotendon::testing::Nonconformance>(())
+/// ```
+/// (A real model also returns [`Error::InfeasibleGeometry`](crate::Error::InfeasibleGeometry)
+/// where the belly is shorter than the aponeurosis.)
 pub trait Geometry<T: Float> {
     /// Solves one sample.
     ///

@@ -40,6 +40,29 @@ use num_traits::Float;
 
 /// A fascicle force model driven by one activation: what the geometry solvers
 /// of chapter 4 need (Eq. 4-5). Object-safe; [`OneElementMuscle`] implements it.
+///
+/// # Implementing it
+/// [`parameters`](Self::parameters) gives F_max and l_0, and
+/// [`normalized_fascicle_force`](Self::normalized_fascicle_force) the force over F_max at a
+/// normalised length, velocity and activation; the two speed hooks have defaults. A model
+/// with a linear force-velocity relation over the thesis's curves:
+/// ```
+/// use musculotendon::ForceLength;
+/// use musculotendon::force_length::{OttenForceLength, QuadraticPassiveForceLength};
+/// use musculotendon::muscle::{FascicleForce, MuscleParameters};
+/// struct LinearHill { parameters: MuscleParameters<f64> }
+/// impl FascicleForce<f64> for LinearHill {
+///     fn parameters(&self) -> &MuscleParameters<f64> { &self.parameters }
+///     fn normalized_fascicle_force(&self, l: f64, v: f64, a: f64) -> f64 {
+///         let active = OttenForceLength::thesis().force(l) * (1.0 + v / 7.5).clamp(0.0, 1.5);
+///         a * active + QuadraticPassiveForceLength::thesis().force(l)
+///     }
+/// }
+/// let muscle = LinearHill { parameters: MuscleParameters::from_fascicle_slack_length(1000.0, 0.05)? };
+/// assert_eq!(muscle.normalized_fascicle_force(1.0, 0.0, 1.0), 1.0);
+/// musculotendon::testing::check_fascicle_force(&muscle, &Default::default())?;
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub trait FascicleForce<T: Float> {
     /// F_max and the normalising length l_0.
     fn parameters(&self) -> &MuscleParameters<T>;
