@@ -87,27 +87,10 @@ pub trait ActivationDynamics<T: Float> {
     fn step(&self, activation: Activation<T>, excitation: Excitation<T>, dt: T) -> Activation<T>;
 }
 
-impl<T: Float, A: ActivationDynamics<T> + ?Sized> ActivationDynamics<T> for &A {
-    #[inline]
-    fn derivative(&self, activation: Activation<T>, excitation: Excitation<T>) -> T {
-        (**self).derivative(activation, excitation)
-    }
-    #[inline]
-    fn step(&self, activation: Activation<T>, excitation: Excitation<T>, dt: T) -> Activation<T> {
-        (**self).step(activation, excitation, dt)
-    }
-}
-
-impl<T: Float, A: ActivationDynamics<T> + ?Sized> ActivationDynamics<T> for Box<A> {
-    #[inline]
-    fn derivative(&self, activation: Activation<T>, excitation: Excitation<T>) -> T {
-        (**self).derivative(activation, excitation)
-    }
-    #[inline]
-    fn step(&self, activation: Activation<T>, excitation: Excitation<T>, dt: T) -> Activation<T> {
-        (**self).step(activation, excitation, dt)
-    }
-}
+crate::forward::forward_to_pointee!(ActivationDynamics {
+    fn derivative(&self, activation: Activation<T>, excitation: Excitation<T>) -> T;
+    fn step(&self, activation: Activation<T>, excitation: Excitation<T>, dt: T) -> Activation<T>;
+});
 
 /// Zajac (1989) activation dynamics, thesis Eq. 3-10 (and Eq. 4-1):
 ///

@@ -49,27 +49,10 @@ pub trait ForceLength<T: Float> {
     }
 }
 
-impl<T: Float, F: ForceLength<T> + ?Sized> ForceLength<T> for &F {
-    #[inline]
-    fn force(&self, normalized_length: T) -> T {
-        (**self).force(normalized_length)
-    }
-    #[inline]
-    fn local_expansion(&self, normalized_length: T) -> Option<LocalExpansion<T>> {
-        (**self).local_expansion(normalized_length)
-    }
-}
-
-impl<T: Float, F: ForceLength<T> + ?Sized> ForceLength<T> for Box<F> {
-    #[inline]
-    fn force(&self, normalized_length: T) -> T {
-        (**self).force(normalized_length)
-    }
-    #[inline]
-    fn local_expansion(&self, normalized_length: T) -> Option<LocalExpansion<T>> {
-        (**self).local_expansion(normalized_length)
-    }
-}
+crate::forward::forward_to_pointee!(ForceLength {
+    fn force(&self, normalized_length: T) -> T;
+    fn local_expansion(&self, normalized_length: T) -> Option<LocalExpansion<T>>;
+});
 
 /// A curve's value and first three derivatives at a point (its third-order
 /// Taylor expansion), with the radius within which the curve is smooth enough

@@ -31,19 +31,9 @@ pub trait ForceVelocity<T: Float> {
     fn force(&self, normalized_velocity: T) -> T;
 }
 
-impl<T: Float, F: ForceVelocity<T> + ?Sized> ForceVelocity<T> for &F {
-    #[inline]
-    fn force(&self, normalized_velocity: T) -> T {
-        (**self).force(normalized_velocity)
-    }
-}
-
-impl<T: Float, F: ForceVelocity<T> + ?Sized> ForceVelocity<T> for Box<F> {
-    #[inline]
-    fn force(&self, normalized_velocity: T) -> T {
-        (**self).force(normalized_velocity)
-    }
-}
+crate::forward::forward_to_pointee!(ForceVelocity {
+    fn force(&self, normalized_velocity: T) -> T;
+});
 
 /// A force-velocity curve that can be inverted: the velocity at which it
 /// gives a force. The explicit (state-space) form of a musculotendon unit needs
@@ -57,19 +47,9 @@ pub trait InvertibleForceVelocity<T: Float>: ForceVelocity<T> {
     fn velocity_at(&self, force: T) -> T;
 }
 
-impl<T: Float, F: InvertibleForceVelocity<T> + ?Sized> InvertibleForceVelocity<T> for &F {
-    #[inline]
-    fn velocity_at(&self, force: T) -> T {
-        (**self).velocity_at(force)
-    }
-}
-
-impl<T: Float, F: InvertibleForceVelocity<T> + ?Sized> InvertibleForceVelocity<T> for Box<F> {
-    #[inline]
-    fn velocity_at(&self, force: T) -> T {
-        (**self).velocity_at(force)
-    }
-}
+crate::forward::forward_to_pointee!(InvertibleForceVelocity {
+    fn velocity_at(&self, force: T) -> T;
+});
 
 /// Hill's hyperbola with an eccentric branch, thesis Eq. 3-7 and 3-8.
 ///

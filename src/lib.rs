@@ -114,6 +114,7 @@ pub mod error;
 pub mod fastmath;
 pub mod force_length;
 pub mod force_velocity;
+mod forward;
 pub mod geometry;
 #[cfg(feature = "io")]
 pub mod io;

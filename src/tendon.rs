@@ -68,43 +68,12 @@ pub trait Tendon<T: Float> {
     }
 }
 
-impl<T: Float, D: Tendon<T> + ?Sized> Tendon<T> for &D {
-    #[inline]
-    fn force(&self, length: T) -> T {
-        (**self).force(length)
-    }
-    #[inline]
-    fn stiffness(&self, length: T) -> T {
-        (**self).stiffness(length)
-    }
-    #[inline]
-    fn slack_length(&self) -> T {
-        (**self).slack_length()
-    }
-    #[inline]
-    fn length_at_force(&self, force: T) -> T {
-        (**self).length_at_force(force)
-    }
-}
-
-impl<T: Float, D: Tendon<T> + ?Sized> Tendon<T> for Box<D> {
-    #[inline]
-    fn force(&self, length: T) -> T {
-        (**self).force(length)
-    }
-    #[inline]
-    fn stiffness(&self, length: T) -> T {
-        (**self).stiffness(length)
-    }
-    #[inline]
-    fn slack_length(&self) -> T {
-        (**self).slack_length()
-    }
-    #[inline]
-    fn length_at_force(&self, force: T) -> T {
-        (**self).length_at_force(force)
-    }
-}
+crate::forward::forward_to_pointee!(Tendon {
+    fn force(&self, length: T) -> T;
+    fn stiffness(&self, length: T) -> T;
+    fn slack_length(&self) -> T;
+    fn length_at_force(&self, force: T) -> T;
+});
 
 /// A normalised tendon force-length curve: F̃ = F_t/F_max at l̃ = l_t/l_s, its slope and its
 /// inverse. OpenSim's tendon curves are stated this way (`TendonForceLengthCurve`,
@@ -143,43 +112,12 @@ pub trait TendonCurve<T: Float> {
     fn normalized_length_at_force(&self, normalized_force: T) -> T;
 }
 
-impl<T: Float, C: TendonCurve<T> + ?Sized> TendonCurve<T> for &C {
-    #[inline]
-    fn normalized_force(&self, normalized_length: T) -> T {
-        (**self).normalized_force(normalized_length)
-    }
-    #[inline]
-    fn normalized_stiffness(&self, normalized_length: T) -> T {
-        (**self).normalized_stiffness(normalized_length)
-    }
-    #[inline]
-    fn normalized_force_and_stiffness(&self, normalized_length: T) -> (T, T) {
-        (**self).normalized_force_and_stiffness(normalized_length)
-    }
-    #[inline]
-    fn normalized_length_at_force(&self, normalized_force: T) -> T {
-        (**self).normalized_length_at_force(normalized_force)
-    }
-}
-
-impl<T: Float, C: TendonCurve<T> + ?Sized> TendonCurve<T> for Box<C> {
-    #[inline]
-    fn normalized_force(&self, normalized_length: T) -> T {
-        (**self).normalized_force(normalized_length)
-    }
-    #[inline]
-    fn normalized_stiffness(&self, normalized_length: T) -> T {
-        (**self).normalized_stiffness(normalized_length)
-    }
-    #[inline]
-    fn normalized_force_and_stiffness(&self, normalized_length: T) -> (T, T) {
-        (**self).normalized_force_and_stiffness(normalized_length)
-    }
-    #[inline]
-    fn normalized_length_at_force(&self, normalized_force: T) -> T {
-        (**self).normalized_length_at_force(normalized_force)
-    }
-}
+crate::forward::forward_to_pointee!(TendonCurve {
+    fn normalized_force(&self, normalized_length: T) -> T;
+    fn normalized_stiffness(&self, normalized_length: T) -> T;
+    fn normalized_force_and_stiffness(&self, normalized_length: T) -> (T, T);
+    fn normalized_length_at_force(&self, normalized_force: T) -> T;
+});
 
 /// A tendon in SI from a normalised [`TendonCurve`]: F_t = F_max F̃(l_t / l_s). Declares the
 /// struct, its constructor from (curve, slack length, F_max), its [`Tendon`] impl and its

@@ -246,19 +246,9 @@ pub trait Geometry<T: Float> {
     fn solve(&self, problem: &StepProblem<'_, T>) -> Result<StepSolution<T>>;
 }
 
-impl<T: Float, G: Geometry<T> + ?Sized> Geometry<T> for &G {
-    #[inline]
-    fn solve(&self, problem: &StepProblem<'_, T>) -> Result<StepSolution<T>> {
-        (**self).solve(problem)
-    }
-}
-
-impl<T: Float, G: Geometry<T> + ?Sized> Geometry<T> for Box<G> {
-    #[inline]
-    fn solve(&self, problem: &StepProblem<'_, T>) -> Result<StepSolution<T>> {
-        (**self).solve(problem)
-    }
-}
+crate::forward::forward_to_pointee!(Geometry {
+    fn solve(&self, problem: &StepProblem<'_, T>) -> Result<StepSolution<T>>;
+});
 
 #[cfg(test)]
 mod tests {

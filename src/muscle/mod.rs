@@ -95,65 +95,12 @@ pub trait FascicleForce<T: Float> {
     }
 }
 
-impl<T: Float, M: FascicleForce<T> + ?Sized> FascicleForce<T> for &M {
-    #[inline]
-    fn parameters(&self) -> &MuscleParameters<T> {
-        (**self).parameters()
-    }
-    #[inline]
-    fn normalized_fascicle_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T {
-        (**self).normalized_fascicle_force(normalized_length, normalized_velocity, activation)
-    }
-    #[inline]
-    fn active_expansion(&self, normalized_length: T) -> Option<LocalExpansion<T>> {
-        (**self).active_expansion(normalized_length)
-    }
-    #[inline]
-    fn normalized_fascicle_force_with_active(
-        &self,
-        active_force_length: T,
-        normalized_length: T,
-        normalized_velocity: T,
-        activation: T,
-    ) -> T {
-        (**self).normalized_fascicle_force_with_active(
-            active_force_length,
-            normalized_length,
-            normalized_velocity,
-            activation,
-        )
-    }
-}
-
-impl<T: Float, M: FascicleForce<T> + ?Sized> FascicleForce<T> for Box<M> {
-    #[inline]
-    fn parameters(&self) -> &MuscleParameters<T> {
-        (**self).parameters()
-    }
-    #[inline]
-    fn normalized_fascicle_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T {
-        (**self).normalized_fascicle_force(normalized_length, normalized_velocity, activation)
-    }
-    #[inline]
-    fn active_expansion(&self, normalized_length: T) -> Option<LocalExpansion<T>> {
-        (**self).active_expansion(normalized_length)
-    }
-    #[inline]
-    fn normalized_fascicle_force_with_active(
-        &self,
-        active_force_length: T,
-        normalized_length: T,
-        normalized_velocity: T,
-        activation: T,
-    ) -> T {
-        (**self).normalized_fascicle_force_with_active(
-            active_force_length,
-            normalized_length,
-            normalized_velocity,
-            activation,
-        )
-    }
-}
+crate::forward::forward_to_pointee!(FascicleForce {
+    fn parameters(&self) -> &MuscleParameters<T>;
+    fn normalized_fascicle_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T;
+    fn active_expansion(&self, normalized_length: T) -> Option<LocalExpansion<T>>;
+    fn normalized_fascicle_force_with_active(&self, active_force_length: T, normalized_length: T, normalized_velocity: T, activation: T) -> T;
+});
 
 /// F̂_f of a fascicle force model evaluated many times near one length (a
 /// solver's evaluations within one step lie within about 10⁻⁷ of each other):

@@ -78,43 +78,12 @@ pub trait PennationModel<T: Float> {
     fn is_force_coupled(&self) -> bool;
 }
 
-impl<T: Float, P: PennationModel<T> + ?Sized> PennationModel<T> for &P {
-    #[inline]
-    fn fiber(&self, muscle_length: T, line_force: T) -> Option<FiberConfiguration<T>> {
-        (**self).fiber(muscle_length, line_force)
-    }
-    #[inline]
-    fn configuration(&self, fiber_length: T, line_force: T) -> Option<FiberConfiguration<T>> {
-        (**self).configuration(fiber_length, line_force)
-    }
-    #[inline]
-    fn fiber_velocity(&self, muscle_velocity: T, configuration: &FiberConfiguration<T>) -> T {
-        (**self).fiber_velocity(muscle_velocity, configuration)
-    }
-    #[inline]
-    fn is_force_coupled(&self) -> bool {
-        (**self).is_force_coupled()
-    }
-}
-
-impl<T: Float, P: PennationModel<T> + ?Sized> PennationModel<T> for Box<P> {
-    #[inline]
-    fn fiber(&self, muscle_length: T, line_force: T) -> Option<FiberConfiguration<T>> {
-        (**self).fiber(muscle_length, line_force)
-    }
-    #[inline]
-    fn configuration(&self, fiber_length: T, line_force: T) -> Option<FiberConfiguration<T>> {
-        (**self).configuration(fiber_length, line_force)
-    }
-    #[inline]
-    fn fiber_velocity(&self, muscle_velocity: T, configuration: &FiberConfiguration<T>) -> T {
-        (**self).fiber_velocity(muscle_velocity, configuration)
-    }
-    #[inline]
-    fn is_force_coupled(&self) -> bool {
-        (**self).is_force_coupled()
-    }
-}
+crate::forward::forward_to_pointee!(PennationModel {
+    fn fiber(&self, muscle_length: T, line_force: T) -> Option<FiberConfiguration<T>>;
+    fn configuration(&self, fiber_length: T, line_force: T) -> Option<FiberConfiguration<T>>;
+    fn fiber_velocity(&self, muscle_velocity: T, configuration: &FiberConfiguration<T>) -> T;
+    fn is_force_coupled(&self) -> bool;
+});
 
 /// A pennation model with no force coupling: what the explicit (state-space)
 /// form of a unit needs, where the fibre follows the tendon force's derivative
