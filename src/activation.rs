@@ -96,8 +96,9 @@ crate::forward::forward_to_pointee!(ActivationDynamics {
 ///
 /// da/dt = [e − (β + (1 − β) e) a] / τ
 ///
-/// `τ` is the activation time constant (s) and `β` the ratio of the activation
-/// to the deactivation time constant, so deactivation runs with τ/β.
+/// `τ` is the activation time constant (s) and `β` (the thesis's symbol; here
+/// `deactivation_ratio`, since β is the pennation angle everywhere else in the crate) the
+/// ratio of the activation to the deactivation time constant, so deactivation runs with τ/β.
 ///
 /// For excitation held over a step the equation is linear in `a`, and
 /// [`step`](ActivationDynamics::step) integrates it exactly:
@@ -116,21 +117,23 @@ crate::forward::forward_to_pointee!(ActivationDynamics {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ZajacActivation<T> {
     time_constant: T,
-    beta: T,
+    deactivation_ratio: T,
     inv_time_constant: T,
 }
 
 impl<T: Float> ZajacActivation<T> {
-    /// Builds the dynamics from τ (s) and β.
+    /// Builds the dynamics from τ (s) and the ratio β = τ / τ_deactivation.
     ///
     /// # Errors
     /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) when τ is outside
     /// [10⁻⁴, 10] s ([`TIME_CONSTANT_RANGE`](crate::series::TIME_CONSTANT_RANGE)) or
-    /// not finite, or β outside (0, 1].
-    pub fn new(time_constant: T, beta: T) -> Result<Self> {
+    /// not finite, or the ratio outside (0, 1].
+    pub fn new(time_constant: T, deactivation_ratio: T) -> Result<Self> {
         crate::series::check_time_constant("time_constant", time_constant)?;
-        check_parameter("beta", beta, "in (0, 1]", |b| b > T::zero() && b <= T::one())?;
-        Ok(Self { time_constant, beta, inv_time_constant: T::one() / time_constant })
+        check_parameter("deactivation_ratio", deactivation_ratio, "in (0, 1]", |b| {
+            b > T::zero() && b <= T::one()
+        })?;
+        Ok(Self { time_constant, deactivation_ratio, inv_time_constant: T::one() / time_constant })
     }
 
     /// Fast motor units: τ = 25 ms, β = 0.6 (Table 3-3, "Fast Excitation").
@@ -151,7 +154,7 @@ impl<T: Float> ZajacActivation<T> {
 
     fn preset(tau: f64) -> Self {
         let time_constant = lit::<T>(tau);
-        Self { time_constant, beta: lit(0.6), inv_time_constant: T::one() / time_constant }
+        Self { time_constant, deactivation_ratio: lit(0.6), inv_time_constant: T::one() / time_constant }
     }
 
     /// Activation time constant τ, in s.
@@ -159,27 +162,29 @@ impl<T: Float> ZajacActivation<T> {
         self.time_constant
     }
 
-    /// Ratio β of the activation to the deactivation time constant.
-    pub fn beta(&self) -> T {
-        self.beta
+    /// The ratio β of the activation to the deactivation time constant (Eq. 3-10's β).
+    pub fn deactivation_ratio(&self) -> T {
+        self.deactivation_ratio
     }
 
     /// Deactivation time constant τ/β, in s.
     pub fn deactivation_time_constant(&self) -> T {
-        self.time_constant / self.beta
+        self.time_constant / self.deactivation_ratio
     }
 
     /// Steady-state activation for a constant excitation: e / (β + (1 − β) e).
     #[inline]
     pub fn steady_state(&self, excitation: T) -> T {
-        excitation / (self.beta + (T::one() - self.beta) * excitation)
+        excitation / (self.deactivation_ratio + (T::one() - self.deactivation_ratio) * excitation)
     }
 }
 
 impl<T: Float> ActivationDynamics<T> for ZajacActivation<T> {
     #[inline]
     fn derivative(&self, Activation(activation): Activation<T>, Excitation(excitation): Excitation<T>) -> T {
-        (excitation - (self.beta + (T::one() - self.beta) * excitation) * activation) * self.inv_time_constant
+        (excitation
+            - (self.deactivation_ratio + (T::one() - self.deactivation_ratio) * excitation) * activation)
+            * self.inv_time_constant
     }
 
     #[inline]
@@ -189,7 +194,7 @@ impl<T: Float> ActivationDynamics<T> for ZajacActivation<T> {
         Excitation(excitation): Excitation<T>,
         dt: T,
     ) -> Activation<T> {
-        let rate_scale = self.beta + (T::one() - self.beta) * excitation;
+        let rate_scale = self.deactivation_ratio + (T::one() - self.deactivation_ratio) * excitation;
         let target = excitation / rate_scale;
         let decay = (-(rate_scale * self.inv_time_constant) * dt).exp();
         Activation(target + (activation - target) * decay)
@@ -403,7 +408,7 @@ mod tests {
         assert_relative_eq!(s.time_constant(), 0.045);
         assert_relative_eq!(t.time_constant(), 0.035);
         for p in [f, s, t] {
-            assert_relative_eq!(p.beta(), 0.6);
+            assert_relative_eq!(p.deactivation_ratio(), 0.6);
         }
         // Total τ is the mean of slow and fast (thesis 3.2.4).
         assert_relative_eq!(
@@ -458,7 +463,7 @@ mod tests {
         for beta in [0.0, -0.1, 1.0001, f64::NAN] {
             assert!(matches!(
                 ZajacActivation::new(0.03, beta),
-                Err(Error::InvalidParameter { name: "beta", .. })
+                Err(Error::InvalidParameter { name: "deactivation_ratio", .. })
             ));
         }
         assert!(ZajacActivation::new(0.03, 1.0).is_ok());
@@ -534,7 +539,7 @@ mod tests {
 }
 
 crate::persist::serde_via_constructor!(
-    ZajacActivation { time_constant: T, beta: T },
-    |s| Record { time_constant: s.time_constant, beta: s.beta },
-    |r| ZajacActivation::new(r.time_constant, r.beta),
+    ZajacActivation { time_constant: T, deactivation_ratio: T },
+    |s| Record { time_constant: s.time_constant, deactivation_ratio: s.deactivation_ratio },
+    |r| ZajacActivation::new(r.time_constant, r.deactivation_ratio),
 );

@@ -187,8 +187,8 @@ fn invalid_parameters() {
     };
     bad(ZajacActivation::new(0.0, 0.6).map(drop), "time_constant");
     bad(ZajacActivation::new(-0.035, 0.6).map(drop), "time_constant");
-    bad(ZajacActivation::new(0.035, 0.0).map(drop), "beta");
-    bad(ZajacActivation::new(0.035, 1.5).map(drop), "beta");
+    bad(ZajacActivation::new(0.035, 0.0).map(drop), "deactivation_ratio");
+    bad(ZajacActivation::new(0.035, 1.5).map(drop), "deactivation_ratio");
     bad(HillForceVelocity::new(0.0, 0.2).map(drop), "max_velocity");
     bad(HillForceVelocity::new(-7.5, 0.2).map(drop), "max_velocity");
     bad(HillForceVelocity::new(7.5, 0.0).map(drop), "curvature");

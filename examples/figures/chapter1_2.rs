@@ -113,7 +113,7 @@ pub fn table_3_3(options: &Options) -> FigureResult {
         lines.push(format!(
             "{name:<13} {:>5.0}  {:.1}  {:>17.1}  {:>17.1}  {:>9.1}",
             z.time_constant() * 1e3,
-            z.beta(),
+            z.deactivation_ratio(),
             rise,
             fall,
             z.deactivation_time_constant() * 1e3

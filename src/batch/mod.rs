@@ -501,7 +501,7 @@ macro_rules! batch_impl {
                 check_input("initial_activation", initial_activation, "in [0, 1]", |a| {
                     (0.0..=1.0).contains(&a)
                 })?;
-                let constants = (self.beta(), 1.0 / self.time_constant(), sample_interval);
+                let constants = (self.deactivation_ratio(), 1.0 / self.time_constant(), sample_interval);
                 // The excitations' range is checked in the pass that computes the steps;
                 // where it fails, the named check finds the offender.
                 let checked = dispatch!(
