@@ -220,6 +220,7 @@ impl<T: Float> ActivationDynamics<T> for ZajacActivation<T> {
 /// assert!((a[35] - (1.0 - (-1.0f64).exp())).abs() < 1e-9);
 /// # Ok::<(), musculotendon::Error>(())
 /// ```
+#[must_use = "returns a newly allocated output; `activation_from_excitation_into` fills a buffer you reuse"]
 pub fn activation_from_excitation<T: Float, A: ActivationDynamics<T> + ?Sized>(
     dynamics: &A,
     excitation: &[T],

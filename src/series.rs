@@ -57,6 +57,7 @@ impl Boundary {
 /// for vi in v { assert!((vi - 2.0f64).abs() < 1e-12); }
 /// # Ok::<(), musculotendon::Error>(())
 /// ```
+#[must_use = "returns a newly allocated output; `derivative_into` fills a buffer you reuse"]
 pub fn derivative<T: Float>(values: &[T], sample_interval: T, boundary: Boundary) -> Result<Vec<T>> {
     let mut out = vec![T::zero(); values.len()];
     derivative_into(values, sample_interval, boundary, &mut out)?;

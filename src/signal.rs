@@ -238,6 +238,7 @@ impl<T: Float> Sos<T> {
     /// [`Error::InvalidInput`] naming the index of the first channel
     /// [`filtfilt`](Self::filtfilt) would reject (a non-finite sample, too
     /// short for the padding) or whose result is beyond the float's range.
+    #[must_use = "returns a newly allocated output; `filtfilt_channels_into` fills a buffer you reuse"]
     pub fn filtfilt_channels(&self, channels: &[&[T]]) -> Result<Vec<Vec<T>>> {
         let mut out = vec![Vec::new(); channels.len()];
         self.filtfilt_channels_into(channels, &mut out)?;

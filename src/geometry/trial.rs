@@ -357,6 +357,7 @@ where
 /// assert!(out.pennation.iter().all(|b| *b > 0.0 && *b < 1.0));
 /// # Ok::<(), musculotendon::Error>(())
 /// ```
+#[must_use = "returns a newly allocated output; `solve_trial_into` fills a buffer you reuse"]
 pub fn solve_trial<T, G, M>(
     geometry: &G,
     muscle: &M,

@@ -311,6 +311,7 @@ where
     ///
     /// # Errors
     /// As [`force_series_into`](Self::force_series_into).
+    #[must_use = "returns a newly allocated output; `force_series_into` fills a buffer you reuse"]
     pub fn force_series(&self, trial: &TwoElementTrial<'_, T>) -> Result<Vec<T>> {
         let mut out = vec![T::zero(); trial.fascicle_length.len()];
         self.force_series_into(trial, &mut out)?;
