@@ -122,6 +122,10 @@ impl<T: Float> LocalExpansion<T> {
 /// (The printed Eq. 3-4 is garbled by the PDF conversion; this is Otten's form
 /// with the printed digits, see `docs/equations.md`.) F̂_a(1) = 1 is the maximum.
 ///
+/// **Domain and range:** any l̂ ≥ 0 (finite everywhere, the crate checks [0, 10]);
+/// values in (0, 1], 1 only at l̂ = 1, about 10⁻⁷ at l̂ = 0. Parameters: b, s, a
+/// positive and finite.
+///
 /// # Example
 /// ```
 /// use musculotendon::force_length::{ForceLength, OttenForceLength};
@@ -227,6 +231,9 @@ impl<T: Float> ForceLength<T> for OttenForceLength<T> {
 /// Not used in the thesis; it is the form of Thelen (2003, γ = 0.45, the
 /// [`thelen2003`](Self::thelen2003) preset) and shows that any curve is one
 /// struct implementing [`ForceLength`]. F̂_a(1) = 1 is the maximum.
+///
+/// **Domain and range:** any finite l̂; values in (0, 1], 1 only at l̂ = 1.
+/// Parameter: γ positive and finite.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GaussianForceLength<T> {
     shape_factor: T,

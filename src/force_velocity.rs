@@ -64,6 +64,10 @@ crate::forward::forward_to_pointee!(InvertibleForceVelocity {
 ///
 /// F̂_v(0) = 1 from both sides, F̂_v(−v0) = 0.
 ///
+/// **Domain and range:** any finite v̂ (l_0/s); values in [0, 1.5 − 0.5 α/7.56):
+/// 0 at and below −v0, 1 at rest, non-decreasing. Parameters: v0 a positive normal
+/// float, α in [0.001, 10].
+///
 /// # Example
 /// ```
 /// use musculotendon::force_velocity::{ForceVelocity, HillForceVelocity};

@@ -38,7 +38,7 @@
 //! ```
 //! use musculotendon::prelude::*;
 //! use musculotendon::opensim::{DeGrooteActiveForceLength, DeGrooteForceVelocity, DeGrootePassiveForceLength};
-//! let params = MuscleParameters::from_fascicle_slack_length(1179.0, 0.055)?; // F_max (N), l₀ (m)
+//! let params = MuscleParameters::from_optimal_fibre_length(1179.0, 0.055)?; // F_max (N), l_opt (m)
 //! let muscle = OneElementMuscle::new(
 //!     params,
 //!     DeGrooteActiveForceLength::default(),
@@ -101,6 +101,9 @@ const D4: f64 = 0.8825327733249912;
 /// with OpenSim's constants and width scale w (`active_force_width_scale`,
 /// 1 by default; larger is wider). f(1) = 1 to rounding (1 + 2·10⁻¹⁶); the
 /// curve's maximum is slightly off l₀, 1.00107 at l̂ ≈ 1 + 0.0133 w.
+///
+/// **Domain and range:** any finite l̃; positive, 1 at l̃ = 1 and tending to 0 away
+/// from it. Parameter: the width scale w, finite and ≥ 1 (OpenSim's bound).
 ///
 /// # Example
 /// ```
@@ -202,6 +205,10 @@ impl<T: Float> ForceLength<T> for DeGrooteActiveForceLength<T> {
 /// with e₀ = `passive_fiber_strain_at_one_norm_force` (0.6 by default). Unlike
 /// the thesis's curve it is positive at l₀ (f(1) ≈ 0.018) and negative below 0.2.
 ///
+/// **Domain and range:** any finite l̃ up to where the exponential overflows (far
+/// beyond the crate's checked [0, 10]); slightly negative below l̃ = 1, as OpenSim's
+/// curve, 1 at l̃ = 1 + e₀. Parameter: e₀ in [0.01, 10].
+///
 /// # Example
 /// ```
 /// use musculotendon::{ForceLength, opensim::DeGrootePassiveForceLength};
@@ -264,6 +271,10 @@ impl<T: Float> ForceLength<T> for DeGrootePassiveForceLength<T> {
 /// v̂ is in l₀/s (shortening negative) and v_max = `max_contraction_velocity`,
 /// 10 l₀/s by default. Beyond ±v_max the curve is OpenSim's, extrapolated
 /// (negative below −v_max): OpenSim leaves that domain to the user too.
+///
+/// **Domain and range:** every non-NaN v̂ (finite everywhere); 0 at −v_max, 1 at
+/// rest, about 1.79 at +v_max, non-decreasing, and negative below −v_max (OpenSim's
+/// formula, extrapolated). Parameter: v_max a positive normal float.
 ///
 /// # Example
 /// ```
@@ -356,6 +367,10 @@ impl<T: Float> InvertibleForceVelocity<T> for DeGrooteForceVelocity<T> {
 /// default 0.049, [`Default`]): zero at the slack length, 1 at strain e_T. Below the slack
 /// length it is OpenSim's curve unchanged, slightly negative (tending to −0.2), not zero.
 /// [`DeGrooteTendon`] puts it in SI.
+///
+/// **Domain and range:** l̃ up to about 1 + 390 e_T (then the exponential overflows);
+/// 0 at l̃ = 1, 1 at 1 + e_T, tending to −0.2 below slack, increasing. Parameter:
+/// e_T in [10⁻⁴, 1].
 ///
 /// # Example
 /// ```
