@@ -24,7 +24,7 @@ use num_traits::Float;
 ///
 /// ```compile_fail,E0308
 /// use musculotendon::activation::{Activation, ActivationDynamics, Excitation, ZajacActivation};
-/// // Two bare floats no longer compile: which is which?
+/// // Two bare floats do not compile: which is which?
 /// ZajacActivation::<f64>::total().derivative(0.2, 0.5);
 /// ```
 ///

@@ -275,10 +275,9 @@ macro_rules! batch_impl {
                 [l, v, b, a_s, a_f]: [&[$t]; 5],
                 out: &mut [$t],
             ) -> bool {
-                // The curves' constants by value: read through the references, they
-                // were reloaded at every sample (the compiler could not rule out that
-                // the stores to `out` change them), and the force loop ran scalar
-                // and branchy (14.8 ns per sample; by value, vectorised, 11.4 ns).
+                // The curves' constants by value: read through the references, the
+                // compiler cannot rule out that the stores to `out` change them, reloads
+                // them at every sample and does not vectorise the loop.
                 let [slow, fast] = [*fv[0], *fv[1]];
                 let mut fa = [0.0 as $t; BLOCK];
                 for ((((o, l), (v, b)), a_s), a_f) in out

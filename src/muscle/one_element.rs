@@ -67,6 +67,13 @@ pub struct OneElementTrial<'a, T> {
 /// [`OneElementMuscle::thesis`] builds the thesis's homogeneous model (Otten
 /// curve, quadratic passive curve, v0 = 7.5 l_0/s, α = 0.235).
 ///
+/// **Fast paths:** the vectorised batch kernels
+/// ([`force_batch_into`](crate::muscle::ThesisOneElementMuscle::force_batch_into),
+/// [`batch_kernel`](crate::muscle::ThesisOneElementMuscle::batch_kernel)) exist for the
+/// thesis's composition, [`ThesisOneElementMuscle`](crate::muscle::ThesisOneElementMuscle), in
+/// f64 and f32; a muscle of other curves runs through [`force`](Self::force) and
+/// [`force_series`](Self::force_series) (`docs/performance.md` gives the costs).
+///
 /// # Example
 /// ```
 /// use musculotendon::muscle::{MuscleParameters, OneElementMuscle, OneElementState};

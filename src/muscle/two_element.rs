@@ -83,6 +83,10 @@ pub struct TwoElementTrial<'a, T> {
 /// high-frequency action potentials. With equal slow and fast curves and
 /// c1 â_fast + â_slow = â the model equals [`OneElementMuscle`](super::OneElementMuscle).
 ///
+/// **Fast paths:** the batch kernels (`force_batch_into`, `batch_kernel`) exist for
+/// [`ThesisTwoElementMuscle`](crate::muscle::ThesisTwoElementMuscle) in f64 and f32; other
+/// compositions run through the per-state and trial APIs.
+///
 /// # Example
 /// ```
 /// use musculotendon::muscle::{MuscleParameters, TwoElementMuscle, TwoElementState};

@@ -455,8 +455,8 @@ crate::tendon::scaled_tendon!(
     /// # Ok::<(), musculotendon::Error>(())
     /// ```
     ///
-    /// Three bare floats, where a swapped slack length (0.3) and strain (0.049) both
-    /// passed the checks, no longer build one:
+    /// Three bare floats, where a swapped slack length (0.3) and strain (0.049) would both
+    /// pass the checks, do not build one:
     /// ```compile_fail,E0061
     /// use musculotendon::opensim::DeGrooteTendon;
     /// let tendon = DeGrooteTendon::<f64>::new(0.049, 5000.0, 0.30);
