@@ -192,9 +192,9 @@ pub mod prelude {
         SolverSettings, solve_trial,
     };
     pub use crate::muscle::{
-        MuscleForce, MuscleParameters, OneElementMuscle, OneElementState, OneElementTrial,
-        ThesisOneElementMuscle, ThesisTwoElementMuscle, TwoElementForce, TwoElementMuscle, TwoElementState,
-        TwoElementTrial,
+        FascicleForce, MuscleForce, MuscleParameters, OneElementMuscle, OneElementState, OneElementTrial,
+        Scaled, ThesisOneElementMuscle, ThesisTwoElementMuscle, TwoElementForce, TwoElementMuscle,
+        TwoElementState, TwoElementTrial,
     };
     pub use crate::series::{Boundary, derivative};
     pub use crate::tendon::{PiecewiseLinearTendon, Tendon, TendonCurve};

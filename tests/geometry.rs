@@ -536,10 +536,12 @@ fn a_tight_iteration_limit_reports_non_convergence() {
 #[test]
 fn a_broken_force_model_is_an_error_not_nan() {
     struct Broken(MuscleParameters<f64>);
-    impl FascicleForce<f64> for Broken {
+    impl musculotendon::muscle::Scaled<f64> for Broken {
         fn parameters(&self) -> &MuscleParameters<f64> {
             &self.0
         }
+    }
+    impl FascicleForce<f64> for Broken {
         fn normalized_fascicle_force(&self, l: f64, _v: f64, _a: f64) -> f64 {
             if l > 1.12 { f64::NAN } else { 0.1 }
         }

@@ -326,3 +326,18 @@ fn any_fascicle_force_model_runs_over_a_trial() {
         Err(musculotendon::Error::OutOfRange { series: "activation", index: 7, .. })
     ));
 }
+
+/// One `parameters` for a model that is both a fascicle force model and a unit's fibre: with
+/// the prelude and the units' module both imported, the call is not ambiguous.
+#[test]
+fn one_parameters_method_with_every_trait_in_scope() {
+    #[allow(unused_imports)]
+    use musculotendon::musculotendon::*;
+    use musculotendon::prelude::*;
+    let p = MuscleParameters::from_fascicle_slack_length(1179.0, 0.055).unwrap();
+    let one = OneElementMuscle::thesis(p);
+    let two = TwoElementMuscle::thesis(p);
+    assert_eq!(one.parameters(), &p);
+    assert_eq!(two.parameters(), &p);
+    assert_eq!(Fascicle(one).parameters(), &p);
+}

@@ -25,6 +25,7 @@
 
 pub(crate) mod table;
 
+use crate::muscle::Scaled;
 use table::{OttenTable, SIDE, TableFloat, TableView};
 
 use crate::activation::ZajacActivation;

@@ -233,11 +233,13 @@ struct NoForce<T> {
     parameters: crate::muscle::MuscleParameters<T>,
 }
 
-impl<T: Float> FascicleForce<T> for NoForce<T> {
+impl<T: Float> crate::muscle::Scaled<T> for NoForce<T> {
     fn parameters(&self) -> &crate::muscle::MuscleParameters<T> {
         &self.parameters
     }
+}
 
+impl<T: Float> FascicleForce<T> for NoForce<T> {
     fn normalized_fascicle_force(&self, _: T, _: T, _: T) -> T {
         T::zero()
     }

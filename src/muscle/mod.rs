@@ -38,21 +38,36 @@ use crate::series::{
 };
 use num_traits::Float;
 
+/// F_max and the normalising length l_0 that scale a normalised muscle model: the one
+/// `parameters` of every fascicle and fibre force model, the supertrait of [`FascicleForce`]
+/// and of [`UnitFiber`](crate::musculotendon::UnitFiber), so that a model implementing both
+/// has one method of that name.
+pub trait Scaled<T: Float> {
+    /// F_max and the normalising length l_0.
+    fn parameters(&self) -> &MuscleParameters<T>;
+}
+
+crate::forward::forward_to_pointee!(Scaled {
+    fn parameters(&self) -> &MuscleParameters<T>;
+});
+
 /// A fascicle force model driven by one activation: what the geometry solvers
 /// of chapter 4 need (Eq. 4-5). Object-safe; [`OneElementMuscle`] implements it.
 ///
 /// # Implementing it
-/// [`parameters`](Self::parameters) gives F_max and l_0, and
+/// [`Scaled::parameters`] gives F_max and l_0, and
 /// [`normalized_fascicle_force`](Self::normalized_fascicle_force) the force over F_max at a
 /// normalised length, velocity and activation; the two speed hooks have defaults. A model
 /// with a linear force-velocity relation over the thesis's curves:
 /// ```
 /// use musculotendon::ForceLength;
 /// use musculotendon::force_length::{OttenForceLength, QuadraticPassiveForceLength};
-/// use musculotendon::muscle::{FascicleForce, MuscleParameters};
+/// use musculotendon::muscle::{FascicleForce, MuscleParameters, Scaled};
 /// struct LinearHill { parameters: MuscleParameters<f64> }
-/// impl FascicleForce<f64> for LinearHill {
+/// impl Scaled<f64> for LinearHill {
 ///     fn parameters(&self) -> &MuscleParameters<f64> { &self.parameters }
+/// }
+/// impl FascicleForce<f64> for LinearHill {
 ///     fn normalized_fascicle_force(&self, l: f64, v: f64, a: f64) -> f64 {
 ///         let active = OttenForceLength::thesis().force(l) * (1.0 + v / 7.5).clamp(0.0, 1.5);
 ///         a * active + QuadraticPassiveForceLength::thesis().force(l)
@@ -63,10 +78,7 @@ use num_traits::Float;
 /// musculotendon::testing::check_fascicle_force(&muscle, &Default::default())?;
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub trait FascicleForce<T: Float> {
-    /// F_max and the normalising length l_0.
-    fn parameters(&self) -> &MuscleParameters<T>;
-
+pub trait FascicleForce<T: Float>: Scaled<T> {
     /// Normalised fascicle force F̂_f = â F̂_a(l̂) F̂_a(v̂) + F̂_p(l̂) (Eq. 4-5) at
     /// normalised length l̂ = l_f/l_0, normalised velocity v̂ = v_f/l_0 and activation â.
     fn normalized_fascicle_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T;
@@ -96,7 +108,6 @@ pub trait FascicleForce<T: Float> {
 }
 
 crate::forward::forward_to_pointee!(FascicleForce {
-    fn parameters(&self) -> &MuscleParameters<T>;
     fn normalized_fascicle_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T;
     fn active_expansion(&self, normalized_length: T) -> Option<LocalExpansion<T>>;
     fn normalized_fascicle_force_with_active(&self, active_force_length: T, normalized_length: T, normalized_velocity: T, activation: T) -> T;

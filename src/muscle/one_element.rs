@@ -114,6 +114,13 @@ impl<T: Float>
     }
 }
 
+impl<T: Float, FL, FP, FV> super::Scaled<T> for OneElementMuscle<T, FL, FP, FV> {
+    #[inline]
+    fn parameters(&self) -> &MuscleParameters<T> {
+        &self.parameters
+    }
+}
+
 impl<T, FL, FP, FV> super::FascicleForce<T> for OneElementMuscle<T, FL, FP, FV>
 where
     T: Float,
@@ -121,14 +128,12 @@ where
     FP: ForceLength<T>,
     FV: ForceVelocity<T>,
 {
-    #[inline]
-    fn parameters(&self) -> &MuscleParameters<T> {
-        &self.parameters
-    }
-
+    /// F̂_f = â F̂_a(l̂) F̂_a(v̂) + F̂_p(l̂) (Eq. 4-5; the bracket of Eq. 3-1). Unchecked: the
+    /// caller passes l̂ > 0 and â in [0, 1].
     #[inline]
     fn normalized_fascicle_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T {
-        OneElementMuscle::normalized_fascicle_force(self, normalized_length, normalized_velocity, activation)
+        let (active, passive) = self.normalized_parts(normalized_length, normalized_velocity, activation);
+        active + passive
     }
 
     #[inline]
@@ -171,11 +176,6 @@ where
         Self { parameters, active_force_length, passive_force_length, force_velocity }
     }
 
-    /// The muscle's parameters.
-    pub fn parameters(&self) -> &MuscleParameters<T> {
-        &self.parameters
-    }
-
     /// The active force-length curve F̂_a(l̂).
     pub fn active_force_length(&self) -> &FL {
         &self.active_force_length
@@ -215,20 +215,6 @@ where
     ) -> (T, T) {
         let active = activation * active_force_length * self.force_velocity.force(normalized_velocity);
         (active, self.passive_force_length.force(normalized_length))
-    }
-
-    /// Normalised fascicle force F̂_f = â F̂_a(l̂) F̂_a(v̂) + F̂_p(l̂) (Eq. 4-5; the
-    /// bracket of Eq. 3-1), from normalised length and velocity. Unchecked: the
-    /// caller passes l̂ > 0 and â in [0, 1].
-    #[inline]
-    pub fn normalized_fascicle_force(
-        &self,
-        normalized_length: T,
-        normalized_velocity: T,
-        activation: T,
-    ) -> T {
-        let (active, passive) = self.normalized_parts(normalized_length, normalized_velocity, activation);
-        active + passive
     }
 
     /// Force at one state (Eq. 3-1), with its active, passive and along-tendon parts.

@@ -43,6 +43,13 @@ pub struct TwoElementForce<T> {
     pub along_tendon: T,
 }
 
+impl<T: Float, FL, FP, FS, FF> super::Scaled<T> for TwoElementMuscle<T, FL, FP, FS, FF> {
+    #[inline]
+    fn parameters(&self) -> &MuscleParameters<T> {
+        &self.parameters
+    }
+}
+
 impl<T: Float> TwoElementForce<T> {
     /// Total active fascicle force, slow + fast, in N.
     pub fn active(&self) -> T {
@@ -166,11 +173,6 @@ where
             fast_force_velocity,
             fast_scale,
         })
-    }
-
-    /// The muscle's parameters.
-    pub fn parameters(&self) -> &MuscleParameters<T> {
-        &self.parameters
     }
 
     /// The shared active force-length curve F̂_a(l̂).

@@ -27,6 +27,7 @@ use crate::error::{Error, Result};
 use crate::force_length::ForceLength;
 use crate::force_velocity::InvertibleForceVelocity;
 use crate::muscle::OneElementMuscle;
+use crate::muscle::{FascicleForce, Scaled};
 use crate::num::{lit, report};
 use crate::ode::{OdeFailure, Tolerance, dopri5};
 use crate::roots::SolverSettings;

@@ -6,7 +6,7 @@ use crate::activation::{Activation, ActivationDynamics, Excitation, ZajacActivat
 use crate::force_length::ForceLength;
 use crate::force_velocity::ForceVelocity;
 use crate::mujoco::MujocoActivation;
-use crate::muscle::{FascicleForce, MuscleParameters, OneElementMuscle, TwoElementMuscle};
+use crate::muscle::{FascicleForce, MuscleParameters, OneElementMuscle, Scaled, TwoElementMuscle};
 use crate::opensim::{DeGrooteActivation, FirstOrderActivation};
 use num_traits::Float;
 
@@ -141,11 +141,9 @@ where
 /// F̂_f at a normalised length and velocity and its activation. The crate's
 /// one- and two-element muscles implement it; wrap a [`FascicleForce`] of your
 /// own in [`Fascicle`].
-pub trait UnitFiber<T: Float> {
+pub trait UnitFiber<T: Float>: Scaled<T> {
     /// One activation, or one per element.
     type Activation: ActivationState<T>;
-    /// F_max and the normalising length l_0.
-    fn parameters(&self) -> &MuscleParameters<T>;
     /// F̂_f (Eq. 4-5; the bracket of Eq. 3-1 or 3-2) at l̂, v̂ (l_0/s) and the activation.
     fn normalized_fiber_force(
         &self,
@@ -164,12 +162,8 @@ where
 {
     type Activation = T;
     #[inline]
-    fn parameters(&self) -> &MuscleParameters<T> {
-        OneElementMuscle::parameters(self)
-    }
-    #[inline]
     fn normalized_fiber_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T {
-        OneElementMuscle::normalized_fascicle_force(self, normalized_length, normalized_velocity, activation)
+        FascicleForce::normalized_fascicle_force(self, normalized_length, normalized_velocity, activation)
     }
 }
 
@@ -182,10 +176,6 @@ where
     FF: ForceVelocity<T>,
 {
     type Activation = [T; 2];
-    #[inline]
-    fn parameters(&self) -> &MuscleParameters<T> {
-        TwoElementMuscle::parameters(self)
-    }
     #[inline]
     fn normalized_fiber_force(
         &self,
@@ -202,12 +192,15 @@ where
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Fascicle<M>(pub M);
 
-impl<T: Float + ActivationState<T>, M: FascicleForce<T>> UnitFiber<T> for Fascicle<M> {
-    type Activation = T;
+impl<T: Float, M: Scaled<T>> Scaled<T> for Fascicle<M> {
     #[inline]
     fn parameters(&self) -> &MuscleParameters<T> {
         self.0.parameters()
     }
+}
+
+impl<T: Float + ActivationState<T>, M: FascicleForce<T>> UnitFiber<T> for Fascicle<M> {
+    type Activation = T;
     #[inline]
     fn normalized_fiber_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T {
         self.0.normalized_fascicle_force(normalized_length, normalized_velocity, activation)

@@ -823,12 +823,14 @@ impl<T: Float> MillardFiber<T> {
     }
 }
 
-impl<T: Float> crate::muscle::FascicleForce<T> for MillardFiber<T> {
+impl<T: Float> crate::muscle::Scaled<T> for MillardFiber<T> {
     #[inline]
     fn parameters(&self) -> &crate::muscle::MuscleParameters<T> {
         &self.parameters
     }
+}
 
+impl<T: Float> crate::muscle::FascicleForce<T> for MillardFiber<T> {
     #[inline]
     fn normalized_fascicle_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T {
         let a = activation.max(self.minimum_activation).min(T::one());

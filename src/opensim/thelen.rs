@@ -498,12 +498,14 @@ impl<T: Float> ThelenFiber<T> {
     }
 }
 
-impl<T: Float> crate::muscle::FascicleForce<T> for ThelenFiber<T> {
+impl<T: Float> crate::muscle::Scaled<T> for ThelenFiber<T> {
     #[inline]
     fn parameters(&self) -> &crate::muscle::MuscleParameters<T> {
         &self.parameters
     }
+}
 
+impl<T: Float> crate::muscle::FascicleForce<T> for ThelenFiber<T> {
     #[inline]
     fn normalized_fascicle_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T {
         let a = activation.max(self.minimum_activation).min(T::one());

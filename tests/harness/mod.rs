@@ -19,6 +19,7 @@ use musculotendon::force_length::{
 };
 use musculotendon::force_velocity::{ForceVelocity, HillForceVelocity};
 use musculotendon::geometry::InitialLoad;
+use musculotendon::muscle::Scaled;
 use musculotendon::muscle::{MuscleParameters, OneElementMuscle, OneElementTrial};
 use musculotendon::series::Boundary;
 use musculotendon::tendon::{PiecewiseLinearTendon, Tendon};
