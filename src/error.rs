@@ -339,14 +339,14 @@ pub enum Error {
         count: usize,
     },
 
-    /// A named channel of a lab trial ([`LabTrial`](crate::lab::LabTrial)) is
-    /// missing, duplicated, of the wrong length, or holds a bad sample.
-    #[error("channel `{channel}`: {reason}")]
+    /// A named channel (of a lab trial, a table, a C3D, a model's muscles or a
+    /// MuscleAnalysis) is missing, duplicated, of the wrong length, or holds a bad sample.
+    #[error("channel `{channel}`: {fault}")]
     Channel {
         /// The channel's name, as given.
         channel: String,
-        /// What is wrong, with the sample where one is at fault.
-        reason: String,
+        /// What is wrong, as a cause a caller can match.
+        fault: ChannelFault,
     },
 
     /// A calibration could not be set up or did not finish: bad bounds or
@@ -404,5 +404,49 @@ pub enum Error {
         iterations: usize,
         /// Residual at the last iterate.
         residual: f64,
+    },
+}
+
+/// What is wrong with a named channel ([`Error::Channel`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ChannelFault {
+    /// There is no channel of this name; `kind` says what was looked for ("channel", "column",
+    /// "marker", "muscle", "moment-arm coordinate") and `available` lists the names there are.
+    #[error("no such {kind} (there are: {available_})", available_ = .available.join(", "))]
+    Missing {
+        /// What was looked for.
+        kind: &'static str,
+        /// The names there are.
+        available: Vec<String>,
+    },
+    /// The name is given twice, or is taken already.
+    #[error("named twice")]
+    Duplicate,
+    /// `found` samples where `expected` are needed.
+    #[error("{found_}, where {expected} are needed", found_ = counted(.found, "sample", "samples"))]
+    Length {
+        /// Samples given.
+        found: usize,
+        /// Samples needed.
+        expected: usize,
+    },
+    /// Sample `sample` (from 0) is not finite.
+    #[error("sample {sample} is not finite")]
+    NonFinite {
+        /// The sample, from 0.
+        sample: usize,
+    },
+    /// Sample `sample` (a frame, from 0) is beyond what the format stores (a C3D's f32).
+    #[error("sample {sample} does not fit the format's f32")]
+    NotRepresentable {
+        /// The sample, from 0.
+        sample: usize,
+    },
+    /// A marker is missing from frame `frame` (from 0), and the gap policy does not fill it.
+    #[error("marker missing from frame {frame} (from 0), a gap the policy does not fill")]
+    Gap {
+        /// The frame, from 0.
+        frame: usize,
     },
 }

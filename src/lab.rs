@@ -14,7 +14,7 @@
 //! # Ok::<(), musculotendon::Error>(())
 //! ```
 
-use crate::error::{Error, Result};
+use crate::error::{ChannelFault, Error, Result};
 use crate::num::lit;
 use crate::series::{CubicSpline, check_finite, check_min_len};
 use num_traits::Float;
@@ -51,8 +51,8 @@ pub struct LabTrial<T> {
     channels: Vec<Channel<T>>,
 }
 
-fn channel_error(name: &str, reason: impl Into<String>) -> Error {
-    Error::Channel { channel: name.to_owned(), reason: reason.into() }
+fn channel_error(name: &str, fault: ChannelFault) -> Error {
+    Error::Channel { channel: name.to_owned(), fault }
 }
 
 impl<T: Float> LabTrial<T> {
@@ -103,20 +103,16 @@ impl<T: Float> LabTrial<T> {
     /// trial's, a non-finite sample (named).
     pub fn add_channel(&mut self, name: &str, unit: &str, values: Vec<T>) -> Result<()> {
         if self.channels.iter().any(|c| c.name == name) {
-            return Err(channel_error(name, "a channel of this name exists already"));
+            return Err(channel_error(name, ChannelFault::Duplicate));
         }
         if values.len() != self.samples {
             return Err(channel_error(
                 name,
-                format!(
-                    "{}, the trial has {}",
-                    crate::error::counted(&values.len(), "sample", "samples"),
-                    self.samples
-                ),
+                ChannelFault::Length { found: values.len(), expected: self.samples },
             ));
         }
         if let Some(i) = values.iter().position(|v| !v.is_finite()) {
-            return Err(channel_error(name, format!("sample {i} is not finite")));
+            return Err(channel_error(name, ChannelFault::NonFinite { sample: i }));
         }
         self.channels.push(Channel { name: name.to_owned(), unit: unit.to_owned(), values });
         Ok(())
@@ -140,8 +136,8 @@ impl<T: Float> LabTrial<T> {
 
     fn find(&self, name: &str) -> Result<&Channel<T>> {
         self.channels.iter().find(|c| c.name == name).ok_or_else(|| {
-            let names: Vec<&str> = self.channels.iter().map(|c| c.name.as_str()).collect();
-            channel_error(name, format!("no such channel (the trial has: {})", names.join(", ")))
+            let available = self.channels.iter().map(|c| c.name.clone()).collect();
+            channel_error(name, ChannelFault::Missing { kind: "channel", available })
         })
     }
 

@@ -2,8 +2,8 @@
 //! frame named), named channels (errors naming the channel), trimming,
 //! resampling (linear exact on lines, cubic to O(Δt⁴)), crank cycles.
 
-use musculotendon::Error;
 use musculotendon::lab::{Interpolation, LabTrial};
+use musculotendon::{ChannelFault, Error};
 
 #[test]
 fn a_time_column_is_checked_uniform() {
@@ -26,14 +26,20 @@ fn channels_are_named_in_their_errors() {
     let mut trial = LabTrial::new(0.0, 1000.0, 5).unwrap();
     trial.add_channel("emg_mg", "V", vec![0.0, 1e-4, -2e-4, 1e-4, 0.0]).unwrap();
     let message = |e: Error| e.to_string();
+    // Each cause is a variant a caller can match, and the message names the channel.
     let duplicate = trial.add_channel("emg_mg", "V", vec![0.0; 5]).unwrap_err();
+    assert!(matches!(&duplicate, Error::Channel { fault: ChannelFault::Duplicate, .. }), "{duplicate}");
     assert!(message(duplicate).contains("emg_mg"));
-    let short = trial.add_channel("emg_lg", "V", vec![0.0; 4]).unwrap_err();
-    assert!(message(short).contains("4 samples, the trial has 5"));
+    let short = trial.add_channel("emg_lg", "V", vec![0.0; 1]).unwrap_err();
+    assert!(matches!(short, Error::Channel { fault: ChannelFault::Length { found: 1, expected: 5 }, .. }));
+    assert!(message(short).contains("1 sample, where 5 are needed"));
     let bad = trial.add_channel("emg_sol", "V", vec![0.0, 0.0, f64::INFINITY, 0.0, 0.0]).unwrap_err();
+    assert!(matches!(bad, Error::Channel { fault: ChannelFault::NonFinite { sample: 2 }, .. }));
     assert!(message(bad).contains("sample 2"));
     let missing = trial.channel("emg_ta").unwrap_err();
-    assert!(matches!(&missing, Error::Channel { channel, .. } if channel == "emg_ta"));
+    assert!(
+        matches!(&missing, Error::Channel { channel, fault: ChannelFault::Missing { kind: "channel", .. } } if channel == "emg_ta")
+    );
     assert!(message(missing).contains("emg_mg"), "lists the channels there are");
     assert_eq!(trial.unit("emg_mg").unwrap(), "V");
 }

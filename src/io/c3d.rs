@@ -510,14 +510,14 @@ pub fn c3d_bytes(markers: &Markers, analog: Option<&LabTrial<f64>>) -> Result<Ve
     {
         return Err(Error::Channel {
             channel: markers.labels[m].clone(),
-            reason: format!("frame {f} does not fit a C3D's f32 in mm"),
+            fault: crate::error::ChannelFault::NotRepresentable { sample: f },
         });
     }
     for c in channels {
         if let Some(i) = c.values.iter().position(|&v| !fits(v)) {
             return Err(Error::Channel {
                 channel: c.name.clone(),
-                reason: format!("sample {i} does not fit a C3D's f32"),
+                fault: crate::error::ChannelFault::NotRepresentable { sample: i },
             });
         }
     }

@@ -267,7 +267,7 @@ impl Table {
         if let Some(i) = (1..labels.len()).find(|&i| labels[..i].contains(&labels[i])) {
             return Err(Error::Channel {
                 channel: labels[i].clone(),
-                reason: "a column of this label exists already".into(),
+                fault: crate::error::ChannelFault::Duplicate,
             });
         }
         let columns = vec![Vec::new(); labels.len()];
@@ -348,7 +348,7 @@ impl Table {
     fn index(&self, label: &str) -> Result<usize> {
         self.labels.iter().position(|l| l == label).ok_or_else(|| Error::Channel {
             channel: label.to_owned(),
-            reason: format!("no such column (the table has: {})", self.labels.join(", ")),
+            fault: crate::error::ChannelFault::Missing { kind: "column", available: self.labels.clone() },
         })
     }
 
@@ -458,7 +458,10 @@ impl<'de> serde::Deserialize<'de> for Table {
             if let Some(c) = r.columns.iter().position(|c| c.len() != r.time.len()) {
                 return Err(Error::Channel {
                     channel: table.labels[c].clone(),
-                    reason: format!("{} values, the table has {} times", r.columns[c].len(), r.time.len()),
+                    fault: crate::error::ChannelFault::Length {
+                        found: r.columns[c].len(),
+                        expected: r.time.len(),
+                    },
                 });
             }
             let mut row = vec![0.0; table.labels.len()];
@@ -522,7 +525,7 @@ impl Markers {
             .map(Vec::as_slice)
             .ok_or_else(|| Error::Channel {
                 channel: label.to_owned(),
-                reason: format!("no such marker (there are: {})", self.labels.join(", ")),
+                fault: crate::error::ChannelFault::Missing { kind: "marker", available: self.labels.clone() },
             })
     }
 
@@ -539,9 +542,7 @@ impl Markers {
                 let mut values: Vec<f64> = positions.iter().map(|p| p[axis]).collect();
                 fill_gaps(&mut values, gaps).map_err(|frame| Error::Channel {
                     channel: label.clone(),
-                    reason: format!(
-                        "marker missing from frame {frame} (index from 0), a gap {gaps:?} does not fill"
-                    ),
+                    fault: crate::error::ChannelFault::Gap { frame },
                 })?;
                 trial.add_channel(&format!("{label}.{name}"), "m", values)?;
             }

@@ -82,10 +82,10 @@ impl MuscleAnalysis {
     pub fn moment_arms(&self, coordinate: &str) -> Result<&Table> {
         self.moment_arms.iter().find(|(c, _)| c == coordinate).map(|(_, t)| t).ok_or_else(|| Error::Channel {
             channel: coordinate.to_owned(),
-            reason: format!(
-                "no moment arms about it (there are: {})",
-                self.moment_arms.iter().map(|(c, _)| c.as_str()).collect::<Vec<_>>().join(", ")
-            ),
+            fault: crate::error::ChannelFault::Missing {
+                kind: "moment-arm coordinate",
+                available: self.moment_arms.iter().map(|(c, _)| c.clone()).collect(),
+            },
         })
     }
 
@@ -102,19 +102,22 @@ impl MuscleAnalysis {
         let mut moment = vec![0.0; arms.len()];
         for (k, (muscle, force)) in forces.iter().enumerate() {
             if forces[..k].iter().any(|(m, _)| m == muscle) {
-                return Err(Error::Channel { channel: (*muscle).to_owned(), reason: "named twice".into() });
+                return Err(Error::Channel {
+                    channel: (*muscle).to_owned(),
+                    fault: crate::error::ChannelFault::Duplicate,
+                });
             }
             let r = arms.column(muscle)?;
             if force.len() != r.len() {
                 return Err(Error::Channel {
                     channel: (*muscle).to_owned(),
-                    reason: format!("{} force samples, the analysis has {}", force.len(), r.len()),
+                    fault: crate::error::ChannelFault::Length { found: force.len(), expected: r.len() },
                 });
             }
             if let Some(i) = force.iter().position(|f| !f.is_finite()) {
                 return Err(Error::Channel {
                     channel: (*muscle).to_owned(),
-                    reason: format!("force sample {i} is not finite"),
+                    fault: crate::error::ChannelFault::NonFinite { sample: i },
                 });
             }
             for ((m, f), r) in moment.iter_mut().zip(force.iter()).zip(r) {

@@ -170,11 +170,10 @@ impl OsimModel {
     pub fn muscle(&self, name: &str) -> Result<&OsimMuscle> {
         self.muscles.iter().find(|m| m.name == name).ok_or_else(|| Error::Channel {
             channel: name.to_owned(),
-            reason: format!(
-                "no such muscle in {} (it has: {})",
-                self.file,
-                self.muscles.iter().map(|m| m.name.as_str()).collect::<Vec<_>>().join(", ")
-            ),
+            fault: crate::error::ChannelFault::Missing {
+                kind: "muscle",
+                available: self.muscles.iter().map(|m| m.name.clone()).collect(),
+            },
         })
     }
 }
