@@ -33,7 +33,7 @@
 //! # Ok::<(), musculotendon::Error>(())
 //! ```
 
-use crate::error::{Error, Result};
+use crate::error::{Error, FitFault, Result, TrialFault};
 use core::cell::RefCell;
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
 use nalgebra034::{DMatrix, DVector, Dyn, Owned};
@@ -66,7 +66,7 @@ impl Parameter {
 
     fn check(&self) -> Result<()> {
         let bad = |expected: &'static str, value: f64| Error::Fit {
-            reason: format!("parameter `{}`: {expected}", self.name),
+            fault: FitFault::Parameter { name: self.name.clone(), expected },
             parameters: vec![(self.name.clone(), value)],
         };
         if !(self.lower.is_finite() && self.upper.is_finite() && self.lower < self.upper) {
@@ -190,30 +190,24 @@ pub fn least_squares(
     for p in parameters {
         p.check()?;
     }
-    let fail = |reason: String, values: &[f64]| Error::Fit {
-        reason,
+    let fail = |fault: FitFault, values: &[f64]| Error::Fit {
+        fault,
         parameters: parameters.iter().map(|p| p.name.clone()).zip(values.iter().copied()).collect(),
     };
     let n = parameters.len();
     if n == 0 || m == 0 {
-        return Err(fail(format!("{n} parameters and {m} residuals: at least one of each needed"), &[]));
+        return Err(fail(FitFault::Size { parameters: n, residuals: m }, &[]));
     }
     if let Some((k, _)) =
         parameters.iter().enumerate().find(|(k, p)| parameters[..*k].iter().any(|q| q.name == p.name))
     {
-        return Err(fail(format!("parameter `{}` is named twice", parameters[k].name), &[]));
+        return Err(fail(FitFault::DuplicateParameter { name: parameters[k].name.clone() }, &[]));
     }
     if let Some(prior) = priors
         .iter()
         .find(|q| q.index >= n || !(q.sigma > 0.0 && q.sigma.is_finite()) || !q.value.is_finite())
     {
-        return Err(fail(
-            format!(
-                "prior on index {}: an index below {n}, a finite value and sigma > 0 needed",
-                prior.index
-            ),
-            &[],
-        ));
+        return Err(fail(FitFault::Prior { index: prior.index }, &[]));
     }
     let settings_ok = settings.tolerance > 0.0
         && settings.tolerance < 1.0
@@ -222,7 +216,7 @@ pub fn least_squares(
         && settings.difference_step < 0.1
         && settings.identifiability_limit > 1.0;
     if !settings_ok {
-        return Err(fail("settings: tolerance in (0, 1), max_evaluations ≥ 1, difference_step in (0, 0.1), identifiability_limit > 1".into(), &[]));
+        return Err(fail(FitFault::Settings, &[]));
     }
 
     let mut theta = DVector::from_iterator(n, parameters.iter().map(|p| p.theta_of(p.start)));
@@ -249,7 +243,7 @@ pub fn least_squares(
     let values = problem.values(&problem.theta);
     let Inner { failure, evaluations, .. } = problem.inner.into_inner();
     if let Some(failure) = failure {
-        return Err(fail(failure.reason(), &values));
+        return Err(fail(failure.fault(), &values));
     }
     let termination = match report.termination {
         TerminationReason::Converged { .. } => Termination::Converged,
@@ -257,11 +251,11 @@ pub fn least_squares(
         TerminationReason::ResidualsZero => Termination::ResidualsZero,
         TerminationReason::NoImprovementPossible(_) => Termination::NoImprovementPossible,
         TerminationReason::LostPatience => Termination::EvaluationLimit,
-        other => return Err(fail(format!("the optimiser stopped: {other:?}"), &values)),
+        other => return Err(fail(FitFault::Stopped { termination: format!("{other:?}") }, &values)),
     };
     let mut evaluations = evaluations;
     let statistics = statistics(parameters, &values, m, settings, &mut model, &mut evaluations)
-        .map_err(|failure| fail(format!("at the solution: {}", failure.reason()), &values))?;
+        .map_err(|failure| fail(FitFault::Statistics(Box::new(failure.fault())), &values))?;
     Ok(Fit { evaluations, termination, ..statistics })
 }
 
@@ -274,11 +268,11 @@ enum Failure {
 }
 
 impl Failure {
-    fn reason(self) -> String {
+    fn fault(self) -> FitFault {
         match self {
-            Failure::Model(e) => format!("the model failed: {e}"),
-            Failure::NonFinite(i) => format!("residual {i} is not finite"),
-            Failure::Statistics(e) => e.to_string(),
+            Failure::Model(e) => FitFault::Model(Box::new(e)),
+            Failure::NonFinite(index) => FitFault::NonFiniteResidual { index },
+            Failure::Statistics(e) => FitFault::Decomposition(Box::new(e)),
         }
     }
 }
@@ -531,30 +525,31 @@ pub struct Calibration {
 /// Checks `trials` (named series of finite values, positive weights and
 /// scales) and returns the residual count.
 fn check_trials(trials: &[Trial]) -> Result<usize> {
-    let fail = |reason: String| Error::Fit { reason, parameters: Vec::new() };
+    let fail = |fault: TrialFault| Error::Fit { fault: FitFault::Trials(fault), parameters: Vec::new() };
     if trials.is_empty() {
-        return Err(fail("no trials".into()));
+        return Err(fail(TrialFault::None));
     }
     let mut m = 0usize;
     for t in trials {
         if t.measured.is_empty() {
-            return Err(fail(format!("trial `{}` has no measured series", t.name)));
+            return Err(fail(TrialFault::NoSeries { trial: t.name.clone() }));
         }
         for s in &t.measured {
             if s.values.is_empty() {
-                return Err(fail(format!("trial `{}`: series `{}` is empty", t.name, s.name)));
+                return Err(fail(TrialFault::EmptySeries { trial: t.name.clone(), series: s.name.clone() }));
             }
             if let Some(i) = s.values.iter().position(|v| !v.is_finite()) {
-                return Err(fail(format!(
-                    "trial `{}`: sample {i} of series `{}` is not finite",
-                    t.name, s.name
-                )));
+                return Err(fail(TrialFault::NonFinite {
+                    trial: t.name.clone(),
+                    series: s.name.clone(),
+                    sample: i,
+                }));
             }
             if !(s.weight > 0.0 && s.weight.is_finite() && s.scale > 0.0 && s.scale.is_finite()) {
-                return Err(fail(format!(
-                    "trial `{}`: series `{}` needs a weight and a scale > 0",
-                    t.name, s.name
-                )));
+                return Err(fail(TrialFault::WeightOrScale {
+                    trial: t.name.clone(),
+                    series: s.name.clone(),
+                }));
             }
             m = m.saturating_add(s.values.len());
         }
@@ -575,13 +570,12 @@ where
         for (o, s) in out.iter().zip(&trial.measured) {
             if o.len() != s.values.len() {
                 return Err(Error::Fit {
-                    reason: format!(
-                        "trial `{}`: the model predicted {} of series `{}`, measured {}",
-                        trial.name,
-                        crate::error::counted(&o.len(), "sample", "samples"),
-                        s.name,
-                        s.values.len()
-                    ),
+                    fault: FitFault::Trials(TrialFault::PredictionLength {
+                        trial: trial.name.clone(),
+                        series: s.name.clone(),
+                        predicted: o.len(),
+                        measured: s.values.len(),
+                    }),
                     parameters: Vec::new(),
                 });
             }
@@ -647,7 +641,7 @@ where
 {
     let m = check_trials(trials)?;
     if settings.starts == 0 {
-        return Err(Error::Fit { reason: "at least one start is needed".into(), parameters: Vec::new() });
+        return Err(Error::Fit { fault: FitFault::NoStart, parameters: Vec::new() });
     }
     let residuals = |p: &[f64], r: &mut [f64]| -> Result<()> {
         let predicted = predictions(p, trials, &predict)?;
@@ -676,7 +670,7 @@ where
     let best = fits
         .into_iter()
         .min_by(|a, b| a.rms.total_cmp(&b.rms))
-        .ok_or_else(|| Error::Fit { reason: "no start gave a fit".into(), parameters: Vec::new() })?;
+        .ok_or_else(|| Error::Fit { fault: FitFault::NoStart, parameters: Vec::new() })?;
     let scores = score(&best.values, trials, &predict)?;
     Ok(Calibration { fit: best, scores, starts })
 }
@@ -731,26 +725,16 @@ pub fn cross_validate<P>(
 where
     P: Fn(&[f64], usize, &mut [Vec<f64>]) -> Result<()> + Sync,
 {
-    let fail = |reason: String| Error::Fit { reason, parameters: Vec::new() };
-    if let Some(&k) = training.iter().find(|&&k| k >= trials.len()) {
-        return Err(fail(format!(
-            "training index {k}: there {}",
-            match trials.len() {
-                1 => "is 1 trial".to_string(),
-                n => format!("are {n} trials"),
-            }
-        )));
+    let fail = |fault: TrialFault| Error::Fit { fault: FitFault::Trials(fault), parameters: Vec::new() };
+    if let Some(&index) = training.iter().find(|&&k| k >= trials.len()) {
+        return Err(fail(TrialFault::TrainingIndex { index, trials: trials.len() }));
     }
     if let Some(i) = (1..training.len()).find(|&i| training[..i].contains(&training[i])) {
-        return Err(fail(format!("training index {} is given twice", training[i])));
+        return Err(fail(TrialFault::DuplicateTraining { index: training[i] }));
     }
     let held: Vec<usize> = (0..trials.len()).filter(|k| !training.contains(k)).collect();
     if training.is_empty() || held.is_empty() {
-        return Err(fail(format!(
-            "{} training and {} held-out trials: at least one of each",
-            training.len(),
-            held.len()
-        )));
+        return Err(fail(TrialFault::Split { training: training.len(), held_out: held.len() }));
     }
     let subset = |indices: &[usize]| indices.iter().map(|&k| trials[k].clone()).collect::<Vec<_>>();
     let calibration =

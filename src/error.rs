@@ -352,10 +352,10 @@ pub enum Error {
     /// A calibration could not be set up or did not finish: bad bounds or
     /// priors, a model that failed or gave non-finite residuals (with the
     /// parameter values that caused it).
-    #[error("calibration: {reason} (parameters: {parameters_})", parameters_ = named_values(.parameters))]
+    #[error("calibration: {fault} (parameters: {parameters_})", parameters_ = named_values(.parameters))]
     Fit {
-        /// What went wrong.
-        reason: String,
+        /// What went wrong, as a cause a caller can match.
+        fault: FitFault,
         /// The parameters by name, at the values concerned.
         parameters: Vec<(String, f64)>,
     },
@@ -448,5 +448,149 @@ pub enum ChannelFault {
     Gap {
         /// The frame, from 0.
         frame: usize,
+    },
+}
+
+/// What stopped a calibration or a least-squares fit ([`Error::Fit`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum FitFault {
+    /// A parameter's bounds or start are unusable; `expected` says what they must be.
+    #[error("parameter `{name}`: {expected}")]
+    Parameter {
+        /// The parameter's name.
+        name: String,
+        /// What its bounds and start must be.
+        expected: &'static str,
+    },
+    /// Two parameters share a name.
+    #[error("parameter `{name}` is named twice")]
+    DuplicateParameter {
+        /// The name given twice.
+        name: String,
+    },
+    /// A fit needs at least one parameter and one residual.
+    #[error("{parameters_} and {residuals_}: at least one of each needed", parameters_ = counted(.parameters, "parameter", "parameters"), residuals_ = counted(.residuals, "residual", "residuals"))]
+    Size {
+        /// Parameters given.
+        parameters: usize,
+        /// Residuals given.
+        residuals: usize,
+    },
+    /// A prior names no parameter, or has a value that is not finite or a sigma that is not
+    /// positive.
+    #[error(
+        "prior on index {index}: an index below the parameter count, a finite value and sigma > 0 needed"
+    )]
+    Prior {
+        /// The prior's parameter index.
+        index: usize,
+    },
+    /// The fit settings are out of range.
+    #[error(
+        "settings: tolerance in (0, 1), max_evaluations ≥ 1, difference_step in (0, 0.1), identifiability_limit > 1"
+    )]
+    Settings,
+    /// The model returned an error.
+    #[error("the model failed: {0}")]
+    Model(Box<Error>),
+    /// The model wrote a residual that is not finite.
+    #[error("residual {index} is not finite")]
+    NonFiniteResidual {
+        /// The residual, from 0.
+        index: usize,
+    },
+    /// The optimiser stopped without meeting its tolerance.
+    #[error("the optimiser stopped: {termination}")]
+    Stopped {
+        /// Its reason, as the optimiser gives it.
+        termination: String,
+    },
+    /// At the solution, the model failed while its Jacobian was formed.
+    #[error("at the solution: {0}")]
+    Statistics(Box<FitFault>),
+    /// The decomposition of the Jacobian at the solution failed.
+    #[error("the Jacobian's decomposition failed: {0}")]
+    Decomposition(Box<Error>),
+    /// A calibration without trials, or with a trial without series.
+    #[error("{0}")]
+    Trials(TrialFault),
+    /// No start of a multi-start calibration gave a fit, or none was asked for.
+    #[error("no start gave a fit (at least one start is needed)")]
+    NoStart,
+}
+
+/// What is wrong with the trials of a calibration ([`FitFault::Trials`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum TrialFault {
+    /// No trials were given.
+    #[error("no trials")]
+    None,
+    /// A trial has no measured series.
+    #[error("trial `{trial}` has no measured series")]
+    NoSeries {
+        /// The trial's name.
+        trial: String,
+    },
+    /// A series is empty.
+    #[error("trial `{trial}`: series `{series}` is empty")]
+    EmptySeries {
+        /// The trial's name.
+        trial: String,
+        /// The series' name.
+        series: String,
+    },
+    /// A sample of a series is not finite.
+    #[error("trial `{trial}`: sample {sample} of series `{series}` is not finite")]
+    NonFinite {
+        /// The trial's name.
+        trial: String,
+        /// The series' name.
+        series: String,
+        /// The sample, from 0.
+        sample: usize,
+    },
+    /// A series' weight or scale is not positive and finite.
+    #[error("trial `{trial}`: series `{series}` needs a weight and a scale > 0")]
+    WeightOrScale {
+        /// The trial's name.
+        trial: String,
+        /// The series' name.
+        series: String,
+    },
+    /// The model predicted a series of another length than the measured one.
+    #[error("trial `{trial}`: the model predicted {predicted_} of series `{series}`, measured {measured}", predicted_ = counted(.predicted, "sample", "samples"))]
+    PredictionLength {
+        /// The trial's name.
+        trial: String,
+        /// The series' name.
+        series: String,
+        /// Samples predicted.
+        predicted: usize,
+        /// Samples measured.
+        measured: usize,
+    },
+    /// A cross-validation's training index is not a trial's.
+    #[error("training index {index}: the calibration has {trials_}", trials_ = counted(.trials, "trial", "trials"))]
+    TrainingIndex {
+        /// The index given.
+        index: usize,
+        /// Trials there are.
+        trials: usize,
+    },
+    /// A training index is given twice.
+    #[error("training index {index} is given twice")]
+    DuplicateTraining {
+        /// The index given twice.
+        index: usize,
+    },
+    /// A cross-validation needs at least one training and one held-out trial.
+    #[error("{training} training and {held_out} held-out trials: at least one of each needed")]
+    Split {
+        /// Training trials.
+        training: usize,
+        /// Held-out trials.
+        held_out: usize,
     },
 }

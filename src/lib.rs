@@ -138,7 +138,7 @@ pub mod thesis;
 pub mod validation;
 
 pub use activation::{Activation, ActivationDynamics, Excitation};
-pub use error::{ChannelFault, Error, Result};
+pub use error::{ChannelFault, Error, FitFault, Result, TrialFault};
 pub use force_length::ForceLength;
 pub use force_velocity::ForceVelocity;
 pub use geometry::Geometry;

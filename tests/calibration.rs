@@ -5,9 +5,9 @@
 //! as errors naming the parameters.
 
 use approx::assert_relative_eq;
-use musculotendon::Error;
 use musculotendon::calibration::{FitSettings, Parameter, Prior, Termination, least_squares};
 use musculotendon::synthetic::Normal;
+use musculotendon::{Error, FitFault};
 
 fn decay(t: &[f64], y: &[f64]) -> impl FnMut(&[f64], &mut [f64]) -> musculotendon::Result<()> {
     let (t, y) = (t.to_vec(), y.to_vec());
@@ -100,12 +100,20 @@ fn bounds_hold_and_priors_pull() {
 
 #[test]
 fn bad_set_ups_and_failing_models_are_errors_naming_the_parameters() {
-    assert!(matches!(Parameter::new("a", 11.0, 0.1, 10.0), Err(Error::Fit { .. })));
+    assert!(matches!(
+        Parameter::new("a", 11.0, 0.1, 10.0),
+        Err(Error::Fit { fault: FitFault::Parameter { .. }, .. })
+    ));
     assert!(Parameter::new("a", 1.0, 2.0, 1.0).is_err());
     let twice = [Parameter::new("a", 1.0, 0.1, 10.0).unwrap(), Parameter::new("a", 1.0, 0.1, 10.0).unwrap()];
     let e = least_squares(&twice, &[], 3, &FitSettings::default(), |_, _| Ok(())).unwrap_err();
+    assert!(
+        matches!(&e, Error::Fit { fault: FitFault::DuplicateParameter { name }, .. } if name == "a"),
+        "{e}"
+    );
     assert!(e.to_string().contains("named twice"), "{e}");
     let e = least_squares(&parameters(), &[], 0, &FitSettings::default(), |_, _| Ok(())).unwrap_err();
+    assert!(matches!(e, Error::Fit { fault: FitFault::Size { parameters: 2, residuals: 0 }, .. }), "{e}");
     assert!(e.to_string().contains("residuals"), "{e}");
     let e = least_squares(
         &parameters(),
@@ -115,7 +123,7 @@ fn bad_set_ups_and_failing_models_are_errors_naming_the_parameters() {
         |_, _| Ok(()),
     )
     .unwrap_err();
-    assert!(e.to_string().contains("prior"), "{e}");
+    assert!(matches!(e, Error::Fit { fault: FitFault::Prior { index: 5 }, .. }), "{e}");
     // Non-finite residuals: an error with the values that produced them.
     let e = least_squares(&parameters(), &[], 3, &FitSettings::default(), |p, r| {
         r.iter_mut().for_each(|r| *r = if p[1] > 0.7 { f64::NAN } else { p[1] - 2.0 });
@@ -123,8 +131,8 @@ fn bad_set_ups_and_failing_models_are_errors_naming_the_parameters() {
     })
     .unwrap_err();
     match e {
-        Error::Fit { reason, parameters } => {
-            assert!(reason.contains("not finite"), "{reason}");
+        Error::Fit { fault, parameters } => {
+            assert!(matches!(fault, FitFault::NonFiniteResidual { .. }), "{fault}");
             assert_eq!(parameters.len(), 2);
             assert!(parameters[1].1 > 0.7, "{parameters:?}");
         }
@@ -135,6 +143,10 @@ fn bad_set_ups_and_failing_models_are_errors_naming_the_parameters() {
         Err(Error::InvalidInput { name: "x", value: 1.0, expected: "something" })
     })
     .unwrap_err();
+    assert!(
+        matches!(&e, Error::Fit { fault: FitFault::Model(inner), .. } if matches!(**inner, Error::InvalidInput { name: "x", .. })),
+        "{e}"
+    );
     assert!(e.to_string().contains("the model failed"), "{e}");
 }
 
