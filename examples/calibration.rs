@@ -141,32 +141,21 @@ fn main() -> std::result::Result<(), Box<dyn std::error::Error>> {
             .map(|r| format!("{:.0}\n{:.0}", r.condition.cadence_rpm, r.condition.crank_torque))
             .collect();
         let axis = "condition: cadence (r.p.m.) over crank torque (N m)";
-        panels.push(
+        let panel = |what: &str, unit: &str, [thesis, calibrated, published]: [Vec<(f64, f64)>; 3]| {
             Panel::new(
-                &format!("{label}: r² per condition"),
+                &format!("{label}: {what} per condition"),
                 axis,
-                "r²",
+                unit,
                 vec![
-                    Line::points("thesis parameters", r2_thesis, BLUE, Marker::Circle),
-                    Line::points("calibrated", r2_cal, RED, Marker::Square),
-                    Line::points("published (Table 3-4)", r2_pub, BLACK, Marker::Diamond).hollow(),
+                    Line::points("thesis parameters", thesis, BLUE, Marker::Circle),
+                    Line::points("calibrated", calibrated, RED, Marker::Square),
+                    Line::points("published (Table 3-4)", published, BLACK, Marker::Diamond).hollow(),
                 ],
             )
-            .categories(conditions.clone()),
-        );
-        panels.push(
-            Panel::new(
-                &format!("{label}: RMSE per condition"),
-                axis,
-                "RMSE (% F_max)",
-                vec![
-                    Line::points("thesis parameters", rmse_thesis, BLUE, Marker::Circle),
-                    Line::points("calibrated", rmse_cal, RED, Marker::Square),
-                    Line::points("published (Table 3-4)", rmse_pub, BLACK, Marker::Diamond).hollow(),
-                ],
-            )
-            .categories(conditions),
-        );
+            .categories(conditions.clone())
+        };
+        panels.push(panel("r²", "r²", [r2_thesis, r2_cal, r2_pub]));
+        panels.push(panel("RMSE", "RMSE (% F_max)", [rmse_thesis, rmse_cal, rmse_pub]));
     }
     std::fs::create_dir_all("figures")?;
     let path = Path::new("figures/calibration.svg");

@@ -115,9 +115,15 @@ impl<T: Float> ForceLengthChecks<T> {
     }
 }
 
-/// 10⁻¹² in f64, 10⁻⁵ in f32 (from the float's epsilon).
+/// Whether `T` is a single-precision float (its epsilon above 10⁻¹⁰), whose checks need
+/// looser tolerances and longer difference steps.
+fn single_precision<T: Float>() -> bool {
+    T::epsilon() > lit(1e-10)
+}
+
+/// 10⁻¹² in f64, 10⁻⁵ in f32.
 fn float_tolerance<T: Float>() -> T {
-    if T::epsilon() > lit(1e-10) { lit(1e-5) } else { lit(1e-12) }
+    if single_precision::<T>() { lit(1e-5) } else { lit(1e-12) }
 }
 
 /// A [`ForceLength`] curve: finite and non-negative on the domain, through its fixed points,
@@ -326,7 +332,7 @@ impl<T: Float> ActivationChecks<T> {
     /// The default checks with a tolerance for the float type (10⁻⁴ in f64, 10⁻² in f32,
     /// whose forward difference over a short step keeps few digits).
     pub fn for_float() -> Self {
-        let tolerance = if T::epsilon() > lit(1e-10) { lit(1e-2) } else { lit(1e-4) };
+        let tolerance = if single_precision::<T>() { lit(1e-2) } else { lit(1e-4) };
         Self { tolerance, ..Self::default() }
     }
 }
@@ -342,7 +348,7 @@ pub fn check_activation_dynamics<T: Float, A: ActivationDynamics<T>>(
     checks: &ActivationChecks<T>,
 ) -> Checked {
     let boxed: Box<dyn ActivationDynamics<T> + '_> = Box::new(dynamics);
-    let short = if T::epsilon() > lit(1e-10) { lit::<T>(1e-4) } else { lit::<T>(1e-7) };
+    let short = if single_precision::<T>() { lit::<T>(1e-4) } else { lit::<T>(1e-7) };
     for u in grid(checks.excitation, checks.samples) {
         for a in grid(checks.activation, checks.samples) {
             let at = || format!("a = {}, u = {}", f(a), f(u));
@@ -429,7 +435,7 @@ impl<T: Float> Default for TendonChecks<T> {
 impl<T: Float> TendonChecks<T> {
     /// The default checks with tolerances for the float type (f32: 10⁻⁴ and 10⁻²).
     pub fn for_float() -> Self {
-        if T::epsilon() > lit(1e-10) {
+        if single_precision::<T>() {
             Self { tolerance: lit(1e-4), stiffness_tolerance: lit(1e-2), ..Self::default() }
         } else {
             Self::default()
@@ -473,7 +479,7 @@ fn check_tendon_functions<T: Float>(
         // The stiffness is the force's slope (a central difference), where the slope has no
         // kink (the one-sided differences agree to 1 %; the crate's curves have kinks at the
         // slack length and the end of the toe, where either side's slope is the stiffness).
-        let step = if T::epsilon() > lit(1e-10) { lit::<T>(1e-3) } else { lit::<T>(1e-6) };
+        let step = if single_precision::<T>() { lit::<T>(1e-3) } else { lit::<T>(1e-6) };
         let (left, right) = ((value - force(x - step)) / step, (force(x + step) - value) / step);
         let central = (left + right) * lit(0.5);
         let kinked = !close(left, right, lit(1e-2));
@@ -609,7 +615,7 @@ impl<T: Float> Default for GeometryChecks<T> {
 impl<T: Float> GeometryChecks<T> {
     /// The default checks with a tolerance for the float type (10⁻⁴ in f32).
     pub fn for_float() -> Self {
-        let tolerance = if T::epsilon() > lit(1e-10) { lit(1e-4) } else { lit(1e-9) };
+        let tolerance = if single_precision::<T>() { lit(1e-4) } else { lit(1e-9) };
         Self { tolerance, ..Self::default() }
     }
 }

@@ -307,10 +307,11 @@ pub fn tick_label(value: f64, decimals: usize) -> String {
     if negative_zero { text.trim_start_matches('-').to_string() } else { text.replacen('-', "−", 1) }
 }
 
-/// An element writer with the canvas's conventions.
+/// The body of an SVG being written, and the counter that keeps its `id`s (clip paths,
+/// gradients) unique.
 struct Svg {
     body: String,
-    clip_id: usize,
+    next_id: usize,
 }
 
 impl Svg {
@@ -381,8 +382,8 @@ impl Svg {
     }
 
     fn clip(&mut self, rect: Rect) -> String {
-        self.clip_id += 1;
-        let id = format!("clip{}", self.clip_id);
+        self.next_id += 1;
+        let id = format!("clip{}", self.next_id);
         let _ = writeln!(
             self.body,
             r#"<clipPath id="{id}"><rect x="{:.2}" y="{:.2}" width="{:.2}" height="{:.2}"/></clipPath>"#,
@@ -458,6 +459,12 @@ impl Frame {
     fn py(&self, y: f64) -> f64 {
         self.area.y + self.area.h - (y - self.y.0) / (self.y.1 - self.y.0) * self.area.h
     }
+
+    /// The ends (top, bottom) in pixels of an error bar of half-width `e` about the pixel row `py`.
+    fn error_bar(&self, py: f64, e: f64) -> (f64, f64) {
+        let half = e / (self.y.1 - self.y.0) * self.area.h;
+        (py - half, py + half)
+    }
 }
 
 fn finite_range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
@@ -529,19 +536,14 @@ fn legend_is_free(panel: &Panel, frame: &Frame, rect: Rect) -> bool {
         {
             return false;
         }
-        for (p, e) in points.iter().zip(&line.errors) {
-            let (top, bottom) =
-                (frame.py(frame_y_inv(frame, p.1) + e), frame.py(frame_y_inv(frame, p.1) - e));
+        for (p, &e) in points.iter().zip(&line.errors) {
+            let (top, bottom) = frame.error_bar(p.1, e);
             if rect.crosses((p.0, top), (p.0, bottom), 3.0) {
                 return false;
             }
         }
     }
     true
-}
-
-fn frame_y_inv(frame: &Frame, py: f64) -> f64 {
-    frame.y.0 + (frame.area.y + frame.area.h - py) / frame.area.h * (frame.y.1 - frame.y.0)
 }
 
 fn layout_chart(panel: &Panel, width: f64, own_legend: bool) -> ChartLayout {
@@ -760,9 +762,8 @@ fn draw_chart(svg: &mut Svg, panel: &Panel, layout: &ChartLayout, origin: (f64, 
                 );
             }
         }
-        for (p, e) in points.iter().zip(&line.errors) {
-            let value = frame_y_inv(&frame, p.1);
-            let (top, bottom) = (frame.py(value + e), frame.py(value - e));
+        for (p, &e) in points.iter().zip(&line.errors) {
+            let (top, bottom) = frame.error_bar(p.1, e);
             svg.line((p.0, top), (p.0, bottom), &line.colour.hex(), 1.2, r#" class="data""#);
             svg.line((p.0 - 3.0, top), (p.0 + 3.0, top), &line.colour.hex(), 1.2, "");
             svg.line((p.0 - 3.0, bottom), (p.0 + 3.0, bottom), &line.colour.hex(), 1.2, "");
@@ -923,8 +924,8 @@ fn draw_map(svg: &mut Svg, map: &HeatMap, layout: &MapLayout, origin: (f64, f64)
     }
     // The colour bar: the value scale with the map's shading (bright = better).
     let bar = Rect { x: a.x + a.w + 14.0, y: a.y, w: 14.0, h: a.h };
-    svg.clip_id += 1;
-    let gradient = format!("bar{}", svg.clip_id);
+    svg.next_id += 1;
+    let gradient = format!("bar{}", svg.next_id);
     let _ = write!(svg.body, r#"<linearGradient id="{gradient}" x1="0" y1="1" x2="0" y2="0">"#);
     for k in 0..=16 {
         let f = k as f64 / 16.0;
@@ -1045,7 +1046,7 @@ pub fn figure(path: &Path, caption: &str, cols: usize, cells: &[Cell]) -> PlotRe
     let row_heights: Vec<f64> =
         layouts.chunks(cols).map(|row| row.iter().map(Layout::height).fold(0.0, f64::max)).collect();
     let height = top + row_heights.iter().sum::<f64>() + 6.0;
-    let mut svg = Svg { body: String::new(), clip_id: 0 };
+    let mut svg = Svg { body: String::new(), next_id: 0 };
     for (k, line) in caption_lines.iter().enumerate() {
         svg.text(12.0, 8.0 + CAPTION_SIZE + 18.0 * k as f64, CAPTION_SIZE, "start", line, "");
     }
