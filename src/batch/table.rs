@@ -26,10 +26,12 @@
 /// The lowest octave exponent a table may start at.
 const MIN_EXPONENT: i32 = -63;
 /// log2 of the pieces per octave (the top six mantissa bits of t).
-const PIECE_BITS: u32 = 6;
+pub(crate) const PIECE_BITS: u32 = 6;
 const PIECES_PER_OCTAVE: usize = 1 << PIECE_BITS;
 /// Slots per side of l̂ = 1 (64 octaves; a power of two, so an index is masked, not checked).
 pub(crate) const SIDE: usize = 4096;
+
+use super::float::KernelFloat;
 
 /// The curve's exact value in f64, from its three parameters.
 fn otten(l_hat: f64, skewness: f64, width: f64, roundness: f64) -> f64 {
@@ -80,7 +82,8 @@ fn interpolate<const C: usize>(f: impl Fn(f64) -> f64) -> [f64; C] {
 /// The table for one curve, in the kernel's float type `T`: `C` coefficients
 /// per piece, C = 6 for f64 and 4 for f32.
 #[derive(Debug, Clone)]
-pub(crate) struct OttenTable<T> {
+// `pub` in a private module: the sealed `KernelFloat` names it, and nothing outside the crate can.
+pub struct OttenTable<T> {
     /// Pieces' coefficients, `C` per slot; the long side in slots [0, SIDE),
     /// the short side in [SIDE, 2 SIDE).
     coefficients: Box<[T]>,
@@ -96,61 +99,10 @@ pub(crate) struct OttenTable<T> {
     pub(crate) offset: usize,
 }
 
-/// Conversions the builder needs between `f64` and the table's float type.
-pub(crate) trait TableFloat: Copy + Default {
-    /// Exponent bias of the format.
-    const BIAS: i32;
-    /// The tolerance every piece is checked to, relative to F̂_a.
-    const TOLERANCE: f64;
-    fn from_f64(x: f64) -> Self;
-    fn to_f64(self) -> f64;
-    /// Slot (before the side offset) and local coordinate x ∈ [−½, ½) of t ≥ t_min.
-    fn piece(t: Self, offset: usize) -> (usize, Self);
-}
-
-impl TableFloat for f64 {
-    const BIAS: i32 = 1023;
-    const TOLERANCE: f64 = 2e-13;
-    fn from_f64(x: f64) -> f64 {
-        x
-    }
-    fn to_f64(self) -> f64 {
-        self
-    }
-    #[inline(always)]
-    fn piece(t: f64, offset: usize) -> (usize, f64) {
-        const SHIFT: u32 = 52 - PIECE_BITS;
-        let bits = t.to_bits();
-        let slot = ((bits >> SHIFT) as usize).wrapping_sub(offset) & (SIDE - 1);
-        // The mantissa bits below the piece's, as the fraction of 1.0 + f ∈ [1, 2).
-        let within = f64::from_bits(0x3FF0_0000_0000_0000 | ((bits & ((1 << SHIFT) - 1)) << PIECE_BITS));
-        (slot, within - 1.5)
-    }
-}
-
-impl TableFloat for f32 {
-    const BIAS: i32 = 127;
-    const TOLERANCE: f64 = 1e-6;
-    fn from_f64(x: f64) -> f32 {
-        x as f32
-    }
-    fn to_f64(self) -> f64 {
-        self as f64
-    }
-    #[inline(always)]
-    fn piece(t: f32, offset: usize) -> (usize, f32) {
-        const SHIFT: u32 = 23 - PIECE_BITS;
-        let bits = t.to_bits();
-        let slot = ((bits >> SHIFT) as usize).wrapping_sub(offset) & (SIDE - 1);
-        let within = f32::from_bits(0x3F80_0000 | ((bits & ((1 << SHIFT) - 1)) << PIECE_BITS));
-        (slot, within - 1.5)
-    }
-}
-
 /// A table as the kernels read it: statically sized, so a masked slot needs no bounds check.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct TableView<'a, T, const C: usize> {
-    pub(crate) coefficients: &'a [[T; C]; 2 * SIDE],
+pub(crate) struct TableView<'a, T: KernelFloat> {
+    pub(crate) pieces: &'a [T::Piece; 2 * SIDE],
     pub(crate) lower: T,
     pub(crate) upper: T,
     pub(crate) t_min: T,
@@ -164,17 +116,11 @@ impl<T: Copy> OttenTable<T> {
     }
 }
 
-impl<T: TableFloat + num_traits::Float> OttenTable<T> {
+impl<T: KernelFloat> OttenTable<T> {
     /// The curve's table to its float's tolerance: degree 5 in f64, 3 in f32
     /// (as the batch kernels use them).
     pub(crate) fn for_curve(skewness: T, width: T, roundness: T) -> Option<Self> {
-        let (b, s, a) =
-            (TableFloat::to_f64(skewness), TableFloat::to_f64(width), TableFloat::to_f64(roundness));
-        if T::BIAS == 1023 {
-            Self::new::<6>(b, s, a, T::TOLERANCE)
-        } else {
-            Self::new::<4>(b, s, a, T::TOLERANCE)
-        }
+        T::tabulate(skewness, width, roundness)
     }
 
     /// The piece holding `l_hat` (inside the domain): its coefficients and the
@@ -186,7 +132,7 @@ impl<T: TableFloat + num_traits::Float> OttenTable<T> {
         }
         let d = l_hat - T::one();
         let t = d.abs().max(self.t_min);
-        let (slot, x) = T::piece(t, self.offset);
+        let (slot, x) = T::slot(t, self.offset);
         let short = d < T::zero();
         let slot = slot + if short { SIDE } else { 0 };
         let c = self.coefficients.get(slot * self.stride..(slot + 1) * self.stride)?;
@@ -206,12 +152,10 @@ impl<T: TableFloat + num_traits::Float> OttenTable<T> {
         Some(c.iter().rev().fold(T::zero(), |p, &c| p * x + c))
     }
 
-    /// The kernels' view of the table, for `C` coefficients per piece.
-    pub(crate) fn view<const C: usize>(&self) -> Option<TableView<'_, T, C>> {
-        let (chunks, rest) = self.coefficients.as_chunks::<C>();
-        let coefficients = <&[[T; C]; 2 * SIDE]>::try_from(chunks).ok().filter(|_| rest.is_empty())?;
+    /// The kernels' view of the table.
+    pub(crate) fn view(&self) -> Option<TableView<'_, T>> {
         Some(TableView {
-            coefficients,
+            pieces: T::pieces(&self.coefficients)?,
             lower: self.lower,
             upper: self.upper,
             t_min: self.t_min,
@@ -249,11 +193,11 @@ impl<T: TableFloat + num_traits::Float> OttenTable<T> {
                     let t_of = |x: f64| base + width * (j as f64 + 0.5 + x);
                     let f = |x: f64| exact(1.0 + sign * t_of(x));
                     let c = interpolate::<C>(f);
-                    let stored: [T; C] = core::array::from_fn(|i| T::from_f64(c[i]));
+                    let stored: [T; C] = core::array::from_fn(|i| T::lit(c[i]));
                     // Checked between and beyond the nodes, with the stored coefficients.
                     let fits = (0..=16).all(|i| {
                         let x = -0.5 + i as f64 / 16.0;
-                        let p = stored.iter().rev().fold(0.0, |p, &c| p * x + TableFloat::to_f64(c));
+                        let p = stored.iter().rev().fold(0.0, |p, &c| p * x + c.widen());
                         let v = f(x);
                         // Half the tolerance at the check points leaves room for the error between them.
                         v > 0.0 && ((p - v) / v).abs() <= 0.5 * tolerance
@@ -274,9 +218,9 @@ impl<T: TableFloat + num_traits::Float> OttenTable<T> {
         Some(Self {
             coefficients,
             stride: C,
-            lower: T::from_f64(1.0 - limits[1]),
-            upper: T::from_f64(1.0 + limits[0]),
-            t_min: T::from_f64(2f64.powi(first)),
+            lower: T::lit(1.0 - limits[1]),
+            upper: T::lit(1.0 + limits[0]),
+            t_min: T::lit(2f64.powi(first)),
             offset: ((T::BIAS + first) as usize) << PIECE_BITS,
         })
     }
@@ -309,10 +253,10 @@ mod tests {
         let per = PIECES_PER_OCTAVE;
         for (e, j, x) in [(first, 0, -0.5), (first + 3, 17, 0.25), (-1, per - 1, 0.49), (0, 5, 0.0)] {
             let v = 2f64.powi(e) * (1.0 + (j as f64 + 0.5 + x) / per as f64);
-            let (slot, local) = f64::piece(v, t.offset);
+            let (slot, local) = f64::slot(v, t.offset);
             assert_eq!(slot, per * (e - first) as usize + j, "{e} {j}");
             assert!((local - x).abs() < 1e-12, "{local} {x}");
-            let (slot32, local32) = f32::piece(v as f32, ((127 + first) as usize) << PIECE_BITS);
+            let (slot32, local32) = f32::slot(v as f32, ((127 + first) as usize) << PIECE_BITS);
             assert_eq!(slot32, slot);
             assert!((local32 as f64 - x).abs() < 1e-5);
         }
