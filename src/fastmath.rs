@@ -257,7 +257,8 @@ pub(crate) fn cos32<const FMA: bool>(x: f32) -> f32 {
     )
 }
 
-/// Vectorisable transcendental functions (implemented for `f64` and `f32`).
+/// Vectorisable transcendental functions (implemented for `f64` and `f32`, the
+/// [`BatchFloat`](crate::batch::BatchFloat) types).
 pub trait FastMath: Copy {
     /// e^x.
     fn fast_exp(self) -> Self;
@@ -267,33 +268,20 @@ pub trait FastMath: Copy {
     fn fast_cos(self) -> Self;
 }
 
-impl FastMath for f64 {
+/// For the float types the batch kernels are built for, from their kernel
+/// functions (the portable build, without fused multiply-adds).
+impl<T: crate::batch::BatchFloat> FastMath for T {
     #[inline(always)]
-    fn fast_exp(self) -> f64 {
-        exp64::<false>(self)
+    fn fast_exp(self) -> T {
+        T::vexp::<false>(self)
     }
     #[inline(always)]
-    fn fast_ln(self) -> f64 {
-        ln64::<false>(self)
+    fn fast_ln(self) -> T {
+        T::vln::<false>(self)
     }
     #[inline(always)]
-    fn fast_cos(self) -> f64 {
-        cos64::<false>(self)
-    }
-}
-
-impl FastMath for f32 {
-    #[inline(always)]
-    fn fast_exp(self) -> f32 {
-        exp32::<false>(self)
-    }
-    #[inline(always)]
-    fn fast_ln(self) -> f32 {
-        ln32::<false>(self)
-    }
-    #[inline(always)]
-    fn fast_cos(self) -> f32 {
-        cos32::<false>(self)
+    fn fast_cos(self) -> T {
+        T::vcos::<false>(self)
     }
 }
 
