@@ -731,8 +731,9 @@ impl<T: Float> Default for FascicleForceChecks<T> {
 }
 
 /// A [`FascicleForce`]: valid parameters; a finite force that does not fall as activation
-/// rises; the active-curve hooks agreeing with the plain force (where the model offers an
-/// expansion, [`normalized_fascicle_force_with_active`](FascicleForce::normalized_fascicle_force_with_active)
+/// rises; where the model is [`SeparableActive`](crate::muscle::SeparableActive), its
+/// methods agreeing with the plain force
+/// ([`normalized_fascicle_force_with_active`](crate::muscle::SeparableActive::normalized_fascicle_force_with_active)
 /// fed the expansion's value gives the force to rounding); the same boxed for every method.
 ///
 /// # Errors
@@ -748,9 +749,13 @@ pub fn check_fascicle_force<T: Float, M: FascicleForce<T>>(
         let found = format!("F_max {} N, l_0 {} m", f(p.max_isometric_force()), f(p.normalizing_length()));
         return fail("valid parameters, boxed as direct", "parameters()".into(), found);
     }
+    let (split, boxed_split) = (muscle.separable_active(), boxed.separable_active());
+    if split.is_some() != boxed_split.is_some() {
+        return fail("boxed equals direct (separable_active)", "the model".into(), "one is None".into());
+    }
     for l in grid(checks.length, checks.samples) {
-        let expansion = muscle.active_expansion(l);
-        if boxed.active_expansion(l) != expansion {
+        let expansion = split.and_then(|s| s.active_expansion(l));
+        if boxed_split.and_then(|s| s.active_expansion(l)) != expansion {
             return fail(
                 "boxed equals direct (active_expansion)",
                 format!("l̂ = {}", f(l)),
@@ -780,9 +785,11 @@ pub fn check_fascicle_force<T: Float, M: FascicleForce<T>>(
                     );
                 }
                 previous = value;
-                if let Some(active) = expansion.and_then(|e| e.value_at(l)) {
-                    let hooked = muscle.normalized_fascicle_force_with_active(active, l, v, a);
-                    if !same(boxed.normalized_fascicle_force_with_active(active, l, v, a), hooked) {
+                if let (Some(split), Some(boxed_split), Some(active)) =
+                    (split, boxed_split, expansion.and_then(|e| e.value_at(l)))
+                {
+                    let hooked = split.normalized_fascicle_force_with_active(active, l, v, a);
+                    if !same(boxed_split.normalized_fascicle_force_with_active(active, l, v, a), hooked) {
                         return fail(
                             "boxed equals direct (normalized_fascicle_force_with_active)",
                             at(),

@@ -10,7 +10,9 @@ use musculotendon::geometry::{ConstantArea, ConstantThickness, ConstantVolume, F
 use musculotendon::mujoco::{
     MujocoActivation, MujocoForceLength, MujocoForceVelocity, MujocoPassiveForceLength,
 };
-use musculotendon::muscle::{MuscleParameters, OneElementMuscle};
+use musculotendon::muscle::{
+    FascicleForce, MuscleParameters, OneElementMuscle, Scaled, SeparableActive, ThesisOneElementMuscle,
+};
 use musculotendon::opensim::{
     DeGrooteActivation, DeGrooteActiveForceLength, DeGrooteForceVelocity, DeGrootePassiveForceLength,
     DeGrooteTendon, DeGrooteTendonCurve, FirstOrderActivation, MillardActiveForceLength, MillardFiber,
@@ -209,4 +211,34 @@ fn the_checks_fail_where_they_should() {
     }
     let e = check_geometry(&Drifting, &GeometryChecks::default()).unwrap_err();
     assert_eq!(e.property, "the initial state at the initial belly length", "{e}");
+
+    // A fast path that drops the passive force.
+    struct Shortcut(ThesisOneElementMuscle<f64>);
+    impl Scaled<f64> for Shortcut {
+        fn parameters(&self) -> &MuscleParameters<f64> {
+            self.0.parameters()
+        }
+    }
+    impl FascicleForce<f64> for Shortcut {
+        fn normalized_fascicle_force(&self, l: f64, v: f64, a: f64) -> f64 {
+            self.0.normalized_fascicle_force(l, v, a)
+        }
+        fn separable_active(&self) -> Option<&dyn SeparableActive<f64>> {
+            Some(self)
+        }
+    }
+    impl SeparableActive<f64> for Shortcut {
+        fn active_expansion(&self, l: f64) -> Option<musculotendon::force_length::LocalExpansion<f64>> {
+            self.0.active_expansion(l)
+        }
+        fn normalized_fascicle_force_with_active(&self, fa: f64, l: f64, v: f64, a: f64) -> f64 {
+            self.0.normalized_fascicle_force_with_active(fa, l, v, a)
+                - QuadraticPassiveForceLength::thesis().force(l)
+        }
+    }
+    let muscle = Shortcut(OneElementMuscle::thesis(
+        MuscleParameters::from_fascicle_slack_length(1000.0, 0.05).unwrap(),
+    ));
+    let e = check_fascicle_force(&muscle, &FascicleForceChecks::default()).unwrap_err();
+    assert_eq!(e.property, "the expansion hook agrees with the force", "{e}");
 }

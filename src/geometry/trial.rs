@@ -2,7 +2,8 @@
 
 use super::{Geometry, InitialState, SolverSettings, StepProblem};
 use crate::error::{Error, Result};
-use crate::muscle::{FascicleForce, NearbyForce};
+use crate::force_length::LocalExpansion;
+use crate::muscle::FascicleForce;
 use crate::num::{lit, report};
 use crate::roots::WarmStart;
 use crate::series::{
@@ -561,4 +562,50 @@ pub fn gearing_at_max_belly_shortening<T: Float>(
     })?;
     let value = crate::series::finite_result("the gearing v_b / v_f", v_b / v_f)?;
     Ok(Gearing { index, belly_velocity: v_b, fascicle_velocity: v_f, value })
+}
+
+/// F̂_f of a fascicle force model evaluated many times near one length (a
+/// solver's evaluations within one step lie within about 10⁻⁷ of each other):
+/// where the model is [`SeparableActive`](crate::muscle::SeparableActive), its
+/// active curve is expanded about the first length and read from the expansion
+/// wherever that agrees to rounding ([`LocalExpansion::value_at`]); the model
+/// itself elsewhere.
+struct NearbyForce<'a, T, M: ?Sized> {
+    muscle: &'a M,
+    /// Not yet asked (`None`), or the expansion about the first length, if any.
+    expansion: core::cell::Cell<Option<Option<LocalExpansion<T>>>>,
+}
+
+impl<'a, T: Float, M: FascicleForce<T> + ?Sized> NearbyForce<'a, T, M> {
+    fn new(muscle: &'a M) -> Self {
+        Self { muscle, expansion: core::cell::Cell::new(None) }
+    }
+
+    /// F̂_f at normalised length, velocity and activation.
+    #[inline]
+    fn force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T {
+        let muscle = self.muscle;
+        // Asked at every evaluation, not cached: for a concrete model the call inlines to
+        // `Some(self)` with a constant vtable, so the calls below are direct and inline.
+        let Some(split) = muscle.separable_active() else {
+            return muscle.normalized_fascicle_force(normalized_length, normalized_velocity, activation);
+        };
+        let active = match self.expansion.get() {
+            None => {
+                let e = split.active_expansion(normalized_length);
+                self.expansion.set(Some(e));
+                e.map(|e| e.value())
+            }
+            Some(e) => e.and_then(|e| e.value_at(normalized_length)),
+        };
+        match active {
+            Some(fa) => split.normalized_fascicle_force_with_active(
+                fa,
+                normalized_length,
+                normalized_velocity,
+                activation,
+            ),
+            None => muscle.normalized_fascicle_force(normalized_length, normalized_velocity, activation),
+        }
+    }
 }

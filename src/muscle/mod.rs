@@ -57,7 +57,8 @@ crate::forward::forward_to_pointee!(Scaled {
 /// # Implementing it
 /// [`Scaled::parameters`] gives F_max and l_0, and
 /// [`normalized_fascicle_force`](Self::normalized_fascicle_force) the force over F_max at a
-/// normalised length, velocity and activation; the two speed hooks have defaults. A model
+/// normalised length, velocity and activation; the one other method, the opt-in fast path
+/// [`separable_active`](Self::separable_active), has a default. A model
 /// with a linear force-velocity relation over the thesis's curves:
 /// ```
 /// use musculotendon::ForceLength;
@@ -83,74 +84,47 @@ pub trait FascicleForce<T: Float>: Scaled<T> {
     /// normalised length l̂ = l_f/l_0, normalised velocity v̂ = v_f/l_0 and activation â.
     fn normalized_fascicle_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T;
 
-    /// The active force-length curve's local expansion at l̂
-    /// ([`ForceLength::local_expansion`](crate::ForceLength::local_expansion)),
-    /// which lets a solver evaluating the force many times near one length skip
-    /// the curve's transcendentals; `None` (the default) where there is none.
-    fn active_expansion(&self, normalized_length: T) -> Option<LocalExpansion<T>> {
-        let _ = normalized_length;
+    /// The model as a [`SeparableActive`] model, for solvers that evaluate it
+    /// many times near one length (the geometry trial); `None`, the default,
+    /// where it is not one. A model implementing `SeparableActive` returns
+    /// `Some(self)`.
+    fn separable_active(&self) -> Option<&dyn SeparableActive<T>> {
         None
     }
+}
 
-    /// F̂_f as [`normalized_fascicle_force`](Self::normalized_fascicle_force)
-    /// with F̂_a(l̂) given (from [`active_expansion`](Self::active_expansion)).
-    /// The default ignores it and evaluates the model.
+crate::forward::forward_to_pointee!(FascicleForce {
+    fn normalized_fascicle_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T;
+    fn separable_active(&self) -> Option<&dyn SeparableActive<T>>;
+});
+
+/// A fascicle force model whose active force-length factor F̂_a(l̂) of Eq. 4-5
+/// can be supplied from outside: the opt-in fast path of the geometry trial.
+/// A solver step evaluates the force at a few lengths within about 10⁻⁷ of
+/// each other; the trial expands F̂_a about the first
+/// ([`active_expansion`](Self::active_expansion)) and passes the expansion's
+/// value at the others ([`normalized_fascicle_force_with_active`](Self::normalized_fascicle_force_with_active)),
+/// skipping the curve's transcendentals. [`OneElementMuscle`] implements it
+/// (and returns itself from [`FascicleForce::separable_active`]); a model of
+/// one's own need not.
+///
+/// [`check_fascicle_force`](crate::testing::check_fascicle_force) checks that
+/// the two methods give the model's own force.
+pub trait SeparableActive<T: Float> {
+    /// The active force-length curve's local expansion at l̂
+    /// ([`ForceLength::local_expansion`](crate::ForceLength::local_expansion));
+    /// `None` where the curve offers none.
+    fn active_expansion(&self, normalized_length: T) -> Option<LocalExpansion<T>>;
+
+    /// F̂_f as [`FascicleForce::normalized_fascicle_force`] with F̂_a(l̂) given
+    /// (the expansion's value at l̂).
     fn normalized_fascicle_force_with_active(
         &self,
         active_force_length: T,
         normalized_length: T,
         normalized_velocity: T,
         activation: T,
-    ) -> T {
-        let _ = active_force_length;
-        self.normalized_fascicle_force(normalized_length, normalized_velocity, activation)
-    }
-}
-
-crate::forward::forward_to_pointee!(FascicleForce {
-    fn normalized_fascicle_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T;
-    fn active_expansion(&self, normalized_length: T) -> Option<LocalExpansion<T>>;
-    fn normalized_fascicle_force_with_active(&self, active_force_length: T, normalized_length: T, normalized_velocity: T, activation: T) -> T;
-});
-
-/// F̂_f of a fascicle force model evaluated many times near one length (a
-/// solver's evaluations within one step lie within about 10⁻⁷ of each other):
-/// the active curve is expanded about the first length (where the model
-/// offers an expansion, [`FascicleForce::active_expansion`]) and read from it
-/// wherever that agrees to rounding ([`LocalExpansion::value_at`]), the model
-/// itself elsewhere. Shared by the geometry trial and the musculotendon step.
-pub(crate) struct NearbyForce<'a, T, M: ?Sized> {
-    muscle: &'a M,
-    expansion: core::cell::Cell<Option<Option<LocalExpansion<T>>>>,
-}
-
-impl<'a, T: Float, M: FascicleForce<T> + ?Sized> NearbyForce<'a, T, M> {
-    pub(crate) fn new(muscle: &'a M) -> Self {
-        Self { muscle, expansion: core::cell::Cell::new(None) }
-    }
-
-    /// F̂_f at normalised length, velocity and activation.
-    #[inline]
-    pub(crate) fn force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T {
-        let muscle = self.muscle;
-        let active = match self.expansion.get() {
-            None => {
-                let e = muscle.active_expansion(normalized_length);
-                self.expansion.set(Some(e));
-                e.map(|e| e.value())
-            }
-            Some(e) => e.and_then(|e| e.value_at(normalized_length)),
-        };
-        match active {
-            Some(fa) => muscle.normalized_fascicle_force_with_active(
-                fa,
-                normalized_length,
-                normalized_velocity,
-                activation,
-            ),
-            None => muscle.normalized_fascicle_force(normalized_length, normalized_velocity, activation),
-        }
-    }
+    ) -> T;
 }
 
 /// The thesis's one-element muscle type (3.2.1): Otten active curve (Eq. 3-4),

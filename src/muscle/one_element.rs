@@ -137,6 +137,20 @@ where
     }
 
     #[inline]
+    fn separable_active(&self) -> Option<&dyn super::SeparableActive<T>> {
+        Some(self)
+    }
+}
+
+/// F̂_a from the active curve's expansion (Eq. 4-5 with F̂_a given).
+impl<T, FL, FP, FV> super::SeparableActive<T> for OneElementMuscle<T, FL, FP, FV>
+where
+    T: Float,
+    FL: ForceLength<T>,
+    FP: ForceLength<T>,
+    FV: ForceVelocity<T>,
+{
+    #[inline]
     fn active_expansion(&self, normalized_length: T) -> Option<crate::force_length::LocalExpansion<T>> {
         self.active_force_length.local_expansion(normalized_length)
     }
