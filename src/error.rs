@@ -42,6 +42,11 @@ fn named_values(values: &[(String, f64)]) -> String {
     values.iter().map(|(n, v)| format!("{n} = {}", compact(v))).collect::<Vec<_>>().join(", ")
 }
 
+/// " at time 1.02 s", or nothing.
+fn at_time(time: &Option<f64>) -> String {
+    time.map(|t| format!(" at time {} s", compact(&t))).unwrap_or_default()
+}
+
 /// ", line 12" after a file name, or nothing.
 fn at_line(line: &Option<usize>) -> String {
     line.map(|l| format!(", line {l}")).unwrap_or_default()
@@ -361,38 +366,38 @@ pub enum Error {
     },
 
     /// A file could not be opened, read or written ([`io`](crate::io)).
-    #[error("{file}: {reason}")]
+    #[error("{file}: {fault}")]
     Io {
         /// The file, as given.
         file: String,
-        /// What the operating system reported.
-        reason: String,
+        /// What the operating system reported, or the size limit.
+        fault: IoFault,
     },
 
     /// A file's contents are not what its format requires: a truncated C3D,
     /// a header without `endheader`, a non-numeric cell, a missing column
     /// ([`io`](crate::io)).
-    #[error("{file}{line_}: {reason}", line_ = at_line(.line))]
+    #[error("{file}{line_}: {fault}", line_ = at_line(.line))]
     Format {
         /// The file, as given (or the name a parser was handed).
         file: String,
         /// The text line at fault, counted from 1, where there is one.
         line: Option<usize>,
         /// What is wrong, with the column or byte offset where one is at fault.
-        reason: String,
+        fault: FormatFault,
     },
 
     /// A file holds something the crate does not model: an OpenSim muscle
     /// type, or a property set to a value its component cannot take
     /// ([`io::osim`](crate::io::osim)).
-    #[error("{file}: {item} is not supported: {reason}")]
+    #[error("{file}: {item} is not supported: {fault}")]
     Unsupported {
         /// The file, as given.
         file: String,
         /// What is not supported (an object of the file, by name and type).
         item: String,
         /// Why, and what the crate supports instead.
-        reason: String,
+        fault: UnsupportedFault,
     },
 
     /// An iterative procedure did not reach its tolerance within its iteration limit.
@@ -404,6 +409,226 @@ pub enum Error {
         iterations: usize,
         /// Residual at the last iterate.
         residual: f64,
+    },
+}
+
+/// Why a file could not be opened, read or written ([`Error::Io`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum IoFault {
+    /// The operating system's error: its kind, and its message.
+    #[error("{message}")]
+    System {
+        /// The kind of the `std::io::Error` (`NotFound`, `PermissionDenied`, …).
+        kind: std::io::ErrorKind,
+        /// Its message.
+        message: String,
+    },
+    /// The file is larger than a reader reads ([`io::MAX_FILE_BYTES`](crate::io), 1 GiB).
+    #[error("{bytes} bytes, more than the {limit} a reader reads")]
+    TooLarge {
+        /// The file's size, bytes.
+        bytes: u64,
+        /// The limit, bytes.
+        limit: u64,
+    },
+}
+
+impl From<std::io::Error> for IoFault {
+    fn from(e: std::io::Error) -> Self {
+        Self::System { kind: e.kind(), message: e.to_string() }
+    }
+}
+
+/// What is wrong with a file's contents ([`Error::Format`]); the line, where there is
+/// one, is the error's.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum FormatFault {
+    /// Byte `byte` of the file is not UTF-8 text.
+    #[error("byte {byte} is not UTF-8 text")]
+    NotText {
+        /// The byte's offset in the file, from 0.
+        byte: usize,
+    },
+    /// The file is not XML: the parser's message.
+    #[error("not XML: {message}")]
+    NotXml {
+        /// The XML parser's message.
+        message: String,
+    },
+    /// The file is not of the format at all; `evidence` says what shows it.
+    #[error("not a {format} file ({evidence})")]
+    NotFormat {
+        /// The format expected ("C3D").
+        format: &'static str,
+        /// What shows it is not one.
+        evidence: &'static str,
+    },
+    /// A part the format requires is absent: a header line or key, a column, an element.
+    #[error("missing {part}")]
+    Missing {
+        /// The part, as named in the format.
+        part: String,
+    },
+    /// A field's text is not a number.
+    #[error("{field}: `{text}` is not a number")]
+    NotANumber {
+        /// The field: a column, a header key, an XML element.
+        field: String,
+        /// Its text.
+        text: String,
+    },
+    /// A field holds a value the format (or the crate) does not allow.
+    #[error("{field} is `{value}`: {expected}")]
+    Invalid {
+        /// The field, as named in the format (with its byte offset in a binary file).
+        field: String,
+        /// The value found.
+        value: String,
+        /// What it must be.
+        expected: &'static str,
+    },
+    /// A row of `found` cells where the header names `expected`.
+    #[error("{found} cells, where the header names {expected}")]
+    RowLength {
+        /// Cells in the row.
+        found: usize,
+        /// Cells the header names.
+        expected: usize,
+    },
+    /// The header declares a count (of rows, columns, markers, frames) the file does not
+    /// hold: a truncated file, or a header left from another.
+    #[error("the header says {field}={declared}, the file has {found}")]
+    Count {
+        /// The header's key.
+        field: &'static str,
+        /// The value the header gives.
+        declared: String,
+        /// How many the file has.
+        found: usize,
+    },
+    /// A binary file ends before a part it declares.
+    #[error("truncated: {part} at byte {offset} needs {needed} bytes, the file has {length}")]
+    Truncated {
+        /// The part being read.
+        part: String,
+        /// Its byte offset.
+        offset: usize,
+        /// Its size, bytes.
+        needed: usize,
+        /// The file's size, bytes.
+        length: usize,
+    },
+    /// A declared size larger than any file a reader reads.
+    #[error("{what} is more than a file holds")]
+    Oversized {
+        /// The size, as declared.
+        what: String,
+    },
+    /// A value that must be finite is not (NaN, as an empty cell reads, or infinite).
+    #[error("{item} is not finite{time_}", time_ = at_time(.time))]
+    NonFinite {
+        /// The column or marker (and frame), as named.
+        item: String,
+        /// The time, s, where the file has one.
+        time: Option<f64>,
+    },
+    /// The time column is not the uniform, increasing time base the call needs.
+    #[error("{0}")]
+    Time(TimeFault),
+    /// Two files of one analysis disagree.
+    #[error("its {what} are not those of the {reference} file")]
+    Mismatch {
+        /// What differs ("times", "muscles").
+        what: &'static str,
+        /// The file compared with.
+        reference: &'static str,
+    },
+    /// The CSV parser's message.
+    #[error("{message}")]
+    Csv {
+        /// The `csv` crate's message.
+        message: String,
+    },
+    /// The table, trial or channel built from the contents is not valid: the crate's
+    /// own error (two columns of one name, a channel of another length).
+    #[error("{0}")]
+    Contents(Box<Error>),
+}
+
+/// What is wrong with a file's time column ([`FormatFault::Time`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum TimeFault {
+    /// A time is not finite.
+    #[error("the time is not finite")]
+    NonFinite,
+    /// The times do not increase from the first row to the last.
+    #[error("the times do not increase from the first row to the last")]
+    NotIncreasing,
+    /// A time off the uniform grid between the first and last (a dropped or repeated frame).
+    #[error("time {time_} s is off the uniform grid of the first and last times (a dropped or repeated frame?)", time_ = compact(.time))]
+    OffGrid {
+        /// The time, s.
+        time: f64,
+    },
+    /// The header's rate is not the times'.
+    #[error("the header's rate is {declared_} Hz, but the times step at {stepped_} Hz", declared_ = compact(.declared), stepped_ = compact(.stepped))]
+    Rate {
+        /// The header's rate, Hz.
+        declared: f64,
+        /// The rate of the times, Hz.
+        stepped: f64,
+    },
+}
+
+/// Why a file's object is not supported ([`Error::Unsupported`],
+/// [`io::osim::MuscleModel::Unsupported`](crate::io)). Its texts are `Box<str>`, which keeps
+/// [`Error`] small.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub enum UnsupportedFault {
+    /// A muscle class the crate does not read; the classes it does.
+    #[error("the crate reads {supported_}", supported_ = .supported.join(", "))]
+    Class {
+        /// The classes the crate reads.
+        supported: Box<[Box<str>]>,
+    },
+    /// The muscle is of another class than the one asked for.
+    #[error("it is a {class}, not a {wanted}")]
+    NotClass {
+        /// Its class.
+        class: Box<str>,
+        /// The class asked for.
+        wanted: Box<str>,
+    },
+    /// A property set to a value the crate's component cannot take.
+    #[error("{property} is {value} ({why})")]
+    Property {
+        /// The property.
+        property: Box<str>,
+        /// Its value, in words ("not 0", "true").
+        value: Box<str>,
+        /// Why the crate cannot take it.
+        why: Box<str>,
+    },
+    /// Some but not all of a curve's three optional shape properties (OpenSim takes all three or none).
+    #[error("{curve} gives some of {properties_} (OpenSim takes all three or none)", properties_ = .properties.join(", "))]
+    PartialShape {
+        /// The curve's element.
+        curve: Box<str>,
+        /// Its three shape properties.
+        properties: Box<[Box<str>]>,
+    },
+    /// The file is in degrees, and the model does not say whether this coordinate is an angle.
+    #[error(
+        "the file is in degrees, and the model's joint `{joint}` does not say whether the coordinate is an angle (name the angle columns with Angles::Columns)"
+    )]
+    AngleUnknown {
+        /// The coordinate's joint.
+        joint: Box<str>,
     },
 }
 

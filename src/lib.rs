@@ -138,7 +138,9 @@ pub mod thesis;
 pub mod validation;
 
 pub use activation::{Activation, ActivationDynamics, Excitation};
-pub use error::{ChannelFault, Error, FitFault, Result, TrialFault};
+pub use error::{
+    ChannelFault, Error, FitFault, FormatFault, IoFault, Result, TimeFault, TrialFault, UnsupportedFault,
+};
 pub use force_length::ForceLength;
 pub use force_velocity::ForceVelocity;
 pub use geometry::Geometry;

@@ -9,11 +9,11 @@
 #![cfg(feature = "io")]
 
 use approx::assert_relative_eq;
-use musculotendon::Error;
 use musculotendon::io::osim::{CoordinateKind, MuscleModel};
 use musculotendon::io::{self, Angles, CsvOptions, Gaps, Markers, MuscleAnalysis, Table};
 use musculotendon::lab::LabTrial;
 use musculotendon::musculotendon::MusculotendonUnit;
+use musculotendon::{Error, FormatFault, IoFault, TimeFault, UnsupportedFault};
 use std::path::PathBuf;
 
 fn data(name: &str) -> PathBuf {
@@ -153,7 +153,8 @@ fn the_osim_reader_maps_every_property_opensim_printed() {
     assert!(matches!(ta.model, MuscleModel::Unsupported { .. }));
     let e = ta.thelen().unwrap_err();
     match &e {
-        Error::Unsupported { file, item, .. } => {
+        Error::Unsupported { file, item, fault: UnsupportedFault::Class { supported } } => {
+            assert!(supported.iter().any(|c| &**c == "Thelen2003Muscle"), "{e}");
             assert!(
                 file.ends_with("leg.osim") && item.contains("`ta`") && item.contains("RigidTendonMuscle"),
                 "{e}"
@@ -173,13 +174,20 @@ fn unsupported_properties_are_named() {
     );
     let model = io::osim::parse_osim("damped.osim", &damped).unwrap();
     let e = model.muscle("mg").unwrap().de_groote().unwrap_err();
+    assert!(
+        matches!(&e, Error::Unsupported { fault: UnsupportedFault::Property { property, .. }, .. } if &**property == "fiber_damping"),
+        "{e}"
+    );
     assert!(e.to_string().contains("fiber_damping"), "{e}");
     let bad = text.replace(
         "<max_isometric_force>3500</max_isometric_force>",
         "<max_isometric_force>lots</max_isometric_force>",
     );
     let e = io::osim::parse_osim("bad.osim", &bad).unwrap_err();
-    assert!(matches!(e, Error::Format { line: Some(_), .. }) && e.to_string().contains("lots"), "{e}");
+    assert!(
+        matches!(&e, Error::Format { line: Some(_), fault: FormatFault::NotANumber { text, .. }, .. } if text == "lots"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -409,25 +417,46 @@ fn csv_round_trips_and_converts_units() {
         Error::Format {
             file: "us.csv".into(),
             line: Some(4),
-            reason: "column `fascicle` is empty or not finite at time 1.02 s".into()
+            fault: FormatFault::NonFinite { item: "column `fascicle`".into(), time: Some(1.02) }
         }
     );
+    assert!(e.to_string().ends_with("column `fascicle` is not finite at time 1.02 s"), "{e}");
 }
 
 #[test]
 fn bad_files_are_named_by_file_and_line() {
-    let cases: [(&str, &str, Option<usize>, &str); 5] = [
-        ("no_end.sto", "name\nversion=1\ntime\ta\n0\t1\n", None, "endheader"),
-        ("wrong_first.sto", "endheader\nframe\ta\n0\t1\n", Some(2), "not `time`"),
-        ("short_row.sto", "endheader\ntime\ta\tb\n0\t1\t2\n1\t2\n", Some(4), "cells"),
-        ("text.sto", "endheader\ntime\ta\n0\tabc\n", Some(3), "`abc` is not a number"),
-        ("degrees.sto", "inDegrees=maybe\nendheader\ntime\ta\n0\t1\n", None, "inDegrees"),
+    type Case = (&'static str, &'static str, Option<usize>, fn(&FormatFault) -> bool);
+    let cases: [Case; 5] = [
+        (
+            "no_end.sto",
+            "name\nversion=1\ntime\ta\n0\t1\n",
+            None,
+            |f| matches!(f, FormatFault::Missing { part } if part.contains("endheader")),
+        ),
+        (
+            "wrong_first.sto",
+            "endheader\nframe\ta\n0\t1\n",
+            Some(2),
+            |f| matches!(f, FormatFault::Invalid { value, .. } if value == "frame"),
+        ),
+        ("short_row.sto", "endheader\ntime\ta\tb\n0\t1\t2\n1\t2\n", Some(4), |f| {
+            *f == FormatFault::RowLength { found: 1, expected: 2 }
+        }),
+        ("text.sto", "endheader\ntime\ta\n0\tabc\n", Some(3), |f| {
+            *f == FormatFault::NotANumber { field: "column `a`".into(), text: "abc".into() }
+        }),
+        (
+            "degrees.sto",
+            "inDegrees=maybe\nendheader\ntime\ta\n0\t1\n",
+            None,
+            |f| matches!(f, FormatFault::Invalid { field, value, .. } if field == "inDegrees" && value == "maybe"),
+        ),
     ];
-    for (file, text, line, words) in cases {
+    for (file, text, line, expected) in cases {
         match io::sto::parse_sto(file, text, Angles::None) {
-            Err(Error::Format { file: f, line: l, reason }) => {
-                assert_eq!((f.as_str(), l), (file, line), "{reason}");
-                assert!(reason.contains(words), "{file}: {reason}");
+            Err(Error::Format { file: f, line: l, fault }) => {
+                assert_eq!((f.as_str(), l), (file, line), "{fault}");
+                assert!(expected(&fault), "{file}: {fault:?}");
             }
             other => panic!("{file}: {other:?}"),
         }
@@ -436,13 +465,26 @@ fn bad_files_are_named_by_file_and_line() {
     let dropped = "endheader\ntime\ta\n0\t1\n0.01\t1\n0.03\t1\n0.04\t1\n";
     let e =
         io::sto::parse_sto("dropped.sto", dropped, Angles::None).unwrap().table.to_trial(0.01).unwrap_err();
-    assert!(matches!(e, Error::Format { line: Some(4), .. } | Error::Format { line: Some(5), .. }), "{e}");
+    assert!(
+        matches!(
+            e,
+            Error::Format { line: Some(4 | 5), fault: FormatFault::Time(TimeFault::OffGrid { .. }), .. }
+        ),
+        "{e}"
+    );
     // A truncated C3D names what it lacked.
     let bytes = std::fs::read(data("float.c3d")).unwrap();
     let e = io::c3d::parse_c3d("cut.c3d", &bytes[..bytes.len() - 600]).unwrap_err();
+    assert!(
+        matches!(&e, Error::Format { fault: FormatFault::Truncated { length, .. }, .. } if *length == bytes.len() - 600),
+        "{e}"
+    );
     assert!(e.to_string().contains("truncated"), "{e}");
     let e = io::read_c3d(data("no_such.c3d")).unwrap_err();
-    assert!(matches!(e, Error::Io { .. }), "{e}");
+    assert!(
+        matches!(e, Error::Io { fault: IoFault::System { kind: std::io::ErrorKind::NotFound, .. }, .. }),
+        "{e}"
+    );
 }
 
 #[test]

@@ -22,7 +22,7 @@
 //! size and reports such a file as an [`Error::Format`].
 
 use super::{Markers, format_error};
-use crate::error::{Error, Result};
+use crate::error::{Error, FormatFault, Result};
 use crate::lab::LabTrial;
 use std::path::Path;
 
@@ -104,10 +104,11 @@ struct Reader<'a> {
 impl Reader<'_> {
     fn bytes_at(&self, at: usize, n: usize, what: &str) -> Result<&[u8]> {
         at.checked_add(n).and_then(|end| self.bytes.get(at..end)).ok_or_else(|| {
+            let length = self.bytes.len();
             format_error(
                 self.file,
                 None,
-                format!("truncated: {what} at byte {at} needs {n} bytes, the file has {}", self.bytes.len()),
+                FormatFault::Truncated { part: what.into(), offset: at, needed: n, length },
             )
         })
     }
@@ -157,9 +158,14 @@ pub fn read_c3d(path: impl AsRef<Path>) -> Result<C3d> {
 /// # Errors
 /// As [`read_c3d`].
 pub fn parse_c3d(file: &str, bytes: &[u8]) -> Result<C3d> {
-    let fail = |reason: String| format_error(file, None, reason);
+    let fail = |fault: FormatFault| format_error(file, None, fault);
+    let invalid =
+        |field: String, value: String, expected| fail(FormatFault::Invalid { field, value, expected });
     if bytes.len() < 512 || bytes[1] != 0x50 {
-        return Err(fail("not a C3D file (no 0x50 key in the header's second byte)".into()));
+        return Err(fail(FormatFault::NotFormat {
+            format: "C3D",
+            evidence: "no 0x50 key in the header's second byte",
+        }));
     }
     let parameter_start = (usize::from(bytes[0]).max(1) - 1) * 512;
     let probe = Reader { file, bytes, processor: Processor::Intel };
@@ -169,10 +175,11 @@ pub fn parse_c3d(file: &str, bytes: &[u8]) -> Result<C3d> {
         85 => Processor::Dec,
         86 => Processor::Mips,
         p => {
-            return Err(fail(format!(
-                "processor type {p} at byte {}: must be 84 (Intel), 85 (DEC) or 86 (MIPS)",
-                parameter_start + 3
-            )));
+            return Err(invalid(
+                format!("the processor type (byte {})", parameter_start + 3),
+                p.to_string(),
+                "must be 84 (Intel), 85 (DEC) or 86 (MIPS)",
+            ));
         }
     };
     let r = Reader { file, bytes, processor };
@@ -200,7 +207,7 @@ pub fn parse_c3d(file: &str, bytes: &[u8]) -> Result<C3d> {
         None => (last_frame + 1).saturating_sub(first_frame.max(1)),
     };
     if !(rate.is_finite() && rate > 0.0) {
-        return Err(fail(format!("POINT:RATE {rate} Hz is not positive")));
+        return Err(invalid("POINT:RATE".into(), rate.to_string(), "must be positive (Hz)"));
     }
     let analog_used = number("ANALOG", "USED").map_or(0, |v| unsigned(v) as usize);
     let total = unsigned(f64::from(header_word(2))) as usize;
@@ -209,7 +216,11 @@ pub fn parse_c3d(file: &str, bytes: &[u8]) -> Result<C3d> {
         (None, _) => 0,
         (Some(_), Some(k)) if k.is_finite() && k >= 1.0 && (k - k.round()).abs() < 1e-6 => k.round() as usize,
         (Some(_), Some(k)) => {
-            return Err(fail(format!("ANALOG:RATE is {k} × POINT:RATE, not a whole multiple")));
+            return Err(invalid(
+                "ANALOG:RATE / POINT:RATE".into(),
+                k.to_string(),
+                "must be a whole number (analog samples per frame)",
+            ));
         }
         (Some(per_frame), None) => per_frame,
     };
@@ -223,11 +234,12 @@ pub fn parse_c3d(file: &str, bytes: &[u8]) -> Result<C3d> {
         .and_then(|n| n.checked_mul(word))
         .filter(|&n| n <= super::MAX_FILE_BYTES as usize)
         .ok_or_else(|| {
-            fail(format!("{analog_per_frame} analog samples per frame is more than a file holds"))
+            fail(FormatFault::Oversized { what: format!("{analog_per_frame} analog samples per frame") })
         })?;
     let needed = frames.checked_mul(frame_bytes).filter(|&n| n <= super::MAX_FILE_BYTES as usize);
-    let needed = needed
-        .ok_or_else(|| fail(format!("{frames} frames of {frame_bytes} bytes is more than a file holds")))?;
+    let needed = needed.ok_or_else(|| {
+        fail(FormatFault::Oversized { what: format!("{frames} frames of {frame_bytes} bytes") })
+    })?;
     let data = r.bytes_at(
         data_start,
         needed,
@@ -237,7 +249,7 @@ pub fn parse_c3d(file: &str, bytes: &[u8]) -> Result<C3d> {
     let unit = text("POINT", "UNITS").first().cloned().unwrap_or_else(|| "mm".to_owned());
     let to_m = match super::to_si(&unit) {
         Some(("m", f)) => f,
-        _ => return Err(fail(format!("POINT:UNITS `{unit}` is not mm, cm or m"))),
+        _ => return Err(invalid("POINT:UNITS".into(), unit, "must be mm, cm or m")),
     };
     let value = |b: &[u8]| if integer { f64::from(r.i16(b)) } else { f64::from(r.f32(b)) };
     let point_scale = if integer { scale } else { 1.0 };
@@ -253,7 +265,8 @@ pub fn parse_c3d(file: &str, bytes: &[u8]) -> Result<C3d> {
                 [0, 1, 2].map(|a| value(&frame[at + a * word..at + (a + 1) * word]) * point_scale * to_m)
             };
             if xyz.iter().any(|v| v.is_infinite()) || (residual >= 0.0 && xyz.iter().any(|v| v.is_nan())) {
-                return Err(fail(format!("marker {} at frame {} is present but not finite", m + 1, p.len())));
+                let item = format!("marker {} at frame {} (present)", m + 1, p.len());
+                return Err(fail(FormatFault::NonFinite { item, time: None }));
             }
             p.push(xyz);
         }
@@ -321,7 +334,7 @@ pub fn parse_c3d(file: &str, bytes: &[u8]) -> Result<C3d> {
                 })
                 .collect();
             let name = unique(&names[c], trial.channels().iter().map(|ch| ch.name.as_str()));
-            trial.add_channel(&name, &unit, values).map_err(|e| fail(e.to_string()))?;
+            trial.add_channel(&name, &unit, values).map_err(|e| fail(super::contents(e)))?;
         }
         Some(trial)
     };
@@ -379,7 +392,11 @@ fn read_parameters(r: &Reader<'_>, start: usize, length: usize) -> Result<Vec<Pa
                     return Err(format_error(
                         r.file,
                         None,
-                        format!("parameter {name} at byte {at}: type {k} (must be -1, 1, 2 or 4)"),
+                        FormatFault::Invalid {
+                            field: format!("parameter {name}'s type (byte {at})"),
+                            value: k.to_string(),
+                            expected: "must be -1, 1, 2 or 4",
+                        },
                     ));
                 }
             };

@@ -9,7 +9,7 @@
 //! (which [`Table::to_trial`] then names by line and column).
 
 use super::{Table, format_error};
-use crate::error::{Error, Result};
+use crate::error::{Error, FormatFault, Result};
 use std::path::Path;
 
 /// Where a CSV's times come from.
@@ -95,19 +95,24 @@ pub fn parse_csv(file: &str, bytes: &[u8], options: &CsvOptions) -> Result<Table
         .from_reader(bytes);
     let csv_error = |e: ::csv::Error| {
         let line = e.position().map(|p| p.line() as usize);
-        format_error(file, line, e.to_string())
+        format_error(file, line, FormatFault::Csv { message: e.to_string() })
     };
     let mut records = reader.records();
-    let header =
-        records.next().ok_or_else(|| format_error(file, None, "no header row"))?.map_err(csv_error)?;
+    let header = records
+        .next()
+        .ok_or_else(|| format_error(file, None, FormatFault::Missing { part: "a header row".into() }))?
+        .map_err(csv_error)?;
     let header_line = header.position().map_or(1, |p| p.line() as usize);
     let cells: Vec<(String, String)> = header.iter().map(label_and_unit).collect();
     let time_index = match &options.time {
         TimeBase::Column(name) => {
-            let i = cells
-                .iter()
-                .position(|(l, _)| l == name)
-                .ok_or_else(|| format_error(file, Some(header_line), format!("no time column `{name}`")))?;
+            let i = cells.iter().position(|(l, _)| l == name).ok_or_else(|| {
+                format_error(
+                    file,
+                    Some(header_line),
+                    FormatFault::Missing { part: format!("the time column `{name}`") },
+                )
+            })?;
             Some(i)
         }
         TimeBase::Rate { rate, start } => {
@@ -124,7 +129,11 @@ pub fn parse_csv(file: &str, bytes: &[u8], options: &CsvOptions) -> Result<Table
                 return Err(format_error(
                     file,
                     Some(header_line),
-                    format!("the time column's unit `{unit}` is not a time"),
+                    FormatFault::Invalid {
+                        field: "the time column's unit".into(),
+                        value: unit.to_owned(),
+                        expected: "must be a time (s, ms, min)",
+                    },
                 ));
             }
         },
@@ -132,7 +141,7 @@ pub fn parse_csv(file: &str, bytes: &[u8], options: &CsvOptions) -> Result<Table
     let (labels, units): (Vec<String>, Vec<String>) =
         cells.iter().enumerate().filter(|(i, _)| Some(*i) != time_index).map(|(_, c)| c.clone()).unzip();
     let mut table =
-        Table::new(labels, units).map_err(|e| format_error(file, Some(header_line), e.to_string()))?;
+        Table::new(labels, units).map_err(|e| format_error(file, Some(header_line), super::contents(e)))?;
     let mut row = vec![0.0; table.labels.len()];
     let mut lines = Vec::new();
     for record in records {
@@ -145,7 +154,7 @@ pub fn parse_csv(file: &str, bytes: &[u8], options: &CsvOptions) -> Result<Table
             return Err(format_error(
                 file,
                 Some(line),
-                format!("{} cells, the header has {}", record.len(), cells.len()),
+                FormatFault::RowLength { found: record.len(), expected: cells.len() },
             ));
         }
         let mut time = 0.0;
@@ -155,7 +164,10 @@ pub fn parse_csv(file: &str, bytes: &[u8], options: &CsvOptions) -> Result<Table
                 format_error(
                     file,
                     Some(line),
-                    format!("column `{}`: `{}` is not a number", cells[i].0, text.trim()),
+                    FormatFault::NotANumber {
+                        field: format!("column `{}`", cells[i].0),
+                        text: text.trim().to_owned(),
+                    },
                 )
             })?;
             if Some(i) == time_index {
@@ -168,7 +180,7 @@ pub fn parse_csv(file: &str, bytes: &[u8], options: &CsvOptions) -> Result<Table
         if let TimeBase::Rate { rate, start } = options.time {
             time = start + lines.len() as f64 / rate;
         }
-        table.push_row(time, &row).map_err(|e| format_error(file, Some(line), e.to_string()))?;
+        table.push_row(time, &row).map_err(|e| format_error(file, Some(line), super::contents(e)))?;
         lines.push(line);
     }
     let mut table = table.with_source(file, lines);
@@ -206,7 +218,10 @@ pub fn write_csv(path: impl AsRef<Path>, table: &Table) -> Result<()> {
 /// # Errors
 /// None in practice (the writer is in memory); a `csv` error is reported as [`Error::Io`].
 pub fn csv_bytes(table: &Table) -> Result<Vec<u8>> {
-    let io = |e: ::csv::Error| Error::Io { file: "(csv in memory)".to_owned(), reason: e.to_string() };
+    let io = |e: ::csv::Error| Error::Io {
+        file: "(csv in memory)".to_owned(),
+        fault: std::io::Error::from(e).into(),
+    };
     let mut writer = ::csv::Writer::from_writer(Vec::new());
     let header = core::iter::once("time [s]".to_owned()).chain(
         table
@@ -221,5 +236,7 @@ pub fn csv_bytes(table: &Table) -> Result<Vec<u8>> {
             core::iter::once(super::decimal(*t)).chain(table.columns.iter().map(|c| super::decimal(c[i])));
         writer.write_record(row).map_err(io)?;
     }
-    writer.into_inner().map_err(|e| Error::Io { file: "(csv in memory)".to_owned(), reason: e.to_string() })
+    writer
+        .into_inner()
+        .map_err(|e| Error::Io { file: "(csv in memory)".to_owned(), fault: e.into_error().into() })
 }

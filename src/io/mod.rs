@@ -50,7 +50,7 @@ pub use osim::{OsimModel, OsimMuscle, read_osim};
 pub use sto::{Angles, Storage, read_sto, write_sto};
 pub use trc::read_trc;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, FormatFault, IoFault, Result, TimeFault};
 use crate::lab::LabTrial;
 use num_traits::Float;
 use std::path::Path;
@@ -62,10 +62,10 @@ pub const MAX_FILE_BYTES: u64 = 1 << 30;
 /// The bytes of file `path`, at most [`MAX_FILE_BYTES`].
 pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>> {
     let file = path.display().to_string();
-    let io = |e: std::io::Error| Error::Io { file: file.clone(), reason: e.to_string() };
+    let io = |e: std::io::Error| Error::Io { file: file.clone(), fault: e.into() };
     let size = std::fs::metadata(path).map_err(io)?.len();
     if size > MAX_FILE_BYTES {
-        return Err(Error::Io { file, reason: format!("{size} bytes, more than MAX_FILE_BYTES (1 GiB)") });
+        return Err(Error::Io { file, fault: IoFault::TooLarge { bytes: size, limit: MAX_FILE_BYTES } });
     }
     std::fs::read(path).map_err(io)
 }
@@ -81,18 +81,23 @@ pub(crate) fn text_of(file: &str, bytes: Vec<u8>) -> Result<String> {
     String::from_utf8(bytes).map_err(|e| {
         let at = e.utf8_error().valid_up_to();
         let line = e.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count() + 1;
-        format_error(file, Some(line), format!("byte {at} is not UTF-8 text"))
+        format_error(file, Some(line), FormatFault::NotText { byte: at })
     })
 }
 
 /// Writes `bytes` to `path`.
 pub(crate) fn write_bytes(path: &Path, bytes: &[u8]) -> Result<()> {
-    std::fs::write(path, bytes)
-        .map_err(|e| Error::Io { file: path.display().to_string(), reason: e.to_string() })
+    std::fs::write(path, bytes).map_err(|e| Error::Io { file: path.display().to_string(), fault: e.into() })
 }
 
-pub(crate) fn format_error(file: &str, line: Option<usize>, reason: impl Into<String>) -> Error {
-    Error::Format { file: file.to_owned(), line, reason: reason.into() }
+/// An [`Error::Format`] of `file` at `line`.
+pub(crate) fn format_error(file: &str, line: Option<usize>, fault: FormatFault) -> Error {
+    Error::Format { file: file.to_owned(), line, fault }
+}
+
+/// A [`FormatFault::Contents`]: the crate's own error about what a file's contents built.
+pub(crate) fn contents(e: Error) -> FormatFault {
+    FormatFault::Contents(Box::new(e))
 }
 
 /// A cell of a text table as a number: a decimal or exponent float, `nan`,
@@ -188,14 +193,14 @@ pub(crate) fn parse_rows(
         // The cells up to the last non-empty one (a trailing tab leaves an empty cell).
         let found = values.iter().rposition(|v| !v.is_empty()).map_or(0, |i| i + 1);
         if c.len() <= time_cell || found > width || (!empty_is_nan && found < width) {
-            return Err(format_error(
-                file,
-                Some(line_no),
-                format!("{found} cells after the time, the header names {width} columns"),
-            ));
+            return Err(format_error(file, Some(line_no), FormatFault::RowLength { found, expected: width }));
         }
         let time = parse_cell(c[time_cell], false).ok_or_else(|| {
-            format_error(file, Some(line_no), format!("the time `{}` is not a number", c[time_cell]))
+            format_error(
+                file,
+                Some(line_no),
+                FormatFault::NotANumber { field: "the time".into(), text: c[time_cell].to_owned() },
+            )
         })?;
         for (j, slot) in row.iter_mut().enumerate() {
             let text = values.get(j).copied().unwrap_or("");
@@ -203,11 +208,14 @@ pub(crate) fn parse_rows(
                 format_error(
                     file,
                     Some(line_no),
-                    format!("column `{}`: `{text}` is not a number", table.labels[j]),
+                    FormatFault::NotANumber {
+                        field: format!("column `{}`", table.labels[j]),
+                        text: text.to_owned(),
+                    },
                 )
             })?;
         }
-        table.push_row(time, &row).map_err(|e| format_error(file, Some(line_no), e.to_string()))?;
+        table.push_row(time, &row).map_err(|e| format_error(file, Some(line_no), contents(e)))?;
         line_numbers.push(line_no);
     }
     Ok(table.with_source(file, line_numbers))
@@ -377,7 +385,7 @@ impl Table {
                 return Err(format_error(
                     self.file(),
                     self.line_of(i),
-                    format!("column `{label}` is empty or not finite at time {} s", self.time[i]),
+                    FormatFault::NonFinite { item: format!("column `{label}`"), time: Some(self.time[i]) },
                 ));
             }
             trial.add_channel(label, &self.units[c], values.clone())?;
@@ -391,11 +399,13 @@ impl Table {
             Error::OutOfRange { index, value, .. } => format_error(
                 self.file(),
                 self.line_of(index),
-                format!("time {value} s is off the uniform grid of the first and last times (a dropped or repeated frame?)"),
+                FormatFault::Time(TimeFault::OffGrid { time: value }),
             ),
-            Error::NonFinite { index, .. } => format_error(self.file(), self.line_of(index), "the time is not finite"),
+            Error::NonFinite { index, .. } => {
+                format_error(self.file(), self.line_of(index), FormatFault::Time(TimeFault::NonFinite))
+            }
             Error::InvalidInput { name: "time", .. } => {
-                format_error(self.file(), None, "the times do not increase from the first row to the last")
+                format_error(self.file(), None, FormatFault::Time(TimeFault::NotIncreasing))
             }
             other => other,
         })

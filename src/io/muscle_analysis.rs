@@ -3,7 +3,7 @@
 //! into joint moments (M = Σ F_i r_i).
 
 use super::{Angles, Table, read_sto};
-use crate::error::{Error, Result};
+use crate::error::{Error, FormatFault, Result};
 use std::path::{Path, PathBuf};
 
 /// The MuscleAnalysis results of one run: `<prefix>_MuscleAnalysis_Length.sto`
@@ -44,7 +44,7 @@ impl MuscleAnalysis {
         let mut lengths = read_sto(directory.join(format!("{stem}Length.sto")), Angles::None)?.table;
         lengths.units.iter_mut().for_each(|u| *u = "m".to_owned());
         let entries = std::fs::read_dir(directory)
-            .map_err(|e| Error::Io { file: directory.display().to_string(), reason: e.to_string() })?;
+            .map_err(|e| Error::Io { file: directory.display().to_string(), fault: e.into() })?;
         let mut files: Vec<(String, PathBuf)> = entries
             .filter_map(|e| e.ok())
             .filter_map(|e| {
@@ -60,14 +60,12 @@ impl MuscleAnalysis {
             let mut table = read_sto(&path, Angles::None)?.table;
             let file = path.display().to_string();
             if table.time != lengths.time {
-                return Err(super::format_error(&file, None, "its times are not those of the lengths file"));
+                let fault = FormatFault::Mismatch { what: "times", reference: "lengths" };
+                return Err(super::format_error(&file, None, fault));
             }
             if table.labels != lengths.labels {
-                return Err(super::format_error(
-                    &file,
-                    None,
-                    "its muscles are not those of the lengths file",
-                ));
+                let fault = FormatFault::Mismatch { what: "muscles", reference: "lengths" };
+                return Err(super::format_error(&file, None, fault));
             }
             table.units.iter_mut().for_each(|u| *u = "m".to_owned());
             moment_arms.push((coordinate, table));

@@ -23,7 +23,7 @@
 //! reproduced by the crate's fixed-width pennation (see the unit presets).
 
 use super::format_error;
-use crate::error::{Error, Result};
+use crate::error::{Error, FormatFault, Result, UnsupportedFault};
 use crate::musculotendon::{DeGrooteParameters, Millard2012Parameters, Thelen2003Parameters};
 use crate::opensim::{MillardPassiveShape, MillardTendonShape};
 use roxmltree::Node;
@@ -66,7 +66,7 @@ pub enum MuscleModel {
     /// A class or property the crate does not model.
     Unsupported {
         /// What is not supported, and what is instead.
-        reason: String,
+        fault: UnsupportedFault,
     },
 }
 
@@ -91,15 +91,15 @@ pub struct OsimMuscle {
 }
 
 impl OsimMuscle {
-    fn unsupported(&self, wanted: &str) -> Error {
-        let reason = match &self.model {
-            MuscleModel::Unsupported { reason } => reason.clone(),
-            _ => format!("it is a {}, not a {wanted}", self.class),
+    fn unsupported(&self, wanted: &'static str) -> Error {
+        let fault = match &self.model {
+            MuscleModel::Unsupported { fault } => fault.clone(),
+            _ => UnsupportedFault::NotClass { class: self.class.as_str().into(), wanted: wanted.into() },
         };
         Error::Unsupported {
             file: self.file.clone(),
             item: format!("muscle `{}` ({})", self.name, self.class),
-            reason,
+            fault,
         }
     }
 
@@ -208,12 +208,13 @@ pub fn read_osim(path: impl AsRef<Path>) -> Result<OsimModel> {
 /// As [`read_osim`].
 pub fn parse_osim(file: &str, text: &str) -> Result<OsimModel> {
     let options = roxmltree::ParsingOptions { allow_dtd: false, nodes_limit: 1 << 24, ..Default::default() };
-    let doc = roxmltree::Document::parse_with_options(text, options)
-        .map_err(|e| format_error(file, Some(e.pos().row as usize), format!("not XML: {e}")))?;
+    let doc = roxmltree::Document::parse_with_options(text, options).map_err(|e| {
+        format_error(file, Some(e.pos().row as usize), FormatFault::NotXml { message: e.to_string() })
+    })?;
     let model = doc
         .descendants()
         .find(|n| n.has_tag_name("Model"))
-        .ok_or_else(|| format_error(file, None, "no <Model> element"))?;
+        .ok_or_else(|| format_error(file, None, FormatFault::Missing { part: "a <Model> element".into() }))?;
     let line = |n: Node<'_, '_>| doc.text_pos_at(n.range().start).row as usize;
     let ctx = Context { file, line: &line };
     let mut coordinates = Vec::new();
@@ -330,7 +331,8 @@ impl Context<'_> {
         let Some(child) = node.children().find(|n| n.has_tag_name(tag)) else { return Ok(None) };
         let text = child.text().unwrap_or("").trim();
         text.parse::<f64>().map(Some).map_err(|_| {
-            format_error(self.file, Some((self.line)(child)), format!("<{tag}> `{text}` is not a number"))
+            let fault = FormatFault::NotANumber { field: format!("<{tag}>"), text: text.to_owned() };
+            format_error(self.file, Some((self.line)(child)), fault)
         })
     }
 
@@ -342,7 +344,11 @@ impl Context<'_> {
             t => Err(format_error(
                 self.file,
                 Some((self.line)(child)),
-                format!("<{tag}> `{t}` is not true or false"),
+                FormatFault::Invalid {
+                    field: format!("<{tag}>"),
+                    value: t.to_owned(),
+                    expected: "must be true or false",
+                },
             )),
         }
     }
@@ -354,7 +360,7 @@ impl Context<'_> {
             "Millard2012EquilibriumMuscle" => self.millard(node)?,
             "Thelen2003Muscle" => self.thelen(node)?,
             _ => MuscleModel::Unsupported {
-                reason: "the crate reads DeGrooteFregly2016Muscle, Millard2012EquilibriumMuscle and Thelen2003Muscle".into(),
+                fault: UnsupportedFault::Class { supported: MUSCLE_CLASSES.map(Box::from).into() },
             },
         };
         Ok(OsimMuscle {
@@ -391,13 +397,17 @@ impl Context<'_> {
             activation_dynamics_smoothing,
         });
         if self.number(n, "fiber_damping", 0.0)? != 0.0 {
-            return Ok(unsupported(
-                "fiber_damping is not 0 (the crate's De Groote unit has no fibre damping)",
+            return Ok(unsupported_property(
+                "fiber_damping",
+                "not 0",
+                "the crate's De Groote unit has no fibre damping",
             ));
         }
         if self.flag(n, "ignore_passive_fiber_force", false)? {
-            return Ok(unsupported(
-                "ignore_passive_fiber_force is true (the crate's De Groote unit always has it)",
+            return Ok(unsupported_property(
+                "ignore_passive_fiber_force",
+                "true",
+                "the crate's De Groote unit always has it",
             ));
         }
         Ok(MuscleModel::DeGroote(p))
@@ -474,9 +484,9 @@ impl Context<'_> {
                 }
                 [None, None, None] => None,
                 _ => {
-                    return Ok(unsupported(
-                        "FiberForceLengthCurve gives some of stiffness_at_low_force, stiffness_at_one_norm_force \
-                         and curviness (OpenSim takes all three or none)",
+                    return Ok(partial_shape(
+                        "FiberForceLengthCurve",
+                        ["stiffness_at_low_force", "stiffness_at_one_norm_force", "curviness"],
                     ));
                 }
             };
@@ -495,9 +505,9 @@ impl Context<'_> {
                 }
                 [None, None, None] => None,
                 _ => {
-                    return Ok(unsupported(
-                        "TendonForceLengthCurve gives some of stiffness_at_one_norm_force, norm_force_at_toe_end \
-                         and curviness (OpenSim takes all three or none)",
+                    return Ok(partial_shape(
+                        "TendonForceLengthCurve",
+                        ["stiffness_at_one_norm_force", "norm_force_at_toe_end", "curviness"],
                     ));
                 }
             };
@@ -506,6 +516,20 @@ impl Context<'_> {
     }
 }
 
-fn unsupported(reason: &str) -> MuscleModel {
-    MuscleModel::Unsupported { reason: reason.to_owned() }
+/// A property the crate's component cannot take: its name, its value in words, why.
+fn unsupported_property(property: &str, value: &str, why: &str) -> MuscleModel {
+    let fault =
+        UnsupportedFault::Property { property: property.into(), value: value.into(), why: why.into() };
+    MuscleModel::Unsupported { fault }
 }
+
+/// Some but not all of a curve's three shape properties.
+fn partial_shape(curve: &str, properties: [&str; 3]) -> MuscleModel {
+    let fault =
+        UnsupportedFault::PartialShape { curve: curve.into(), properties: properties.map(Box::from).into() };
+    MuscleModel::Unsupported { fault }
+}
+
+/// The muscle classes the crate reads.
+const MUSCLE_CLASSES: [&str; 3] =
+    ["DeGrooteFregly2016Muscle", "Millard2012EquilibriumMuscle", "Thelen2003Muscle"];

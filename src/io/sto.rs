@@ -12,7 +12,7 @@
 //! angles (as [`Angles`] says) are converted to rad.
 
 use super::{OsimModel, Table, format_error, parse_rows};
-use crate::error::{Error, Result};
+use crate::error::{Error, FormatFault, Result, UnsupportedFault};
 use std::path::Path;
 
 /// Which columns of a `.sto`/`.mot` are angles (converted from degrees where
@@ -90,10 +90,13 @@ pub fn read_sto(path: impl AsRef<Path>, angles: Angles<'_>) -> Result<Storage> {
 /// As [`read_sto`].
 pub fn parse_sto(file: &str, text: &str, angles: Angles<'_>) -> Result<Storage> {
     let lines: Vec<&str> = text.lines().collect();
-    let end = lines
-        .iter()
-        .position(|l| l.trim() == "endheader")
-        .ok_or_else(|| format_error(file, None, "no `endheader` line ends the header"))?;
+    let end = lines.iter().position(|l| l.trim() == "endheader").ok_or_else(|| {
+        format_error(
+            file,
+            None,
+            FormatFault::Missing { part: "the `endheader` line that ends the header".into() },
+        )
+    })?;
     let mut name = None;
     let mut header = Vec::new();
     for (k, line) in lines[..end].iter().enumerate() {
@@ -112,32 +115,42 @@ pub fn parse_sto(file: &str, text: &str, angles: Angles<'_>) -> Result<Storage> 
         Some(v) if v == "yes" => true,
         Some(v) if v == "no" => false,
         Some(v) => {
-            return Err(format_error(file, None, format!("inDegrees=`{v}`: must be yes or no")));
+            let fault =
+                FormatFault::Invalid { field: "inDegrees".into(), value: v, expected: "must be yes or no" };
+            return Err(format_error(file, None, fault));
         }
     };
-    let labels_at = (end + 1..lines.len())
-        .find(|&k| !lines[k].trim().is_empty())
-        .ok_or_else(|| format_error(file, Some(end + 1), "no column labels after `endheader`"))?;
+    let labels_at = (end + 1..lines.len()).find(|&k| !lines[k].trim().is_empty()).ok_or_else(|| {
+        format_error(
+            file,
+            Some(end + 1),
+            FormatFault::Missing { part: "column labels after `endheader`".into() },
+        )
+    })?;
     let mut labels: Vec<String> =
         super::cells(lines[labels_at]).into_iter().filter(|c| !c.is_empty()).map(str::to_owned).collect();
     if !labels.first().is_some_and(|l| l.eq_ignore_ascii_case("time")) {
         return Err(format_error(
             file,
             Some(labels_at + 1),
-            format!("the first column is `{}`, not `time`", labels.first().map_or("", String::as_str)),
+            FormatFault::Invalid {
+                field: "the first column".into(),
+                value: labels.first().cloned().unwrap_or_default(),
+                expected: "must be `time`",
+            },
         ));
     }
     labels.remove(0);
     let units = vec![String::new(); labels.len()];
     let table =
-        Table::new(labels, units).map_err(|e| format_error(file, Some(labels_at + 1), e.to_string()))?;
+        Table::new(labels, units).map_err(|e| format_error(file, Some(labels_at + 1), super::contents(e)))?;
     let mut table = parse_rows(file, &lines, labels_at + 1, 0, table, false)?;
-    let count = |key: &str, found: usize| -> Result<()> {
+    let count = |key: &'static str, found: usize| -> Result<()> {
         match value(key) {
             Some(v) if v.parse::<usize>().ok() != Some(found) => Err(format_error(
                 file,
                 None,
-                format!("the header says {key}={v} but the file has {found} (truncated?)"),
+                FormatFault::Count { field: key, declared: v.to_owned(), found },
             )),
             _ => Ok(()),
         }
@@ -189,11 +202,7 @@ fn mark_angles(table: &mut Table, angles: Angles<'_>, in_degrees: bool) -> Resul
                 return Err(Error::Unsupported {
                     file: table.file().to_owned(),
                     item: format!("column `{}`", k.name),
-                    reason: format!(
-                        "the file is in degrees, and the model's joint `{}` does not say whether the coordinate is an angle \
-                         (name the angle columns with Angles::Columns)",
-                        k.joint
-                    ),
+                    fault: UnsupportedFault::AngleUnknown { joint: k.joint.as_str().into() },
                 });
             }
         }
@@ -303,7 +312,7 @@ mod tests {
             Error::Format {
                 file: "f.sto".into(),
                 line: Some(4),
-                reason: "column `b`: `x` is not a number".into()
+                fault: FormatFault::NotANumber { field: "column `b`".into(), text: "x".into() }
             }
         );
     }

@@ -9,7 +9,7 @@
 //! TRC writers round them) and agree with `DataRate`.
 
 use super::{Markers, Table, format_error, parse_rows};
-use crate::error::Result;
+use crate::error::{FormatFault, Result, TimeFault};
 use std::path::Path;
 
 /// Reads the `.trc` file at `path`.
@@ -44,23 +44,43 @@ pub fn read_trc(path: impl AsRef<Path>) -> Result<Markers> {
 pub fn parse_trc(file: &str, text: &str) -> Result<Markers> {
     let lines: Vec<&str> = text.lines().collect();
     if lines.len() < 5 {
-        return Err(format_error(file, None, "fewer than the five header lines of a TRC file"));
+        return Err(format_error(
+            file,
+            None,
+            FormatFault::Missing { part: "header lines: a TRC file has five".into() },
+        ));
     }
     let keys = super::cells(lines[1]);
     let values = super::cells(lines[2]);
     let value = |key: &str| keys.iter().position(|k| *k == key).and_then(|i| values.get(i).copied());
     let number = |key: &str| -> Result<f64> {
-        let v = value(key).ok_or_else(|| format_error(file, Some(2), format!("no `{key}` in the header")))?;
-        super::parse_cell(v, false)
-            .filter(|x| x.is_finite() && *x > 0.0)
-            .ok_or_else(|| format_error(file, Some(3), format!("{key} `{v}` is not a positive number")))
+        let missing =
+            || format_error(file, Some(2), FormatFault::Missing { part: format!("`{key}` in the header") });
+        let v = value(key).ok_or_else(missing)?;
+        super::parse_cell(v, false).filter(|x| x.is_finite() && *x > 0.0).ok_or_else(|| {
+            let fault = FormatFault::Invalid {
+                field: key.into(),
+                value: v.into(),
+                expected: "must be a positive number",
+            };
+            format_error(file, Some(3), fault)
+        })
     };
     let rate = number("DataRate")?;
     let count = number("NumMarkers")?;
-    let unit = value("Units").ok_or_else(|| format_error(file, Some(2), "no `Units` in the header"))?;
+    let unit = value("Units").ok_or_else(|| {
+        format_error(file, Some(2), FormatFault::Missing { part: "`Units` in the header".into() })
+    })?;
     let scale = match super::to_si(unit) {
         Some(("m", factor)) => factor,
-        _ => return Err(format_error(file, Some(3), format!("Units `{unit}`: must be mm, cm or m"))),
+        _ => {
+            let fault = FormatFault::Invalid {
+                field: "Units".into(),
+                value: unit.into(),
+                expected: "must be mm, cm or m",
+            };
+            return Err(format_error(file, Some(3), fault));
+        }
     };
     let labels: Vec<String> =
         super::cells(lines[3]).into_iter().skip(2).filter(|c| !c.is_empty()).map(str::to_owned).collect();
@@ -68,13 +88,13 @@ pub fn parse_trc(file: &str, text: &str) -> Result<Markers> {
         return Err(format_error(
             file,
             Some(4),
-            format!("{} marker labels, the header's NumMarkers is {count}", labels.len()),
+            FormatFault::Count { field: "NumMarkers", declared: count.to_string(), found: labels.len() },
         ));
     }
     let columns: Vec<String> =
         labels.iter().flat_map(|l| ["x", "y", "z"].map(|a| format!("{l}.{a}"))).collect();
     let units = vec!["m".to_owned(); columns.len()];
-    let table = Table::new(columns, units).map_err(|e| format_error(file, Some(4), e.to_string()))?;
+    let table = Table::new(columns, units).map_err(|e| format_error(file, Some(4), super::contents(e)))?;
     let table = parse_rows(file, &lines, 5, 1, table, true)?;
     if let Some(frames) =
         value("NumFrames").and_then(|v| v.parse::<usize>().ok()).filter(|&f| f != table.len())
@@ -82,7 +102,7 @@ pub fn parse_trc(file: &str, text: &str) -> Result<Markers> {
         return Err(format_error(
             file,
             None,
-            format!("the header says NumFrames={frames} but the file has {} rows (truncated?)", table.len()),
+            FormatFault::Count { field: "NumFrames", declared: frames.to_string(), found: table.len() },
         ));
     }
     if table.len() > 1 {
@@ -91,7 +111,7 @@ pub fn parse_trc(file: &str, text: &str) -> Result<Markers> {
             return Err(format_error(
                 file,
                 Some(3),
-                format!("DataRate {rate} Hz, but the times step at {stepped} Hz"),
+                FormatFault::Time(TimeFault::Rate { declared: rate, stepped }),
             ));
         }
     }
@@ -101,7 +121,10 @@ pub fn parse_trc(file: &str, text: &str) -> Result<Markers> {
         return Err(format_error(
             file,
             table.line_of(i),
-            format!("column `{}` is infinite", table.labels[c]),
+            FormatFault::NonFinite {
+                item: format!("column `{}`", table.labels[c]),
+                time: Some(table.time[i]),
+            },
         ));
     }
     let positions = (0..labels.len())
