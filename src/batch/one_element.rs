@@ -87,10 +87,12 @@ impl<T: BatchFloat> ThesisOneElementMuscle<T> {
 /// [`force_batch_into`](ThesisOneElementMuscle::force_batch_into) do.
 ///
 /// Building a kernel fits and checks about 2 800 pieces (about 5 ms; 384 KiB
-/// in f64, 256 KiB in f32, of which a trial touches a few KiB); it saves about
-/// 14 ns per sample, so it pays from a few 10⁵ samples evaluated with one set
-/// of curve parameters. For a sweep over the curve's parameters, call
-/// `force_batch_into`.
+/// in f64, 256 KiB in f32, of which a trial touches a few KiB). In f64 it
+/// saves about a third of `force_batch_into`'s time (docs/performance.md), so
+/// it pays from a few 10⁶ samples evaluated with one set of curve parameters.
+/// In f32 the formula is cheap and the table is read by gathers, which some
+/// CPUs run slowly: there the kernel may not be faster, so time both. For a
+/// sweep over the curve's parameters, call `force_batch_into`.
 ///
 /// # Example
 /// ```
