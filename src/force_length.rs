@@ -286,6 +286,8 @@ impl<T: Float> ForceLength<T> for GaussianForceLength<T> {
 /// cannot be tabulated to the tolerance, it evaluates the formula. Building
 /// takes a few milliseconds; clones share the table.
 ///
+/// **Domain and range:** those of [`OttenForceLength`].
+///
 /// # Example
 /// ```
 /// use musculotendon::force_length::{ForceLength, OttenForceLength, TabulatedOtten};
@@ -369,6 +371,9 @@ impl<T: Float> ForceLength<T> for TabulatedOtten<T> {
 /// clamped at 0 there. It is therefore 0 up to l̂ ≈ 1.0076 and strictly
 /// increasing beyond. [`new`](Self::new) takes other coefficients with the same
 /// rule (0 at and below l̂ = 1, clamped at 0 above).
+///
+/// **Domain and range:** any finite l̂; values ≥ 0, 0 up to l̂ ≈ 1.0076 and
+/// unbounded beyond (quadratic).
 ///
 /// # Example
 /// ```

@@ -295,6 +295,8 @@ impl<T: Float> MujocoMuscle<T> {
 /// MuJoCo's active length curve (`mju_muscleGainLength`): piecewise quadratic,
 /// 0 outside [lmin, lmax], 1 at l̂ = 1, C¹ everywhere. Defaults lmin = 0.5, lmax = 1.6.
 ///
+/// **Domain and range:** any finite l̂; values in [0, 1], 1 only at l̂ = 1.
+///
 /// # Example
 /// ```
 /// use musculotendon::{ForceLength, mujoco::MujocoForceLength};
@@ -340,6 +342,8 @@ impl<T: Float> ForceLength<T> for MujocoForceLength<T> {
 /// fvmax at V = fvmax − 1 and constant beyond. Defaults v_max = 1.5 L0/s,
 /// fvmax = 1.2.
 ///
+/// **Domain and range:** any finite v̂; values in [0, fvmax], non-decreasing, 1 at rest.
+///
 /// # Example
 /// ```
 /// use musculotendon::{ForceVelocity, mujoco::MujocoForceVelocity};
@@ -384,6 +388,9 @@ impl<T: Float> ForceVelocity<T> for MujocoForceVelocity<T> {
 /// made positive): 0 up to l̂ = 1, fpmax · ½x² with x = (l̂ − 1)/(b − 1) up to
 /// b = (1 + lmax)/2, then linear, fpmax (½ + (l̂ − b)/(b − 1)). Defaults
 /// lmax = 1.6, fpmax = 1.3.
+///
+/// **Domain and range:** any finite l̂; values ≥ 0, non-decreasing, 0 up to
+/// l̂ = 1, unbounded beyond (linear).
 ///
 /// # Example
 /// ```

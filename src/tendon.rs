@@ -216,6 +216,9 @@ pub const THESIS_TOE_STRAIN: f64 = 0.0103;
 /// with ε_toe = 0.0103 and k_toe = 40 N/mm by default. The curve is continuous
 /// at both breaks.
 ///
+/// **Domain and range:** any finite length, m; force ≥ 0 N, non-decreasing, 0 up
+/// to slack, unbounded beyond (linear).
+///
 /// # Example
 /// ```
 /// use musculotendon::tendon::{PiecewiseLinearTendon, Tendon};

@@ -66,6 +66,9 @@ impl<T: Float> Default for MillardActiveForceLengthParameters<T> {
 ///
 /// with y₁ = 1 − k (x_s − x₁); constant y_low outside [x₀, x₃].
 ///
+/// **Domain and range:** any finite l̂; values in [y_low, 1] (y_low = 0.1 by
+/// default), 1 only at l̂ = 1; C¹, as every quintic Bézier curve of OpenSim's.
+///
 /// # Example
 /// ```
 /// use musculotendon::{ForceLength, opensim::MillardActiveForceLength};
@@ -203,6 +206,9 @@ impl<T: Float> Default for MillardFiberForceLengthParameters<T> {
 /// and (1 + e₁, 1, k_iso), with Δ = min(0.1/k_iso, 0.1 (e₁ − e₀)), x_low =
 /// 1 + e₀ + Δ and x_foot = 1 + e₀ + ½Δ; 0 below 1 + e₀, linear with slope k_iso
 /// beyond 1 + e₁.
+///
+/// **Domain and range:** any finite l̂; values ≥ 0, non-decreasing, 0 up to
+/// 1 + e₀ and 1 at 1 + e₁ (1.7 by default), unbounded beyond.
 ///
 /// # Example
 /// ```
@@ -352,6 +358,10 @@ impl<T: Float> Default for MillardForceVelocityParameters<T> {
 /// curviness, the eccentric two of the eccentric one; linear beyond ±1 with
 /// the end slopes. [`force`](ForceVelocity::force) takes v̂ in l₀/s
 /// (shortening negative) and divides by v_max.
+///
+/// **Domain and range:** any finite v̂; non-decreasing, 0 at −v_max, 1 at rest
+/// and f_e (1.4 by default) at v_max; beyond ±v_max linear with the end slopes
+/// (0 by default, so constant).
 ///
 /// Its inverse ([`InvertibleForceVelocity::velocity_at`]) is the same curve
 /// read from y to x (OpenSim's `ForceVelocityInverseCurve` is built from the
@@ -521,6 +531,9 @@ impl<T: Float> Default for MillardTendonParameters<T> {
 /// 1 + e_iso − (1 − ½f_toe)/k_iso with slope k_m = ½f_toe/(x_m − x_f), and the
 /// control joint (x_f + ½(x_m − x_f), k_m · ½(x_m − x_f), k_m); 0 below slack,
 /// linear with slope k_iso beyond the toe. [`MillardTendon`] puts it in SI.
+///
+/// **Domain and range:** any finite l̃; values ≥ 0, non-decreasing, 0 up to
+/// slack (l̃ = 1) and 1 at l̃ = 1 + e_iso (1.049 by default), unbounded beyond.
 ///
 /// # Example
 /// ```

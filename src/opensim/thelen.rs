@@ -19,6 +19,9 @@ use num_traits::Float;
 /// with ε₀ = `FmaxMuscleStrain` (0.6) and k_PE = `KshapePassive` (5): 1 at
 /// l̂ = 1 + ε₀.
 ///
+/// **Domain and range:** any finite l̂ up to where the exponential overflows
+/// (far beyond any fibre); values ≥ 0, increasing beyond l̂ = 1.
+///
 /// # Example
 /// ```
 /// use musculotendon::{ForceLength, opensim::ThelenPassiveForceLength};
@@ -93,6 +96,9 @@ impl<T: Float> ForceLength<T> for ThelenPassiveForceLength<T> {
 /// with k_toe = 3, F_toe = 0.33, and OpenSim's exact e_toe = 99 e₀ e³/(166 e³ −
 /// 67) and k_lin = 0.67/(e₀ − e_toe) (the paper's rounded 0.609 e₀ and 1.712/e₀).
 /// The exponential toe meets the linear region with the same value and slope.
+///
+/// **Domain and range:** any finite l̃; values ≥ 0, non-decreasing, 0 up to slack
+/// and 1 at l̃ = 1 + e₀, unbounded beyond.
 /// [`ThelenTendon`] puts it in SI.
 ///
 /// # Example
