@@ -244,13 +244,25 @@ pub fn activation_from_excitation_into<T: Float, A: ActivationDynamics<T> + ?Siz
     initial_activation: T,
     out: &mut [T],
 ) -> Result<()> {
-    check_sample_interval(sample_interval)?;
-    crate::series::check_nonempty("excitation", excitation)?;
+    check_activation_call(excitation, sample_interval, initial_activation, out)?;
     check_unit_interval("excitation", excitation)?;
-    check_input("initial_activation", initial_activation, "in [0, 1]", |a| a >= T::zero() && a <= T::one())?;
-    check_buffer("out", out, excitation.len())?;
     integrate(dynamics, excitation, sample_interval, initial_activation, out);
     Ok(())
+}
+
+/// The checks of an activation-from-excitation call other than the excitations' range
+/// (which the batch kernel checks in its own pass): the sample interval, a non-empty
+/// series, the initial activation in [0, 1] and `out` as long as the series.
+pub(crate) fn check_activation_call<T: Float>(
+    excitation: &[T],
+    sample_interval: T,
+    initial_activation: T,
+    out: &[T],
+) -> Result<()> {
+    check_sample_interval(sample_interval)?;
+    crate::series::check_nonempty("excitation", excitation)?;
+    check_input("initial_activation", initial_activation, "in [0, 1]", |a| a >= T::zero() && a <= T::one())?;
+    check_buffer("out", out, excitation.len())
 }
 
 /// The most cycles [`periodic_activation`] may be asked to run: 10 000.

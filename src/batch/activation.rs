@@ -1,12 +1,12 @@
 //! The activation-dynamics kernel (Eq. 3-10, exact step) and its batch API.
 
-use super::curves::{activation_ok, check_activation};
+use super::curves::activation_ok;
 use super::float::{BatchFloat, KernelFloat};
 use super::{FeatureKernel, run_kernel};
 use crate::activation::ZajacActivation;
 use crate::error::Result;
 use crate::fastmath::ONE_MINUS_EXP_OVER_MAX;
-use crate::series::{check_buffer, check_input, check_sample_interval};
+use crate::series::check_unit_interval;
 
 impl<T: BatchFloat> ZajacActivation<T> {
     /// Activation series from excitation (Eq. 3-10, exact step), as
@@ -26,10 +26,7 @@ impl<T: BatchFloat> ZajacActivation<T> {
         initial_activation: T,
         out: &mut [T],
     ) -> Result<()> {
-        check_sample_interval(sample_interval)?;
-        crate::series::check_nonempty("excitation", excitation)?;
-        check_buffer("out", out, excitation.len())?;
-        check_input("initial_activation", initial_activation, "in [0, 1]", activation_ok)?;
+        crate::activation::check_activation_call(excitation, sample_interval, initial_activation, out)?;
         let step = ActivationLoop::<T, true> {
             deactivation_ratio: self.deactivation_ratio(),
             inv_tau: T::one() / self.time_constant(),
@@ -42,7 +39,7 @@ impl<T: BatchFloat> ZajacActivation<T> {
         // where it fails, the named check finds the offender.
         let checked = if step.series_applies() { run_kernel(step) } else { run_kernel(step.exact()) };
         if !checked {
-            check_activation("excitation", excitation)?;
+            check_unit_interval("excitation", excitation)?;
         }
         Ok(())
     }

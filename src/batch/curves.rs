@@ -196,8 +196,3 @@ impl<T: KernelFloat> ForceVelocityKernel<T> {
 pub(super) fn activation_ok<T: KernelFloat>(a: T) -> bool {
     (a >= T::zero()) & (a <= T::one())
 }
-
-/// The named check of an activation (or excitation) series.
-pub(super) fn check_activation<T: KernelFloat>(name: &'static str, activation: &[T]) -> Result<()> {
-    check_each(name, activation, "[0, 1]", |v| v >= T::zero() && v <= T::one())
-}

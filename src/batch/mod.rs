@@ -148,6 +148,40 @@ fn prefetch_next<T, const N: usize>(blocks: [&[T]; N]) {
 /// Samples per block of the staged kernels (a few KiB of stack, in L1).
 const BLOCK: usize = 256;
 
+/// A thesis muscle prepared for repeated batches: the muscle and its table of
+/// Otten's curve (Eq. 3-4). Named [`OneElementKernel`] and [`TwoElementKernel`]
+/// for the two muscles, which add `force_into`.
+#[derive(Debug, Clone)]
+pub struct PreparedKernel<M, T> {
+    muscle: M,
+    table: Option<table::OttenTable<T>>,
+}
+
+impl<M, T: BatchFloat> PreparedKernel<M, T> {
+    /// `muscle` with the table of its active curve `fl`.
+    fn new(muscle: M, fl: &crate::force_length::OttenForceLength<T>) -> Self {
+        let table = table::OttenTable::for_curve(fl.skewness(), fl.width(), fl.roundness());
+        Self { muscle, table }
+    }
+
+    /// The muscle the kernel evaluates.
+    pub fn muscle(&self) -> &M {
+        &self.muscle
+    }
+
+    /// The normalised lengths (l̂_lo, l̂_hi) within which the table replaces
+    /// Otten's formula; `None` if the curve could not be tabulated to the
+    /// tolerance.
+    pub fn table_domain(&self) -> Option<(T, T)> {
+        self.table.as_ref().map(table::OttenTable::domain)
+    }
+
+    /// The kernels' view of the table.
+    fn table_view(&self) -> Option<table::TableView<'_, T>> {
+        self.table.as_ref().and_then(table::OttenTable::view)
+    }
+}
+
 /// The series' lengths: non-empty, equal, and `out` as long. Their values are
 /// checked by the kernels block by block (`Validate`).
 fn validate_shapes<T>(

@@ -1,11 +1,14 @@
 //! The one-element force kernel (Eq. 3-1) and its batch API.
 
-use super::curves::{ForceLengthKernel, ForceVelocityKernel, activation_ok, check_activation};
+use super::curves::{ForceLengthKernel, ForceVelocityKernel, activation_ok};
 use super::float::{BatchFloat, KernelFloat};
-use super::table::{OttenTable, TableView};
-use super::{BLOCK, FeatureKernel, OneElementBatch, prefetch_next, run_kernel, validate_shapes};
+use super::table::TableView;
+use super::{
+    BLOCK, FeatureKernel, OneElementBatch, PreparedKernel, prefetch_next, run_kernel, validate_shapes,
+};
 use crate::error::Result;
 use crate::muscle::{Scaled, ThesisOneElementMuscle};
+use crate::series::check_unit_interval;
 
 impl<T: BatchFloat> ThesisOneElementMuscle<T> {
     /// Force along the line of action (Eq. 3-1), N, for every state of `batch`,
@@ -23,9 +26,7 @@ impl<T: BatchFloat> ThesisOneElementMuscle<T> {
 
     /// This muscle prepared for repeated batches: [`OneElementKernel`].
     pub fn batch_kernel(&self) -> OneElementKernel<T> {
-        let fl = self.active_force_length();
-        let table = OttenTable::for_curve(fl.skewness(), fl.width(), fl.roundness());
-        OneElementKernel { muscle: self.clone(), table }
+        PreparedKernel::new(self.clone(), self.active_force_length())
     }
 
     fn force_batch_with(
@@ -66,7 +67,7 @@ impl<T: BatchFloat> ThesisOneElementMuscle<T> {
         if !run_kernel(OneElementLoop::<T, true> { pass, out: &mut *out }) {
             let [l, v, b, a] = pass.inputs;
             pass.fl.check_kinematics(l, v, b)?;
-            check_activation("activation", a)?;
+            check_unit_interval("activation", a)?;
             run_kernel(OneElementLoop::<T, false> { pass, out });
         }
         Ok(())
@@ -116,11 +117,7 @@ impl<T: BatchFloat> ThesisOneElementMuscle<T> {
 /// }
 /// # Ok::<(), musculotendon::Error>(())
 /// ```
-#[derive(Debug, Clone)]
-pub struct OneElementKernel<T> {
-    muscle: ThesisOneElementMuscle<T>,
-    table: Option<OttenTable<T>>,
-}
+pub type OneElementKernel<T> = PreparedKernel<ThesisOneElementMuscle<T>, T>;
 
 impl<T: BatchFloat> OneElementKernel<T> {
     /// Force along the line of action (Eq. 3-1), N, for every state of
@@ -131,19 +128,7 @@ impl<T: BatchFloat> OneElementKernel<T> {
     /// # Errors
     /// As [`ThesisOneElementMuscle::force_batch_into`].
     pub fn force_into(&self, batch: &OneElementBatch<'_, T>, out: &mut [T]) -> Result<()> {
-        self.muscle.force_batch_with(self.table.as_ref().and_then(OttenTable::view), batch, out)
-    }
-
-    /// The muscle the kernel evaluates.
-    pub fn muscle(&self) -> &ThesisOneElementMuscle<T> {
-        &self.muscle
-    }
-
-    /// The normalised lengths (l̂_lo, l̂_hi) within which the table
-    /// replaces Otten's formula; `None` if the curve could not be
-    /// tabulated to the tolerance.
-    pub fn table_domain(&self) -> Option<(T, T)> {
-        self.table.as_ref().map(OttenTable::domain)
+        self.muscle().force_batch_with(self.table_view(), batch, out)
     }
 }
 

@@ -1,11 +1,14 @@
 //! The two-element force kernel (Eq. 3-2) and its batch API.
 
-use super::curves::{ForceLengthKernel, ForceVelocityKernel, activation_ok, check_activation};
+use super::curves::{ForceLengthKernel, ForceVelocityKernel, activation_ok};
 use super::float::{BatchFloat, KernelFloat};
-use super::table::{OttenTable, TableView};
-use super::{BLOCK, FeatureKernel, TwoElementBatch, prefetch_next, run_kernel, validate_shapes};
+use super::table::TableView;
+use super::{
+    BLOCK, FeatureKernel, PreparedKernel, TwoElementBatch, prefetch_next, run_kernel, validate_shapes,
+};
 use crate::error::Result;
 use crate::muscle::{Scaled, ThesisTwoElementMuscle};
+use crate::series::check_unit_interval;
 
 impl<T: BatchFloat> ThesisTwoElementMuscle<T> {
     /// Force along the line of action (Eq. 3-2), N, for every state of `batch`,
@@ -21,9 +24,7 @@ impl<T: BatchFloat> ThesisTwoElementMuscle<T> {
 
     /// This muscle prepared for repeated batches: [`TwoElementKernel`].
     pub fn batch_kernel(&self) -> TwoElementKernel<T> {
-        let fl = self.active_force_length();
-        let table = OttenTable::for_curve(fl.skewness(), fl.width(), fl.roundness());
-        TwoElementKernel { muscle: self.clone(), table }
+        PreparedKernel::new(self.clone(), self.active_force_length())
     }
 
     fn force_batch_with(
@@ -63,8 +64,8 @@ impl<T: BatchFloat> ThesisTwoElementMuscle<T> {
         if !run_kernel(TwoElementLoop::<T, true> { pass, out: &mut *out }) {
             let [l, v, b, a_s, a_f] = pass.inputs;
             pass.fl.check_kinematics(l, v, b)?;
-            check_activation("slow_activation", a_s)?;
-            check_activation("fast_activation", a_f)?;
+            check_unit_interval("slow_activation", a_s)?;
+            check_unit_interval("fast_activation", a_f)?;
             run_kernel(TwoElementLoop::<T, false> { pass, out });
         }
         Ok(())
@@ -74,11 +75,7 @@ impl<T: BatchFloat> ThesisTwoElementMuscle<T> {
 /// A thesis two-element muscle prepared for repeated batches (Eq. 3-2): as
 /// [`OneElementKernel`](super::OneElementKernel), built by
 /// [`ThesisTwoElementMuscle::batch_kernel`].
-#[derive(Debug, Clone)]
-pub struct TwoElementKernel<T> {
-    muscle: ThesisTwoElementMuscle<T>,
-    table: Option<OttenTable<T>>,
-}
+pub type TwoElementKernel<T> = PreparedKernel<ThesisTwoElementMuscle<T>, T>;
 
 impl<T: BatchFloat> TwoElementKernel<T> {
     /// Force along the line of action (Eq. 3-2), N, for every state of
@@ -89,17 +86,7 @@ impl<T: BatchFloat> TwoElementKernel<T> {
     /// # Errors
     /// As [`ThesisTwoElementMuscle::force_batch_into`].
     pub fn force_into(&self, batch: &TwoElementBatch<'_, T>, out: &mut [T]) -> Result<()> {
-        self.muscle.force_batch_with(self.table.as_ref().and_then(OttenTable::view), batch, out)
-    }
-
-    /// The muscle the kernel evaluates.
-    pub fn muscle(&self) -> &ThesisTwoElementMuscle<T> {
-        &self.muscle
-    }
-
-    /// As [`OneElementKernel::table_domain`](super::OneElementKernel::table_domain).
-    pub fn table_domain(&self) -> Option<(T, T)> {
-        self.table.as_ref().map(OttenTable::domain)
+        self.muscle().force_batch_with(self.table_view(), batch, out)
     }
 }
 
