@@ -24,10 +24,12 @@
 
 use crate::activation::{ZajacActivation, periodic_activation};
 use crate::error::Result;
+use crate::force_length::ForceLength;
 use crate::force_length::{OttenForceLength, QuadraticPassiveForceLength};
+use crate::force_velocity::ForceVelocity;
 use crate::force_velocity::HillForceVelocity;
 use crate::geometry::{ConstantVolume, GeometryTrial, SolverSettings, solve_trial};
-use crate::muscle::{MuscleParameters, OneElementMuscle, TwoElementMuscle, TwoElementTrial};
+use crate::muscle::{MuscleParameters, OneElementMuscle};
 use crate::series::{Boundary, check_input};
 use crate::tendon::{PiecewiseLinearTendon, Tendon};
 use crate::thesis::{ChapterThreeSubject, PedallingCondition};
@@ -43,41 +45,119 @@ pub enum Muscle {
     MedialGastrocnemius,
 }
 
-/// Measurement noise (standard deviations at 80 r.p.m.) and how it grows with cadence.
+/// Measurement errors: what separates the lab's "measured" series from the truth.
+/// Ultrasound and MTJ tracking errors are standard deviations at 80 r.p.m. and grow
+/// with cadence; the EMG errors are per trial.
+///
+/// - **white**: sample-to-sample digitising noise;
+/// - **drift**: a smooth periodic error over the cycle (a tracked feature that wanders
+///   and is corrected once per cycle), a random Fourier series of harmonics 1–4 with
+///   amplitudes falling as 1/h, scaled to the given standard deviation;
+/// - **EMG**: the excitations the models are driven with come from the EMG, not the
+///   truth: a per-trial normalisation gain (log-normal), a timing error (the
+///   electromechanical delay is not known), a smooth multiplicative envelope error,
+///   and slow and fast intensities that leak into each other (the wavelet split is not
+///   clean).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Noise {
-    /// Fascicle-length noise, m.
+    /// Fascicle-length white noise, m.
     pub fascicle_length: f64,
-    /// Pennation noise, rad.
+    /// Pennation white noise, rad.
     pub pennation: f64,
-    /// Tendon-length (MTJ digitising) noise, m.
+    /// Tendon-length (MTJ digitising) white noise, m.
     pub tendon_length: f64,
-    /// Noise scales with (cadence / 80 r.p.m.)^exponent.
+    /// Fascicle-length tracking drift, m.
+    pub fascicle_length_drift: f64,
+    /// Pennation tracking drift, rad.
+    pub pennation_drift: f64,
+    /// Tendon-length (MTJ) tracking drift, m.
+    pub tendon_length_drift: f64,
+    /// Standard deviation of a per-trial relative error of the fascicle length (a
+    /// fascicle extrapolated beyond the image, a scale error): constant over the cycle.
+    pub fascicle_length_bias: f64,
+    /// Standard deviation of a per-trial pennation error (the aponeurosis's angle
+    /// misread), rad: constant over the cycle.
+    pub pennation_bias: f64,
+    /// Standard deviation of a per-trial relative error of the fascicle length's and the
+    /// pennation's excursions about their cycle means (a curved fascicle read as its
+    /// chord, an image plane off the fascicle's): it leaves r² unchanged and raises the
+    /// RMSE.
+    pub excursion_gain: f64,
+    /// The tracking errors scale with (cadence / 80 r.p.m.)^exponent.
     pub cadence_exponent: f64,
+    /// The tracking errors of the lateral gastrocnemius, whose thinner belly images less
+    /// clearly (3.4.2), are this multiple of the medial's.
+    pub lateral_scale: f64,
+    /// Standard deviation of the log of the EMG normalisation gain (0: the truth's scale).
+    pub emg_gain: f64,
+    /// Standard deviation of the EMG timing error, s.
+    pub emg_delay: f64,
+    /// Standard deviation of the smooth multiplicative envelope error (0.1 = 10 %).
+    pub emg_envelope: f64,
+    /// Share of each of the slow and fast intensities read as the other, in [0, ½].
+    pub emg_leak: f64,
 }
 
 impl Noise {
-    /// No noise: the measured series are the truth.
+    /// No errors: the measured series are the truth.
     pub fn none() -> Self {
-        Self { fascicle_length: 0.0, pennation: 0.0, tendon_length: 0.0, cadence_exponent: 0.0 }
+        Self {
+            fascicle_length: 0.0,
+            pennation: 0.0,
+            tendon_length: 0.0,
+            fascicle_length_drift: 0.0,
+            pennation_drift: 0.0,
+            tendon_length_drift: 0.0,
+            fascicle_length_bias: 0.0,
+            pennation_bias: 0.0,
+            excursion_gain: 0.0,
+            cadence_exponent: 0.0,
+            lateral_scale: 1.0,
+            emg_gain: 0.0,
+            emg_delay: 0.0,
+            emg_envelope: 0.0,
+            emg_leak: 0.0,
+        }
     }
 
-    /// Noise of the order the thesis's digitising suggests: 1 mm in fascicle
-    /// length, 1° in pennation, 0.3 mm in tendon length at 80 r.p.m., growing
-    /// with the square of cadence.
+    /// Errors of the size the thesis's experiment suggests, tuned so that the crate's
+    /// scores of the thesis's models land in the ranges the thesis reports (Table 3-4,
+    /// Figure 4-8; `docs/figures.md` puts them side by side).
     pub fn thesis_like() -> Self {
         Self {
             fascicle_length: 1e-3,
-            pennation: 1f64.to_radians(),
+            pennation: 0.7f64.to_radians(),
             tendon_length: 3e-4,
-            cadence_exponent: 2.0,
+            fascicle_length_drift: 3e-3,
+            pennation_drift: 0.8f64.to_radians(),
+            tendon_length_drift: 8e-4,
+            fascicle_length_bias: 0.12,
+            pennation_bias: 3f64.to_radians(),
+            excursion_gain: 0.3,
+            cadence_exponent: 1.0,
+            lateral_scale: 1.6,
+            emg_gain: 0.2,
+            emg_delay: 0.015,
+            emg_envelope: 0.2,
+            emg_leak: 0.3,
         }
     }
 }
 
-/// The parameters of the "true" muscle, deliberately different from the
-/// thesis's tested models so that a model comparison has something to find.
+/// The parameters of the "true" muscle: a muscle none of the crate's tested models
+/// is, so that a model comparison has something to find.
+///
+/// The true fascicle force comes from three fibre groups of optimal length λ l₀
+/// (λ = 1 − `optimum_spread`, 1, 1 + `optimum_spread`; weights ¼, ½, ¼), each of slow
+/// and fast fibres with their own force-velocity curves (Eq. 3-7/3-8 at v̂/λ); the
+/// optimal length lengthens at low activation (by `activation_optimum_shift` ×
+/// (1 − â), length-dependent activation); and the active force is depressed after
+/// shortening, by `force_depression` × the shortening power F̂_a · max(0, −v̂)/v0_slow
+/// low-pass filtered with `depression_time_constant`. The geometry is a 3D model
+/// ([`ConstantVolume`]) whose probe site differs from the mean fascicle: the
+/// ultrasound sees l_f (1 + `probe_heterogeneity` â), a fascicle that shortens less
+/// than the mean as the muscle activates.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TruthParameters {
@@ -85,12 +165,23 @@ pub struct TruthParameters {
     pub slow_force_velocity: (f64, f64),
     /// Fast fibres' v0 (l0/s) and α.
     pub fast_force_velocity: (f64, f64),
-    /// Fast-element scale c1.
+    /// Fast-fibre scale c1.
     pub fast_scale: f64,
     /// Aponeurosis compliance of the geometric model.
     pub compliance: f64,
     /// Shape factor n of the geometric model.
     pub shape_factor: f64,
+    /// Relative spread of the fibre groups' optimal lengths, in [0, 0.3].
+    pub optimum_spread: f64,
+    /// Lengthening of the optimal length at zero activation, relative, in [0, 0.5].
+    pub activation_optimum_shift: f64,
+    /// Force depression per unit of filtered shortening power, in [0, 2].
+    pub force_depression: f64,
+    /// Time constant of the force depression's filter, s, in (0, 10].
+    pub depression_time_constant: f64,
+    /// How much less than the mean the probe site's fascicle shortens, per unit
+    /// activation, relative, in [−0.3, 0.3].
+    pub probe_heterogeneity: f64,
 }
 
 impl Default for TruthParameters {
@@ -101,8 +192,135 @@ impl Default for TruthParameters {
             fast_scale: 1.6,
             compliance: 0.06,
             shape_factor: 0.3,
+            optimum_spread: 0.1,
+            activation_optimum_shift: 0.15,
+            force_depression: 0.5,
+            depression_time_constant: 0.2,
+            probe_heterogeneity: -0.06,
         }
     }
+}
+
+impl TruthParameters {
+    /// The parameters of a truth that is the thesis's two-element model with these
+    /// force-velocity curves and this geometry (no fibre distribution, no
+    /// length-dependent activation, no force depression, a uniform muscle).
+    pub fn two_element(self) -> Self {
+        Self {
+            optimum_spread: 0.0,
+            activation_optimum_shift: 0.0,
+            force_depression: 0.0,
+            probe_heterogeneity: 0.0,
+            ..self
+        }
+    }
+
+    fn check(&self) -> Result<()> {
+        let ranges: [(&'static str, f64, &'static str, f64, f64); 5] = [
+            ("truth.optimum_spread", self.optimum_spread, "in [0, 0.3]", 0.0, 0.3),
+            ("truth.activation_optimum_shift", self.activation_optimum_shift, "in [0, 0.5]", 0.0, 0.5),
+            ("truth.force_depression", self.force_depression, "in [0, 2]", 0.0, 2.0),
+            ("truth.probe_heterogeneity", self.probe_heterogeneity, "in [−0.3, 0.3]", -0.3, 0.3),
+            ("truth.depression_time_constant", self.depression_time_constant, "in (0, 10] s", 1e-9, 10.0),
+        ];
+        for (name, value, expected, lo, hi) in ranges {
+            check_input(name, value, expected, |v| (lo..=hi).contains(&v))?;
+        }
+        check_input("truth.fast_scale", self.fast_scale, "in (0, 10]", |c| c > 0.0 && c <= 10.0)
+    }
+}
+
+/// The true fascicle force of [`TruthParameters`] (see there), normalised by F_max, over
+/// one periodic cycle: three fibre groups, length-dependent activation, force
+/// depression after shortening.
+///
+/// # Errors
+/// Series of unequal length or fewer than 3 samples; a sample interval that is not a
+/// positive normal number; parameters out of their documented ranges; non-finite inputs.
+pub fn true_normalized_fascicle_force(
+    truth: &TruthParameters,
+    normalized_length: &[f64],
+    slow_activation: &[f64],
+    fast_activation: &[f64],
+    total_activation: &[f64],
+    sample_interval: f64,
+) -> Result<Vec<f64>> {
+    truth.check()?;
+    crate::series::check_min_len("normalized_length", normalized_length, 3)?;
+    for (name, series) in [
+        ("slow_activation", slow_activation),
+        ("fast_activation", fast_activation),
+        ("total_activation", total_activation),
+    ] {
+        crate::series::check_same_len(name, series, "normalized_length", normalized_length)?;
+        crate::series::check_unit_interval(name, series)?;
+    }
+    crate::series::check_finite("normalized_length", normalized_length)?;
+    let velocity = crate::series::derivative(normalized_length, sample_interval, Boundary::Periodic)?;
+    let active_curve = OttenForceLength::<f64>::thesis();
+    let passive_curve = QuadraticPassiveForceLength::<f64>::thesis();
+    let slow_fv = HillForceVelocity::new(truth.slow_force_velocity.0, truth.slow_force_velocity.1)?;
+    let fast_fv = HillForceVelocity::new(truth.fast_force_velocity.0, truth.fast_force_velocity.1)?;
+    let groups = [(1.0 - truth.optimum_spread, 0.25), (1.0, 0.5), (1.0 + truth.optimum_spread, 0.25)];
+    let active: Vec<f64> = (0..normalized_length.len())
+        .map(|k| {
+            let shift = 1.0 + truth.activation_optimum_shift * (1.0 - total_activation[k]);
+            groups
+                .iter()
+                .map(|&(lambda, weight)| {
+                    let optimum = lambda * shift;
+                    let fl = active_curve.force(normalized_length[k] / optimum);
+                    let v = velocity[k] / optimum;
+                    weight
+                        * fl
+                        * (slow_activation[k] * slow_fv.force(v)
+                            + truth.fast_scale * fast_activation[k] * fast_fv.force(v))
+                })
+                .sum::<f64>()
+        })
+        .collect();
+    // Force depression: the shortening power low-pass filtered, at its periodic steady
+    // state (two passes round the cycle).
+    let power: Vec<f64> =
+        active.iter().zip(&velocity).map(|(f, v)| f * (-v).max(0.0) / truth.slow_force_velocity.0).collect();
+    let decay = (-sample_interval / truth.depression_time_constant).exp();
+    let mut state = 0.0;
+    let mut depression = vec![0.0; power.len()];
+    for _ in 0..2 {
+        for (d, p) in depression.iter_mut().zip(&power) {
+            state = state * decay + (1.0 - decay) * p;
+            *d = state;
+        }
+    }
+    Ok(active
+        .iter()
+        .zip(&depression)
+        .zip(normalized_length)
+        .map(|((a, d), &l)| a * (1.0 - truth.force_depression * d).max(0.0) + passive_curve.force(l))
+        .collect())
+}
+
+/// A smooth periodic error over a cycle of `n` samples: harmonics 1–4 with random
+/// phases and amplitudes falling as 1/h, scaled to standard deviation `sd`.
+fn drift(n: usize, sd: f64, rng: &mut Normal) -> Vec<f64> {
+    let coefficients: Vec<(f64, f64)> =
+        (1..=4).map(|h| (rng.sample() / h as f64, rng.sample() / h as f64)).collect();
+    let raw: Vec<f64> = (0..n)
+        .map(|i| {
+            let theta = TAU * i as f64 / n as f64;
+            coefficients
+                .iter()
+                .enumerate()
+                .map(|(h, (a, b))| {
+                    let x = (h + 1) as f64 * theta;
+                    a * x.cos() + b * x.sin()
+                })
+                .sum()
+        })
+        .collect();
+    let mean = raw.iter().sum::<f64>() / n as f64;
+    let spread = (raw.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / n as f64).sqrt();
+    raw.iter().map(|r| if spread > 0.0 { sd * (r - mean) / spread } else { 0.0 }).collect()
 }
 
 /// How to generate a trial.
@@ -146,12 +364,19 @@ pub struct SyntheticTrial {
     pub excitation: Components,
     /// Slow, fast and total activation.
     pub activation: Components,
+    /// Slow, fast and total excitation as the EMG reads them ([`Noise`]'s EMG errors).
+    pub measured_excitation: Components,
+    /// Slow, fast and total activation from the measured excitations (the models' input).
+    pub measured_activation: Components,
     /// Belly length, m.
     pub belly_length: Vec<f64>,
     /// MTU length, m.
     pub mtu_length: Vec<f64>,
-    /// True fascicle length, m.
+    /// True fascicle length (the muscle's mean fascicle), m.
     pub fascicle_length: Vec<f64>,
+    /// True fascicle length at the ultrasound probe's site, m (see
+    /// [`TruthParameters::probe_heterogeneity`]).
+    pub probe_fascicle_length: Vec<f64>,
     /// True pennation, rad.
     pub pennation: Vec<f64>,
     /// True tendon length, m.
@@ -169,8 +394,8 @@ pub struct SyntheticTrial {
 }
 
 impl SyntheticTrial {
-    /// The trial as a geometric model sees it (4.2.3): belly length, total
-    /// activation, and the initial state read from the *measured* fascicle length
+    /// The trial as a geometric model sees it (4.2.3): belly length, the measured
+    /// total activation, and the initial state read from the *measured* fascicle length
     /// and pennation at 270° (the truth when the lab has no noise).
     ///
     /// # Errors
@@ -182,7 +407,7 @@ impl SyntheticTrial {
         match (self.measured_fascicle_length.get(i), self.measured_pennation.get(i)) {
             (Some(&initial_fascicle_length), Some(&initial_pennation)) => Ok(GeometryTrial {
                 belly_length: &self.belly_length,
-                activation: &self.activation.total,
+                activation: &self.measured_activation.total,
                 sample_interval: self.sample_interval,
                 boundary: Boundary::Periodic,
                 start: i,
@@ -294,10 +519,24 @@ pub fn generate(
         ("noise.fascicle_length", noise.fascicle_length),
         ("noise.pennation", noise.pennation),
         ("noise.tendon_length", noise.tendon_length),
+        ("noise.fascicle_length_drift", noise.fascicle_length_drift),
+        ("noise.pennation_drift", noise.pennation_drift),
+        ("noise.tendon_length_drift", noise.tendon_length_drift),
+        ("noise.fascicle_length_bias", noise.fascicle_length_bias),
+        ("noise.pennation_bias", noise.pennation_bias),
+        ("noise.excursion_gain", noise.excursion_gain),
+        ("noise.emg_gain", noise.emg_gain),
+        ("noise.emg_delay", noise.emg_delay),
+        ("noise.emg_envelope", noise.emg_envelope),
     ] {
-        check_input(name, sd, "finite, ≥ 0 and at most 1 (m or rad)", |v| (0.0..=1.0).contains(&v))?;
+        check_input(name, sd, "finite, ≥ 0 and at most 1 (m, rad, s or relative)", |v| {
+            (0.0..=1.0).contains(&v)
+        })?;
     }
+    check_input("noise.emg_leak", noise.emg_leak, "in [0, 0.5]", |v| (0.0..=0.5).contains(&v))?;
     check_input("noise.cadence_exponent", noise.cadence_exponent, "in [−4, 4]", |e| e.abs() <= 4.0)?;
+    check_input("noise.lateral_scale", noise.lateral_scale, "in [0, 10]", |e| (0.0..=10.0).contains(&e))?;
+    settings.truth.check()?;
     let period = 60.0 / condition.cadence_rpm;
     let dt = period / n as f64;
     let crank_angle: Vec<f64> = (0..n).map(|i| TAU * i as f64 / n as f64).collect();
@@ -355,23 +594,24 @@ pub fn generate(
         &SolverSettings::default(),
     )?;
 
-    // 4. True force: a two-element muscle with other force-velocity parameters.
-    let true_muscle = TwoElementMuscle::new(
-        parameters,
-        OttenForceLength::thesis(),
-        QuadraticPassiveForceLength::thesis(),
-        HillForceVelocity::new(truth.slow_force_velocity.0, truth.slow_force_velocity.1)?,
-        HillForceVelocity::new(truth.fast_force_velocity.0, truth.fast_force_velocity.1)?,
-        truth.fast_scale,
+    // 4. True force: the distributed-fibre muscle of `TruthParameters`.
+    let normalized_length: Vec<f64> = geometry.fascicle_length.iter().map(|l| l / l0).collect();
+    let fascicle_force = true_normalized_fascicle_force(
+        truth,
+        &normalized_length,
+        &activation.slow,
+        &activation.fast,
+        &activation.total,
+        dt,
     )?;
-    let force = true_muscle.force_series(&TwoElementTrial {
-        fascicle_length: &geometry.fascicle_length,
-        pennation: &geometry.pennation,
-        slow_activation: &activation.slow,
-        fast_activation: &activation.fast,
-        sample_interval: dt,
-        boundary: Boundary::Periodic,
-    })?;
+    let force: Vec<f64> =
+        fascicle_force.iter().zip(&geometry.pennation).map(|(f, b)| f_max * f * b.cos()).collect();
+    let probe_fascicle_length: Vec<f64> = geometry
+        .fascicle_length
+        .iter()
+        .zip(&activation.total)
+        .map(|(l, a)| l * (1.0 + truth.probe_heterogeneity * a))
+        .collect();
 
     // 5. Tendon and MTU.
     let tendon_length: Vec<f64> = force.iter().map(|&f| tendon.length_at_force(f.max(0.0))).collect();
@@ -384,13 +624,52 @@ pub fn generate(
             ^ (condition.crank_torque as u64)
             ^ ((muscle as u64) << 40),
     );
-    let scale = (condition.cadence_rpm / 80.0).powf(settings.noise.cadence_exponent);
-    let noisy = |truth: &[f64], sd: f64, rng: &mut Normal| {
-        truth.iter().map(|&v| v + sd * scale * rng.sample()).collect::<Vec<f64>>()
+    let muscle_scale = if muscle == Muscle::LateralGastrocnemius { noise.lateral_scale } else { 1.0 };
+    let scale = muscle_scale * (condition.cadence_rpm / 80.0).max(1.0).powf(noise.cadence_exponent);
+    let noisy = |truth: &[f64], sd: f64, drift_sd: f64, rng: &mut Normal| {
+        let wander = drift(truth.len(), drift_sd * scale, rng);
+        truth.iter().zip(&wander).map(|(&v, w)| v + w + sd * scale * rng.sample()).collect::<Vec<f64>>()
     };
-    let measured_fascicle_length = noisy(&geometry.fascicle_length, settings.noise.fascicle_length, &mut rng);
-    let measured_pennation = noisy(&geometry.pennation, settings.noise.pennation, &mut rng);
-    let measured_tendon_length = noisy(&tendon_length, settings.noise.tendon_length, &mut rng);
+    let mut measured_fascicle_length =
+        noisy(&probe_fascicle_length, noise.fascicle_length, noise.fascicle_length_drift, &mut rng);
+    let mut measured_pennation = noisy(&geometry.pennation, noise.pennation, noise.pennation_drift, &mut rng);
+    let (length_bias, pennation_bias) =
+        (1.0 + noise.fascicle_length_bias * rng.sample(), noise.pennation_bias * rng.sample());
+    measured_fascicle_length.iter_mut().for_each(|l| *l *= length_bias.max(0.5));
+    measured_pennation.iter_mut().for_each(|b| *b += pennation_bias);
+    for series in [&mut measured_fascicle_length, &mut measured_pennation] {
+        let gain = (1.0 + noise.excursion_gain * rng.sample()).max(0.2);
+        let mean = series.iter().sum::<f64>() / n as f64;
+        series.iter_mut().for_each(|v| *v = mean + gain * (*v - mean));
+    }
+    let measured_tendon_length =
+        noisy(&tendon_length, noise.tendon_length, noise.tendon_length_drift, &mut rng);
+
+    // 7. Excitations as the EMG reads them, and the activations the models are given.
+    let gain = (noise.emg_gain * rng.sample()).exp();
+    let shift = TAU * noise.emg_delay * rng.sample() / period;
+    let envelope = drift(n, noise.emg_envelope, &mut rng);
+    let read = |series: &[f64]| -> Result<Vec<f64>> {
+        crank_angle
+            .iter()
+            .zip(&envelope)
+            .map(|(&theta, e)| {
+                let angle = (theta - shift).rem_euclid(TAU);
+                let value = crate::cycle::periodic_interpolate(series, angle)?;
+                Ok((gain * value * (1.0 + e)).clamp(0.0, 1.0))
+            })
+            .collect()
+    };
+    let leak = noise.emg_leak;
+    let mixed_slow: Vec<f64> = slow.iter().zip(&fast).map(|(s, f)| (1.0 - leak) * s + leak * f).collect();
+    let mixed_fast: Vec<f64> = slow.iter().zip(&fast).map(|(s, f)| (1.0 - leak) * f + leak * s).collect();
+    let measured_excitation =
+        Components { slow: read(&mixed_slow)?, fast: read(&mixed_fast)?, total: read(&total)? };
+    let measured_activation = Components {
+        slow: periodic_activation(&ZajacActivation::slow(), &measured_excitation.slow, dt, 1e-13, 500)?,
+        fast: periodic_activation(&ZajacActivation::fast(), &measured_excitation.fast, dt, 1e-13, 500)?,
+        total: periodic_activation(&ZajacActivation::total(), &measured_excitation.total, dt, 1e-13, 500)?,
+    };
 
     Ok(SyntheticTrial {
         muscle,
@@ -401,9 +680,12 @@ pub fn generate(
         tendon,
         excitation: Components { slow, fast, total },
         activation,
+        measured_excitation,
+        measured_activation,
         belly_length,
         mtu_length,
         fascicle_length: geometry.fascicle_length,
+        probe_fascicle_length,
         pennation: geometry.pennation,
         tendon_length,
         force,

@@ -308,10 +308,13 @@ fn the_synthetic_labs_truth_is_recovered_within_the_fits_own_confidence() {
     use musculotendon::synthetic::{LabSettings, Muscle, SyntheticTrial, TruthParameters, generate};
     use musculotendon::thesis::{CHAPTER_3_CONDITIONS, TABLE_3_1};
 
-    let truth = TruthParameters::default();
+    // A truth inside the fitted family (the thesis's two-element model), so that its
+    // parameters are there to recover.
+    let truth = TruthParameters::default().two_element();
+    let settings = LabSettings { truth, ..LabSettings::default() };
     let lab: Vec<SyntheticTrial> = CHAPTER_3_CONDITIONS
         .iter()
-        .map(|c| generate(&TABLE_3_1[0], Muscle::MedialGastrocnemius, c, &LabSettings::default()).unwrap())
+        .map(|c| generate(&TABLE_3_1[0], Muscle::MedialGastrocnemius, c, &settings).unwrap())
         .collect();
     let force = |p: &[f64], t: &SyntheticTrial| -> musculotendon::Result<Vec<f64>> {
         TwoElementMuscle::new(

@@ -197,3 +197,64 @@ fn the_layout_check_finds_each_fault_it_names() {
     let clear = r#"<polyline class="data" points="0,80 190,80"/>"#;
     assert!(layout_faults(&svg(&format!("{legend}{clear}"))).is_empty());
 }
+
+/// The synthetic lab behaves like the thesis's experiment: the crate's scores of the
+/// thesis's models land near the thesis's (Table 3-4, Figure 4-8), with the thesis's
+/// trends. The bands are what the lab is tuned to; `docs/figures.md` lists both sides.
+#[test]
+fn the_synthetic_lab_scores_the_thesis_models_as_the_thesis_does() {
+    use musculotendon::thesis::{CHAPTER_4_CONDITIONS, TABLE_3_4};
+    let out_dir = std::env::temp_dir().join(format!("musculotendon-figure-ranges-{}", std::process::id()));
+    let reports =
+        figures::run(&figures::Options { out_dir: out_dir.clone(), quick: false }, &["table_3_4".into()])
+            .expect("Table 3-4");
+    let t34 = &reports[0];
+    let score = |muscle: &str, what: &str, ci: usize| t34.value(&format!("{muscle}_{what}_{ci}")).unwrap();
+    let mean = |muscle: &str, what: &str| (0..8).map(|ci| score(muscle, what, ci)).sum::<f64>() / 8.0;
+    let published_mean = |m: usize, k: usize| {
+        TABLE_3_4.iter().map(|row| if m == 0 { row.lg[k] } else { row.mg[k] }).sum::<f64>() / 8.0
+    };
+    for (m, muscle) in ["lg", "mg"].into_iter().enumerate() {
+        for (k, what) in ["r2_one", "r2_two", "rmse_one", "rmse_two"].into_iter().enumerate() {
+            // Each condition within 0.3 of the thesis's r² and within 7 % F_max of its RMSE;
+            // the means over conditions within 0.1 and 3.5 % F_max.
+            let (per_condition, overall) = if k < 2 { (0.3, 0.1) } else { (7.0, 3.5) };
+            for (ci, row) in TABLE_3_4.iter().enumerate() {
+                let thesis = if m == 0 { row.lg[k] } else { row.mg[k] };
+                let ours = score(muscle, what, ci);
+                assert!(
+                    (ours - thesis).abs() <= per_condition,
+                    "{muscle} {what} condition {ci}: {ours:.2} vs {thesis:.2}"
+                );
+            }
+            let (ours, thesis) = (mean(muscle, what), published_mean(m, k));
+            assert!((ours - thesis).abs() <= overall, "{muscle} {what} mean: {ours:.2} vs {thesis:.2}");
+        }
+        // The thesis's trends: fits worsen from 80 r.p.m. to 140 r.p.m., and the two
+        // models score alike (within 0.1 of r² on average).
+        assert!(score(muscle, "r2_one", 7) < score(muscle, "r2_one", 2) - 0.1, "{muscle}: cadence trend");
+        assert!((mean(muscle, "r2_two") - mean(muscle, "r2_one")).abs() < 0.1, "{muscle}: one vs two");
+    }
+    // The MG is fitted better than the LG (3.3).
+    assert!(mean("mg", "r2_one") > mean("lg", "r2_one"));
+    let _ = std::fs::remove_dir_all(out_dir);
+
+    // Figure 4-8: r² of pennation about 0.72 and of fascicle length about 0.65, fascicle-length
+    // RMSE 10–14 % l0, and the three models alike.
+    let scores = figures::chapter4::figure_4_8(10, &CHAPTER_4_CONDITIONS).expect("Figure 4-8");
+    for (s, (name, _, _)) in scores.iter().zip(figures::chapter4::FIGURE_4_8_MODELS) {
+        assert!((s.pennation_r_squared - 0.72).abs() <= 0.1, "{name} r² β {}", s.pennation_r_squared);
+        assert!(
+            (s.fascicle_length_r_squared - 0.65).abs() <= 0.1,
+            "{name} r² l_f {}",
+            s.fascicle_length_r_squared
+        );
+        let rmse = 100.0 * s.fascicle_length_rmse;
+        assert!((9.0..=15.0).contains(&rmse), "{name} RMSE l_f {rmse} % l0");
+    }
+    let spread = |f: fn(&musculotendon::geometry::TrialScore<f64>) -> f64| {
+        let v: Vec<f64> = scores.iter().map(f).collect();
+        v.iter().cloned().fold(f64::MIN, f64::max) - v.iter().cloned().fold(f64::MAX, f64::min)
+    };
+    assert!(spread(|s| s.pennation_r_squared) < 0.1 && spread(|s| s.fascicle_length_r_squared) < 0.1);
+}

@@ -14,13 +14,14 @@ use musculotendon::thesis::{CHAPTER_3_CONDITIONS, TABLE_3_1};
 use musculotendon::validation::{r_squared, rmse};
 
 fn trial(muscle: Muscle, condition: usize) -> musculotendon::synthetic::SyntheticTrial {
-    generate(&TABLE_3_1[0], muscle, &CHAPTER_3_CONDITIONS[condition], &LabSettings::default()).unwrap()
+    let settings = LabSettings { truth: TruthParameters::default().two_element(), ..LabSettings::default() };
+    generate(&TABLE_3_1[0], muscle, &CHAPTER_3_CONDITIONS[condition], &settings).unwrap()
 }
 
 #[test]
 fn geometry_force_and_tendon_are_recovered_without_noise() {
     let t = trial(Muscle::MedialGastrocnemius, 4);
-    let truth = TruthParameters::default();
+    let truth = TruthParameters::default().two_element();
     // Geometry: the same 3D model from the same initial state reproduces fascicle length and pennation.
     let force_model = OneElementMuscle::new(
         t.parameters,
@@ -140,4 +141,41 @@ fn emg_carries_the_excitations() {
     assert!(r2 > 0.95, "r² = {r2}");
     assert!((0.5..=1.0).contains(&gain), "gain = {gain}");
     assert!(error < 0.03, "RMSE after gain = {error}");
+}
+
+#[test]
+fn the_default_truth_is_none_of_the_tested_models_and_the_emg_errs() {
+    let condition = &CHAPTER_3_CONDITIONS[2];
+    let subject = &TABLE_3_1[0];
+    let exact = generate(subject, Muscle::MedialGastrocnemius, condition, &LabSettings::default()).unwrap();
+    // Without noise the models are driven with the true activations.
+    for (m, t) in [
+        (&exact.measured_activation.slow, &exact.activation.slow),
+        (&exact.measured_activation.fast, &exact.activation.fast),
+        (&exact.measured_activation.total, &exact.activation.total),
+    ] {
+        for (a, b) in m.iter().zip(t) {
+            assert_relative_eq!(a, b, max_relative = 1e-9);
+        }
+    }
+    // The distributed-fibre truth differs from its two-element reduction by more than rounding.
+    let two = generate(
+        subject,
+        Muscle::MedialGastrocnemius,
+        condition,
+        &LabSettings { truth: TruthParameters::default().two_element(), ..LabSettings::default() },
+    )
+    .unwrap();
+    let f_max = exact.parameters.max_isometric_force();
+    let error = rmse(&two.force, &exact.force).unwrap() / f_max;
+    assert!(error > 0.01, "RMSE {error} F_max");
+    // With the thesis-like errors the EMG-derived activations differ from the truth, but
+    // follow it.
+    let noisy = LabSettings { noise: Noise::thesis_like(), seed: 3, ..LabSettings::default() };
+    let t = generate(subject, Muscle::MedialGastrocnemius, condition, &noisy).unwrap();
+    let r2 = r_squared(&t.measured_activation.total, &t.activation.total).unwrap();
+    assert!(r2 > 0.5 && r2 < 0.999, "r² = {r2}");
+    assert!(t.measured_activation.total.iter().all(|a| (0.0..=1.0).contains(a)));
+    // The probe site's fascicle differs from the mean fascicle where the muscle is active.
+    assert!(t.probe_fascicle_length.iter().zip(&t.fascicle_length).any(|(p, l)| (p - l).abs() > 1e-4));
 }

@@ -42,12 +42,12 @@ fn predictions(
     let f1 = one.force_series(&OneElementTrial {
         fascicle_length: &trial.measured_fascicle_length,
         pennation: &trial.measured_pennation,
-        activation: &trial.activation.total,
+        activation: &trial.measured_activation.total,
         sample_interval: trial.sample_interval,
         boundary: Boundary::Periodic,
     })?;
-    let slow: Vec<f64> = trial.activation.slow.iter().map(|a| (scale * a).min(1.0)).collect();
-    let fast: Vec<f64> = trial.activation.fast.iter().map(|a| (scale * a).min(1.0)).collect();
+    let slow: Vec<f64> = trial.measured_activation.slow.iter().map(|a| (scale * a).min(1.0)).collect();
+    let fast: Vec<f64> = trial.measured_activation.fast.iter().map(|a| (scale * a).min(1.0)).collect();
     let f2 = TwoElementMuscle::thesis(trial.parameters).force_series(&TwoElementTrial {
         fascicle_length: &trial.measured_fascicle_length,
         pennation: &trial.measured_pennation,
@@ -226,7 +226,11 @@ pub fn table_3_4(options: &Options) -> FigureResult {
                 errors[m][k].push(se[k]);
             }
         }
-        values.push((format!("mg_r2_one_{ci}"), mg[0]));
+        for (muscle, scores) in [("lg", lg), ("mg", mg)] {
+            for (k, score) in ["r2_one", "r2_two", "rmse_one", "rmse_two"].iter().enumerate() {
+                values.push((format!("{muscle}_{score}_{ci}"), scores[k]));
+            }
+        }
     }
     let file = options.out_dir.join("table_3_4_fig_3_6_one_vs_two_element.svg");
     let conditions: Vec<String> = CHAPTER_3_CONDITIONS.iter().map(condition_label).collect();

@@ -128,6 +128,16 @@ pub fn fig_4_9(options: &Options) -> FigureResult {
     } else {
         (0..13).map(|i| (i as f64 - 2.0) / 10.0).collect()
     };
+    with_trials(subjects, conditions, |trials| sweep_figure(options, &compliances, &shapes, trials))
+}
+
+/// The SYNTHETIC MG trials of the sweep (the first `subjects` of Table 3-1 at each of
+/// `conditions`), as the sweep takes them, passed to `f`.
+fn with_trials<R, E: From<musculotendon::Error>>(
+    subjects: usize,
+    conditions: &[PedallingCondition],
+    f: impl FnOnce(&[MeasuredTrial<'_, f64, ThesisOneElementMuscle<f64>>]) -> Result<R, E>,
+) -> Result<R, E> {
     let mut trials_data = Vec::new();
     for (s, subject) in TABLE_3_1.iter().take(subjects).enumerate() {
         for (ci, condition) in conditions.iter().enumerate() {
@@ -153,7 +163,37 @@ pub fn fig_4_9(options: &Options) -> FigureResult {
             })
         })
         .collect::<musculotendon::Result<_>>()?;
-    let result = sweep(&compliances, &shapes, &trials, &SolverSettings::default())?;
+    f(&trials)
+}
+
+/// Figure 4-8's three models: 1D (C_apo 0, n 0), 2D (0.05, 0), 3D (0.05, 0.5).
+pub const FIGURE_4_8_MODELS: [(&str, f64, f64); 3] = [("1D", 0.0, 0.0), ("2D", 0.05, 0.0), ("3D", 0.05, 0.5)];
+
+/// Figure 4-8: the mean scores of the three models over `trials`.
+fn figure_4_8_of(
+    trials: &[MeasuredTrial<'_, f64, ThesisOneElementMuscle<f64>>],
+) -> musculotendon::Result<[musculotendon::geometry::TrialScore<f64>; 3]> {
+    let score = |(_, c, n): (&str, f64, f64)| -> musculotendon::Result<_> {
+        Ok(sweep(&[c], &[n], trials, &SolverSettings::default())?.points[0].mean)
+    };
+    Ok([score(FIGURE_4_8_MODELS[0])?, score(FIGURE_4_8_MODELS[1])?, score(FIGURE_4_8_MODELS[2])?])
+}
+
+/// Figure 4-8's scores of the SYNTHETIC lab: the first `subjects` of Table 3-1 at `conditions`.
+pub fn figure_4_8(
+    subjects: usize,
+    conditions: &[PedallingCondition],
+) -> musculotendon::Result<[musculotendon::geometry::TrialScore<f64>; 3]> {
+    with_trials(subjects, conditions, figure_4_8_of)
+}
+
+fn sweep_figure(
+    options: &Options,
+    compliances: &[f64],
+    shapes: &[f64],
+    trials: &[MeasuredTrial<'_, f64, ThesisOneElementMuscle<f64>>],
+) -> FigureResult {
+    let result = sweep(compliances, shapes, trials, &SolverSettings::default())?;
     let grid = |f: fn(&musculotendon::geometry::TrialScore<f64>) -> f64| -> Vec<Vec<f64>> {
         (0..compliances.len())
             .map(|i| (0..shapes.len()).map(|j| result.at(i, j).map_or(f64::NAN, |p| f(&p.mean))).collect())
@@ -175,10 +215,8 @@ pub fn fig_4_9(options: &Options) -> FigureResult {
     );
     let mut values = Vec::new();
     let mut figure_4_8 = [Vec::new(), Vec::new()];
-    for (k, (name, c, n)) in [("1D", 0.0, 0.0), ("2D", 0.05, 0.0), ("3D", 0.05, 0.5)].into_iter().enumerate()
-    {
-        let single = sweep(&[c], &[n], &trials, &SolverSettings::default())?;
-        let m = single.points[0].mean;
+    let scores = figure_4_8_of(trials)?;
+    for (k, ((name, c, n), m)) in FIGURE_4_8_MODELS.into_iter().zip(scores).enumerate() {
         lines.push(format!(
             "  {name} (C_apo {c}, n {n}): {:.3}, {:.3}, {:.2}, {:.2}, {:+.3}",
             m.pennation_r_squared,
@@ -212,8 +250,8 @@ pub fn fig_4_9(options: &Options) -> FigureResult {
             x_label: "aponeurosis compliance C_apo".into(),
             y_label: "fascicle shape factor n".into(),
             bar_label: bar.into(),
-            xs: compliances.clone(),
-            ys: shapes.clone(),
+            xs: compliances.to_vec(),
+            ys: shapes.to_vec(),
             values,
             better,
             masked_rows: masked_rows.clone(),

@@ -747,12 +747,28 @@ pub fn synthetic(data: &[u8]) {
         fast_scale: input.between(1.0, 2.0),
         compliance: input.between(0.0, 0.1),
         shape_factor: input.between(0.0, 1.0),
+        optimum_spread: input.between(0.0, 0.3),
+        activation_optimum_shift: input.between(0.0, 0.5),
+        force_depression: input.between(0.0, 2.0),
+        depression_time_constant: input.between(0.01, 1.0),
+        probe_heterogeneity: input.between(-0.3, 0.3),
     };
     let noise = Noise {
         fascicle_length: input.between(0.0, 2e-3),
         pennation: input.between(0.0, 0.03),
         tendon_length: input.between(0.0, 1e-3),
+        fascicle_length_drift: input.between(0.0, 5e-3),
+        pennation_drift: input.between(0.0, 0.05),
+        tendon_length_drift: input.between(0.0, 2e-3),
+        fascicle_length_bias: input.between(0.0, 0.3),
+        pennation_bias: input.between(0.0, 0.1),
+        excursion_gain: input.between(0.0, 0.5),
         cadence_exponent: input.between(0.0, 2.0),
+        lateral_scale: input.between(0.0, 3.0),
+        emg_gain: input.between(0.0, 0.5),
+        emg_delay: input.between(0.0, 0.05),
+        emg_envelope: input.between(0.0, 0.5),
+        emg_leak: input.between(0.0, 0.5),
     };
     // (Counts beyond the limit only where they are rejected at once: a cycle of
     // 2^20 samples takes seconds.)
