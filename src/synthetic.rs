@@ -73,6 +73,9 @@ pub struct Noise {
     pub pennation_drift: f64,
     /// Tendon-length (MTJ) tracking drift, m.
     pub tendon_length_drift: f64,
+    /// Standard deviation of the log of the true tendon's stiffness over the measured
+    /// one (Table 3-1's, which the force estimate uses): the isometric protocol's error.
+    pub tendon_stiffness: f64,
     /// Standard deviation of a per-trial relative error of the fascicle length (a
     /// fascicle extrapolated beyond the image, a scale error): constant over the cycle.
     pub fascicle_length_bias: f64,
@@ -109,6 +112,7 @@ impl Noise {
             fascicle_length_drift: 0.0,
             pennation_drift: 0.0,
             tendon_length_drift: 0.0,
+            tendon_stiffness: 0.0,
             fascicle_length_bias: 0.0,
             pennation_bias: 0.0,
             excursion_gain: 0.0,
@@ -132,10 +136,11 @@ impl Noise {
             fascicle_length_drift: 3e-3,
             pennation_drift: 0.8f64.to_radians(),
             tendon_length_drift: 8e-4,
-            fascicle_length_bias: 0.12,
+            tendon_stiffness: 0.15,
+            fascicle_length_bias: 0.04,
             pennation_bias: 3f64.to_radians(),
-            excursion_gain: 0.3,
-            cadence_exponent: 1.0,
+            excursion_gain: 0.15,
+            cadence_exponent: 1.25,
             lateral_scale: 1.6,
             emg_gain: 0.2,
             emg_delay: 0.015,
@@ -358,8 +363,11 @@ pub struct SyntheticTrial {
     pub sample_interval: f64,
     /// F_max (Table 3-1) and normalising length.
     pub parameters: MuscleParameters<f64>,
-    /// The true tendon (Table 3-1 stiffness, 40 N/mm toe).
+    /// The true tendon (40 N/mm toe; its linear stiffness Table 3-1's times the
+    /// [`Noise::tendon_stiffness`] error).
     pub tendon: PiecewiseLinearTendon<f64>,
+    /// The tendon's linear stiffness as measured (Table 3-1), N/m: what a force estimate uses.
+    pub measured_tendon_stiffness: f64,
     /// Slow, fast and total excitation.
     pub excitation: Components,
     /// Slow, fast and total activation.
@@ -522,6 +530,7 @@ pub fn generate(
         ("noise.fascicle_length_drift", noise.fascicle_length_drift),
         ("noise.pennation_drift", noise.pennation_drift),
         ("noise.tendon_length_drift", noise.tendon_length_drift),
+        ("noise.tendon_stiffness", noise.tendon_stiffness),
         ("noise.fascicle_length_bias", noise.fascicle_length_bias),
         ("noise.pennation_bias", noise.pennation_bias),
         ("noise.excursion_gain", noise.excursion_gain),
@@ -550,7 +559,11 @@ pub fn generate(
             }
         };
     let parameters = MuscleParameters::from_fascicle_slack_length(f_max, l0)?;
-    let tendon = PiecewiseLinearTendon::with_thesis_toe(tendon_slack, stiffness)?;
+    // The true tendon's stiffness differs from the measured (Table 3-1) one; its own
+    // stream of draws, so that the other errors do not depend on it.
+    let stiffness_error =
+        (noise.tendon_stiffness * Normal(settings.seed ^ 0x7E4D_0A5E_5717_FF00).sample()).exp();
+    let tendon = PiecewiseLinearTendon::with_thesis_toe(tendon_slack, stiffness * stiffness_error)?;
 
     // 1–2. Excitations and activations.
     let (slow_peak, fast_peak) = excitation_peaks(condition);
@@ -678,6 +691,7 @@ pub fn generate(
         sample_interval: dt,
         parameters,
         tendon,
+        measured_tendon_stiffness: stiffness,
         excitation: Components { slow, fast, total },
         activation,
         measured_excitation,

@@ -100,15 +100,18 @@ fn excitations_follow_section_3_3() {
 
 #[test]
 fn noise_is_seeded_and_grows_with_cadence() {
-    let settings = LabSettings { noise: Noise::thesis_like(), ..LabSettings::default() };
+    // The tracking errors alone: white noise and drift, scaled by (140/80)^2 = 3.06.
+    let noise =
+        Noise { fascicle_length: 1e-3, fascicle_length_drift: 2e-3, cadence_exponent: 2.0, ..Noise::none() };
+    let settings = LabSettings { noise, ..LabSettings::default() };
     let at = |c: usize| {
         generate(&TABLE_3_1[3], Muscle::MedialGastrocnemius, &CHAPTER_3_CONDITIONS[c], &settings).unwrap()
     };
     let (slow, fast) = (at(1), at(7));
     let err = |t: &musculotendon::synthetic::SyntheticTrial| {
-        rmse(&t.measured_fascicle_length, &t.fascicle_length).unwrap()
+        rmse(&t.measured_fascicle_length, &t.probe_fascicle_length).unwrap()
     };
-    assert!(err(&fast) > 2.0 * err(&slow));
+    assert!(err(&fast) > 2.0 * err(&slow), "{} vs {}", err(&fast), err(&slow));
     assert_eq!(at(1), slow); // deterministic
 }
 

@@ -23,7 +23,7 @@ fn settings(seed: u64) -> LabSettings {
 fn in_vivo_force(trial: &SyntheticTrial) -> musculotendon::Result<Vec<f64>> {
     let slack =
         slack_length_from_cycling(&trial.crank_angle, &trial.measured_tendon_length, 310f64.to_radians())?;
-    let tendon = PiecewiseLinearTendon::with_thesis_toe(slack, trial.tendon.linear_stiffness())?;
+    let tendon = PiecewiseLinearTendon::with_thesis_toe(slack, trial.measured_tendon_stiffness)?;
     Ok(trial.measured_tendon_length.iter().map(|&l| tendon.force(l)).collect())
 }
 
@@ -73,7 +73,7 @@ fn activation_scale(subject: &ChapterThreeSubject, muscle: Muscle) -> musculoten
 pub fn fig_3_2(options: &Options) -> FigureResult {
     let subject = &TABLE_3_1[8];
     let condition = &CHAPTER_3_CONDITIONS[1]; // 80 r.p.m. at 14 N m
-    let trial = smoothed(generate(subject, Muscle::MedialGastrocnemius, condition, &settings(9))?)?;
+    let trial = smoothed(generate(subject, Muscle::MedialGastrocnemius, condition, &settings(4))?)?;
     let scale = activation_scale(subject, Muscle::MedialGastrocnemius)?;
     let (f1, _) = predictions(&trial, scale, HillForceVelocity::one_element())?;
     let estimate = in_vivo_force(&trial)?;
@@ -105,9 +105,9 @@ pub fn fig_3_2(options: &Options) -> FigureResult {
                 "crank angle (°)",
                 "normalised activation (0–1)",
                 vec![
-                    Line::new("total", series(&trial.activation.total, 1.0), BLACK),
-                    Line::new("slow", series(&trial.activation.slow, scale), RED).dashed(),
-                    Line::new("fast", series(&trial.activation.fast, scale), BLUE).dotted(),
+                    Line::new("total", series(&trial.measured_activation.total, 1.0), BLACK),
+                    Line::new("slow", series(&trial.measured_activation.slow, scale), RED).dashed(),
+                    Line::new("fast", series(&trial.measured_activation.fast, scale), BLUE).dotted(),
                 ],
             )
             .crank_angle(),

@@ -760,6 +760,7 @@ pub fn synthetic(data: &[u8]) {
         fascicle_length_drift: input.between(0.0, 5e-3),
         pennation_drift: input.between(0.0, 0.05),
         tendon_length_drift: input.between(0.0, 2e-3),
+        tendon_stiffness: input.between(0.0, 0.5),
         fascicle_length_bias: input.between(0.0, 0.3),
         pennation_bias: input.between(0.0, 0.1),
         excursion_gain: input.between(0.0, 0.5),
