@@ -145,7 +145,7 @@ impl Noise {
             emg_gain: 0.2,
             emg_delay: 0.015,
             emg_envelope: 0.2,
-            emg_leak: 0.3,
+            emg_leak: 0.2,
         }
     }
 }
@@ -493,8 +493,8 @@ fn bump(theta: f64, centre_deg: f64, sharpness: i32) -> f64 {
 pub fn excitation_peaks(condition: &PedallingCondition) -> (f64, f64) {
     let load = condition.crank_torque / 44.0;
     let cadence = ((condition.cadence_rpm - 60.0) / 80.0).clamp(0.0, 1.0);
-    let slow = (0.22 + 0.25 * load - 0.10 * cadence).clamp(0.05, 0.9);
-    let fast = (0.05 + 0.12 * load + 0.28 * cadence).clamp(0.02, 0.9);
+    let slow = (0.26 + 0.25 * load - 0.25 * cadence).clamp(0.05, 0.9);
+    let fast = (0.05 + 0.12 * load + 0.40 * cadence).clamp(0.02, 0.9);
     (slow, fast)
 }
 

@@ -237,7 +237,37 @@ fn the_synthetic_lab_scores_the_thesis_models_as_the_thesis_does() {
     }
     // The MG is fitted better than the LG (3.3).
     assert!(mean("mg", "r2_one") > mean("lg", "r2_one"));
-    let _ = std::fs::remove_dir_all(out_dir);
+
+    // Figure 3-7 and 3.3: the EMG-derived slow activation falls with cadence and rises with
+    // load, the fast rises with both, and the total rises with both (80 r.p.m. at 14 N m
+    // against 140 r.p.m. at 13 N m and 80 r.p.m. at 44 N m).
+    let reports =
+        figures::run(&figures::Options { out_dir: out_dir.clone(), quick: false }, &["fig_3_7".into()])
+            .expect("Figure 3-7");
+    let activation =
+        |muscle: &str, what: &str, ci: usize| reports[0].value(&format!("{muscle}_{what}_{ci}")).unwrap();
+    for muscle in ["lg", "mg"] {
+        let (low, fast, heavy) = (1, 7, 4);
+        assert!(
+            activation(muscle, "slow", fast) < activation(muscle, "slow", low),
+            "{muscle}: slow with cadence"
+        );
+        assert!(
+            activation(muscle, "slow", heavy) > activation(muscle, "slow", low),
+            "{muscle}: slow with load"
+        );
+        for what in ["fast", "total"] {
+            assert!(
+                activation(muscle, what, fast) > activation(muscle, what, low),
+                "{muscle}: {what} with cadence"
+            );
+            assert!(
+                activation(muscle, what, heavy) > activation(muscle, what, low),
+                "{muscle}: {what} with load"
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&out_dir);
 
     // Figure 4-8: r² of pennation about 0.72 and of fascicle length about 0.65, fascicle-length
     // RMSE 10–14 % l0, and the three models alike.

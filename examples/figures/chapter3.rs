@@ -327,3 +327,154 @@ pub fn fig_3_8(options: &Options) -> FigureResult {
     )?;
     Ok(Report { name: "fig_3_8", title: "Force-velocity sensitivity".into(), file, lines, values })
 }
+
+/// The conditions of Figures 3-5 (60/44, 80/44, 100/26, 140/13) and 3-7 (60/44, 140/13),
+/// as indices into `CHAPTER_3_CONDITIONS`.
+const FIGURE_3_5_CONDITIONS: [usize; 4] = [0, 4, 5, 7];
+
+/// Figure 3-5: LG and MG force profiles at four conditions for one representative
+/// SYNTHETIC subject: the ultrasound-based estimate and the one-element model.
+pub fn fig_3_5(options: &Options) -> FigureResult {
+    let subject = &TABLE_3_1[8];
+    let mut cells = Vec::new();
+    let mut lines = vec![
+        "SYNTHETIC subject (Table 3-1 subject 9); one-element model vs ultrasound-based estimate".to_string(),
+    ];
+    let mut values = Vec::new();
+    for (m, muscle) in [Muscle::LateralGastrocnemius, Muscle::MedialGastrocnemius].into_iter().enumerate() {
+        let scale = activation_scale(subject, muscle)?;
+        let name = if m == 0 { "LG" } else { "MG" };
+        for (k, &ci) in FIGURE_3_5_CONDITIONS.iter().enumerate() {
+            let condition = &CHAPTER_3_CONDITIONS[ci];
+            let trial = smoothed(generate(subject, muscle, condition, &settings(4))?)?;
+            let (f1, _) = predictions(&trial, scale, HillForceVelocity::one_element())?;
+            let estimate = in_vivo_force(&trial)?;
+            let f_max = trial.parameters.max_isometric_force();
+            let series = |v: &[f64]| -> Vec<(f64, f64)> {
+                v.iter().enumerate().map(|(i, f)| (trial.crank_angle[i].to_degrees(), f / f_max)).collect()
+            };
+            let c = Comparison::new(&f1, &estimate, f_max)?;
+            lines.push(format!(
+                "{name} {:.0} r.p.m. {:.0} N m: r² {:.2}, RMSE {:.1} % F_max, peak difference {:+.1} % F_max",
+                condition.cadence_rpm,
+                condition.crank_torque,
+                c.r_squared,
+                100.0 * c.normalized_rmse,
+                100.0 * c.peak_difference / f_max
+            ));
+            values.push((format!("{}_r2_{ci}", name.to_lowercase()), c.r_squared));
+            cells.push(
+                Panel::new(
+                    &format!(
+                        "{}: {name}, {:.0} r.p.m. at {:.0} N m",
+                        ["A", "B", "C", "D"][k],
+                        condition.cadence_rpm,
+                        condition.crank_torque
+                    ),
+                    "crank angle (°)",
+                    "force F_m / F_max",
+                    vec![
+                        Line::new("ultrasound-based estimate", series(&estimate), BLACK),
+                        Line::new("one-element model", series(&f1), GREY).dashed(),
+                    ],
+                )
+                .crank_angle(),
+            );
+        }
+    }
+    let file = options.out_dir.join("fig_3_5_force_profiles.svg");
+    panels(
+        &file,
+        "Figure 3-5: LG (top) and MG (bottom) force profiles at four pedalling conditions - SYNTHETIC subject (synthetic lab, Table 3-1 subject 9)",
+        4,
+        &cells,
+    )?;
+    Ok(Report { name: "fig_3_5", title: "Force profiles".into(), file, lines, values })
+}
+
+/// Figure 3-7: raw EMG and the EMG-derived total, slow and fast activations of a
+/// representative SYNTHETIC subject at 60 r.p.m./44 N m and 140 r.p.m./13 N m, and the
+/// mean activations over subjects at every condition (the recruitment trends of 3.3).
+pub fn fig_3_7(options: &Options) -> FigureResult {
+    let subject = &TABLE_3_1[8];
+    let mut cells = Vec::new();
+    for muscle in [Muscle::LateralGastrocnemius, Muscle::MedialGastrocnemius] {
+        let name = if muscle == Muscle::LateralGastrocnemius { "LG" } else { "MG" };
+        for ci in [0, 7] {
+            let condition = &CHAPTER_3_CONDITIONS[ci];
+            let trial = generate(subject, muscle, condition, &settings(4))?;
+            let rate = 2000.0;
+            let emg = musculotendon::synthetic::emg_trace(&trial, rate, 1, 11, false)?;
+            let period = trial.sample_interval * trial.crank_angle.len() as f64;
+            let raw: Vec<(f64, f64)> =
+                emg.iter().enumerate().map(|(i, v)| (360.0 * (i as f64 / rate) / period, 1e3 * v)).collect();
+            let deg = |i: usize| trial.crank_angle[i].to_degrees();
+            let series = |v: &[f64]| v.iter().enumerate().map(|(i, a)| (deg(i), *a)).collect::<Vec<_>>();
+            let title =
+                format!("{name}, {:.0} r.p.m. at {:.0} N m", condition.cadence_rpm, condition.crank_torque);
+            cells.push(
+                Panel::new(
+                    &format!("raw EMG: {title}"),
+                    "crank angle (°)",
+                    "EMG (mV)",
+                    vec![Line::new("", raw, GREY)],
+                )
+                .crank_angle(),
+            );
+            cells.push(
+                Panel::new(
+                    &format!("activation: {title}"),
+                    "crank angle (°)",
+                    "activation (0–1)",
+                    vec![
+                        Line::new("total", series(&trial.measured_activation.total), BLACK),
+                        Line::new("slow", series(&trial.measured_activation.slow), RED).dashed(),
+                        Line::new("fast", series(&trial.measured_activation.fast), BLUE).dotted(),
+                    ],
+                )
+                .crank_angle()
+                .y_range(0.0, 0.8),
+            );
+        }
+    }
+    // The trends: mean EMG-derived activation over the cycle and over subjects.
+    let subjects = subjects(options);
+    let mut lines = vec![format!(
+        "mean EMG-derived activation over the cycle, {} SYNTHETIC subjects: slow / fast / total",
+        subjects.len()
+    )];
+    let mut values = Vec::new();
+    for muscle in [Muscle::LateralGastrocnemius, Muscle::MedialGastrocnemius] {
+        let name = if muscle == Muscle::LateralGastrocnemius { "lg" } else { "mg" };
+        for (ci, condition) in CHAPTER_3_CONDITIONS.iter().enumerate() {
+            let mut sums = [0.0; 3];
+            for (s, subject) in subjects.iter().enumerate() {
+                let t = generate(subject, muscle, condition, &settings(100 + s as u64))?;
+                let a = &t.measured_activation;
+                for (sum, series) in sums.iter_mut().zip([&a.slow, &a.fast, &a.total]) {
+                    *sum += series.iter().sum::<f64>() / series.len() as f64 / subjects.len() as f64;
+                }
+            }
+            lines.push(format!(
+                "{} {:>3.0} r.p.m. {:>2.0} N m: {:.3} / {:.3} / {:.3}",
+                name.to_uppercase(),
+                condition.cadence_rpm,
+                condition.crank_torque,
+                sums[0],
+                sums[1],
+                sums[2]
+            ));
+            for (what, v) in ["slow", "fast", "total"].iter().zip(sums) {
+                values.push((format!("{name}_{what}_{ci}"), v));
+            }
+        }
+    }
+    let file = options.out_dir.join("fig_3_7_recruitment.svg");
+    panels(
+        &file,
+        "Figure 3-7: raw EMG and EMG-derived total, slow and fast activation, LG and MG at 60 r.p.m./44 N m and 140 r.p.m./13 N m - SYNTHETIC subject (synthetic lab, Table 3-1 subject 9)",
+        4,
+        &cells,
+    )?;
+    Ok(Report { name: "fig_3_7", title: "Recruitment of slow and fast fibres".into(), file, lines, values })
+}
