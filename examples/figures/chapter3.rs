@@ -19,11 +19,17 @@ fn settings(seed: u64) -> LabSettings {
     LabSettings { noise: Noise::thesis_like(), seed, ..LabSettings::default() }
 }
 
-/// The ultrasound-based force estimate of a synthetic trial (Eq. 3-11 with the slack at 310°).
-fn in_vivo_force(trial: &SyntheticTrial) -> musculotendon::Result<Vec<f64>> {
+/// The tendon a force estimate uses: the slack at 310° of the tracked tendon length (2.2.5)
+/// and the measured (Table 3-1) stiffness.
+pub(super) fn in_vivo_tendon(trial: &SyntheticTrial) -> musculotendon::Result<PiecewiseLinearTendon<f64>> {
     let slack =
         slack_length_from_cycling(&trial.crank_angle, &trial.measured_tendon_length, 310f64.to_radians())?;
-    let tendon = PiecewiseLinearTendon::with_thesis_toe(slack, trial.measured_tendon_stiffness)?;
+    PiecewiseLinearTendon::with_thesis_toe(slack, trial.measured_tendon_stiffness)
+}
+
+/// The ultrasound-based force estimate of a synthetic trial (Eq. 3-11 with the slack at 310°).
+pub(super) fn in_vivo_force(trial: &SyntheticTrial) -> musculotendon::Result<Vec<f64>> {
+    let tendon = in_vivo_tendon(trial)?;
     Ok(trial.measured_tendon_length.iter().map(|&l| tendon.force(l)).collect())
 }
 

@@ -379,3 +379,329 @@ pub fn table_4_1(options: &Options) -> FigureResult {
     )?;
     Ok(Report { name: "table_4_1", title: "Shape factor".into(), file, lines, values })
 }
+
+/// Figure 4-3: one representative SYNTHETIC subject's MG at 80 r.p.m. and 44 N m over one
+/// crank cycle: activation with the raw EMG, MTU, tendon, belly and fascicle lengths, pennation.
+pub fn fig_4_3(options: &Options) -> FigureResult {
+    let subject = &TABLE_3_1[0];
+    let condition = &CHAPTER_4_CONDITIONS[3];
+    let trial = smoothed(generate(subject, Muscle::MedialGastrocnemius, condition, &lab(40))?)?;
+    let deg = |i: usize| trial.crank_angle[i].to_degrees();
+    let mm = |v: &[f64]| v.iter().enumerate().map(|(i, x)| (deg(i), 1e3 * x)).collect::<Vec<_>>();
+    let rate = 2000.0;
+    let emg = musculotendon::synthetic::emg_trace(&trial, rate, 1, 7, false)?;
+    let period = trial.sample_interval * trial.crank_angle.len() as f64;
+    // The raw EMG drawn to the activation's scale (its largest excursion at 0.4).
+    let peak = emg.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(f64::MIN_POSITIVE);
+    let raw: Vec<(f64, f64)> =
+        emg.iter().enumerate().map(|(i, v)| (360.0 * (i as f64 / rate) / period, 0.4 * v / peak)).collect();
+    let activation: Vec<(f64, f64)> =
+        trial.measured_activation.total.iter().enumerate().map(|(i, a)| (deg(i), *a)).collect();
+    let panel =
+        |title: &str, y: &str, lines: Vec<Line>| Panel::new(title, "crank angle (°)", y, lines).crank_angle();
+    let file = options.out_dir.join("fig_4_3_pedalling_data.svg");
+    panels(
+        &file,
+        "Figure 4-3: MG data over one crank cycle at 80 r.p.m. and 44 N m - SYNTHETIC subject (synthetic lab, Table 3-1 subject 1)",
+        3,
+        &[
+            panel(
+                "A: activation and raw EMG",
+                "activation (0–1); EMG (scaled)",
+                vec![Line::new("raw EMG (scaled)", raw, GREY), Line::new("activation", activation, BLACK)],
+            ),
+            panel("B: MTU length", "length (mm)", vec![Line::new("", mm(&trial.mtu_length), BLACK)]),
+            panel(
+                "C: Achilles tendon length",
+                "length (mm)",
+                vec![Line::new("", mm(&trial.measured_tendon_length), BLACK)],
+            ),
+            panel("D: belly length", "length (mm)", vec![Line::new("", mm(&trial.belly_length), BLACK)]),
+            panel(
+                "E: fascicle length",
+                "length (mm)",
+                vec![Line::new("", mm(&trial.measured_fascicle_length), BLACK)],
+            ),
+            panel(
+                "F: pennation",
+                "pennation β (°)",
+                vec![Line::new(
+                    "",
+                    trial
+                        .measured_pennation
+                        .iter()
+                        .enumerate()
+                        .map(|(i, b)| (deg(i), b.to_degrees()))
+                        .collect(),
+                    BLACK,
+                )],
+            ),
+        ],
+    )?;
+    Ok(Report {
+        name: "fig_4_3",
+        title: "Pedalling data".into(),
+        file,
+        lines: vec![format!(
+            "SYNTHETIC MG, 80 r.p.m. at 44 N m: peak activation {:.2}; fascicle length {:.1}–{:.1} mm; pennation {:.1}–{:.1}°",
+            trial.measured_activation.total.iter().cloned().fold(0.0, f64::max),
+            1e3 * trial.measured_fascicle_length.iter().cloned().fold(f64::MAX, f64::min),
+            1e3 * trial.measured_fascicle_length.iter().cloned().fold(0.0, f64::max),
+            trial.measured_pennation.iter().cloned().fold(f64::MAX, f64::min).to_degrees(),
+            trial.measured_pennation.iter().cloned().fold(0.0, f64::max).to_degrees()
+        )],
+        values: Vec::new(),
+    })
+}
+
+/// Per-trial quantities of Figures 4-4 to 4-6, in this order.
+const QUANTITIES: [&str; 8] = [
+    "max belly shortening velocity (m/s)",
+    "max fascicle shortening velocity (m/s)",
+    "max rate of pennation change (°/s)",
+    "change in thickness (mm)",
+    "peak activation",
+    "gearing v_b/v_f",
+    "peak tendon strain (%)",
+    "peak tendon force (F_max)",
+];
+
+/// Mean and standard error over the first `subjects` of Table 3-1 (SYNTHETIC MG) of each
+/// of `QUANTITIES`, per chapter 4 condition.
+fn condition_stats(subjects: usize) -> musculotendon::Result<Vec<[(f64, f64); 8]>> {
+    use musculotendon::series::{Boundary, derivative};
+    CHAPTER_4_CONDITIONS
+        .iter()
+        .enumerate()
+        .map(|(ci, condition)| {
+            let mut samples: [Vec<f64>; 8] = Default::default();
+            for (s, subject) in TABLE_3_1.iter().take(subjects).enumerate() {
+                let t = smoothed(generate(
+                    subject,
+                    Muscle::MedialGastrocnemius,
+                    condition,
+                    &lab(2000 + (s * 20 + ci) as u64),
+                )?)?;
+                let dt = t.sample_interval;
+                let v_belly = derivative(&t.belly_length, dt, Boundary::Periodic)?;
+                let v_fascicle = derivative(&t.measured_fascicle_length, dt, Boundary::Periodic)?;
+                let rotation = derivative(&t.measured_pennation, dt, Boundary::Periodic)?;
+                let thickness: Vec<f64> = t
+                    .measured_fascicle_length
+                    .iter()
+                    .zip(&t.measured_pennation)
+                    .map(|(l, b)| l * b.sin())
+                    .collect();
+                let tendon = super::chapter3::in_vivo_tendon(&t)?;
+                let force = super::chapter3::in_vivo_force(&t)?;
+                let max = |v: &[f64]| v.iter().cloned().fold(f64::MIN, f64::max);
+                let min = |v: &[f64]| v.iter().cloned().fold(f64::MAX, f64::min);
+                let gearing =
+                    musculotendon::geometry::gearing_at_max_belly_shortening(&v_belly, &v_fascicle)?;
+                let values = [
+                    min(&v_belly),
+                    min(&v_fascicle),
+                    max(&rotation).to_degrees(),
+                    1e3 * (max(&thickness) - min(&thickness)),
+                    max(&t.measured_activation.total),
+                    gearing.value,
+                    100.0 * (max(&t.measured_tendon_length) / tendon.slack_length() - 1.0),
+                    max(&force) / t.parameters.max_isometric_force(),
+                ];
+                for (acc, v) in samples.iter_mut().zip(values) {
+                    acc.push(v);
+                }
+            }
+            Ok(core::array::from_fn(|k| {
+                let v = &samples[k];
+                let n = v.len() as f64;
+                let mean = v.iter().sum::<f64>() / n;
+                let variance = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
+                (mean, (variance / n).sqrt())
+            }))
+        })
+        .collect()
+}
+
+fn chapter_4_subjects(options: &Options) -> usize {
+    if options.quick { 3 } else { 10 }
+}
+
+/// One panel of a quantity per condition, mean ± SE.
+fn by_condition(title: &str, stats: &[[(f64, f64); 8]], k: usize, colour: Colour, marker: Marker) -> Line {
+    let _ = title;
+    Line::points(
+        QUANTITIES[k],
+        stats.iter().enumerate().map(|(ci, s)| (ci as f64, s[k].0)).collect(),
+        colour,
+        marker,
+    )
+    .errors(stats.iter().map(|s| s[k].1).collect())
+}
+
+fn chapter_4_labels() -> Vec<String> {
+    CHAPTER_4_CONDITIONS.iter().map(|c| format!("{:.0}\n{:.0}", c.cadence_rpm, c.crank_torque)).collect()
+}
+
+const CHAPTER_4_AXIS: &str = "condition: cadence (r.p.m.) over crank torque (N m)";
+
+fn stat_lines(stats: &[[(f64, f64); 8]], quantities: &[usize]) -> Vec<String> {
+    let mut lines = vec![format!(
+        "SYNTHETIC MG, mean ± SE per condition: {}",
+        quantities.iter().map(|&k| QUANTITIES[k]).collect::<Vec<_>>().join("; ")
+    )];
+    for (c, s) in CHAPTER_4_CONDITIONS.iter().zip(stats) {
+        lines.push(format!(
+            "{:>3.0} r.p.m. {:>2.0} N m: {}",
+            c.cadence_rpm,
+            c.crank_torque,
+            quantities
+                .iter()
+                .map(|&k| format!("{:.3} ± {:.3}", s[k].0, s[k].1))
+                .collect::<Vec<_>>()
+                .join("; ")
+        ));
+    }
+    lines
+}
+
+/// Figure 4-4: maximum belly and fascicle shortening velocities, rate of pennation change
+/// and change in thickness per condition (SYNTHETIC, mean ± SE over subjects).
+pub fn fig_4_4(options: &Options) -> FigureResult {
+    let stats = condition_stats(chapter_4_subjects(options))?;
+    let labels = chapter_4_labels();
+    let file = options.out_dir.join("fig_4_4_belly_and_fascicle.svg");
+    panels(
+        &file,
+        &format!(
+            "Figure 4-4: MG belly and fascicle behaviour by pedalling condition - SYNTHETIC lab (mean ± SE over {} subjects)",
+            chapter_4_subjects(options)
+        ),
+        3,
+        &[
+            Panel::new(
+                "A: maximum shortening velocity",
+                CHAPTER_4_AXIS,
+                "velocity (m/s)",
+                vec![
+                    by_condition("", &stats, 0, GREY, Marker::Circle).dashed(),
+                    by_condition("", &stats, 1, BLACK, Marker::Diamond),
+                ],
+            )
+            .categories(labels.clone()),
+            Panel::new(
+                "B: rate of pennation change",
+                CHAPTER_4_AXIS,
+                "dβ/dt (°/s)",
+                vec![by_condition("", &stats, 2, BLACK, Marker::Circle)],
+            )
+            .categories(labels.clone()),
+            Panel::new(
+                "C: change in muscle thickness",
+                CHAPTER_4_AXIS,
+                "Δ thickness (mm)",
+                vec![by_condition("", &stats, 3, BLACK, Marker::Square)],
+            )
+            .categories(labels),
+        ],
+    )?;
+    Ok(Report {
+        name: "fig_4_4",
+        title: "Belly and fascicle behaviour".into(),
+        file,
+        lines: stat_lines(&stats, &[0, 1, 2, 3]),
+        values: Vec::new(),
+    })
+}
+
+/// Figure 4-5: peak activation, belly gearing, peak tendon strain and peak tendon force
+/// per condition (SYNTHETIC, mean ± SE over subjects).
+pub fn fig_4_5(options: &Options) -> FigureResult {
+    let stats = condition_stats(chapter_4_subjects(options))?;
+    let labels = chapter_4_labels();
+    let file = options.out_dir.join("fig_4_5_activation_gearing_tendon.svg");
+    let panel = |title: &str, y: &str, k: usize| {
+        Panel::new(title, CHAPTER_4_AXIS, y, vec![by_condition("", &stats, k, BLACK, Marker::Circle)])
+            .categories(labels.clone())
+    };
+    panels(
+        &file,
+        &format!(
+            "Figure 4-5: MG activation, belly gearing, tendon strain and tendon force by pedalling condition - SYNTHETIC lab (mean ± SE over {} subjects)",
+            chapter_4_subjects(options)
+        ),
+        2,
+        &[
+            panel("A: peak activation", "activation (0–1)", 4),
+            panel("B: belly gearing", "v_b / v_f", 5),
+            panel("C: peak tendon strain", "strain (%)", 6),
+            panel("D: peak tendon force", "F / F_max", 7),
+        ],
+    )?;
+    Ok(Report {
+        name: "fig_4_5",
+        title: "Activation, gearing, tendon strain and force".into(),
+        file,
+        lines: stat_lines(&stats, &[4, 5, 6, 7]),
+        values: stats
+            .iter()
+            .enumerate()
+            .flat_map(|(ci, s)| [(format!("activation_{ci}"), s[4].0), (format!("force_{ci}"), s[7].0)])
+            .collect(),
+    })
+}
+
+/// Figure 4-6: peak tendon force against peak activation per condition, with the
+/// least-squares lines of the 80 r.p.m. load series and the 13–14 N m cadence series.
+pub fn fig_4_6(options: &Options) -> FigureResult {
+    let stats = condition_stats(chapter_4_subjects(options))?;
+    // Load series: 80 r.p.m. at 14, 26, 35, 44 N m; cadence series: 80, 100, 120, 140 r.p.m. at 13-14 N m.
+    let groups: [(&str, [usize; 4], Colour); 2] =
+        [("80 r.p.m., load rising", [0, 1, 2, 3], BLACK), ("13–14 N m, cadence rising", [0, 4, 6, 8], GREY)];
+    let mut lines = vec![
+        "SYNTHETIC MG: peak activation against peak tendon force (F_max); slope and r² per group".to_string(),
+    ];
+    let mut plot = Vec::new();
+    let mut values = Vec::new();
+    for (g, (name, members, colour)) in groups.iter().enumerate() {
+        let x: Vec<f64> = members.iter().map(|&i| stats[i][7].0).collect();
+        let y: Vec<f64> = members.iter().map(|&i| stats[i][4].0).collect();
+        let fit = musculotendon::achilles::line_fit(&x, &y)?;
+        let r2 = musculotendon::validation::r_squared(
+            &x.iter().map(|v| fit.slope * v + fit.intercept).collect::<Vec<_>>(),
+            &y,
+        )?;
+        lines.push(format!("{name}: slope {:.2}, r² {:.2}", fit.slope, r2));
+        values.push((format!("slope_{g}"), fit.slope));
+        plot.push(
+            Line::points(
+                &format!("{name} ± SE"),
+                x.iter().cloned().zip(y.iter().cloned()).collect(),
+                *colour,
+                if g == 0 { Marker::Circle } else { Marker::Square },
+            )
+            .errors(members.iter().map(|&i| stats[i][4].1).collect()),
+        );
+        let (lo, hi) =
+            (x.iter().cloned().fold(f64::MAX, f64::min), x.iter().cloned().fold(f64::MIN, f64::max));
+        plot.push(
+            Line::new(
+                &format!("fit, slope {:.2}", fit.slope),
+                vec![(lo, fit.slope * lo + fit.intercept), (hi, fit.slope * hi + fit.intercept)],
+                *colour,
+            )
+            .dashed(),
+        );
+    }
+    let file = options.out_dir.join("fig_4_6_activation_force.svg");
+    panels(
+        &file,
+        &format!(
+            "Figure 4-6: peak MG activation against peak tendon force, two series of conditions - SYNTHETIC lab (mean ± SE over {} subjects)",
+            chapter_4_subjects(options)
+        ),
+        1,
+        &[Panel::new("", "peak tendon force (F / F_max)", "peak activation (0–1)", plot)],
+    )?;
+    Ok(Report { name: "fig_4_6", title: "Activation against force".into(), file, lines, values })
+}

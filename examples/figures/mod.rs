@@ -60,7 +60,7 @@ pub fn smoothed(
 /// A figure: it writes its SVG into the options' folder and reports.
 pub type Figure = fn(&Options) -> FigureResult;
 
-pub const ALL: [(&str, Figure); 12] = [
+pub const ALL: [(&str, Figure); 16] = [
     ("fig_1_3", chapter1_2::fig_1_3),
     ("table_3_3", chapter1_2::table_3_3),
     ("fig_2_3", chapter1_2::fig_2_3),
@@ -70,6 +70,10 @@ pub const ALL: [(&str, Figure); 12] = [
     ("table_3_4", chapter3::table_3_4),
     ("fig_3_7", chapter3::fig_3_7),
     ("fig_3_8", chapter3::fig_3_8),
+    ("fig_4_3", chapter4::fig_4_3),
+    ("fig_4_4", chapter4::fig_4_4),
+    ("fig_4_5", chapter4::fig_4_5),
+    ("fig_4_6", chapter4::fig_4_6),
     ("fig_4_7", chapter4::fig_4_7),
     ("fig_4_9", chapter4::fig_4_9),
     ("table_4_1", chapter4::table_4_1),
