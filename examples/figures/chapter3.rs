@@ -484,3 +484,92 @@ pub fn fig_3_7(options: &Options) -> FigureResult {
     )?;
     Ok(Report { name: "fig_3_7", title: "Recruitment of slow and fast fibres".into(), file, lines, values })
 }
+
+/// Figure 3-4: the LG's and MG's optimised wavelets. Thick: the wavelets of Table 3-2
+/// (exact) and those the crate's 3.2.4 pipeline fits (PCA of the intensity spectra of
+/// SYNTHETIC EMG, extreme spectra, Eq. 3-9); thin: the reconstructed extreme spectra.
+pub fn fig_3_4(options: &Options) -> FigureResult {
+    use musculotendon::emg::{
+        IntensityAnalysis, OptimizedWavelets, extreme_spectra, fit_wavelet, principal_components,
+    };
+    let rate = 2000.0;
+    let mut cells = Vec::new();
+    let mut lines = vec![
+        "f_c (Hz) / scale of the low and high wavelets: fitted to SYNTHETIC EMG, and Table 3-2".to_string(),
+    ];
+    let subjects = if options.quick { &TABLE_3_1[..2] } else { &TABLE_3_1[..6] };
+    for (m, muscle) in [Muscle::LateralGastrocnemius, Muscle::MedialGastrocnemius].into_iter().enumerate() {
+        let mut analysis = IntensityAnalysis::von_tscharner(rate)?;
+        let frequencies: Vec<f64> = analysis.wavelets().iter().map(|w| w.centre_frequency()).collect();
+        let mut spectra = Vec::new();
+        for (s, subject) in subjects.iter().enumerate() {
+            for condition in &CHAPTER_3_CONDITIONS {
+                let trial = generate(subject, muscle, condition, &settings(300 + s as u64))?;
+                let emg = musculotendon::synthetic::emg_trace(&trial, rate, 2, 17 + s as u64, false)?;
+                let intensities = analysis.analyze(&emg)?;
+                let total = intensities.total();
+                let peak = total.iter().cloned().fold(0.0, f64::max);
+                // The active part of the cycle, every 20th sample, each spectrum normalised to unit sum.
+                for i in (0..intensities.len()).step_by(20).filter(|&i| total[i] > 0.2 * peak) {
+                    if let Some(spectrum) = intensities.spectrum_at(i) {
+                        let sum: f64 = spectrum.iter().sum();
+                        spectra.push(spectrum.iter().map(|v| v / sum).collect::<Vec<f64>>());
+                    }
+                }
+            }
+        }
+        let pcs = principal_components(&spectra)?;
+        let (low, high) = extreme_spectra(&pcs, &frequencies)?;
+        let (fit_low, fit_high) = (fit_wavelet(&frequencies, &low)?, fit_wavelet(&frequencies, &high)?);
+        let published = if m == 0 {
+            OptimizedWavelets::lateral_gastrocnemius()
+        } else {
+            OptimizedWavelets::medial_gastrocnemius()
+        };
+        let name = if m == 0 { "LG" } else { "MG" };
+        lines.push(format!(
+            "{name}: low {:.1} / {:.3} (Table 3-2 {:.2} / {:.3}); high {:.1} / {:.3} (Table 3-2 {:.2} / {:.3}); {} spectra",
+            fit_low.wavelet.centre_frequency(),
+            fit_low.wavelet.scale(),
+            published.low.centre_frequency(),
+            published.low.scale(),
+            fit_high.wavelet.centre_frequency(),
+            fit_high.wavelet.scale(),
+            published.high.centre_frequency(),
+            published.high.scale(),
+            spectra.len()
+        ));
+        let grid: Vec<f64> = (0..=200).map(|k| 10.0 + 2.2 * k as f64).collect();
+        let unit = |v: &[f64]| {
+            let peak = v.iter().cloned().fold(f64::MIN_POSITIVE, f64::max);
+            frequencies.iter().zip(v).map(|(f, x)| (*f, x / peak)).collect::<Vec<_>>()
+        };
+        let response = |w: &musculotendon::emg::Wavelet<f64>| {
+            grid.iter().map(|&f| (f, w.response(f))).collect::<Vec<_>>()
+        };
+        cells.push(
+            Panel::new(
+                &format!("{}: {name}", ["A", "B"][m]),
+                "frequency (Hz)",
+                "intensity (normalised)",
+                vec![
+                    Line::new("low, reconstructed", unit(&low), RED).dotted(),
+                    Line::new("high, reconstructed", unit(&high), BLUE).dotted(),
+                    Line::new("low, fitted", response(&fit_low.wavelet), RED),
+                    Line::new("high, fitted", response(&fit_high.wavelet), BLUE),
+                    Line::new("low, Table 3-2", response(&published.low), RED).dashed(),
+                    Line::new("high, Table 3-2", response(&published.high), BLUE).dashed(),
+                ],
+            )
+            .x_range(0.0, 450.0),
+        );
+    }
+    let file = options.out_dir.join("fig_3_4_optimised_wavelets.svg");
+    panels(
+        &file,
+        "Figure 3-4: optimised low- (red) and high-frequency (blue) wavelets of the LG (A) and MG (B): Table 3-2's (dashed, exact) and those fitted to SYNTHETIC EMG (solid) with its reconstructed extreme spectra (dotted)",
+        2,
+        &cells,
+    )?;
+    Ok(Report { name: "fig_3_4", title: "Optimised wavelets".into(), file, lines, values: Vec::new() })
+}

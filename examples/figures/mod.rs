@@ -60,12 +60,13 @@ pub fn smoothed(
 /// A figure: it writes its SVG into the options' folder and reports.
 pub type Figure = fn(&Options) -> FigureResult;
 
-pub const ALL: [(&str, Figure); 16] = [
+pub const ALL: [(&str, Figure); 17] = [
     ("fig_1_3", chapter1_2::fig_1_3),
     ("table_3_3", chapter1_2::table_3_3),
     ("fig_2_3", chapter1_2::fig_2_3),
     ("fig_2_14", chapter1_2::fig_2_14),
     ("fig_3_2", chapter3::fig_3_2),
+    ("fig_3_4", chapter3::fig_3_4),
     ("fig_3_5", chapter3::fig_3_5),
     ("table_3_4", chapter3::table_3_4),
     ("fig_3_7", chapter3::fig_3_7),
