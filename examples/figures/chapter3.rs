@@ -179,11 +179,11 @@ fn subjects(options: &Options) -> &'static [ChapterThreeSubject] {
 }
 
 /// A condition as a two-line category: cadence over crank torque.
-fn condition_label(c: &PedallingCondition) -> String {
+pub(super) fn condition_label(c: &PedallingCondition) -> String {
     format!("{:.0}\n{:.0}", c.cadence_rpm, c.crank_torque)
 }
 
-const CONDITION_AXIS: &str = "condition: cadence (r.p.m.) over crank torque (N m)";
+pub(super) const CONDITION_AXIS: &str = "condition: cadence (r.p.m.) over crank torque (N m)";
 
 /// Table 3-4 / Figure 3-6: one- vs two-element r² and RMSE for LG and MG across the eight conditions
 /// (SYNTHETIC), with the table's published means.

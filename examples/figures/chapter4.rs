@@ -1,5 +1,6 @@
 //! Figure 4-7, Figure 4-9 (and 4-8) on the SYNTHETIC lab; Table 4-1 (exact).
 
+use super::chapter3::CONDITION_AXIS;
 use super::plot::{
     BLACK, BLUE, Better, Cell, Colour, GREEN, GREY, HeatMap, Line, Mark, Marker, ORANGE, PURPLE, Panel, RED,
     figure, panels,
@@ -528,8 +529,7 @@ fn chapter_4_subjects(options: &Options) -> usize {
 }
 
 /// One panel of a quantity per condition, mean ± SE.
-fn by_condition(title: &str, stats: &[[(f64, f64); 8]], k: usize, colour: Colour, marker: Marker) -> Line {
-    let _ = title;
+fn by_condition(stats: &[[(f64, f64); 8]], k: usize, colour: Colour, marker: Marker) -> Line {
     Line::points(
         QUANTITIES[k],
         stats.iter().enumerate().map(|(ci, s)| (ci as f64, s[k].0)).collect(),
@@ -540,10 +540,8 @@ fn by_condition(title: &str, stats: &[[(f64, f64); 8]], k: usize, colour: Colour
 }
 
 fn chapter_4_labels() -> Vec<String> {
-    CHAPTER_4_CONDITIONS.iter().map(|c| format!("{:.0}\n{:.0}", c.cadence_rpm, c.crank_torque)).collect()
+    CHAPTER_4_CONDITIONS.iter().map(super::chapter3::condition_label).collect()
 }
-
-const CHAPTER_4_AXIS: &str = "condition: cadence (r.p.m.) over crank torque (N m)";
 
 fn stat_lines(stats: &[[(f64, f64); 8]], quantities: &[usize]) -> Vec<String> {
     let mut lines = vec![format!(
@@ -581,26 +579,26 @@ pub fn fig_4_4(options: &Options) -> FigureResult {
         &[
             Panel::new(
                 "A: maximum shortening velocity",
-                CHAPTER_4_AXIS,
+                CONDITION_AXIS,
                 "velocity (m/s)",
                 vec![
-                    by_condition("", &stats, 0, GREY, Marker::Circle).dashed(),
-                    by_condition("", &stats, 1, BLACK, Marker::Diamond),
+                    by_condition(&stats, 0, GREY, Marker::Circle).dashed(),
+                    by_condition(&stats, 1, BLACK, Marker::Diamond),
                 ],
             )
             .categories(labels.clone()),
             Panel::new(
                 "B: rate of pennation change",
-                CHAPTER_4_AXIS,
+                CONDITION_AXIS,
                 "dβ/dt (°/s)",
-                vec![by_condition("", &stats, 2, BLACK, Marker::Circle)],
+                vec![by_condition(&stats, 2, BLACK, Marker::Circle)],
             )
             .categories(labels.clone()),
             Panel::new(
                 "C: change in muscle thickness",
-                CHAPTER_4_AXIS,
+                CONDITION_AXIS,
                 "Δ thickness (mm)",
-                vec![by_condition("", &stats, 3, BLACK, Marker::Square)],
+                vec![by_condition(&stats, 3, BLACK, Marker::Square)],
             )
             .categories(labels),
         ],
@@ -621,7 +619,7 @@ pub fn fig_4_5(options: &Options) -> FigureResult {
     let labels = chapter_4_labels();
     let file = options.out_dir.join("fig_4_5_activation_gearing_tendon.svg");
     let panel = |title: &str, y: &str, k: usize| {
-        Panel::new(title, CHAPTER_4_AXIS, y, vec![by_condition("", &stats, k, BLACK, Marker::Circle)])
+        Panel::new(title, CONDITION_AXIS, y, vec![by_condition(&stats, k, BLACK, Marker::Circle)])
             .categories(labels.clone())
     };
     panels(
