@@ -775,3 +775,181 @@ pub fn emg_trace(
         })
         .collect())
 }
+
+/// One crank load of the synthetic chapter 2 lab (80 r.p.m.).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AchillesLoad {
+    /// Crank torque, N·m.
+    pub crank_torque: f64,
+    /// Peak true AT force as a fraction of the subject's F_max.
+    pub peak_force_fraction: f64,
+    /// Mean normalised EMG intensity of the trial, per muscle: the excitations
+    /// behind the EMG scale factor c_e (2.2.5) are its square roots.
+    pub intensity: crate::achilles::TricepsSurae<f64>,
+}
+
+impl AchillesLoad {
+    /// The low load (14 N·m): peak AT force 25 % of F_max, a soleus less excited than the gastrocnemii.
+    pub fn low() -> Self {
+        Self {
+            crank_torque: 14.0,
+            peak_force_fraction: 0.25,
+            intensity: crate::achilles::TricepsSurae {
+                medial_gastrocnemius: 0.16,
+                lateral_gastrocnemius: 0.14,
+                soleus: 0.07,
+            },
+        }
+    }
+
+    /// The high load (44 N·m): peak AT force 42 % of F_max, the three muscles about equally excited.
+    pub fn high() -> Self {
+        Self {
+            crank_torque: 44.0,
+            peak_force_fraction: 0.42,
+            intensity: crate::achilles::TricepsSurae {
+                medial_gastrocnemius: 0.36,
+                lateral_gastrocnemius: 0.34,
+                soleus: 0.33,
+            },
+        }
+    }
+}
+
+/// Cycles of crank angle (360 samples each) of a synthetic chapter 2 trial at 80 r.p.m.
+pub const ACHILLES_CYCLES: usize = 5;
+
+/// A synthetic chapter 2 trial: what the Achilles-force method (2.2.5) measures and
+/// the truth it should recover. The lab's PCSA fractions are
+/// [`achilles_pcsa_fractions`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct AchillesTrial {
+    /// Crank angle, rad in [0, 2π), 360 samples per cycle.
+    pub crank_angle: Vec<f64>,
+    /// AT length from the digitised MTJ (probe, calibration and calcaneus markers), m.
+    pub tendon_length: Vec<f64>,
+    /// True AT force, N: it starts at 315° and peaks at 100° of the crank cycle.
+    pub true_force: Vec<f64>,
+    /// Effective moment arm of the triceps surae (Eq. 2-2), m.
+    pub moment_arm: Vec<f64>,
+    /// Net ankle moment from "inverse dynamics": the true AT moment / 0.91, N·m.
+    pub net_moment: Vec<f64>,
+    /// The trial's EMG scale factor c_e (2.2.5).
+    pub excitation_scale: f64,
+}
+
+/// PCSA fractions of the synthetic chapter 2 lab's triceps surae (volumes and optimal
+/// fibre lengths in the range of Handsfield et al. 2014).
+///
+/// # Errors
+/// None for these constants (the crate's PCSA checks run on them).
+pub fn achilles_pcsa_fractions() -> Result<crate::achilles::TricepsSurae<f64>> {
+    use crate::achilles::{TricepsSurae, pcsa};
+    TricepsSurae {
+        medial_gastrocnemius: pcsa(300e-6, 0.052)?,
+        lateral_gastrocnemius: pcsa(150e-6, 0.058)?,
+        soleus: pcsa(480e-6, 0.033)?,
+    }
+    .fractions()
+}
+
+/// True AT force shape (0…1) at crank angle `deg`: rises from 315° to a peak at 100°,
+/// falls to zero at 260°.
+fn achilles_force_shape(deg: f64) -> f64 {
+    let d = deg.rem_euclid(360.0);
+    if (260.0..315.0).contains(&d) {
+        0.0
+    } else {
+        let since_onset = (d - 315.0).rem_euclid(360.0);
+        let quarter = core::f64::consts::FRAC_PI_2;
+        if since_onset <= 145.0 {
+            (quarter * since_onset / 145.0).sin().powi(2)
+        } else {
+            (quarter * (since_onset - 145.0) / 160.0).cos().powi(2)
+        }
+    }
+}
+
+/// A synthetic chapter 2 trial of a Table 2-1 subject at `load` (see [`AchillesTrial`]):
+/// the true tendon is the subject's (slack length, stiffness); the MTJ carries the
+/// gastrocnemii's share of the force (F = c_e F(l)); the foot and shank move with the
+/// crank; the MTJ is digitised in the probe's image with 0.15 mm noise (seeded) and
+/// taken back to the lab frame through the probe pose and calibration, and the
+/// calcaneus insertion is estimated from its marker.
+///
+/// # Errors
+/// Any error of the crate's own geometry and tendon functions (none for Table 2-1's
+/// subjects).
+pub fn achilles_trial(
+    subject: &crate::thesis::FemaleSubject,
+    load: &AchillesLoad,
+    seed: u64,
+) -> Result<AchillesTrial> {
+    use crate::achilles::{
+        TricepsSurae, calcaneus_insertion, effective_moment_arm, emg_scale_factor, image_point_to_lab,
+        probe_pose, tendon_length,
+    };
+    use nalgebra::{Isometry3, Point2, Point3, Translation3, UnitQuaternion, Vector3};
+    let fractions = achilles_pcsa_fractions()?;
+    let excitation = TricepsSurae {
+        medial_gastrocnemius: load.intensity.medial_gastrocnemius.sqrt(),
+        lateral_gastrocnemius: load.intensity.lateral_gastrocnemius.sqrt(),
+        soleus: load.intensity.soleus.sqrt(),
+    };
+    let c_e = emg_scale_factor(&excitation, &fractions)?;
+    let truth = PiecewiseLinearTendon::with_thesis_toe(subject.slack_length, subject.stiffness)?;
+    let per_cycle = 360;
+    let n = per_cycle * ACHILLES_CYCLES;
+    // Image-to-probe calibration (Prager et al. 1998): image plane 15 mm below the triad, rotated 90° about x.
+    let calibration = Isometry3::from_parts(
+        Translation3::new(0.0, 0.0, -0.015),
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), core::f64::consts::FRAC_PI_2),
+    );
+    let mut rng = Normal::new(seed);
+    let mut trial = AchillesTrial {
+        crank_angle: Vec::with_capacity(n),
+        tendon_length: Vec::with_capacity(n),
+        true_force: Vec::with_capacity(n),
+        moment_arm: Vec::with_capacity(n),
+        net_moment: Vec::with_capacity(n),
+        excitation_scale: c_e,
+    };
+    for i in 0..n {
+        let theta = (i % per_cycle) as f64 * TAU / per_cycle as f64;
+        let deg = theta.to_degrees();
+        let f = load.peak_force_fraction * subject.max_isometric_force * achilles_force_shape(deg);
+        // Below slack when unloaded.
+        let l_true = if f > 0.0 {
+            truth.length_at_force(f / c_e)
+        } else {
+            truth.slack_length() - 0.001 * (core::f64::consts::PI * (deg - 260.0) / 55.0).sin().max(0.0)
+        };
+        let tilt = 0.15 * theta.sin();
+        let along = Vector3::new(tilt.sin(), 0.0, tilt.cos());
+        let outward = Vector3::new(tilt.cos(), 0.0, -tilt.sin());
+        let insertion = Point3::new(0.1 * theta.cos(), 0.3, 0.1 * theta.sin());
+        let mtj = insertion + along * l_true;
+        let origin = mtj + outward * 0.03;
+        let pose = probe_pose(&origin, &(origin + along * 0.05), &(origin + Vector3::y() * 0.04))?;
+        let in_image = (pose * calibration).inverse() * mtj;
+        // Digitising noise, uniform in ±0.15 mm.
+        let mut jitter = || 1.5e-4 * (2.0 * rng.uniform() - 1.0);
+        let digitised = Point2::new(in_image.x + jitter(), in_image.y + jitter());
+        let marker = insertion + outward * (0.012 + 0.004);
+        let estimated_insertion = calcaneus_insertion(&marker, &outward, 0.012, 0.004)?;
+        let junction = image_point_to_lab(&digitised, &calibration, &pose)?;
+        let arm_change = 0.003 * (theta - 1.7).cos();
+        let arms = TricepsSurae {
+            medial_gastrocnemius: 0.046 - arm_change,
+            lateral_gastrocnemius: 0.048 - arm_change,
+            soleus: 0.047 - arm_change,
+        };
+        let arm = effective_moment_arm(&arms, &fractions)?;
+        trial.crank_angle.push(theta);
+        trial.tendon_length.push(tendon_length(&estimated_insertion, &junction)?);
+        trial.true_force.push(f);
+        trial.moment_arm.push(arm);
+        trial.net_moment.push(f * arm / crate::achilles::THESIS_TRICEPS_SURAE_SHARE);
+    }
+    Ok(trial)
+}

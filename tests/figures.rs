@@ -269,6 +269,18 @@ fn the_synthetic_lab_scores_the_thesis_models_as_the_thesis_does() {
     }
     let _ = std::fs::remove_dir_all(&out_dir);
 
+    // Figure 2-13 and the 91 ± 10 % criterion (thesis: 9, 4 and 1 of 10 subjects).
+    let reports =
+        figures::run(&figures::Options { out_dir: out_dir.clone(), quick: false }, &["fig_2_13".into()])
+            .expect("Figure 2-13");
+    let within = |m: usize| reports[0].value(&format!("within_{m}")).unwrap();
+    assert!(
+        within(0) >= 8.0 && (2.0..=6.0).contains(&within(1)) && within(2) <= 2.0,
+        "{:?}",
+        reports[0].lines
+    );
+    let _ = std::fs::remove_dir_all(&out_dir);
+
     // Figure 4-8: r² of pennation about 0.72 and of fascicle length about 0.65, fascicle-length
     // RMSE 10–14 % l0, and the three models alike.
     let scores = figures::chapter4::figure_4_8(10, &CHAPTER_4_CONDITIONS).expect("Figure 4-8");

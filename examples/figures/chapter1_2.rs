@@ -1,7 +1,7 @@
 //! Figures 1-3 / 3-1 C–D, Table 3-3, Figure 2-3 C, Figure 2-14 (and section 2.4).
 
 use super::plot::{
-    BLACK, BLUE, Better, Cell, GREEN, GREY, HeatMap, Line, Marker, PURPLE, Panel, RED, figure, panels,
+    BLACK, BLUE, Better, Cell, GREEN, GREY, HeatMap, Line, Marker, ORANGE, PURPLE, Panel, RED, figure, panels,
 };
 use super::{FigureResult, Options, Report};
 use musculotendon::achilles::{linear_onset_shift_force_change, sensitivity};
@@ -306,4 +306,124 @@ pub fn fig_2_14(options: &Options) -> FigureResult {
     }
     values.push(("onset_shift_plus_1_percent_deg".into(), onset[onset.len() - 1]));
     Ok(Report { name: "fig_2_14", title: "Sensitivity of AT force".into(), file, lines, values })
+}
+
+/// The three ways Figure 2-13 compares of turning AT length into AT force (2.2.5).
+pub const FIGURE_2_13_METHODS: [&str; 3] = ["subject stiffness and c_e", "group stiffness", "no c_e"];
+
+/// One Table 2-1 subject in Figure 2-13: per method, the peak AT-moment / net-moment ratio
+/// and the peak moment difference (N·m), each averaged over the two loads; and the slack
+/// length the method estimated (m, mean of the loads).
+pub struct Figure213Subject {
+    /// Peak moment ratio per method.
+    pub ratio: [f64; 3],
+    /// Peak AT moment − peak net moment, N·m, per method.
+    pub difference: [f64; 3],
+    /// Estimated slack length, m.
+    pub slack_estimate: f64,
+}
+
+/// Figure 2-13's estimates on the SYNTHETIC chapter 2 lab (`synthetic::achilles_trial`):
+/// the slack at 310°, then AT force from the subject's or the group's stiffness, with or
+/// without the EMG scale factor c_e, and its peak moment against the net ankle moment.
+pub fn figure_2_13_estimates() -> musculotendon::Result<Vec<Figure213Subject>> {
+    use musculotendon::achilles::{
+        peak_moment_ratio, scaled_tendon_force, slack_length_from_cycling, tendon_moment,
+    };
+    use musculotendon::synthetic::{AchillesLoad, achilles_trial};
+    let loads = [AchillesLoad::low(), AchillesLoad::high()];
+    TABLE_2_1
+        .iter()
+        .enumerate()
+        .map(|(s, subject)| {
+            let mut ratio = [0.0; 3];
+            let mut difference = [0.0; 3];
+            let mut slack_estimate = 0.0;
+            for (l, load) in loads.iter().enumerate() {
+                let trial = achilles_trial(subject, load, (s * 10 + l) as u64)?;
+                let slack = slack_length_from_cycling(
+                    &trial.crank_angle,
+                    &trial.tendon_length,
+                    musculotendon::thesis::SLACK_CRANK_ANGLE,
+                )?;
+                slack_estimate += slack / loads.len() as f64;
+                let own = PiecewiseLinearTendon::with_thesis_toe(slack, subject.stiffness)?;
+                let group = PiecewiseLinearTendon::with_thesis_toe(slack, GROUP_STIFFNESS)?;
+                let c_e = trial.excitation_scale;
+                let peak_net = trial.net_moment.iter().fold(0.0f64, |a, &b| a.max(b));
+                for (m, (tendon, scale)) in [(&own, c_e), (&group, c_e), (&own, 1.0)].into_iter().enumerate()
+                {
+                    let force = scaled_tendon_force(tendon, &trial.tendon_length, scale)?;
+                    let moment = tendon_moment(&force, &trial.moment_arm)?;
+                    let r = peak_moment_ratio(&moment, &trial.net_moment)?;
+                    ratio[m] += r / loads.len() as f64;
+                    difference[m] += (r - 1.0) * peak_net / loads.len() as f64;
+                }
+            }
+            Ok(Figure213Subject { ratio, difference, slack_estimate })
+        })
+        .collect()
+}
+
+/// Figure 2-13: how the two refinements (each subject's stiffness, the EMG scale factor
+/// c_e) move the estimated peak AT moment against the net ankle moment, per subject
+/// (SYNTHETIC lab), with the 91 ± 10 % criterion and Fisher's exact tests.
+pub fn fig_2_13(options: &Options) -> FigureResult {
+    use musculotendon::achilles::{MomentCriterion, fisher_exact};
+    let estimates = figure_2_13_estimates()?;
+    let criterion = MomentCriterion::thesis();
+    let within: Vec<u64> =
+        (0..3).map(|m| estimates.iter().filter(|e| criterion.contains(e.ratio[m])).count() as u64).collect();
+    let total = estimates.len() as u64;
+    let colours = [BLACK, GREY, ORANGE];
+    let markers = [Marker::Circle, Marker::Square, Marker::Triangle];
+    let ratio_lines: Vec<Line> = (0..3)
+        .map(|m| {
+            Line::points(
+                &format!("{} ({}/{total} within)", FIGURE_2_13_METHODS[m], within[m]),
+                estimates.iter().enumerate().map(|(s, e)| (s as f64, 100.0 * e.ratio[m])).collect(),
+                colours[m],
+                markers[m],
+            )
+        })
+        .chain([
+            Line::new("91 ± 10 %", vec![(-0.5, 101.0), (9.5, 101.0)], GREEN).dashed(),
+            Line::new("", vec![(-0.5, 81.0), (9.5, 81.0)], GREEN).dashed(),
+        ])
+        .collect();
+    let subjects: Vec<String> = (1..=estimates.len()).map(|s| s.to_string()).collect();
+    let file = options.out_dir.join("fig_2_13_refinements.svg");
+    panels(
+        &file,
+        "Figure 2-13: peak AT moment as % of the net ankle moment per subject, with each subject's stiffness and c_e, with the group stiffness, and without c_e - SYNTHETIC lab (Table 2-1 subjects, 14 and 44 N m)",
+        1,
+        &[Panel::new("", "subject (Table 2-1)", "peak AT moment (% of net moment)", ratio_lines)
+            .categories(subjects)],
+    )?;
+    let p_group = fisher_exact(within[0], total - within[0], within[1], total - within[1])?;
+    let p_ce = fisher_exact(within[0], total - within[0], within[2], total - within[2])?;
+    let mut lines = vec![format!(
+        "subjects within 91 ± 10 %: subject stiffness + c_e {}/{total}, group stiffness {}/{total}, no c_e {}/{total} (thesis 9/10, 4/10, 1/10)",
+        within[0], within[1], within[2]
+    )];
+    // (A p-value below the printed precision reads as a bound, not as zero.)
+    let p = |p: f64| if p < 1e-4 { "p < 0.0001".to_owned() } else { format!("p = {p:.4}") };
+    lines.push(format!(
+        "Fisher's exact test (two-sided): subject vs group stiffness {}; with vs without c_e {}",
+        p(p_group),
+        p(p_ce)
+    ));
+    for (s, e) in estimates.iter().enumerate() {
+        lines.push(format!(
+            "subject {:>2}: ΔM {:+.1} / {:+.1} / {:+.1} N m; slack {:.1} mm (true {:.1})",
+            s + 1,
+            e.difference[0],
+            e.difference[1],
+            e.difference[2],
+            1e3 * e.slack_estimate,
+            1e3 * TABLE_2_1[s].slack_length
+        ));
+    }
+    let values = (0..3).map(|m| (format!("within_{m}"), within[m] as f64)).collect();
+    Ok(Report { name: "fig_2_13", title: "Methodological refinements".into(), file, lines, values })
 }

@@ -60,10 +60,11 @@ pub fn smoothed(
 /// A figure: it writes its SVG into the options' folder and reports.
 pub type Figure = fn(&Options) -> FigureResult;
 
-pub const ALL: [(&str, Figure); 17] = [
+pub const ALL: [(&str, Figure); 18] = [
     ("fig_1_3", chapter1_2::fig_1_3),
     ("table_3_3", chapter1_2::table_3_3),
     ("fig_2_3", chapter1_2::fig_2_3),
+    ("fig_2_13", chapter1_2::fig_2_13),
     ("fig_2_14", chapter1_2::fig_2_14),
     ("fig_3_2", chapter3::fig_3_2),
     ("fig_3_4", chapter3::fig_3_4),
