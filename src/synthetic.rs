@@ -778,6 +778,7 @@ pub fn emg_trace(
 
 /// One crank load of the synthetic chapter 2 lab (80 r.p.m.).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct AchillesLoad {
     /// Crank torque, N·m.
     pub crank_torque: f64,
@@ -823,6 +824,7 @@ pub const ACHILLES_CYCLES: usize = 5;
 /// the truth it should recover. The lab's PCSA fractions are
 /// [`achilles_pcsa_fractions`].
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct AchillesTrial {
     /// Crank angle, rad in [0, 2π), 360 samples per cycle.
     pub crank_angle: Vec<f64>,
