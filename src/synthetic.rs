@@ -880,8 +880,9 @@ fn achilles_force_shape(deg: f64) -> f64 {
 /// calcaneus insertion is estimated from its marker.
 ///
 /// # Errors
-/// Any error of the crate's own geometry and tendon functions (none for Table 2-1's
-/// subjects).
+/// An F_max outside (0, 10⁵] N, a peak force fraction outside [0, 1] or an intensity
+/// outside (0, 1]; a slack length or stiffness the tendon rejects; any error of the
+/// crate's own geometry functions (none for Table 2-1's subjects).
 pub fn achilles_trial(
     subject: &crate::thesis::FemaleSubject,
     load: &AchillesLoad,
@@ -892,6 +893,19 @@ pub fn achilles_trial(
         probe_pose, tendon_length,
     };
     use nalgebra::{Isometry3, Point2, Point3, Translation3, UnitQuaternion, Vector3};
+    check_input("subject.max_isometric_force", subject.max_isometric_force, "in (0, 1e5] N", |f| {
+        f > 0.0 && f <= 1e5
+    })?;
+    check_input("load.peak_force_fraction", load.peak_force_fraction, "in [0, 1]", |f| {
+        (0.0..=1.0).contains(&f)
+    })?;
+    for (name, v) in [
+        ("load.intensity.medial_gastrocnemius", load.intensity.medial_gastrocnemius),
+        ("load.intensity.lateral_gastrocnemius", load.intensity.lateral_gastrocnemius),
+        ("load.intensity.soleus", load.intensity.soleus),
+    ] {
+        check_input(name, v, "in (0, 1]", |i| i > 0.0 && i <= 1.0)?;
+    }
     let fractions = achilles_pcsa_fractions()?;
     let excitation = TricepsSurae {
         medial_gastrocnemius: load.intensity.medial_gastrocnemius.sqrt(),

@@ -182,3 +182,23 @@ fn the_default_truth_is_none_of_the_tested_models_and_the_emg_errs() {
     // The probe site's fascicle differs from the mean fascicle where the muscle is active.
     assert!(t.probe_fascicle_length.iter().zip(&t.fascicle_length).any(|(p, l)| (p - l).abs() > 1e-4));
 }
+
+#[test]
+fn the_chapter_2_lab_recovers_its_truth_and_rejects_bad_loads() {
+    use musculotendon::achilles::slack_length_from_cycling;
+    use musculotendon::synthetic::{AchillesLoad, achilles_trial};
+    use musculotendon::thesis::{SLACK_CRANK_ANGLE, TABLE_2_1};
+    let subject = &TABLE_2_1[0];
+    let t = achilles_trial(subject, &AchillesLoad::high(), 1).unwrap();
+    // The tracked AT length at 310° gives the slack length back to 0.5 mm.
+    let slack = slack_length_from_cycling(&t.crank_angle, &t.tendon_length, SLACK_CRANK_ANGLE).unwrap();
+    assert!((slack - subject.slack_length).abs() < 5e-4, "{slack}");
+    // The net moment is the AT moment over the triceps surae's 91 %.
+    let k = t.true_force.iter().position(|f| *f > 0.0).unwrap() + 50;
+    assert_relative_eq!(t.net_moment[k] * 0.91, t.true_force[k] * t.moment_arm[k], max_relative = 1e-12);
+    let bad = AchillesLoad { peak_force_fraction: f64::NAN, ..AchillesLoad::low() };
+    assert!(achilles_trial(subject, &bad, 1).is_err());
+    let mut weak = *subject;
+    weak.max_isometric_force = -1.0;
+    assert!(achilles_trial(&weak, &AchillesLoad::low(), 1).is_err());
+}
