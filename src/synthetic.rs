@@ -815,6 +815,33 @@ impl AchillesLoad {
             },
         }
     }
+
+    /// A load at `crank_torque` N·m, interpolated linearly between [`low`](Self::low)
+    /// (14 N·m) and [`high`](Self::high) (44 N·m): the chapter's 26 and 35 N·m loads.
+    ///
+    /// # Errors
+    /// A torque outside [14, 44] N·m.
+    pub fn at(crank_torque: f64) -> Result<Self> {
+        check_input("crank_torque", crank_torque, "in [14, 44] N·m", |t| (14.0..=44.0).contains(&t))?;
+        let (low, high) = (Self::low(), Self::high());
+        let w = (crank_torque - low.crank_torque) / (high.crank_torque - low.crank_torque);
+        let mix = |a: f64, b: f64| a + w * (b - a);
+        Ok(Self {
+            crank_torque,
+            peak_force_fraction: mix(low.peak_force_fraction, high.peak_force_fraction),
+            intensity: crate::achilles::TricepsSurae {
+                medial_gastrocnemius: mix(
+                    low.intensity.medial_gastrocnemius,
+                    high.intensity.medial_gastrocnemius,
+                ),
+                lateral_gastrocnemius: mix(
+                    low.intensity.lateral_gastrocnemius,
+                    high.intensity.lateral_gastrocnemius,
+                ),
+                soleus: mix(low.intensity.soleus, high.intensity.soleus),
+            },
+        })
+    }
 }
 
 /// Cycles of crank angle (360 samples each) of a synthetic chapter 2 trial at 80 r.p.m.

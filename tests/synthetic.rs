@@ -202,3 +202,17 @@ fn the_chapter_2_lab_recovers_its_truth_and_rejects_bad_loads() {
     weak.max_isometric_force = -1.0;
     assert!(achilles_trial(&weak, &AchillesLoad::low(), 1).is_err());
 }
+
+#[test]
+fn chapter_2_loads_interpolate_between_the_low_and_the_high() {
+    use musculotendon::synthetic::AchillesLoad;
+    let (low, high) = (AchillesLoad::low(), AchillesLoad::high());
+    assert_eq!(AchillesLoad::at(14.0).unwrap(), low);
+    let mid = AchillesLoad::at(29.0).unwrap();
+    assert_relative_eq!(
+        mid.peak_force_fraction,
+        0.5 * (low.peak_force_fraction + high.peak_force_fraction),
+        max_relative = 1e-12
+    );
+    assert!(AchillesLoad::at(50.0).is_err() && AchillesLoad::at(f64::NAN).is_err());
+}

@@ -323,13 +323,30 @@ pub struct Figure213Subject {
     pub slack_estimate: f64,
 }
 
+/// The AT moment (N·m), force (N) and slack length (m) a chapter 2 trial gives: the slack
+/// at 310° of the tracked AT length, the force from `stiffness` (N/m) scaled by `scale`
+/// (c_e, or 1), the moment about the ankle with the trial's effective moment arm.
+fn estimated_moment(
+    trial: &musculotendon::synthetic::AchillesTrial,
+    stiffness: f64,
+    scale: f64,
+) -> musculotendon::Result<(Vec<f64>, Vec<f64>, f64)> {
+    use musculotendon::achilles::{scaled_tendon_force, slack_length_from_cycling, tendon_moment};
+    let slack = slack_length_from_cycling(
+        &trial.crank_angle,
+        &trial.tendon_length,
+        musculotendon::thesis::SLACK_CRANK_ANGLE,
+    )?;
+    let tendon = PiecewiseLinearTendon::with_thesis_toe(slack, stiffness)?;
+    let force = scaled_tendon_force(&tendon, &trial.tendon_length, scale)?;
+    Ok((tendon_moment(&force, &trial.moment_arm)?, force, slack))
+}
+
 /// Figure 2-13's estimates on the SYNTHETIC chapter 2 lab (`synthetic::achilles_trial`):
 /// the slack at 310°, then AT force from the subject's or the group's stiffness, with or
 /// without the EMG scale factor c_e, and its peak moment against the net ankle moment.
 pub fn figure_2_13_estimates() -> musculotendon::Result<Vec<Figure213Subject>> {
-    use musculotendon::achilles::{
-        peak_moment_ratio, scaled_tendon_force, slack_length_from_cycling, tendon_moment,
-    };
+    use musculotendon::achilles::peak_moment_ratio;
     use musculotendon::synthetic::{AchillesLoad, achilles_trial};
     let loads = [AchillesLoad::low(), AchillesLoad::high()];
     TABLE_2_1
@@ -341,20 +358,14 @@ pub fn figure_2_13_estimates() -> musculotendon::Result<Vec<Figure213Subject>> {
             let mut slack_estimate = 0.0;
             for (l, load) in loads.iter().enumerate() {
                 let trial = achilles_trial(subject, load, (s * 10 + l) as u64)?;
-                let slack = slack_length_from_cycling(
-                    &trial.crank_angle,
-                    &trial.tendon_length,
-                    musculotendon::thesis::SLACK_CRANK_ANGLE,
-                )?;
-                slack_estimate += slack / loads.len() as f64;
-                let own = PiecewiseLinearTendon::with_thesis_toe(slack, subject.stiffness)?;
-                let group = PiecewiseLinearTendon::with_thesis_toe(slack, GROUP_STIFFNESS)?;
                 let c_e = trial.excitation_scale;
                 let peak_net = trial.net_moment.iter().fold(0.0f64, |a, &b| a.max(b));
-                for (m, (tendon, scale)) in [(&own, c_e), (&group, c_e), (&own, 1.0)].into_iter().enumerate()
-                {
-                    let force = scaled_tendon_force(tendon, &trial.tendon_length, scale)?;
-                    let moment = tendon_moment(&force, &trial.moment_arm)?;
+                let methods = [(subject.stiffness, c_e), (GROUP_STIFFNESS, c_e), (subject.stiffness, 1.0)];
+                for (m, (stiffness, scale)) in methods.into_iter().enumerate() {
+                    let (moment, _, slack) = estimated_moment(&trial, stiffness, scale)?;
+                    if m == 0 {
+                        slack_estimate += slack / loads.len() as f64;
+                    }
                     let r = peak_moment_ratio(&moment, &trial.net_moment)?;
                     ratio[m] += r / loads.len() as f64;
                     difference[m] += (r - 1.0) * peak_net / loads.len() as f64;
@@ -426,4 +437,213 @@ pub fn fig_2_13(options: &Options) -> FigureResult {
     }
     let values = (0..3).map(|m| (format!("within_{m}"), within[m] as f64)).collect();
     Ok(Report { name: "fig_2_13", title: "Methodological refinements".into(), file, lines, values })
+}
+
+/// One Table 2-1 subject at one chapter 2 load: the trial and the AT moment and force the
+/// method gives (each subject's stiffness with c_e), over its first crank cycle.
+pub struct Chapter2Trial {
+    /// Crank angle, degrees, one cycle.
+    pub crank_deg: Vec<f64>,
+    /// Estimated AT moment, N·m.
+    pub moment: Vec<f64>,
+    /// Estimated AT force, N.
+    pub force: Vec<f64>,
+    /// Net ankle moment ("inverse dynamics"), N·m.
+    pub net_moment: Vec<f64>,
+}
+
+/// The SYNTHETIC chapter 2 lab at the chapter's four loads (80 r.p.m., 14–44 N m), per
+/// subject of Table 2-1 and load.
+pub fn chapter_2_lab() -> musculotendon::Result<Vec<Vec<Chapter2Trial>>> {
+    use musculotendon::synthetic::{AchillesLoad, achilles_trial};
+    TABLE_2_1
+        .iter()
+        .enumerate()
+        .map(|(s, subject)| {
+            CHAPTER_2_CONDITIONS
+                .iter()
+                .enumerate()
+                .map(|(l, c)| {
+                    let trial = achilles_trial(
+                        subject,
+                        &AchillesLoad::at(c.crank_torque)?,
+                        (100 + s * 10 + l) as u64,
+                    )?;
+                    let (moment, force, _) =
+                        estimated_moment(&trial, subject.stiffness, trial.excitation_scale)?;
+                    let cycle = 360;
+                    Ok(Chapter2Trial {
+                        crank_deg: trial.crank_angle[..cycle].iter().map(|t| t.to_degrees()).collect(),
+                        moment: moment[..cycle].to_vec(),
+                        force: force[..cycle].to_vec(),
+                        net_moment: trial.net_moment[..cycle].to_vec(),
+                    })
+                })
+                .collect()
+        })
+        .collect()
+}
+
+fn load_labels() -> Vec<String> {
+    CHAPTER_2_CONDITIONS.iter().map(|c| format!("{:.0} N m", c.crank_torque)).collect()
+}
+
+/// Figure 2-9: peak AT force by crank load, each subject (grey) and the median (SYNTHETIC).
+pub fn fig_2_9(options: &Options) -> FigureResult {
+    let lab = chapter_2_lab()?;
+    let mut subjects = Vec::new();
+    let mut medians = Vec::new();
+    let mut lines = vec![
+        "SYNTHETIC chapter 2 lab, 10 subjects of Table 2-1: peak AT force (N), median [range]".to_string(),
+    ];
+    for (l, c) in CHAPTER_2_CONDITIONS.iter().enumerate() {
+        let mut peaks: Vec<f64> =
+            lab.iter().map(|s| s[l].force.iter().cloned().fold(0.0, f64::max)).collect();
+        subjects.extend(peaks.iter().map(|&p| (l as f64, p)));
+        peaks.sort_by(f64::total_cmp);
+        let median = 0.5 * (peaks[4] + peaks[5]);
+        medians.push((l as f64, median));
+        lines.push(format!("{:.0} N m: {median:.0} [{:.0}, {:.0}]", c.crank_torque, peaks[0], peaks[9]));
+    }
+    let file = options.out_dir.join("fig_2_9_force_with_load.svg");
+    panels(
+        &file,
+        "Figure 2-9: peak AT force at four crank loads, 80 r.p.m. - SYNTHETIC lab (Table 2-1 subjects)",
+        1,
+        &[Panel::new(
+            "",
+            "crank load",
+            "peak AT force (N)",
+            vec![
+                Line::points("subjects", subjects, GREY, Marker::Circle).hollow(),
+                Line::points("median", medians, BLACK, Marker::Diamond),
+            ],
+        )
+        .categories(load_labels())],
+    )?;
+    Ok(Report { name: "fig_2_9", title: "AT force with load".into(), file, lines, values: Vec::new() })
+}
+
+/// Figure 2-11: a representative subject's AT moment and net ankle moment over a crank
+/// cycle at 26 and 44 N m (SYNTHETIC), with r².
+pub fn fig_2_11(options: &Options) -> FigureResult {
+    let lab = chapter_2_lab()?;
+    let subject = &lab[0];
+    let mut cells = Vec::new();
+    let mut lines = vec!["SYNTHETIC subject 1 of Table 2-1: AT moment against net ankle moment".to_string()];
+    for (k, l) in [1usize, 3].into_iter().enumerate() {
+        let t = &subject[l];
+        let r2 = musculotendon::validation::r_squared(&t.moment, &t.net_moment)?;
+        let c = &CHAPTER_2_CONDITIONS[l];
+        lines.push(format!("{:.0} N m: r² {r2:.3}", c.crank_torque));
+        let series = |v: &[f64]| t.crank_deg.iter().cloned().zip(v.iter().cloned()).collect::<Vec<_>>();
+        cells.push(
+            Panel::new(
+                &format!("{}: {:.0} N m (r² = {r2:.2})", ["A", "B"][k], c.crank_torque),
+                "crank angle (°)",
+                "ankle moment (N m)",
+                vec![
+                    Line::new("AT moment (ultrasound-based)", series(&t.moment), GREY),
+                    Line::new("net ankle moment (inverse dynamics)", series(&t.net_moment), BLACK),
+                ],
+            )
+            .crank_angle(),
+        );
+    }
+    let file = options.out_dir.join("fig_2_11_moment_comparison.svg");
+    panels(
+        &file,
+        "Figure 2-11: AT moment and net ankle moment over a crank cycle at 80 r.p.m. - SYNTHETIC subject (Table 2-1 subject 1)",
+        2,
+        &cells,
+    )?;
+    Ok(Report { name: "fig_2_11", title: "AT and net ankle moments".into(), file, lines, values: Vec::new() })
+}
+
+/// Figure 2-12: r² and RMSE between AT moment and net ankle moment by load, mean ± SE
+/// over subjects (SYNTHETIC).
+pub fn fig_2_12(options: &Options) -> FigureResult {
+    let lab = chapter_2_lab()?;
+    let mut scores = [Vec::new(), Vec::new()];
+    let mut lines = vec![
+        "SYNTHETIC chapter 2 lab: AT moment against net ankle moment, mean ± SE over 10 subjects".to_string(),
+    ];
+    for (l, c) in CHAPTER_2_CONDITIONS.iter().enumerate() {
+        let mut per = [Vec::new(), Vec::new()];
+        for s in &lab {
+            per[0].push(musculotendon::validation::r_squared(&s[l].moment, &s[l].net_moment)?);
+            per[1].push(musculotendon::validation::rmse(&s[l].moment, &s[l].net_moment)?);
+        }
+        let stats = per.map(|v| {
+            let n = v.len() as f64;
+            let mean = v.iter().sum::<f64>() / n;
+            let sd = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+            (mean, sd / n.sqrt())
+        });
+        lines.push(format!(
+            "{:.0} N m: r² {:.3} ± {:.3}, RMSE {:.2} ± {:.2} N m",
+            c.crank_torque, stats[0].0, stats[0].1, stats[1].0, stats[1].1
+        ));
+        for k in 0..2 {
+            scores[k].push((l as f64, stats[k]));
+        }
+    }
+    let line = |k: usize, name: &str| {
+        Line::points(name, scores[k].iter().map(|(x, (m, _))| (*x, *m)).collect(), BLACK, Marker::Square)
+            .errors(scores[k].iter().map(|(_, (_, e))| *e).collect())
+    };
+    let file = options.out_dir.join("fig_2_12_moment_scores.svg");
+    panels(
+        &file,
+        "Figure 2-12: r² (A) and RMSE (B) between AT moment and net ankle moment at four crank loads - SYNTHETIC lab (mean ± SE over Table 2-1 subjects)",
+        2,
+        &[
+            Panel::new("A: r²", "crank load", "r²", vec![line(0, "r² ± SE")]).categories(load_labels()),
+            Panel::new("B: RMSE", "crank load", "RMSE (N m)", vec![line(1, "RMSE ± SE")])
+                .categories(load_labels()),
+        ],
+    )?;
+    Ok(Report { name: "fig_2_12", title: "Moment scores by load".into(), file, lines, values: Vec::new() })
+}
+
+/// Figure 2-15: the net ankle moment over a crank cycle at four loads, mean ± SE over
+/// subjects (SYNTHETIC).
+pub fn fig_2_15(options: &Options) -> FigureResult {
+    let lab = chapter_2_lab()?;
+    let colours = [BLUE, GREEN, ORANGE, RED];
+    let mut plot = Vec::new();
+    let mut lines =
+        vec!["SYNTHETIC chapter 2 lab: peak of the mean net ankle moment (N m) per load".to_string()];
+    for (l, c) in CHAPTER_2_CONDITIONS.iter().enumerate() {
+        let n = lab.len() as f64;
+        let crank = &lab[0][l].crank_deg;
+        let mean: Vec<f64> =
+            (0..crank.len()).map(|i| lab.iter().map(|s| s[l].net_moment[i]).sum::<f64>() / n).collect();
+        let se: Vec<f64> = (0..crank.len())
+            .map(|i| {
+                let sd2 = lab.iter().map(|s| (s[l].net_moment[i] - mean[i]).powi(2)).sum::<f64>() / (n - 1.0);
+                (sd2 / n).sqrt()
+            })
+            .collect();
+        let series =
+            |f: &dyn Fn(usize) -> f64| crank.iter().enumerate().map(|(i, d)| (*d, f(i))).collect::<Vec<_>>();
+        plot.push(Line::new(&format!("{:.0} N m", c.crank_torque), series(&|i| mean[i]), colours[l]));
+        plot.push(Line::new("", series(&|i| mean[i] + se[i]), colours[l]).dotted());
+        plot.push(Line::new("", series(&|i| mean[i] - se[i]), colours[l]).dotted());
+        lines.push(format!("{:.0} N m: {:.1}", c.crank_torque, mean.iter().cloned().fold(0.0, f64::max)));
+    }
+    let file = options.out_dir.join("fig_2_15_net_moment_with_load.svg");
+    panels(
+        &file,
+        "Figure 2-15: net ankle moment over a crank cycle at four loads, 80 r.p.m. - SYNTHETIC lab (mean, dotted ± SE, over Table 2-1 subjects)",
+        1,
+        &[Panel::new("", "crank angle (°)", "net ankle moment (N m)", plot).crank_angle()],
+    )?;
+    Ok(Report {
+        name: "fig_2_15",
+        title: "Net ankle moment with load".into(),
+        file,
+        lines,
+        values: Vec::new(),
+    })
 }

@@ -60,12 +60,16 @@ pub fn smoothed(
 /// A figure: it writes its SVG into the options' folder and reports.
 pub type Figure = fn(&Options) -> FigureResult;
 
-pub const ALL: [(&str, Figure); 18] = [
+pub const ALL: [(&str, Figure); 22] = [
     ("fig_1_3", chapter1_2::fig_1_3),
     ("table_3_3", chapter1_2::table_3_3),
     ("fig_2_3", chapter1_2::fig_2_3),
+    ("fig_2_9", chapter1_2::fig_2_9),
+    ("fig_2_11", chapter1_2::fig_2_11),
+    ("fig_2_12", chapter1_2::fig_2_12),
     ("fig_2_13", chapter1_2::fig_2_13),
     ("fig_2_14", chapter1_2::fig_2_14),
+    ("fig_2_15", chapter1_2::fig_2_15),
     ("fig_3_2", chapter3::fig_3_2),
     ("fig_3_4", chapter3::fig_3_4),
     ("fig_3_5", chapter3::fig_3_5),
