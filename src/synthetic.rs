@@ -307,25 +307,13 @@ pub fn true_normalized_fascicle_force(
 
 /// A smooth periodic error over a cycle of `n` samples: harmonics 1–4 with random
 /// phases and amplitudes falling as 1/h, scaled to standard deviation `sd`.
-fn drift(n: usize, sd: f64, rng: &mut Normal) -> Vec<f64> {
-    let coefficients: Vec<(f64, f64)> =
-        (1..=4).map(|h| (rng.sample() / h as f64, rng.sample() / h as f64)).collect();
-    let raw: Vec<f64> = (0..n)
-        .map(|i| {
-            let theta = TAU * i as f64 / n as f64;
-            coefficients
-                .iter()
-                .enumerate()
-                .map(|(h, (a, b))| {
-                    let x = (h + 1) as f64 * theta;
-                    a * x.cos() + b * x.sin()
-                })
-                .sum()
-        })
-        .collect();
+fn drift(n: usize, sd: f64, rng: &mut Normal) -> Result<Vec<f64>> {
+    let (cosine, sine): (Vec<f64>, Vec<f64>) =
+        (1..=4).map(|h| (rng.sample() / h as f64, rng.sample() / h as f64)).unzip();
+    let raw = crate::cycle::FourierSeries::new(0.0, cosine, sine)?.sample(n)?;
     let mean = raw.iter().sum::<f64>() / n as f64;
     let spread = (raw.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / n as f64).sqrt();
-    raw.iter().map(|r| if spread > 0.0 { sd * (r - mean) / spread } else { 0.0 }).collect()
+    Ok(raw.iter().map(|r| if spread > 0.0 { sd * (r - mean) / spread } else { 0.0 }).collect())
 }
 
 /// How to generate a trial.
@@ -639,13 +627,14 @@ pub fn generate(
     );
     let muscle_scale = if muscle == Muscle::LateralGastrocnemius { noise.lateral_scale } else { 1.0 };
     let scale = muscle_scale * (condition.cadence_rpm / 80.0).max(1.0).powf(noise.cadence_exponent);
-    let noisy = |truth: &[f64], sd: f64, drift_sd: f64, rng: &mut Normal| {
-        let wander = drift(truth.len(), drift_sd * scale, rng);
-        truth.iter().zip(&wander).map(|(&v, w)| v + w + sd * scale * rng.sample()).collect::<Vec<f64>>()
+    let noisy = |truth: &[f64], sd: f64, drift_sd: f64, rng: &mut Normal| -> Result<Vec<f64>> {
+        let wander = drift(truth.len(), drift_sd * scale, rng)?;
+        Ok(truth.iter().zip(&wander).map(|(&v, w)| v + w + sd * scale * rng.sample()).collect())
     };
     let mut measured_fascicle_length =
-        noisy(&probe_fascicle_length, noise.fascicle_length, noise.fascicle_length_drift, &mut rng);
-    let mut measured_pennation = noisy(&geometry.pennation, noise.pennation, noise.pennation_drift, &mut rng);
+        noisy(&probe_fascicle_length, noise.fascicle_length, noise.fascicle_length_drift, &mut rng)?;
+    let mut measured_pennation =
+        noisy(&geometry.pennation, noise.pennation, noise.pennation_drift, &mut rng)?;
     let (length_bias, pennation_bias) =
         (1.0 + noise.fascicle_length_bias * rng.sample(), noise.pennation_bias * rng.sample());
     measured_fascicle_length.iter_mut().for_each(|l| *l *= length_bias.max(0.5));
@@ -656,22 +645,16 @@ pub fn generate(
         series.iter_mut().for_each(|v| *v = mean + gain * (*v - mean));
     }
     let measured_tendon_length =
-        noisy(&tendon_length, noise.tendon_length, noise.tendon_length_drift, &mut rng);
+        noisy(&tendon_length, noise.tendon_length, noise.tendon_length_drift, &mut rng)?;
 
     // 7. Excitations as the EMG reads them, and the activations the models are given.
     let gain = (noise.emg_gain * rng.sample()).exp();
     let shift = TAU * noise.emg_delay * rng.sample() / period;
-    let envelope = drift(n, noise.emg_envelope, &mut rng);
+    let envelope = drift(n, noise.emg_envelope, &mut rng)?;
+    // The EMG reads each series `shift` late: read(θ) = series(θ − shift).
     let read = |series: &[f64]| -> Result<Vec<f64>> {
-        crank_angle
-            .iter()
-            .zip(&envelope)
-            .map(|(&theta, e)| {
-                let angle = (theta - shift).rem_euclid(TAU);
-                let value = crate::cycle::periodic_interpolate(series, angle)?;
-                Ok((gain * value * (1.0 + e)).clamp(0.0, 1.0))
-            })
-            .collect()
+        let late = crate::cycle::shift_cycle(series, -shift)?;
+        Ok(late.iter().zip(&envelope).map(|(v, e)| (gain * v * (1.0 + e)).clamp(0.0, 1.0)).collect())
     };
     let leak = noise.emg_leak;
     let mixed_slow: Vec<f64> = slow.iter().zip(&fast).map(|(s, f)| (1.0 - leak) * s + leak * f).collect();

@@ -574,12 +574,7 @@ pub fn fig_2_12(options: &Options) -> FigureResult {
             per[0].push(musculotendon::validation::r_squared(&s[l].moment, &s[l].net_moment)?);
             per[1].push(musculotendon::validation::rmse(&s[l].moment, &s[l].net_moment)?);
         }
-        let stats = per.map(|v| {
-            let n = v.len() as f64;
-            let mean = v.iter().sum::<f64>() / n;
-            let sd = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
-            (mean, sd / n.sqrt())
-        });
+        let stats = [super::mean_se(&per[0])?, super::mean_se(&per[1])?];
         lines.push(format!(
             "{:.0} N m: r² {:.3} ± {:.3}, RMSE {:.2} ± {:.2} N m",
             c.crank_torque, stats[0].0, stats[0].1, stats[1].0, stats[1].1
@@ -615,16 +610,12 @@ pub fn fig_2_15(options: &Options) -> FigureResult {
     let mut lines =
         vec!["SYNTHETIC chapter 2 lab: peak of the mean net ankle moment (N m) per load".to_string()];
     for (l, c) in CHAPTER_2_CONDITIONS.iter().enumerate() {
-        let n = lab.len() as f64;
         let crank = &lab[0][l].crank_deg;
-        let mean: Vec<f64> =
-            (0..crank.len()).map(|i| lab.iter().map(|s| s[l].net_moment[i]).sum::<f64>() / n).collect();
-        let se: Vec<f64> = (0..crank.len())
-            .map(|i| {
-                let sd2 = lab.iter().map(|s| (s[l].net_moment[i] - mean[i]).powi(2)).sum::<f64>() / (n - 1.0);
-                (sd2 / n).sqrt()
-            })
-            .collect();
+        let stats = musculotendon::cycle::cycle_statistics(
+            &lab.iter().map(|s| s[l].net_moment.clone()).collect::<Vec<_>>(),
+        )?;
+        let mean = &stats.mean;
+        let se = stats.standard_error.unwrap_or_else(|| vec![0.0; mean.len()]);
         let series =
             |f: &dyn Fn(usize) -> f64| crank.iter().enumerate().map(|(i, d)| (*d, f(i))).collect::<Vec<_>>();
         plot.push(Line::new(&format!("{:.0} N m", c.crank_torque), series(&|i| mean[i]), colours[l]));

@@ -166,10 +166,7 @@ fn condition_scores(
     let mut means = [0.0; 4];
     let mut errors = [0.0; 4];
     for (k, values) in samples.iter().enumerate() {
-        let n = values.len() as f64;
-        means[k] = values.iter().sum::<f64>() / n;
-        let variance = values.iter().map(|v| (v - means[k]).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
-        errors[k] = (variance / n).sqrt();
+        (means[k], errors[k]) = super::mean_se(values)?;
     }
     Ok((means, errors))
 }

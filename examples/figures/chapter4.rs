@@ -513,13 +513,11 @@ fn condition_stats(subjects: usize) -> musculotendon::Result<Vec<[(f64, f64); 8]
                     acc.push(v);
                 }
             }
-            Ok(core::array::from_fn(|k| {
-                let v = &samples[k];
-                let n = v.len() as f64;
-                let mean = v.iter().sum::<f64>() / n;
-                let variance = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
-                (mean, (variance / n).sqrt())
-            }))
+            let mut stats = [(0.0, 0.0); 8];
+            for (s, values) in stats.iter_mut().zip(&samples) {
+                *s = super::mean_se(values)?;
+            }
+            Ok(stats)
         })
         .collect()
 }

@@ -56,6 +56,14 @@ pub fn smoothed(
     Ok(trial)
 }
 
+/// Mean and standard error over subjects (`cycle::cycle_statistics` of one-sample
+/// series); the SE is 0 for a single value.
+pub fn mean_se(values: &[f64]) -> musculotendon::Result<(f64, f64)> {
+    let columns: Vec<Vec<f64>> = values.iter().map(|v| vec![*v]).collect();
+    let stats = musculotendon::cycle::cycle_statistics(&columns)?;
+    Ok((stats.mean[0], stats.standard_error.map_or(0.0, |se| se[0])))
+}
+
 /// Every figure, in thesis order: (name, function).
 /// A figure: it writes its SVG into the options' folder and reports.
 pub type Figure = fn(&Options) -> FigureResult;
