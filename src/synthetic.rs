@@ -35,6 +35,15 @@ use crate::tendon::{PiecewiseLinearTendon, Tendon};
 use crate::thesis::{ChapterThreeSubject, PedallingCondition};
 use std::f64::consts::TAU;
 
+mod leg;
+#[rustfmt::skip]
+mod rajagopal;
+
+pub use leg::{
+    AnkleMuscle, Pedalling, RAJAGOPAL_HEIGHT, RAJAGOPAL_MASS, RAJAGOPAL_SPECIFIC_TENSION, ScaledLeg,
+    THESIS_SPECIFIC_TENSION, handsfield_leg_volume,
+};
+
 /// The gastrocnemius simulated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]

@@ -27,7 +27,10 @@
 //! - [`MusculotendonUnit::simulate`]: a whole trial from sampled MTU length and
 //!   excitation, by an implicit fixed-step integrator at the data's own rate
 //!   (backward differences of order 1 or 2 in activation and fibre length, one
-//!   bracketed solve per step; [`FixedStep`]).
+//!   bracketed solve per step; [`FixedStep`]);
+//! - [`PolynomialPath`]: the MTU length and moment arms as one polynomial of
+//!   the joint angles, fitted to a musculoskeletal model's path (what drives a
+//!   unit from joint kinematics).
 //!
 //! Every solve is one residual in the normalised tendon force handed to the
 //! crate's root finder ([`roots::find_root`](crate::roots::find_root)); its
@@ -57,6 +60,7 @@ mod balance;
 mod explicit;
 mod fiber;
 mod opensim_presets;
+mod path;
 mod pennation;
 mod set;
 mod trial;
@@ -66,6 +70,7 @@ pub use explicit::{
 };
 pub use fiber::{ActivationState, Dynamics, Fascicle, SlowFast, UnitActivation, UnitFiber};
 pub use opensim_presets::{Millard2012Parameters, Millard2012Unit, Thelen2003Parameters, Thelen2003Unit};
+pub use path::{MAX_PATH_COORDINATES, MAX_PATH_DEGREE, PolynomialPath, path_terms};
 pub use pennation::{
     FiberConfiguration, FixedWidth, PennationModel, ThesisPennation, UncoupledPennation, Unpennated,
 };
