@@ -22,6 +22,7 @@
 //!
 //! [`emg_trace`] synthesises a raw EMG carrying the slow and fast excitations.
 
+use crate::achilles::TricepsSurae;
 use crate::activation::{ZajacActivation, periodic_activation};
 use crate::error::Result;
 use crate::force_length::ForceLength;
@@ -740,32 +741,88 @@ pub fn emg_trace(
             expected: "a trace of at most MAX_SAMPLES (2^28) samples (cycles × period × sampling_rate)",
         });
     }
+    let period = trial.sample_interval * trial.crank_angle.len() as f64;
+    let samples = (cycles as f64 * period * sampling_rate) as usize;
+    Ok(tone_emg(samples, sampling_rate, seed, |t| {
+        if reference {
+            (1.0, 1.0)
+        } else {
+            let theta = TAU * (t / period).fract();
+            (
+                crate::cycle::periodic_interpolate(&trial.excitation.slow, theta).unwrap_or(0.0),
+                crate::cycle::periodic_interpolate(&trial.excitation.fast, theta).unwrap_or(0.0),
+            )
+        }
+    }))
+}
+
+/// A raw EMG of `samples` at `sampling_rate` (Hz): 16 tones of random phase
+/// (seeded) in a slow band (40–90 Hz) and 16 in a fast band (150–320 Hz), each
+/// band's amplitude the envelope's (slow, fast) at time t (1 → 1 mV r.m.s.).
+fn tone_emg(samples: usize, sampling_rate: f64, seed: u64, envelope: impl Fn(f64) -> (f64, f64)) -> Vec<f64> {
     let mut rng = Normal(seed);
     let tones = |lo: f64, hi: f64, rng: &mut Normal| -> Vec<(f64, f64)> {
         (0..16).map(|k| (lo + (hi - lo) * k as f64 / 15.0, TAU * rng.uniform())).collect()
     };
     let slow_tones = tones(40.0, 90.0, &mut rng);
     let fast_tones = tones(150.0, 320.0, &mut rng);
-    let period = trial.sample_interval * trial.crank_angle.len() as f64;
-    let samples = (cycles as f64 * period * sampling_rate) as usize;
     let amplitude = 1e-3 / 8f64.sqrt(); // 16 unit tones: power 8 → 1 mV r.m.s. at full excitation
-    Ok((0..samples)
+    (0..samples)
         .map(|i| {
             let t = i as f64 / sampling_rate;
-            let theta = TAU * (t / period).fract();
-            let (e_slow, e_fast) = if reference {
-                (1.0, 1.0)
-            } else {
-                (
-                    crate::cycle::periodic_interpolate(&trial.excitation.slow, theta).unwrap_or(0.0),
-                    crate::cycle::periodic_interpolate(&trial.excitation.fast, theta).unwrap_or(0.0),
-                )
-            };
+            let (e_slow, e_fast) = envelope(t);
             let s: f64 = slow_tones.iter().map(|&(f, p)| (TAU * f * t + p).sin()).sum();
             let f: f64 = fast_tones.iter().map(|&(f, p)| (TAU * f * t + p).sin()).sum();
             amplitude * (e_slow * s + e_fast * f)
         })
-        .collect())
+        .collect()
+}
+
+/// Cadence of the synthetic chapter 2 lab: 80 r.p.m. (a crank cycle of 0.75 s).
+pub const ACHILLES_CADENCE_RPM: f64 = 80.0;
+
+/// A raw EMG (V) of `muscle` over the whole of a chapter 2 trial at
+/// `sampling_rate` (Hz), its power following the muscle's normalised intensity
+/// (half in the slow band, half in the fast; 1 mV r.m.s. at intensity 1), with
+/// random tone phases from `seed` (Figure 2-2).
+///
+/// # Errors
+/// A muscle without an intensity in the trial (only MG, LG, SOL and TA have
+/// one); `sampling_rate` not above 700 Hz; a trial whose (public) crank angles
+/// and intensities differ in length, hold a non-finite value or a negative intensity.
+pub fn achilles_emg(
+    trial: &AchillesTrial,
+    muscle: AnkleMuscle,
+    sampling_rate: f64,
+    seed: u64,
+) -> Result<Vec<f64>> {
+    check_input("sampling_rate", sampling_rate, "finite and > 700 Hz", |f| f > 700.0)?;
+    let intensity = match muscle {
+        AnkleMuscle::MedialGastrocnemius => &trial.intensity.medial_gastrocnemius,
+        AnkleMuscle::LateralGastrocnemius => &trial.intensity.lateral_gastrocnemius,
+        AnkleMuscle::Soleus => &trial.intensity.soleus,
+        AnkleMuscle::TibialisAnterior => &trial.tibialis_anterior_intensity,
+        _ => {
+            return Err(crate::Error::InvalidInput {
+                name: "muscle",
+                value: muscle as usize as f64,
+                expected: "MG, LG, SOL or TA (the muscles whose EMG the lab records)",
+            });
+        }
+    };
+    crate::series::check_nonempty("trial.crank_angle", &trial.crank_angle)?;
+    crate::series::check_same_len("intensity", intensity, "trial.crank_angle", &trial.crank_angle)?;
+    crate::series::check_each("intensity", intensity, "≥ 0", |v| v >= 0.0)?;
+    let period = 60.0 / ACHILLES_CADENCE_RPM;
+    let per_cycle = 360usize;
+    let duration = period * trial.crank_angle.len() as f64 / per_cycle as f64;
+    let samples = (duration * sampling_rate) as usize;
+    let dt = period / per_cycle as f64;
+    Ok(tone_emg(samples, sampling_rate, seed, |t| {
+        let i = ((t / dt) as usize).min(intensity.len() - 1);
+        let a = (0.5 * intensity[i]).sqrt();
+        (a, a)
+    }))
 }
 
 /// One crank load of the synthetic chapter 2 lab (80 r.p.m.).
@@ -778,7 +835,7 @@ pub struct AchillesLoad {
     pub peak_force_fraction: f64,
     /// Mean normalised EMG intensity of the trial, per muscle: the excitations
     /// behind the EMG scale factor c_e (2.2.5) are its square roots.
-    pub intensity: crate::achilles::TricepsSurae<f64>,
+    pub intensity: TricepsSurae<f64>,
 }
 
 impl AchillesLoad {
@@ -787,11 +844,7 @@ impl AchillesLoad {
         Self {
             crank_torque: 14.0,
             peak_force_fraction: 0.25,
-            intensity: crate::achilles::TricepsSurae {
-                medial_gastrocnemius: 0.16,
-                lateral_gastrocnemius: 0.14,
-                soleus: 0.07,
-            },
+            intensity: TricepsSurae { medial_gastrocnemius: 0.16, lateral_gastrocnemius: 0.14, soleus: 0.07 },
         }
     }
 
@@ -800,11 +853,7 @@ impl AchillesLoad {
         Self {
             crank_torque: 44.0,
             peak_force_fraction: 0.42,
-            intensity: crate::achilles::TricepsSurae {
-                medial_gastrocnemius: 0.36,
-                lateral_gastrocnemius: 0.34,
-                soleus: 0.33,
-            },
+            intensity: TricepsSurae { medial_gastrocnemius: 0.36, lateral_gastrocnemius: 0.34, soleus: 0.33 },
         }
     }
 
@@ -821,7 +870,7 @@ impl AchillesLoad {
         Ok(Self {
             crank_torque,
             peak_force_fraction: mix(low.peak_force_fraction, high.peak_force_fraction),
-            intensity: crate::achilles::TricepsSurae {
+            intensity: TricepsSurae {
                 medial_gastrocnemius: mix(
                     low.intensity.medial_gastrocnemius,
                     high.intensity.medial_gastrocnemius,
@@ -857,21 +906,42 @@ pub struct AchillesTrial {
     pub net_moment: Vec<f64>,
     /// The trial's EMG scale factor c_e (2.2.5).
     pub excitation_scale: f64,
+    /// Knee flexion from the pedalling linkage ([`Pedalling`]), rad (0 straight).
+    pub knee_flexion: Vec<f64>,
+    /// Ankle dorsiflexion (plantarflexion negative), rad.
+    pub ankle_dorsiflexion: Vec<f64>,
+    /// MTU lengths of the triceps surae from the subject's scaled paths ([`ScaledLeg`]), m.
+    pub mtu_length: TricepsSurae<Vec<f64>>,
+    /// Plantarflexion moment arms of the triceps surae (positive), m; [`moment_arm`](Self::moment_arm)
+    /// is their PCSA-weighted mean (Eq. 2-2).
+    pub moment_arms: TricepsSurae<Vec<f64>>,
+    /// Pedal reaction force normal to the crank (effective, propulsive positive), N:
+    /// one leg's share of a crank torque whose cycle mean is the load.
+    pub effective_pedal_force: Vec<f64>,
+    /// Pedal reaction force along the crank (ineffective, towards the bottom bracket positive), N.
+    pub radial_pedal_force: Vec<f64>,
+    /// Normalised EMG intensities of the triceps surae (1: the maximum-effort reference).
+    pub intensity: TricepsSurae<Vec<f64>>,
+    /// Normalised EMG intensity of the tibialis anterior (active in the upstroke only).
+    pub tibialis_anterior_intensity: Vec<f64>,
+    /// The cycle means of [`intensity`](Self::intensity): the subject's intensities at this
+    /// load (the load's, times a subject factor), behind c_e.
+    pub mean_intensity: TricepsSurae<f64>,
 }
 
-/// PCSA fractions of the synthetic chapter 2 lab's triceps surae (volumes and optimal
-/// fibre lengths in the range of Handsfield et al. 2014).
+/// PCSA fractions of the synthetic chapter 2 lab's triceps surae: the volumes
+/// and optimal fibre lengths of OpenSim's Rajagopal et al. (2016) model
+/// ([`ScaledLeg`]; the fractions do not change with scaling).
 ///
 /// # Errors
-/// None for these constants (the crate's PCSA checks run on them).
-pub fn achilles_pcsa_fractions() -> Result<crate::achilles::TricepsSurae<f64>> {
-    use crate::achilles::{TricepsSurae, pcsa};
-    TricepsSurae {
-        medial_gastrocnemius: pcsa(300e-6, 0.052)?,
-        lateral_gastrocnemius: pcsa(150e-6, 0.058)?,
-        soleus: pcsa(480e-6, 0.033)?,
-    }
-    .fractions()
+/// None for the model's constants (the crate's checks run on them).
+pub fn achilles_pcsa_fractions() -> Result<TricepsSurae<f64>> {
+    ScaledLeg::new(RAJAGOPAL_HEIGHT, RAJAGOPAL_MASS)?.triceps_surae_pcsa().fractions()
+}
+
+/// Burst shape (peak 1) centred at `centre_deg` with concentration `kappa` (a von Mises bump).
+fn burst(deg: f64, centre_deg: f64, kappa: f64) -> f64 {
+    (kappa * ((deg - centre_deg).to_radians().cos() - 1.0)).exp()
 }
 
 /// True AT force shape (0…1) at crank angle `deg`: rises from 315° to a peak at 100°,
@@ -898,18 +968,26 @@ fn achilles_force_shape(deg: f64) -> f64 {
 /// taken back to the lab frame through the probe pose and calibration, and the
 /// calcaneus insertion is estimated from its marker.
 ///
+/// The subject's leg is OpenSim's Rajagopal model scaled to their height and mass
+/// ([`ScaledLeg`]), pedalling through [`Pedalling`]; the moment arms and MTU lengths
+/// come from its paths at the linkage's knee and ankle angles. Each subject (by
+/// number, not by `seed`) has their own ankle pattern (mean ± 3°, amplitude ± 15 %,
+/// phase ± 8°; 2° more dorsiflexion at 44 than at 14 N·m), burst timing (± 8°) and intensity factors (log-normal, 20 %) of
+/// MG, LG and SOL, the same at every load; `seed` draws the digitising noise.
+///
 /// # Errors
 /// An F_max outside (0, 10⁵] N, a peak force fraction outside [0, 1] or an intensity
-/// outside (0, 1]; a slack length or stiffness the tendon rejects; any error of the
-/// crate's own geometry functions (none for Table 2-1's subjects).
+/// outside (0, 1]; a height or mass [`ScaledLeg::new`] rejects; a slack length or
+/// stiffness the tendon rejects; any error of the crate's own geometry functions
+/// (none for Table 2-1's subjects).
 pub fn achilles_trial(
     subject: &crate::thesis::FemaleSubject,
     load: &AchillesLoad,
     seed: u64,
 ) -> Result<AchillesTrial> {
     use crate::achilles::{
-        TricepsSurae, calcaneus_insertion, effective_moment_arm, emg_scale_factor, image_point_to_lab,
-        probe_pose, tendon_length,
+        calcaneus_insertion, effective_moment_arm, emg_scale_factor, image_point_to_lab, probe_pose,
+        tendon_length,
     };
     use nalgebra::{Isometry3, Point2, Point3, Translation3, UnitQuaternion, Vector3};
     check_input("subject.max_isometric_force", subject.max_isometric_force, "in (0, 1e5] N", |f| {
@@ -918,6 +996,7 @@ pub fn achilles_trial(
     check_input("load.peak_force_fraction", load.peak_force_fraction, "in [0, 1]", |f| {
         (0.0..=1.0).contains(&f)
     })?;
+    check_input("load.crank_torque", load.crank_torque, "in [0, 200] N·m", |t| (0.0..=200.0).contains(&t))?;
     for (name, v) in [
         ("load.intensity.medial_gastrocnemius", load.intensity.medial_gastrocnemius),
         ("load.intensity.lateral_gastrocnemius", load.intensity.lateral_gastrocnemius),
@@ -925,15 +1004,52 @@ pub fn achilles_trial(
     ] {
         check_input(name, v, "in (0, 1]", |i| i > 0.0 && i <= 1.0)?;
     }
-    let fractions = achilles_pcsa_fractions()?;
+    let leg = ScaledLeg::new(subject.height, subject.mass)?;
+    let fractions = leg.triceps_surae_pcsa().fractions()?;
+    // The subject's own pedalling and EMG (by subject number: the same at every load).
+    let mut own = Normal::new(0xC4A2_0000 + u64::from(subject.subject));
+    let mut pedalling = Pedalling::for_height(subject.height);
+    pedalling.ankle_mean += 3f64.to_radians() * own.sample();
+    pedalling.ankle_amplitude *= 1.0 + 0.15 * own.sample();
+    pedalling.ankle_phase += 8f64.to_radians() * own.sample();
+    let timing = 8.0 * own.sample();
+    // Heavier loads drop the heel a little (2° more dorsiflexion at 44 than at 14 N·m).
+    let weight = ((load.crank_torque - 14.0) / 30.0).clamp(0.0, 1.0);
+    pedalling.ankle_mean += 2f64.to_radians() * weight;
+    let mut factor = || (0.2 * own.sample()).exp();
+    let factors = [factor(), factor(), factor()];
+    let per_cycle = 360;
+    // EMG bursts (von Mises bumps at MG 110°, LG 120°, SOL 95°, TA 330°), scaled to the
+    // subject's mean intensities and clipped at the maximum-effort reference (1).
+    let targets = [
+        load.intensity.medial_gastrocnemius * factors[0],
+        load.intensity.lateral_gastrocnemius * factors[1],
+        load.intensity.soleus * factors[2],
+        0.04 + 0.04 * weight,
+    ];
+    let bursts = [(110.0, 1.2), (120.0, 1.2), (95.0, 1.0), (330.0, 2.5)];
+    let cycle_intensity: Vec<Vec<f64>> = bursts
+        .iter()
+        .zip(targets)
+        .map(|(&(centre, kappa), target)| {
+            let shape: Vec<f64> = (0..per_cycle).map(|d| burst(d as f64, centre + timing, kappa)).collect();
+            let mean = shape.iter().sum::<f64>() / per_cycle as f64;
+            shape.iter().map(|v| (target * v / mean).min(1.0)).collect()
+        })
+        .collect();
+    let cycle_mean = |m: usize| cycle_intensity[m].iter().sum::<f64>() / per_cycle as f64;
+    let mean_intensity = TricepsSurae {
+        medial_gastrocnemius: cycle_mean(0),
+        lateral_gastrocnemius: cycle_mean(1),
+        soleus: cycle_mean(2),
+    };
     let excitation = TricepsSurae {
-        medial_gastrocnemius: load.intensity.medial_gastrocnemius.sqrt(),
-        lateral_gastrocnemius: load.intensity.lateral_gastrocnemius.sqrt(),
-        soleus: load.intensity.soleus.sqrt(),
+        medial_gastrocnemius: mean_intensity.medial_gastrocnemius.sqrt(),
+        lateral_gastrocnemius: mean_intensity.lateral_gastrocnemius.sqrt(),
+        soleus: mean_intensity.soleus.sqrt(),
     };
     let c_e = emg_scale_factor(&excitation, &fractions)?;
     let truth = PiecewiseLinearTendon::with_thesis_toe(subject.slack_length, subject.stiffness)?;
-    let per_cycle = 360;
     let n = per_cycle * ACHILLES_CYCLES;
     // Image-to-probe calibration (Prager et al. 1998): image plane 15 mm below the triad, rotated 90° about x.
     let calibration = Isometry3::from_parts(
@@ -941,14 +1057,27 @@ pub fn achilles_trial(
         UnitQuaternion::from_axis_angle(&Vector3::x_axis(), core::f64::consts::FRAC_PI_2),
     );
     let mut rng = Normal::new(seed);
+    let series = || Vec::with_capacity(n);
+    let triple =
+        || TricepsSurae { medial_gastrocnemius: series(), lateral_gastrocnemius: series(), soleus: series() };
     let mut trial = AchillesTrial {
-        crank_angle: Vec::with_capacity(n),
-        tendon_length: Vec::with_capacity(n),
-        true_force: Vec::with_capacity(n),
-        moment_arm: Vec::with_capacity(n),
-        net_moment: Vec::with_capacity(n),
+        crank_angle: series(),
+        tendon_length: series(),
+        true_force: series(),
+        moment_arm: series(),
+        net_moment: series(),
         excitation_scale: c_e,
+        knee_flexion: series(),
+        ankle_dorsiflexion: series(),
+        mtu_length: triple(),
+        moment_arms: triple(),
+        effective_pedal_force: series(),
+        radial_pedal_force: series(),
+        intensity: triple(),
+        tibialis_anterior_intensity: series(),
+        mean_intensity,
     };
+    let per_leg = 0.5 * load.crank_torque / pedalling.crank_length;
     for i in 0..n {
         let theta = (i % per_cycle) as f64 * TAU / per_cycle as f64;
         let deg = theta.to_degrees();
@@ -973,18 +1102,44 @@ pub fn achilles_trial(
         let marker = insertion + outward * (0.012 + 0.004);
         let estimated_insertion = calcaneus_insertion(&marker, &outward, 0.012, 0.004)?;
         let junction = image_point_to_lab(&digitised, &calibration, &pose)?;
-        let arm_change = 0.003 * (theta - 1.7).cos();
-        let arms = TricepsSurae {
-            medial_gastrocnemius: 0.046 - arm_change,
-            lateral_gastrocnemius: 0.048 - arm_change,
-            soleus: 0.047 - arm_change,
-        };
+        let (knee, ankle) = pedalling.joint_angles(theta).ok_or(crate::Error::InvalidInput {
+            name: "subject.height",
+            value: subject.height,
+            expected: "a leg that reaches the pedal through the whole crank cycle",
+        })?;
+        let at = |m: AnkleMuscle| leg.length_and_plantarflexion_arm(m, knee, ankle);
+        let (mg, lg, sol) = (
+            at(AnkleMuscle::MedialGastrocnemius),
+            at(AnkleMuscle::LateralGastrocnemius),
+            at(AnkleMuscle::Soleus),
+        );
+        let arms = TricepsSurae { medial_gastrocnemius: mg.1, lateral_gastrocnemius: lg.1, soleus: sol.1 };
         let arm = effective_moment_arm(&arms, &fractions)?;
         trial.crank_angle.push(theta);
         trial.tendon_length.push(tendon_length(&estimated_insertion, &junction)?);
         trial.true_force.push(f);
         trial.moment_arm.push(arm);
         trial.net_moment.push(f * arm / crate::achilles::THESIS_TRICEPS_SURAE_SHARE);
+        trial.knee_flexion.push(knee);
+        trial.ankle_dorsiflexion.push(ankle);
+        for (series, value) in [
+            (&mut trial.mtu_length.medial_gastrocnemius, mg.0),
+            (&mut trial.mtu_length.lateral_gastrocnemius, lg.0),
+            (&mut trial.mtu_length.soleus, sol.0),
+            (&mut trial.moment_arms.medial_gastrocnemius, mg.1),
+            (&mut trial.moment_arms.lateral_gastrocnemius, lg.1),
+            (&mut trial.moment_arms.soleus, sol.1),
+            (&mut trial.intensity.medial_gastrocnemius, cycle_intensity[0][i % per_cycle]),
+            (&mut trial.intensity.lateral_gastrocnemius, cycle_intensity[1][i % per_cycle]),
+            (&mut trial.intensity.soleus, cycle_intensity[2][i % per_cycle]),
+            (&mut trial.tibialis_anterior_intensity, cycle_intensity[3][i % per_cycle]),
+        ] {
+            series.push(value);
+        }
+        // One leg's crank torque: peak near 100°, slightly negative in the upstroke, mean half the load.
+        let phase = (deg - 100.0).to_radians();
+        trial.effective_pedal_force.push(per_leg * (1.0 + 1.8 * phase.cos() + 0.45 * (2.0 * phase).cos()));
+        trial.radial_pedal_force.push(per_leg * (0.6 + 0.9 * (deg - 160.0).to_radians().cos()));
     }
     Ok(trial)
 }

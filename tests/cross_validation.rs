@@ -42,7 +42,10 @@ fn table(name: &str) -> (Vec<String>, Vec<Vec<f64>>) {
             l.split(',').map(|x| x.parse::<f64>().unwrap_or_else(|e| panic!("{name}: {x}: {e}"))).collect()
         })
         .collect();
-    assert!(rows.len() > 100 || name.contains("pennation"), "{name}: only {} rows", rows.len());
+    // (The per-muscle tables hold one row per muscle.)
+    let small =
+        name.contains("pennation") || name.starts_with("rajagopal_ankle_m") || name.contains("polynomials");
+    assert!(rows.len() > 100 || small, "{name}: only {} rows", rows.len());
     assert!(rows.iter().all(|r| r.len() == header.len()), "{name}: ragged rows");
     (header, rows)
 }
@@ -1039,5 +1042,59 @@ fn thelen_and_millard_presets_converge_to_opensim() {
         if compliance == TendonCompliance::Rigid {
             assert!(errors.iter().all(|e| e.1 < 1e-11), "{case}: {errors:?}");
         }
+    }
+}
+
+/// The synthetic chapter 2 lab's paths are OpenSim's: the Rajagopal (2016) ankle muscles'
+/// polynomials carried in `synthetic` equal numpy's fits (`rajagopal_ankle_polynomials.csv`),
+/// `PolynomialPath::fit` on OpenSim's grid reproduces them, and the lengths and moment arms
+/// match OpenSim's own (`Muscle.getLength`, `computeMomentArm`) to 0.6 mm and 0.1 mm.
+#[test]
+fn rajagopal_paths_match_opensim() {
+    use musculotendon::musculotendon::PolynomialPath;
+    use musculotendon::synthetic::{
+        AnkleMuscle, RAJAGOPAL_HEIGHT, RAJAGOPAL_MASS, RAJAGOPAL_SPECIFIC_TENSION, ScaledLeg,
+    };
+    let leg = ScaledLeg::new(RAJAGOPAL_HEIGHT, RAJAGOPAL_MASS).unwrap();
+    let (header, grid) = table("rajagopal_ankle_paths.csv");
+    let (_, polynomials) = table("rajagopal_ankle_polynomials.csv");
+    let (_, properties) = table("rajagopal_ankle_muscles.csv");
+    let [knee, ankle] = columns(&header, ["knee_angle_deg", "ankle_angle_deg"]);
+    let q: Vec<[f64; 2]> = grid.iter().map(|r| [r[knee].to_radians(), r[ankle].to_radians()]).collect();
+    for (k, muscle) in AnkleMuscle::ALL.into_iter().enumerate() {
+        let name = muscle.opensim_name();
+        let path = leg.path(muscle);
+        // The constants are numpy's coefficients.
+        for (c, e) in path.coefficients().iter().zip(&polynomials[k][1..]) {
+            assert!(relative_eq!(*c, *e, max_relative = 1e-15), "{name}: {c} vs {e}");
+        }
+        // The Rust fit of OpenSim's grid is numpy's (a well-conditioned design: 1e-9 m).
+        let lengths: Vec<f64> = grid.iter().map(|r| r[column(&header, &format!("{name}_length"))]).collect();
+        let refit = PolynomialPath::fit(path.degree(), &q, &lengths).unwrap();
+        for sample in q.iter().step_by(37) {
+            assert!((refit.length(sample) - path.length(sample)).abs() < 1e-9, "{name} refit at {sample:?}");
+        }
+        // And both are OpenSim's path: length to 0.6 mm, moment arm to 0.1 mm.
+        let arm_column = column(&header, &format!("{name}_ankle_moment_arm"));
+        for (r, sample) in grid.iter().zip(&q) {
+            let (l, arms) = path.length_and_moment_arms(sample);
+            assert!(
+                (l - r[column(&header, &format!("{name}_length"))]).abs() < 6e-4,
+                "{name} length at {sample:?}"
+            );
+            assert!(
+                (arms[1] - r[arm_column]).abs() < 1e-4,
+                "{name} moment arm at {sample:?}: {} vs {}",
+                arms[1],
+                r[arm_column]
+            );
+        }
+        // The unscaled leg's properties are the model's.
+        assert!(relative_eq!(leg.optimal_fibre_length(muscle), properties[k][2], max_relative = 1e-12));
+        assert!(relative_eq!(
+            leg.max_isometric_force(muscle, RAJAGOPAL_SPECIFIC_TENSION),
+            properties[k][1],
+            max_relative = 1e-12
+        ));
     }
 }

@@ -21,6 +21,28 @@ fn every_figure_is_written_and_the_exact_numbers_match_the_thesis() {
     }
     let find = |name: &str| reports.iter().find(|r| r.name == name).unwrap();
 
+    // Figure 2-5 / 2.2.3: the triceps surae are 91 % of the plantarflexors' isometric capacity
+    // (OpenSim's Rajagopal model scaled to Table 2-1 with Handsfield's volumes).
+    let share = find("fig_2_5").value("triceps_surae_share").unwrap();
+    assert!((share - 0.91).abs() < 0.02, "triceps surae share {share}");
+    // Figure 2-4 / Table 2-3: peak MG moment arm during cycling 4.6 ± 0.12 cm in the thesis's
+    // scaled models; the Rajagopal model's are shorter, within 0.5 cm.
+    let mg = find("fig_2_4").value("peak_mg_cm").unwrap();
+    assert!((4.1..=5.1).contains(&mg), "peak MG moment arm {mg} cm");
+    // Figure 2-6: the two-segment fit recovers the stiffness AT force sees (c_e × k at the MTJ) to 5 %.
+    let f26 = find("fig_2_6");
+    let truth = f26.value("apparent_stiffness").unwrap();
+    assert!(((f26.value("linear_stiffness").unwrap() - truth) / truth).abs() < 0.05);
+    // Figure 2-7: peak AT strain grows with load and lies in the thesis's high-load range (4–7.3 %).
+    let strain = |l: usize| find("fig_2_7").value(&format!("peak_strain_{l}")).unwrap();
+    assert!((1..4).all(|l| strain(l) > strain(l - 1)));
+    assert!((4.0..=7.3).contains(&strain(3)), "high-load peak strain {}", strain(3));
+    // Figure 2-10: SOL's share of the triceps surae's intensity rises with load; at the high
+    // load the three are similar (2.3).
+    let share = |m: &str, l: usize| find("fig_2_10").value(&format!("share_{m}_{l}")).unwrap();
+    assert!(share("sol", 3) > share("sol", 0) + 0.05);
+    assert!(["mg", "lg", "sol"].iter().all(|m| (share(m, 3) - 1.0 / 3.0).abs() < 0.06));
+
     // Table 2-1: AT length (linear) = 1.0103 × slack, within the table's 0.1 mm rounding.
     assert!(find("fig_2_3").value("max_linear_length_difference_mm").unwrap() <= 0.05 + 1e-9);
 

@@ -442,6 +442,8 @@ pub fn fig_2_13(options: &Options) -> FigureResult {
 /// One Table 2-1 subject at one chapter 2 load: the trial and the AT moment and force the
 /// method gives (each subject's stiffness with c_e), over its first crank cycle.
 pub struct Chapter2Trial {
+    /// The whole trial (five cycles).
+    pub trial: musculotendon::synthetic::AchillesTrial,
     /// Crank angle, degrees, one cycle.
     pub crank_deg: Vec<f64>,
     /// Estimated AT moment, N·m.
@@ -453,8 +455,14 @@ pub struct Chapter2Trial {
 }
 
 /// The SYNTHETIC chapter 2 lab at the chapter's four loads (80 r.p.m., 14–44 N m), per
-/// subject of Table 2-1 and load.
-pub fn chapter_2_lab() -> musculotendon::Result<Vec<Vec<Chapter2Trial>>> {
+/// subject of Table 2-1 and load; built once per run (nine figures read it).
+pub fn chapter_2_lab() -> musculotendon::Result<&'static [Vec<Chapter2Trial>]> {
+    static LAB: std::sync::OnceLock<musculotendon::Result<Vec<Vec<Chapter2Trial>>>> =
+        std::sync::OnceLock::new();
+    LAB.get_or_init(build_chapter_2_lab).as_deref().map_err(Clone::clone)
+}
+
+fn build_chapter_2_lab() -> musculotendon::Result<Vec<Vec<Chapter2Trial>>> {
     use musculotendon::synthetic::{AchillesLoad, achilles_trial};
     TABLE_2_1
         .iter()
@@ -477,6 +485,7 @@ pub fn chapter_2_lab() -> musculotendon::Result<Vec<Vec<Chapter2Trial>>> {
                         moment: moment[..cycle].to_vec(),
                         force: force[..cycle].to_vec(),
                         net_moment: trial.net_moment[..cycle].to_vec(),
+                        trial,
                     })
                 })
                 .collect()
@@ -484,7 +493,7 @@ pub fn chapter_2_lab() -> musculotendon::Result<Vec<Vec<Chapter2Trial>>> {
         .collect()
 }
 
-fn load_labels() -> Vec<String> {
+pub(super) fn load_labels() -> Vec<String> {
     CHAPTER_2_CONDITIONS.iter().map(|c| format!("{:.0} N m", c.crank_torque)).collect()
 }
 
@@ -570,7 +579,7 @@ pub fn fig_2_12(options: &Options) -> FigureResult {
     ];
     for (l, c) in CHAPTER_2_CONDITIONS.iter().enumerate() {
         let mut per = [Vec::new(), Vec::new()];
-        for s in &lab {
+        for s in lab {
             per[0].push(musculotendon::validation::r_squared(&s[l].moment, &s[l].net_moment)?);
             per[1].push(musculotendon::validation::rmse(&s[l].moment, &s[l].net_moment)?);
         }
@@ -604,23 +613,11 @@ pub fn fig_2_12(options: &Options) -> FigureResult {
 /// Figure 2-15: the net ankle moment over a crank cycle at four loads, mean ± SE over
 /// subjects (SYNTHETIC).
 pub fn fig_2_15(options: &Options) -> FigureResult {
-    let lab = chapter_2_lab()?;
-    let colours = [BLUE, GREEN, ORANGE, RED];
-    let mut plot = Vec::new();
+    let (panel, means) =
+        super::chapter2::by_load_panel("", "net ankle moment (N m)", |t| t.net_moment.clone())?;
     let mut lines =
         vec!["SYNTHETIC chapter 2 lab: peak of the mean net ankle moment (N m) per load".to_string()];
-    for (l, c) in CHAPTER_2_CONDITIONS.iter().enumerate() {
-        let crank = &lab[0][l].crank_deg;
-        let stats = musculotendon::cycle::cycle_statistics(
-            &lab.iter().map(|s| s[l].net_moment.clone()).collect::<Vec<_>>(),
-        )?;
-        let mean = &stats.mean;
-        let se = stats.standard_error.unwrap_or_else(|| vec![0.0; mean.len()]);
-        let series =
-            |f: &dyn Fn(usize) -> f64| crank.iter().enumerate().map(|(i, d)| (*d, f(i))).collect::<Vec<_>>();
-        plot.push(Line::new(&format!("{:.0} N m", c.crank_torque), series(&|i| mean[i]), colours[l]));
-        plot.push(Line::new("", series(&|i| mean[i] + se[i]), colours[l]).dotted());
-        plot.push(Line::new("", series(&|i| mean[i] - se[i]), colours[l]).dotted());
+    for (c, mean) in CHAPTER_2_CONDITIONS.iter().zip(&means) {
         lines.push(format!("{:.0} N m: {:.1}", c.crank_torque, mean.iter().cloned().fold(0.0, f64::max)));
     }
     let file = options.out_dir.join("fig_2_15_net_moment_with_load.svg");
@@ -628,7 +625,7 @@ pub fn fig_2_15(options: &Options) -> FigureResult {
         &file,
         "Figure 2-15: net ankle moment over a crank cycle at four loads, 80 r.p.m. - SYNTHETIC lab (mean, dotted ± SE, over Table 2-1 subjects)",
         1,
-        &[Panel::new("", "crank angle (°)", "net ankle moment (N m)", plot).crank_angle()],
+        &[panel],
     )?;
     Ok(Report {
         name: "fig_2_15",

@@ -5,6 +5,7 @@
 #![allow(dead_code)]
 
 pub mod chapter1_2;
+pub mod chapter2;
 pub mod chapter3;
 pub mod chapter4;
 pub mod plot;
@@ -68,11 +69,18 @@ pub fn mean_se(values: &[f64]) -> musculotendon::Result<(f64, f64)> {
 /// A figure: it writes its SVG into the options' folder and reports.
 pub type Figure = fn(&Options) -> FigureResult;
 
-pub const ALL: [(&str, Figure); 22] = [
+pub const ALL: [(&str, Figure); 29] = [
     ("fig_1_3", chapter1_2::fig_1_3),
     ("table_3_3", chapter1_2::table_3_3),
+    ("fig_2_2", chapter2::fig_2_2),
     ("fig_2_3", chapter1_2::fig_2_3),
+    ("fig_2_4", chapter2::fig_2_4),
+    ("fig_2_5", chapter2::fig_2_5),
+    ("fig_2_6", chapter2::fig_2_6),
+    ("fig_2_7", chapter2::fig_2_7),
+    ("fig_2_8", chapter2::fig_2_8),
     ("fig_2_9", chapter1_2::fig_2_9),
+    ("fig_2_10", chapter2::fig_2_10),
     ("fig_2_11", chapter1_2::fig_2_11),
     ("fig_2_12", chapter1_2::fig_2_12),
     ("fig_2_13", chapter1_2::fig_2_13),
