@@ -203,6 +203,77 @@ fn the_chapter_2_lab_recovers_its_truth_and_rejects_bad_loads() {
     assert!(achilles_trial(&weak, &AchillesLoad::low(), 1).is_err());
 }
 
+/// The chapter 2 lab's leg: moment arms and MTU lengths from the subject's scaled paths at the
+/// linkage's angles, the effective moment arm their PCSA-weighted mean (Eq. 2-2), intensities
+/// whose cycle means are the trial's, a crank torque whose mean is the load, and raw EMG whose
+/// power follows the intensity.
+#[test]
+fn the_chapter_2_lab_pedals_an_opensim_leg() {
+    use musculotendon::achilles::TricepsSurae;
+    use musculotendon::achilles::effective_moment_arm;
+    use musculotendon::synthetic::{
+        AchillesLoad, AnkleMuscle, ScaledLeg, achilles_emg, achilles_pcsa_fractions, achilles_trial,
+    };
+    use musculotendon::thesis::TABLE_2_1;
+    let subject = &TABLE_2_1[3];
+    let load = AchillesLoad::high();
+    let t = achilles_trial(subject, &load, 4).unwrap();
+    let leg = ScaledLeg::new(subject.height, subject.mass).unwrap();
+    let fractions = achilles_pcsa_fractions().unwrap();
+    for i in (0..t.crank_angle.len()).step_by(41) {
+        let (l, r) = leg.length_and_plantarflexion_arm(
+            AnkleMuscle::MedialGastrocnemius,
+            t.knee_flexion[i],
+            t.ankle_dorsiflexion[i],
+        );
+        assert_relative_eq!(t.mtu_length.medial_gastrocnemius[i], l, max_relative = 1e-12);
+        assert_relative_eq!(t.moment_arms.medial_gastrocnemius[i], r, max_relative = 1e-12);
+        let arms = TricepsSurae {
+            medial_gastrocnemius: t.moment_arms.medial_gastrocnemius[i],
+            lateral_gastrocnemius: t.moment_arms.lateral_gastrocnemius[i],
+            soleus: t.moment_arms.soleus[i],
+        };
+        assert_relative_eq!(
+            t.moment_arm[i],
+            effective_moment_arm(&arms, &fractions).unwrap(),
+            max_relative = 1e-12
+        );
+        assert!((0.035..0.05).contains(&t.moment_arm[i]), "moment arm {}", t.moment_arm[i]);
+    }
+    // Knee flexion 30–120°, ankle within −30..+15° (cycling ranges).
+    assert!(t.knee_flexion.iter().all(|k| (30f64.to_radians()..120f64.to_radians()).contains(k)));
+    assert!(t.ankle_dorsiflexion.iter().all(|a| (-30f64.to_radians()..15f64.to_radians()).contains(a)));
+    // The first cycle's mean intensity is the trial's; every intensity within [0, 1].
+    let mean = t.intensity.soleus[..360].iter().sum::<f64>() / 360.0;
+    assert_relative_eq!(mean, t.mean_intensity.soleus, max_relative = 1e-12);
+    assert!(
+        t.intensity
+            .medial_gastrocnemius
+            .iter()
+            .chain(&t.tibialis_anterior_intensity)
+            .all(|i| (0.0..=1.0).contains(i))
+    );
+    // One leg's effective force gives half the crank torque on average: the two legs give the load.
+    let crank = 0.17 * subject.height / 1.70;
+    let torque = t.effective_pedal_force[..360].iter().sum::<f64>() / 360.0 * crank;
+    assert_relative_eq!(2.0 * torque, load.crank_torque, max_relative = 1e-9);
+    // Raw EMG: 2 kHz over the trial's five cycles (3.75 s), louder in the MG's burst than outside it.
+    let emg = achilles_emg(&t, AnkleMuscle::MedialGastrocnemius, 2000.0, 1).unwrap();
+    assert_eq!(emg.len(), 7500);
+    let rms = |from: usize, to: usize| {
+        (emg[from..to].iter().map(|v| v * v).sum::<f64>() / (to - from) as f64).sqrt()
+    };
+    // 110° of a 0.75 s cycle is sample 458; 290° is 1208.
+    assert!(rms(408, 508) > 3.0 * rms(1158, 1258));
+    assert!(achilles_emg(&t, AnkleMuscle::PeroneusLongus, 2000.0, 1).is_err());
+    assert!(achilles_emg(&t, AnkleMuscle::Soleus, 500.0, 1).is_err());
+    let mut broken = t.clone();
+    broken.intensity.soleus.pop();
+    assert!(achilles_emg(&broken, AnkleMuscle::Soleus, 2000.0, 1).is_err());
+    broken.intensity.soleus = vec![f64::NAN; t.crank_angle.len()];
+    assert!(achilles_emg(&broken, AnkleMuscle::Soleus, 2000.0, 1).is_err());
+}
+
 #[test]
 fn chapter_2_loads_interpolate_between_the_low_and_the_high() {
     use musculotendon::synthetic::AchillesLoad;

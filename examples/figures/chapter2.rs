@@ -308,7 +308,7 @@ pub fn fig_2_5(options: &Options) -> FigureResult {
         .collect::<musculotendon::Result<Vec<_>>>()?;
     let mut plot = Vec::new();
     let mut lines = vec![
-        "max isometric plantarflexion moment (N m) at 50° knee flexion, median [range] over 10 subjects; triceps surae share".to_string(),
+        "max isometric plantarflexion moment (N m) at 50° knee flexion, range over 10 subjects; triceps surae share".to_string(),
     ];
     let mut shares = Vec::new();
     for (k, &ankle) in ISOMETRIC_ANKLES.iter().enumerate() {
