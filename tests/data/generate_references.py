@@ -57,6 +57,15 @@ def run_in_venv(pins, script):
     subprocess.check_call([python, os.path.abspath(script)])
 
 
+def main_in_venv(pins, script, main):
+    """Runs `main` inside tests/data/.venv, creating it and installing `pins` first
+    when called from outside (the entry point of the one-job reference scripts)."""
+    if in_venv():
+        main()
+    else:
+        run_in_venv(pins, script)
+
+
 def slider_model(osim):
     """A model of one body on a SliderJoint from the ground: the coordinate is
     the length of a path from the ground's origin to the body's."""

@@ -97,9 +97,6 @@ def main():
 
 if __name__ == "__main__":
     sys.path.insert(0, HERE)
-    from generate_references import in_venv, run_in_venv
+    from generate_references import main_in_venv
 
-    if in_venv():
-        main()
-    else:
-        run_in_venv(PINS, __file__)
+    main_in_venv(PINS, __file__, main)
