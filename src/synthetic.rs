@@ -73,7 +73,10 @@ pub enum Muscle {
 pub struct Noise {
     /// Fascicle-length white noise, m.
     pub fascicle_length: f64,
-    /// Pennation white noise, rad.
+    /// Pennation white noise per digitised frame, rad. The thesis-like 3.2° is
+    /// mostly averaged out of the Fourier-fitted series, but the geometric models
+    /// start from one frame ([`SyntheticTrial::initial_pennation`]), so it sets
+    /// Figure 4-8's pennation RMSE.
     pub pennation: f64,
     /// Tendon-length (MTJ digitising) white noise, m.
     pub tendon_length: f64,
@@ -141,7 +144,7 @@ impl Noise {
     pub fn thesis_like() -> Self {
         Self {
             fascicle_length: 1e-3,
-            pennation: 0.7f64.to_radians(),
+            pennation: 3.2f64.to_radians(),
             tendon_length: 3e-4,
             fascicle_length_drift: 3e-3,
             pennation_drift: 0.8f64.to_radians(),
@@ -397,36 +400,45 @@ pub struct SyntheticTrial {
     pub measured_tendon_length: Vec<f64>,
     /// Index of the 270° initial state of the geometric model.
     pub initial_index: usize,
+    /// The fascicle length digitised in the one frame at 270° the geometric model
+    /// starts from (the raw measurement, with its frame noise: smoothing the
+    /// measured series does not change it), m.
+    pub initial_fascicle_length: f64,
+    /// The pennation digitised in that frame, rad.
+    pub initial_pennation: f64,
 }
 
 impl SyntheticTrial {
     /// The trial as a geometric model sees it (4.2.3): belly length, the measured
-    /// total activation, and the initial state read from the *measured* fascicle length
-    /// and pennation at 270° (the truth when the lab has no noise).
+    /// total activation, and the initial state digitised in the one frame at 270°
+    /// ([`initial_fascicle_length`](Self::initial_fascicle_length),
+    /// [`initial_pennation`](Self::initial_pennation); the truth when the lab has no
+    /// noise). The thesis took its initial conditions "from the experimental data
+    /// during pedal upstroke before the muscle was active" (4.2.3).
     ///
     /// # Errors
     /// [`Error::InvalidInput`](crate::Error::InvalidInput) where the public
-    /// fields were changed so that `initial_index` is not a sample of the
-    /// measured series.
+    /// fields were changed so that `initial_index` is not a sample of the belly
+    /// length.
     pub fn geometry_trial(&self) -> crate::Result<GeometryTrial<'_, f64>> {
         let i = self.initial_index;
-        match (self.measured_fascicle_length.get(i), self.measured_pennation.get(i)) {
-            (Some(&initial_fascicle_length), Some(&initial_pennation)) => Ok(GeometryTrial {
-                belly_length: &self.belly_length,
-                activation: &self.measured_activation.total,
-                sample_interval: self.sample_interval,
-                boundary: Boundary::Periodic,
-                start: i,
-                initial_fascicle_length,
-                initial_pennation,
-                initial_load: crate::geometry::InitialLoad::FascicleForce,
-            }),
-            _ => Err(crate::Error::InvalidInput {
+        if i >= self.belly_length.len() {
+            return Err(crate::Error::InvalidInput {
                 name: "initial_index",
                 value: i as f64,
-                expected: "an index of measured_fascicle_length and measured_pennation",
-            }),
+                expected: "an index of belly_length",
+            });
         }
+        Ok(GeometryTrial {
+            belly_length: &self.belly_length,
+            activation: &self.measured_activation.total,
+            sample_interval: self.sample_interval,
+            boundary: Boundary::Periodic,
+            start: i,
+            initial_fascicle_length: self.initial_fascicle_length,
+            initial_pennation: self.initial_pennation,
+            initial_load: crate::geometry::InitialLoad::FascicleForce,
+        })
     }
 }
 
@@ -677,7 +689,11 @@ pub fn generate(
         total: periodic_activation(&ZajacActivation::total(), &measured_excitation.total, dt, 1e-13, 500)?,
     };
 
+    let (initial_fascicle_length, initial_pennation) =
+        (measured_fascicle_length[initial_index], measured_pennation[initial_index]);
     Ok(SyntheticTrial {
+        initial_fascicle_length,
+        initial_pennation,
         muscle,
         condition: *condition,
         crank_angle,

@@ -315,6 +315,9 @@ fn the_synthetic_lab_scores_the_thesis_models_as_the_thesis_does() {
         );
         let rmse = 100.0 * s.fascicle_length_rmse;
         assert!((9.0..=15.0).contains(&rmse), "{name} RMSE l_f {rmse} % l0");
+        // Pennation RMSE 3.3° in the thesis: the models start from one digitised frame.
+        let rmse_beta = s.pennation_rmse.to_degrees();
+        assert!((2.8..=3.8).contains(&rmse_beta), "{name} RMSE β {rmse_beta}°");
     }
     let spread = |f: fn(&musculotendon::geometry::TrialScore<f64>) -> f64| {
         let v: Vec<f64> = scores.iter().map(f).collect();

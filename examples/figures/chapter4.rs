@@ -21,7 +21,7 @@ fn lab(seed: u64) -> LabSettings {
 }
 
 fn geometry_trial(trial: &SyntheticTrial) -> musculotendon::Result<GeometryTrial<'_, f64>> {
-    // The initial state as measured at 270° (with its noise, as in the thesis).
+    // The initial state digitised in the one frame at 270° (with its noise, as in the thesis).
     trial.geometry_trial()
 }
 
