@@ -901,6 +901,56 @@ impl AchillesLoad {
     }
 }
 
+/// What errs in the synthetic chapter 2 lab, as in the thesis's experiment (2.4 discusses
+/// each): the MTJ's digitising and tracking, the scaled model's moment arms, the isometric
+/// protocol's stiffness, the tibialis anterior's co-contraction and the inverse dynamics.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct AchillesNoise {
+    /// Half-width of the uniform digitising error of the MTJ in the image, per frame, m.
+    pub mtj_digitising: f64,
+    /// Standard deviation of a smooth tracking drift of the MTJ along the tendon, m.
+    pub mtj_drift: f64,
+    /// Standard deviation of the scaled model's relative moment-arm error, per subject
+    /// (the true arms are the model's × (1 + error); the method uses the model's).
+    pub moment_arm_error: f64,
+    /// Standard deviation of the isometric protocol's relative stiffness error, per subject
+    /// (the true tendon is Table 2-1's stiffness × (1 + error); the method uses Table 2-1's).
+    pub stiffness_error: f64,
+    /// Tibialis anterior force at full intensity as a fraction of its F_max (225 kPa);
+    /// its dorsiflexion moment lowers the net moment while it is active (260°–360°).
+    pub co_contraction: f64,
+    /// Standard deviation of the inverse dynamics' white noise, N·m.
+    pub net_moment: f64,
+}
+
+impl AchillesNoise {
+    /// Digitising only (±0.15 mm): the truth otherwise.
+    pub fn none() -> Self {
+        Self {
+            mtj_digitising: 1.5e-4,
+            mtj_drift: 0.0,
+            moment_arm_error: 0.0,
+            stiffness_error: 0.0,
+            co_contraction: 0.0,
+            net_moment: 0.0,
+        }
+    }
+
+    /// Errors of the size the thesis's experiment suggests, tuned so that Figure 2-13's
+    /// 91 ± 10 % counts land near the thesis's (`docs/figures.md`).
+    pub fn thesis_like() -> Self {
+        Self {
+            mtj_digitising: 1.5e-4,
+            mtj_drift: 4e-4,
+            moment_arm_error: 0.05,
+            stiffness_error: 0.05,
+            co_contraction: 1.0,
+            net_moment: 0.5,
+        }
+    }
+}
+
 /// Cycles of crank angle (360 samples each) of a synthetic chapter 2 trial at 80 r.p.m.
 pub const ACHILLES_CYCLES: usize = 5;
 
@@ -918,7 +968,9 @@ pub struct AchillesTrial {
     pub true_force: Vec<f64>,
     /// Effective moment arm of the triceps surae (Eq. 2-2), m.
     pub moment_arm: Vec<f64>,
-    /// Net ankle moment from "inverse dynamics": the true AT moment / 0.91, N·m.
+    /// Net ankle moment from "inverse dynamics": the true AT moment (true force × true
+    /// moment arm) / 0.91, less the tibialis anterior's moment, with the noise of
+    /// [`AchillesNoise::net_moment`], N·m.
     pub net_moment: Vec<f64>,
     /// The trial's EMG scale factor c_e (2.2.5).
     pub excitation_scale: f64,
@@ -943,6 +995,11 @@ pub struct AchillesTrial {
     /// The cycle means of [`intensity`](Self::intensity): the subject's intensities at this
     /// load (the load's, times a subject factor), behind c_e.
     pub mean_intensity: TricepsSurae<f64>,
+    /// The true effective moment arm ([`moment_arm`](Self::moment_arm) is the scaled
+    /// model's, which the method uses), m.
+    pub true_moment_arm: Vec<f64>,
+    /// The true AT linear stiffness at the MTJ (Table 2-1's is what was measured), N/m.
+    pub true_stiffness: f64,
 }
 
 /// PCSA fractions of the synthetic chapter 2 lab's triceps surae: the volumes
@@ -989,16 +1046,20 @@ fn achilles_force_shape(deg: f64) -> f64 {
 /// come from its paths at the linkage's knee and ankle angles. Each subject (by
 /// number, not by `seed`) has their own ankle pattern (mean ± 3°, amplitude ± 15 %,
 /// phase ± 8°; 2° more dorsiflexion at 44 than at 14 N·m), burst timing (± 8°) and intensity factors (log-normal, 20 %) of
-/// MG, LG and SOL, the same at every load; `seed` draws the digitising noise.
+/// MG, LG and SOL, the same at every load, and their own systematic errors of
+/// moment arm and stiffness ([`AchillesNoise`]); `seed` draws the digitising noise,
+/// the tracking drift and the inverse dynamics' noise.
 ///
 /// # Errors
 /// An F_max outside (0, 10⁵] N, a peak force fraction outside [0, 1] or an intensity
-/// outside (0, 1]; a height or mass [`ScaledLeg::new`] rejects; a slack length or
+/// outside (0, 1]; a noise term negative or not finite, a relative error above 0.2 or
+/// a co-contraction above 1; a height or mass [`ScaledLeg::new`] rejects; a slack length or
 /// stiffness the tendon rejects; any error of the crate's own geometry functions
 /// (none for Table 2-1's subjects).
 pub fn achilles_trial(
     subject: &crate::thesis::FemaleSubject,
     load: &AchillesLoad,
+    noise: &AchillesNoise,
     seed: u64,
 ) -> Result<AchillesTrial> {
     use crate::achilles::{
@@ -1020,6 +1081,19 @@ pub fn achilles_trial(
     ] {
         check_input(name, v, "in (0, 1]", |i| i > 0.0 && i <= 1.0)?;
     }
+    for (name, v) in [
+        ("noise.mtj_digitising", noise.mtj_digitising),
+        ("noise.mtj_drift", noise.mtj_drift),
+        ("noise.moment_arm_error", noise.moment_arm_error),
+        ("noise.stiffness_error", noise.stiffness_error),
+        ("noise.co_contraction", noise.co_contraction),
+        ("noise.net_moment", noise.net_moment),
+    ] {
+        check_input(name, v, "finite and ≥ 0", |x| x >= 0.0)?;
+    }
+    check_input("noise.moment_arm_error", noise.moment_arm_error, "at most 0.2", |x| x <= 0.2)?;
+    check_input("noise.stiffness_error", noise.stiffness_error, "at most 0.2", |x| x <= 0.2)?;
+    check_input("noise.co_contraction", noise.co_contraction, "at most 1", |x| x <= 1.0)?;
     let leg = ScaledLeg::new(subject.height, subject.mass)?;
     let fractions = leg.triceps_surae_pcsa().fractions()?;
     // The subject's own pedalling and EMG (by subject number: the same at every load).
@@ -1034,6 +1108,9 @@ pub fn achilles_trial(
     pedalling.ankle_mean += 2f64.to_radians() * weight;
     let mut factor = || (0.2 * own.sample()).exp();
     let factors = [factor(), factor(), factor()];
+    // The subject's systematic errors: the scaled model's moment arms and the isometric stiffness.
+    let arm_scale = (1.0 + noise.moment_arm_error * own.sample()).clamp(0.5, 1.5);
+    let true_stiffness = subject.stiffness * (1.0 + noise.stiffness_error * own.sample()).clamp(0.5, 1.5);
     let per_cycle = 360;
     // EMG bursts (von Mises bumps at MG 110°, LG 120°, SOL 95°, TA 330°), scaled to the
     // subject's mean intensities and clipped at the maximum-effort reference (1).
@@ -1065,7 +1142,7 @@ pub fn achilles_trial(
         soleus: mean_intensity.soleus.sqrt(),
     };
     let c_e = emg_scale_factor(&excitation, &fractions)?;
-    let truth = PiecewiseLinearTendon::with_thesis_toe(subject.slack_length, subject.stiffness)?;
+    let truth = PiecewiseLinearTendon::with_thesis_toe(subject.slack_length, true_stiffness)?;
     let n = per_cycle * ACHILLES_CYCLES;
     // Image-to-probe calibration (Prager et al. 1998): image plane 15 mm below the triad, rotated 90° about x.
     let calibration = Isometry3::from_parts(
@@ -1073,6 +1150,9 @@ pub fn achilles_trial(
         UnitQuaternion::from_axis_angle(&Vector3::x_axis(), core::f64::consts::FRAC_PI_2),
     );
     let mut rng = Normal::new(seed);
+    let tracking = drift(n, noise.mtj_drift, &mut rng)?;
+    let tibialis_force = noise.co_contraction
+        * leg.max_isometric_force(AnkleMuscle::TibialisAnterior, THESIS_SPECIFIC_TENSION);
     let series = || Vec::with_capacity(n);
     let triple =
         || TricepsSurae { medial_gastrocnemius: series(), lateral_gastrocnemius: series(), soleus: series() };
@@ -1092,6 +1172,8 @@ pub fn achilles_trial(
         intensity: triple(),
         tibialis_anterior_intensity: series(),
         mean_intensity,
+        true_moment_arm: series(),
+        true_stiffness,
     };
     let per_leg = 0.5 * load.crank_torque / pedalling.crank_length;
     for i in 0..n {
@@ -1112,9 +1194,10 @@ pub fn achilles_trial(
         let origin = mtj + outward * 0.03;
         let pose = probe_pose(&origin, &(origin + along * 0.05), &(origin + Vector3::y() * 0.04))?;
         let in_image = (pose * calibration).inverse() * mtj;
-        // Digitising noise, uniform in ±0.15 mm.
-        let mut jitter = || 1.5e-4 * (2.0 * rng.uniform() - 1.0);
-        let digitised = Point2::new(in_image.x + jitter(), in_image.y + jitter());
+        // Digitising noise, uniform in ±mtj_digitising, and the tracking drift along the
+        // tendon (the image's x axis is the probe's, along the tendon).
+        let mut jitter = || noise.mtj_digitising * (2.0 * rng.uniform() - 1.0);
+        let digitised = Point2::new(in_image.x + tracking[i] + jitter(), in_image.y + jitter());
         let marker = insertion + outward * (0.012 + 0.004);
         let estimated_insertion = calcaneus_insertion(&marker, &outward, 0.012, 0.004)?;
         let junction = image_point_to_lab(&digitised, &calibration, &pose)?;
@@ -1135,7 +1218,17 @@ pub fn achilles_trial(
         trial.tendon_length.push(tendon_length(&estimated_insertion, &junction)?);
         trial.true_force.push(f);
         trial.moment_arm.push(arm);
-        trial.net_moment.push(f * arm / crate::achilles::THESIS_TRICEPS_SURAE_SHARE);
+        // Inverse dynamics: the true AT moment over the triceps surae's 91 %, less the
+        // tibialis anterior's dorsiflexion moment (its arm is negative), with white noise.
+        let true_arm = arm * arm_scale;
+        let tibialis =
+            at(AnkleMuscle::TibialisAnterior).1 * tibialis_force * cycle_intensity[3][i % per_cycle].sqrt();
+        trial.true_moment_arm.push(true_arm);
+        trial.net_moment.push(
+            f * true_arm / crate::achilles::THESIS_TRICEPS_SURAE_SHARE
+                + tibialis
+                + noise.net_moment * rng.sample(),
+        );
         trial.knee_flexion.push(knee);
         trial.ankle_dorsiflexion.push(ankle);
         for (series, value) in [

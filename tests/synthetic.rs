@@ -186,10 +186,10 @@ fn the_default_truth_is_none_of_the_tested_models_and_the_emg_errs() {
 #[test]
 fn the_chapter_2_lab_recovers_its_truth_and_rejects_bad_loads() {
     use musculotendon::achilles::slack_length_from_cycling;
-    use musculotendon::synthetic::{AchillesLoad, achilles_trial};
+    use musculotendon::synthetic::{AchillesLoad, AchillesNoise, achilles_trial};
     use musculotendon::thesis::{SLACK_CRANK_ANGLE, TABLE_2_1};
     let subject = &TABLE_2_1[0];
-    let t = achilles_trial(subject, &AchillesLoad::high(), 1).unwrap();
+    let t = achilles_trial(subject, &AchillesLoad::high(), &AchillesNoise::none(), 1).unwrap();
     // The tracked AT length at 310° gives the slack length back to 0.5 mm.
     let slack = slack_length_from_cycling(&t.crank_angle, &t.tendon_length, SLACK_CRANK_ANGLE).unwrap();
     assert!((slack - subject.slack_length).abs() < 5e-4, "{slack}");
@@ -197,10 +197,21 @@ fn the_chapter_2_lab_recovers_its_truth_and_rejects_bad_loads() {
     let k = t.true_force.iter().position(|f| *f > 0.0).unwrap() + 50;
     assert_relative_eq!(t.net_moment[k] * 0.91, t.true_force[k] * t.moment_arm[k], max_relative = 1e-12);
     let bad = AchillesLoad { peak_force_fraction: f64::NAN, ..AchillesLoad::low() };
-    assert!(achilles_trial(subject, &bad, 1).is_err());
+    assert!(achilles_trial(subject, &bad, &AchillesNoise::none(), 1).is_err());
+    let bad_noise = AchillesNoise { mtj_drift: -1e-4, ..AchillesNoise::thesis_like() };
+    assert!(achilles_trial(subject, &AchillesLoad::low(), &bad_noise, 1).is_err());
+    let bad_noise = AchillesNoise { moment_arm_error: 0.5, ..AchillesNoise::thesis_like() };
+    assert!(achilles_trial(subject, &AchillesLoad::low(), &bad_noise, 1).is_err());
+    // With the thesis-like errors, the net moment carries the true moment arm and the
+    // tibialis anterior's co-contraction: below AT moment / 0.91 while the TA is active.
+    let noisy = achilles_trial(subject, &AchillesLoad::high(), &AchillesNoise::thesis_like(), 1).unwrap();
+    let at_330 = 330;
+    let expected = noisy.true_force[at_330] * noisy.true_moment_arm[at_330] / 0.91;
+    assert!(noisy.net_moment[at_330] < expected - 1.0, "{} vs {expected}", noisy.net_moment[at_330]);
+    assert!((noisy.true_stiffness / subject.stiffness - 1.0).abs() < 0.3);
     let mut weak = *subject;
     weak.max_isometric_force = -1.0;
-    assert!(achilles_trial(&weak, &AchillesLoad::low(), 1).is_err());
+    assert!(achilles_trial(&weak, &AchillesLoad::low(), &AchillesNoise::none(), 1).is_err());
 }
 
 /// The chapter 2 lab's leg: moment arms and MTU lengths from the subject's scaled paths at the
@@ -212,12 +223,13 @@ fn the_chapter_2_lab_pedals_an_opensim_leg() {
     use musculotendon::achilles::TricepsSurae;
     use musculotendon::achilles::effective_moment_arm;
     use musculotendon::synthetic::{
-        AchillesLoad, AnkleMuscle, ScaledLeg, achilles_emg, achilles_pcsa_fractions, achilles_trial,
+        AchillesLoad, AchillesNoise, AnkleMuscle, ScaledLeg, achilles_emg, achilles_pcsa_fractions,
+        achilles_trial,
     };
     use musculotendon::thesis::TABLE_2_1;
     let subject = &TABLE_2_1[3];
     let load = AchillesLoad::high();
-    let t = achilles_trial(subject, &load, 4).unwrap();
+    let t = achilles_trial(subject, &load, &AchillesNoise::thesis_like(), 4).unwrap();
     let leg = ScaledLeg::new(subject.height, subject.mass).unwrap();
     let fractions = achilles_pcsa_fractions().unwrap();
     for i in (0..t.crank_angle.len()).step_by(41) {

@@ -342,12 +342,19 @@ fn estimated_moment(
     Ok((tendon_moment(&force, &trial.moment_arm)?, force, slack))
 }
 
+/// The mean over a chapter 2 trial's crank cycles of 360 samples (`cycle::cycle_statistics`).
+fn cycle_mean(series: &[f64]) -> musculotendon::Result<Vec<f64>> {
+    let cycles: Vec<Vec<f64>> = series.chunks_exact(360).map(<[f64]>::to_vec).collect();
+    Ok(musculotendon::cycle::cycle_statistics(&cycles)?.mean)
+}
+
 /// Figure 2-13's estimates on the SYNTHETIC chapter 2 lab (`synthetic::achilles_trial`):
 /// the slack at 310°, then AT force from the subject's or the group's stiffness, with or
-/// without the EMG scale factor c_e, and its peak moment against the net ankle moment.
+/// without the EMG scale factor c_e, and the peak of its cycle-averaged moment against the
+/// cycle-averaged net ankle moment's.
 pub fn figure_2_13_estimates() -> musculotendon::Result<Vec<Figure213Subject>> {
     use musculotendon::achilles::peak_moment_ratio;
-    use musculotendon::synthetic::{AchillesLoad, achilles_trial};
+    use musculotendon::synthetic::{AchillesLoad, AchillesNoise, achilles_trial};
     let loads = [AchillesLoad::low(), AchillesLoad::high()];
     TABLE_2_1
         .iter()
@@ -357,16 +364,19 @@ pub fn figure_2_13_estimates() -> musculotendon::Result<Vec<Figure213Subject>> {
             let mut difference = [0.0; 3];
             let mut slack_estimate = 0.0;
             for (l, load) in loads.iter().enumerate() {
-                let trial = achilles_trial(subject, load, (s * 10 + l) as u64)?;
+                let trial =
+                    achilles_trial(subject, load, &AchillesNoise::thesis_like(), (s * 10 + l) as u64)?;
                 let c_e = trial.excitation_scale;
-                let peak_net = trial.net_moment.iter().fold(0.0f64, |a, &b| a.max(b));
+                // Each series averaged over the trial's crank cycles, as the thesis did.
+                let net = cycle_mean(&trial.net_moment)?;
+                let peak_net = net.iter().fold(0.0f64, |a, &b| a.max(b));
                 let methods = [(subject.stiffness, c_e), (GROUP_STIFFNESS, c_e), (subject.stiffness, 1.0)];
                 for (m, (stiffness, scale)) in methods.into_iter().enumerate() {
                     let (moment, _, slack) = estimated_moment(&trial, stiffness, scale)?;
                     if m == 0 {
                         slack_estimate += slack / loads.len() as f64;
                     }
-                    let r = peak_moment_ratio(&moment, &trial.net_moment)?;
+                    let r = peak_moment_ratio(&cycle_mean(&moment)?, &net)?;
                     ratio[m] += r / loads.len() as f64;
                     difference[m] += (r - 1.0) * peak_net / loads.len() as f64;
                 }
@@ -463,7 +473,7 @@ pub fn chapter_2_lab() -> musculotendon::Result<&'static [Vec<Chapter2Trial>]> {
 }
 
 fn build_chapter_2_lab() -> musculotendon::Result<Vec<Vec<Chapter2Trial>>> {
-    use musculotendon::synthetic::{AchillesLoad, achilles_trial};
+    use musculotendon::synthetic::{AchillesLoad, AchillesNoise, achilles_trial};
     TABLE_2_1
         .iter()
         .enumerate()
@@ -475,6 +485,7 @@ fn build_chapter_2_lab() -> musculotendon::Result<Vec<Vec<Chapter2Trial>>> {
                     let trial = achilles_trial(
                         subject,
                         &AchillesLoad::at(c.crank_torque)?,
+                        &AchillesNoise::thesis_like(),
                         (100 + s * 10 + l) as u64,
                     )?;
                     let (moment, force, _) =

@@ -391,6 +391,8 @@ pub fn fig_2_6(options: &Options) -> FigureResult {
         }
     }
     let fit = two_segment_fit(&length, &force, THESIS_TOE_FORCE_THRESHOLD)?;
+    // The inverse-dynamics force carries the model's moment-arm error: F r_true / r_model.
+    let arm_ratio = t.true_moment_arm[0] / t.moment_arm[0];
     let mm = |l: f64| 1e3 * l;
     let points: Vec<(f64, f64)> =
         length.iter().zip(&force).filter(|(_, f)| **f > 0.0).map(|(l, f)| (mm(*l), *f)).collect();
@@ -429,14 +431,15 @@ pub fn fig_2_6(options: &Options) -> FigureResult {
             mm(fit.linear_start_length)
         ),
         format!(
-            "Table 2-1 (inverse dynamics): k_SEE,T {:.1}, k_SEE {:.1} N/mm, l_0 {:.1}, l_0,linear {:.1} mm; lab truth: k_SEE {:.1} N/mm at the MTJ × c_e {:.2} = {:.1} N/mm of AT force",
+            "Table 2-1 (inverse dynamics): k_SEE,T {:.1}, k_SEE {:.1} N/mm, l_0 {:.1}, l_0,linear {:.1} mm; lab truth: k_SEE {:.1} N/mm at the MTJ × c_e {:.2} × moment-arm error {:.3} = {:.1} N/mm",
             subject.toe_stiffness_inverse_dynamics / 1e3,
             subject.stiffness_inverse_dynamics / 1e3,
             mm(subject.slack_length_inverse_dynamics),
             mm(subject.linear_length_inverse_dynamics),
-            subject.stiffness / 1e3,
+            t.true_stiffness / 1e3,
             t.excitation_scale,
-            subject.stiffness / 1e3 * t.excitation_scale
+            arm_ratio,
+            t.true_stiffness / 1e3 * t.excitation_scale * arm_ratio
         ),
     ];
     Ok(Report {
@@ -447,7 +450,7 @@ pub fn fig_2_6(options: &Options) -> FigureResult {
         values: vec![
             ("linear_stiffness".into(), fit.linear_stiffness),
             ("toe_stiffness".into(), fit.toe_stiffness),
-            ("apparent_stiffness".into(), subject.stiffness * t.excitation_scale),
+            ("apparent_stiffness".into(), t.true_stiffness * t.excitation_scale * arm_ratio),
         ],
     })
 }
