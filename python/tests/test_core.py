@@ -1,0 +1,105 @@
+"""The binding against the crate: the values the Rust tests pin (thesis equations and
+hand computations), the crate's errors as Python exceptions, pickling, threads."""
+
+import pickle
+import threading
+
+import numpy as np
+import pytest
+
+import musculotendon as mt
+
+
+def test_curves_match_the_thesis_equations():
+    # Eq. 3-4 (Otten), as the crate's figure 1-3 prints: F_a(0.5) = 0.263, F_a(1) = 1.
+    fa = mt.otten_force_length(np.array([0.5, 1.0]))
+    assert fa[0] == pytest.approx(0.263, abs=5e-4)
+    assert fa[1] == pytest.approx(1.0, abs=1e-12)
+    # Eq. 3-5/3-6: the passive curve is 0 up to l0 and 0.65 at 1.5 l0.
+    fp = mt.passive_force_length(np.array([1.0, 1.5]))
+    assert fp[0] == pytest.approx(0.0, abs=1e-12)
+    assert fp[1] == pytest.approx(0.65, abs=1e-12)
+    # Eq. 3-7: isometric force is 1 for every element; shortening lowers it.
+    for element in ("one", "slow", "fast"):
+        fv = mt.hill_force_velocity(np.array([0.0, -1.0]), element=element)
+        assert fv[0] == pytest.approx(1.0, abs=1e-12)
+        assert 0.0 < fv[1] < 1.0
+
+
+def test_non_contiguous_arrays_read_like_contiguous_ones():
+    x = np.linspace(0.4, 1.8, 40)
+    assert np.array_equal(mt.otten_force_length(x[::2]), mt.otten_force_length(np.ascontiguousarray(x[::2])))
+
+
+def test_the_muscle_force_is_the_eq_3_1_product():
+    m = mt.OneElementThesisMuscle(max_isometric_force=1179.0, fascicle_slack_length=0.055)
+    n = 5
+    length = np.linspace(0.045, 0.065, n)
+    velocity = np.linspace(-0.2, 0.1, n)
+    pennation = np.full(n, 0.35)
+    activation = np.linspace(0.0, 1.0, n)
+    f = m.force(fascicle_length=length, fascicle_velocity=velocity, pennation=pennation, activation=activation)
+    # F = F_max (a F_a F_v + F_p) cos β (Eq. 3-1), from the curves the module exposes.
+    l_hat, v_hat = length / 0.055, velocity / 0.055
+    expected = 1179.0 * (
+        activation * mt.otten_force_length(l_hat) * mt.hill_force_velocity(v_hat, element="one")
+        + mt.passive_force_length(l_hat)
+    ) * np.cos(pennation)
+    np.testing.assert_allclose(f, expected, rtol=1e-9)
+
+
+def test_bad_input_raises_value_error_naming_the_sample():
+    m = mt.OneElementThesisMuscle(max_isometric_force=1179.0, fascicle_slack_length=0.055)
+    ok = np.full(3, 0.05)
+    with pytest.raises(ValueError, match="activation"):
+        m.force(fascicle_length=ok, fascicle_velocity=np.zeros(3), pennation=np.zeros(3),
+                activation=np.array([0.1, 1.5, 0.2]))
+    with pytest.raises(ValueError):
+        m.force(fascicle_length=ok, fascicle_velocity=np.zeros(2), pennation=np.zeros(3), activation=np.zeros(3))
+    # F_max and l0 swapped (or l0 in mm) is caught by the constructor.
+    with pytest.raises(ValueError, match="fascicle_slack_length"):
+        mt.OneElementThesisMuscle(max_isometric_force=0.055, fascicle_slack_length=1179.0)
+    with pytest.raises(ValueError, match="element"):
+        mt.hill_force_velocity(np.zeros(2), element="medium")
+    with pytest.raises(ValueError):
+        mt.r_squared(predicted=np.ones(4), reference=np.ones(4))  # zero variance
+    with pytest.raises(TypeError):
+        mt.OneElementThesisMuscle(1179.0, 0.055)  # keywords only
+
+
+def test_metrics():
+    x = np.linspace(0.0, 1.0, 11)
+    assert mt.r_squared(predicted=2.0 * x + 1.0, reference=x) == pytest.approx(1.0, abs=1e-12)
+    assert mt.rmse(predicted=x + 0.5, reference=x) == pytest.approx(0.5, abs=1e-12)
+
+
+def test_muscles_pickle_through_the_constructor():
+    m = mt.OneElementThesisMuscle(max_isometric_force=900.0, fascicle_slack_length=0.06)
+    back = pickle.loads(pickle.dumps(m))
+    assert (back.max_isometric_force, back.fascicle_slack_length) == (900.0, 0.06)
+    assert repr(back) == repr(m)
+
+
+def test_threads_run_the_kernel_concurrently_and_agree():
+    m = mt.OneElementThesisMuscle(max_isometric_force=1179.0, fascicle_slack_length=0.055)
+    rng = np.random.default_rng(1)
+    n = 200_000
+    states = dict(
+        fascicle_length=rng.uniform(0.03, 0.08, n),
+        fascicle_velocity=rng.uniform(-0.3, 0.3, n),
+        pennation=rng.uniform(0.0, 0.6, n),
+        activation=rng.uniform(0.0, 1.0, n),
+    )
+    serial = m.force(**states)
+    results = [None] * 4
+
+    def run(i):
+        results[i] = m.force(**states)
+
+    threads = [threading.Thread(target=run, args=(i,)) for i in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for r in results:
+        np.testing.assert_array_equal(r, serial)
