@@ -1,5 +1,7 @@
 """Type stubs of the extension module (units in the docstrings; SI throughout)."""
 
+from __future__ import annotations
+
 import numpy as np
 import numpy.typing as npt
 
@@ -38,6 +40,9 @@ class OneElementThesisMuscle:
         fascicle_velocity: npt.ArrayLike,
         pennation: npt.ArrayLike,
         activation: npt.ArrayLike,
+        out: FloatArray | None = None,
     ) -> FloatArray:
         """Muscle force along the tendon (N) at each state: fascicle length (m), fascicle
-        velocity (m/s, shortening negative), pennation (rad, [0, pi/2)), activation ([0, 1])."""
+        velocity (m/s, shortening negative), pennation (rad, [0, pi/2)), activation ([0, 1]).
+        `out`, a contiguous float64 array of the states' length, receives the forces and is
+        returned (repeated calls then need not allocate)."""

@@ -7,14 +7,15 @@
 //! Long loops run with the GIL released. Errors carry the crate's message: bad input is
 //! `ValueError`, a solver that did not converge is `RuntimeError`.
 
-use musculotendon::batch::OneElementBatch;
+use musculotendon::batch::{OneElementBatch, OneElementKernel};
 use musculotendon::force_length::{OttenForceLength, QuadraticPassiveForceLength};
 use musculotendon::force_velocity::HillForceVelocity;
-use musculotendon::muscle::{MuscleParameters, OneElementMuscle, ThesisOneElementMuscle};
+use musculotendon::muscle::{MuscleParameters, OneElementMuscle};
 use musculotendon::{Error, ForceLength, ForceVelocity};
-use numpy::{PyArray1, PyReadonlyArray1};
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use std::borrow::Cow;
 
 /// The crate's error as the Python exception a caller expects: `RuntimeError` where a
 /// solver or integrator did not converge, `ValueError` for everything the input decides.
@@ -29,43 +30,88 @@ fn to_py(error: Error) -> PyErr {
     }
 }
 
-/// A float64 array as a slice: in place when contiguous, else one copy.
-fn values(array: &PyReadonlyArray1<'_, f64>) -> Vec<f64> {
-    match array.as_slice() {
-        Ok(slice) => slice.to_vec(),
-        Err(_) => array.as_array().iter().copied().collect(),
+/// An input series: any array-like of numbers, as a one-dimensional float64 numpy array
+/// (numpy.asarray converts lists and other dtypes; a float64 array passes as it is).
+fn series<'py>(name: &str, value: &Bound<'py, PyAny>) -> PyResult<PyReadonlyArray1<'py, f64>> {
+    if let Ok(array) = value.extract::<PyReadonlyArray1<'py, f64>>() {
+        return Ok(array);
     }
+    let py = value.py();
+    let converted = py.import("numpy")?.call_method1("asarray", (value, "float64"))?;
+    converted
+        .extract::<PyReadonlyArray1<'py, f64>>()
+        .map_err(|_| PyValueError::new_err(format!("`{name}` must be a one-dimensional array of numbers")))
+}
+
+/// The array's values as a slice: in place when contiguous, one copy otherwise. (While a
+/// call runs with the GIL released, the caller must not write to its inputs from another
+/// thread.)
+fn contiguous<'a>(array: &'a PyReadonlyArray1<'_, f64>) -> Cow<'a, [f64]> {
+    match array.as_slice() {
+        Ok(slice) => Cow::Borrowed(slice),
+        Err(_) => Cow::Owned(array.as_array().iter().copied().collect()),
+    }
+}
+
+/// The float64 array of `n` values that `fill` writes with the GIL released: the caller's
+/// `out` (numpy's convention: a contiguous, writeable float64 array of length `n`, reused
+/// across calls to save the allocation) or a new one.
+fn output<'py>(
+    py: Python<'py>,
+    n: usize,
+    out: Option<Bound<'py, PyArray1<f64>>>,
+    fill: impl FnOnce(&mut [f64]) -> musculotendon::Result<()> + Send,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let out = match out {
+        Some(out) => out,
+        None => PyArray1::<f64>::zeros(py, n, false),
+    };
+    {
+        let mut write = out
+            .try_readwrite()
+            .map_err(|e| PyValueError::new_err(format!("`out` cannot be written: {e}")))?;
+        let slice = write
+            .as_slice_mut()
+            .map_err(|_| PyValueError::new_err("`out` must be a contiguous float64 array"))?;
+        if slice.len() != n {
+            return Err(PyValueError::new_err(format!(
+                "`out` has {} elements; the inputs have {n}",
+                slice.len()
+            )));
+        }
+        py.detach(|| fill(slice)).map_err(to_py)?;
+    }
+    Ok(out)
 }
 
 /// Applies `f` to every element of `x` with the GIL released.
 fn map_array<'py>(
-    py: Python<'py>,
-    x: PyReadonlyArray1<'py, f64>,
+    name: &str,
+    x: &Bound<'py, PyAny>,
     f: impl Fn(f64) -> f64 + Send + Sync,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let input = values(&x);
-    let out: Vec<f64> = py.detach(|| input.iter().map(|&v| f(v)).collect());
-    Ok(PyArray1::from_vec(py, out))
+    let array = series(name, x)?;
+    let input = contiguous(&array);
+    output(x.py(), input.len(), None, |out| {
+        for (o, &v) in out.iter_mut().zip(input.iter()) {
+            *o = f(v);
+        }
+        Ok(())
+    })
 }
 
 /// Otten's active force-length curve (Eq. 3-4), at normalised fascicle lengths l / l0.
 #[pyfunction]
-fn otten_force_length<'py>(
-    py: Python<'py>,
-    normalized_length: PyReadonlyArray1<'py, f64>,
-) -> PyResult<Bound<'py, PyArray1<f64>>> {
+fn otten_force_length<'py>(normalized_length: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let curve = OttenForceLength::<f64>::thesis();
-    map_array(py, normalized_length, move |l| curve.force(l))
+    map_array("normalized_length", normalized_length, move |l| curve.force(l))
 }
 
 /// The thesis's quadratic passive force-length curve (Eq. 3-5, 3-6), at l / l0.
 #[pyfunction]
-fn passive_force_length<'py>(
-    py: Python<'py>,
-    normalized_length: PyReadonlyArray1<'py, f64>,
-) -> PyResult<Bound<'py, PyArray1<f64>>> {
+fn passive_force_length<'py>(normalized_length: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let curve = QuadraticPassiveForceLength::<f64>::thesis();
-    map_array(py, normalized_length, move |l| curve.force(l))
+    map_array("normalized_length", normalized_length, move |l| curve.force(l))
 }
 
 /// Hill's force-velocity curve (Eq. 3-7, 3-8) of the thesis's `element` ("one", "slow" or
@@ -73,8 +119,7 @@ fn passive_force_length<'py>(
 #[pyfunction]
 #[pyo3(signature = (normalized_velocity, *, element))]
 fn hill_force_velocity<'py>(
-    py: Python<'py>,
-    normalized_velocity: PyReadonlyArray1<'py, f64>,
+    normalized_velocity: &Bound<'py, PyAny>,
     element: &str,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let curve = match element {
@@ -87,21 +132,23 @@ fn hill_force_velocity<'py>(
             )));
         }
     };
-    map_array(py, normalized_velocity, move |v| curve.force(v))
+    map_array("normalized_velocity", normalized_velocity, move |v| curve.force(v))
 }
 
 /// r² of `predicted` against `reference` (squared Pearson correlation, 3.2.6).
 #[pyfunction]
 #[pyo3(signature = (*, predicted, reference))]
-fn r_squared(predicted: PyReadonlyArray1<'_, f64>, reference: PyReadonlyArray1<'_, f64>) -> PyResult<f64> {
-    musculotendon::validation::r_squared(&values(&predicted), &values(&reference)).map_err(to_py)
+fn r_squared(predicted: &Bound<'_, PyAny>, reference: &Bound<'_, PyAny>) -> PyResult<f64> {
+    let (p, r) = (series("predicted", predicted)?, series("reference", reference)?);
+    musculotendon::validation::r_squared(&contiguous(&p), &contiguous(&r)).map_err(to_py)
 }
 
 /// Root-mean-square error of `predicted` against `reference`, in their unit (3.2.6).
 #[pyfunction]
 #[pyo3(signature = (*, predicted, reference))]
-fn rmse(predicted: PyReadonlyArray1<'_, f64>, reference: PyReadonlyArray1<'_, f64>) -> PyResult<f64> {
-    musculotendon::validation::rmse(&values(&predicted), &values(&reference)).map_err(to_py)
+fn rmse(predicted: &Bound<'_, PyAny>, reference: &Bound<'_, PyAny>) -> PyResult<f64> {
+    let (p, r) = (series("predicted", predicted)?, series("reference", reference)?);
+    musculotendon::validation::rmse(&contiguous(&p), &contiguous(&r)).map_err(to_py)
 }
 
 /// The thesis's one-element Hill muscle (Eq. 3-1): Otten's active curve, the quadratic
@@ -109,7 +156,7 @@ fn rmse(predicted: PyReadonlyArray1<'_, f64>, reference: PyReadonlyArray1<'_, f6
 /// fascicle slack length l0.
 #[pyclass(module = "musculotendon._musculotendon", frozen)]
 struct OneElementThesisMuscle {
-    muscle: ThesisOneElementMuscle<f64>,
+    kernel: OneElementKernel<f64>,
     parameters: MuscleParameters<f64>,
 }
 
@@ -122,7 +169,7 @@ impl OneElementThesisMuscle {
         let parameters =
             MuscleParameters::from_fascicle_slack_length(max_isometric_force, fascicle_slack_length)
                 .map_err(to_py)?;
-        Ok(Self { muscle: OneElementMuscle::thesis(parameters), parameters })
+        Ok(Self { kernel: OneElementMuscle::thesis(parameters).batch_kernel(), parameters })
     }
 
     /// F_max, N.
@@ -138,26 +185,32 @@ impl OneElementThesisMuscle {
     }
 
     /// Muscle force (N) along the tendon at each state (fascicle length m, velocity m/s,
-    /// pennation rad, activation 0–1), by the crate's batch kernel with the GIL released.
-    #[pyo3(signature = (*, fascicle_length, fascicle_velocity, pennation, activation))]
+    /// pennation rad, activation 0–1), by the crate's prepared batch kernel (Otten's curve
+    /// tabulated once per muscle) with the GIL released.
+    /// `out`, where given, is a float64 array of the states' length that receives the
+    /// forces (and is returned), so repeated calls need not allocate.
+    #[pyo3(signature = (*, fascicle_length, fascicle_velocity, pennation, activation, out = None))]
+    #[allow(clippy::too_many_arguments)]
     fn force<'py>(
         &self,
         py: Python<'py>,
-        fascicle_length: PyReadonlyArray1<'py, f64>,
-        fascicle_velocity: PyReadonlyArray1<'py, f64>,
-        pennation: PyReadonlyArray1<'py, f64>,
-        activation: PyReadonlyArray1<'py, f64>,
+        fascicle_length: &Bound<'py, PyAny>,
+        fascicle_velocity: &Bound<'py, PyAny>,
+        pennation: &Bound<'py, PyAny>,
+        activation: &Bound<'py, PyAny>,
+        out: Option<Bound<'py, PyArray1<f64>>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (l, v, b, a) =
-            (values(&fascicle_length), values(&fascicle_velocity), values(&pennation), values(&activation));
-        let muscle = &self.muscle;
-        let out = py.detach(|| {
-            let batch =
-                OneElementBatch { fascicle_length: &l, fascicle_velocity: &v, pennation: &b, activation: &a };
-            let mut out = vec![0.0; l.len()];
-            muscle.force_batch_into(&batch, &mut out).map(|()| out)
-        });
-        Ok(PyArray1::from_vec(py, out.map_err(to_py)?))
+        let arrays = [
+            series("fascicle_length", fascicle_length)?,
+            series("fascicle_velocity", fascicle_velocity)?,
+            series("pennation", pennation)?,
+            series("activation", activation)?,
+        ];
+        let [l, v, b, a] = [0, 1, 2, 3].map(|k| contiguous(&arrays[k]));
+        let batch =
+            OneElementBatch { fascicle_length: &l, fascicle_velocity: &v, pennation: &b, activation: &a };
+        let muscle = &self.kernel;
+        output(py, l.len(), out, |out| muscle.force_into(&batch, out))
     }
 
     /// Pickling (Dask tasks carry muscles): rebuilt from F_max and l0 by

@@ -103,3 +103,23 @@ def test_threads_run_the_kernel_concurrently_and_agree():
         t.join()
     for r in results:
         np.testing.assert_array_equal(r, serial)
+
+
+def test_array_likes_convert_and_out_is_filled_in_place():
+    m = mt.OneElementThesisMuscle(max_isometric_force=1179.0, fascicle_slack_length=0.055)
+    states = dict(fascicle_length=[0.05, 0.06], fascicle_velocity=[0.0, -0.1], pennation=[0.3, 0.3],
+                  activation=np.array([0.5, 1.0], dtype=np.float32))
+    from_lists = m.force(**states)
+    as_arrays = m.force(**{k: np.asarray(v, dtype=np.float64) for k, v in states.items()})
+    np.testing.assert_array_equal(from_lists, as_arrays)
+    out = np.empty(2)
+    assert m.force(**states, out=out) is out
+    np.testing.assert_array_equal(out, from_lists)
+    with pytest.raises(ValueError, match="out"):
+        m.force(**states, out=np.empty(3))
+    with pytest.raises(ValueError, match="out"):
+        m.force(**states, out=np.empty(4)[::2])
+    with pytest.raises(ValueError, match="one-dimensional"):
+        mt.otten_force_length(np.ones((2, 2)))
+    with pytest.raises(ValueError):  # numpy's own message: "could not convert string to float"
+        mt.otten_force_length(["a", "b"])
