@@ -16,6 +16,8 @@ converge raises ``RuntimeError``.
 
 from ._musculotendon import (
     OneElementThesisMuscle,
+    TwoElementThesisMuscle,
+    ZajacActivation,
     hill_force_velocity,
     otten_force_length,
     passive_force_length,
@@ -25,6 +27,8 @@ from ._musculotendon import (
 
 __all__ = [
     "OneElementThesisMuscle",
+    "TwoElementThesisMuscle",
+    "ZajacActivation",
     "hill_force_velocity",
     "otten_force_length",
     "passive_force_length",

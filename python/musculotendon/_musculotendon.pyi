@@ -46,3 +46,57 @@ class OneElementThesisMuscle:
         velocity (m/s, shortening negative), pennation (rad, [0, pi/2)), activation ([0, 1]).
         `out`, a contiguous float64 array of the states' length, receives the forces and is
         returned (repeated calls then need not allocate)."""
+
+class TwoElementThesisMuscle:
+    """The thesis's two-element (slow/fast) Hill muscle (Eq. 3-2, fast element scaled by c1 = 2):
+    F_max in N, l0 in m."""
+
+    def __init__(self, *, max_isometric_force: float, fascicle_slack_length: float) -> None: ...
+    @property
+    def max_isometric_force(self) -> float:
+        """F_max, N."""
+    @property
+    def fascicle_slack_length(self) -> float:
+        """l0, m."""
+    def force(
+        self,
+        *,
+        fascicle_length: npt.ArrayLike,
+        fascicle_velocity: npt.ArrayLike,
+        pennation: npt.ArrayLike,
+        slow_activation: npt.ArrayLike,
+        fast_activation: npt.ArrayLike,
+        out: FloatArray | None = None,
+    ) -> FloatArray:
+        """Muscle force along the tendon (N): fascicle length (m), velocity (m/s, shortening
+        negative), pennation (rad), slow and fast activations ([0, 1])."""
+
+class ZajacActivation:
+    """Zajac's activation dynamics (Eq. 3-10): time constant tau (s), ratio beta = tau / tau_deact."""
+
+    def __init__(self, *, time_constant: float, deactivation_ratio: float) -> None: ...
+    @staticmethod
+    def slow() -> ZajacActivation:
+        """Table 3-3's slow element (45 ms)."""
+    @staticmethod
+    def fast() -> ZajacActivation:
+        """Table 3-3's fast element (25 ms)."""
+    @staticmethod
+    def total() -> ZajacActivation:
+        """Table 3-3's one-element dynamics (35 ms)."""
+    @property
+    def time_constant(self) -> float:
+        """tau, s."""
+    @property
+    def deactivation_ratio(self) -> float:
+        """beta."""
+    def activation(
+        self,
+        excitation: npt.ArrayLike,
+        /,
+        *,
+        sample_interval: float,
+        initial_activation: float = 0.0,
+        out: FloatArray | None = None,
+    ) -> FloatArray:
+        """Activation ([0, 1]) from excitation ([0, 1]) sampled every sample_interval s."""

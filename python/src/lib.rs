@@ -7,10 +7,10 @@
 //! Long loops run with the GIL released. Errors carry the crate's message: bad input is
 //! `ValueError`, a solver that did not converge is `RuntimeError`.
 
-use musculotendon::batch::{OneElementBatch, OneElementKernel};
+use musculotendon::batch::{OneElementBatch, OneElementKernel, TwoElementBatch, TwoElementKernel};
 use musculotendon::force_length::{OttenForceLength, QuadraticPassiveForceLength};
 use musculotendon::force_velocity::HillForceVelocity;
-use musculotendon::muscle::{MuscleParameters, OneElementMuscle};
+use musculotendon::muscle::{MuscleParameters, OneElementMuscle, TwoElementMuscle};
 use musculotendon::{Error, ForceLength, ForceVelocity};
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -215,18 +215,15 @@ impl OneElementThesisMuscle {
 
     /// Pickling (Dask tasks carry muscles): rebuilt from F_max and l0 by
     /// `musculotendon._rebuild(cls, kwargs)`, through the validating constructor.
-    #[allow(clippy::type_complexity)]
-    fn __reduce__<'py>(
-        slf: &Bound<'py, Self>,
-    ) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, pyo3::types::PyType>, Bound<'py, pyo3::types::PyDict>))>
-    {
-        let py = slf.py();
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
         let this = slf.get();
-        let kwargs = pyo3::types::PyDict::new(py);
-        kwargs.set_item("max_isometric_force", this.max_isometric_force())?;
-        kwargs.set_item("fascicle_slack_length", this.fascicle_slack_length())?;
-        let rebuild = py.import("musculotendon")?.getattr("_rebuild")?;
-        Ok((rebuild, (slf.get_type(), kwargs)))
+        reduce(
+            slf.as_any(),
+            &[
+                ("max_isometric_force", this.max_isometric_force()),
+                ("fascicle_slack_length", this.fascicle_slack_length()),
+            ],
+        )
     }
 
     fn __repr__(&self) -> String {
@@ -234,6 +231,201 @@ impl OneElementThesisMuscle {
             "OneElementThesisMuscle(max_isometric_force={}, fascicle_slack_length={})",
             self.max_isometric_force(),
             self.fascicle_slack_length()
+        )
+    }
+}
+
+/// The thesis's two-element (slow/fast) Hill muscle (Eq. 3-2): the slow and fast
+/// elements' force-velocity curves weighted by their activations, the fast one scaled by
+/// c1 = 2.
+#[pyclass(module = "musculotendon._musculotendon", frozen)]
+struct TwoElementThesisMuscle {
+    kernel: TwoElementKernel<f64>,
+    parameters: MuscleParameters<f64>,
+}
+
+#[pymethods]
+impl TwoElementThesisMuscle {
+    /// F_max in N, the fascicle slack length l0 in m (keywords).
+    #[new]
+    #[pyo3(signature = (*, max_isometric_force, fascicle_slack_length))]
+    fn new(max_isometric_force: f64, fascicle_slack_length: f64) -> PyResult<Self> {
+        let parameters =
+            MuscleParameters::from_fascicle_slack_length(max_isometric_force, fascicle_slack_length)
+                .map_err(to_py)?;
+        Ok(Self { kernel: TwoElementMuscle::thesis(parameters).batch_kernel(), parameters })
+    }
+
+    /// F_max, N.
+    #[getter]
+    fn max_isometric_force(&self) -> f64 {
+        self.parameters.max_isometric_force()
+    }
+
+    /// The fascicle slack length l0, m.
+    #[getter]
+    fn fascicle_slack_length(&self) -> f64 {
+        self.parameters.normalizing_length()
+    }
+
+    /// Muscle force (N) along the tendon at each state (fascicle length m, velocity m/s,
+    /// pennation rad, slow and fast activations 0–1), by the crate's prepared kernel with
+    /// the GIL released; `out` as for the one-element muscle.
+    #[pyo3(signature = (*, fascicle_length, fascicle_velocity, pennation, slow_activation, fast_activation, out = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn force<'py>(
+        &self,
+        py: Python<'py>,
+        fascicle_length: &Bound<'py, PyAny>,
+        fascicle_velocity: &Bound<'py, PyAny>,
+        pennation: &Bound<'py, PyAny>,
+        slow_activation: &Bound<'py, PyAny>,
+        fast_activation: &Bound<'py, PyAny>,
+        out: Option<Bound<'py, PyArray1<f64>>>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let arrays = [
+            series("fascicle_length", fascicle_length)?,
+            series("fascicle_velocity", fascicle_velocity)?,
+            series("pennation", pennation)?,
+            series("slow_activation", slow_activation)?,
+            series("fast_activation", fast_activation)?,
+        ];
+        let [l, v, b, slow, fast] = [0, 1, 2, 3, 4].map(|k| contiguous(&arrays[k]));
+        let batch = TwoElementBatch {
+            fascicle_length: &l,
+            fascicle_velocity: &v,
+            pennation: &b,
+            slow_activation: &slow,
+            fast_activation: &fast,
+        };
+        let muscle = &self.kernel;
+        output(py, l.len(), out, |out| muscle.force_into(&batch, out))
+    }
+
+    /// Pickling: rebuilt from F_max and l0 through the validating constructor.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
+        let this = slf.get();
+        reduce(
+            slf.as_any(),
+            &[
+                ("max_isometric_force", this.max_isometric_force()),
+                ("fascicle_slack_length", this.fascicle_slack_length()),
+            ],
+        )
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "TwoElementThesisMuscle(max_isometric_force={}, fascicle_slack_length={})",
+            self.max_isometric_force(),
+            self.fascicle_slack_length()
+        )
+    }
+}
+
+/// What `__reduce__` returns: `musculotendon._rebuild(cls, kwargs)`, which calls the
+/// validating constructor with the keywords `fields` names.
+type Reduced<'py> = (Bound<'py, PyAny>, (Bound<'py, pyo3::types::PyType>, Bound<'py, pyo3::types::PyDict>));
+
+/// `__reduce__` of an object rebuilt from the keyword arguments `fields`.
+fn reduce<'py>(slf: &Bound<'py, PyAny>, fields: &[(&str, f64)]) -> PyResult<Reduced<'py>> {
+    let py = slf.py();
+    let kwargs = pyo3::types::PyDict::new(py);
+    for (name, value) in fields {
+        kwargs.set_item(name, value)?;
+    }
+    let rebuild = py.import("musculotendon")?.getattr("_rebuild")?;
+    Ok((rebuild, (slf.get_type(), kwargs)))
+}
+
+/// Zajac's first-order activation dynamics (Eq. 3-10): a time constant τ (s) and the
+/// ratio β = τ / τ_deactivation; the thesis's elements are `slow()`, `fast()`, `total()`
+/// (Table 3-3).
+#[pyclass(module = "musculotendon._musculotendon", frozen)]
+struct ZajacActivation {
+    dynamics: musculotendon::activation::ZajacActivation<f64>,
+}
+
+#[pymethods]
+impl ZajacActivation {
+    /// τ in s, β in (0, 1] (keywords).
+    #[new]
+    #[pyo3(signature = (*, time_constant, deactivation_ratio))]
+    fn new(time_constant: f64, deactivation_ratio: f64) -> PyResult<Self> {
+        let dynamics = musculotendon::activation::ZajacActivation::new(time_constant, deactivation_ratio)
+            .map_err(to_py)?;
+        Ok(Self { dynamics })
+    }
+
+    /// The slow element of Table 3-3 (τ 45 ms).
+    #[staticmethod]
+    fn slow() -> Self {
+        Self { dynamics: musculotendon::activation::ZajacActivation::slow() }
+    }
+
+    /// The fast element of Table 3-3 (τ 25 ms).
+    #[staticmethod]
+    fn fast() -> Self {
+        Self { dynamics: musculotendon::activation::ZajacActivation::fast() }
+    }
+
+    /// The one-element (total) dynamics of Table 3-3 (τ 35 ms).
+    #[staticmethod]
+    fn total() -> Self {
+        Self { dynamics: musculotendon::activation::ZajacActivation::total() }
+    }
+
+    /// τ, s.
+    #[getter]
+    fn time_constant(&self) -> f64 {
+        self.dynamics.time_constant()
+    }
+
+    /// β = τ / τ_deactivation.
+    #[getter]
+    fn deactivation_ratio(&self) -> f64 {
+        self.dynamics.deactivation_ratio()
+    }
+
+    /// Activation (0–1) from an excitation series (0–1) sampled every `sample_interval`
+    /// seconds, from `initial_activation`, with the GIL released.
+    #[pyo3(signature = (excitation, *, sample_interval, initial_activation = 0.0, out = None))]
+    fn activation<'py>(
+        &self,
+        py: Python<'py>,
+        excitation: &Bound<'py, PyAny>,
+        sample_interval: f64,
+        initial_activation: f64,
+        out: Option<Bound<'py, PyArray1<f64>>>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let array = series("excitation", excitation)?;
+        let e = contiguous(&array);
+        let dynamics = &self.dynamics;
+        output(py, e.len(), out, |out| {
+            musculotendon::activation::activation_from_excitation_into(
+                dynamics,
+                &e,
+                sample_interval,
+                initial_activation,
+                out,
+            )
+        })
+    }
+
+    /// Pickling: rebuilt from τ and β through the validating constructor.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
+        let this = slf.get();
+        reduce(
+            slf.as_any(),
+            &[("time_constant", this.time_constant()), ("deactivation_ratio", this.deactivation_ratio())],
+        )
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "ZajacActivation(time_constant={}, deactivation_ratio={})",
+            self.time_constant(),
+            self.deactivation_ratio()
         )
     }
 }
@@ -247,5 +439,7 @@ fn _musculotendon(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(r_squared, m)?)?;
     m.add_function(wrap_pyfunction!(rmse, m)?)?;
     m.add_class::<OneElementThesisMuscle>()?;
+    m.add_class::<TwoElementThesisMuscle>()?;
+    m.add_class::<ZajacActivation>()?;
     Ok(())
 }

@@ -123,3 +123,43 @@ def test_array_likes_convert_and_out_is_filled_in_place():
         mt.otten_force_length(np.ones((2, 2)))
     with pytest.raises(ValueError):  # numpy's own message: "could not convert string to float"
         mt.otten_force_length(["a", "b"])
+
+
+def test_two_element_force_is_the_eq_3_2_sum():
+    m = mt.TwoElementThesisMuscle(max_isometric_force=1179.0, fascicle_slack_length=0.055)
+    n = 6
+    length = np.linspace(0.045, 0.065, n)
+    velocity = np.linspace(-0.3, 0.1, n)
+    pennation = np.full(n, 0.3)
+    slow = np.linspace(0.0, 0.6, n)
+    fast = np.linspace(0.4, 0.0, n)
+    f = m.force(fascicle_length=length, fascicle_velocity=velocity, pennation=pennation,
+                slow_activation=slow, fast_activation=fast)
+    l_hat, v_hat = length / 0.055, velocity / 0.055
+    fa = mt.otten_force_length(l_hat)
+    expected = 1179.0 * (
+        # c1 = 2 scales the fast element (Eq. 3-2, THESIS_FAST_SCALE).
+        fa * (slow * mt.hill_force_velocity(v_hat, element="slow")
+              + 2.0 * fast * mt.hill_force_velocity(v_hat, element="fast"))
+        + mt.passive_force_length(l_hat)
+    ) * np.cos(pennation)
+    np.testing.assert_allclose(f, expected, rtol=1e-9)
+    assert pickle.loads(pickle.dumps(m)).max_isometric_force == 1179.0
+
+
+def test_zajac_activation_matches_table_3_3():
+    # A step of full excitation: after one time constant activation is 1 - 1/e (Eq. 3-10).
+    dt = 0.0005
+    for dynamics, tau in [(mt.ZajacActivation.slow(), 0.045), (mt.ZajacActivation.fast(), 0.025),
+                          (mt.ZajacActivation.total(), 0.035)]:
+        a = dynamics.activation(np.ones(400), sample_interval=dt)
+        assert dynamics.time_constant == pytest.approx(tau)
+        assert a[round(tau / dt)] == pytest.approx(1.0 - np.exp(-1.0), abs=1e-6)
+        back = pickle.loads(pickle.dumps(dynamics))
+        assert (back.time_constant, back.deactivation_ratio) == (dynamics.time_constant, dynamics.deactivation_ratio)
+    with pytest.raises(ValueError, match="excitation"):
+        mt.ZajacActivation.total().activation(np.array([0.2, 1.2]), sample_interval=dt)
+    with pytest.raises(ValueError):
+        mt.ZajacActivation(time_constant=-1.0, deactivation_ratio=0.5)
+    with pytest.raises(ValueError):
+        mt.ZajacActivation.total().activation(np.ones(3), sample_interval=0.0)
