@@ -16,6 +16,7 @@ converge raises ``RuntimeError``.
 
 from ._musculotendon import (
     OneElementThesisMuscle,
+    ThesisTendon,
     TwoElementThesisMuscle,
     ZajacActivation,
     hill_force_velocity,
@@ -23,10 +24,14 @@ from ._musculotendon import (
     passive_force_length,
     r_squared,
     rmse,
+    slack_length_from_cycling,
+    summed_activation_scale,
+    synthetic_trial,
 )
 
 __all__ = [
     "OneElementThesisMuscle",
+    "ThesisTendon",
     "TwoElementThesisMuscle",
     "ZajacActivation",
     "hill_force_velocity",
@@ -34,6 +39,9 @@ __all__ = [
     "passive_force_length",
     "r_squared",
     "rmse",
+    "slack_length_from_cycling",
+    "summed_activation_scale",
+    "synthetic_trial",
 ]
 
 

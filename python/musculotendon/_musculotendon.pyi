@@ -47,6 +47,18 @@ class OneElementThesisMuscle:
         `out`, a contiguous float64 array of the states' length, receives the forces and is
         returned (repeated calls then need not allocate)."""
 
+    def force_trial(
+        self,
+        *,
+        fascicle_length: npt.ArrayLike,
+        pennation: npt.ArrayLike,
+        activation: npt.ArrayLike,
+        sample_interval: float,
+        periodic: bool = True,
+    ) -> FloatArray:
+        """Muscle force (N) over a trial sampled every sample_interval s, the fascicle velocity
+        by central differences (wrapping round a crank cycle where periodic)."""
+
 class TwoElementThesisMuscle:
     """The thesis's two-element (slow/fast) Hill muscle (Eq. 3-2, fast element scaled by c1 = 2):
     F_max in N, l0 in m."""
@@ -70,6 +82,17 @@ class TwoElementThesisMuscle:
     ) -> FloatArray:
         """Muscle force along the tendon (N): fascicle length (m), velocity (m/s, shortening
         negative), pennation (rad), slow and fast activations ([0, 1])."""
+    def force_trial(
+        self,
+        *,
+        fascicle_length: npt.ArrayLike,
+        pennation: npt.ArrayLike,
+        slow_activation: npt.ArrayLike,
+        fast_activation: npt.ArrayLike,
+        sample_interval: float,
+        periodic: bool = True,
+    ) -> FloatArray:
+        """Muscle force (N) over a trial, as OneElementThesisMuscle.force_trial."""
 
 class ZajacActivation:
     """Zajac's activation dynamics (Eq. 3-10): time constant tau (s), ratio beta = tau / tau_deact."""
@@ -100,3 +123,31 @@ class ZajacActivation:
         out: FloatArray | None = None,
     ) -> FloatArray:
         """Activation ([0, 1]) from excitation ([0, 1]) sampled every sample_interval s."""
+
+class ThesisTendon:
+    """The thesis's tendon (Eq. 2-1, 3-11): toe region, then linear stiffness (N/m) from the slack length (m)."""
+
+    def __init__(self, *, slack_length: float, stiffness: float) -> None: ...
+    @property
+    def slack_length(self) -> float:
+        """m."""
+    @property
+    def stiffness(self) -> float:
+        """Linear-region stiffness, N/m."""
+    def force(self, tendon_length: npt.ArrayLike, /) -> FloatArray:
+        """Tendon force (N) at tendon lengths (m)."""
+
+def slack_length_from_cycling(
+    *, crank_angle: npt.ArrayLike, tendon_length: npt.ArrayLike, crank_angle_deg: float = 310.0
+) -> float:
+    """Slack length (m): the mean tendon length at crank_angle_deg over every pass (2.2.3)."""
+
+def synthetic_trial(
+    *, subject: int, muscle: str, cadence_rpm: float, crank_torque: float, seed: int, noise: str = "thesis_like"
+) -> dict[str, float | FloatArray]:
+    """One synthetic chapter 3 trial of Table 3-1's subject (1-16), muscle "LG" or "MG":
+    arrays (SI) and scalars (sample_interval, max_isometric_force, fascicle_slack_length,
+    measured_tendon_stiffness)."""
+
+def summed_activation_scale(*, slow: npt.ArrayLike, fast: npt.ArrayLike, total: npt.ArrayLike) -> float:
+    """Peak total activation over peak slow + fast of a reference (maximum-effort) trial (3.2.4)."""

@@ -10,8 +10,12 @@
 use musculotendon::batch::{OneElementBatch, OneElementKernel, TwoElementBatch, TwoElementKernel};
 use musculotendon::force_length::{OttenForceLength, QuadraticPassiveForceLength};
 use musculotendon::force_velocity::HillForceVelocity;
-use musculotendon::muscle::{MuscleParameters, OneElementMuscle, TwoElementMuscle};
-use musculotendon::{Error, ForceLength, ForceVelocity};
+use musculotendon::muscle::{
+    MuscleParameters, OneElementMuscle, OneElementTrial, TwoElementMuscle, TwoElementTrial,
+};
+use musculotendon::series::Boundary;
+use musculotendon::tendon::PiecewiseLinearTendon;
+use musculotendon::{Error, ForceLength, ForceVelocity, Tendon};
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -213,6 +217,36 @@ impl OneElementThesisMuscle {
         output(py, l.len(), out, |out| muscle.force_into(&batch, out))
     }
 
+    /// Muscle force (N) over a trial sampled every `sample_interval` s: fascicle length (m),
+    /// pennation (rad) and activation (0–1), the fascicle velocity by central differences
+    /// (periodic, as over a crank cycle, where `periodic`; one-sided at the ends otherwise).
+    #[pyo3(signature = (*, fascicle_length, pennation, activation, sample_interval, periodic = true))]
+    fn force_trial<'py>(
+        &self,
+        py: Python<'py>,
+        fascicle_length: &Bound<'py, PyAny>,
+        pennation: &Bound<'py, PyAny>,
+        activation: &Bound<'py, PyAny>,
+        sample_interval: f64,
+        periodic: bool,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let arrays = [
+            series("fascicle_length", fascicle_length)?,
+            series("pennation", pennation)?,
+            series("activation", activation)?,
+        ];
+        let [l, b, a] = [0, 1, 2].map(|k| contiguous(&arrays[k]));
+        let trial = OneElementTrial {
+            fascicle_length: &l,
+            pennation: &b,
+            activation: &a,
+            sample_interval,
+            boundary: boundary(periodic),
+        };
+        let muscle = self.kernel.muscle();
+        output(py, l.len(), None, |out| muscle.force_series_into(&trial, out))
+    }
+
     /// Pickling (Dask tasks carry muscles): rebuilt from F_max and l0 by
     /// `musculotendon._rebuild(cls, kwargs)`, through the validating constructor.
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
@@ -300,6 +334,39 @@ impl TwoElementThesisMuscle {
         };
         let muscle = &self.kernel;
         output(py, l.len(), out, |out| muscle.force_into(&batch, out))
+    }
+
+    /// Muscle force (N) over a trial, as the one-element muscle's `force_trial`, with slow
+    /// and fast activations.
+    #[pyo3(signature = (*, fascicle_length, pennation, slow_activation, fast_activation, sample_interval, periodic = true))]
+    #[allow(clippy::too_many_arguments)]
+    fn force_trial<'py>(
+        &self,
+        py: Python<'py>,
+        fascicle_length: &Bound<'py, PyAny>,
+        pennation: &Bound<'py, PyAny>,
+        slow_activation: &Bound<'py, PyAny>,
+        fast_activation: &Bound<'py, PyAny>,
+        sample_interval: f64,
+        periodic: bool,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let arrays = [
+            series("fascicle_length", fascicle_length)?,
+            series("pennation", pennation)?,
+            series("slow_activation", slow_activation)?,
+            series("fast_activation", fast_activation)?,
+        ];
+        let [l, b, slow, fast] = [0, 1, 2, 3].map(|k| contiguous(&arrays[k]));
+        let trial = TwoElementTrial {
+            fascicle_length: &l,
+            pennation: &b,
+            slow_activation: &slow,
+            fast_activation: &fast,
+            sample_interval,
+            boundary: boundary(periodic),
+        };
+        let muscle = self.kernel.muscle();
+        output(py, l.len(), None, |out| muscle.force_series_into(&trial, out))
     }
 
     /// Pickling: rebuilt from F_max and l0 through the validating constructor.
@@ -430,6 +497,162 @@ impl ZajacActivation {
     }
 }
 
+/// Periodic (a crank cycle) or one-sided differences at the ends.
+fn boundary(periodic: bool) -> Boundary {
+    if periodic { Boundary::Periodic } else { Boundary::Open }
+}
+
+/// The thesis's tendon (Eq. 2-1, 3-11): a toe region then a linear region of stiffness
+/// `stiffness` (N/m) from the slack length `slack_length` (m), the toe as in Table 2-1.
+#[pyclass(module = "musculotendon._musculotendon", frozen)]
+struct ThesisTendon {
+    tendon: PiecewiseLinearTendon<f64>,
+}
+
+#[pymethods]
+impl ThesisTendon {
+    /// Slack length in m, linear stiffness in N/m (keywords).
+    #[new]
+    #[pyo3(signature = (*, slack_length, stiffness))]
+    fn new(slack_length: f64, stiffness: f64) -> PyResult<Self> {
+        Ok(Self { tendon: PiecewiseLinearTendon::with_thesis_toe(slack_length, stiffness).map_err(to_py)? })
+    }
+
+    /// Slack length, m.
+    #[getter]
+    fn slack_length(&self) -> f64 {
+        self.tendon.slack_length()
+    }
+
+    /// Linear-region stiffness, N/m.
+    #[getter]
+    fn stiffness(&self) -> f64 {
+        self.tendon.linear_stiffness()
+    }
+
+    /// Tendon force (N) at tendon lengths (m) (`achilles::scaled_tendon_force`, which checks
+    /// every length), with the GIL released.
+    fn force<'py>(&self, tendon_length: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let py = tendon_length.py();
+        let array = series("tendon_length", tendon_length)?;
+        let lengths = contiguous(&array);
+        let tendon = &self.tendon;
+        let force = py
+            .detach(|| musculotendon::achilles::scaled_tendon_force(tendon, &lengths, 1.0))
+            .map_err(to_py)?;
+        Ok(PyArray1::from_vec(py, force))
+    }
+
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
+        let this = slf.get();
+        reduce(slf.as_any(), &[("slack_length", this.slack_length()), ("stiffness", this.stiffness())])
+    }
+
+    fn __repr__(&self) -> String {
+        format!("ThesisTendon(slack_length={}, stiffness={})", self.slack_length(), self.stiffness())
+    }
+}
+
+/// The AT slack length (m): the mean tendon length at `crank_angle_deg` (310° in the
+/// thesis, 2.2.3) over every pass of the crank through it.
+#[pyfunction]
+#[pyo3(signature = (*, crank_angle, tendon_length, crank_angle_deg = 310.0))]
+fn slack_length_from_cycling(
+    crank_angle: &Bound<'_, PyAny>,
+    tendon_length: &Bound<'_, PyAny>,
+    crank_angle_deg: f64,
+) -> PyResult<f64> {
+    let (c, l) = (series("crank_angle", crank_angle)?, series("tendon_length", tendon_length)?);
+    musculotendon::achilles::slack_length_from_cycling(
+        &contiguous(&c),
+        &contiguous(&l),
+        crank_angle_deg.to_radians(),
+    )
+    .map_err(to_py)
+}
+
+/// One synthetic chapter 3 trial (`musculotendon::synthetic::generate`): Table 3-1's
+/// subject `subject` (1–16), muscle "LG" or "MG", a pedalling condition, the lab's
+/// thesis-like noise (or "none"), seeded. A dict of numpy arrays (SI) and scalars.
+#[pyfunction]
+#[pyo3(signature = (*, subject, muscle, cadence_rpm, crank_torque, seed, noise = "thesis_like"))]
+fn synthetic_trial<'py>(
+    py: Python<'py>,
+    subject: usize,
+    muscle: &str,
+    cadence_rpm: f64,
+    crank_torque: f64,
+    seed: u64,
+    noise: &str,
+) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+    use musculotendon::synthetic::{LabSettings, Muscle, Noise, generate};
+    let table = &musculotendon::thesis::TABLE_3_1;
+    let who = subject.checked_sub(1).and_then(|i| table.get(i)).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "subject {subject}: Table 3-1 numbers its subjects 1 to {}",
+            table.len()
+        ))
+    })?;
+    let muscle = match muscle {
+        "LG" => Muscle::LateralGastrocnemius,
+        "MG" => Muscle::MedialGastrocnemius,
+        other => return Err(PyValueError::new_err(format!("muscle `{other}`: must be \"LG\" or \"MG\""))),
+    };
+    let noise = match noise {
+        "thesis_like" => Noise::thesis_like(),
+        "none" => Noise::none(),
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "noise `{other}`: must be \"thesis_like\" or \"none\""
+            )));
+        }
+    };
+    let condition = musculotendon::thesis::PedallingCondition { cadence_rpm, crank_torque, power: None };
+    let settings = LabSettings { noise, seed, ..LabSettings::default() };
+    let t = py.detach(|| generate(who, muscle, &condition, &settings)).map_err(to_py)?;
+    let d = pyo3::types::PyDict::new(py);
+    d.set_item("sample_interval", t.sample_interval)?;
+    d.set_item("max_isometric_force", t.parameters.max_isometric_force())?;
+    d.set_item("fascicle_slack_length", t.parameters.normalizing_length())?;
+    d.set_item("measured_tendon_stiffness", t.measured_tendon_stiffness)?;
+    let arrays: [(&str, Vec<f64>); 15] = [
+        ("activation_slow", t.activation.slow),
+        ("activation_fast", t.activation.fast),
+        ("activation_total", t.activation.total),
+        ("crank_angle", t.crank_angle),
+        ("force", t.force),
+        ("measured_fascicle_length", t.measured_fascicle_length),
+        ("measured_pennation", t.measured_pennation),
+        ("measured_tendon_length", t.measured_tendon_length),
+        ("measured_activation_slow", t.measured_activation.slow),
+        ("measured_activation_fast", t.measured_activation.fast),
+        ("measured_activation_total", t.measured_activation.total),
+        ("fascicle_length", t.fascicle_length),
+        ("pennation", t.pennation),
+        ("tendon_length", t.tendon_length),
+        ("belly_length", t.belly_length),
+    ];
+    for (name, values) in arrays {
+        d.set_item(name, PyArray1::from_vec(py, values))?;
+    }
+    Ok(d)
+}
+
+/// The scale of slow + fast activation (3.2.4): the peak total activation of a reference
+/// (maximum-effort) trial over its peak slow + fast, so that the two-element model's
+/// activations sum to the one-element model's.
+#[pyfunction]
+#[pyo3(signature = (*, slow, fast, total))]
+fn summed_activation_scale(
+    slow: &Bound<'_, PyAny>,
+    fast: &Bound<'_, PyAny>,
+    total: &Bound<'_, PyAny>,
+) -> PyResult<f64> {
+    let (s, f, t) = (series("slow", slow)?, series("fast", fast)?, series("total", total)?);
+    musculotendon::activation::summed_activation_scale(&contiguous(&s), &contiguous(&f), &contiguous(&t))
+        .map_err(to_py)
+}
+
 /// The extension module.
 #[pymodule]
 fn _musculotendon(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -441,5 +664,9 @@ fn _musculotendon(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<OneElementThesisMuscle>()?;
     m.add_class::<TwoElementThesisMuscle>()?;
     m.add_class::<ZajacActivation>()?;
+    m.add_class::<ThesisTendon>()?;
+    m.add_function(wrap_pyfunction!(slack_length_from_cycling, m)?)?;
+    m.add_function(wrap_pyfunction!(synthetic_trial, m)?)?;
+    m.add_function(wrap_pyfunction!(summed_activation_scale, m)?)?;
     Ok(())
 }

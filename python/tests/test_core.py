@@ -163,3 +163,44 @@ def test_zajac_activation_matches_table_3_3():
         mt.ZajacActivation(time_constant=-1.0, deactivation_ratio=0.5)
     with pytest.raises(ValueError):
         mt.ZajacActivation.total().activation(np.ones(3), sample_interval=0.0)
+
+
+def test_trial_forces_use_periodic_central_differences():
+    t = mt.synthetic_trial(subject=1, muscle="MG", cadence_rpm=80.0, crank_torque=26.0, seed=3)
+    dt = t["sample_interval"]
+    m = mt.OneElementThesisMuscle(max_isometric_force=t["max_isometric_force"],
+                                  fascicle_slack_length=t["fascicle_slack_length"])
+    l, b, a = t["measured_fascicle_length"], t["measured_pennation"], t["measured_activation_total"]
+    velocity = (np.roll(l, -1) - np.roll(l, 1)) / (2.0 * dt)
+    np.testing.assert_allclose(
+        m.force_trial(fascicle_length=l, pennation=b, activation=a, sample_interval=dt),
+        m.force(fascicle_length=l, fascicle_velocity=velocity, pennation=b, activation=a), rtol=1e-9)
+    two = mt.TwoElementThesisMuscle(max_isometric_force=t["max_isometric_force"],
+                                    fascicle_slack_length=t["fascicle_slack_length"])
+    slow, fast = t["measured_activation_slow"], t["measured_activation_fast"]
+    np.testing.assert_allclose(
+        two.force_trial(fascicle_length=l, pennation=b, slow_activation=slow, fast_activation=fast, sample_interval=dt),
+        two.force(fascicle_length=l, fascicle_velocity=velocity, pennation=b, slow_activation=slow,
+                  fast_activation=fast), rtol=1e-9)
+    with pytest.raises(ValueError):
+        m.force_trial(fascicle_length=l, pennation=b, activation=a, sample_interval=-dt)
+    with pytest.raises(ValueError, match="subject"):
+        mt.synthetic_trial(subject=17, muscle="MG", cadence_rpm=80.0, crank_torque=26.0, seed=3)
+    with pytest.raises(ValueError, match="muscle"):
+        mt.synthetic_trial(subject=1, muscle="SOL", cadence_rpm=80.0, crank_torque=26.0, seed=3)
+
+
+def test_the_tendon_and_the_slack_length():
+    tendon = mt.ThesisTendon(slack_length=0.2, stiffness=165_000.0)
+    f = tendon.force(np.array([0.19, 0.2, 0.21, 0.211]))
+    assert f[0] == 0.0 and f[1] == 0.0
+    assert (f[3] - f[2]) / 0.001 == pytest.approx(165_000.0, rel=1e-9)  # the linear region (Eq. 2-1)
+    with pytest.raises(ValueError):
+        tendon.force(np.array([0.2, np.nan]))
+    with pytest.raises(ValueError):
+        mt.ThesisTendon(slack_length=200.0, stiffness=165_000.0)  # mm for m
+    crank = np.radians(np.arange(0.0, 720.0, 1.0)) % (2 * np.pi)
+    length = 0.2 + 0.01 * np.sin(crank)
+    assert mt.slack_length_from_cycling(crank_angle=crank, tendon_length=length) == pytest.approx(
+        0.2 + 0.01 * np.sin(np.radians(310.0)), abs=1e-9)
+    assert pickle.loads(pickle.dumps(tendon)).stiffness == 165_000.0
