@@ -17,6 +17,22 @@ def hill_force_velocity(normalized_velocity: npt.ArrayLike, /, *, element: str) 
     """Hill's force-velocity curve (Eq. 3-7, 3-8) of element "one", "slow" or "fast",
     at v / l0 in 1/s (shortening negative)."""
 
+def de_groote_active_force_length(normalized_length: npt.ArrayLike, /, *, width_scale: float = 1.0) -> FloatArray:
+    """OpenSim DeGrooteFregly2016Muscle active force-length multiplier at l / l_opt."""
+
+def de_groote_passive_force_length(
+    normalized_length: npt.ArrayLike, /, *, strain_at_one_norm_force: float = 0.6
+) -> FloatArray:
+    """OpenSim DeGrooteFregly2016Muscle passive force multiplier at l / l_opt."""
+
+def de_groote_force_velocity(velocity_over_vmax: npt.ArrayLike, /) -> FloatArray:
+    """OpenSim DeGrooteFregly2016Muscle force-velocity multiplier at v / v_max (shortening negative)."""
+
+def de_groote_tendon_force(
+    normalized_tendon_length: npt.ArrayLike, /, *, strain_at_one_norm_force: float = 0.049
+) -> FloatArray:
+    """OpenSim DeGrooteFregly2016Muscle tendon force multiplier at l_T / l_slack."""
+
 def r_squared(*, predicted: npt.ArrayLike, reference: npt.ArrayLike) -> float:
     """Squared Pearson correlation of predicted against reference (3.2.6)."""
 

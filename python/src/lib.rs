@@ -13,9 +13,12 @@ use musculotendon::force_velocity::HillForceVelocity;
 use musculotendon::muscle::{
     MuscleParameters, OneElementMuscle, OneElementTrial, TwoElementMuscle, TwoElementTrial,
 };
+use musculotendon::opensim::{
+    DeGrooteActiveForceLength, DeGrooteForceVelocity, DeGrootePassiveForceLength, DeGrooteTendonCurve,
+};
 use musculotendon::series::Boundary;
 use musculotendon::tendon::PiecewiseLinearTendon;
-use musculotendon::{Error, ForceLength, ForceVelocity, Tendon};
+use musculotendon::{Error, ForceLength, ForceVelocity, Tendon, TendonCurve};
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -137,6 +140,52 @@ fn hill_force_velocity<'py>(
         }
     };
     map_array("normalized_velocity", normalized_velocity, move |v| curve.force(v))
+}
+
+/// OpenSim's `DeGrooteFregly2016Muscle` active force-length multiplier at normalised fibre
+/// lengths l / l_opt, with `active_force_width_scale` (OpenSim's property; default 1).
+#[pyfunction]
+#[pyo3(signature = (normalized_length, *, width_scale = 1.0))]
+fn de_groote_active_force_length<'py>(
+    normalized_length: &Bound<'py, PyAny>,
+    width_scale: f64,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let curve = DeGrooteActiveForceLength::<f64>::new(width_scale).map_err(to_py)?;
+    map_array("normalized_length", normalized_length, move |l| curve.force(l))
+}
+
+/// OpenSim's `DeGrooteFregly2016Muscle` passive force multiplier at l / l_opt, with
+/// `passive_fiber_strain_at_one_norm_force` (default 0.6).
+#[pyfunction]
+#[pyo3(signature = (normalized_length, *, strain_at_one_norm_force = 0.6))]
+fn de_groote_passive_force_length<'py>(
+    normalized_length: &Bound<'py, PyAny>,
+    strain_at_one_norm_force: f64,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let curve = DeGrootePassiveForceLength::<f64>::new(strain_at_one_norm_force).map_err(to_py)?;
+    map_array("normalized_length", normalized_length, move |l| curve.force(l))
+}
+
+/// OpenSim's `DeGrooteFregly2016Muscle::calcForceVelocityMultiplier` at fibre velocities
+/// over the maximum contraction velocity, v / v_max (shortening negative).
+#[pyfunction]
+fn de_groote_force_velocity<'py>(
+    velocity_over_vmax: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let curve = DeGrooteForceVelocity::<f64>::default();
+    map_array("velocity_over_vmax", velocity_over_vmax, move |v| curve.multiplier(v))
+}
+
+/// OpenSim's `DeGrooteFregly2016Muscle` tendon force multiplier at tendon lengths over the
+/// slack length, with `tendon_strain_at_one_norm_force` (default 0.049).
+#[pyfunction]
+#[pyo3(signature = (normalized_tendon_length, *, strain_at_one_norm_force = 0.049))]
+fn de_groote_tendon_force<'py>(
+    normalized_tendon_length: &Bound<'py, PyAny>,
+    strain_at_one_norm_force: f64,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let curve = DeGrooteTendonCurve::<f64>::new(strain_at_one_norm_force).map_err(to_py)?;
+    map_array("normalized_tendon_length", normalized_tendon_length, move |l| curve.normalized_force(l))
 }
 
 /// r² of `predicted` against `reference` (squared Pearson correlation, 3.2.6).
@@ -659,6 +708,10 @@ fn _musculotendon(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(otten_force_length, m)?)?;
     m.add_function(wrap_pyfunction!(passive_force_length, m)?)?;
     m.add_function(wrap_pyfunction!(hill_force_velocity, m)?)?;
+    m.add_function(wrap_pyfunction!(de_groote_active_force_length, m)?)?;
+    m.add_function(wrap_pyfunction!(de_groote_passive_force_length, m)?)?;
+    m.add_function(wrap_pyfunction!(de_groote_force_velocity, m)?)?;
+    m.add_function(wrap_pyfunction!(de_groote_tendon_force, m)?)?;
     m.add_function(wrap_pyfunction!(r_squared, m)?)?;
     m.add_function(wrap_pyfunction!(rmse, m)?)?;
     m.add_class::<OneElementThesisMuscle>()?;

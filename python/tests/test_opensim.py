@@ -1,0 +1,54 @@
+"""OpenSim's De Groote curves from Python, against the `opensim` package itself (the
+comparison tests/cross_validation.rs makes from committed tables, repeated live)."""
+
+import numpy as np
+import pytest
+
+import musculotendon as mt
+
+osim = pytest.importorskip("opensim", reason="the opensim package does not install on this machine")
+
+
+@pytest.fixture(scope="module")
+def muscles():
+    default = osim.DeGrooteFregly2016Muscle()
+    wide = osim.DeGrooteFregly2016Muscle()
+    wide.set_active_force_width_scale(1.5)
+    wide.set_passive_fiber_strain_at_one_norm_force(0.4)
+    wide.set_tendon_strain_at_one_norm_force(0.1)
+    for m in (default, wide):
+        m.finalizeFromProperties()
+    return default, wide
+
+
+def test_force_length_curves_match_opensim(muscles):
+    default, wide = muscles
+    x = np.linspace(0.0, 2.2, 221)
+    np.testing.assert_allclose(mt.de_groote_active_force_length(x),
+                               [default.calcActiveForceLengthMultiplier(v) for v in x], rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(mt.de_groote_active_force_length(x, width_scale=1.5),
+                               [wide.calcActiveForceLengthMultiplier(v) for v in x], rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(mt.de_groote_passive_force_length(x),
+                               [default.calcPassiveForceMultiplier(v) for v in x], rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(mt.de_groote_passive_force_length(x, strain_at_one_norm_force=0.4),
+                               [wide.calcPassiveForceMultiplier(v) for v in x], rtol=1e-12, atol=1e-15)
+
+
+def test_force_velocity_and_tendon_match_opensim(muscles):
+    default, wide = muscles
+    v = np.linspace(-1.2, 1.2, 241)
+    np.testing.assert_allclose(mt.de_groote_force_velocity(v),
+                               [osim.DeGrooteFregly2016Muscle.calcForceVelocityMultiplier(x) for x in v],
+                               rtol=1e-12, atol=1e-15)
+    lt = np.linspace(0.95, 1.1, 151)
+    np.testing.assert_allclose(mt.de_groote_tendon_force(lt), [default.calcTendonForceMultiplier(x) for x in lt],
+                               rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(mt.de_groote_tendon_force(lt, strain_at_one_norm_force=0.1),
+                               [wide.calcTendonForceMultiplier(x) for x in lt], rtol=1e-12, atol=1e-15)
+
+
+def test_bad_parameters_are_value_errors():
+    with pytest.raises(ValueError):
+        mt.de_groote_active_force_length(np.ones(2), width_scale=-1.0)
+    with pytest.raises(ValueError):
+        mt.de_groote_tendon_force(np.ones(2), strain_at_one_norm_force=0.0)
