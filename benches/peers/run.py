@@ -38,7 +38,13 @@ def ensure_venv():
     if not os.path.exists(python):
         venv.create(VENV, with_pip=True)
     subprocess.check_call([python, "-m", "pip", "install", "-q", "numpy", "mujoco", "opensim==4.6", "scipy==1.17.1",
-                           "ezc3d==1.7.2"])
+                           "ezc3d==1.7.2", "maturin==1.16.0"])
+    # The crate's Python package, built from this checkout (python/, docs/python.md).
+    wheels = os.path.join(ROOT, "target", "peer-wheels")
+    subprocess.check_call([os.path.join(VENV, "bin", "maturin"), "build", "--release", "--quiet", "--manifest-path",
+                           os.path.join(ROOT, "python", "Cargo.toml"), "--out", wheels], cwd=ROOT)
+    newest = max((os.path.join(wheels, w) for w in os.listdir(wheels) if w.endswith(".whl")), key=os.path.getmtime)
+    subprocess.check_call([python, "-m", "pip", "install", "-q", "--force-reinstall", "--no-deps", newest])
     return python
 
 
@@ -76,6 +82,14 @@ def best(f, reps=3):
 
 res = {}
 res["numpy (thesis equations, vectorised)"] = best(lambda: thesis_numpy(length, velocity, pennation, activation)) / N * 1e9
+
+import musculotendon as mt
+muscle = mt.OneElementThesisMuscle(max_isometric_force=1179.0, fascicle_slack_length=L0)
+out = np.empty(N)
+res["musculotendon from Python (`OneElementThesisMuscle.force`, `out=`)"] = best(
+    lambda: muscle.force(fascicle_length=length, fascicle_velocity=velocity, pennation=pennation,
+                         activation=activation, out=out), reps=7) / N * 1e9
+res["_sum_python"] = float(out.sum())
 
 M = 20_000
 lr = np.array([0.5, 1.5]); prm = np.array([0.75, 1.05, -1.0, 200.0, 0.5, 1.6, 1.5, 1.3, 1.2])
@@ -253,6 +267,7 @@ def main():
     c = c_peers(python)
     peers = eval(subprocess.check_output([python, "-c", MEASURE], text=True).strip().splitlines()[-1].replace("null", "None"))
     versions = peers.pop("_versions")
+    sum_python = peers.pop("_sum_python")
     forward = opensim_forward(python)
     import tempfile
     lab_dir = tempfile.mkdtemp(prefix="musculotendon_peers_")
@@ -272,6 +287,8 @@ def main():
         if len(parts) == 2 and parts[0].startswith(("sum_", "lab_")):
             ours[parts[0]] = float(parts[1])
     reference = ours["musculotendon_kernel"]
+    # The binding does the same work: its forces sum to the crate's.
+    assert abs(sum_python - ours["sum_thesis"]) <= 1e-9 * abs(ours["sum_thesis"]), (sum_python, ours["sum_thesis"])
     rows = [("musculotendon prepared kernel (`batch_kernel().force_into`, tabulated Otten curve, f64)",
              ours["musculotendon_kernel"]),
             ("musculotendon batch (`force_batch_into`, f64)", ours["musculotendon_batch"]),

@@ -15,6 +15,7 @@ converge raises ``RuntimeError``.
 """
 
 from ._musculotendon import (
+    DeGrooteUnit,
     OneElementThesisMuscle,
     ThesisTendon,
     TwoElementThesisMuscle,
@@ -34,6 +35,7 @@ from ._musculotendon import (
 )
 
 __all__ = [
+    "DeGrooteUnit",
     "OneElementThesisMuscle",
     "ThesisTendon",
     "TwoElementThesisMuscle",

@@ -167,3 +167,28 @@ def synthetic_trial(
 
 def summed_activation_scale(*, slow: npt.ArrayLike, fast: npt.ArrayLike, total: npt.ArrayLike) -> float:
     """Peak total activation over peak slow + fast of a reference (maximum-effort) trial (3.2.4)."""
+
+class DeGrooteUnit:
+    """OpenSim's DeGrooteFregly2016Muscle as a musculotendon unit; OpenSim's property names, SI."""
+
+    def __init__(
+        self,
+        *,
+        max_isometric_force: float,
+        optimal_fiber_length: float,
+        tendon_slack_length: float,
+        pennation_angle_at_optimal: float = 0.0,
+        max_contraction_velocity: float = 10.0,
+        tendon_strain_at_one_norm_force: float = 0.049,
+        passive_fiber_strain_at_one_norm_force: float = 0.6,
+        active_force_width_scale: float = 1.0,
+        activation_time_constant: float = 0.015,
+        deactivation_time_constant: float = 0.060,
+        activation_dynamics_smoothing: float = 0.1,
+    ) -> None: ...
+    def simulate(
+        self, *, mtu_length: npt.ArrayLike, excitation: npt.ArrayLike, sample_interval: float, initial_activation: float
+    ) -> dict[str, FloatArray]:
+        """A trial from MTU length (m) and excitation ([0, 1]) every sample_interval s, from
+        equilibrium: activation, fiber_length (m), fiber_velocity (m/s), pennation (rad),
+        tendon_length (m), tendon_force (N), fiber_force (N)."""
