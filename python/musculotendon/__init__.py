@@ -17,6 +17,7 @@ converge raises ``RuntimeError``.
 from ._musculotendon import (
     DeGrooteUnit,
     OneElementThesisMuscle,
+    PennationModel,
     ThesisTendon,
     TwoElementThesisMuscle,
     ZajacActivation,
@@ -37,6 +38,7 @@ from ._musculotendon import (
 __all__ = [
     "DeGrooteUnit",
     "OneElementThesisMuscle",
+    "PennationModel",
     "ThesisTendon",
     "TwoElementThesisMuscle",
     "ZajacActivation",

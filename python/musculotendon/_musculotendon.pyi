@@ -192,3 +192,33 @@ class DeGrooteUnit:
         """A trial from MTU length (m) and excitation ([0, 1]) every sample_interval s, from
         equilibrium: activation, fiber_length (m), fiber_velocity (m/s), pennation (rad),
         tendon_length (m), tendon_force (N), fiber_force (N)."""
+
+class PennationModel:
+    """A geometric pennation model of chapter 4 (Eq. 4-1 to 4-12)."""
+
+    @staticmethod
+    def constant_thickness() -> PennationModel:
+        """1D: constant muscle thickness."""
+    @staticmethod
+    def constant_area(*, compliance: float) -> PennationModel:
+        """2D: constant area, aponeurosis compliance C_apo."""
+    @staticmethod
+    def constant_volume(*, compliance: float, shape_factor: float) -> PennationModel:
+        """3D: constant volume, C_apo and shape factor n."""
+    def solve_trial(
+        self,
+        muscle: OneElementThesisMuscle,
+        /,
+        *,
+        belly_length: npt.ArrayLike,
+        activation: npt.ArrayLike,
+        sample_interval: float,
+        start: int,
+        initial_fascicle_length: float,
+        initial_pennation: float,
+        periodic: bool = True,
+        initial_load: str = "fascicle_force",
+    ) -> dict[str, FloatArray]:
+        """Fascicle length (m) and pennation (rad) over a trial of belly length (m) and activation,
+        from the initial state at sample `start`; also fascicle_velocity, aponeurosis_length,
+        muscle_thickness and force_along_line_of_action (N)."""
