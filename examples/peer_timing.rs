@@ -22,8 +22,9 @@ fn main() -> musculotendon::Result<()> {
     let activation: Vec<f64> = (0..n).map(|i| t(i, 0.0011)).collect();
     let muscle = OneElementMuscle::thesis(MuscleParameters::<f64>::from_fascicle_slack_length(1179.0, l0)?);
     let mut out = vec![0.0; n];
+    // Best of 15: this shared machine's timings drift between runs (benches/peers/limits.md).
     let best_of = |f: &mut dyn FnMut()| {
-        (0..5)
+        (0..15)
             .map(|_| {
                 let start = Instant::now();
                 f();

@@ -88,7 +88,7 @@ muscle = mt.OneElementThesisMuscle(max_isometric_force=1179.0, fascicle_slack_le
 out = np.empty(N)
 res["musculotendon from Python (`OneElementThesisMuscle.force`, `out=`)"] = best(
     lambda: muscle.force(fascicle_length=length, fascicle_velocity=velocity, pennation=pennation,
-                         activation=activation, out=out), reps=7) / N * 1e9
+                         activation=activation, out=out), reps=15) / N * 1e9
 res["_sum_python"] = float(out.sum())
 
 M = 20_000
@@ -331,7 +331,9 @@ def main():
         "numpy, C and musculotendon evaluate the thesis's curves over 1 M states (the C",
         "results sum to musculotendon's to 1e-9); MuJoCo's and OpenSim's own (cheaper or",
         "similar) muscle curves are called per sample from Python over 20 000 states, as a",
-        "user of those libraries' Python bindings would.",
+        "user of those libraries' Python bindings would. The crate's Python package calls the",
+        "prepared kernel on numpy arrays in place (`docs/python.md`); its forces sum to the",
+        "crate's to 1e-9.",
         "",
         "| implementation | ns per sample | ratio to the musculotendon prepared kernel |",
         "|---|---:|---:|",

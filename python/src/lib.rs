@@ -205,6 +205,28 @@ fn rmse(predicted: &Bound<'_, PyAny>, reference: &Bound<'_, PyAny>) -> PyResult<
     musculotendon::validation::rmse(&contiguous(&p), &contiguous(&r)).map_err(to_py)
 }
 
+/// The two numbers a thesis muscle is built from (keywords of both muscles' constructors).
+fn thesis_parameters(
+    max_isometric_force: f64,
+    fascicle_slack_length: f64,
+) -> PyResult<MuscleParameters<f64>> {
+    MuscleParameters::from_fascicle_slack_length(max_isometric_force, fascicle_slack_length).map_err(to_py)
+}
+
+/// A thesis muscle's constructor keywords, for `__reduce__`.
+fn parameter_fields(p: &MuscleParameters<f64>) -> [(&'static str, f64); 2] {
+    [("max_isometric_force", p.max_isometric_force()), ("fascicle_slack_length", p.normalizing_length())]
+}
+
+/// A thesis muscle's `repr`.
+fn muscle_repr(class: &str, p: &MuscleParameters<f64>) -> String {
+    format!(
+        "{class}(max_isometric_force={}, fascicle_slack_length={})",
+        p.max_isometric_force(),
+        p.normalizing_length()
+    )
+}
+
 /// The thesis's one-element Hill muscle (Eq. 3-1): Otten's active curve, the quadratic
 /// passive curve and the one-element force-velocity curve, scaled by F_max and the
 /// fascicle slack length l0.
@@ -220,9 +242,7 @@ impl OneElementThesisMuscle {
     #[new]
     #[pyo3(signature = (*, max_isometric_force, fascicle_slack_length))]
     fn new(max_isometric_force: f64, fascicle_slack_length: f64) -> PyResult<Self> {
-        let parameters =
-            MuscleParameters::from_fascicle_slack_length(max_isometric_force, fascicle_slack_length)
-                .map_err(to_py)?;
+        let parameters = thesis_parameters(max_isometric_force, fascicle_slack_length)?;
         Ok(Self { kernel: OneElementMuscle::thesis(parameters).batch_kernel(), parameters })
     }
 
@@ -300,22 +320,11 @@ impl OneElementThesisMuscle {
     /// Pickling (Dask tasks carry muscles): rebuilt from F_max and l0 by
     /// `musculotendon._rebuild(cls, kwargs)`, through the validating constructor.
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
-        let this = slf.get();
-        reduce(
-            slf.as_any(),
-            &[
-                ("max_isometric_force", this.max_isometric_force()),
-                ("fascicle_slack_length", this.fascicle_slack_length()),
-            ],
-        )
+        reduce(slf.as_any(), &parameter_fields(&slf.get().parameters))
     }
 
     fn __repr__(&self) -> String {
-        format!(
-            "OneElementThesisMuscle(max_isometric_force={}, fascicle_slack_length={})",
-            self.max_isometric_force(),
-            self.fascicle_slack_length()
-        )
+        muscle_repr("OneElementThesisMuscle", &self.parameters)
     }
 }
 
@@ -334,9 +343,7 @@ impl TwoElementThesisMuscle {
     #[new]
     #[pyo3(signature = (*, max_isometric_force, fascicle_slack_length))]
     fn new(max_isometric_force: f64, fascicle_slack_length: f64) -> PyResult<Self> {
-        let parameters =
-            MuscleParameters::from_fascicle_slack_length(max_isometric_force, fascicle_slack_length)
-                .map_err(to_py)?;
+        let parameters = thesis_parameters(max_isometric_force, fascicle_slack_length)?;
         Ok(Self { kernel: TwoElementMuscle::thesis(parameters).batch_kernel(), parameters })
     }
 
@@ -421,22 +428,11 @@ impl TwoElementThesisMuscle {
 
     /// Pickling: rebuilt from F_max and l0 through the validating constructor.
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
-        let this = slf.get();
-        reduce(
-            slf.as_any(),
-            &[
-                ("max_isometric_force", this.max_isometric_force()),
-                ("fascicle_slack_length", this.fascicle_slack_length()),
-            ],
-        )
+        reduce(slf.as_any(), &parameter_fields(&slf.get().parameters))
     }
 
     fn __repr__(&self) -> String {
-        format!(
-            "TwoElementThesisMuscle(max_isometric_force={}, fascicle_slack_length={})",
-            self.max_isometric_force(),
-            self.fascicle_slack_length()
-        )
+        muscle_repr("TwoElementThesisMuscle", &self.parameters)
     }
 }
 
