@@ -33,6 +33,27 @@ def de_groote_tendon_force(
 ) -> FloatArray:
     """OpenSim DeGrooteFregly2016Muscle tendon force multiplier at l_T / l_slack."""
 
+def millard_active_force_length(
+    normalized_length: npt.ArrayLike,
+    /,
+    *,
+    min_norm_active_fiber_length: float = 0.4441,
+    transition_norm_fiber_length: float = 0.73,
+    max_norm_active_fiber_length: float = 1.8123,
+    shallow_ascending_slope: float = 0.8616,
+    minimum_value: float = 0.1,
+) -> FloatArray:
+    """OpenSim ActiveForceLengthCurve (Millard 2012) at l / l_opt."""
+
+def millard_fiber_force_length(normalized_length: npt.ArrayLike, /) -> FloatArray:
+    """OpenSim FiberForceLengthCurve (Millard 2012, defaults) at l / l_opt."""
+
+def millard_force_velocity(velocity_over_vmax: npt.ArrayLike, /) -> FloatArray:
+    """OpenSim ForceVelocityCurve (Millard 2012, defaults) at v / v_max (shortening negative)."""
+
+def millard_tendon_force_length(normalized_tendon_length: npt.ArrayLike, /) -> FloatArray:
+    """OpenSim TendonForceLengthCurve (Millard 2012, defaults) at l_T / l_slack."""
+
 def r_squared(*, predicted: npt.ArrayLike, reference: npt.ArrayLike) -> float:
     """Squared Pearson correlation of predicted against reference (3.2.6)."""
 

@@ -16,6 +16,8 @@ use musculotendon::muscle::{
 };
 use musculotendon::opensim::{
     DeGrooteActiveForceLength, DeGrooteForceVelocity, DeGrootePassiveForceLength, DeGrooteTendonCurve,
+    MillardActiveForceLength, MillardActiveForceLengthParameters, MillardFiberForceLength,
+    MillardForceVelocity, MillardTendonCurve,
 };
 use musculotendon::series::Boundary;
 use musculotendon::tendon::PiecewiseLinearTendon;
@@ -186,6 +188,59 @@ fn de_groote_tendon_force<'py>(
     strain_at_one_norm_force: f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let curve = DeGrooteTendonCurve::<f64>::new(strain_at_one_norm_force).map_err(to_py)?;
+    map_array("normalized_tendon_length", normalized_tendon_length, move |l| curve.normalized_force(l))
+}
+
+/// OpenSim's `ActiveForceLengthCurve` (Millard 2012) at l / l_opt, with its properties as
+/// keywords (OpenSim 4.6's defaults).
+#[pyfunction]
+#[pyo3(signature = (
+    normalized_length, *, min_norm_active_fiber_length = 0.4441, transition_norm_fiber_length = 0.73,
+    max_norm_active_fiber_length = 1.8123, shallow_ascending_slope = 0.8616, minimum_value = 0.1,
+))]
+fn millard_active_force_length<'py>(
+    normalized_length: &Bound<'py, PyAny>,
+    min_norm_active_fiber_length: f64,
+    transition_norm_fiber_length: f64,
+    max_norm_active_fiber_length: f64,
+    shallow_ascending_slope: f64,
+    minimum_value: f64,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let curve = MillardActiveForceLength::new(&MillardActiveForceLengthParameters {
+        min_norm_active_fiber_length,
+        transition_norm_fiber_length,
+        max_norm_active_fiber_length,
+        shallow_ascending_slope,
+        minimum_value,
+    })
+    .map_err(to_py)?;
+    map_array("normalized_length", normalized_length, move |l| curve.force(l))
+}
+
+/// OpenSim's `FiberForceLengthCurve` (Millard 2012, defaults) at l / l_opt.
+#[pyfunction]
+fn millard_fiber_force_length<'py>(
+    normalized_length: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let curve = MillardFiberForceLength::<f64>::default();
+    map_array("normalized_length", normalized_length, move |l| curve.force(l))
+}
+
+/// OpenSim's `ForceVelocityCurve` (Millard 2012, defaults) at v / v_max (shortening negative).
+#[pyfunction]
+fn millard_force_velocity<'py>(
+    velocity_over_vmax: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let curve = MillardForceVelocity::<f64>::default();
+    map_array("velocity_over_vmax", velocity_over_vmax, move |v| curve.multiplier_and_derivative(v).0)
+}
+
+/// OpenSim's `TendonForceLengthCurve` (Millard 2012, defaults) at l_T / l_slack.
+#[pyfunction]
+fn millard_tendon_force_length<'py>(
+    normalized_tendon_length: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let curve = MillardTendonCurve::<f64>::default();
     map_array("normalized_tendon_length", normalized_tendon_length, move |l| curve.normalized_force(l))
 }
 
@@ -981,6 +1036,10 @@ fn _musculotendon(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(de_groote_passive_force_length, m)?)?;
     m.add_function(wrap_pyfunction!(de_groote_force_velocity, m)?)?;
     m.add_function(wrap_pyfunction!(de_groote_tendon_force, m)?)?;
+    m.add_function(wrap_pyfunction!(millard_active_force_length, m)?)?;
+    m.add_function(wrap_pyfunction!(millard_fiber_force_length, m)?)?;
+    m.add_function(wrap_pyfunction!(millard_force_velocity, m)?)?;
+    m.add_function(wrap_pyfunction!(millard_tendon_force_length, m)?)?;
     m.add_function(wrap_pyfunction!(r_squared, m)?)?;
     m.add_function(wrap_pyfunction!(rmse, m)?)?;
     m.add_class::<OneElementThesisMuscle>()?;

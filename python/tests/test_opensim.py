@@ -52,3 +52,25 @@ def test_bad_parameters_are_value_errors():
         mt.de_groote_active_force_length(np.ones(2), width_scale=-1.0)
     with pytest.raises(ValueError):
         mt.de_groote_tendon_force(np.ones(2), strain_at_one_norm_force=0.0)
+
+
+def test_millard_curves_match_opensim():
+    # The crate's Bézier inversions agree with OpenSim's to 1e-12 relative plus 100 ε |dy/dx|
+    # (tests/cross_validation.rs); 1e-11 absolute covers both here.
+    x = np.linspace(0.3, 2.0, 171)
+    active = osim.ActiveForceLengthCurve()
+    np.testing.assert_allclose(mt.millard_active_force_length(x), [active.calcValue(v) for v in x], atol=1e-11)
+    custom = osim.ActiveForceLengthCurve(0.5, 0.8, 1.6, 0.5, 0.0)
+    np.testing.assert_allclose(
+        mt.millard_active_force_length(x, min_norm_active_fiber_length=0.5, transition_norm_fiber_length=0.8,
+                                       max_norm_active_fiber_length=1.6, shallow_ascending_slope=0.5,
+                                       minimum_value=0.0),
+        [custom.calcValue(v) for v in x], atol=1e-11)
+    passive = osim.FiberForceLengthCurve()
+    np.testing.assert_allclose(mt.millard_fiber_force_length(x), [passive.calcValue(v) for v in x], atol=1e-11)
+    v = np.linspace(-1.0, 1.0, 201)
+    velocity = osim.ForceVelocityCurve()
+    np.testing.assert_allclose(mt.millard_force_velocity(v), [velocity.calcValue(u) for u in v], atol=1e-11)
+    lt = np.linspace(0.98, 1.06, 161)
+    tendon = osim.TendonForceLengthCurve()
+    np.testing.assert_allclose(mt.millard_tendon_force_length(lt), [tendon.calcValue(u) for u in lt], atol=1e-11)
