@@ -16,6 +16,7 @@ converge raises ``RuntimeError``.
 
 from ._musculotendon import (
     DeGrooteUnit,
+    MujocoMuscle,
     OneElementThesisMuscle,
     PennationModel,
     ThesisTendon,
@@ -41,6 +42,7 @@ from ._musculotendon import (
 
 __all__ = [
     "DeGrooteUnit",
+    "MujocoMuscle",
     "OneElementThesisMuscle",
     "PennationModel",
     "ThesisTendon",

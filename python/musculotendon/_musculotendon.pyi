@@ -243,3 +243,22 @@ class PennationModel:
         """Fascicle length (m) and pennation (rad) over a trial of belly length (m) and activation,
         from the initial state at sample `start`; also fascicle_velocity, aponeurosis_length,
         muscle_thickness and force_along_line_of_action (N)."""
+
+class MujocoMuscle:
+    """MuJoCo's muscle (mju_muscleGain, mju_muscleBias): gainprm `prm` (nine values; MuJoCo's
+    defaults when None), the actuator's length range (m) and acc0."""
+
+    def __init__(self, *, lengthrange: list[float], acc0: float, prm: list[float] | None = None) -> None: ...
+    def actuator_force(
+        self,
+        *,
+        length: npt.ArrayLike,
+        velocity: npt.ArrayLike,
+        activation: npt.ArrayLike,
+        out: FloatArray | None = None,
+    ) -> FloatArray:
+        """gain * activation + bias (N, negative pulling) at actuator lengths (m) and velocities (m/s)."""
+    def gain(self, *, length: npt.ArrayLike, velocity: npt.ArrayLike) -> FloatArray:
+        """mju_muscleGain."""
+    def bias(self, length: npt.ArrayLike, /) -> FloatArray:
+        """mju_muscleBias."""

@@ -94,6 +94,28 @@ fn output<'py>(
     Ok(out)
 }
 
+/// Series that must be as long as the first and finite (for the binding's scalar-API loops,
+/// which the crate leaves unchecked): a `ValueError` naming the series and sample.
+fn checked(named: &[(&str, &[f64])]) -> PyResult<()> {
+    let n = named.first().map_or(0, |(_, v)| v.len());
+    for (name, values) in named {
+        if values.len() != n {
+            return Err(PyValueError::new_err(format!(
+                "series `{name}` has {} samples but `{}` has {n}",
+                values.len(),
+                named[0].0
+            )));
+        }
+        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+            return Err(PyValueError::new_err(format!(
+                "sample {i} of `{name}` is not finite ({})",
+                values[i]
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// Applies `f` to every element of `x` with the GIL released.
 fn map_array<'py>(
     name: &str,
@@ -870,6 +892,96 @@ impl PennationModel {
     }
 }
 
+/// MuJoCo's muscle (`mju_muscleGain`, `mju_muscleBias`): `prm` is MuJoCo's nine
+/// `gainprm` (range, force, scale, lmin, lmax, vmax, fpmax, fvmax; MuJoCo's defaults when
+/// left out), `lengthrange` the actuator's length range (m) and `acc0` MuJoCo's `acc0`
+/// (which sets the force when `prm`'s force is −1).
+#[pyclass(module = "musculotendon._musculotendon", frozen)]
+struct MujocoMuscle {
+    muscle: musculotendon::mujoco::MujocoMuscle<f64>,
+    prm: [f64; 9],
+    lengthrange: [f64; 2],
+    acc0: f64,
+}
+
+#[pymethods]
+impl MujocoMuscle {
+    #[new]
+    #[pyo3(signature = (*, lengthrange, acc0, prm = None))]
+    fn new(lengthrange: [f64; 2], acc0: f64, prm: Option<[f64; 9]>) -> PyResult<Self> {
+        let prm = prm.unwrap_or(musculotendon::mujoco::MujocoMuscle::<f64>::DEFAULT_PRM);
+        let muscle = musculotendon::mujoco::MujocoMuscle::new(prm, lengthrange, acc0).map_err(to_py)?;
+        Ok(Self { muscle, prm, lengthrange, acc0 })
+    }
+
+    /// The actuator force gain · activation + bias (N, negative pulling, as MuJoCo's) at
+    /// actuator lengths (m), velocities (m/s) and activations (0–1), with the GIL released.
+    #[pyo3(signature = (*, length, velocity, activation, out = None))]
+    fn actuator_force<'py>(
+        &self,
+        py: Python<'py>,
+        length: &Bound<'py, PyAny>,
+        velocity: &Bound<'py, PyAny>,
+        activation: &Bound<'py, PyAny>,
+        out: Option<Bound<'py, PyArray1<f64>>>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let arrays =
+            [series("length", length)?, series("velocity", velocity)?, series("activation", activation)?];
+        let [l, v, a] = [0, 1, 2].map(|k| contiguous(&arrays[k]));
+        checked(&[("length", &l), ("velocity", &v), ("activation", &a)])?;
+        let muscle = &self.muscle;
+        output(py, l.len(), out, |out| {
+            for (k, o) in out.iter_mut().enumerate() {
+                *o = muscle.actuator_force(l[k], v[k], a[k]);
+            }
+            Ok(())
+        })
+    }
+
+    /// MuJoCo's `mju_muscleGain` at actuator lengths (m) and velocities (m/s).
+    #[pyo3(signature = (*, length, velocity))]
+    fn gain<'py>(
+        &self,
+        py: Python<'py>,
+        length: &Bound<'py, PyAny>,
+        velocity: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let arrays = [series("length", length)?, series("velocity", velocity)?];
+        let [l, v] = [0, 1].map(|k| contiguous(&arrays[k]));
+        checked(&[("length", &l), ("velocity", &v)])?;
+        let muscle = &self.muscle;
+        output(py, l.len(), None, |out| {
+            for (k, o) in out.iter_mut().enumerate() {
+                *o = muscle.gain(l[k], v[k]);
+            }
+            Ok(())
+        })
+    }
+
+    /// MuJoCo's `mju_muscleBias` at actuator lengths (m).
+    fn bias<'py>(&self, length: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let array = series("length", length)?;
+        let l = contiguous(&array);
+        checked(&[("length", &l)])?;
+        let muscle = &self.muscle;
+        output(length.py(), l.len(), None, |out| {
+            for (o, &x) in out.iter_mut().zip(l.iter()) {
+                *o = muscle.bias(x);
+            }
+            Ok(())
+        })
+    }
+
+    /// Pickling: rebuilt from prm, lengthrange and acc0 through the validating constructor.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
+        let this = slf.get();
+        let (rebuild, (class, kwargs)) = reduce(slf.as_any(), &[("acc0", this.acc0)])?;
+        kwargs.set_item("prm", this.prm.to_vec())?;
+        kwargs.set_item("lengthrange", this.lengthrange.to_vec())?;
+        Ok((rebuild, (class, kwargs)))
+    }
+}
+
 /// Periodic (a crank cycle) or one-sided differences at the ends.
 fn boundary(periodic: bool) -> Boundary {
     if periodic { Boundary::Periodic } else { Boundary::Open }
@@ -1048,6 +1160,7 @@ fn _musculotendon(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<ThesisTendon>()?;
     m.add_class::<DeGrooteUnit>()?;
     m.add_class::<PennationModel>()?;
+    m.add_class::<MujocoMuscle>()?;
     m.add_function(wrap_pyfunction!(slack_length_from_cycling, m)?)?;
     m.add_function(wrap_pyfunction!(synthetic_trial, m)?)?;
     m.add_function(wrap_pyfunction!(summed_activation_scale, m)?)?;
