@@ -304,36 +304,63 @@ fn muscle_repr(class: &str, p: &MuscleParameters<f64>) -> String {
     )
 }
 
-/// The thesis's one-element Hill muscle (Eq. 3-1): Otten's active curve, the quadratic
-/// passive curve and the one-element force-velocity curve, scaled by F_max and the
-/// fascicle slack length l0.
-#[pyclass(module = "musculotendon._musculotendon", frozen)]
-struct OneElementThesisMuscle {
-    kernel: OneElementKernel<f64>,
-    parameters: MuscleParameters<f64>,
+/// A thesis muscle's Python class: the struct (its prepared kernel and parameters) and its
+/// methods, the constructor from F_max and l0 (keywords, so they cannot be swapped), their
+/// getters, pickling through the constructor and `repr`, besides the methods `extra`.
+macro_rules! thesis_muscle {
+    ($(#[$doc:meta])* $class:ident, $kernel:ty, $muscle:ident, { $($extra:tt)* }) => {
+        $(#[$doc])*
+        #[pyclass(module = "musculotendon._musculotendon", frozen)]
+        struct $class {
+            kernel: $kernel,
+            parameters: MuscleParameters<f64>,
+        }
+
+        #[pymethods]
+        impl $class {
+            /// F_max in N, the fascicle slack length l0 in m (keywords).
+            #[new]
+            #[pyo3(signature = (*, max_isometric_force, fascicle_slack_length))]
+            fn new(max_isometric_force: f64, fascicle_slack_length: f64) -> PyResult<Self> {
+                let parameters = thesis_parameters(max_isometric_force, fascicle_slack_length)?;
+                Ok(Self { kernel: $muscle::thesis(parameters).batch_kernel(), parameters })
+            }
+
+            /// F_max, N.
+            #[getter]
+            fn max_isometric_force(&self) -> f64 {
+                self.parameters.max_isometric_force()
+            }
+
+            /// The fascicle slack length l0, m.
+            #[getter]
+            fn fascicle_slack_length(&self) -> f64 {
+                self.parameters.normalizing_length()
+            }
+
+            /// Pickling (Dask tasks carry muscles): rebuilt from F_max and l0 by
+            /// `musculotendon._rebuild(cls, kwargs)`, through the validating constructor.
+            fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
+                reduce(slf.as_any(), &parameter_fields(&slf.get().parameters))
+            }
+
+            fn __repr__(&self) -> String {
+                muscle_repr(stringify!($class), &self.parameters)
+            }
+
+            $($extra)*
+        }
+    };
 }
 
-#[pymethods]
-impl OneElementThesisMuscle {
-    /// F_max in N, the fascicle slack length l0 in m (keywords, so they cannot be swapped).
-    #[new]
-    #[pyo3(signature = (*, max_isometric_force, fascicle_slack_length))]
-    fn new(max_isometric_force: f64, fascicle_slack_length: f64) -> PyResult<Self> {
-        let parameters = thesis_parameters(max_isometric_force, fascicle_slack_length)?;
-        Ok(Self { kernel: OneElementMuscle::thesis(parameters).batch_kernel(), parameters })
-    }
-
-    /// F_max, N.
-    #[getter]
-    fn max_isometric_force(&self) -> f64 {
-        self.parameters.max_isometric_force()
-    }
-
-    /// The fascicle slack length l0, m.
-    #[getter]
-    fn fascicle_slack_length(&self) -> f64 {
-        self.parameters.normalizing_length()
-    }
+thesis_muscle! {
+    /// The thesis's one-element Hill muscle (Eq. 3-1): Otten's active curve, the quadratic
+    /// passive curve and the one-element force-velocity curve, scaled by F_max and the
+    /// fascicle slack length l0.
+    OneElementThesisMuscle,
+    OneElementKernel<f64>,
+    OneElementMuscle,
+    {
 
     /// Muscle force (N) along the tendon at each state (fascicle length m, velocity m/s,
     /// pennation rad, activation 0–1), by the crate's prepared batch kernel (Otten's curve
@@ -394,47 +421,17 @@ impl OneElementThesisMuscle {
         output(py, l.len(), None, |out| muscle.force_series_into(&trial, out))
     }
 
-    /// Pickling (Dask tasks carry muscles): rebuilt from F_max and l0 by
-    /// `musculotendon._rebuild(cls, kwargs)`, through the validating constructor.
-    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
-        reduce(slf.as_any(), &parameter_fields(&slf.get().parameters))
-    }
-
-    fn __repr__(&self) -> String {
-        muscle_repr("OneElementThesisMuscle", &self.parameters)
     }
 }
 
-/// The thesis's two-element (slow/fast) Hill muscle (Eq. 3-2): the slow and fast
-/// elements' force-velocity curves weighted by their activations, the fast one scaled by
-/// c1 = 2.
-#[pyclass(module = "musculotendon._musculotendon", frozen)]
-struct TwoElementThesisMuscle {
-    kernel: TwoElementKernel<f64>,
-    parameters: MuscleParameters<f64>,
-}
-
-#[pymethods]
-impl TwoElementThesisMuscle {
-    /// F_max in N, the fascicle slack length l0 in m (keywords).
-    #[new]
-    #[pyo3(signature = (*, max_isometric_force, fascicle_slack_length))]
-    fn new(max_isometric_force: f64, fascicle_slack_length: f64) -> PyResult<Self> {
-        let parameters = thesis_parameters(max_isometric_force, fascicle_slack_length)?;
-        Ok(Self { kernel: TwoElementMuscle::thesis(parameters).batch_kernel(), parameters })
-    }
-
-    /// F_max, N.
-    #[getter]
-    fn max_isometric_force(&self) -> f64 {
-        self.parameters.max_isometric_force()
-    }
-
-    /// The fascicle slack length l0, m.
-    #[getter]
-    fn fascicle_slack_length(&self) -> f64 {
-        self.parameters.normalizing_length()
-    }
+thesis_muscle! {
+    /// The thesis's two-element (slow/fast) Hill muscle (Eq. 3-2): the slow and fast
+    /// elements' force-velocity curves weighted by their activations, the fast one scaled by
+    /// c1 = 2.
+    TwoElementThesisMuscle,
+    TwoElementKernel<f64>,
+    TwoElementMuscle,
+    {
 
     /// Muscle force (N) along the tendon at each state (fascicle length m, velocity m/s,
     /// pennation rad, slow and fast activations 0–1), by the crate's prepared kernel with
@@ -503,13 +500,6 @@ impl TwoElementThesisMuscle {
         output(py, l.len(), None, |out| muscle.force_series_into(&trial, out))
     }
 
-    /// Pickling: rebuilt from F_max and l0 through the validating constructor.
-    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
-        reduce(slf.as_any(), &parameter_fields(&slf.get().parameters))
-    }
-
-    fn __repr__(&self) -> String {
-        muscle_repr("TwoElementThesisMuscle", &self.parameters)
     }
 }
 
