@@ -38,6 +38,7 @@ from ._musculotendon import (
     slack_length_from_cycling,
     summed_activation_scale,
     synthetic_trial,
+    wavelet_intensities,
 )
 
 __all__ = [
@@ -64,6 +65,7 @@ __all__ = [
     "slack_length_from_cycling",
     "summed_activation_scale",
     "synthetic_trial",
+    "wavelet_intensities",
 ]
 
 

@@ -262,3 +262,8 @@ class MujocoMuscle:
         """mju_muscleGain."""
     def bias(self, length: npt.ArrayLike, /) -> FloatArray:
         """mju_muscleBias."""
+
+def wavelet_intensities(signal: npt.ArrayLike, /, *, sampling_rate: float) -> dict[str, FloatArray]:
+    """EMG wavelet intensities (3.2.4, von Tscharner's 11 wavelets, 50 ms smoothing) of a signal
+    sampled at sampling_rate Hz (> 791): centre_frequencies (Hz), intensity (11 x samples, unit^2),
+    total (per sample)."""

@@ -204,3 +204,23 @@ def test_the_tendon_and_the_slack_length():
     assert mt.slack_length_from_cycling(crank_angle=crank, tendon_length=length) == pytest.approx(
         0.2 + 0.01 * np.sin(np.radians(310.0)), abs=1e-9)
     assert pickle.loads(pickle.dumps(tendon)).stiffness == 165_000.0
+
+
+def test_wavelet_intensity_of_a_tone_is_its_mean_power():
+    # A sinusoid of amplitude A at a wavelet's centre frequency has intensity A²/2 there
+    # (src/emg/intensity.rs), away from the ends.
+    fs = 2000.0
+    probe = mt.wavelet_intensities(np.zeros(2000), sampling_rate=fs)
+    centres = probe["centre_frequencies"]
+    assert len(centres) == 11 and probe["intensity"].shape == (11, 2000)
+    k = 5
+    t = np.arange(4000) / fs
+    out = mt.wavelet_intensities(0.002 * np.sin(2 * np.pi * centres[k] * t), sampling_rate=fs)
+    middle = out["intensity"][k, 1500:2500]
+    np.testing.assert_allclose(middle, 0.002 ** 2 / 2, rtol=0.02)
+    assert int(np.argmax(out["intensity"][:, 2000])) == k
+    np.testing.assert_allclose(out["total"], out["intensity"].sum(axis=0), rtol=1e-12)
+    with pytest.raises(ValueError):
+        mt.wavelet_intensities(np.zeros(100), sampling_rate=500.0)  # the top wavelet above Nyquist
+    with pytest.raises(ValueError):
+        mt.wavelet_intensities(np.array([0.0, np.nan] * 100), sampling_rate=fs)
