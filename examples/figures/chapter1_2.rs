@@ -343,7 +343,7 @@ fn estimated_moment(
 }
 
 /// The mean over a chapter 2 trial's crank cycles of 360 samples (`cycle::cycle_statistics`).
-fn cycle_mean(series: &[f64]) -> musculotendon::Result<Vec<f64>> {
+pub(super) fn cycle_mean(series: &[f64]) -> musculotendon::Result<Vec<f64>> {
     let cycles: Vec<Vec<f64>> = series.chunks_exact(360).map(<[f64]>::to_vec).collect();
     Ok(musculotendon::cycle::cycle_statistics(&cycles)?.mean)
 }
@@ -625,7 +625,7 @@ pub fn fig_2_12(options: &Options) -> FigureResult {
 /// subjects (SYNTHETIC).
 pub fn fig_2_15(options: &Options) -> FigureResult {
     let (panel, means) =
-        super::chapter2::by_load_panel("", "net ankle moment (N m)", |t| t.net_moment.clone())?;
+        super::chapter2::by_load_panel("", "net ankle moment (N m)", |t| Ok(t.net_moment.clone()))?;
     let mut lines =
         vec!["SYNTHETIC chapter 2 lab: peak of the mean net ankle moment (N m) per load".to_string()];
     for (c, mean) in CHAPTER_2_CONDITIONS.iter().zip(&means) {

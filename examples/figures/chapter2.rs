@@ -2,7 +2,7 @@
 //! muscle paths (OpenSim's Rajagopal model scaled to Table 2-1's subjects), AT
 //! strains and EMG.
 
-use super::chapter1_2::{chapter_2_lab, load_labels};
+use super::chapter1_2::{chapter_2_lab, cycle_mean, load_labels};
 use super::plot::{BLACK, BLUE, GREEN, GREY, Line, Marker, ORANGE, PURPLE, Panel, RED, SKY, panels};
 use super::{FigureResult, Options, Report, mean_se};
 use musculotendon::achilles::{THESIS_TOE_FORCE_THRESHOLD, TricepsSurae, two_segment_fit};
@@ -34,22 +34,40 @@ fn mean_se_lines(
     ))
 }
 
-/// One panel per quantity: mean ± SE over subjects at each load, against crank angle.
-pub(super) fn by_load_panel(
+/// A quantity's first crank cycle per load and subject of the chapter 2 lab: `[load][subject]`.
+fn by_load(
+    quantity: impl Fn(&musculotendon::synthetic::AchillesTrial) -> musculotendon::Result<Vec<f64>>,
+) -> musculotendon::Result<Vec<Vec<Vec<f64>>>> {
+    let lab = chapter_2_lab()?;
+    (0..CHAPTER_2_CONDITIONS.len())
+        .map(|l| lab.iter().map(|s| Ok(quantity(&s[l].trial)?[..CYCLE].to_vec())).collect())
+        .collect()
+}
+
+/// One panel of `[load][subject]` series: mean ± SE over subjects at each load, against
+/// crank angle; and the means.
+fn load_panel(
     title: &str,
     y_label: &str,
-    quantity: impl Fn(&musculotendon::synthetic::AchillesTrial) -> Vec<f64>,
+    data: &[Vec<Vec<f64>>],
 ) -> musculotendon::Result<(Panel, Vec<Vec<f64>>)> {
-    let lab = chapter_2_lab()?;
     let mut plot = Vec::new();
     let mut means = Vec::new();
-    for (l, c) in CHAPTER_2_CONDITIONS.iter().enumerate() {
-        let per: Vec<Vec<f64>> = lab.iter().map(|s| quantity(&s[l].trial)[..CYCLE].to_vec()).collect();
-        let (lines, mean) = mean_se_lines(&format!("{:.0} N m", c.crank_torque), &per, LOAD_COLOURS[l])?;
+    for ((c, per), colour) in CHAPTER_2_CONDITIONS.iter().zip(data).zip(LOAD_COLOURS) {
+        let (lines, mean) = mean_se_lines(&format!("{:.0} N m", c.crank_torque), per, colour)?;
         plot.extend(lines);
         means.push(mean);
     }
     Ok((Panel::new(title, "crank angle (°)", y_label, plot).crank_angle(), means))
+}
+
+/// [`load_panel`] of [`by_load`]`(quantity)`.
+pub(super) fn by_load_panel(
+    title: &str,
+    y_label: &str,
+    quantity: impl Fn(&musculotendon::synthetic::AchillesTrial) -> musculotendon::Result<Vec<f64>>,
+) -> musculotendon::Result<(Panel, Vec<Vec<f64>>)> {
+    load_panel(title, y_label, &by_load(quantity)?)
 }
 
 fn degrees(v: &[f64]) -> Vec<f64> {
@@ -220,20 +238,14 @@ pub fn fig_2_4(options: &Options) -> FigureResult {
     // D: MG moment arm during cycling, each subject's mean over cycles and loads.
     let mut d = Vec::new();
     for (who, s, colour) in [("shortest", shortest, GREY), ("longest", longest, BLACK)] {
-        let mut mean = vec![0.0; CYCLE];
-        let mut count = 0.0;
-        for load in &lab[s] {
-            let arm = &load.trial.moment_arms.medial_gastrocnemius;
-            for cycle in arm.chunks_exact(CYCLE) {
-                for (m, v) in mean.iter_mut().zip(cycle) {
-                    *m += v;
-                }
-                count += 1.0;
-            }
-        }
+        let arms: Vec<f64> = lab[s]
+            .iter()
+            .flat_map(|load| load.trial.moment_arms.medial_gastrocnemius.iter().copied())
+            .collect();
+        let mean = cycle_mean(&arms)?;
         d.push(Line::new(
             &format!("subject {} ({who})", TABLE_2_1[s].subject),
-            mean.iter().enumerate().map(|(i, v)| (i as f64, 100.0 * v / count)).collect(),
+            mean.iter().enumerate().map(|(i, v)| (i as f64, 100.0 * v)).collect(),
             colour,
         ));
     }
@@ -468,16 +480,8 @@ fn at_strain(t: &musculotendon::synthetic::AchillesTrial) -> musculotendon::Resu
 /// Figure 2-7: AT strain over the crank cycle, by phase (A), and at the four loads, mean ±
 /// SE over subjects (B) (SYNTHETIC).
 pub fn fig_2_7(options: &Options) -> FigureResult {
-    let lab = chapter_2_lab()?;
-    let strains: Vec<Vec<Vec<f64>>> = lab
-        .iter()
-        .map(|s| {
-            s.iter().map(|t| at_strain(&t.trial).map(|v| v.iter().map(|x| 100.0 * x).collect())).collect()
-        })
-        .collect::<musculotendon::Result<_>>()?;
-    let (b, means) = by_load_panel("B: by load (mean, dotted ± SE)", "AT strain (%)", |t| {
-        at_strain(t).map(|v| v.iter().map(|x| 100.0 * x).collect()).unwrap_or_default()
-    })?;
+    let strains = by_load(|t| Ok(at_strain(t)?.iter().map(|x| 100.0 * x).collect()))?;
+    let (b, means) = load_panel("B: by load (mean, dotted ± SE)", "AT strain (%)", &strains)?;
     // A: the high load's mean, by phase.
     let high = &means[3];
     let phase = |from: usize, to: usize| (from..=to).map(|d| (d as f64, high[d % CYCLE])).collect::<Vec<_>>();
@@ -497,7 +501,7 @@ pub fn fig_2_7(options: &Options) -> FigureResult {
         vec!["SYNTHETIC chapter 2 lab: peak AT strain (%), mean [range] over 10 subjects".to_string()];
     let mut values = Vec::new();
     for (l, c) in CHAPTER_2_CONDITIONS.iter().enumerate() {
-        let peaks: Vec<f64> = strains.iter().map(|s| extremes(&s[l][..CYCLE]).1).collect();
+        let peaks: Vec<f64> = strains[l].iter().map(|s| extremes(s).1).collect();
         let (m, _) = mean_se(&peaks)?;
         let (lo, hi) = extremes(&peaks);
         lines.push(format!("{:.0} N m: {m:.1} [{lo:.1}, {hi:.1}]", c.crank_torque));
@@ -517,14 +521,14 @@ pub fn fig_2_7(options: &Options) -> FigureResult {
 /// Figure 2-8: knee angle, ankle angle and MG MTU strain (relative to 310°) at four loads,
 /// mean ± SE over subjects (SYNTHETIC kinematics, OpenSim paths).
 pub fn fig_2_8(options: &Options) -> FigureResult {
-    let (a, knee) = by_load_panel("A: knee", "knee flexion (°)", |t| degrees(&t.knee_flexion))?;
+    let (a, knee) = by_load_panel("A: knee", "knee flexion (°)", |t| Ok(degrees(&t.knee_flexion)))?;
     let (b, ankle) = by_load_panel("B: ankle", "ankle angle (°, dorsiflexion positive)", |t| {
-        degrees(&t.ankle_dorsiflexion)
+        Ok(degrees(&t.ankle_dorsiflexion))
     })?;
     let (c, strain) = by_load_panel("C: MG MTU", "MG MTU strain (%, from 310°)", |t| {
         let l = &t.mtu_length.medial_gastrocnemius;
         let reference = l[310];
-        l.iter().map(|v| 100.0 * (v - reference) / reference).collect()
+        Ok(l.iter().map(|v| 100.0 * (v - reference) / reference).collect())
     })?;
     let mut lines = vec!["SYNTHETIC chapter 2 lab, mean over 10 subjects: range per load".to_string()];
     for (l, cnd) in CHAPTER_2_CONDITIONS.iter().enumerate() {
@@ -551,10 +555,10 @@ pub fn fig_2_8(options: &Options) -> FigureResult {
 pub fn fig_2_10(options: &Options) -> FigureResult {
     let lab = chapter_2_lab()?;
     let (a, _) =
-        by_load_panel("A: MG", "normalised intensity", |t| t.intensity.medial_gastrocnemius.clone())?;
+        by_load_panel("A: MG", "normalised intensity", |t| Ok(t.intensity.medial_gastrocnemius.clone()))?;
     let (b, _) =
-        by_load_panel("B: LG", "normalised intensity", |t| t.intensity.lateral_gastrocnemius.clone())?;
-    let (c, _) = by_load_panel("C: SOL", "normalised intensity", |t| t.intensity.soleus.clone())?;
+        by_load_panel("B: LG", "normalised intensity", |t| Ok(t.intensity.lateral_gastrocnemius.clone()))?;
+    let (c, _) = by_load_panel("C: SOL", "normalised intensity", |t| Ok(t.intensity.soleus.clone()))?;
     let mut d = Vec::new();
     let mut lines =
         vec!["SYNTHETIC chapter 2 lab: each muscle's share of the three's mean intensity, mean ± SE over 10 subjects".to_string()];

@@ -92,7 +92,6 @@ impl AnkleMuscle {
 pub struct ScaledLeg {
     height: f64,
     mass: f64,
-    length_scale: f64,
     paths: Vec<PolynomialPath<f64, 2>>,
     volumes: [f64; 9],
 }
@@ -124,7 +123,7 @@ impl ScaledLeg {
         for (v, p) in volumes.iter_mut().zip(rajagopal::PROPERTIES) {
             *v = p[0] * p[1] / RAJAGOPAL_SPECIFIC_TENSION * volume_scale;
         }
-        Ok(Self { height, mass, length_scale, paths, volumes })
+        Ok(Self { height, mass, paths, volumes })
     }
 
     /// Height, m.
@@ -165,7 +164,7 @@ impl ScaledLeg {
 
     /// Optimal fibre length, m (scaled with height).
     pub fn optimal_fibre_length(&self, muscle: AnkleMuscle) -> f64 {
-        rajagopal::PROPERTIES[muscle.index()][1] * self.length_scale
+        rajagopal::PROPERTIES[muscle.index()][1] * self.height / RAJAGOPAL_HEIGHT
     }
 
     /// Maximum isometric force σ V / l_opt (N) at specific tension σ (Pa; the
