@@ -1,0 +1,148 @@
+//! The binding's one way to take arrays in, give arrays out, raise the crate's errors and
+//! pickle objects through their constructors.
+
+use musculotendon::Error;
+use musculotendon::series::Boundary;
+pub(crate) use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
+pub(crate) use pyo3::exceptions::{PyRuntimeError, PyValueError};
+pub(crate) use pyo3::prelude::*;
+use std::borrow::Cow;
+
+/// The crate's error as the Python exception a caller expects: `RuntimeError` where a
+/// solver or integrator did not converge, `ValueError` for everything the input decides.
+pub(crate) fn to_py(error: Error) -> PyErr {
+    let message = error.to_string();
+    match error {
+        Error::NoConvergence { .. }
+        | Error::SolverNoConvergence { .. }
+        | Error::MusculotendonNoConvergence { .. }
+        | Error::IntegrationFailed { .. } => PyRuntimeError::new_err(message),
+        _ => PyValueError::new_err(message),
+    }
+}
+
+/// An input series: any array-like of numbers, as a one-dimensional float64 numpy array
+/// (numpy.asarray converts lists and other dtypes; a float64 array passes as it is).
+pub(crate) fn series<'py>(name: &str, value: &Bound<'py, PyAny>) -> PyResult<PyReadonlyArray1<'py, f64>> {
+    if let Ok(array) = value.extract::<PyReadonlyArray1<'py, f64>>() {
+        return Ok(array);
+    }
+    let py = value.py();
+    let converted = py.import("numpy")?.call_method1("asarray", (value, "float64"))?;
+    converted
+        .extract::<PyReadonlyArray1<'py, f64>>()
+        .map_err(|_| PyValueError::new_err(format!("`{name}` must be a one-dimensional array of numbers")))
+}
+
+/// The array's values as a slice: in place when contiguous, one copy otherwise. (While a
+/// call runs with the GIL released, the caller must not write to its inputs from another
+/// thread.)
+pub(crate) fn contiguous<'a>(array: &'a PyReadonlyArray1<'_, f64>) -> Cow<'a, [f64]> {
+    match array.as_slice() {
+        Ok(slice) => Cow::Borrowed(slice),
+        Err(_) => Cow::Owned(array.as_array().iter().copied().collect()),
+    }
+}
+
+/// The float64 array of `n` values that `fill` writes with the GIL released: the caller's
+/// `out` (numpy's convention: a contiguous, writeable float64 array of length `n`, reused
+/// across calls to save the allocation) or a new one.
+pub(crate) fn output<'py>(
+    py: Python<'py>,
+    n: usize,
+    out: Option<Bound<'py, PyArray1<f64>>>,
+    fill: impl FnOnce(&mut [f64]) -> musculotendon::Result<()> + Send,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let out = match out {
+        Some(out) => out,
+        None => PyArray1::<f64>::zeros(py, n, false),
+    };
+    {
+        let mut write = out
+            .try_readwrite()
+            .map_err(|e| PyValueError::new_err(format!("`out` cannot be written: {e}")))?;
+        let slice = write
+            .as_slice_mut()
+            .map_err(|_| PyValueError::new_err("`out` must be a contiguous float64 array"))?;
+        if slice.len() != n {
+            return Err(PyValueError::new_err(format!(
+                "`out` has {} elements; the inputs have {n}",
+                slice.len()
+            )));
+        }
+        py.detach(|| fill(slice)).map_err(to_py)?;
+    }
+    Ok(out)
+}
+
+/// Series that must be as long as the first and finite (for the binding's scalar-API loops,
+/// which the crate leaves unchecked): a `ValueError` naming the series and sample.
+pub(crate) fn checked(named: &[(&str, &[f64])]) -> PyResult<()> {
+    let n = named.first().map_or(0, |(_, v)| v.len());
+    for (name, values) in named {
+        if values.len() != n {
+            return Err(PyValueError::new_err(format!(
+                "series `{name}` has {} samples but `{}` has {n}",
+                values.len(),
+                named[0].0
+            )));
+        }
+        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+            return Err(PyValueError::new_err(format!(
+                "sample {i} of `{name}` is not finite ({})",
+                values[i]
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Applies `f` to every element of `x` with the GIL released.
+pub(crate) fn map_array<'py>(
+    name: &str,
+    x: &Bound<'py, PyAny>,
+    f: impl Fn(f64) -> f64 + Send + Sync,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let array = series(name, x)?;
+    let input = contiguous(&array);
+    output(x.py(), input.len(), None, |out| {
+        for (o, &v) in out.iter_mut().zip(input.iter()) {
+            *o = f(v);
+        }
+        Ok(())
+    })
+}
+
+/// What `__reduce__` returns: `musculotendon._rebuild(cls, kwargs)`, which calls the
+/// validating constructor with the keywords `fields` names.
+pub(crate) type Reduced<'py> = (Bound<'py, PyAny>, (Bound<'py, PyAny>, Bound<'py, pyo3::types::PyDict>));
+
+/// `__reduce__` of an object rebuilt from the keyword arguments `fields`.
+pub(crate) fn reduce<'py>(slf: &Bound<'py, PyAny>, fields: &[(&str, f64)]) -> PyResult<Reduced<'py>> {
+    reduce_by(slf, None, fields)
+}
+
+/// `__reduce__` of an object rebuilt by its class's static method `method` (or the class
+/// itself) from the keyword arguments `fields`: `musculotendon._rebuild(callable, kwargs)`.
+pub(crate) fn reduce_by<'py>(
+    slf: &Bound<'py, PyAny>,
+    method: Option<&str>,
+    fields: &[(&str, f64)],
+) -> PyResult<Reduced<'py>> {
+    let py = slf.py();
+    let kwargs = pyo3::types::PyDict::new(py);
+    for (name, value) in fields {
+        kwargs.set_item(name, value)?;
+    }
+    let callable = match method {
+        Some(name) => slf.get_type().getattr(name)?,
+        None => slf.get_type().into_any(),
+    };
+    let rebuild = py.import("musculotendon")?.getattr("_rebuild")?;
+    Ok((rebuild, (callable, kwargs)))
+}
+
+/// Periodic (a crank cycle) or one-sided differences at the ends.
+pub(crate) fn boundary(periodic: bool) -> Boundary {
+    if periodic { Boundary::Periodic } else { Boundary::Open }
+}
