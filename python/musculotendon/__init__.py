@@ -14,59 +14,11 @@ converge raises ``RuntimeError``.
 ...             pennation=np.array([0.3]), activation=np.array([1.0]))
 """
 
-from ._musculotendon import (
-    DeGrooteUnit,
-    MujocoMuscle,
-    OneElementThesisMuscle,
-    PennationModel,
-    ThesisTendon,
-    TwoElementThesisMuscle,
-    ZajacActivation,
-    de_groote_active_force_length,
-    de_groote_force_velocity,
-    de_groote_passive_force_length,
-    de_groote_tendon_force,
-    hill_force_velocity,
-    millard_active_force_length,
-    millard_fiber_force_length,
-    millard_force_velocity,
-    millard_tendon_force_length,
-    otten_force_length,
-    passive_force_length,
-    r_squared,
-    rmse,
-    slack_length_from_cycling,
-    summed_activation_scale,
-    synthetic_trial,
-    wavelet_intensities,
-)
+from . import _musculotendon
+from ._musculotendon import *  # noqa: F401,F403 (the extension module is the package's surface)
 
-__all__ = [
-    "DeGrooteUnit",
-    "MujocoMuscle",
-    "OneElementThesisMuscle",
-    "PennationModel",
-    "ThesisTendon",
-    "TwoElementThesisMuscle",
-    "ZajacActivation",
-    "de_groote_active_force_length",
-    "de_groote_force_velocity",
-    "de_groote_passive_force_length",
-    "de_groote_tendon_force",
-    "hill_force_velocity",
-    "millard_active_force_length",
-    "millard_fiber_force_length",
-    "millard_force_velocity",
-    "millard_tendon_force_length",
-    "otten_force_length",
-    "passive_force_length",
-    "r_squared",
-    "rmse",
-    "slack_length_from_cycling",
-    "summed_activation_scale",
-    "synthetic_trial",
-    "wavelet_intensities",
-]
+#: Every class and function of the extension module (typed in ``_musculotendon.pyi``).
+__all__ = sorted(name for name in dir(_musculotendon) if not name.startswith("_"))
 
 
 def _rebuild(cls, kwargs):

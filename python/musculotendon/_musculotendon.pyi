@@ -45,14 +45,67 @@ def millard_active_force_length(
 ) -> FloatArray:
     """OpenSim ActiveForceLengthCurve (Millard 2012) at l / l_opt."""
 
-def millard_fiber_force_length(normalized_length: npt.ArrayLike, /) -> FloatArray:
-    """OpenSim FiberForceLengthCurve (Millard 2012, defaults) at l / l_opt."""
+def millard_fiber_force_length(
+    normalized_length: npt.ArrayLike,
+    /,
+    *,
+    strain_at_zero_force: float = 0.0,
+    strain_at_one_norm_force: float = 0.7,
+    stiffness_at_low_force: float = ...,
+    stiffness_at_one_norm_force: float = ...,
+    curviness: float = ...,
+) -> FloatArray:
+    """OpenSim FiberForceLengthCurve (Millard 2012) at l / l_opt; the last three (the shape)
+    together or not at all (OpenSim computes them)."""
 
-def millard_force_velocity(velocity_over_vmax: npt.ArrayLike, /) -> FloatArray:
-    """OpenSim ForceVelocityCurve (Millard 2012, defaults) at v / v_max (shortening negative)."""
+def millard_force_velocity(
+    velocity_over_vmax: npt.ArrayLike,
+    /,
+    *,
+    concentric_slope_at_vmax: float = 0.0,
+    concentric_slope_near_vmax: float = 0.25,
+    isometric_slope: float = 5.0,
+    eccentric_slope_at_vmax: float = 0.0,
+    eccentric_slope_near_vmax: float = 0.15,
+    max_eccentric_velocity_force_multiplier: float = 1.4,
+    concentric_curviness: float = 0.6,
+    eccentric_curviness: float = 0.9,
+) -> FloatArray:
+    """OpenSim ForceVelocityCurve (Millard 2012) at v / v_max (shortening negative)."""
 
-def millard_tendon_force_length(normalized_tendon_length: npt.ArrayLike, /) -> FloatArray:
-    """OpenSim TendonForceLengthCurve (Millard 2012, defaults) at l_T / l_slack."""
+def millard_tendon_force_length(
+    normalized_tendon_length: npt.ArrayLike,
+    /,
+    *,
+    strain_at_one_norm_force: float = 0.049,
+    stiffness_at_one_norm_force: float = ...,
+    norm_force_at_toe_end: float = ...,
+    curviness: float = ...,
+) -> FloatArray:
+    """OpenSim TendonForceLengthCurve (Millard 2012) at l_T / l_slack; the last three (the
+    shape) together or not at all."""
+
+def thelen_active_force_length(normalized_length: npt.ArrayLike, /, *, kshape_active: float = 0.45) -> FloatArray:
+    """OpenSim Thelen2003Muscle active force-length curve (a Gaussian) at l / l_opt."""
+
+def thelen_passive_force_length(
+    normalized_length: npt.ArrayLike, /, *, fmax_muscle_strain: float = 0.6, kshape_passive: float = 5.0
+) -> FloatArray:
+    """OpenSim Thelen2003Muscle passive force-length curve at l / l_opt."""
+
+def thelen_force_velocity(
+    velocity_over_vmax: npt.ArrayLike,
+    /,
+    *,
+    activation: npt.ArrayLike,
+    af: float = 0.25,
+    flen: float = 1.4,
+    fv_linear_extrap_threshold: float = 0.95,
+) -> FloatArray:
+    """OpenSim Thelen2003Muscle force-velocity multiplier at v / v_max and activation (0-1)."""
+
+def thelen_tendon_force(normalized_tendon_length: npt.ArrayLike, /, *, fmax_tendon_strain: float = 0.04) -> FloatArray:
+    """OpenSim Thelen2003Muscle tendon force multiplier at l_T / l_slack."""
 
 def r_squared(*, predicted: npt.ArrayLike, reference: npt.ArrayLike) -> float:
     """Squared Pearson correlation of predicted against reference (3.2.6)."""
@@ -206,13 +259,121 @@ class DeGrooteUnit:
         activation_time_constant: float = 0.015,
         deactivation_time_constant: float = 0.060,
         activation_dynamics_smoothing: float = 0.1,
+        ignore_tendon_compliance: bool = False,
     ) -> None: ...
     def simulate(
-        self, *, mtu_length: npt.ArrayLike, excitation: npt.ArrayLike, sample_interval: float, initial_activation: float
-    ) -> dict[str, FloatArray]:
-        """A trial from MTU length (m) and excitation ([0, 1]) every sample_interval s, from
-        equilibrium: activation, fiber_length (m), fiber_velocity (m/s), pennation (rad),
-        tendon_length (m), tendon_force (N), fiber_force (N)."""
+        self,
+        *,
+        mtu_length: npt.ArrayLike,
+        excitation: npt.ArrayLike,
+        sample_interval: float,
+        initial_activation: float,
+        start: str = "equilibrium",
+        order: int = 2,
+    ) -> dict[str, npt.NDArray[np.float64] | npt.NDArray[np.int64]]:
+        """A trial from MTU length (m) and excitation (0-1) every sample_interval s, from
+        initial_activation at start ("equilibrium" or "at_rest"), by the implicit
+        fixed-step integrator of order 1 or 2: activation, fiber_length (m), fiber_velocity
+        (m/s), pennation (rad), muscle_length (m), tendon_length (m), tendon_velocity (m/s),
+        tendon_force (N), fiber_force (N), fiber_power (W), tendon_power (W), residual,
+        evaluations (int)."""
+    @property
+    def parameters(self) -> dict[str, object]:
+        """The constructor's keyword arguments, every parameter included."""
+    @property
+    def ignore_tendon_compliance(self) -> bool:
+        """Whether the tendon is rigid."""
+
+class Millard2012Unit:
+    """OpenSim's Millard2012EquilibriumMuscle as a musculotendon unit; OpenSim's property
+    names, SI; each curve's properties a dict with the keys of its millard_* function."""
+
+    def __init__(
+        self,
+        *,
+        max_isometric_force: float,
+        optimal_fiber_length: float,
+        tendon_slack_length: float,
+        pennation_angle_at_optimal: float = 0.0,
+        max_contraction_velocity: float = 10.0,
+        fiber_damping: float = 0.1,
+        minimum_activation: float = 0.01,
+        activation_time_constant: float = 0.01,
+        deactivation_time_constant: float = 0.04,
+        active_force_length: dict[str, float] | None = None,
+        fiber_force_length: dict[str, float] | None = None,
+        force_velocity: dict[str, float] | None = None,
+        tendon_force_length: dict[str, float] | None = None,
+        ignore_tendon_compliance: bool = False,
+    ) -> None: ...
+    def simulate(
+        self,
+        *,
+        mtu_length: npt.ArrayLike,
+        excitation: npt.ArrayLike,
+        sample_interval: float,
+        initial_activation: float,
+        start: str = "equilibrium",
+        order: int = 2,
+    ) -> dict[str, npt.NDArray[np.float64] | npt.NDArray[np.int64]]:
+        """A trial from MTU length (m) and excitation (0-1) every sample_interval s, from
+        initial_activation at start ("equilibrium" or "at_rest"), by the implicit
+        fixed-step integrator of order 1 or 2: activation, fiber_length (m), fiber_velocity
+        (m/s), pennation (rad), muscle_length (m), tendon_length (m), tendon_velocity (m/s),
+        tendon_force (N), fiber_force (N), fiber_power (W), tendon_power (W), residual,
+        evaluations (int)."""
+    @property
+    def parameters(self) -> dict[str, object]:
+        """The constructor's keyword arguments, every parameter included."""
+    @property
+    def ignore_tendon_compliance(self) -> bool:
+        """Whether the tendon is rigid."""
+
+class Thelen2003Unit:
+    """OpenSim's Thelen2003Muscle as a musculotendon unit; OpenSim's property names in snake
+    case, SI."""
+
+    def __init__(
+        self,
+        *,
+        max_isometric_force: float,
+        optimal_fiber_length: float,
+        tendon_slack_length: float,
+        pennation_angle_at_optimal: float = 0.0,
+        max_contraction_velocity: float = 10.0,
+        fmax_tendon_strain: float = 0.04,
+        fmax_muscle_strain: float = 0.6,
+        kshape_active: float = 0.45,
+        kshape_passive: float = 5.0,
+        af: float = 0.25,
+        flen: float = 1.4,
+        fv_linear_extrap_threshold: float = 0.95,
+        activation_time_constant: float = 0.015,
+        deactivation_time_constant: float = 0.05,
+        minimum_activation: float = 0.01,
+    ) -> None: ...
+    def simulate(
+        self,
+        *,
+        mtu_length: npt.ArrayLike,
+        excitation: npt.ArrayLike,
+        sample_interval: float,
+        initial_activation: float,
+        start: str = "equilibrium",
+        order: int = 2,
+    ) -> dict[str, npt.NDArray[np.float64] | npt.NDArray[np.int64]]:
+        """A trial from MTU length (m) and excitation (0-1) every sample_interval s, from
+        initial_activation at start ("equilibrium" or "at_rest"), by the implicit
+        fixed-step integrator of order 1 or 2: activation, fiber_length (m), fiber_velocity
+        (m/s), pennation (rad), muscle_length (m), tendon_length (m), tendon_velocity (m/s),
+        tendon_force (N), fiber_force (N), fiber_power (W), tendon_power (W), residual,
+        evaluations (int)."""
+    @property
+    def parameters(self) -> dict[str, object]:
+        """The constructor's keyword arguments, every parameter included."""
+    @property
+    def ignore_tendon_compliance(self) -> bool:
+        """Whether the tendon is rigid."""
 
 class PennationModel:
     """A geometric pennation model of chapter 4 (Eq. 4-1 to 4-12)."""

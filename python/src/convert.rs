@@ -129,20 +129,108 @@ pub(crate) fn reduce_by<'py>(
     method: Option<&str>,
     fields: &[(&str, f64)],
 ) -> PyResult<Reduced<'py>> {
-    let py = slf.py();
-    let kwargs = pyo3::types::PyDict::new(py);
-    for (name, value) in fields {
-        kwargs.set_item(name, value)?;
-    }
+    reduce_with(slf, method, float_dict(slf.py(), fields)?)
+}
+
+/// `__reduce__` of an object rebuilt by its class's static method `method` (or the class
+/// itself) from the keyword arguments `kwargs`.
+pub(crate) fn reduce_with<'py>(
+    slf: &Bound<'py, PyAny>,
+    method: Option<&str>,
+    kwargs: Bound<'py, pyo3::types::PyDict>,
+) -> PyResult<Reduced<'py>> {
     let callable = match method {
         Some(name) => slf.get_type().getattr(name)?,
         None => slf.get_type().into_any(),
     };
-    let rebuild = py.import("musculotendon")?.getattr("_rebuild")?;
+    let rebuild = slf.py().import("musculotendon")?.getattr("_rebuild")?;
     Ok((rebuild, (callable, kwargs)))
 }
 
 /// Periodic (a crank cycle) or one-sided differences at the ends.
 pub(crate) fn boundary(periodic: bool) -> Boundary {
     if periodic { Boundary::Periodic } else { Boundary::Open }
+}
+
+/// A dict of float parameters read key by key (a curve's keyword arguments, or one of a
+/// unit's per-curve dicts): every key read is taken, and [`Keywords::finish`] rejects the
+/// keys left, so a misspelt parameter is a `ValueError` naming the accepted ones instead of
+/// silently taking its default.
+pub(crate) struct Keywords<'py> {
+    what: &'static str,
+    dict: Option<Bound<'py, pyo3::types::PyDict>>,
+    accepted: Vec<&'static str>,
+}
+
+impl<'py> Keywords<'py> {
+    /// The parameters of `what` (named in errors) in `dict` (`None`: all defaults).
+    pub(crate) fn new(what: &'static str, dict: Option<Bound<'py, pyo3::types::PyDict>>) -> Self {
+        Self { what, dict, accepted: Vec::new() }
+    }
+
+    /// The value of `key`, where given.
+    pub(crate) fn optional(&mut self, key: &'static str) -> PyResult<Option<f64>> {
+        self.accepted.push(key);
+        let Some(dict) = &self.dict else { return Ok(None) };
+        match dict.get_item(key)? {
+            None => Ok(None),
+            Some(value) => value.extract::<f64>().map(Some).map_err(|_| {
+                PyValueError::new_err(format!("{} parameter `{key}` must be a number", self.what))
+            }),
+        }
+    }
+
+    /// The value of `key`, or `default`.
+    pub(crate) fn float(&mut self, key: &'static str, default: f64) -> PyResult<f64> {
+        Ok(self.optional(key)?.unwrap_or(default))
+    }
+
+    /// Every key of `keys` or none of them (a curve shape OpenSim computes when left out).
+    pub(crate) fn all_or_none<const N: usize>(
+        &mut self,
+        keys: [&'static str; N],
+    ) -> PyResult<Option<[f64; N]>> {
+        let mut values = [None; N];
+        for (value, key) in values.iter_mut().zip(keys) {
+            *value = self.optional(key)?;
+        }
+        if values.iter().all(Option::is_none) {
+            return Ok(None);
+        }
+        match values.iter().position(Option::is_none) {
+            Some(missing) => Err(PyValueError::new_err(format!(
+                "{} parameters {keys:?} go together: `{}` is missing",
+                self.what, keys[missing]
+            ))),
+            None => Ok(Some(values.map(|v| v.unwrap_or_default()))),
+        }
+    }
+
+    /// Rejects any key not read.
+    pub(crate) fn finish(self) -> PyResult<()> {
+        let Some(dict) = &self.dict else { return Ok(()) };
+        for key in dict.keys() {
+            let key: String = key.extract()?;
+            if !self.accepted.contains(&key.as_str()) {
+                return Err(PyValueError::new_err(format!(
+                    "{} has no parameter `{key}`; its parameters are {:?}",
+                    self.what, self.accepted
+                )));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A dict of named floats (the inverse of [`Keywords`]: what `__reduce__` and the
+/// `parameters` getters return).
+pub(crate) fn float_dict<'py>(
+    py: Python<'py>,
+    fields: &[(&str, f64)],
+) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+    let dict = pyo3::types::PyDict::new(py);
+    for (name, value) in fields {
+        dict.set_item(name, value)?;
+    }
+    Ok(dict)
 }

@@ -1,25 +1,180 @@
-//! Musculotendon units: OpenSim's De Groote, Millard and Thelen muscles.
+//! Musculotendon units: OpenSim's De Groote, Millard and Thelen muscles, each an
+//! activation, fibre, pennation model and tendon in series driven by MTU length and
+//! excitation, simulated by the crate's implicit fixed-step integrator.
 
 use crate::convert::*;
+use crate::curves::MillardCurves;
+use musculotendon::Tendon;
+use musculotendon::musculotendon::{
+    DeGrooteParameters, FixedStep, Millard2012Parameters, MusculotendonTrial, MusculotendonUnit,
+    PennationModel, Start, StepOrder, TendonCompliance, Thelen2003Parameters, UnitActivation, UnitFiber,
+};
+use pyo3::types::PyDict;
 
-/// OpenSim's `DeGrooteFregly2016Muscle` as a musculotendon unit (activation, fibre,
-/// fixed-width pennation and compliant tendon in series), driven by MTU length and
-/// excitation. Parameters are OpenSim's property names, in SI, as keywords; those left out
-/// take OpenSim's defaults.
-#[pyclass(module = "musculotendon._musculotendon", frozen)]
-struct DeGrooteUnit {
-    unit: musculotendon::musculotendon::DeGrooteUnit<f64>,
-    parameters: musculotendon::musculotendon::DeGrooteParameters<f64>,
+/// A trial's start: "equilibrium" (the force balance solved at the first sample, the
+/// MTU velocity given to the fibre) or "at_rest" (the fibre at rest, as OpenSim's
+/// equilibrium muscles start), at activation `activation`.
+fn start(kind: &str, activation: f64) -> PyResult<Start<f64>> {
+    match kind {
+        "equilibrium" => Ok(Start::Equilibrium { activation }),
+        "at_rest" => Ok(Start::AtRest { activation }),
+        other => {
+            Err(PyValueError::new_err(format!("start `{other}`: must be \"equilibrium\" or \"at_rest\"")))
+        }
+    }
 }
 
-#[pymethods]
-impl DeGrooteUnit {
+/// The backward difference formula's order, 1 or 2.
+fn step_order(order: u8) -> PyResult<StepOrder> {
+    match order {
+        1 => Ok(StepOrder::First),
+        2 => Ok(StepOrder::Second),
+        other => Err(PyValueError::new_err(format!("order {other}: must be 1 or 2"))),
+    }
+}
+
+/// OpenSim's `ignore_tendon_compliance`.
+fn compliance(ignore_tendon_compliance: bool) -> TendonCompliance {
+    if ignore_tendon_compliance { TendonCompliance::Rigid } else { TendonCompliance::Compliant }
+}
+
+/// Any unit's trial (`MusculotendonUnit::simulate`) with the GIL released, as a dict of
+/// its output series.
+#[allow(clippy::too_many_arguments)]
+fn simulate<'py, A, M, Tn, P>(
+    py: Python<'py>,
+    unit: &MusculotendonUnit<f64, A, M, Tn, P>,
+    mtu_length: &Bound<'py, PyAny>,
+    excitation: &Bound<'py, PyAny>,
+    sample_interval: f64,
+    initial_activation: f64,
+    start_kind: &str,
+    order: u8,
+) -> PyResult<Bound<'py, PyDict>>
+where
+    A: UnitActivation<f64, State = f64> + Sync,
+    M: UnitFiber<f64, Activation = f64> + Sync,
+    Tn: Tendon<f64> + Sync,
+    P: PennationModel<f64> + Sync,
+{
+    let settings = FixedStep { order: step_order(order)?, ..FixedStep::default() };
+    let start = start(start_kind, initial_activation)?;
+    let (l, e) = (series("mtu_length", mtu_length)?, series("excitation", excitation)?);
+    let (l, e) = (contiguous(&l), contiguous(&e));
+    let trial = MusculotendonTrial { mtu_length: &l, excitation: &e, sample_interval, start };
+    let out = py.detach(|| unit.simulate(&trial, &settings)).map_err(to_py)?;
+    let d = PyDict::new(py);
+    for (name, values) in [
+        ("activation", out.activation),
+        ("fiber_length", out.fiber_length),
+        ("fiber_velocity", out.fiber_velocity),
+        ("pennation", out.pennation),
+        ("muscle_length", out.muscle_length),
+        ("tendon_length", out.tendon_length),
+        ("tendon_velocity", out.tendon_velocity),
+        ("tendon_force", out.tendon_force),
+        ("fiber_force", out.fiber_force),
+        ("fiber_power", out.fiber_power),
+        ("tendon_power", out.tendon_power),
+        ("residual", out.residual),
+    ] {
+        d.set_item(name, PyArray1::from_vec(py, values))?;
+    }
+    let evaluations: Vec<i64> = out.evaluations.iter().map(|&n| n as i64).collect();
+    d.set_item("evaluations", PyArray1::from_vec(py, evaluations))?;
+    Ok(d)
+}
+
+/// A unit's Python class: the struct (the unit, its parameters, its tendon compliance) and
+/// the methods every unit has — `simulate`, the `parameters` dict, pickling through the
+/// constructor, `repr` — besides its constructor `new`. `keywords(&self, py)` (written per
+/// class) gives the constructor's keyword arguments that rebuild it.
+macro_rules! unit_class {
+    ($(#[$doc:meta])* $class:ident, $unit:ty, $parameters:ty, { $($new:tt)* }) => {
+        $(#[$doc])*
+        #[pyclass(module = "musculotendon._musculotendon", frozen)]
+        struct $class {
+            unit: $unit,
+            parameters: $parameters,
+            ignore_tendon_compliance: bool,
+        }
+
+        #[pymethods]
+        impl $class {
+            $($new)*
+
+            /// A trial from MTU length (m) and excitation (0–1) sampled every
+            /// `sample_interval` s, from `initial_activation` at `start` ("equilibrium":
+            /// the force balance solved at the first sample with the MTU velocity given to
+            /// the fibre; "at_rest": the fibre at rest, as OpenSim's equilibrium muscles
+            /// start), by the crate's implicit fixed-step integrator (the backward
+            /// difference formula of `order` 1 or 2) at the data's rate, with the GIL
+            /// released. A dict of arrays: activation, fiber_length (m), fiber_velocity
+            /// (m/s), pennation (rad), muscle_length (m, along the tendon), tendon_length
+            /// (m), tendon_velocity (m/s), tendon_force (N), fiber_force (N, along the
+            /// fibre), fiber_power and tendon_power (W, positive doing work), residual
+            /// (the force balance's, F_T/F_max) and evaluations (int, per sample).
+            #[pyo3(signature = (*, mtu_length, excitation, sample_interval, initial_activation, start = "equilibrium", order = 2))]
+            #[allow(clippy::too_many_arguments)]
+            fn simulate<'py>(
+                &self,
+                py: Python<'py>,
+                mtu_length: &Bound<'py, PyAny>,
+                excitation: &Bound<'py, PyAny>,
+                sample_interval: f64,
+                initial_activation: f64,
+                start: &str,
+                order: u8,
+            ) -> PyResult<Bound<'py, PyDict>> {
+                simulate(py, &self.unit, mtu_length, excitation, sample_interval, initial_activation, start, order)
+            }
+
+            /// The constructor's keyword arguments (OpenSim's property names, SI), every
+            /// parameter included.
+            #[getter]
+            fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+                self.keywords(py)
+            }
+
+            /// Whether the tendon is rigid (OpenSim's `ignore_tendon_compliance`).
+            #[getter]
+            fn ignore_tendon_compliance(&self) -> bool {
+                self.ignore_tendon_compliance
+            }
+
+            /// Pickling (Dask tasks carry units): rebuilt through the validating constructor.
+            fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
+                reduce_with(slf.as_any(), None, slf.get().keywords(slf.py())?)
+            }
+
+            fn __repr__(&self) -> String {
+                format!(
+                    "{}(max_isometric_force={}, optimal_fiber_length={}, tendon_slack_length={}, ...)",
+                    stringify!($class),
+                    self.parameters.max_isometric_force,
+                    self.parameters.optimal_fiber_length,
+                    self.parameters.tendon_slack_length,
+                )
+            }
+        }
+    };
+}
+
+unit_class! {
+    /// OpenSim's `DeGrooteFregly2016Muscle` as a musculotendon unit (activation, fibre,
+    /// fixed-width pennation and compliant tendon in series). Parameters are OpenSim's
+    /// property names, in SI, as keywords; those left out take OpenSim's defaults.
+    DeGrooteUnit,
+    musculotendon::musculotendon::DeGrooteUnit<f64>,
+    DeGrooteParameters<f64>,
+    {
     #[new]
     #[pyo3(signature = (
         *, max_isometric_force, optimal_fiber_length, tendon_slack_length, pennation_angle_at_optimal = 0.0,
         max_contraction_velocity = 10.0, tendon_strain_at_one_norm_force = 0.049,
         passive_fiber_strain_at_one_norm_force = 0.6, active_force_width_scale = 1.0,
         activation_time_constant = 0.015, deactivation_time_constant = 0.060, activation_dynamics_smoothing = 0.1,
+        ignore_tendon_compliance = false,
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -34,8 +189,9 @@ impl DeGrooteUnit {
         activation_time_constant: f64,
         deactivation_time_constant: f64,
         activation_dynamics_smoothing: f64,
+        ignore_tendon_compliance: bool,
     ) -> PyResult<Self> {
-        let parameters = musculotendon::musculotendon::DeGrooteParameters {
+        let parameters = DeGrooteParameters {
             max_isometric_force,
             optimal_fiber_length,
             tendon_slack_length,
@@ -48,60 +204,19 @@ impl DeGrooteUnit {
             deactivation_time_constant,
             activation_dynamics_smoothing,
         };
-        let unit = musculotendon::musculotendon::MusculotendonUnit::de_groote(&parameters).map_err(to_py)?;
-        Ok(Self { unit, parameters })
+        let unit = MusculotendonUnit::de_groote(&parameters)
+            .map_err(to_py)?
+            .with_tendon_compliance(compliance(ignore_tendon_compliance));
+        Ok(Self { unit, parameters, ignore_tendon_compliance })
     }
-
-    /// A trial from MTU length (m) and excitation (0–1) sampled every `sample_interval` s,
-    /// starting at equilibrium with `initial_activation`, by the crate's implicit
-    /// fixed-step integrator (BDF2) at the data's rate, with the GIL released. A dict of
-    /// arrays: activation, fiber_length (m), fiber_velocity (m/s), pennation (rad),
-    /// tendon_length (m), tendon_force (N), fiber_force (N).
-    #[pyo3(signature = (*, mtu_length, excitation, sample_interval, initial_activation))]
-    fn simulate<'py>(
-        &self,
-        py: Python<'py>,
-        mtu_length: &Bound<'py, PyAny>,
-        excitation: &Bound<'py, PyAny>,
-        sample_interval: f64,
-        initial_activation: f64,
-    ) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
-        use musculotendon::musculotendon::{FixedStep, MusculotendonTrial, Start};
-        let (l, e) = (series("mtu_length", mtu_length)?, series("excitation", excitation)?);
-        let (l, e) = (contiguous(&l), contiguous(&e));
-        let unit = &self.unit;
-        let out = py
-            .detach(|| {
-                unit.simulate(
-                    &MusculotendonTrial {
-                        mtu_length: &l,
-                        excitation: &e,
-                        sample_interval,
-                        start: Start::Equilibrium { activation: initial_activation },
-                    },
-                    &FixedStep::default(),
-                )
-            })
-            .map_err(to_py)?;
-        let d = pyo3::types::PyDict::new(py);
-        for (name, values) in [
-            ("activation", out.activation),
-            ("fiber_length", out.fiber_length),
-            ("fiber_velocity", out.fiber_velocity),
-            ("pennation", out.pennation),
-            ("tendon_length", out.tendon_length),
-            ("tendon_force", out.tendon_force),
-            ("fiber_force", out.fiber_force),
-        ] {
-            d.set_item(name, PyArray1::from_vec(py, values))?;
-        }
-        Ok(d)
     }
+}
 
-    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
-        let p = &slf.get().parameters;
-        reduce(
-            slf.as_any(),
+impl DeGrooteUnit {
+    fn keywords<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let p = &self.parameters;
+        let d = float_dict(
+            py,
             &[
                 ("max_isometric_force", p.max_isometric_force),
                 ("optimal_fiber_length", p.optimal_fiber_length),
@@ -115,14 +230,183 @@ impl DeGrooteUnit {
                 ("deactivation_time_constant", p.deactivation_time_constant),
                 ("activation_dynamics_smoothing", p.activation_dynamics_smoothing),
             ],
-        )
+        )?;
+        d.set_item("ignore_tendon_compliance", self.ignore_tendon_compliance)?;
+        Ok(d)
     }
+}
 
-    fn __repr__(&self) -> String {
+unit_class! {
+    /// OpenSim's `Millard2012EquilibriumMuscle` as a musculotendon unit: Millard's fibre
+    /// (with OpenSim's adjustments of its curves for the damped or the classic model),
+    /// tendon, first-order activation and fixed-width pennation. Parameters are OpenSim's
+    /// property names, in SI, as keywords; the four curves' properties are dicts
+    /// (`active_force_length`, `fiber_force_length`, `force_velocity`,
+    /// `tendon_force_length`, with the keys of the `millard_*` curve functions); those
+    /// left out take OpenSim 4.6's defaults.
+    Millard2012Unit,
+    musculotendon::musculotendon::Millard2012Unit<f64>,
+    Millard2012Parameters<f64>,
+    {
+    #[new]
+    #[pyo3(signature = (
+        *, max_isometric_force, optimal_fiber_length, tendon_slack_length, pennation_angle_at_optimal = 0.0,
+        max_contraction_velocity = 10.0, fiber_damping = 0.1, minimum_activation = 0.01,
+        activation_time_constant = 0.01, deactivation_time_constant = 0.04, active_force_length = None,
+        fiber_force_length = None, force_velocity = None, tendon_force_length = None,
+        ignore_tendon_compliance = false,
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        max_isometric_force: f64,
+        optimal_fiber_length: f64,
+        tendon_slack_length: f64,
+        pennation_angle_at_optimal: f64,
+        max_contraction_velocity: f64,
+        fiber_damping: f64,
+        minimum_activation: f64,
+        activation_time_constant: f64,
+        deactivation_time_constant: f64,
+        active_force_length: Option<Bound<'_, PyDict>>,
+        fiber_force_length: Option<Bound<'_, PyDict>>,
+        force_velocity: Option<Bound<'_, PyDict>>,
+        tendon_force_length: Option<Bound<'_, PyDict>>,
+        ignore_tendon_compliance: bool,
+    ) -> PyResult<Self> {
+        let curves = MillardCurves::read([active_force_length, fiber_force_length, force_velocity, tendon_force_length])?;
+        let parameters = Millard2012Parameters {
+            max_isometric_force,
+            optimal_fiber_length,
+            tendon_slack_length,
+            pennation_angle_at_optimal,
+            max_contraction_velocity,
+            fiber_damping,
+            minimum_activation,
+            activation_time_constant,
+            deactivation_time_constant,
+            active_force_length: curves.active_force_length,
+            fiber_force_length: curves.fiber_force_length,
+            force_velocity: curves.force_velocity,
+            tendon_force_length: curves.tendon_force_length,
+        };
+        let unit = MusculotendonUnit::millard2012(&parameters)
+            .map_err(to_py)?
+            .with_tendon_compliance(compliance(ignore_tendon_compliance));
+        Ok(Self { unit, parameters, ignore_tendon_compliance })
+    }
+    }
+}
+
+impl Millard2012Unit {
+    fn keywords<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let p = &self.parameters;
-        format!(
-            "DeGrooteUnit(max_isometric_force={}, optimal_fiber_length={}, tendon_slack_length={}, ...)",
-            p.max_isometric_force, p.optimal_fiber_length, p.tendon_slack_length
+        let d = float_dict(
+            py,
+            &[
+                ("max_isometric_force", p.max_isometric_force),
+                ("optimal_fiber_length", p.optimal_fiber_length),
+                ("tendon_slack_length", p.tendon_slack_length),
+                ("pennation_angle_at_optimal", p.pennation_angle_at_optimal),
+                ("max_contraction_velocity", p.max_contraction_velocity),
+                ("fiber_damping", p.fiber_damping),
+                ("minimum_activation", p.minimum_activation),
+                ("activation_time_constant", p.activation_time_constant),
+                ("deactivation_time_constant", p.deactivation_time_constant),
+            ],
+        )?;
+        MillardCurves {
+            active_force_length: p.active_force_length,
+            fiber_force_length: p.fiber_force_length,
+            force_velocity: p.force_velocity,
+            tendon_force_length: p.tendon_force_length,
+        }
+        .write(py, &d)?;
+        d.set_item("ignore_tendon_compliance", self.ignore_tendon_compliance)?;
+        Ok(d)
+    }
+}
+
+unit_class! {
+    /// OpenSim's `Thelen2003Muscle` as a musculotendon unit: Thelen's fibre (Gaussian
+    /// active curve, exponential passive curve, activation-dependent force-velocity
+    /// relation), tendon, first-order activation and fixed-width pennation. Parameters are
+    /// OpenSim's property names in snake case (`fmax_tendon_strain` is `FmaxTendonStrain`),
+    /// in SI, as keywords; those left out take OpenSim 4.6's defaults.
+    Thelen2003Unit,
+    musculotendon::musculotendon::Thelen2003Unit<f64>,
+    Thelen2003Parameters<f64>,
+    {
+    #[new]
+    #[pyo3(signature = (
+        *, max_isometric_force, optimal_fiber_length, tendon_slack_length, pennation_angle_at_optimal = 0.0,
+        max_contraction_velocity = 10.0, fmax_tendon_strain = 0.04, fmax_muscle_strain = 0.6,
+        kshape_active = 0.45, kshape_passive = 5.0, af = 0.25, flen = 1.4, fv_linear_extrap_threshold = 0.95,
+        activation_time_constant = 0.015, deactivation_time_constant = 0.05, minimum_activation = 0.01,
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        max_isometric_force: f64,
+        optimal_fiber_length: f64,
+        tendon_slack_length: f64,
+        pennation_angle_at_optimal: f64,
+        max_contraction_velocity: f64,
+        fmax_tendon_strain: f64,
+        fmax_muscle_strain: f64,
+        kshape_active: f64,
+        kshape_passive: f64,
+        af: f64,
+        flen: f64,
+        fv_linear_extrap_threshold: f64,
+        activation_time_constant: f64,
+        deactivation_time_constant: f64,
+        minimum_activation: f64,
+    ) -> PyResult<Self> {
+        let parameters = Thelen2003Parameters {
+            max_isometric_force,
+            optimal_fiber_length,
+            tendon_slack_length,
+            pennation_angle_at_optimal,
+            max_contraction_velocity,
+            fmax_tendon_strain,
+            fmax_muscle_strain,
+            kshape_active,
+            kshape_passive,
+            af,
+            flen,
+            fv_linear_extrap_threshold,
+            activation_time_constant,
+            deactivation_time_constant,
+            minimum_activation,
+        };
+        // (OpenSim's Thelen2003Muscle has no rigid-tendon mode.)
+        let unit = MusculotendonUnit::thelen2003(&parameters).map_err(to_py)?;
+        Ok(Self { unit, parameters, ignore_tendon_compliance: false })
+    }
+    }
+}
+
+impl Thelen2003Unit {
+    fn keywords<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let p = &self.parameters;
+        float_dict(
+            py,
+            &[
+                ("max_isometric_force", p.max_isometric_force),
+                ("optimal_fiber_length", p.optimal_fiber_length),
+                ("tendon_slack_length", p.tendon_slack_length),
+                ("pennation_angle_at_optimal", p.pennation_angle_at_optimal),
+                ("max_contraction_velocity", p.max_contraction_velocity),
+                ("fmax_tendon_strain", p.fmax_tendon_strain),
+                ("fmax_muscle_strain", p.fmax_muscle_strain),
+                ("kshape_active", p.kshape_active),
+                ("kshape_passive", p.kshape_passive),
+                ("af", p.af),
+                ("flen", p.flen),
+                ("fv_linear_extrap_threshold", p.fv_linear_extrap_threshold),
+                ("activation_time_constant", p.activation_time_constant),
+                ("deactivation_time_constant", p.deactivation_time_constant),
+                ("minimum_activation", p.minimum_activation),
+            ],
         )
     }
 }
@@ -130,5 +414,7 @@ impl DeGrooteUnit {
 /// Adds this module's functions and classes to the extension module.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<DeGrooteUnit>()?;
+    m.add_class::<Millard2012Unit>()?;
+    m.add_class::<Thelen2003Unit>()?;
     Ok(())
 }

@@ -74,3 +74,39 @@ def test_millard_curves_match_opensim():
     lt = np.linspace(0.98, 1.06, 161)
     tendon = osim.TendonForceLengthCurve()
     np.testing.assert_allclose(mt.millard_tendon_force_length(lt), [tendon.calcValue(u) for u in lt], atol=1e-11)
+
+
+def test_millard_curves_with_their_other_parameters_match_opensim():
+    # Every property of the four curves, set away from its default, through OpenSim's
+    # constructors of the same curves.
+    x = np.linspace(0.9, 1.8, 91)
+    passive = osim.FiberForceLengthCurve(0.05, 0.6, 0.3, 3.0, 0.6)
+    np.testing.assert_allclose(
+        mt.millard_fiber_force_length(x, strain_at_zero_force=0.05, strain_at_one_norm_force=0.6,
+                                      stiffness_at_low_force=0.3, stiffness_at_one_norm_force=3.0, curviness=0.6),
+        [passive.calcValue(v) for v in x], atol=1e-11)
+    u = np.linspace(-1.0, 1.0, 101)
+    velocity = osim.ForceVelocityCurve(0.05, 0.2, 4.0, 0.1, 0.2, 1.5, 0.5, 0.8)
+    np.testing.assert_allclose(
+        mt.millard_force_velocity(u, concentric_slope_at_vmax=0.05, concentric_slope_near_vmax=0.2,
+                                  isometric_slope=4.0, eccentric_slope_at_vmax=0.1, eccentric_slope_near_vmax=0.2,
+                                  max_eccentric_velocity_force_multiplier=1.5, concentric_curviness=0.5,
+                                  eccentric_curviness=0.8),
+        [velocity.calcValue(v) for v in u], atol=1e-11)
+    lt = np.linspace(0.99, 1.07, 81)
+    tendon = osim.TendonForceLengthCurve(0.06, 30.0, 0.6, 0.4)
+    np.testing.assert_allclose(
+        mt.millard_tendon_force_length(lt, strain_at_one_norm_force=0.06, stiffness_at_one_norm_force=30.0,
+                                       norm_force_at_toe_end=0.6, curviness=0.4),
+        [tendon.calcValue(v) for v in lt], atol=1e-11)
+
+
+def test_a_misspelt_or_incomplete_curve_parameter_is_a_value_error():
+    with pytest.raises(ValueError, match="has no parameter `strain`"):
+        mt.millard_tendon_force_length([1.0], strain=0.1)
+    # OpenSim computes the shape's three properties together; the crate takes all or none.
+    with pytest.raises(ValueError, match="`stiffness_at_one_norm_force` is missing"):
+        mt.millard_tendon_force_length([1.0], curviness=0.1)
+    with pytest.raises(ValueError, match="`force_velocity`|ForceVelocityCurve"):
+        mt.Millard2012Unit(max_isometric_force=1000.0, optimal_fiber_length=0.1, tendon_slack_length=0.2,
+                           force_velocity={"max_contraction_velocity": 5.0})

@@ -1,6 +1,7 @@
-"""The De Groote musculotendon unit from Python, against OpenSim 4.6's forward simulation
-of the same DeGrooteFregly2016Muscle (tests/data/degroote_forward_pennate.csv, written by
-tests/data/generate_references.py), with the Rust test's tolerances."""
+"""The musculotendon units from Python (De Groote, Millard, Thelen), against OpenSim 4.6's
+forward simulations of the same muscles and its muscle states (tests/data/*_forward_*.csv and
+opensim_muscle_states.csv, written by tests/data/generate_references.py), with the Rust
+tests' tolerances."""
 
 import os
 import pickle
@@ -13,7 +14,7 @@ import musculotendon as mt
 DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tests", "data")
 
 
-def reference(name):
+def reference(name, parameters=True):
     path = os.path.join(DATA, name)
     if not os.path.exists(path):
         pytest.skip(f"{name} is not in this checkout (the crates.io package leaves tests/data out)")
@@ -22,6 +23,8 @@ def reference(name):
     header = lines[0].strip().split(",")
     rows = np.array([[float(x) for x in l.split(",")] for l in lines[1:]])
     params = {}
+    if not parameters:
+        return header, rows, params
     with open(path) as f:
         first = f.readline()
     for item in first.split("parameters:")[1].split():
@@ -31,14 +34,10 @@ def reference(name):
 
 
 def test_the_de_groote_unit_follows_opensims_forward_simulation():
-    header, rows, p = reference("degroote_forward_pennate.csv")
+    header, rows, p, t, mtu, excitation = forward_case("degroote_forward_pennate.csv")
     unit = mt.DeGrooteUnit(max_isometric_force=p["fmax"], optimal_fiber_length=p["lopt"],
                            tendon_slack_length=p["ls"], pennation_angle_at_optimal=np.radians(p["alpha_deg"]),
                            tendon_strain_at_one_norm_force=p["strain"])
-    t = rows[:, header.index("time")]
-    mtu = p["mtu_offset"] + p["mtu_amp"] * np.sin(p["mtu_omega"] * t)
-    excitation = p["u_offset"] + p["u_amp"] * np.sin(p["u_omega"] * t)
-    np.testing.assert_allclose(mtu, rows[:, header.index("mtu_length")], atol=1e-12)
     out = unit.simulate(mtu_length=mtu, excitation=excitation, sample_interval=p["dt"], initial_activation=p["a0"])
     force_error = np.max(np.abs(out["tendon_force"] - rows[:, header.index("tendon_force")])) / p["fmax"]
     length_error = np.max(np.abs(out["fiber_length"] - rows[:, header.index("fiber_length")])) / p["lopt"]
@@ -59,3 +58,89 @@ def test_unit_errors():
     with pytest.raises(ValueError):
         unit.simulate(mtu_length=np.full(3, 0.3), excitation=np.full(2, 0.5), sample_interval=1e-3,
                       initial_activation=0.5)
+
+
+def test_thelen_curves_match_opensims_muscle_states():
+    # tests/data/opensim_muscle_states.csv: OpenSim's Thelen2003Muscle (F_max 1000 N, l_opt
+    # 0.1 m, l_s 0.2 m) at random states; the closed forms agree to 1e-12, as in
+    # tests/cross_validation.rs.
+    header, rows, _ = reference("opensim_muscle_states.csv", parameters=False)
+    col = {name: rows[:, header.index(name)] for name in header}
+    thelen = col["muscle"] == 0
+    l_hat = col["fiber_length"][thelen] / 0.1
+    np.testing.assert_allclose(mt.thelen_active_force_length(l_hat), col["active_force_length"][thelen], atol=1e-12)
+    np.testing.assert_allclose(mt.thelen_passive_force_length(l_hat), col["passive_force"][thelen], atol=1e-12)
+    tendon = mt.thelen_tendon_force(col["tendon_length"][thelen] / 0.2) * 1000.0
+    np.testing.assert_allclose(tendon, col["tendon_force"][thelen], atol=1e-9)
+    # The multiplier at OpenSim's fibre velocity (v_max l_opt = 1 m/s), where OpenSim's is
+    # not negative (OpenSim's state dynamics leave it unfloored; the crate floors it at 0).
+    fv = col["force_velocity"][thelen]
+    keep = fv >= 0.0
+    ours = mt.thelen_force_velocity(col["fiber_velocity"][thelen][keep] / 1.0,
+                                    activation=col["activation"][thelen][keep])
+    np.testing.assert_allclose(ours, fv[keep], atol=1e-9)
+    assert keep.sum() > 10
+
+
+def forward_case(name):
+    """The drive of an OpenSim forward simulation and its parameters."""
+    header, rows, p = reference(name)
+    t = rows[:, header.index("time")]
+    mtu = p["mtu_offset"] + p["mtu_amp"] * np.sin(p["mtu_omega"] * t)
+    excitation = p["u_offset"] + p["u_amp"] * np.sin(p["u_omega"] * t)
+    np.testing.assert_allclose(mtu, rows[:, header.index("mtu_length")], atol=1e-12)
+    return header, rows, p, t, mtu, excitation
+
+
+@pytest.mark.parametrize("case", ["millard_forward_pennate", "millard_forward_classic", "millard_forward_rigid",
+                                  "thelen_forward_pennate"])
+def test_the_millard_and_thelen_units_follow_opensims_forward_simulations(case):
+    header, rows, p, t, mtu, excitation = forward_case(f"{case}.csv")
+    common = dict(max_isometric_force=p["fmax"], optimal_fiber_length=p["lopt"], tendon_slack_length=p["ls"],
+                  pennation_angle_at_optimal=np.radians(p["alpha_deg"]))
+    if p["muscle"] == 1.0:
+        unit = mt.Thelen2003Unit(fmax_tendon_strain=p["strain"], **common)
+        start, since = "equilibrium", 0.2
+    else:
+        unit = mt.Millard2012Unit(fiber_damping=p["damping"], ignore_tendon_compliance=p["rigid"] == 1.0,
+                                  tendon_force_length={"strain_at_one_norm_force": p["strain"]}, **common)
+        start, since = "at_rest", 0.0
+    out = unit.simulate(mtu_length=mtu, excitation=excitation, sample_interval=p["dt"], initial_activation=p["a0"],
+                        start=start)
+    scored = t >= since
+    force_error = np.max(np.abs(out["tendon_force"] - rows[:, header.index("tendon_force")])[scored]) / p["fmax"]
+    length_error = np.max(np.abs(out["fiber_length"] - rows[:, header.index("fiber_length")])[scored]) / p["lopt"]
+    # tests/cross_validation.rs: within 3e-4 F_max and 2.5e-5 l_opt at the data's 1 kHz
+    # (Thelen's after 0.2 s, once the two starts' difference has decayed).
+    assert force_error < 3e-4 and length_error < 2.5e-5, (force_error, length_error)
+    # The output's identities: muscle length along the tendon and the tendon power.
+    np.testing.assert_allclose(out["muscle_length"] + out["tendon_length"], mtu, atol=1e-12)
+    np.testing.assert_allclose(out["tendon_power"], -out["tendon_force"] * out["tendon_velocity"], rtol=1e-12)
+    assert out["evaluations"].dtype.kind == "i"
+    back = pickle.loads(pickle.dumps(unit))
+    assert back.parameters == unit.parameters
+    again = back.simulate(mtu_length=mtu, excitation=excitation, sample_interval=p["dt"],
+                          initial_activation=p["a0"], start=start)
+    np.testing.assert_array_equal(again["tendon_force"], out["tendon_force"])
+
+
+def test_unit_parameters_round_trip_and_reject_unknown_keys():
+    unit = mt.Millard2012Unit(max_isometric_force=800.0, optimal_fiber_length=0.05, tendon_slack_length=0.3,
+                              fiber_force_length={"strain_at_one_norm_force": 0.6},
+                              tendon_force_length={"strain_at_one_norm_force": 0.04,
+                                                   "stiffness_at_one_norm_force": 40.0,
+                                                   "norm_force_at_toe_end": 0.6, "curviness": 0.5})
+    p = unit.parameters
+    assert p["fiber_force_length"]["strain_at_one_norm_force"] == 0.6
+    assert p["tendon_force_length"]["stiffness_at_one_norm_force"] == 40.0
+    assert mt.Millard2012Unit(**p).parameters == p
+    with pytest.raises(ValueError, match="has no parameter `strain`"):
+        mt.Millard2012Unit(max_isometric_force=800.0, optimal_fiber_length=0.05, tendon_slack_length=0.3,
+                           tendon_force_length={"strain": 0.04})
+    with pytest.raises(ValueError):
+        mt.Thelen2003Unit(max_isometric_force=800.0, optimal_fiber_length=0.05, tendon_slack_length=0.3,
+                          kshape_passive=-1.0)
+    with pytest.raises(ValueError, match="start"):
+        mt.Thelen2003Unit(max_isometric_force=800.0, optimal_fiber_length=0.05, tendon_slack_length=0.3).simulate(
+            mtu_length=np.full(3, 0.35), excitation=np.full(3, 0.5), sample_interval=1e-3, initial_activation=0.5,
+            start="rest")
