@@ -213,6 +213,29 @@ class ZajacActivation:
         out: FloatArray | None = None,
     ) -> FloatArray:
         """Activation ([0, 1]) from excitation ([0, 1]) sampled every sample_interval s."""
+    def derivative(self, *, activation: npt.ArrayLike, excitation: npt.ArrayLike) -> FloatArray:
+        """da/dt (1/s) at each activation and excitation (Eq. 3-10)."""
+
+class MujocoActivation:
+    """MuJoCo's muscle activation dynamics (mju_muscleDynamics); dynprm = (tau_act, tau_deact,
+    smoothing width) in s, MuJoCo's (0.01, 0.04, 0) by default."""
+
+    def __init__(self, *, dynprm: list[float] | None = None) -> None: ...
+    @property
+    def dynprm(self) -> list[float]:
+        """(tau_act, tau_deact, smoothing width)."""
+    def derivative(self, *, activation: npt.ArrayLike, excitation: npt.ArrayLike) -> FloatArray:
+        """da/dt (1/s) at each activation and control."""
+    def activation(
+        self,
+        excitation: npt.ArrayLike,
+        /,
+        *,
+        sample_interval: float,
+        initial_activation: float = 0.0,
+        out: FloatArray | None = None,
+    ) -> FloatArray:
+        """Activation (0-1) from an excitation series every sample_interval s."""
 
 class ThesisTendon:
     """The thesis's tendon (Eq. 2-1, 3-11): toe region, then linear stiffness (N/m) from the slack length (m)."""

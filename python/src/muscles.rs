@@ -1,12 +1,12 @@
 //! The thesis's muscles, activation dynamics and tendon; MuJoCo's muscle.
 
 use crate::convert::*;
-use musculotendon::Tendon;
 use musculotendon::batch::{OneElementBatch, OneElementKernel, TwoElementBatch, TwoElementKernel};
 use musculotendon::muscle::{
     MuscleParameters, OneElementMuscle, OneElementTrial, TwoElementMuscle, TwoElementTrial,
 };
 use musculotendon::tendon::PiecewiseLinearTendon;
+use musculotendon::{Activation, ActivationDynamics, Excitation, Tendon};
 
 /// The two numbers a thesis muscle is built from (keywords of both muscles' constructors).
 fn thesis_parameters(
@@ -289,18 +289,17 @@ impl ZajacActivation {
         initial_activation: f64,
         out: Option<Bound<'py, PyArray1<f64>>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let array = series("excitation", excitation)?;
-        let e = contiguous(&array);
-        let dynamics = &self.dynamics;
-        output(py, e.len(), out, |out| {
-            musculotendon::activation::activation_from_excitation_into(
-                dynamics,
-                &e,
-                sample_interval,
-                initial_activation,
-                out,
-            )
-        })
+        activation_trial(py, &self.dynamics, excitation, sample_interval, initial_activation, out)
+    }
+
+    /// da/dt (1/s) at each activation and excitation (Eq. 3-10).
+    #[pyo3(signature = (*, activation, excitation))]
+    fn derivative<'py>(
+        &self,
+        activation: &Bound<'py, PyAny>,
+        excitation: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        activation_derivative(&self.dynamics, activation, excitation)
     }
 
     /// Pickling: rebuilt from τ and β through the validating constructor.
@@ -477,6 +476,107 @@ fn summed_activation_scale(
         .map_err(to_py)
 }
 
+/// Any activation dynamics' activation from an excitation series (the crate's
+/// `activation_from_excitation_into`, which checks the series), with the GIL released.
+fn activation_trial<'py>(
+    py: Python<'py>,
+    dynamics: &(impl ActivationDynamics<f64> + Sync),
+    excitation: &Bound<'py, PyAny>,
+    sample_interval: f64,
+    initial_activation: f64,
+    out: Option<Bound<'py, PyArray1<f64>>>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let array = series("excitation", excitation)?;
+    let e = contiguous(&array);
+    output(py, e.len(), out, |out| {
+        musculotendon::activation::activation_from_excitation_into(
+            dynamics,
+            &e,
+            sample_interval,
+            initial_activation,
+            out,
+        )
+    })
+}
+
+/// Any activation dynamics' da/dt at each (activation, excitation) pair.
+fn activation_derivative<'py>(
+    dynamics: &(impl ActivationDynamics<f64> + Sync),
+    activation: &Bound<'py, PyAny>,
+    excitation: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let arrays = [series("activation", activation)?, series("excitation", excitation)?];
+    let [a, u] = [0, 1].map(|k| contiguous(&arrays[k]));
+    checked(&[("activation", &a), ("excitation", &u)])?;
+    output(activation.py(), a.len(), None, |out| {
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = dynamics.derivative(Activation(a[k]), Excitation(u[k]));
+        }
+        Ok(())
+    })
+}
+
+/// MuJoCo's muscle activation dynamics (`mju_muscleDynamics`): `dynprm` = (τ_act, τ_deact,
+/// smoothing width) in s, MuJoCo's (0.01, 0.04, 0) when left out; τ scaled by 0.5 + 1.5 a
+/// (activation) or divided by it (deactivation), as MuJoCo's. `activation` integrates a
+/// series with τ frozen over each step (exact for a frozen τ; MuJoCo's Euler step agrees
+/// to O(Δt²) per step).
+#[pyclass(module = "musculotendon._musculotendon", frozen)]
+struct MujocoActivation {
+    dynamics: musculotendon::mujoco::MujocoActivation<f64>,
+}
+
+#[pymethods]
+impl MujocoActivation {
+    #[new]
+    #[pyo3(signature = (*, dynprm = None))]
+    fn new(dynprm: Option<[f64; 3]>) -> PyResult<Self> {
+        let dynprm = dynprm.unwrap_or(musculotendon::mujoco::MujocoActivation::<f64>::DEFAULT_DYNPRM);
+        Ok(Self { dynamics: musculotendon::mujoco::MujocoActivation::new(dynprm).map_err(to_py)? })
+    }
+
+    /// (τ_act, τ_deact, smoothing width).
+    #[getter]
+    fn dynprm(&self) -> [f64; 3] {
+        self.dynamics.dynprm()
+    }
+
+    /// `mju_muscleDynamics`: da/dt (1/s) at each activation and control (excitation).
+    #[pyo3(signature = (*, activation, excitation))]
+    fn derivative<'py>(
+        &self,
+        activation: &Bound<'py, PyAny>,
+        excitation: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        activation_derivative(&self.dynamics, activation, excitation)
+    }
+
+    /// Activation (0–1) from an excitation series (0–1) every `sample_interval` s, from
+    /// `initial_activation`, with the GIL released.
+    #[pyo3(signature = (excitation, *, sample_interval, initial_activation = 0.0, out = None))]
+    fn activation<'py>(
+        &self,
+        py: Python<'py>,
+        excitation: &Bound<'py, PyAny>,
+        sample_interval: f64,
+        initial_activation: f64,
+        out: Option<Bound<'py, PyArray1<f64>>>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        activation_trial(py, &self.dynamics, excitation, sample_interval, initial_activation, out)
+    }
+
+    /// Pickling: rebuilt from `dynprm` through the validating constructor.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
+        let kwargs = float_dict(slf.py(), &[])?;
+        kwargs.set_item("dynprm", slf.get().dynprm().to_vec())?;
+        reduce_with(slf.as_any(), None, kwargs)
+    }
+
+    fn __repr__(&self) -> String {
+        format!("MujocoActivation(dynprm={:?})", self.dynprm())
+    }
+}
+
 /// Adds this module's functions and classes to the extension module.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(summed_activation_scale, m)?)?;
@@ -485,5 +585,6 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<ZajacActivation>()?;
     m.add_class::<ThesisTendon>()?;
     m.add_class::<MujocoMuscle>()?;
+    m.add_class::<MujocoActivation>()?;
     Ok(())
 }

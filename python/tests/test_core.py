@@ -157,6 +157,12 @@ def test_zajac_activation_matches_table_3_3():
         assert a[round(tau / dt)] == pytest.approx(1.0 - np.exp(-1.0), abs=1e-6)
         back = pickle.loads(pickle.dumps(dynamics))
         assert (back.time_constant, back.deactivation_ratio) == (dynamics.time_constant, dynamics.deactivation_ratio)
+    # Eq. 3-10 by hand: da/dt = (u - (beta + (1 - beta) u) a) / tau; tau 35 ms and beta = 0.5
+    # at a = 0.2, u = 0.7: (0.7 - 0.85 * 0.2) / 0.035 = 15.142857...
+    total = mt.ZajacActivation(time_constant=0.035, deactivation_ratio=0.5)
+    np.testing.assert_allclose(total.derivative(activation=[0.2], excitation=[0.7]), [0.53 / 0.035], rtol=1e-14)
+    with pytest.raises(ValueError, match="excitation"):
+        total.derivative(activation=[0.2, 0.3], excitation=[0.7])
     with pytest.raises(ValueError, match="excitation"):
         mt.ZajacActivation.total().activation(np.array([0.2, 1.2]), sample_interval=dt)
     with pytest.raises(ValueError):

@@ -45,3 +45,31 @@ def test_mujoco_errors():
         muscle.gain(length=np.full(3, 0.22), velocity=np.zeros(2))
     with pytest.raises(ValueError, match="not finite"):
         muscle.bias(np.array([0.22, np.nan]))
+
+
+@pytest.mark.parametrize("dynprm", [None, [0.02, 0.06, 0.0], [0.01, 0.04, 0.3]])
+def test_activation_dynamics_match_mujoco(dynprm):
+    dynamics = mt.MujocoActivation(dynprm=dynprm)
+    prm = np.array(dynprm or [0.01, 0.04, 0.0])
+    assert dynamics.dynprm == list(prm)
+    rng = np.random.default_rng(7)
+    activation = rng.uniform(-0.1, 1.1, 400)
+    control = rng.uniform(-0.2, 1.2, 400)
+    expected = [mujoco.mju_muscleDynamics(u, a, prm) for u, a in zip(control, activation)]
+    np.testing.assert_allclose(dynamics.derivative(activation=activation, excitation=control), expected,
+                               rtol=1e-12, atol=1e-9)
+    # A series against MuJoCo's explicit Euler steps of the same derivative at 0.1 ms: the
+    # crate's step (exact for τ frozen over the step) agrees to O(Δt) overall.
+    dt = 1e-4
+    t = np.arange(0.0, 0.3, dt)
+    excitation = 0.5 + 0.45 * np.sin(2 * np.pi * 4 * t)
+    a = np.empty_like(t)
+    a[0] = 0.1
+    for k in range(1, len(t)):
+        a[k] = a[k - 1] + dt * mujoco.mju_muscleDynamics(excitation[k - 1], a[k - 1], prm)
+    ours = dynamics.activation(excitation, sample_interval=dt, initial_activation=0.1)
+    assert np.max(np.abs(ours - a)) < 5e-3
+    back = pickle.loads(pickle.dumps(dynamics))
+    np.testing.assert_array_equal(back.activation(excitation, sample_interval=dt, initial_activation=0.1), ours)
+    with pytest.raises(ValueError):
+        mt.MujocoActivation(dynprm=[0.0, 0.04, 0.0])
