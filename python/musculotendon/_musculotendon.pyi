@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import numpy.typing as npt
 
@@ -451,3 +453,27 @@ def wavelet_intensities(signal: npt.ArrayLike, /, *, sampling_rate: float) -> di
     """EMG wavelet intensities (3.2.4, von Tscharner's 11 wavelets, 50 ms smoothing) of a signal
     sampled at sampling_rate Hz (> 791): centre_frequencies (Hz), intensity (11 x samples, unit^2),
     total (per sample)."""
+
+Table = dict[str, object]
+"""A table read: ``time`` (s), ``columns`` (label -> array, SI) and ``units`` (label -> unit)."""
+
+def read_sto(path: str | os.PathLike[str], /, *, angles: list[str] | None = None,
+             model: str | os.PathLike[str] | None = None) -> dict[str, object]:
+    """A .sto/.mot file: name, header, in_degrees, time, columns, units; the angles (the
+    labels given, or the model's rotational coordinates) in rad."""
+
+def read_csv(path: str | os.PathLike[str], /, *, delimiter: str = ",", comment: str = "#",
+             time_column: str = "time", rate: float | None = None, start: float = 0.0) -> dict[str, object]:
+    """A CSV file with ``label [unit]`` headers, converted to SI: time, columns, units."""
+
+def read_trc(path: str | os.PathLike[str], /) -> dict[str, object]:
+    """A .trc marker file: labels, rate (Hz), start_time (s), positions (m, markers x frames x 3)."""
+
+def read_c3d(path: str | os.PathLike[str], /) -> dict[str, object]:
+    """A C3D file: markers (as read_trc's), analog (a table, or None) and parameters."""
+
+def read_osim(path: str | os.PathLike[str], /) -> dict[str, object]:
+    """An OpenSim model: name, coordinates and muscles (each with its unit, or why not)."""
+
+def read_muscle_analysis(directory: str | os.PathLike[str], /, *, prefix: str) -> dict[str, object]:
+    """A MuscleAnalysis's lengths and moment arms (m), each a table."""

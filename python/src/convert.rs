@@ -2,6 +2,7 @@
 //! pickle objects through their constructors.
 
 use musculotendon::Error;
+use musculotendon::error::IoFault;
 use musculotendon::series::Boundary;
 pub(crate) use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 pub(crate) use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -9,7 +10,8 @@ pub(crate) use pyo3::prelude::*;
 use std::borrow::Cow;
 
 /// The crate's error as the Python exception a caller expects: `RuntimeError` where a
-/// solver or integrator did not converge, `ValueError` for everything the input decides.
+/// solver or integrator did not converge, `FileNotFoundError` or `OSError` where a file
+/// cannot be read, `ValueError` for everything the input decides (a file's format too).
 pub(crate) fn to_py(error: Error) -> PyErr {
     let message = error.to_string();
     match error {
@@ -17,6 +19,10 @@ pub(crate) fn to_py(error: Error) -> PyErr {
         | Error::SolverNoConvergence { .. }
         | Error::MusculotendonNoConvergence { .. }
         | Error::IntegrationFailed { .. } => PyRuntimeError::new_err(message),
+        Error::Io { fault: IoFault::System { kind: std::io::ErrorKind::NotFound, .. }, .. } => {
+            pyo3::exceptions::PyFileNotFoundError::new_err(message)
+        }
+        Error::Io { .. } => pyo3::exceptions::PyOSError::new_err(message),
         _ => PyValueError::new_err(message),
     }
 }

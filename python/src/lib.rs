@@ -12,6 +12,7 @@ mod convert;
 mod curves;
 mod emg;
 mod geometry;
+mod io;
 mod muscles;
 mod synthetic;
 mod units;
@@ -30,5 +31,6 @@ fn _musculotendon(m: &Bound<'_, PyModule>) -> PyResult<()> {
     achilles::register(m)?;
     synthetic::register(m)?;
     emg::register(m)?;
+    io::register(m)?;
     Ok(())
 }

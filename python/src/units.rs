@@ -93,7 +93,7 @@ macro_rules! unit_class {
     ($(#[$doc:meta])* $class:ident, $unit:ty, $parameters:ty, { $($new:tt)* }) => {
         $(#[$doc])*
         #[pyclass(module = "musculotendon._musculotendon", frozen)]
-        struct $class {
+        pub(crate) struct $class {
             unit: $unit,
             parameters: $parameters,
             ignore_tendon_compliance: bool,
@@ -204,15 +204,23 @@ unit_class! {
             deactivation_time_constant,
             activation_dynamics_smoothing,
         };
-        let unit = MusculotendonUnit::de_groote(&parameters)
-            .map_err(to_py)?
-            .with_tendon_compliance(compliance(ignore_tendon_compliance));
-        Ok(Self { unit, parameters, ignore_tendon_compliance })
+        Self::from_parameters(parameters, ignore_tendon_compliance)
     }
     }
 }
 
 impl DeGrooteUnit {
+    /// The unit of `parameters` (the constructor's, and `read_osim`'s, one way in).
+    pub(crate) fn from_parameters(
+        parameters: DeGrooteParameters<f64>,
+        ignore_tendon_compliance: bool,
+    ) -> PyResult<Self> {
+        let unit = MusculotendonUnit::de_groote(&parameters)
+            .map_err(to_py)?
+            .with_tendon_compliance(compliance(ignore_tendon_compliance));
+        Ok(Self { unit, parameters, ignore_tendon_compliance })
+    }
+
     fn keywords<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let p = &self.parameters;
         let d = float_dict(
@@ -289,15 +297,23 @@ unit_class! {
             force_velocity: curves.force_velocity,
             tendon_force_length: curves.tendon_force_length,
         };
-        let unit = MusculotendonUnit::millard2012(&parameters)
-            .map_err(to_py)?
-            .with_tendon_compliance(compliance(ignore_tendon_compliance));
-        Ok(Self { unit, parameters, ignore_tendon_compliance })
+        Self::from_parameters(parameters, ignore_tendon_compliance)
     }
     }
 }
 
 impl Millard2012Unit {
+    /// The unit of `parameters` (the constructor's, and `read_osim`'s, one way in).
+    pub(crate) fn from_parameters(
+        parameters: Millard2012Parameters<f64>,
+        ignore_tendon_compliance: bool,
+    ) -> PyResult<Self> {
+        let unit = MusculotendonUnit::millard2012(&parameters)
+            .map_err(to_py)?
+            .with_tendon_compliance(compliance(ignore_tendon_compliance));
+        Ok(Self { unit, parameters, ignore_tendon_compliance })
+    }
+
     fn keywords<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let p = &self.parameters;
         let d = float_dict(
@@ -378,14 +394,18 @@ unit_class! {
             deactivation_time_constant,
             minimum_activation,
         };
-        // (OpenSim's Thelen2003Muscle has no rigid-tendon mode.)
-        let unit = MusculotendonUnit::thelen2003(&parameters).map_err(to_py)?;
-        Ok(Self { unit, parameters, ignore_tendon_compliance: false })
+        Self::from_parameters(parameters)
     }
     }
 }
 
 impl Thelen2003Unit {
+    /// The unit of `parameters` (OpenSim's Thelen2003Muscle has no rigid-tendon mode).
+    pub(crate) fn from_parameters(parameters: Thelen2003Parameters<f64>) -> PyResult<Self> {
+        let unit = MusculotendonUnit::thelen2003(&parameters).map_err(to_py)?;
+        Ok(Self { unit, parameters, ignore_tendon_compliance: false })
+    }
+
     fn keywords<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let p = &self.parameters;
         float_dict(

@@ -1,0 +1,250 @@
+//! The lab-data readers: OpenSim's `.sto`/`.mot`, `.trc` and `.osim`, C3D, CSV and a
+//! MuscleAnalysis's outputs, as dicts of numpy arrays in SI (the crate's readers convert
+//! units; angles in rad).
+
+use crate::convert::*;
+use crate::units::{DeGrooteUnit, Millard2012Unit, Thelen2003Unit};
+use musculotendon::io::osim::{CoordinateKind, MuscleModel};
+use musculotendon::io::{
+    self as lab, Angles, CsvOptions, Markers, MuscleAnalysis, OsimModel, Table, TimeBase,
+};
+use musculotendon::lab::LabTrial;
+use numpy::PyArray3;
+use pyo3::types::PyDict;
+
+/// A table as a dict: `time` (s), `columns` (label → array, SI) and `units` (label → unit).
+fn table_dict<'py>(py: Python<'py>, table: &Table) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("time", PyArray1::from_slice(py, &table.time))?;
+    let (columns, units) = (PyDict::new(py), PyDict::new(py));
+    for ((label, unit), values) in table.labels.iter().zip(&table.units).zip(&table.columns) {
+        columns.set_item(label, PyArray1::from_slice(py, values))?;
+        units.set_item(label, unit)?;
+    }
+    d.set_item("columns", columns)?;
+    d.set_item("units", units)?;
+    Ok(d)
+}
+
+/// A trial's channels as the same dict as a table's.
+fn trial_dict<'py>(py: Python<'py>, trial: &LabTrial<f64>) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("time", PyArray1::from_vec(py, trial.time()))?;
+    let (columns, units) = (PyDict::new(py), PyDict::new(py));
+    for channel in trial.channels() {
+        columns.set_item(&channel.name, PyArray1::from_slice(py, &channel.values))?;
+        units.set_item(&channel.name, &channel.unit)?;
+    }
+    d.set_item("columns", columns)?;
+    d.set_item("units", units)?;
+    Ok(d)
+}
+
+/// Markers as a dict: `labels`, `rate` (Hz), `start_time` (s) and `positions` (m, an array
+/// of shape markers × frames × 3, NaN where a marker is missing).
+fn markers_dict<'py>(py: Python<'py>, markers: &Markers) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("labels", markers.labels.clone())?;
+    d.set_item("rate", markers.rate)?;
+    d.set_item("start_time", markers.start_time)?;
+    let frames = markers.frames();
+    let flat: Vec<f64> = markers.positions.iter().flat_map(|m| m.iter().flatten().copied()).collect();
+    let positions = PyArray1::from_vec(py, flat).reshape([markers.labels.len(), frames, 3])?;
+    let positions: Bound<'py, PyArray3<f64>> = positions;
+    d.set_item("positions", positions)?;
+    Ok(d)
+}
+
+/// Reads a `.sto` or `.mot` file (`musculotendon::io::read_sto`): the columns labelled in
+/// `angles` are angles, or, given `model` (the path of an `.osim`), its rotational
+/// coordinates are; their degrees (`inDegrees=yes`) are converted to rad. A dict: `name`
+/// (a Storage header's, or None), `header` (key → value), `in_degrees`, `time` (s),
+/// `columns` (label → array) and `units` (label → unit).
+#[pyfunction]
+#[pyo3(signature = (path, *, angles = None, model = None))]
+fn read_sto<'py>(
+    py: Python<'py>,
+    path: std::path::PathBuf,
+    angles: Option<Vec<String>>,
+    model: Option<std::path::PathBuf>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let model = model.map(lab::read_osim).transpose().map_err(to_py)?;
+    let labels: Vec<&str> = angles.iter().flatten().map(String::as_str).collect();
+    let angles = match (&model, angles.is_some()) {
+        (Some(_), true) => {
+            return Err(PyValueError::new_err("give `angles` or `model`, not both"));
+        }
+        (Some(model), false) => Angles::Model(model),
+        (None, true) => Angles::Columns(&labels),
+        (None, false) => Angles::None,
+    };
+    let storage = py.detach(|| lab::read_sto(&path, angles)).map_err(to_py)?;
+    let d = table_dict(py, &storage.table)?;
+    d.set_item("name", storage.name.clone())?;
+    let header = PyDict::new(py);
+    for (key, value) in &storage.header {
+        header.set_item(key, value)?;
+    }
+    d.set_item("header", header)?;
+    d.set_item("in_degrees", storage.in_degrees)?;
+    Ok(d)
+}
+
+/// Reads a CSV file (`musculotendon::io::read_csv`): header cells `label [unit]` (units
+/// converted to SI), rows of numbers, lines starting with `comment` skipped ("": none); times from the column `time_column`, or, given
+/// `rate` (Hz), row i at `start + i / rate` s. A dict: `time`, `columns`, `units`.
+#[pyfunction]
+#[pyo3(signature = (path, *, delimiter = ",", comment = "#", time_column = "time", rate = None, start = 0.0))]
+fn read_csv<'py>(
+    py: Python<'py>,
+    path: std::path::PathBuf,
+    delimiter: &str,
+    comment: &str,
+    time_column: &str,
+    rate: Option<f64>,
+    start: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let byte = |what: &str, s: &str| match s.as_bytes() {
+        [b] => Ok(*b),
+        _ => Err(PyValueError::new_err(format!("`{what}` must be one ASCII character, not {s:?}"))),
+    };
+    let options = CsvOptions {
+        delimiter: byte("delimiter", delimiter)?,
+        comment: if comment.is_empty() { None } else { Some(byte("comment", comment)?) },
+        time: match rate {
+            Some(rate) => TimeBase::Rate { rate, start },
+            None => TimeBase::Column(time_column.to_owned()),
+        },
+    };
+    let table = py.detach(|| lab::read_csv(&path, &options)).map_err(to_py)?;
+    table_dict(py, &table)
+}
+
+/// Reads a `.trc` marker file (`musculotendon::io::read_trc`): a dict of `labels`, `rate`
+/// (Hz), `start_time` (s) and `positions` (m, markers × frames × 3, NaN where missing).
+#[pyfunction]
+fn read_trc<'py>(py: Python<'py>, path: std::path::PathBuf) -> PyResult<Bound<'py, PyDict>> {
+    let markers = py.detach(|| lab::read_trc(&path)).map_err(to_py)?;
+    markers_dict(py, &markers)
+}
+
+/// Reads a C3D file (`musculotendon::io::read_c3d`; Intel, DEC and MIPS, integer and
+/// float): a dict of `markers` (as `read_trc`'s, in m), `analog` (the channels scaled to
+/// their units at the analog rate, as a table dict with time 0 at the first frame; None
+/// where the file has none) and `parameters` ("GROUP:NAME" → a list of strings or numbers).
+#[pyfunction]
+fn read_c3d<'py>(py: Python<'py>, path: std::path::PathBuf) -> PyResult<Bound<'py, PyDict>> {
+    use musculotendon::io::c3d::ParameterValue;
+    let file = py.detach(|| lab::read_c3d(&path)).map_err(to_py)?;
+    let d = PyDict::new(py);
+    d.set_item("markers", markers_dict(py, &file.markers)?)?;
+    match &file.analog {
+        Some(analog) => d.set_item("analog", trial_dict(py, analog)?)?,
+        None => d.set_item("analog", py.None())?,
+    }
+    let parameters = PyDict::new(py);
+    for p in &file.parameters {
+        let key = format!("{}:{}", p.group, p.name);
+        match &p.value {
+            ParameterValue::Text(strings) => parameters.set_item(key, strings.clone())?,
+            _ => parameters.set_item(key, p.numbers().unwrap_or_default())?,
+        }
+    }
+    d.set_item("parameters", parameters)?;
+    Ok(d)
+}
+
+/// Reads an OpenSim model (`musculotendon::io::read_osim`): a dict of `name`,
+/// `coordinates` (name → {"joint", "kind": "rotational", "translational" or "unknown"}) and
+/// `muscles` (name → {"class", "unit": the crate's unit of its parameters — a
+/// DeGrooteUnit, Millard2012Unit or Thelen2003Unit — or None where the crate does not
+/// model it, "unsupported": why (or None), "ignore_tendon_compliance",
+/// "ignore_activation_dynamics", "applies_force"}).
+#[pyfunction]
+fn read_osim<'py>(py: Python<'py>, path: std::path::PathBuf) -> PyResult<Bound<'py, PyDict>> {
+    let model: OsimModel = py.detach(|| lab::read_osim(&path)).map_err(to_py)?;
+    let d = PyDict::new(py);
+    d.set_item("name", &model.name)?;
+    let coordinates = PyDict::new(py);
+    for c in &model.coordinates {
+        let kind = match c.kind {
+            CoordinateKind::Rotational => "rotational",
+            CoordinateKind::Translational => "translational",
+            CoordinateKind::Unknown => "unknown",
+        };
+        let entry = PyDict::new(py);
+        entry.set_item("joint", &c.joint)?;
+        entry.set_item("kind", kind)?;
+        coordinates.set_item(&c.name, entry)?;
+    }
+    d.set_item("coordinates", coordinates)?;
+    let muscles = PyDict::new(py);
+    for m in &model.muscles {
+        let entry = PyDict::new(py);
+        entry.set_item("class", &m.class)?;
+        let rigid = m.ignore_tendon_compliance;
+        let unit: PyResult<Bound<'py, PyAny>> = match &m.model {
+            MuscleModel::DeGroote(p) => {
+                Ok(Bound::new(py, DeGrooteUnit::from_parameters(*p, rigid)?)?.into_any())
+            }
+            MuscleModel::Millard(p) => {
+                Ok(Bound::new(py, Millard2012Unit::from_parameters(**p, rigid)?)?.into_any())
+            }
+            MuscleModel::Thelen(_) if rigid => Err(PyValueError::new_err(
+                "a Thelen2003Muscle with ignore_tendon_compliance: the crate's Thelen unit has a compliant tendon, as OpenSim's",
+            )),
+            MuscleModel::Thelen(p) => Ok(Bound::new(py, Thelen2003Unit::from_parameters(*p)?)?.into_any()),
+            MuscleModel::Unsupported { .. } => {
+                Err(m.supported().err().map(to_py).unwrap_or_else(|| PyValueError::new_err("unsupported")))
+            }
+        };
+        match unit {
+            Ok(unit) => {
+                entry.set_item("unit", unit)?;
+                entry.set_item("unsupported", py.None())?;
+            }
+            Err(e) => {
+                entry.set_item("unit", py.None())?;
+                entry.set_item("unsupported", e.value(py).str()?)?;
+            }
+        }
+        entry.set_item("ignore_tendon_compliance", rigid)?;
+        entry.set_item("ignore_activation_dynamics", m.ignore_activation_dynamics)?;
+        entry.set_item("applies_force", m.applies_force)?;
+        muscles.set_item(&m.name, entry)?;
+    }
+    d.set_item("muscles", muscles)?;
+    Ok(d)
+}
+
+/// Reads an OpenSim MuscleAnalysis's outputs in `directory` (`<prefix>_MuscleAnalysis_Length.sto`
+/// and every `…_MomentArm_<coordinate>.sto`): a dict of `lengths` (a table dict, m) and
+/// `moment_arms` (coordinate → a table dict, m; OpenSim's sign, r = −∂l/∂q).
+#[pyfunction]
+#[pyo3(signature = (directory, *, prefix))]
+fn read_muscle_analysis<'py>(
+    py: Python<'py>,
+    directory: std::path::PathBuf,
+    prefix: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    let analysis = py.detach(|| MuscleAnalysis::read(&directory, prefix)).map_err(to_py)?;
+    let d = PyDict::new(py);
+    d.set_item("lengths", table_dict(py, &analysis.lengths)?)?;
+    let arms = PyDict::new(py);
+    for (coordinate, table) in &analysis.moment_arms {
+        arms.set_item(coordinate, table_dict(py, table)?)?;
+    }
+    d.set_item("moment_arms", arms)?;
+    Ok(d)
+}
+
+/// Adds this module's functions and classes to the extension module.
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(read_sto, m)?)?;
+    m.add_function(wrap_pyfunction!(read_csv, m)?)?;
+    m.add_function(wrap_pyfunction!(read_trc, m)?)?;
+    m.add_function(wrap_pyfunction!(read_c3d, m)?)?;
+    m.add_function(wrap_pyfunction!(read_osim, m)?)?;
+    m.add_function(wrap_pyfunction!(read_muscle_analysis, m)?)?;
+    Ok(())
+}

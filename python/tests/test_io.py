@@ -1,0 +1,148 @@
+"""The lab-data readers from Python, against the tools their users trust: ezc3d for C3D and
+OpenSim for .sto/.mot/.trc/.osim, live where those packages install (skipped with the reason
+where they do not), and the committed readings of tests/data/io otherwise (the comparisons
+of tests/io.rs)."""
+
+import os
+
+import numpy as np
+import pytest
+
+import musculotendon as mt
+
+IO = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tests", "data", "io")
+
+
+def data(name):
+    path = os.path.join(IO, name)
+    if not os.path.exists(path):
+        pytest.skip(f"{name} is not in this checkout (the crates.io package leaves tests/data out)")
+    return path
+
+
+def test_integer_and_dec_c3d_files_read_as_ezc3d_reads_them():
+    rows = np.loadtxt(data("c3d_ezc3d_read.csv"), delimiter=",", skiprows=3)
+    for k, name in enumerate(["integer_intel.c3d", "integer_dec.c3d", "float_dec.c3d"]):
+        c3d = mt.read_c3d(data(name))
+        markers, analog = c3d["markers"], c3d["analog"]
+        assert (markers["rate"], 1.0 / np.diff(analog["time"]).mean()) == pytest.approx((50.0, 200.0))
+        assert markers["positions"].shape == (2, 6, 3)
+        ours = rows[(rows[:, 0] == k) & (rows[:, 1] == 0)]
+        for m, label in enumerate(["HEEL", "TOE"]):
+            p = markers["positions"][markers["labels"].index(label)]
+            ezc3d = ours[:, 3 + 3 * m: 6 + 3 * m] * 1e-3
+            np.testing.assert_array_equal(np.isnan(p), np.isnan(ezc3d))
+            np.testing.assert_allclose(p[~np.isnan(p)], ezc3d[~np.isnan(ezc3d)], rtol=1e-12, atol=1e-15)
+        samples = rows[(rows[:, 0] == k) & (rows[:, 1] == 1)]
+        np.testing.assert_allclose(analog["columns"]["EMG_TA"][samples[:, 2].astype(int)], samples[:, 3], rtol=1e-12)
+        np.testing.assert_allclose(analog["columns"]["FZ"][samples[:, 2].astype(int)], samples[:, 4], rtol=1e-12)
+    # ezc3d does not read big-endian MIPS files: that one reads as the DEC float one.
+    mips, dec = mt.read_c3d(data("float_mips.c3d")), mt.read_c3d(data("float_dec.c3d"))
+    np.testing.assert_array_equal(mips["markers"]["positions"], dec["markers"]["positions"])
+    assert mips["parameters"] == dec["parameters"]
+
+
+@pytest.mark.parametrize("name", ["float.c3d", "cycling.c3d", "written_by_crate.c3d"])
+def test_c3d_files_match_ezc3d_live(name):
+    ezc3d = pytest.importorskip("ezc3d", reason="the ezc3d package does not install on this machine")
+    theirs = ezc3d.c3d(data(name))
+    ours = mt.read_c3d(data(name))
+    labels = theirs["parameters"]["POINT"]["LABELS"]["value"]
+    points = theirs["data"]["points"]  # 4 × markers × frames, in the file's unit
+    unit = theirs["parameters"]["POINT"]["UNITS"]["value"][0].strip() if labels else "m"
+    scale = {"mm": 1e-3, "cm": 1e-2, "m": 1.0}[unit]
+    assert ours["markers"]["labels"] == [l.strip() for l in labels]
+    assert ours["markers"]["rate"] == pytest.approx(theirs["parameters"]["POINT"]["RATE"]["value"][0])
+    np.testing.assert_allclose(ours["markers"]["positions"], np.transpose(points[:3], (1, 2, 0)) * scale,
+                               rtol=1e-6, atol=1e-9)
+    analog_labels = [l.strip() for l in theirs["parameters"]["ANALOG"]["LABELS"]["value"]]
+    if analog_labels:
+        analogs = theirs["data"]["analogs"][0]  # channels × samples, scaled to the file's units
+        units = [u.strip() for u in theirs["parameters"]["ANALOG"]["UNITS"]["value"]]
+        to_si = {"V": 1.0, "mV": 1e-3, "uV": 1e-6, "N": 1.0, "Nmm": 1e-3, "N.mm": 1e-3}
+        for label, unit, values in zip(analog_labels, units, analogs):
+            np.testing.assert_allclose(ours["analog"]["columns"][label], values * to_si.get(unit, 1.0),
+                                       rtol=1e-6, atol=1e-12)
+        assert ours["analog"]["time"][0] == 0.0
+
+
+def test_an_opensim_motion_reads_with_its_models_angles_in_radians():
+    model = mt.read_osim(data("leg.osim"))
+    motion = mt.read_sto(data("motion.mot"), model=data("leg.osim"))
+    assert motion["in_degrees"] and motion["header"]["inDegrees"] == "yes"
+    rotational = [n for n, c in model["coordinates"].items() if c["kind"] == "rotational"]
+    assert set(rotational) <= set(motion["columns"])
+    assert all(motion["units"][n] == "rad" for n in rotational)
+    raw = mt.read_sto(data("motion.mot"))
+    for n in rotational:
+        np.testing.assert_allclose(motion["columns"][n], np.radians(raw["columns"][n]), rtol=1e-15)
+    with pytest.raises(ValueError, match="not both"):
+        mt.read_sto(data("motion.mot"), angles=["knee_angle"], model=data("leg.osim"))
+
+
+def test_opensim_files_match_opensim_live():
+    osim = pytest.importorskip("opensim", reason="the opensim package does not install on this machine")
+    table = osim.TimeSeriesTable(data("motion.mot"))
+    raw = mt.read_sto(data("motion.mot"))
+    np.testing.assert_allclose(raw["time"], np.array(table.getIndependentColumn()), rtol=0, atol=0)
+    for label in table.getColumnLabels():
+        column = table.getDependentColumn(label).to_numpy()
+        np.testing.assert_allclose(raw["columns"][label], column, rtol=1e-15)
+    markers = osim.TimeSeriesTableVec3(data("markers.trc"))
+    ours = mt.read_trc(data("markers.trc"))
+    assert ours["labels"] == list(markers.getColumnLabels())
+    scale = {"mm": 1e-3, "m": 1.0}[markers.getTableMetaDataAsString("Units")]
+    for m, label in enumerate(ours["labels"]):
+        column = markers.getDependentColumn(label)
+        theirs = np.array([[column[i].get(a) for a in range(3)] for i in range(column.size())]) * scale
+        np.testing.assert_allclose(ours["positions"][m], theirs, rtol=1e-12, atol=1e-15)
+    # Every muscle the crate models, with OpenSim's own reading of its properties.
+    model = osim.Model(data("leg.osim"))
+    ours = mt.read_osim(data("leg.osim"))
+    assert set(ours["muscles"]) == {model.getMuscles().get(i).getName() for i in range(model.getMuscles().getSize())}
+    for i in range(model.getMuscles().getSize()):
+        muscle = model.getMuscles().get(i)
+        entry = ours["muscles"][muscle.getName()]
+        assert entry["class"] == muscle.getConcreteClassName()
+        if entry["unit"] is None:
+            assert entry["unsupported"]
+            continue
+        p = entry["unit"].parameters
+        assert p["max_isometric_force"] == muscle.getMaxIsometricForce()
+        assert p["optimal_fiber_length"] == muscle.getOptimalFiberLength()
+        assert p["tendon_slack_length"] == muscle.getTendonSlackLength()
+        assert p["pennation_angle_at_optimal"] == muscle.getPennationAngleAtOptimalFiberLength()
+
+
+def test_a_muscle_analysis_and_the_models_units_give_the_tendon_force():
+    analysis = mt.read_muscle_analysis(IO if os.path.isdir(IO) else data("leg.osim"), prefix="leg")
+    lengths = analysis["lengths"]
+    assert set(analysis["moment_arms"]) == {"ankle_angle", "knee_angle"}
+    model = mt.read_osim(data("leg.osim"))
+    units = {n: m["unit"] for n, m in model["muscles"].items() if m["unit"] is not None}
+    assert len(units) == 3 and set(units) <= set(lengths["columns"])
+    for name, unit in units.items():
+        assert lengths["units"][name] == "m"
+        out = unit.simulate(mtu_length=lengths["columns"][name], excitation=np.full(len(lengths["time"]), 0.3),
+                            sample_interval=float(np.diff(lengths["time"]).mean()), initial_activation=0.3)
+        assert np.all(out["tendon_force"] > 0.0)
+
+
+def test_csv_units_convert_to_si(tmp_path):
+    path = tmp_path / "us.csv"
+    path.write_text("# ultrasound\ntime [ms];fascicle length [mm];pennation [deg]\n0;55.0;20\n10;55.5;20.5\n")
+    table = mt.read_csv(path, delimiter=";")
+    np.testing.assert_allclose(table["time"], [0.0, 0.01])
+    np.testing.assert_allclose(table["columns"]["fascicle length"], [0.055, 0.0555], rtol=1e-15)
+    assert table["units"]["pennation"] == "rad"
+    by_rate = mt.read_csv(path, delimiter=";", rate=100.0, start=1.0)
+    np.testing.assert_allclose(by_rate["time"], [1.0, 1.01])
+
+
+def test_reader_errors_name_the_file():
+    with pytest.raises(FileNotFoundError, match="nowhere.c3d"):
+        mt.read_c3d("nowhere.c3d")
+    with pytest.raises(ValueError, match="markers.trc"):
+        mt.read_c3d(data("markers.trc"))
+    with pytest.raises(ValueError, match="delimiter"):
+        mt.read_csv(data("markers.trc"), delimiter=";;")
