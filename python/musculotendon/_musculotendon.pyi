@@ -262,7 +262,16 @@ def synthetic_trial(
 ) -> dict[str, float | FloatArray]:
     """One synthetic chapter 3 trial of Table 3-1's subject (1-16), muscle "LG" or "MG":
     arrays (SI) and scalars (sample_interval, max_isometric_force, fascicle_slack_length,
-    measured_tendon_stiffness)."""
+    measured_tendon_stiffness, and the geometric models' initial state: initial_index,
+    initial_fascicle_length, initial_pennation)."""
+
+def geometry_sweep(
+    *, compliances: npt.ArrayLike, shape_factors: npt.ArrayLike, trials: list[dict[str, object]], parallel: bool = True
+) -> dict[str, object]:
+    """The (C_apo, n) sweep of Figure 4-9: each score's mean over trials (compliances x shape
+    factors) and, under per_trial, each trial's (compliances x shape factors x trials).
+    Each trial is a dict of PennationModel.solve_trial's arguments with muscle,
+    measured_fascicle_length (m) and measured_pennation (rad)."""
 
 def summed_activation_scale(*, slow: npt.ArrayLike, fast: npt.ArrayLike, total: npt.ArrayLike) -> float:
     """Peak total activation over peak slow + fast of a reference (maximum-effort) trial (3.2.4)."""

@@ -46,6 +46,10 @@ fn synthetic_trial<'py>(
     d.set_item("max_isometric_force", t.parameters.max_isometric_force())?;
     d.set_item("fascicle_slack_length", t.parameters.normalizing_length())?;
     d.set_item("measured_tendon_stiffness", t.measured_tendon_stiffness)?;
+    // The geometric models' initial state: the frame digitised at 270° (its sample index).
+    d.set_item("initial_index", t.initial_index)?;
+    d.set_item("initial_fascicle_length", t.initial_fascicle_length)?;
+    d.set_item("initial_pennation", t.initial_pennation)?;
     let arrays: [(&str, Vec<f64>); 15] = [
         ("activation_slow", t.activation.slow),
         ("activation_fast", t.activation.fast),
