@@ -458,10 +458,64 @@ class MujocoMuscle:
     def bias(self, length: npt.ArrayLike, /) -> FloatArray:
         """mju_muscleBias."""
 
-def wavelet_intensities(signal: npt.ArrayLike, /, *, sampling_rate: float) -> dict[str, FloatArray]:
-    """EMG wavelet intensities (3.2.4, von Tscharner's 11 wavelets, 50 ms smoothing) of a signal
-    sampled at sampling_rate Hz (> 791): centre_frequencies (Hz), intensity (11 x samples, unit^2),
-    total (per sample)."""
+def wavelet_response(frequency: npt.ArrayLike, /, *, centre_frequency: float, scale: float) -> FloatArray:
+    """psi(f) of Eq. 3-9 at frequencies (Hz): 1 at the centre frequency, 0 at f <= 0."""
+
+def wavelet_intensities(
+    signal: npt.ArrayLike,
+    /,
+    *,
+    sampling_rate: float,
+    wavelets: list[tuple[float, float]] | None = None,
+    time_resolution: float = 0.05,
+) -> dict[str, FloatArray]:
+    """EMG wavelet intensities (3.2.4) of a signal sampled at sampling_rate Hz, through von
+    Tscharner's 11 wavelets (> 791 Hz) or the given (centre frequency Hz, scale) pairs, each
+    smoothed over time_resolution s: centre_frequencies (Hz), intensity (wavelets x samples,
+    unit^2), total (per sample)."""
+
+def table_3_2_wavelets(muscle: str, /) -> dict[str, tuple[float, float]]:
+    """Table 3-2's optimised wavelets of "LG" or "MG": low and high (f_c Hz, scale)."""
+
+def principal_components(spectra: npt.ArrayLike, /) -> dict[str, FloatArray]:
+    """Uncentred PCA of spectra (spectra x frequencies): components, singular_values, scores."""
+
+def extreme_spectra(
+    components: dict[str, FloatArray], /, *, frequencies: npt.ArrayLike
+) -> tuple[FloatArray, FloatArray]:
+    """The extreme non-negative low- and high-frequency spectra of the first two components."""
+
+def fit_wavelet(*, frequencies: npt.ArrayLike, spectrum: npt.ArrayLike) -> dict[str, float]:
+    """Least-squares fit of amplitude * psi(f; f_c, s) (Eq. 3-9): centre_frequency, scale,
+    amplitude, rms_residual, iterations."""
+
+def optimized_wavelets(*, frequencies: npt.ArrayLike, spectra: npt.ArrayLike) -> dict[str, tuple[float, float]]:
+    """A muscle's slow (low) and fast (high) wavelets derived from its intensity spectra (3.2.4)."""
+
+def reference_peak(reference_intensity: npt.ArrayLike, /) -> float:
+    """The peak of a reference (maximum-effort) trial's intensity."""
+
+def normalized_intensity(intensity: npt.ArrayLike, /, *, reference_peak: float) -> FloatArray:
+    """I / I_ref,max."""
+
+def excitation(intensity: npt.ArrayLike, /, *, reference_peak: float) -> FloatArray:
+    """sqrt(I / I_ref,max) per sample (values above 1 kept)."""
+
+def trial_excitation(normalized_intensity: npt.ArrayLike, /) -> float:
+    """sqrt(mean normalised intensity) (2.2.4, the input of c_e, Eq. 2-2)."""
+
+def emg_envelope(
+    raw: npt.ArrayLike,
+    /,
+    *,
+    sampling_rate: float,
+    band: tuple[float, float] = (20.0, 450.0),
+    band_order: int = 4,
+    envelope_cutoff: float = 6.0,
+    envelope_order: int = 4,
+) -> FloatArray:
+    """The classical linear envelope: band-pass, rectify, low-pass (each forward and
+    backward, as scipy's sosfiltfilt), floored at 0."""
 
 Table = dict[str, object]
 """A table read: ``time`` (s), ``columns`` (label -> array, SI) and ``units`` (label -> unit)."""

@@ -240,3 +240,19 @@ pub(crate) fn float_dict<'py>(
     }
     Ok(dict)
 }
+
+/// An input matrix: any two-dimensional array-like of numbers, as its rows (copied: the
+/// crate's matrix inputs are rows of `Vec`s).
+pub(crate) fn rows(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<f64>>> {
+    let py = value.py();
+    let converted = py.import("numpy")?.call_method1("asarray", (value, "float64"))?;
+    let array = converted
+        .extract::<numpy::PyReadonlyArray2<'_, f64>>()
+        .map_err(|_| PyValueError::new_err(format!("`{name}` must be a two-dimensional array of numbers")))?;
+    Ok(array.as_array().rows().into_iter().map(|r| r.to_vec()).collect())
+}
+
+/// A matrix output: `rows` (all of one length) as a two-dimensional float64 array.
+pub(crate) fn matrix<'py>(py: Python<'py>, rows: &[Vec<f64>]) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+    numpy::PyArray2::from_vec2(py, rows).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
