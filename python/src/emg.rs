@@ -7,6 +7,9 @@ use musculotendon::emg::{
 };
 use pyo3::types::PyDict;
 
+/// Two arrays (the extreme spectra, low and high).
+type ArrayPair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+
 /// Wavelets from (centre frequency in Hz, scale) pairs.
 fn wavelets(pairs: &[(f64, f64)]) -> PyResult<Vec<Wavelet<f64>>> {
     pairs.iter().map(|&(fc, s)| Wavelet::new(fc, s).map_err(to_py)).collect()
@@ -109,7 +112,7 @@ fn principal_components<'py>(py: Python<'py>, spectra: &Bound<'py, PyAny>) -> Py
 fn extreme_spectra<'py>(
     components: &Bound<'py, PyDict>,
     frequencies: &Bound<'py, PyAny>,
-) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+) -> PyResult<ArrayPair<'py>> {
     let py = components.py();
     let item = |key: &str| {
         components.get_item(key)?.ok_or_else(|| {
