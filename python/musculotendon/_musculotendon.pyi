@@ -249,8 +249,81 @@ class ThesisTendon:
     @property
     def stiffness(self) -> float:
         """Linear-region stiffness, N/m."""
-    def force(self, tendon_length: npt.ArrayLike, /) -> FloatArray:
+    def force(self, tendon_length: npt.ArrayLike, /, *, c_e: float = 1.0) -> FloatArray:
         """Tendon force (N) at tendon lengths (m)."""
+
+TricepsSurae = dict[str, float]
+"""One value per triceps surae muscle: keys "medial_gastrocnemius", "lateral_gastrocnemius", "soleus"."""
+
+def tendon_length_3d(
+    *,
+    calcaneus_marker: npt.ArrayLike,
+    outward: npt.ArrayLike,
+    marker_height: float,
+    skin_thickness: float,
+    probe_origin: npt.ArrayLike,
+    probe_on_x_axis: npt.ArrayLike,
+    probe_in_plane: npt.ArrayLike,
+    calibration: npt.ArrayLike,
+    mtj_image: npt.ArrayLike,
+) -> FloatArray:
+    """AT length (m) per frame in 3D (2.2.3-2.2.4): markers n x 3 (m), the MTJ n x 2 in the
+    image (m), the image-to-probe calibration 4 x 4."""
+
+def isometric_stiffness(
+    ramps: list[tuple[npt.ArrayLike, npt.ArrayLike]], /, *, min_force: float = 120.0,
+    max_fraction_of_peak: float = 0.95
+) -> dict[str, object]:
+    """Mean linear-region stiffness (N/m) of isometric (length m, force N) ramps, and each fit."""
+
+def two_segment_fit(*, length: npt.ArrayLike, force: npt.ArrayLike, force_threshold: float = 120.0) -> dict[str, object]:
+    """The toe + linear fit of AT force against length (Figure 2-6)."""
+
+def pcsa(*, volume: float, optimal_fibre_length: float) -> float:
+    """PCSA (m^2) = volume (m^3) / optimal fibre length (m)."""
+
+def pcsa_fractions(values: TricepsSurae, /) -> TricepsSurae:
+    """Each triceps surae value over their sum."""
+
+def emg_scale_factor(*, excitations: TricepsSurae, pcsa_fractions: TricepsSurae) -> float:
+    """c_e of Eq. 2-2."""
+
+def muscle_specific_stiffness(
+    *, total_linear_stiffness: float, max_isometric_force_muscle: float, max_isometric_force_triceps_surae: float
+) -> float:
+    """A muscle's share of the AT linear stiffness (N/m, 3.2.5)."""
+
+def effective_moment_arm(*, moment_arms: dict[str, object], pcsa_fractions: TricepsSurae) -> float | FloatArray:
+    """The PCSA-weighted AT moment arm (m), of numbers or of arrays over a trial."""
+
+def tendon_moment(*, force: npt.ArrayLike, moment_arm: npt.ArrayLike) -> FloatArray:
+    """AT force (N) x effective moment arm (m), per sample (N m)."""
+
+def peak_moment_ratio(*, tendon_moment: npt.ArrayLike, net_ankle_moment: npt.ArrayLike) -> float:
+    """Peak AT moment over peak net ankle moment."""
+
+def meets_moment_criterion(ratio: float, /, *, share: float = 0.91, tolerance: float = 0.10) -> bool:
+    """Whether a peak-moment ratio is within share +/- tolerance (2.2.5)."""
+
+def fisher_exact(a: int, b: int, c: int, d: int, /) -> float:
+    """Two-sided Fisher's exact test of [[a, b], [c, d]]."""
+
+def force_onset_angle(
+    *, crank_angle: npt.ArrayLike, tendon_length: npt.ArrayLike, slack_length: float, search_from_deg: float = 270.0
+) -> float:
+    """The crank angle (rad) at which AT force first exceeds zero."""
+
+def sensitivity(
+    tendon: ThesisTendon,
+    /,
+    *,
+    crank_angle: npt.ArrayLike,
+    tendon_length: npt.ArrayLike,
+    slack_changes: npt.ArrayLike,
+    stiffness_changes: npt.ArrayLike,
+    search_from_deg: float = 270.0,
+) -> dict[str, object]:
+    """Figure 2-14's peak-force change (slack x stiffness changes) and onset shift (rad)."""
 
 def slack_length_from_cycling(
     *, crank_angle: npt.ArrayLike, tendon_length: npt.ArrayLike, crank_angle_deg: float = 310.0

@@ -413,8 +413,8 @@ impl MujocoMuscle {
 /// The thesis's tendon (Eq. 2-1, 3-11): a toe region then a linear region of stiffness
 /// `stiffness` (N/m) from the slack length `slack_length` (m), the toe as in Table 2-1.
 #[pyclass(module = "musculotendon._musculotendon", frozen)]
-struct ThesisTendon {
-    tendon: PiecewiseLinearTendon<f64>,
+pub(crate) struct ThesisTendon {
+    pub(crate) tendon: PiecewiseLinearTendon<f64>,
 }
 
 #[pymethods]
@@ -438,15 +438,17 @@ impl ThesisTendon {
         self.tendon.linear_stiffness()
     }
 
-    /// Tendon force (N) at tendon lengths (m) (`achilles::scaled_tendon_force`, which checks
-    /// every length), with the GIL released.
-    fn force<'py>(&self, tendon_length: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    /// Tendon force (N) at tendon lengths (m), scaled by the EMG scale factor `c_e` (Eq. 2-2;
+    /// 1 for the unscaled Eq. 2-1 force) (`achilles::scaled_tendon_force`, which checks every
+    /// length), with the GIL released.
+    #[pyo3(signature = (tendon_length, *, c_e = 1.0))]
+    fn force<'py>(&self, tendon_length: &Bound<'py, PyAny>, c_e: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let py = tendon_length.py();
         let array = series("tendon_length", tendon_length)?;
         let lengths = contiguous(&array);
         let tendon = &self.tendon;
         let force = py
-            .detach(|| musculotendon::achilles::scaled_tendon_force(tendon, &lengths, 1.0))
+            .detach(|| musculotendon::achilles::scaled_tendon_force(tendon, &lengths, c_e))
             .map_err(to_py)?;
         Ok(PyArray1::from_vec(py, force))
     }
