@@ -613,3 +613,51 @@ def read_osim(path: str | os.PathLike[str], /) -> dict[str, object]:
 
 def read_muscle_analysis(directory: str | os.PathLike[str], /, *, prefix: str) -> dict[str, object]:
     """A MuscleAnalysis's lengths and moment arms (m), each a table."""
+
+Bounded = tuple[str, float, float, float]
+"""A parameter to fit: (name, start, lower, upper)."""
+
+def least_squares(
+    residuals: object,
+    /,
+    *,
+    parameters: list[Bounded],
+    priors: dict[str, tuple[float, float]] | None = None,
+    tolerance: float = 1e-10,
+    max_evaluations: int = 2000,
+    difference_step: float = 1e-7,
+    identifiability_limit: float = 1e8,
+) -> dict[str, object]:
+    """Bounded Levenberg-Marquardt of residuals(p) -> array: values, standard_errors,
+    correlation, condition_number, identifiable, at_bound, termination, ..."""
+
+def calibrate(
+    predict: object,
+    /,
+    *,
+    parameters: list[Bounded],
+    trials: list[dict[str, object]],
+    priors: dict[str, tuple[float, float]] | None = None,
+    starts: int = 1,
+    tolerance: float = 1e-10,
+    max_evaluations: int = 2000,
+    difference_step: float = 1e-7,
+    identifiability_limit: float = 1e8,
+) -> dict[str, object]:
+    """Calibrates to every trial's measured series; predict(p, k) returns trial k's series."""
+
+def cross_validate(
+    predict: object,
+    /,
+    *,
+    parameters: list[Bounded],
+    trials: list[dict[str, object]],
+    training: list[int],
+    priors: dict[str, tuple[float, float]] | None = None,
+    starts: int = 1,
+    tolerance: float = 1e-10,
+    max_evaluations: int = 2000,
+    difference_step: float = 1e-7,
+    identifiability_limit: float = 1e8,
+) -> dict[str, object]:
+    """Calibrates on the training trials and scores the others (held_out)."""

@@ -8,6 +8,7 @@
 //! `ValueError`, a solver that did not converge is `RuntimeError`.
 
 mod achilles;
+mod calibration;
 mod convert;
 mod curves;
 mod emg;
@@ -29,6 +30,7 @@ fn _musculotendon(m: &Bound<'_, PyModule>) -> PyResult<()> {
     units::register(m)?;
     geometry::register(m)?;
     achilles::register(m)?;
+    calibration::register(m)?;
     synthetic::register(m)?;
     emg::register(m)?;
     io::register(m)?;
