@@ -482,6 +482,40 @@ class Thelen2003Unit:
     def ignore_tendon_compliance(self) -> bool:
         """Whether the tendon is rigid."""
 
+class ThesisUnit:
+    """The thesis's MG as a musculotendon unit: Eq. 3-1 in series with the Achilles tendon of
+    Table 3-1's subject (Eq. 3-11), Zajac dynamics, a fixed-width pennation model."""
+
+    def __init__(self, *, subject: int, fascicle_slack_length: float, pennation_angle_at_optimal: float) -> None: ...
+    def simulate(
+        self,
+        *,
+        mtu_length: npt.ArrayLike,
+        excitation: npt.ArrayLike,
+        sample_interval: float,
+        initial_activation: float,
+        start: str = "equilibrium",
+        order: int = 2,
+    ) -> dict[str, npt.NDArray[np.float64] | npt.NDArray[np.int64]]:
+        """A trial, as the OpenSim units' simulate."""
+
+class ThesisTwoElementUnit:
+    """The thesis's two-element (slow/fast) MG as a musculotendon unit (Eq. 3-2)."""
+
+    def __init__(self, *, subject: int, fascicle_slack_length: float, pennation_angle_at_optimal: float) -> None: ...
+    def simulate(
+        self,
+        *,
+        mtu_length: npt.ArrayLike,
+        slow_excitation: npt.ArrayLike,
+        fast_excitation: npt.ArrayLike,
+        sample_interval: float,
+        initial_activation: float,
+        start: str = "equilibrium",
+        order: int = 2,
+    ) -> dict[str, npt.NDArray[np.float64] | npt.NDArray[np.int64]]:
+        """A trial from slow and fast excitations; activation is samples x 2."""
+
 class PennationModel:
     """A geometric pennation model of chapter 4 (Eq. 4-1 to 4-12)."""
 

@@ -256,3 +256,16 @@ pub(crate) fn rows(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<f64
 pub(crate) fn matrix<'py>(py: Python<'py>, rows: &[Vec<f64>]) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
     numpy::PyArray2::from_vec2(py, rows).map_err(|e| PyRuntimeError::new_err(e.to_string()))
 }
+
+/// Table 3-1's subject `subject` (numbered 1 to 16, as the thesis numbers them).
+pub(crate) fn table_3_1_subject(
+    subject: usize,
+) -> PyResult<&'static musculotendon::thesis::ChapterThreeSubject> {
+    let table = &musculotendon::thesis::TABLE_3_1;
+    subject.checked_sub(1).and_then(|i| table.get(i)).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "subject {subject}: Table 3-1 numbers its subjects 1 to {}",
+            table.len()
+        ))
+    })
+}

@@ -17,13 +17,7 @@ fn synthetic_trial<'py>(
     noise: &str,
 ) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
     use musculotendon::synthetic::{LabSettings, Muscle, Noise, generate};
-    let table = &musculotendon::thesis::TABLE_3_1;
-    let who = subject.checked_sub(1).and_then(|i| table.get(i)).ok_or_else(|| {
-        PyValueError::new_err(format!(
-            "subject {subject}: Table 3-1 numbers its subjects 1 to {}",
-            table.len()
-        ))
-    })?;
+    let who = table_3_1_subject(subject)?;
     let muscle = match muscle {
         "LG" => Muscle::LateralGastrocnemius,
         "MG" => Muscle::MedialGastrocnemius,

@@ -6,15 +6,16 @@ use crate::convert::*;
 use crate::curves::MillardCurves;
 use musculotendon::Tendon;
 use musculotendon::musculotendon::{
-    DeGrooteParameters, FixedStep, Millard2012Parameters, MusculotendonTrial, MusculotendonUnit,
-    PennationModel, Start, StepOrder, TendonCompliance, Thelen2003Parameters, UnitActivation, UnitFiber,
+    ActivationState, DeGrooteParameters, FixedStep, FixedWidth, Millard2012Parameters, MusculotendonTrial,
+    MusculotendonUnit, PennationModel, Start, StepOrder, TendonCompliance, Thelen2003Parameters,
+    ThesisTwoElementUnit as TwoElementUnit, ThesisUnit as OneElementUnit, UnitActivation, UnitFiber,
 };
 use pyo3::types::PyDict;
 
 /// A trial's start: "equilibrium" (the force balance solved at the first sample, the
 /// MTU velocity given to the fibre) or "at_rest" (the fibre at rest, as OpenSim's
 /// equilibrium muscles start), at activation `activation`.
-fn start(kind: &str, activation: f64) -> PyResult<Start<f64>> {
+fn start<E>(kind: &str, activation: E) -> PyResult<Start<f64, E>> {
     match kind {
         "equilibrium" => Ok(Start::Equilibrium { activation }),
         "at_rest" => Ok(Start::AtRest { activation }),
@@ -39,33 +40,41 @@ fn compliance(ignore_tendon_compliance: bool) -> TendonCompliance {
 }
 
 /// Any unit's trial (`MusculotendonUnit::simulate`) with the GIL released, as a dict of
-/// its output series.
+/// its output series; `excitation` per sample and element (a float, or [slow, fast]), and
+/// activation returned alike (an array, or samples × 2).
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py, A, M, Tn, P>(
     py: Python<'py>,
     unit: &MusculotendonUnit<f64, A, M, Tn, P>,
     mtu_length: &Bound<'py, PyAny>,
-    excitation: &Bound<'py, PyAny>,
+    excitation: &[A::State],
     sample_interval: f64,
     initial_activation: f64,
     start_kind: &str,
     order: u8,
 ) -> PyResult<Bound<'py, PyDict>>
 where
-    A: UnitActivation<f64, State = f64> + Sync,
-    M: UnitFiber<f64, Activation = f64> + Sync,
+    A: UnitActivation<f64> + Sync,
+    A::State: Send + Sync,
+    M: UnitFiber<f64, Activation = A::State> + Sync,
     Tn: Tendon<f64> + Sync,
     P: PennationModel<f64> + Sync,
 {
     let settings = FixedStep { order: step_order(order)?, ..FixedStep::default() };
-    let start = start(start_kind, initial_activation)?;
-    let (l, e) = (series("mtu_length", mtu_length)?, series("excitation", excitation)?);
-    let (l, e) = (contiguous(&l), contiguous(&e));
-    let trial = MusculotendonTrial { mtu_length: &l, excitation: &e, sample_interval, start };
+    let start = start(start_kind, A::State::splat(initial_activation))?;
+    let l = series("mtu_length", mtu_length)?;
+    let l = contiguous(&l);
+    let trial = MusculotendonTrial { mtu_length: &l, excitation, sample_interval, start };
     let out = py.detach(|| unit.simulate(&trial, &settings)).map_err(to_py)?;
     let d = PyDict::new(py);
+    let activation: Vec<Vec<f64>> =
+        out.activation.iter().map(|a| (0..A::State::COUNT).map(|i| a.get(i)).collect()).collect();
+    if A::State::COUNT == 1 {
+        d.set_item("activation", PyArray1::from_iter(py, activation.iter().map(|a| a[0])))?;
+    } else {
+        d.set_item("activation", matrix(py, &activation)?)?;
+    }
     for (name, values) in [
-        ("activation", out.activation),
         ("fiber_length", out.fiber_length),
         ("fiber_velocity", out.fiber_velocity),
         ("pennation", out.pennation),
@@ -126,7 +135,9 @@ macro_rules! unit_class {
                 start: &str,
                 order: u8,
             ) -> PyResult<Bound<'py, PyDict>> {
-                simulate(py, &self.unit, mtu_length, excitation, sample_interval, initial_activation, start, order)
+                let e = series("excitation", excitation)?;
+                let e = contiguous(&e);
+                simulate(py, &self.unit, mtu_length, &e, sample_interval, initial_activation, start, order)
             }
 
             /// The constructor's keyword arguments (OpenSim's property names, SI), every
@@ -431,10 +442,176 @@ impl Thelen2003Unit {
     }
 }
 
+/// The thesis units' constructor keywords, for pickling.
+fn thesis_keywords<'py>(
+    py: Python<'py>,
+    subject: usize,
+    fascicle_slack_length: f64,
+    pennation_angle_at_optimal: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = float_dict(
+        py,
+        &[
+            ("fascicle_slack_length", fascicle_slack_length),
+            ("pennation_angle_at_optimal", pennation_angle_at_optimal),
+        ],
+    )?;
+    d.set_item("subject", subject)?;
+    Ok(d)
+}
+
+/// The thesis's medial gastrocnemius as a musculotendon unit (3.2.1, 3.2.5): the
+/// one-element muscle (Eq. 3-1) normalised by the fascicle slack length, total-excitation
+/// Zajac dynamics (Table 3-3), Table 3-1's F_max and MG tendon stiffness of `subject` with
+/// the thesis's toe (Eq. 3-11) from the Table 2-1 mean slack length (195.1 mm), and a
+/// fixed-width pennation model of `pennation_angle_at_optimal` (rad) at l0.
+#[pyclass(module = "musculotendon._musculotendon", frozen)]
+struct ThesisUnit {
+    unit: OneElementUnit<f64, FixedWidth<f64>>,
+    subject: usize,
+    fascicle_slack_length: f64,
+    pennation_angle_at_optimal: f64,
+}
+
+#[pymethods]
+impl ThesisUnit {
+    #[new]
+    #[pyo3(signature = (*, subject, fascicle_slack_length, pennation_angle_at_optimal))]
+    fn new(subject: usize, fascicle_slack_length: f64, pennation_angle_at_optimal: f64) -> PyResult<Self> {
+        let width =
+            FixedWidth::at_optimal(fascicle_slack_length, pennation_angle_at_optimal).map_err(to_py)?;
+        let unit = MusculotendonUnit::thesis_medial_gastrocnemius(
+            table_3_1_subject(subject)?,
+            fascicle_slack_length,
+            width,
+        )
+        .map_err(to_py)?;
+        Ok(Self { unit, subject, fascicle_slack_length, pennation_angle_at_optimal })
+    }
+
+    /// A trial from MTU length (m) and excitation (0–1), as the OpenSim units' `simulate`.
+    #[pyo3(signature = (*, mtu_length, excitation, sample_interval, initial_activation, start = "equilibrium", order = 2))]
+    #[allow(clippy::too_many_arguments)]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        mtu_length: &Bound<'py, PyAny>,
+        excitation: &Bound<'py, PyAny>,
+        sample_interval: f64,
+        initial_activation: f64,
+        start: &str,
+        order: u8,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let e = series("excitation", excitation)?;
+        let e = contiguous(&e);
+        simulate(py, &self.unit, mtu_length, &e, sample_interval, initial_activation, start, order)
+    }
+
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
+        let this = slf.get();
+        let kwargs = thesis_keywords(
+            slf.py(),
+            this.subject,
+            this.fascicle_slack_length,
+            this.pennation_angle_at_optimal,
+        )?;
+        reduce_with(slf.as_any(), None, kwargs)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "ThesisUnit(subject={}, fascicle_slack_length={}, pennation_angle_at_optimal={})",
+            self.subject, self.fascicle_slack_length, self.pennation_angle_at_optimal
+        )
+    }
+}
+
+/// The thesis's two-element (slow/fast) medial gastrocnemius as a musculotendon unit
+/// (Eq. 3-2, c1 = 2): slow and fast Zajac dynamics (Table 3-3, τ 45 and 25 ms) and
+/// force-velocity curves, with `ThesisUnit`'s tendon, normalisation and pennation. Its
+/// trials take slow and fast excitations and give activations as samples × 2 (slow, fast).
+#[pyclass(module = "musculotendon._musculotendon", frozen)]
+struct ThesisTwoElementUnit {
+    unit: TwoElementUnit<f64, FixedWidth<f64>>,
+    subject: usize,
+    fascicle_slack_length: f64,
+    pennation_angle_at_optimal: f64,
+}
+
+#[pymethods]
+impl ThesisTwoElementUnit {
+    #[new]
+    #[pyo3(signature = (*, subject, fascicle_slack_length, pennation_angle_at_optimal))]
+    fn new(subject: usize, fascicle_slack_length: f64, pennation_angle_at_optimal: f64) -> PyResult<Self> {
+        let width =
+            FixedWidth::at_optimal(fascicle_slack_length, pennation_angle_at_optimal).map_err(to_py)?;
+        let unit = MusculotendonUnit::thesis_two_element_medial_gastrocnemius(
+            table_3_1_subject(subject)?,
+            fascicle_slack_length,
+            width,
+        )
+        .map_err(to_py)?;
+        Ok(Self { unit, subject, fascicle_slack_length, pennation_angle_at_optimal })
+    }
+
+    /// A trial from MTU length (m) and slow and fast excitations (0–1), from
+    /// `initial_activation` in both elements; otherwise as the OpenSim units' `simulate`
+    /// (`activation` is samples × 2).
+    #[pyo3(signature = (
+        *, mtu_length, slow_excitation, fast_excitation, sample_interval, initial_activation, start = "equilibrium",
+        order = 2,
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        mtu_length: &Bound<'py, PyAny>,
+        slow_excitation: &Bound<'py, PyAny>,
+        fast_excitation: &Bound<'py, PyAny>,
+        sample_interval: f64,
+        initial_activation: f64,
+        start: &str,
+        order: u8,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let arrays =
+            [series("slow_excitation", slow_excitation)?, series("fast_excitation", fast_excitation)?];
+        let [slow, fast] = [0, 1].map(|k| contiguous(&arrays[k]));
+        if slow.len() != fast.len() {
+            return Err(PyValueError::new_err(format!(
+                "series `fast_excitation` has {} samples but `slow_excitation` has {}",
+                fast.len(),
+                slow.len()
+            )));
+        }
+        let e: Vec<[f64; 2]> = slow.iter().zip(fast.iter()).map(|(&s, &f)| [s, f]).collect();
+        simulate(py, &self.unit, mtu_length, &e, sample_interval, initial_activation, start, order)
+    }
+
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
+        let this = slf.get();
+        let kwargs = thesis_keywords(
+            slf.py(),
+            this.subject,
+            this.fascicle_slack_length,
+            this.pennation_angle_at_optimal,
+        )?;
+        reduce_with(slf.as_any(), None, kwargs)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "ThesisTwoElementUnit(subject={}, fascicle_slack_length={}, pennation_angle_at_optimal={})",
+            self.subject, self.fascicle_slack_length, self.pennation_angle_at_optimal
+        )
+    }
+}
+
 /// Adds this module's functions and classes to the extension module.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<DeGrooteUnit>()?;
     m.add_class::<Millard2012Unit>()?;
     m.add_class::<Thelen2003Unit>()?;
+    m.add_class::<ThesisUnit>()?;
+    m.add_class::<ThesisTwoElementUnit>()?;
     Ok(())
 }

@@ -144,3 +144,36 @@ def test_unit_parameters_round_trip_and_reject_unknown_keys():
         mt.Thelen2003Unit(max_isometric_force=800.0, optimal_fiber_length=0.05, tendon_slack_length=0.3).simulate(
             mtu_length=np.full(3, 0.35), excitation=np.full(3, 0.5), sample_interval=1e-3, initial_activation=0.5,
             start="rest")
+
+
+def test_the_thesis_units_balance_the_thesis_muscles_force():
+    # The unit's tendon force is the thesis muscle's force along the tendon at the unit's
+    # fibre state (Eq. 3-1 and 3-2 in series with Eq. 3-11), to the force balance's tolerance.
+    t = mt.synthetic_trial(subject=2, muscle="MG", cadence_rpm=80.0, crank_torque=26.0, seed=1, noise="none")
+    f_max, l0, dt = t["max_isometric_force"], t["fascicle_slack_length"], t["sample_interval"]
+    mtu = t["fascicle_length"] * np.cos(t["pennation"]) + t["tendon_length"]  # the synthetic MTU
+    excitation = np.clip(t["activation_total"], 0.0, 1.0)
+    one = mt.ThesisUnit(subject=2, fascicle_slack_length=l0, pennation_angle_at_optimal=np.radians(20.0))
+    out = one.simulate(mtu_length=mtu, excitation=excitation, sample_interval=dt, initial_activation=float(excitation[0]))
+    muscle = mt.OneElementThesisMuscle(max_isometric_force=f_max, fascicle_slack_length=l0)
+    along = muscle.force(fascicle_length=out["fiber_length"], fascicle_velocity=out["fiber_velocity"],
+                         pennation=out["pennation"], activation=out["activation"])
+    np.testing.assert_allclose(out["tendon_force"], along, atol=1e-6 * f_max)
+    assert out["tendon_force"].max() > 0.1 * f_max
+    two = mt.ThesisTwoElementUnit(subject=2, fascicle_slack_length=l0, pennation_angle_at_optimal=np.radians(20.0))
+    slow, fast = 0.6 * excitation, 0.4 * excitation
+    out2 = two.simulate(mtu_length=mtu, slow_excitation=slow, fast_excitation=fast, sample_interval=dt,
+                        initial_activation=0.0)
+    assert out2["activation"].shape == (len(mtu), 2)
+    muscle2 = mt.TwoElementThesisMuscle(max_isometric_force=f_max, fascicle_slack_length=l0)
+    along2 = muscle2.force(fascicle_length=out2["fiber_length"], fascicle_velocity=out2["fiber_velocity"],
+                           pennation=out2["pennation"], slow_activation=out2["activation"][:, 0].copy(),
+                           fast_activation=out2["activation"][:, 1].copy())
+    np.testing.assert_allclose(out2["tendon_force"], along2, atol=1e-6 * f_max)
+    for unit in (one, two):
+        assert repr(pickle.loads(pickle.dumps(unit))) == repr(unit)
+    with pytest.raises(ValueError, match="subject 17"):
+        mt.ThesisUnit(subject=17, fascicle_slack_length=l0, pennation_angle_at_optimal=0.3)
+    with pytest.raises(ValueError, match="fast_excitation"):
+        two.simulate(mtu_length=mtu, slow_excitation=slow, fast_excitation=fast[:-1], sample_interval=dt,
+                     initial_activation=0.0)
