@@ -248,6 +248,39 @@ fn predictor<'a>(
     }
 }
 
+/// What `calibrate` and `cross_validate` read from their arguments.
+struct Setup {
+    parameters: Vec<Parameter>,
+    priors: Vec<Prior>,
+    trials: Vec<Trial>,
+    settings: CalibrationSettings,
+}
+
+impl Setup {
+    #[allow(clippy::too_many_arguments)]
+    fn read(
+        parameters: Vec<(String, f64, f64, f64)>,
+        priors: Option<&Bound<'_, PyDict>>,
+        trials: &[Bound<'_, PyDict>],
+        starts: usize,
+        tolerance: f64,
+        max_evaluations: usize,
+        difference_step: f64,
+        identifiability_limit: f64,
+    ) -> PyResult<Self> {
+        let parameters = self::parameters(parameters)?;
+        Ok(Self {
+            priors: self::priors(&parameters, priors)?,
+            parameters,
+            trials: self::trials(trials)?,
+            settings: CalibrationSettings {
+                fit: settings(tolerance, max_evaluations, difference_step, identifiability_limit),
+                starts,
+            },
+        })
+    }
+}
+
 /// Calibrates `parameters` ((name, start, lower, upper)) to every trial's measured series
 /// (`calibration::calibrate`): residuals weight × (prediction − measurement) over every
 /// sample, `predict(p, k)` returning trial k's predictions (a list of arrays, one per
@@ -273,13 +306,16 @@ fn calibrate<'py>(
     difference_step: f64,
     identifiability_limit: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let parameters = self::parameters(parameters)?;
-    let priors = self::priors(&parameters, priors.as_ref())?;
-    let trials = self::trials(&trials)?;
-    let settings = CalibrationSettings {
-        fit: settings(tolerance, max_evaluations, difference_step, identifiability_limit),
+    let Setup { parameters, priors, trials, settings } = Setup::read(
+        parameters,
+        priors.as_ref(),
+        &trials,
         starts,
-    };
+        tolerance,
+        max_evaluations,
+        difference_step,
+        identifiability_limit,
+    )?;
     let raised = Raised::default();
     let result = py.detach(|| {
         calibration::calibrate(&parameters, &priors, &trials, &settings, predictor(&predict, &raised))
@@ -313,13 +349,16 @@ fn cross_validate<'py>(
     difference_step: f64,
     identifiability_limit: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let parameters = self::parameters(parameters)?;
-    let priors = self::priors(&parameters, priors.as_ref())?;
-    let trials = self::trials(&trials)?;
-    let settings = CalibrationSettings {
-        fit: settings(tolerance, max_evaluations, difference_step, identifiability_limit),
+    let Setup { parameters, priors, trials, settings } = Setup::read(
+        parameters,
+        priors.as_ref(),
+        &trials,
         starts,
-    };
+        tolerance,
+        max_evaluations,
+        difference_step,
+        identifiability_limit,
+    )?;
     let raised = Raised::default();
     let result = py.detach(|| {
         calibration::cross_validate(

@@ -193,7 +193,9 @@ fn read_osim<'py>(py: Python<'py>, path: std::path::PathBuf) -> PyResult<Bound<'
             MuscleModel::Thelen(_) if rigid => Err(PyValueError::new_err(
                 "a Thelen2003Muscle with ignore_tendon_compliance: the crate's Thelen unit has a compliant tendon, as OpenSim's",
             )),
-            MuscleModel::Thelen(p) => Ok(Bound::new(py, Thelen2003Unit::from_parameters(*p)?)?.into_any()),
+            MuscleModel::Thelen(p) => {
+                Ok(Bound::new(py, Thelen2003Unit::from_parameters(*p, false)?)?.into_any())
+            }
             MuscleModel::Unsupported { .. } => {
                 Err(m.supported().err().map(to_py).unwrap_or_else(|| PyValueError::new_err("unsupported")))
             }

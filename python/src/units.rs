@@ -99,13 +99,23 @@ where
 /// constructor, `repr` — besides its constructor `new`. `keywords(&self, py)` (written per
 /// class) gives the constructor's keyword arguments that rebuild it.
 macro_rules! unit_class {
-    ($(#[$doc:meta])* $class:ident, $unit:ty, $parameters:ty, { $($new:tt)* }) => {
+    ($(#[$doc:meta])* $class:ident, $unit:ty, $parameters:ty, $build:path, { $($new:tt)* }) => {
         $(#[$doc])*
         #[pyclass(module = "musculotendon._musculotendon", frozen)]
         pub(crate) struct $class {
             unit: $unit,
             parameters: $parameters,
             ignore_tendon_compliance: bool,
+        }
+
+        impl $class {
+            /// The unit of `parameters` (the constructor's, and `read_osim`'s, one way in).
+            pub(crate) fn from_parameters(parameters: $parameters, ignore_tendon_compliance: bool) -> PyResult<Self> {
+                let unit = $build(&parameters)
+                    .map_err(to_py)?
+                    .with_tendon_compliance(compliance(ignore_tendon_compliance));
+                Ok(Self { unit, parameters, ignore_tendon_compliance })
+            }
         }
 
         #[pymethods]
@@ -178,6 +188,7 @@ unit_class! {
     DeGrooteUnit,
     musculotendon::musculotendon::DeGrooteUnit<f64>,
     DeGrooteParameters<f64>,
+    MusculotendonUnit::de_groote,
     {
     #[new]
     #[pyo3(signature = (
@@ -221,17 +232,6 @@ unit_class! {
 }
 
 impl DeGrooteUnit {
-    /// The unit of `parameters` (the constructor's, and `read_osim`'s, one way in).
-    pub(crate) fn from_parameters(
-        parameters: DeGrooteParameters<f64>,
-        ignore_tendon_compliance: bool,
-    ) -> PyResult<Self> {
-        let unit = MusculotendonUnit::de_groote(&parameters)
-            .map_err(to_py)?
-            .with_tendon_compliance(compliance(ignore_tendon_compliance));
-        Ok(Self { unit, parameters, ignore_tendon_compliance })
-    }
-
     fn keywords<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let p = &self.parameters;
         let d = float_dict(
@@ -266,6 +266,7 @@ unit_class! {
     Millard2012Unit,
     musculotendon::musculotendon::Millard2012Unit<f64>,
     Millard2012Parameters<f64>,
+    MusculotendonUnit::millard2012,
     {
     #[new]
     #[pyo3(signature = (
@@ -314,17 +315,6 @@ unit_class! {
 }
 
 impl Millard2012Unit {
-    /// The unit of `parameters` (the constructor's, and `read_osim`'s, one way in).
-    pub(crate) fn from_parameters(
-        parameters: Millard2012Parameters<f64>,
-        ignore_tendon_compliance: bool,
-    ) -> PyResult<Self> {
-        let unit = MusculotendonUnit::millard2012(&parameters)
-            .map_err(to_py)?
-            .with_tendon_compliance(compliance(ignore_tendon_compliance));
-        Ok(Self { unit, parameters, ignore_tendon_compliance })
-    }
-
     fn keywords<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let p = &self.parameters;
         let d = float_dict(
@@ -362,6 +352,7 @@ unit_class! {
     Thelen2003Unit,
     musculotendon::musculotendon::Thelen2003Unit<f64>,
     Thelen2003Parameters<f64>,
+    MusculotendonUnit::thelen2003,
     {
     #[new]
     #[pyo3(signature = (
@@ -405,18 +396,13 @@ unit_class! {
             deactivation_time_constant,
             minimum_activation,
         };
-        Self::from_parameters(parameters)
+        // (OpenSim's Thelen2003Muscle has no rigid-tendon mode.)
+        Self::from_parameters(parameters, false)
     }
     }
 }
 
 impl Thelen2003Unit {
-    /// The unit of `parameters` (OpenSim's Thelen2003Muscle has no rigid-tendon mode).
-    pub(crate) fn from_parameters(parameters: Thelen2003Parameters<f64>) -> PyResult<Self> {
-        let unit = MusculotendonUnit::thelen2003(&parameters).map_err(to_py)?;
-        Ok(Self { unit, parameters, ignore_tendon_compliance: false })
-    }
-
     fn keywords<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let p = &self.parameters;
         float_dict(
