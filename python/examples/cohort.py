@@ -1,4 +1,4 @@
-"""Table 3-4 over a synthetic cohort, as Dask tasks.
+"""Table 3-4 over a synthetic cohort, and each subject's calibration, as Dask tasks.
 
 Each task takes one synthetic trial (a Table 3-1 subject x muscle x pedalling condition x
 repeat, from the crate's synthetic lab), drives the thesis's one- and two-element muscles
@@ -11,8 +11,15 @@ with two harmonics, as the thesis did), and scores both against the ultrasound-b
     python python/examples/cohort.py --repeats 8 --out results/
 
 The results are gathered into a CSV table (one row per trial) and an SVG figure (mean ± SE
-of r² per condition, one- against two-element, per muscle). Needs dask[distributed] and
-matplotlib besides musculotendon and numpy.
+of r² per condition, one- against two-element, per muscle).
+
+With `--study calibration` each task is one subject and muscle instead: the one-element
+muscle's F_max and l0 calibrated (bounded Levenberg-Marquardt, `mt.calibrate`) to the
+ultrasound-based force of all eight conditions, gathered into cohort_calibration.csv
+(the fitted values with their standard errors against the subject's Table 3-1 values, the
+fit's r²) and cohort_calibration.svg.
+
+Needs dask[distributed] and matplotlib besides musculotendon and numpy.
 """
 from __future__ import annotations
 
@@ -79,6 +86,76 @@ def score(task: dict, model: dict) -> dict:
         row[f"r2_{name}"] = mt.r_squared(predicted=force, reference=reference)
         row[f"rmse_{name}_percent"] = 100.0 * mt.rmse(predicted=force, reference=reference) / f_max
     return row
+
+
+def calibrate_subject(subject: int, muscle: str, conditions=CONDITIONS) -> dict:
+    """One subject's one-element muscle calibrated to the ultrasound-based force of every
+    condition (one synthetic trial each): F_max and l0, each within a factor of two of the
+    subject's, by `mt.calibrate`; the residuals weighted by 1/(0.05 F_max), RMSE scaled by
+    F_max as in Table 3-4."""
+    trials, data = [], []
+    for ci, (cadence, torque) in enumerate(conditions):
+        t = mt.synthetic_trial(subject=subject, muscle=muscle, cadence_rpm=float(cadence), crank_torque=float(torque),
+                               seed=5000 + 100 * subject + 10 * ci + MUSCLES.index(muscle))
+        slack = mt.slack_length_from_cycling(crank_angle=t["crank_angle"], tendon_length=t["measured_tendon_length"])
+        reference = mt.ThesisTendon(slack_length=slack, stiffness=t["measured_tendon_stiffness"]).force(
+            t["measured_tendon_length"])
+        data.append(dict(length=fourier_fit(t["measured_fascicle_length"]),
+                         pennation=fourier_fit(t["measured_pennation"]),
+                         activation=t["measured_activation_total"], dt=t["sample_interval"]))
+        trials.append(dict(name=f"{cadence} rpm {torque} N m", measured=[
+            dict(name="force", values=reference, weight=1.0 / (0.05 * t["max_isometric_force"]),
+                 scale=t["max_isometric_force"])]))
+    f_max, l0 = t["max_isometric_force"], t["fascicle_slack_length"]
+
+    def predict(p, k):
+        d = data[k]
+        m = mt.OneElementThesisMuscle(max_isometric_force=p[0], fascicle_slack_length=p[1])
+        return [m.force_trial(fascicle_length=d["length"], pennation=d["pennation"], activation=d["activation"],
+                              sample_interval=d["dt"])]
+
+    result = mt.calibrate(predict, trials=trials, parameters=[
+        ("max_isometric_force", f_max, 0.5 * f_max, 2.0 * f_max),
+        ("fascicle_slack_length", l0, 0.5 * l0, 2.0 * l0)])
+    fit = result["fit"]
+    return dict(subject=subject, muscle=muscle, f_max_table=f_max, f_max_fit=float(fit["values"][0]),
+                f_max_se=float(fit["standard_errors"][0]), l0_table=l0, l0_fit=float(fit["values"][1]),
+                l0_se=float(fit["standard_errors"][1]),
+                r2_mean=float(np.mean([s["r_squared"] for s in result["scores"]])),
+                rmse_percent_mean=float(100.0 * np.mean([s["normalized_rmse"] for s in result["scores"]])))
+
+
+def run_calibration(client, subjects=SUBJECTS, muscles=MUSCLES, conditions=CONDITIONS) -> list[dict]:
+    """Calibrates every subject and muscle on a Dask `client`, one task each, in order."""
+    futures = [client.submit(calibrate_subject, s, m, conditions, pure=False) for s in subjects for m in muscles]
+    return client.gather(futures)
+
+
+def write_calibration_figure(rows: list[dict], path: str) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.8))
+    for ax, (name, unit, scale) in zip(axes, [("f_max", "N", 1.0), ("l0", "mm", 1e3)]):
+        for muscle, colour in (("LG", "#0072B2"), ("MG", "#D55E00")):
+            mine = [r for r in rows if r["muscle"] == muscle]
+            if not mine:
+                continue
+            x = np.array([r[f"{name}_table"] for r in mine]) * scale
+            y = np.array([r[f"{name}_fit"] for r in mine]) * scale
+            e = np.array([r[f"{name}_se"] for r in mine]) * scale
+            ax.errorbar(x, y, yerr=e, fmt="o", color=colour, capsize=3, label=muscle)
+        lo, hi = ax.get_xlim()
+        ax.plot([lo, hi], [lo, hi], color="grey", lw=0.8)
+        ax.set_xlabel(f"Table 3-1 ({unit})")
+        ax.set_ylabel(f"calibrated ({unit}), ± SE")
+        ax.set_title("F_max" if name == "f_max" else "fascicle slack length l0")
+    axes[0].legend(frameon=False)
+    fig.suptitle(f"One-element muscle calibrated per subject over eight conditions ({len(rows)} fits, Dask)")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
 
 
 def tasks(subjects, muscles, conditions, repeats) -> list[dict]:
@@ -156,7 +233,9 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes")
     parser.add_argument("--repeats", type=int, default=2, help="trials per subject, muscle and condition")
     parser.add_argument("--subjects", type=int, default=16, help="the first N subjects of Table 3-1")
-    parser.add_argument("--out", default=".", help="folder for cohort.csv and cohort.svg")
+    parser.add_argument("--out", default=".", help="folder for the table and the figure")
+    parser.add_argument("--study", choices=["scores", "calibration"], default="scores",
+                        help="Table 3-4's scores per trial, or each subject's calibration")
     args = parser.parse_args()
     from dask.distributed import Client, LocalCluster
 
@@ -164,9 +243,21 @@ def main() -> None:
         client = Client(args.scheduler)
     else:
         client = Client(LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True))
-    with client:
-        rows = run(client, subjects=range(1, args.subjects + 1), repeats=args.repeats)
+    subjects = range(1, args.subjects + 1)
     os.makedirs(args.out, exist_ok=True)
+    if args.study == "calibration":
+        with client:
+            rows = run_calibration(client, subjects=subjects)
+        write_table(rows, os.path.join(args.out, "cohort_calibration.csv"))
+        write_calibration_figure(rows, os.path.join(args.out, "cohort_calibration.svg"))
+        for r in rows:
+            print(f"subject {r['subject']:2d} {r['muscle']}: F_max {r['f_max_fit']:6.0f} ± {r['f_max_se']:4.0f} N "
+                  f"(Table 3-1 {r['f_max_table']:.0f}), l0 {1e3 * r['l0_fit']:5.1f} ± {1e3 * r['l0_se']:.1f} mm "
+                  f"({1e3 * r['l0_table']:.1f}), r² {r['r2_mean']:.2f}")
+        print(f"{len(rows)} calibrations -> {args.out}/cohort_calibration.csv, {args.out}/cohort_calibration.svg")
+        return
+    with client:
+        rows = run(client, subjects=subjects, repeats=args.repeats)
     write_table(rows, os.path.join(args.out, "cohort.csv"))
     write_figure(rows, os.path.join(args.out, "cohort.svg"))
     for (muscle, cadence, torque, model), (mean, se) in sorted(summary(rows).items()):
