@@ -218,6 +218,58 @@ class ZajacActivation:
     def derivative(self, *, activation: npt.ArrayLike, excitation: npt.ArrayLike) -> FloatArray:
         """da/dt (1/s) at each activation and excitation (Eq. 3-10)."""
 
+class FirstOrderActivation:
+    """OpenSim's MuscleFirstOrderActivationDynamicModel (time constants in s)."""
+
+    def __init__(
+        self, *, activation_time_constant: float = 0.01, deactivation_time_constant: float = 0.04,
+        minimum_activation: float = 0.01
+    ) -> None: ...
+    @property
+    def activation_time_constant(self) -> float: ...
+    @property
+    def deactivation_time_constant(self) -> float: ...
+    @property
+    def minimum_activation(self) -> float: ...
+    def derivative(self, *, activation: npt.ArrayLike, excitation: npt.ArrayLike) -> FloatArray:
+        """da/dt (1/s), as OpenSim's calcDerivative."""
+    def activation(
+        self,
+        excitation: npt.ArrayLike,
+        /,
+        *,
+        sample_interval: float,
+        initial_activation: float = 0.0,
+        out: FloatArray | None = None,
+    ) -> FloatArray:
+        """Activation from an excitation series every sample_interval s."""
+
+class DeGrooteActivation:
+    """OpenSim's DeGrooteFregly2016Muscle activation dynamics (time constants in s)."""
+
+    def __init__(
+        self, *, activation_time_constant: float = 0.015, deactivation_time_constant: float = 0.06,
+        smoothing: float = 0.1
+    ) -> None: ...
+    @property
+    def activation_time_constant(self) -> float: ...
+    @property
+    def deactivation_time_constant(self) -> float: ...
+    @property
+    def smoothing(self) -> float: ...
+    def derivative(self, *, activation: npt.ArrayLike, excitation: npt.ArrayLike) -> FloatArray:
+        """da/dt (1/s), as OpenSim's calcDerivative."""
+    def activation(
+        self,
+        excitation: npt.ArrayLike,
+        /,
+        *,
+        sample_interval: float,
+        initial_activation: float = 0.0,
+        out: FloatArray | None = None,
+    ) -> FloatArray:
+        """Activation from an excitation series every sample_interval s."""
+
 class MujocoActivation:
     """MuJoCo's muscle activation dynamics (mju_muscleDynamics); dynprm = (tau_act, tau_deact,
     smoothing width) in s, MuJoCo's (0.01, 0.04, 0) by default."""

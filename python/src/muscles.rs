@@ -518,6 +518,89 @@ fn activation_derivative<'py>(
     })
 }
 
+/// An OpenSim activation model's Python class: three parameters as keywords (OpenSim's
+/// property names and defaults), their getters, `derivative`, `activation`, pickling
+/// through the constructor and `repr`.
+macro_rules! opensim_activation {
+    ($(#[$doc:meta])* $class:ident, $dynamics:ty, [$($name:ident = $default:tt),+ $(,)?]) => {
+        $(#[$doc])*
+        #[pyclass(module = "musculotendon._musculotendon", frozen)]
+        struct $class {
+            dynamics: $dynamics,
+        }
+
+        #[pymethods]
+        impl $class {
+            #[new]
+            #[pyo3(signature = (*, $($name = $default),+))]
+            fn new($($name: f64),+) -> PyResult<Self> {
+                Ok(Self { dynamics: <$dynamics>::new($($name),+).map_err(to_py)? })
+            }
+
+            $(
+                /// The parameter of this name (s for time constants).
+                #[getter]
+                fn $name(&self) -> f64 {
+                    self.dynamics.$name()
+                }
+            )+
+
+            /// da/dt (1/s) at each activation and excitation, as OpenSim's `calcDerivative`.
+            #[pyo3(signature = (*, activation, excitation))]
+            fn derivative<'py>(
+                &self,
+                activation: &Bound<'py, PyAny>,
+                excitation: &Bound<'py, PyAny>,
+            ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+                activation_derivative(&self.dynamics, activation, excitation)
+            }
+
+            /// Activation from an excitation series (0–1) every `sample_interval` s, from
+            /// `initial_activation`, with the rate frozen over each step (exact for a frozen
+            /// rate; OpenSim's integrators update it continuously), with the GIL released.
+            #[pyo3(signature = (excitation, *, sample_interval, initial_activation = 0.0, out = None))]
+            fn activation<'py>(
+                &self,
+                py: Python<'py>,
+                excitation: &Bound<'py, PyAny>,
+                sample_interval: f64,
+                initial_activation: f64,
+                out: Option<Bound<'py, PyArray1<f64>>>,
+            ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+                activation_trial(py, &self.dynamics, excitation, sample_interval, initial_activation, out)
+            }
+
+            fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
+                let this = slf.get();
+                reduce(slf.as_any(), &[$((stringify!($name), this.$name())),+])
+            }
+
+            fn __repr__(&self) -> String {
+                let fields: Vec<String> = vec![$(format!("{}={}", stringify!($name), self.$name())),+];
+                format!("{}({})", stringify!($class), fields.join(", "))
+            }
+        }
+    };
+}
+
+opensim_activation! {
+    /// OpenSim's `MuscleFirstOrderActivationDynamicModel` (the Millard and Thelen muscles'):
+    /// da/dt = (u − ã)/τ, τ = τ_a (0.5 + 1.5 ã) activating and τ_d / (0.5 + 1.5 ã)
+    /// deactivating, ã clamped to [a_min, 1]; OpenSim's defaults (Thelen2003Muscle's are
+    /// 0.015 and 0.050 s).
+    FirstOrderActivation,
+    musculotendon::opensim::FirstOrderActivation<f64>,
+    [activation_time_constant = 0.01, deactivation_time_constant = 0.04, minimum_activation = 0.01]
+}
+
+opensim_activation! {
+    /// OpenSim's `DeGrooteFregly2016Muscle` activation dynamics: a smooth (tanh, `smoothing`)
+    /// switch between τ_a (0.5 + 1.5 a) and τ_d / (0.5 + 1.5 a); neither a nor u clamped.
+    DeGrooteActivation,
+    musculotendon::opensim::DeGrooteActivation<f64>,
+    [activation_time_constant = 0.015, deactivation_time_constant = 0.06, smoothing = 0.1]
+}
+
 /// MuJoCo's muscle activation dynamics (`mju_muscleDynamics`): `dynprm` = (τ_act, τ_deact,
 /// smoothing width) in s, MuJoCo's (0.01, 0.04, 0) when left out; τ scaled by 0.5 + 1.5 a
 /// (activation) or divided by it (deactivation), as MuJoCo's. `activation` integrates a
@@ -588,5 +671,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<ThesisTendon>()?;
     m.add_class::<MujocoMuscle>()?;
     m.add_class::<MujocoActivation>()?;
+    m.add_class::<FirstOrderActivation>()?;
+    m.add_class::<DeGrooteActivation>()?;
     Ok(())
 }

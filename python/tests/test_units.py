@@ -177,3 +177,28 @@ def test_the_thesis_units_balance_the_thesis_muscles_force():
     with pytest.raises(ValueError, match="fast_excitation"):
         two.simulate(mtu_length=mtu, slow_excitation=slow, fast_excitation=fast[:-1], sample_interval=dt,
                      initial_activation=0.0)
+
+
+@pytest.mark.parametrize("name, cls, keys", [
+    ("opensim_first_order_activation.csv", "FirstOrderActivation",
+     ["activation_time_constant", "deactivation_time_constant", "minimum_activation"]),
+    ("degroote_activation.csv", "DeGrooteActivation",
+     ["activation_time_constant", "deactivation_time_constant", "smoothing"]),
+])
+def test_opensims_activation_dynamics_match_its_derivatives(name, cls, keys):
+    # OpenSim 4.6's calcDerivative at a grid of activations and excitations, per parameter set
+    # (tests/cross_validation.rs: to 1e-12 relative, rates reaching ~300 /s).
+    header, rows, _ = reference(name, parameters=False)
+    col = {h: rows[:, header.index(h)] for h in header}
+    sets = {tuple(r) for r in np.column_stack([col[k] for k in keys])}
+    assert len(sets) >= 2
+    for values in sets:
+        dynamics = getattr(mt, cls)(**dict(zip(keys, values)))
+        here = np.all(np.column_stack([col[k] for k in keys]) == values, axis=1)
+        ours = dynamics.derivative(activation=col["activation"][here], excitation=col["excitation"][here])
+        np.testing.assert_allclose(ours, col["derivative"][here], rtol=1e-12, atol=1e-10)
+        back = pickle.loads(pickle.dumps(dynamics))
+        assert [getattr(back, k) for k in keys] == list(values)
+    # A step of full excitation from rest rises towards 1 and stays in [0, 1].
+    a = getattr(mt, cls)().activation(np.ones(200), sample_interval=1e-3)
+    assert np.all(np.diff(a) > 0) and 0.9 < a[-1] <= 1.0
