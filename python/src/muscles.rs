@@ -408,6 +408,10 @@ impl MujocoMuscle {
         kwargs.set_item("lengthrange", this.lengthrange.to_vec())?;
         Ok((rebuild, (class, kwargs)))
     }
+
+    fn __repr__(&self) -> String {
+        format!("MujocoMuscle(lengthrange={:?}, acc0={}, prm={:?})", self.lengthrange, self.acc0, self.prm)
+    }
 }
 
 /// The thesis's tendon (Eq. 2-1, 3-11): a toe region then a linear region of stiffness
