@@ -700,6 +700,23 @@ def read_osim(path: str | os.PathLike[str], /) -> dict[str, object]:
 def read_muscle_analysis(directory: str | os.PathLike[str], /, *, prefix: str) -> dict[str, object]:
     """A MuscleAnalysis's lengths and moment arms (m), each a table."""
 
+def write_sto(
+    path: str | os.PathLike[str], /, *, name: str, time: npt.ArrayLike, columns: dict[str, npt.ArrayLike],
+    units: dict[str, str] | None = None
+) -> None:
+    """A .sto that OpenSim reads: time (s) and the columns, in order, with their units."""
+
+def write_csv(
+    path: str | os.PathLike[str], /, *, time: npt.ArrayLike, columns: dict[str, npt.ArrayLike],
+    units: dict[str, str] | None = None
+) -> None:
+    """A CSV with ``time [s]`` and ``label [unit]`` headers, as read_csv reads it back."""
+
+def write_c3d(
+    path: str | os.PathLike[str], /, *, markers: dict[str, object], analog: dict[str, object] | None = None
+) -> None:
+    """A C3D of markers (as read_c3d returns them, m) and optionally analog channels (a table)."""
+
 Bounded = tuple[str, float, float, float]
 """A parameter to fit: (name, start, lower, upper)."""
 

@@ -275,11 +275,7 @@ fn effective_moment_arm<'py>(
         let r = achilles::effective_moment_arm(&scalars, &fractions).map_err(to_py)?;
         return Ok(r.into_pyobject(py)?.into_any());
     }
-    let get = |key: &str| {
-        moment_arms
-            .get_item(key)?
-            .ok_or_else(|| PyValueError::new_err(format!("`moment_arms` has no `{key}`")))
-    };
+    let get = |key: &str| required(moment_arms, "`moment_arms`", key);
     let arrays = [
         series("medial_gastrocnemius", &get("medial_gastrocnemius")?)?,
         series("lateral_gastrocnemius", &get("lateral_gastrocnemius")?)?,

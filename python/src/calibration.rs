@@ -193,9 +193,7 @@ fn least_squares<'py>(
 
 /// Trials from dicts {"name": str, "measured": [{"name", "values", "weight", "scale"}]}.
 fn trials<'py>(list: &[Bound<'py, PyDict>]) -> PyResult<Vec<Trial>> {
-    fn field<'py>(d: &Bound<'py, PyDict>, key: &str, what: &str) -> PyResult<Bound<'py, PyAny>> {
-        d.get_item(key)?.ok_or_else(|| PyValueError::new_err(format!("{what} has no `{key}`")))
-    }
+    let field = |d: &Bound<'py, PyDict>, key: &str, what: &str| required(d, what, key);
     list.iter()
         .enumerate()
         .map(|(k, t)| {

@@ -269,3 +269,12 @@ pub(crate) fn table_3_1_subject(
         ))
     })
 }
+
+/// The entry `key` of the dict `what` (named in the error where it is missing).
+pub(crate) fn required<'py>(
+    dict: &Bound<'py, pyo3::types::PyDict>,
+    what: &str,
+    key: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    dict.get_item(key)?.ok_or_else(|| PyValueError::new_err(format!("{what} has no `{key}`")))
+}

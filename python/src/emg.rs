@@ -114,11 +114,7 @@ fn extreme_spectra<'py>(
     frequencies: &Bound<'py, PyAny>,
 ) -> PyResult<ArrayPair<'py>> {
     let py = components.py();
-    let item = |key: &str| {
-        components.get_item(key)?.ok_or_else(|| {
-            PyValueError::new_err(format!("`components` has no `{key}`: pass principal_components' dict"))
-        })
-    };
+    let item = |key: &str| required(components, "`components` (principal_components' dict)", key);
     let pcs = PrincipalComponents {
         components: rows("components", &item("components")?)?,
         singular_values: contiguous(&series("singular_values", &item("singular_values")?)?).into_owned(),

@@ -180,9 +180,8 @@ impl<'py> SweepTrial<'py> {
                 )));
             }
         }
-        let get = |key: &str| -> PyResult<Bound<'py, PyAny>> {
-            dict.get_item(key)?.ok_or_else(|| PyValueError::new_err(format!("trial {k} has no `{key}`")))
-        };
+        let what = format!("trial {k}");
+        let get = |key: &str| required(dict, &what, key);
         let optional = |key: &str| dict.get_item(key);
         let array = |key: &str| get(key).and_then(|v| series(key, &v)).map_err(context);
         Ok(Self {

@@ -240,6 +240,133 @@ fn read_muscle_analysis<'py>(
     Ok(d)
 }
 
+/// A table from `time` (s) and `columns` (label → array, in the dict's order), with
+/// `units` (label → unit; "" for a label left out), every column as long as `time`.
+fn table_from(
+    time: &Bound<'_, PyAny>,
+    columns: &Bound<'_, PyDict>,
+    units: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Table> {
+    let time = contiguous(&series("time", time)?).into_owned();
+    let mut labels = Vec::new();
+    let mut values = Vec::new();
+    for (label, column) in columns.iter() {
+        let label: String = label.extract()?;
+        let column = contiguous(&series(&label, &column)?).into_owned();
+        if column.len() != time.len() {
+            return Err(PyValueError::new_err(format!(
+                "column `{label}` has {} samples but `time` has {}",
+                column.len(),
+                time.len()
+            )));
+        }
+        labels.push(label);
+        values.push(column);
+    }
+    if let Some(given) = units {
+        for key in given.keys() {
+            let key: String = key.extract()?;
+            if !labels.contains(&key) {
+                return Err(PyValueError::new_err(format!("`units` names `{key}`, which is not a column")));
+            }
+        }
+    }
+    let units: Vec<String> = labels
+        .iter()
+        .map(|l| -> PyResult<String> {
+            match units.map(|u| u.get_item(l)).transpose()?.flatten() {
+                Some(unit) => unit.extract(),
+                None => Ok(String::new()),
+            }
+        })
+        .collect::<PyResult<_>>()?;
+    let mut table = Table::new(labels, units).map_err(to_py)?;
+    for (i, &t) in time.iter().enumerate() {
+        let row: Vec<f64> = values.iter().map(|c| c[i]).collect();
+        table.push_row(t, &row).map_err(to_py)?;
+    }
+    Ok(table)
+}
+
+/// Writes a `.sto` that OpenSim reads (`musculotendon::io::write_sto`, an OpenSim 4
+/// header named `name`): `time` (s) and `columns` (label → array, in order), with `units`.
+#[pyfunction]
+#[pyo3(signature = (path, *, name, time, columns, units = None))]
+fn write_sto(
+    path: std::path::PathBuf,
+    name: &str,
+    time: &Bound<'_, PyAny>,
+    columns: &Bound<'_, PyDict>,
+    units: Option<Bound<'_, PyDict>>,
+) -> PyResult<()> {
+    let table = table_from(time, columns, units.as_ref())?;
+    lab::write_sto(&path, name, &table).map_err(to_py)
+}
+
+/// Writes a CSV (`musculotendon::io::write_csv`): a `time [s]` column, then `label [unit]`
+/// columns, as `read_csv` reads them back.
+#[pyfunction]
+#[pyo3(signature = (path, *, time, columns, units = None))]
+fn write_csv(
+    path: std::path::PathBuf,
+    time: &Bound<'_, PyAny>,
+    columns: &Bound<'_, PyDict>,
+    units: Option<Bound<'_, PyDict>>,
+) -> PyResult<()> {
+    let table = table_from(time, columns, units.as_ref())?;
+    lab::write_csv(&path, &table).map_err(to_py)
+}
+
+/// Writes a C3D (`musculotendon::io::write_c3d`, float, Intel): `markers` as `read_c3d` and
+/// `read_trc` return them (`labels`, `rate` Hz, `start_time` s, `positions` m, markers ×
+/// frames × 3, NaN where missing) and, optionally, `analog` as a table dict (`time` on a
+/// uniform grid, `columns`, `units`).
+#[pyfunction]
+#[pyo3(signature = (path, *, markers, analog = None))]
+fn write_c3d(
+    path: std::path::PathBuf,
+    markers: &Bound<'_, PyDict>,
+    analog: Option<Bound<'_, PyDict>>,
+) -> PyResult<()> {
+    let labels: Vec<String> = required(markers, "`markers`", "labels")?.extract()?;
+    let rate: f64 = required(markers, "`markers`", "rate")?.extract()?;
+    let start_time: f64 = match markers.get_item("start_time")? {
+        Some(v) => v.extract()?,
+        None => 0.0,
+    };
+    let positions = required(markers, "`markers`", "positions")?;
+    let positions = positions
+        .py()
+        .import("numpy")?
+        .call_method1("asarray", (positions, "float64"))?
+        .extract::<numpy::PyReadonlyArray3<'_, f64>>()
+        .map_err(|_| PyValueError::new_err("`positions` must be markers × frames × 3 (m)"))?;
+    let view = positions.as_array();
+    let (count, frames, axes) = view.dim();
+    if count != labels.len() || axes != 3 {
+        return Err(PyValueError::new_err(format!(
+            "`positions` is {count} × {frames} × {axes}: it must be {} markers × frames × 3",
+            labels.len()
+        )));
+    }
+    let positions: Vec<Vec<[f64; 3]>> = (0..count)
+        .map(|m| (0..frames).map(|f| [view[[m, f, 0]], view[[m, f, 1]], view[[m, f, 2]]]).collect())
+        .collect();
+    let markers = Markers { labels, rate, start_time, positions };
+    let analog = match &analog {
+        None => None,
+        Some(d) => {
+            let table = table_from(
+                &required(d, "`analog`", "time")?,
+                &required(d, "`analog`", "columns")?.cast_into()?,
+                d.get_item("units")?.map(|u| u.cast_into::<PyDict>()).transpose()?.as_ref(),
+            )?;
+            Some(table.to_trial(1e-6).map_err(to_py)?)
+        }
+    };
+    lab::write_c3d(&path, &markers, analog.as_ref()).map_err(to_py)
+}
+
 /// Adds this module's functions and classes to the extension module.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(read_sto, m)?)?;
@@ -248,5 +375,8 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(read_c3d, m)?)?;
     m.add_function(wrap_pyfunction!(read_osim, m)?)?;
     m.add_function(wrap_pyfunction!(read_muscle_analysis, m)?)?;
+    m.add_function(wrap_pyfunction!(write_sto, m)?)?;
+    m.add_function(wrap_pyfunction!(write_csv, m)?)?;
+    m.add_function(wrap_pyfunction!(write_c3d, m)?)?;
     Ok(())
 }

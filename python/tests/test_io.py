@@ -146,3 +146,42 @@ def test_reader_errors_name_the_file():
         mt.read_c3d(data("markers.trc"))
     with pytest.raises(ValueError, match="delimiter"):
         mt.read_csv(data("markers.trc"), delimiter=";;")
+
+
+def test_written_files_read_back_and_opensim_and_ezc3d_read_them(tmp_path):
+    time = np.arange(5) / 100.0
+    columns = {"mg": 100.0 + 10.0 * np.arange(5), "knee_angle": np.linspace(-0.3, -0.2, 5)}
+    units = {"mg": "N", "knee_angle": "rad"}
+    sto = tmp_path / "forces.sto"
+    mt.write_sto(sto, name="tendon_forces", time=time, columns=columns, units=units)
+    back = mt.read_sto(sto, angles=["knee_angle"])
+    np.testing.assert_array_equal(back["time"], time)
+    for label in columns:
+        np.testing.assert_array_equal(back["columns"][label], columns[label])
+    csv_path = tmp_path / "forces.csv"
+    mt.write_csv(csv_path, time=time, columns=columns, units=units)
+    again = mt.read_csv(csv_path)
+    np.testing.assert_array_equal(again["columns"]["mg"], columns["mg"])
+    assert again["units"]["mg"] == "N"
+    positions = np.array([[[0.1 + 0.01 * f, 0.25, -0.03] for f in range(4)],
+                          [[0.3, 0.05 * f, 0.0] if f != 2 else [np.nan] * 3 for f in range(4)]])
+    markers = dict(labels=["HEEL", "TOE"], rate=50.0, start_time=0.0, positions=positions)
+    analog = dict(time=np.arange(16) / 200.0, columns={"EMG_MG": 1e-4 * (np.arange(16) - 7.5)}, units={"EMG_MG": "V"})
+    c3d = tmp_path / "trial.c3d"
+    mt.write_c3d(c3d, markers=markers, analog=analog)
+    read = mt.read_c3d(c3d)
+    np.testing.assert_allclose(read["markers"]["positions"], positions, rtol=1e-7)  # f32 in the file
+    np.testing.assert_allclose(read["analog"]["columns"]["EMG_MG"], analog["columns"]["EMG_MG"], rtol=1e-6)
+    with pytest.raises(ValueError, match="column `mg` has 4 samples"):
+        mt.write_sto(sto, name="x", time=time, columns={"mg": np.zeros(4)})
+    with pytest.raises(ValueError, match="`units` names `ms`"):
+        mt.write_csv(csv_path, time=time, columns=columns, units={"ms": "N"})
+    with pytest.raises(ValueError, match="positions"):
+        mt.write_c3d(c3d, markers=dict(markers, positions=positions[:1]))
+    osim = pytest.importorskip("opensim", reason="the opensim package does not install on this machine")
+    table = osim.TimeSeriesTable(str(sto))
+    np.testing.assert_allclose(table.getDependentColumn("mg").to_numpy(), columns["mg"], rtol=1e-15)
+    ezc3d = pytest.importorskip("ezc3d", reason="the ezc3d package does not install on this machine")
+    theirs = ezc3d.c3d(str(c3d))
+    scale = {"mm": 1e-3, "m": 1.0}[theirs["parameters"]["POINT"]["UNITS"]["value"][0].strip()]
+    np.testing.assert_allclose(np.transpose(theirs["data"]["points"][:3], (1, 2, 0)) * scale, positions, rtol=1e-6)
