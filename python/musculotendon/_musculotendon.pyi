@@ -304,6 +304,16 @@ class ThesisTendon:
     def force(self, tendon_length: npt.ArrayLike, /, *, c_e: float = 1.0) -> FloatArray:
         """Tendon force (N) at tendon lengths (m)."""
 
+class EmgToActivation:
+    """Excitation to activation as CEINMS calibrates it: a delay (s), Lloyd and Besier's
+    recursive filter (c1, c2 in (-1, 1)) and a linear, exponential or piecewise shape."""
+
+    def __init__(
+        self, *, delay: float, c1: float, c2: float, shape: str = "linear", shape_factor: float = 0.0
+    ) -> None: ...
+    def activation(self, excitation: npt.ArrayLike, /, *, sample_interval: float) -> FloatArray:
+        """Activation (0-1) of an excitation series (0-1) every sample_interval s."""
+
 TricepsSurae = dict[str, float]
 """One value per triceps surae muscle: keys "medial_gastrocnemius", "lateral_gastrocnemius", "soleus"."""
 

@@ -230,6 +230,96 @@ fn emg_envelope<'py>(
     Ok(PyArray1::from_vec(py, out))
 }
 
+/// Excitation → activation as EMG-driven models (CEINMS) calibrate it
+/// (`emg_driven::EmgToActivation`): an electromechanical `delay` (s), Lloyd and Besier's
+/// (2003) recursive filter of coefficients `c1`, `c2` (each in (−1, 1), per sample) and an
+/// activation shape: `"linear"`, `"exponential"` (Lloyd and Besier, A = `shape_factor` in
+/// [−3, 0)) or `"piecewise"` (Manal and Buchanan 2003, A in [0, 0.12]).
+#[pyclass(module = "musculotendon._musculotendon", frozen)]
+struct EmgToActivation {
+    model: musculotendon::emg_driven::EmgToActivation<f64>,
+    shape: String,
+}
+
+#[pymethods]
+impl EmgToActivation {
+    #[new]
+    #[pyo3(signature = (*, delay, c1, c2, shape = "linear", shape_factor = 0.0))]
+    fn new(delay: f64, c1: f64, c2: f64, shape: &str, shape_factor: f64) -> PyResult<Self> {
+        use musculotendon::emg_driven::{ActivationShape, RecursiveFilter};
+        let curve = match shape {
+            "linear" if shape_factor == 0.0 => ActivationShape::Linear,
+            "linear" => return Err(PyValueError::new_err("a linear shape takes no shape_factor")),
+            "exponential" => ActivationShape::exponential(shape_factor).map_err(to_py)?,
+            "piecewise" => ActivationShape::piecewise(shape_factor).map_err(to_py)?,
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "shape `{other}`: must be \"linear\", \"exponential\" or \"piecewise\""
+                )));
+            }
+        };
+        if !(delay.is_finite() && delay >= 0.0) {
+            return Err(PyValueError::new_err(format!("`delay` must be finite and ≥ 0 s, not {delay}")));
+        }
+        let filter = RecursiveFilter::new(c1, c2).map_err(to_py)?;
+        let model = musculotendon::emg_driven::EmgToActivation { delay, filter, shape: curve };
+        Ok(Self { model, shape: shape.to_owned() })
+    }
+
+    /// The activation (0–1) of an excitation series (a normalised envelope, 0–1) sampled
+    /// every `sample_interval` s, with the GIL released.
+    #[pyo3(signature = (excitation, *, sample_interval))]
+    fn activation<'py>(
+        &self,
+        excitation: &Bound<'py, PyAny>,
+        sample_interval: f64,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let py = excitation.py();
+        let e = series("excitation", excitation)?;
+        let e = contiguous(&e);
+        let model = &self.model;
+        let a = py.detach(|| model.activation(&e, sample_interval)).map_err(to_py)?;
+        Ok(PyArray1::from_vec(py, a))
+    }
+
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
+        let this = slf.get();
+        let kwargs = float_dict(
+            slf.py(),
+            &[
+                ("delay", this.model.delay),
+                ("c1", this.model.filter.c1()),
+                ("c2", this.model.filter.c2()),
+                ("shape_factor", this.shape_factor()),
+            ],
+        )?;
+        kwargs.set_item("shape", &this.shape)?;
+        reduce_with(slf.as_any(), None, kwargs)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "EmgToActivation(delay={}, c1={}, c2={}, shape={:?}, shape_factor={})",
+            self.model.delay,
+            self.model.filter.c1(),
+            self.model.filter.c2(),
+            self.shape,
+            self.shape_factor()
+        )
+    }
+}
+
+impl EmgToActivation {
+    fn shape_factor(&self) -> f64 {
+        use musculotendon::emg_driven::ActivationShape;
+        match self.model.shape {
+            ActivationShape::Linear => 0.0,
+            ActivationShape::Exponential { shape_factor } => shape_factor,
+            ActivationShape::Piecewise(p) => p.shape_factor(),
+        }
+    }
+}
+
 /// Adds this module's functions and classes to the extension module.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(wavelet_response, m)?)?;
@@ -244,5 +334,6 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(excitation, m)?)?;
     m.add_function(wrap_pyfunction!(trial_excitation, m)?)?;
     m.add_function(wrap_pyfunction!(emg_envelope, m)?)?;
+    m.add_class::<EmgToActivation>()?;
     Ok(())
 }

@@ -119,3 +119,33 @@ def test_the_envelope_is_scipys_filters():
     np.testing.assert_allclose(ours, theirs, rtol=1e-9, atol=1e-15)
     with pytest.raises(ValueError):
         mt.emg_envelope(raw, sampling_rate=800.0)  # the band's top edge above Nyquist
+
+
+def test_emg_driven_activation_is_lloyd_and_besiers_by_hand():
+    rng = np.random.default_rng(5)
+    e = np.clip(np.convolve(rng.uniform(0, 1, 300), np.ones(20) / 20, mode="same"), 0, 1)
+    dt, c1, c2, a_shape = 1e-3, -0.6, -0.4, -2.0
+    model = mt.EmgToActivation(delay=0.005, c1=c1, c2=c2, shape="exponential", shape_factor=a_shape)
+    # The delay (5 samples, the first held), the filter u_n = α e_n − β1 u_n−1 − β2 u_n−2 from
+    # rest (u = e_0 before the trial), and the shape a = (e^{A u} − 1)/(e^A − 1).
+    delayed = np.concatenate([np.full(5, e[0]), e[:-5]])
+    b1, b2 = c1 + c2, c1 * c2
+    alpha = 1 + b1 + b2
+    u = np.empty_like(delayed)
+    previous = [delayed[0], delayed[0]]
+    for n, x in enumerate(delayed):
+        u[n] = alpha * x - b1 * previous[0] - b2 * previous[1]
+        previous = [u[n], previous[0]]
+    expected = (np.exp(a_shape * u) - 1) / (np.exp(a_shape) - 1)
+    np.testing.assert_allclose(model.activation(e, sample_interval=dt), expected, rtol=1e-12, atol=1e-15)
+    linear = mt.EmgToActivation(delay=0.0, c1=0.0, c2=0.0)
+    np.testing.assert_allclose(linear.activation(e, sample_interval=dt), e, rtol=1e-15)
+    piecewise = mt.EmgToActivation(delay=0.0, c1=0.0, c2=0.0, shape="piecewise", shape_factor=0.1)
+    a = piecewise.activation(np.linspace(0, 1, 101), sample_interval=dt)
+    assert a[0] == pytest.approx(0.0, abs=1e-15) and a[-1] == pytest.approx(1.0) and np.all(np.diff(a) > 0)
+    with pytest.raises(ValueError, match="c1"):
+        mt.EmgToActivation(delay=0.0, c1=1.0, c2=0.0)
+    with pytest.raises(ValueError, match="shape"):
+        mt.EmgToActivation(delay=0.0, c1=0.0, c2=0.0, shape="cubic")
+    with pytest.raises(ValueError, match="excitation"):
+        linear.activation([0.2, 1.3], sample_interval=dt)

@@ -20,6 +20,8 @@ EXAMPLES = {
     "FirstOrderActivation": lambda: mt.FirstOrderActivation(activation_time_constant=0.015,
                                                             deactivation_time_constant=0.05),
     "DeGrooteActivation": lambda: mt.DeGrooteActivation(smoothing=5.0),
+    "EmgToActivation": lambda: mt.EmgToActivation(delay=0.02, c1=-0.5, c2=-0.3, shape="piecewise",
+                                                  shape_factor=0.08),
     "MujocoMuscle": lambda: mt.MujocoMuscle(lengthrange=[0.2, 0.26], acc0=25.0),
     "ThesisTendon": lambda: mt.ThesisTendon(slack_length=0.1951, stiffness=165e3),
     "PennationModel": lambda: mt.PennationModel.constant_volume(compliance=0.05, shape_factor=0.5),
