@@ -215,16 +215,11 @@ impl<'py> Keywords<'py> {
     /// Rejects any key not read.
     pub(crate) fn finish(self) -> PyResult<()> {
         let Some(dict) = &self.dict else { return Ok(()) };
-        for key in dict.keys() {
-            let key: String = key.extract()?;
-            if !self.accepted.contains(&key.as_str()) {
-                return Err(PyValueError::new_err(format!(
-                    "{} has no parameter `{key}`; its parameters are {:?}",
-                    self.what, self.accepted
-                )));
-            }
-        }
-        Ok(())
+        reject_unknown(
+            dict,
+            |key| self.accepted.contains(&key),
+            |key| format!("{} has no parameter `{key}`; its parameters are {:?}", self.what, self.accepted),
+        )
     }
 }
 
@@ -277,4 +272,20 @@ pub(crate) fn required<'py>(
     key: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
     dict.get_item(key)?.ok_or_else(|| PyValueError::new_err(format!("{what} has no `{key}`")))
+}
+
+/// A `ValueError` (`message(key)`) for the first key of `dict` that `known` does not accept:
+/// a misspelt key is an error, never silently ignored.
+pub(crate) fn reject_unknown(
+    dict: &Bound<'_, pyo3::types::PyDict>,
+    known: impl Fn(&str) -> bool,
+    message: impl Fn(&str) -> String,
+) -> PyResult<()> {
+    for key in dict.keys() {
+        let key: String = key.extract()?;
+        if !known(&key) {
+            return Err(PyValueError::new_err(message(&key)));
+        }
+    }
+    Ok(())
 }

@@ -3,7 +3,7 @@
 
 use crate::convert::*;
 use musculotendon::emg::{
-    self, EnvelopeSettings, IntensityAnalysis, OptimizedWavelets, PrincipalComponents, Wavelet,
+    self, EnvelopeSettings, IntensityAnalysis, OptimizedWavelets, PrincipalComponents, Wavelet, WaveletBank,
 };
 use pyo3::types::PyDict;
 
@@ -58,13 +58,8 @@ fn wavelet_intensities<'py>(
     let bank = wavelets.as_deref().map(self::wavelets).transpose()?;
     let result = py
         .detach(|| {
-            let mut analysis = match bank {
-                Some(bank) => IntensityAnalysis::new(bank, sampling_rate, time_resolution)?,
-                None => {
-                    let bank = IntensityAnalysis::von_tscharner(sampling_rate)?.wavelets().to_vec();
-                    IntensityAnalysis::new(bank, sampling_rate, time_resolution)?
-                }
-            };
+            let bank = bank.unwrap_or_else(|| WaveletBank::von_tscharner().wavelets());
+            let mut analysis = IntensityAnalysis::new(bank, sampling_rate, time_resolution)?;
             analysis.analyze(&x)
         })
         .map_err(to_py)?;

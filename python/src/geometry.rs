@@ -172,14 +172,11 @@ const SWEEP_KEYS: [&str; 11] = [
 impl<'py> SweepTrial<'py> {
     fn read(k: usize, dict: &Bound<'py, PyDict>) -> PyResult<Self> {
         let context = |e: PyErr| PyValueError::new_err(format!("trial {k}: {}", e.value(dict.py())));
-        for key in dict.keys() {
-            let key: String = key.extract()?;
-            if !SWEEP_KEYS.contains(&key.as_str()) {
-                return Err(PyValueError::new_err(format!(
-                    "trial {k} has no key `{key}`; its keys are {SWEEP_KEYS:?}"
-                )));
-            }
-        }
+        reject_unknown(
+            dict,
+            |key| SWEEP_KEYS.contains(&key),
+            |key| format!("trial {k} has no key `{key}`; its keys are {SWEEP_KEYS:?}"),
+        )?;
         let what = format!("trial {k}");
         let get = |key: &str| required(dict, &what, key);
         let optional = |key: &str| dict.get_item(key);

@@ -8,8 +8,6 @@ use musculotendon::io::osim::{CoordinateKind, MuscleModel};
 use musculotendon::io::{
     self as lab, Angles, CsvOptions, Markers, MuscleAnalysis, OsimModel, Table, TimeBase,
 };
-use musculotendon::lab::LabTrial;
-use numpy::PyArray3;
 use pyo3::types::PyDict;
 
 /// A table as a dict: `time` (s), `columns` (label → array, SI) and `units` (label → unit).
@@ -26,20 +24,6 @@ fn table_dict<'py>(py: Python<'py>, table: &Table) -> PyResult<Bound<'py, PyDict
     Ok(d)
 }
 
-/// A trial's channels as the same dict as a table's.
-fn trial_dict<'py>(py: Python<'py>, trial: &LabTrial<f64>) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("time", PyArray1::from_vec(py, trial.time()))?;
-    let (columns, units) = (PyDict::new(py), PyDict::new(py));
-    for channel in trial.channels() {
-        columns.set_item(&channel.name, PyArray1::from_slice(py, &channel.values))?;
-        units.set_item(&channel.name, &channel.unit)?;
-    }
-    d.set_item("columns", columns)?;
-    d.set_item("units", units)?;
-    Ok(d)
-}
-
 /// Markers as a dict: `labels`, `rate` (Hz), `start_time` (s) and `positions` (m, an array
 /// of shape markers × frames × 3, NaN where a marker is missing).
 fn markers_dict<'py>(py: Python<'py>, markers: &Markers) -> PyResult<Bound<'py, PyDict>> {
@@ -49,9 +33,7 @@ fn markers_dict<'py>(py: Python<'py>, markers: &Markers) -> PyResult<Bound<'py, 
     d.set_item("start_time", markers.start_time)?;
     let frames = markers.frames();
     let flat: Vec<f64> = markers.positions.iter().flat_map(|m| m.iter().flatten().copied()).collect();
-    let positions = PyArray1::from_vec(py, flat).reshape([markers.labels.len(), frames, 3])?;
-    let positions: Bound<'py, PyArray3<f64>> = positions;
-    d.set_item("positions", positions)?;
+    d.set_item("positions", PyArray1::from_vec(py, flat).reshape([markers.labels.len(), frames, 3])?)?;
     Ok(d)
 }
 
@@ -139,7 +121,7 @@ fn read_c3d<'py>(py: Python<'py>, path: std::path::PathBuf) -> PyResult<Bound<'p
     let d = PyDict::new(py);
     d.set_item("markers", markers_dict(py, &file.markers)?)?;
     match &file.analog {
-        Some(analog) => d.set_item("analog", trial_dict(py, analog)?)?,
+        Some(analog) => d.set_item("analog", table_dict(py, &Table::from_trial(analog))?)?,
         None => d.set_item("analog", py.None())?,
     }
     let parameters = PyDict::new(py);
@@ -264,12 +246,11 @@ fn table_from(
         values.push(column);
     }
     if let Some(given) = units {
-        for key in given.keys() {
-            let key: String = key.extract()?;
-            if !labels.contains(&key) {
-                return Err(PyValueError::new_err(format!("`units` names `{key}`, which is not a column")));
-            }
-        }
+        reject_unknown(
+            given,
+            |key| labels.iter().any(|l| l == key),
+            |key| format!("`units` names `{key}`, which is not a column"),
+        )?;
     }
     let units: Vec<String> = labels
         .iter()
@@ -281,8 +262,11 @@ fn table_from(
         })
         .collect::<PyResult<_>>()?;
     let mut table = Table::new(labels, units).map_err(to_py)?;
+    let mut row = vec![0.0; values.len()];
     for (i, &t) in time.iter().enumerate() {
-        let row: Vec<f64> = values.iter().map(|c| c[i]).collect();
+        for (r, column) in row.iter_mut().zip(&values) {
+            *r = column[i];
+        }
         table.push_row(t, &row).map_err(to_py)?;
     }
     Ok(table)

@@ -67,12 +67,12 @@ where
     let trial = MusculotendonTrial { mtu_length: &l, excitation, sample_interval, start };
     let out = py.detach(|| unit.simulate(&trial, &settings)).map_err(to_py)?;
     let d = PyDict::new(py);
-    let activation: Vec<Vec<f64>> =
-        out.activation.iter().map(|a| (0..A::State::COUNT).map(|i| a.get(i)).collect()).collect();
-    if A::State::COUNT == 1 {
-        d.set_item("activation", PyArray1::from_iter(py, activation.iter().map(|a| a[0])))?;
+    let count = A::State::COUNT;
+    let flat: Vec<f64> = out.activation.iter().flat_map(|a| (0..count).map(move |i| a.get(i))).collect();
+    if count == 1 {
+        d.set_item("activation", PyArray1::from_vec(py, flat))?;
     } else {
-        d.set_item("activation", matrix(py, &activation)?)?;
+        d.set_item("activation", PyArray1::from_vec(py, flat).reshape([out.activation.len(), count])?)?;
     }
     for (name, values) in [
         ("fiber_length", out.fiber_length),
@@ -428,6 +428,19 @@ impl Thelen2003Unit {
     }
 }
 
+/// A thesis unit's `repr`.
+fn thesis_repr(
+    class: &str,
+    subject: usize,
+    fascicle_slack_length: f64,
+    pennation_angle_at_optimal: f64,
+) -> String {
+    format!(
+        "{class}(subject={subject}, fascicle_slack_length={fascicle_slack_length}, \
+         pennation_angle_at_optimal={pennation_angle_at_optimal})"
+    )
+}
+
 /// The thesis units' constructor keywords, for pickling.
 fn thesis_keywords<'py>(
     py: Python<'py>,
@@ -505,10 +518,7 @@ impl ThesisUnit {
     }
 
     fn __repr__(&self) -> String {
-        format!(
-            "ThesisUnit(subject={}, fascicle_slack_length={}, pennation_angle_at_optimal={})",
-            self.subject, self.fascicle_slack_length, self.pennation_angle_at_optimal
-        )
+        thesis_repr("ThesisUnit", self.subject, self.fascicle_slack_length, self.pennation_angle_at_optimal)
     }
 }
 
@@ -585,9 +595,11 @@ impl ThesisTwoElementUnit {
     }
 
     fn __repr__(&self) -> String {
-        format!(
-            "ThesisTwoElementUnit(subject={}, fascicle_slack_length={}, pennation_angle_at_optimal={})",
-            self.subject, self.fascicle_slack_length, self.pennation_angle_at_optimal
+        thesis_repr(
+            "ThesisTwoElementUnit",
+            self.subject,
+            self.fascicle_slack_length,
+            self.pennation_angle_at_optimal,
         )
     }
 }
