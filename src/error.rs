@@ -630,6 +630,16 @@ pub enum UnsupportedFault {
         /// The coordinate's joint.
         joint: Box<str>,
     },
+    /// The file is in degrees (`inDegrees=yes`), and nothing the reader was
+    /// given says whether these columns are angles.
+    #[error(
+        "the file is in degrees, and nothing says whether {columns_} are angles (name the angle columns with Angles::Columns; Angles::Columns(&[]) for none)",
+        columns_ = .columns.join(", ")
+    )]
+    AnglesUnclassified {
+        /// The columns.
+        columns: Box<[Box<str>]>,
+    },
 }
 
 /// What is wrong with a named channel ([`Error::Channel`]).

@@ -65,6 +65,67 @@ fn a_mot_in_degrees_reads_its_angles_in_radians_by_the_models_coordinates() {
     assert!(matches!(missing, Error::Channel { ref channel, .. } if channel == "hip_angle"), "{missing}");
 }
 
+/// Issue #32's trap: a file in degrees whose columns the reader cannot all
+/// classify is refused, naming them; it used to return them in degrees.
+#[test]
+fn a_file_in_degrees_is_refused_where_nothing_says_which_columns_are_angles() {
+    let model = io::read_osim(data("leg.osim")).unwrap();
+    let text = "inDegrees=yes\nendheader\ntime\tankle_coord_0\tknee_angle\tpedal\n0\t10\t20\t5\n";
+    // A column named as no coordinate (`ankle_coord_0`, `pedal` against leg.osim).
+    let e = io::sto::parse_sto("ik.mot", text, Angles::Model(&model)).unwrap_err();
+    match &e {
+        Error::Unsupported { fault: UnsupportedFault::AnglesUnclassified { columns }, .. } => {
+            assert_eq!(columns.iter().map(|c| &**c).collect::<Vec<_>>(), ["ankle_coord_0", "pedal"]);
+        }
+        other => panic!("{other}"),
+    }
+    assert!(e.to_string().contains("ankle_coord_0, pedal"), "{e}");
+    // Angles::None says no column is an angle, which a file in degrees contradicts.
+    let e = io::sto::parse_sto("ik.mot", text, Angles::None).unwrap_err();
+    assert!(
+        matches!(e, Error::Unsupported { fault: UnsupportedFault::AnglesUnclassified { .. }, .. }),
+        "{e}"
+    );
+    // Naming the angle columns converts exactly those; `Columns(&[])` reads the file as it is.
+    let named =
+        io::sto::parse_sto("ik.mot", text, Angles::Columns(&["ankle_coord_0", "knee_angle"])).unwrap();
+    assert_relative_eq!(
+        named.table.column("ankle_coord_0").unwrap()[0],
+        10f64.to_radians(),
+        max_relative = 1e-15
+    );
+    assert_relative_eq!(
+        named.table.column("knee_angle").unwrap()[0],
+        20f64.to_radians(),
+        max_relative = 1e-15
+    );
+    assert_eq!(named.table.column("pedal").unwrap()[0], 5.0);
+    let none = io::sto::parse_sto("ik.mot", text, Angles::Columns(&[])).unwrap();
+    assert_eq!(none.table.column("knee_angle").unwrap()[0], 20.0);
+    // The same file in radians needs no classification: the model marks what it knows.
+    let radians = text.replace("inDegrees=yes", "inDegrees=no");
+    let read = io::sto::parse_sto("ik.sto", &radians, Angles::Model(&model)).unwrap();
+    assert_eq!(read.table.column("knee_angle").unwrap()[0], 20.0);
+    assert_eq!(read.table.unit("knee_angle").unwrap(), "rad");
+    assert_eq!(read.table.unit("pedal").unwrap(), "");
+    // A states file's values and speeds are classified by their coordinate.
+    let states = "inDegrees=yes\nendheader\ntime\t/jointset/knee/knee_angle/value\t/jointset/knee/knee_angle/speed\t/jointset/slide/slide_tx/value\n0\t90\t180\t0.5\n";
+    let read = io::sto::parse_sto("states.sto", states, Angles::Coordinates(&model.coordinates)).unwrap();
+    let t = &read.table;
+    assert_relative_eq!(
+        t.column("/jointset/knee/knee_angle/value").unwrap()[0],
+        std::f64::consts::FRAC_PI_2,
+        max_relative = 1e-15
+    );
+    assert_eq!(t.unit("/jointset/knee/knee_angle/speed").unwrap(), "rad/s");
+    assert_relative_eq!(
+        t.column("/jointset/knee/knee_angle/speed").unwrap()[0],
+        std::f64::consts::PI,
+        max_relative = 1e-15
+    );
+    assert_eq!(t.column("/jointset/slide/slide_tx/value").unwrap()[0], 0.5);
+}
+
 #[test]
 fn the_osim_reader_maps_every_property_opensim_printed() {
     let model = io::read_osim(data("leg.osim")).unwrap();

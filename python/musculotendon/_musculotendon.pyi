@@ -690,9 +690,10 @@ Table = dict[str, object]
 """A table read: ``time`` (s), ``columns`` (label -> array, SI) and ``units`` (label -> unit)."""
 
 def read_sto(path: str | os.PathLike[str], /, *, angles: list[str] | None = None,
-             model: str | os.PathLike[str] | None = None) -> dict[str, object]:
+             model: str | os.PathLike[str] | dict[str, object] | None = None) -> dict[str, object]:
     """A .sto/.mot file: name, header, in_degrees, time, columns, units; the angles (the
-    labels given, or the model's rotational coordinates) in rad."""
+    labels given, or the model's rotational coordinates; the model a path or read_osim's
+    dict) in rad. A file in degrees whose columns nothing classifies is refused."""
 
 def read_csv(path: str | os.PathLike[str], /, *, delimiter: str = ",", comment: str = "#",
              time_column: str = "time", rate: float | None = None, start: float = 0.0) -> dict[str, object]:

@@ -4,7 +4,7 @@
 
 use crate::convert::*;
 use crate::units::{DeGrooteUnit, Millard2012Unit, Thelen2003Unit};
-use musculotendon::io::osim::{CoordinateKind, MuscleModel};
+use musculotendon::io::osim::{Coordinate, CoordinateKind, MuscleModel};
 use musculotendon::io::{
     self as lab, Angles, CsvOptions, Markers, MuscleAnalysis, OsimModel, Table, TimeBase,
 };
@@ -38,8 +38,10 @@ fn markers_dict<'py>(py: Python<'py>, markers: &Markers) -> PyResult<Bound<'py, 
 }
 
 /// Reads a `.sto` or `.mot` file (`musculotendon::io::read_sto`): the columns labelled in
-/// `angles` are angles, or, given `model` (the path of an `.osim`), its rotational
-/// coordinates are; their degrees (`inDegrees=yes`) are converted to rad. A dict: `name`
+/// `angles` are angles (`angles=[]`: none), or, given `model` (the path of an `.osim`, or
+/// the dict `read_osim` returned), its rotational coordinates are; their degrees
+/// (`inDegrees=yes`) are converted to rad. A file in degrees with neither, or with a column
+/// the model cannot classify, is refused (a `ValueError` naming the columns). A dict: `name`
 /// (a Storage header's, or None), `header` (key → value), `in_degrees`, `time` (s),
 /// `columns` (label → array) and `units` (label → unit).
 #[pyfunction]
@@ -48,15 +50,15 @@ fn read_sto<'py>(
     py: Python<'py>,
     path: std::path::PathBuf,
     angles: Option<Vec<String>>,
-    model: Option<std::path::PathBuf>,
+    model: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let model = model.map(lab::read_osim).transpose().map_err(to_py)?;
+    let coordinates = model.map(|m| model_coordinates(&m)).transpose()?;
     let labels: Vec<&str> = angles.iter().flatten().map(String::as_str).collect();
-    let angles = match (&model, angles.is_some()) {
+    let angles = match (&coordinates, angles.is_some()) {
         (Some(_), true) => {
             return Err(PyValueError::new_err("give `angles` or `model`, not both"));
         }
-        (Some(model), false) => Angles::Model(model),
+        (Some(coordinates), false) => Angles::Coordinates(coordinates),
         (None, true) => Angles::Columns(&labels),
         (None, false) => Angles::None,
     };
@@ -70,6 +72,49 @@ fn read_sto<'py>(
     d.set_item("header", header)?;
     d.set_item("in_degrees", storage.in_degrees)?;
     Ok(d)
+}
+
+/// A coordinate's kind as `read_osim` names it.
+fn kind_name(kind: CoordinateKind) -> &'static str {
+    match kind {
+        CoordinateKind::Rotational => "rotational",
+        CoordinateKind::Translational => "translational",
+        CoordinateKind::Unknown => "unknown",
+    }
+}
+
+/// The coordinates of `model`: the path of an `.osim`, or the dict `read_osim` returned
+/// (its `coordinates`, name → {"joint", "kind"}).
+fn model_coordinates(model: &Bound<'_, PyAny>) -> PyResult<Vec<Coordinate>> {
+    let Ok(dict) = model.cast::<PyDict>() else {
+        let path: std::path::PathBuf = model.extract()?;
+        return Ok(lab::read_osim(&path).map_err(to_py)?.coordinates);
+    };
+    let coordinates = required(dict, "the model", "coordinates")?;
+    let coordinates = coordinates
+        .cast::<PyDict>()
+        .map_err(|_| PyValueError::new_err("the model's `coordinates` must be a dict"))?;
+    coordinates
+        .iter()
+        .map(|(name, entry)| {
+            let name: String = name.extract()?;
+            let entry = entry.cast::<PyDict>().map_err(|_| {
+                PyValueError::new_err(format!("coordinate `{name}`: must be a dict of `joint` and `kind`"))
+            })?;
+            let what = format!("coordinate `{name}`");
+            let joint: String = required(entry, &what, "joint")?.extract()?;
+            let kind: String = required(entry, &what, "kind")?.extract()?;
+            let kind = [CoordinateKind::Rotational, CoordinateKind::Translational, CoordinateKind::Unknown]
+                .into_iter()
+                .find(|k| kind_name(*k) == kind)
+                .ok_or_else(|| {
+                    PyValueError::new_err(format!(
+                        "{what}: kind `{kind}` must be \"rotational\", \"translational\" or \"unknown\""
+                    ))
+                })?;
+            Ok(Coordinate { name, joint, kind })
+        })
+        .collect()
 }
 
 /// Reads a CSV file (`musculotendon::io::read_csv`): header cells `label [unit]` (units
@@ -149,14 +194,9 @@ fn read_osim<'py>(py: Python<'py>, path: std::path::PathBuf) -> PyResult<Bound<'
     d.set_item("name", &model.name)?;
     let coordinates = PyDict::new(py);
     for c in &model.coordinates {
-        let kind = match c.kind {
-            CoordinateKind::Rotational => "rotational",
-            CoordinateKind::Translational => "translational",
-            CoordinateKind::Unknown => "unknown",
-        };
         let entry = PyDict::new(py);
         entry.set_item("joint", &c.joint)?;
-        entry.set_item("kind", kind)?;
+        entry.set_item("kind", kind_name(c.kind))?;
         coordinates.set_item(&c.name, entry)?;
     }
     d.set_item("coordinates", coordinates)?;

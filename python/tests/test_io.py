@@ -73,17 +73,36 @@ def test_an_opensim_motion_reads_with_its_models_angles_in_radians():
     rotational = [n for n, c in model["coordinates"].items() if c["kind"] == "rotational"]
     assert set(rotational) <= set(motion["columns"])
     assert all(motion["units"][n] == "rad" for n in rotational)
-    raw = mt.read_sto(data("motion.mot"))
+    raw = mt.read_sto(data("motion.mot"), angles=[])  # "no column is an angle", said out loud
     for n in rotational:
         np.testing.assert_allclose(motion["columns"][n], np.radians(raw["columns"][n]), rtol=1e-15)
     with pytest.raises(ValueError, match="not both"):
         mt.read_sto(data("motion.mot"), angles=["knee_angle"], model=data("leg.osim"))
+    # The model as read_osim returned it reads the same.
+    as_read = mt.read_sto(data("motion.mot"), model=model)
+    for n in motion["columns"]:
+        np.testing.assert_array_equal(as_read["columns"][n], motion["columns"][n])
+        assert as_read["units"][n] == motion["units"][n]
+
+
+def test_a_file_in_degrees_is_refused_where_nothing_says_which_columns_are_angles(tmp_path):
+    # Issue #32: these used to come back in degrees, with unit "".
+    with pytest.raises(ValueError, match="in degrees"):
+        mt.read_sto(data("motion.mot"))
+    mot = tmp_path / "renamed.mot"
+    mot.write_text("inDegrees=yes\nendheader\ntime\tankle_coord_0\tknee_angle\n0\t10\t20\n")
+    with pytest.raises(ValueError, match="ankle_coord_0"):
+        mt.read_sto(mot, model=mt.read_osim(data("leg.osim")))
+    named = mt.read_sto(mot, angles=["ankle_coord_0", "knee_angle"])
+    np.testing.assert_allclose(named["columns"]["ankle_coord_0"], np.radians([10.0]), rtol=1e-15)
+    with pytest.raises(ValueError, match="kind"):
+        mt.read_sto(mot, model={"coordinates": {"knee_angle": {"joint": "knee", "kind": "angular"}}})
 
 
 def test_opensim_files_match_opensim_live():
     osim = pytest.importorskip("opensim", reason="the opensim package does not install on this machine")
     table = osim.TimeSeriesTable(data("motion.mot"))
-    raw = mt.read_sto(data("motion.mot"))
+    raw = mt.read_sto(data("motion.mot"), angles=[])
     np.testing.assert_allclose(raw["time"], np.array(table.getIndependentColumn()), rtol=0, atol=0)
     for label in table.getColumnLabels():
         column = table.getDependentColumn(label).to_numpy()

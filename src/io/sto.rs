@@ -11,6 +11,7 @@
 //! error, not a shorter trial). With `inDegrees=yes` the columns that are
 //! angles (as [`Angles`] says) are converted to rad.
 
+use super::osim::{Coordinate, CoordinateKind};
 use super::{OsimModel, Table, format_error, parse_rows};
 use crate::error::{Error, FormatFault, Result, UnsupportedFault};
 use std::path::Path;
@@ -19,17 +20,28 @@ use std::path::Path;
 /// the header says `inDegrees=yes`, given the unit "rad" or "rad/s").
 ///
 /// OpenSim writes `inDegrees=yes` for a whole file, translations included,
-/// and leaves the reader to know which columns are angles; so does the crate.
+/// and leaves the reader to know which columns are angles. The crate never
+/// guesses: in a file in degrees, every column is either named an angle or
+/// known not to be one, else the read is refused
+/// ([`UnsupportedFault::AnglesUnclassified`] naming the columns).
 #[derive(Debug, Clone, Copy)]
 pub enum Angles<'a> {
-    /// No column is an angle (lengths, moment arms, forces: MuscleAnalysis outputs).
+    /// No column is an angle (lengths, moment arms, forces: MuscleAnalysis
+    /// outputs). A file that says `inDegrees=yes` is refused: it holds angles
+    /// (say which with `Columns`, or `Columns(&[])` for none).
     None,
-    /// The columns of these labels are angles (each must be in the file).
+    /// Exactly the columns of these labels are angles (each must be in the
+    /// file); every other column is left as the file gives it.
     Columns(&'a [&'a str]),
-    /// The rotational coordinates of `model`: columns named as a coordinate
-    /// (an inverse-kinematics `.mot`) or `/…/<coordinate>/value` and
-    /// `/…/<coordinate>/speed` (a states file).
+    /// The rotational coordinates of `model` ([`Angles::Coordinates`] of its coordinates).
     Model(&'a OsimModel),
+    /// The rotational ones of these coordinates: columns named as a
+    /// coordinate (an inverse-kinematics `.mot`) or `/…/<coordinate>/value`
+    /// and `/…/<coordinate>/speed` (a states file). In a file in degrees, a
+    /// column that is none of the coordinates (nor one's value or speed), or
+    /// is one whose kind the model does not say, is refused: name the angle
+    /// columns with [`Angles::Columns`] instead.
+    Coordinates(&'a [Coordinate]),
 }
 
 /// A `.sto` or `.mot` file read.
@@ -161,55 +173,87 @@ pub fn parse_sto(file: &str, text: &str, angles: Angles<'_>) -> Result<Storage> 
     Ok(Storage { name, header, in_degrees, table })
 }
 
-/// Gives the angle columns the unit rad (rad/s for a states file's speeds),
-/// converting them from degrees where the file is in degrees.
-fn mark_angles(table: &mut Table, angles: Angles<'_>, in_degrees: bool) -> Result<()> {
-    let angle_unit = |label: &str| -> Option<&'static str> {
-        match angles {
-            Angles::None => None,
-            Angles::Columns(columns) => columns.contains(&label).then_some("rad"),
-            Angles::Model(model) => {
-                let rotational = |c: &str| {
-                    model
-                        .coordinates
-                        .iter()
-                        .any(|k| k.kind == super::osim::CoordinateKind::Rotational && k.name == c)
-                };
-                if rotational(label) {
-                    return Some("rad");
-                }
-                let mut parts = label.rsplit('/');
-                match (parts.next(), parts.next()) {
-                    (Some("value"), Some(c)) if rotational(c) => Some("rad"),
-                    (Some("speed"), Some(c)) if rotational(c) => Some("rad/s"),
-                    _ => None,
-                }
-            }
-        }
+/// What a column is, by a model's coordinates.
+enum Column<'c> {
+    /// An angle, of this unit ("rad", or "rad/s" for a states file's speed).
+    Angle(&'static str),
+    /// A translation.
+    NotAngle,
+    /// A coordinate whose kind the model does not say: its joint.
+    KindUnknown(&'c str),
+    /// None of the coordinates, nor one's value or speed.
+    Unknown,
+}
+
+fn classify<'c>(coordinates: &'c [Coordinate], label: &str) -> Column<'c> {
+    let kind = |name: &str| coordinates.iter().find(|k| k.name == name);
+    let mut parts = label.rsplit('/');
+    let found = match (kind(label), parts.next(), parts.next().and_then(kind)) {
+        (Some(k), _, _) => Some((k, "rad")),
+        (None, Some("value"), Some(k)) => Some((k, "rad")),
+        (None, Some("speed"), Some(k)) => Some((k, "rad/s")),
+        _ => None,
     };
+    match found {
+        None => Column::Unknown,
+        Some((k, unit)) => match k.kind {
+            CoordinateKind::Rotational => Column::Angle(unit),
+            CoordinateKind::Translational => Column::NotAngle,
+            CoordinateKind::Unknown => Column::KindUnknown(&k.joint),
+        },
+    }
+}
+
+/// Gives the angle columns the unit rad (rad/s for a states file's speeds),
+/// converting them from degrees where the file is in degrees; in a file in
+/// degrees, refuses any column it cannot tell is an angle or not.
+fn mark_angles(table: &mut Table, angles: Angles<'_>, in_degrees: bool) -> Result<()> {
+    let refuse = |table: &Table, item: String, fault: UnsupportedFault| Error::Unsupported {
+        file: table.file().to_owned(),
+        item,
+        fault,
+    };
+    let mut units: Vec<Option<&'static str>> = vec![None; table.labels.len()];
     match angles {
+        Angles::None if in_degrees => {
+            let columns = table.labels.iter().map(|l| Box::from(l.as_str())).collect();
+            return Err(refuse(
+                table,
+                "the columns".into(),
+                UnsupportedFault::AnglesUnclassified { columns },
+            ));
+        }
+        Angles::None => {}
         Angles::Columns(columns) => {
             for c in columns {
-                table.index(c)?;
+                units[table.index(c)?] = Some("rad");
             }
         }
-        Angles::Model(model) if in_degrees => {
-            let unknown = model.coordinates.iter().find(|k| {
-                k.kind == super::osim::CoordinateKind::Unknown
-                    && table.labels.iter().any(|l| l == &k.name || l.split('/').any(|part| part == k.name))
-            });
-            if let Some(k) = unknown {
-                return Err(Error::Unsupported {
-                    file: table.file().to_owned(),
-                    item: format!("column `{}`", k.name),
-                    fault: UnsupportedFault::AngleUnknown { joint: k.joint.as_str().into() },
-                });
+        Angles::Model(model) => {
+            return mark_angles(table, Angles::Coordinates(&model.coordinates), in_degrees);
+        }
+        Angles::Coordinates(coordinates) => {
+            let mut unclassified = Vec::new();
+            for (c, label) in table.labels.iter().enumerate() {
+                match classify(coordinates, label) {
+                    Column::Angle(unit) => units[c] = Some(unit),
+                    Column::NotAngle => {}
+                    Column::Unknown => unclassified.push(Box::from(label.as_str())),
+                    Column::KindUnknown(joint) if in_degrees => {
+                        let fault = UnsupportedFault::AngleUnknown { joint: joint.into() };
+                        return Err(refuse(table, format!("column `{label}`"), fault));
+                    }
+                    Column::KindUnknown(_) => {}
+                }
+            }
+            if in_degrees && !unclassified.is_empty() {
+                let fault = UnsupportedFault::AnglesUnclassified { columns: unclassified.into() };
+                return Err(refuse(table, "the columns".into(), fault));
             }
         }
-        _ => {}
     }
-    for c in 0..table.labels.len() {
-        if let Some(unit) = angle_unit(&table.labels[c]) {
+    for (c, unit) in units.into_iter().enumerate() {
+        if let Some(unit) = unit {
             table.units[c] =
                 if in_degrees { if unit == "rad" { "deg" } else { "deg/s" } } else { unit }.to_owned();
             table.convert_to_si(c);
