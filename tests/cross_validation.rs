@@ -715,16 +715,15 @@ mod musculotendon_forward {
     fn errors(case: &str, refine: usize) -> (f64, f64) {
         let name = format!("degroote_forward_{case}.csv");
         let unit = forward_unit(&parameters(&name));
-        errors_of(&name, refine, false, 0.0, |trial, settings| unit.simulate(trial, settings).unwrap())
+        errors_of(&name, refine, 0.0, |trial, settings| unit.simulate(trial, settings).unwrap())
     }
 
     /// As [`errors`], for the forward simulation `name` and the unit that
-    /// `simulate` runs, started at equilibrium or (`at_rest`) at rest, from
-    /// time `from` on.
+    /// `simulate` runs, started as OpenSim starts it ([`Start::Default`]: the
+    /// preset's), from time `from` on.
     pub(super) fn errors_of(
         name: &str,
         refine: usize,
-        at_rest: bool,
         from: f64,
         simulate: impl Fn(&MusculotendonTrial<'_, f64>, &FixedStep<f64>) -> MusculotendonOutput<f64>,
     ) -> (f64, f64) {
@@ -744,11 +743,7 @@ mod musculotendon_forward {
                 mtu_length: &mtu_length,
                 excitation: &excitation,
                 sample_interval: dt,
-                start: if at_rest {
-                    Start::AtRest { activation: p["a0"] }
-                } else {
-                    Start::Equilibrium { activation: p["a0"] }
-                },
+                start: Start::Default { activation: p["a0"] },
             },
             &FixedStep { order: StepOrder::Second, ..FixedStep::default() },
         );
@@ -999,11 +994,10 @@ fn thelen_and_millard_presets_converge_to_opensim() {
         let p = parameters(&name);
         let compliance =
             if p["rigid"] == 1.0 { TendonCompliance::Rigid } else { TendonCompliance::Compliant };
-        // OpenSim's Thelen2003Muscle starts from an equilibrium that splits the
-        // MTU velocity between fibre and tendon by their stiffnesses; the
-        // crate's start gives it to the fibre: 2.6e-4 F_max apart at t = 0, a
-        // difference that has decayed below 1e-6 F_max by 0.2 s.
-        let from = if p["muscle"] == 1.0 { 0.2 } else { 0.0 };
+        // Each starts as OpenSim starts it (Start::Default): the Millard muscle
+        // at rest, the Thelen muscle with the MTU velocity split between fibre
+        // and tendon by their stiffnesses.
+        let from = 0.0;
         let errors: Vec<(f64, f64)> = [1, 2, 4]
             .iter()
             .map(|&refine| {
@@ -1014,7 +1008,7 @@ fn thelen_and_millard_presets_converge_to_opensim() {
                         ..Thelen2003Parameters::new(p["fmax"], p["lopt"], p["ls"])
                     })
                     .unwrap();
-                    musculotendon_forward::errors_of(&name, refine, false, from, |t, s| {
+                    musculotendon_forward::errors_of(&name, refine, from, |t, s| {
                         unit.simulate(t, s).unwrap()
                     })
                 } else {
@@ -1023,7 +1017,7 @@ fn thelen_and_millard_presets_converge_to_opensim() {
                     q.fiber_damping = p["damping"];
                     q.tendon_force_length.strain_at_one_norm_force = p["strain"];
                     let unit = MusculotendonUnit::millard2012(&q).unwrap().with_tendon_compliance(compliance);
-                    musculotendon_forward::errors_of(&name, refine, true, from, |t, s| {
+                    musculotendon_forward::errors_of(&name, refine, from, |t, s| {
                         unit.simulate(t, s).unwrap()
                     })
                 }
@@ -1031,7 +1025,7 @@ fn thelen_and_millard_presets_converge_to_opensim() {
             .collect();
         println!("{case}: {errors:?}");
         // At 1 kHz (measured: Millard 2.2–2.5e-4 F_max and 2e-5 l_opt, Thelen
-        // after its start 1.8e-5 and 3.2e-6), and each halving of the step
+        // from its first sample 1.6e-4 and 7.2e-6), and each halving of the step
         // cutting the force error about fourfold.
         let (force, length) = errors[0];
         assert!(force < 3e-4 && length < 2.5e-5, "{case} at 1 kHz: {errors:?}");

@@ -9,7 +9,7 @@
 #![cfg(feature = "io")]
 
 use approx::assert_relative_eq;
-use musculotendon::io::osim::{CoordinateKind, MuscleModel};
+use musculotendon::io::osim::CoordinateKind;
 use musculotendon::io::{self, Angles, CsvOptions, Gaps, Markers, MuscleAnalysis, Table};
 use musculotendon::lab::LabTrial;
 use musculotendon::musculotendon::MusculotendonUnit;
@@ -208,14 +208,16 @@ fn the_osim_reader_maps_every_property_opensim_printed() {
     MusculotendonUnit::millard2012(lg).unwrap();
     MusculotendonUnit::thelen2003(sol).unwrap();
 
-    // The RigidTendonMuscle is read, and named as unsupported.
+    // The RigidTendonMuscle is read with OpenSim's default curves; asked for another class, the error says which it is.
     let ta = model.muscle("ta").unwrap();
     assert_eq!(ta.class, "RigidTendonMuscle");
-    assert!(matches!(ta.model, MuscleModel::Unsupported { .. }));
+    let p = ta.rigid_tendon().unwrap();
+    assert_eq!((p.max_isometric_force, p.optimal_fiber_length, p.tendon_slack_length), (900.0, 0.09, 0.22));
+    assert_eq!(p.active_force_length_curve.x().len(), 21);
     let e = ta.thelen().unwrap_err();
     match &e {
-        Error::Unsupported { file, item, fault: UnsupportedFault::Class { supported } } => {
-            assert!(supported.iter().any(|c| &**c == "Thelen2003Muscle"), "{e}");
+        Error::Unsupported { file, item, fault: UnsupportedFault::NotClass { class, wanted } } => {
+            assert_eq!((&**class, &**wanted), ("RigidTendonMuscle", "Thelen2003Muscle"));
             assert!(
                 file.ends_with("leg.osim") && item.contains("`ta`") && item.contains("RigidTendonMuscle"),
                 "{e}"

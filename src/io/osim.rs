@@ -1,31 +1,42 @@
 //! OpenSim `.osim` models: the coordinates (which are angles) and the
 //! muscles, read into the crate's parameter sets.
 //!
-//! Three muscle classes are read into parameters of the crate's
+//! Four muscle classes are read into parameters of the crate's
 //! musculotendon units, every property the class has mapped, OpenSim's
 //! default where the file leaves one out (OpenSim prints only the properties
-//! that differ from their defaults):
+//! that differ from their defaults). [`OsimMuscle::unit`] is the one way from
+//! a muscle to its unit, every flag of the file applied, and
+//! [`OsimModel::units`] gives a model's muscles as one collection of
+//! [`OpenSimUnit`]s:
 //!
 //! | OpenSim class | parameters | unit |
 //! |---|---|---|
-//! | `DeGrooteFregly2016Muscle` | [`DeGrooteParameters`] | [`MusculotendonUnit::de_groote`](crate::musculotendon::MusculotendonUnit::de_groote) |
-//! | `Millard2012EquilibriumMuscle` | [`Millard2012Parameters`] (its four curves) | [`MusculotendonUnit::millard2012`](crate::musculotendon::MusculotendonUnit::millard2012) |
-//! | `Thelen2003Muscle` | [`Thelen2003Parameters`] | [`MusculotendonUnit::thelen2003`](crate::musculotendon::MusculotendonUnit::thelen2003) |
+//! | `DeGrooteFregly2016Muscle` | [`DeGrooteParameters`] | [`OpenSimUnit::de_groote`] |
+//! | `Millard2012EquilibriumMuscle` | [`Millard2012Parameters`] (its four curves) | [`OpenSimUnit::millard2012`] |
+//! | `Thelen2003Muscle` | [`Thelen2003Parameters`] | [`OpenSimUnit::thelen2003`] |
+//! | `RigidTendonMuscle` | [`RigidTendonParameters`] (its three `Function`s) | [`OpenSimUnit::rigid_tendon`] |
 //!
-//! Any other muscle class (`RigidTendonMuscle`, `Millard2012AccelerationMuscle`,
-//! the deprecated Schutte and Delp muscles, …) and a supported class with a
-//! property the crate's component cannot take (a De Groote muscle with fibre
-//! damping or its passive force ignored, a Millard curve given only some of
-//! its optional shape properties) is read as [`MuscleModel::Unsupported`]
-//! with the reason; asking it for parameters is an [`Error::Unsupported`]
-//! naming the file, the muscle, its class and the property. Forces that are
-//! not muscles are skipped. OpenSim's `maximum_pennation_angle` clamp is not
-//! reproduced by the crate's fixed-width pennation (see the unit presets).
+//! Any other muscle class (`Millard2012AccelerationMuscle`, the deprecated
+//! Schutte and Delp muscles, …), a property the class does not have in
+//! OpenSim 4.6 (a misspelling, another version's property), and a property
+//! the crate's component cannot take (a De Groote muscle with fibre damping
+//! or its passive force ignored, a Millard curve given only some of its
+//! optional shape properties, a rigid-tendon curve of a `Function` class the
+//! crate does not evaluate) is read as [`MuscleModel::Unsupported`] with the
+//! reason; asking it for a unit is an [`Error::Unsupported`] naming the file,
+//! the muscle, its class and the property. Forces that are not muscles are
+//! skipped. Properties that do not change a unit's forces (the control
+//! bounds, the path's geometry, OpenSim's initial-state guesses
+//! `default_activation` and `default_fiber_length`, which a trial's start
+//! replaces) are read past.
 
 use super::format_error;
 use crate::error::{Error, FormatFault, Result, UnsupportedFault};
-use crate::musculotendon::{DeGrooteParameters, Millard2012Parameters, Thelen2003Parameters};
-use crate::opensim::{MillardPassiveShape, MillardTendonShape};
+use crate::musculotendon::{
+    DeGrooteParameters, Millard2012Parameters, OpenSimFlags, OpenSimUnit, RigidTendonParameters,
+    Thelen2003Parameters,
+};
+use crate::opensim::{MillardPassiveShape, MillardTendonShape, OpenSimFunction};
 use roxmltree::Node;
 use std::path::Path;
 
@@ -63,6 +74,8 @@ pub enum MuscleModel {
     Millard(Box<Millard2012Parameters<f64>>),
     /// A `Thelen2003Muscle`.
     Thelen(Thelen2003Parameters<f64>),
+    /// A `RigidTendonMuscle`.
+    RigidTendon(Box<RigidTendonParameters<f64>>),
     /// A class or property the crate does not model.
     Unsupported {
         /// What is not supported, and what is instead.
@@ -146,6 +159,53 @@ impl OsimMuscle {
             _ => Err(self.unsupported("Thelen2003Muscle")),
         }
     }
+
+    /// Its parameters, where it is a `RigidTendonMuscle` the crate models.
+    ///
+    /// # Errors
+    /// As [`de_groote`](Self::de_groote).
+    pub fn rigid_tendon(&self) -> Result<&RigidTendonParameters<f64>> {
+        match &self.model {
+            MuscleModel::RigidTendon(p) => Ok(p),
+            _ => Err(self.unsupported("RigidTendonMuscle")),
+        }
+    }
+
+    /// The flags of the file (`ignore_tendon_compliance`, `ignore_activation_dynamics`).
+    pub fn flags(&self) -> OpenSimFlags {
+        OpenSimFlags {
+            ignore_tendon_compliance: self.ignore_tendon_compliance,
+            ignore_activation_dynamics: self.ignore_activation_dynamics,
+        }
+    }
+
+    /// The muscle as a unit, every property and flag of the file applied:
+    /// the one way from an `.osim` muscle to a unit (the per-class parameter
+    /// accessors above leave the flags to the caller).
+    ///
+    /// # Errors
+    /// [`Error::Unsupported`] naming the file, the muscle, its class and the
+    /// property where the crate does not model it (a class, a property it
+    /// does not know, a value it cannot take, a flag OpenSim itself refuses
+    /// for the class); a parameter outside its component's domain.
+    pub fn unit(&self) -> Result<OpenSimUnit<f64>> {
+        let flags = self.flags();
+        let unit = match &self.model {
+            MuscleModel::DeGroote(p) => OpenSimUnit::de_groote(p, flags),
+            MuscleModel::Millard(p) => OpenSimUnit::millard2012(p, flags),
+            MuscleModel::Thelen(p) => OpenSimUnit::thelen2003(p, flags),
+            MuscleModel::RigidTendon(p) => OpenSimUnit::rigid_tendon((**p).clone()),
+            MuscleModel::Unsupported { .. } => return Err(self.unsupported("supported class")),
+        };
+        unit.map_err(|e| match e {
+            Error::Unsupported { fault, .. } => Error::Unsupported {
+                file: self.file.clone(),
+                item: format!("muscle `{}` ({})", self.name, self.class),
+                fault,
+            },
+            other => other,
+        })
+    }
 }
 
 /// An OpenSim model's coordinates and muscles.
@@ -163,6 +223,18 @@ pub struct OsimModel {
 }
 
 impl OsimModel {
+    /// Every muscle that applies force (`appliesForce`, as OpenSim's model
+    /// leaves the others out of its forces), by name and as its unit
+    /// ([`OsimMuscle::unit`]), in file order.
+    ///
+    /// # Errors
+    /// The first such muscle's error of [`OsimMuscle::unit`] (filter by
+    /// [`OsimMuscle::supported`] and build each with `unit` to skip those the
+    /// crate does not model).
+    pub fn units(&self) -> Result<Vec<(String, OpenSimUnit<f64>)>> {
+        self.muscles.iter().filter(|m| m.applies_force).map(|m| Ok((m.name.clone(), m.unit()?))).collect()
+    }
+
     /// The muscle `name`.
     ///
     /// # Errors
@@ -187,13 +259,12 @@ impl OsimModel {
 ///
 /// # Example
 /// ```
-/// use musculotendon::musculotendon::MusculotendonUnit;
 /// let model = musculotendon::io::read_osim(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/io/leg.osim"))?;
 /// let soleus = model.muscle("sol")?.thelen()?;
 /// assert_eq!(soleus.max_isometric_force, 3500.0);
-/// let unit = MusculotendonUnit::thelen2003(soleus)?;
-/// assert!(model.muscle("ta")?.supported().is_err()); // a RigidTendonMuscle
-/// # let _ = unit;
+/// let unit = model.muscle("sol")?.unit()?; // every flag of the file applied
+/// assert_eq!(unit.class_name(), "Thelen2003Muscle");
+/// assert_eq!(model.muscle("ta")?.unit()?.class_name(), "RigidTendonMuscle");
 /// # Ok::<(), musculotendon::Error>(())
 /// ```
 pub fn read_osim(path: impl AsRef<Path>) -> Result<OsimModel> {
@@ -359,9 +430,18 @@ impl Context<'_> {
             "DeGrooteFregly2016Muscle" => self.de_groote(node)?,
             "Millard2012EquilibriumMuscle" => self.millard(node)?,
             "Thelen2003Muscle" => self.thelen(node)?,
+            "RigidTendonMuscle" => self.rigid_tendon(node)?,
             _ => MuscleModel::Unsupported {
                 fault: UnsupportedFault::Class { supported: MUSCLE_CLASSES.map(Box::from).into() },
             },
+        };
+        let model = match (&model, unknown_property(node, &class)) {
+            (MuscleModel::Unsupported { .. }, _) | (_, None) => model,
+            (_, Some((property, value))) => unsupported_property(
+                &property,
+                &value,
+                "the crate does not know this property of the class, so cannot apply it",
+            ),
         };
         Ok(OsimMuscle {
             name: node.attribute("name").unwrap_or("").to_owned(),
@@ -403,6 +483,13 @@ impl Context<'_> {
                 "the crate's De Groote unit has no fibre damping",
             ));
         }
+        if self.number(n, "optimal_force", 1.0)? != 1.0 {
+            return Ok(unsupported_property(
+                "optimal_force",
+                "not 1",
+                "OpenSim's DeGrooteFregly2016Muscle refuses it too",
+            ));
+        }
         if self.flag(n, "ignore_passive_fiber_force", false)? {
             return Ok(unsupported_property(
                 "ignore_passive_fiber_force",
@@ -429,8 +516,70 @@ impl Context<'_> {
             activation_time_constant,
             deactivation_time_constant,
             minimum_activation,
+            maximum_pennation_angle,
         });
         Ok(MuscleModel::Thelen(p))
+    }
+
+    fn rigid_tendon(&self, n: Node<'_, '_>) -> Result<MuscleModel> {
+        let (f_max, l_opt, l_s) = self.sizes(n)?;
+        let mut p = RigidTendonParameters::new(f_max, l_opt, l_s);
+        overwrite!(self, n, p, { pennation_angle_at_optimal, max_contraction_velocity });
+        for (tag, curve) in [
+            ("active_force_length_curve", &mut p.active_force_length_curve),
+            ("passive_force_length_curve", &mut p.passive_force_length_curve),
+            ("force_velocity_curve", &mut p.force_velocity_curve),
+        ] {
+            let Some(property) = n.children().find(|c| c.has_tag_name(tag)) else { continue };
+            match self.function(property)? {
+                Some(f) => *curve = f,
+                None => {
+                    let class = property.children().find(Node::is_element).map(|f| f.tag_name().name());
+                    return Ok(unsupported_property(
+                        tag,
+                        class.unwrap_or("empty"),
+                        "the crate reads SimmSpline (NaturalCubicSpline), PiecewiseLinearFunction and Constant",
+                    ));
+                }
+            }
+        }
+        Ok(MuscleModel::RigidTendon(Box::new(p)))
+    }
+
+    /// The `Function` inside property element `property`, where the crate
+    /// evaluates its class (`None` where not); knots that are not numbers, of
+    /// unequal counts or not increasing are a format error naming the line.
+    fn function(&self, property: Node<'_, '_>) -> Result<Option<OpenSimFunction<f64>>> {
+        let Some(f) = property.children().find(Node::is_element) else { return Ok(None) };
+        let line = (self.line)(f);
+        let invalid = |field: &str, message: String| {
+            let fault = FormatFault::Invalid {
+                field: field.to_owned(),
+                value: message,
+                expected: "knots OpenSim can evaluate (as many x as y, at least two, x increasing)",
+            };
+            format_error(self.file, Some(line), fault)
+        };
+        let numbers = |tag: &str| -> Result<Vec<f64>> {
+            let text = child_text(f, tag).unwrap_or("");
+            text.split_whitespace()
+                .map(|t| {
+                    t.parse::<f64>().map_err(|_| {
+                        let fault = FormatFault::NotANumber { field: format!("<{tag}>"), text: t.to_owned() };
+                        format_error(self.file, Some(line), fault)
+                    })
+                })
+                .collect()
+        };
+        let built = match f.tag_name().name() {
+            "SimmSpline" | "NaturalCubicSpline" | "natCubicSpline" => {
+                OpenSimFunction::simm_spline(numbers("x")?, numbers("y")?)
+            }
+            "PiecewiseLinearFunction" => OpenSimFunction::piecewise_linear(numbers("x")?, numbers("y")?),
+            "Constant" => OpenSimFunction::constant(self.number(f, "value", 0.0)?),
+            _ => return Ok(None),
+        };
+        built.map(Some).map_err(|e| invalid(f.tag_name().name(), e.to_string()))
     }
 
     fn millard(&self, n: Node<'_, '_>) -> Result<MuscleModel> {
@@ -443,6 +592,7 @@ impl Context<'_> {
             minimum_activation,
             activation_time_constant,
             deactivation_time_constant,
+            maximum_pennation_angle,
         });
         let curve = |tag: &str| n.children().find(|c| c.has_tag_name(tag));
         if let Some(c) = curve("ActiveForceLengthCurve") {
@@ -516,6 +666,91 @@ impl Context<'_> {
     }
 }
 
+/// Every property a muscle class has in OpenSim 4.6 (those of `Muscle`,
+/// `PathActuator`, `Actuator` and `Force` first), which the reader applies or
+/// knows not to change the unit's forces (control bounds, the path's geometry,
+/// the initial-state guesses a trial's start replaces).
+const COMMON_PROPERTIES: [&str; 15] = [
+    "min_control",
+    "max_control",
+    "GeometryPath",
+    "optimal_force",
+    "appliesForce",
+    "isDisabled",
+    "components",
+    "max_isometric_force",
+    "optimal_fiber_length",
+    "tendon_slack_length",
+    "pennation_angle_at_optimal",
+    "max_contraction_velocity",
+    "ignore_tendon_compliance",
+    "ignore_activation_dynamics",
+    "default_activation",
+];
+
+/// Each class's own properties, beside [`COMMON_PROPERTIES`].
+fn class_properties(class: &str) -> &'static [&'static str] {
+    match class {
+        "DeGrooteFregly2016Muscle" => &[
+            "activation_time_constant",
+            "deactivation_time_constant",
+            "default_normalized_tendon_force",
+            "active_force_width_scale",
+            "fiber_damping",
+            "passive_fiber_strain_at_one_norm_force",
+            "tendon_strain_at_one_norm_force",
+            "ignore_passive_fiber_force",
+            "tendon_compliance_dynamics_mode",
+            "activation_dynamics_smoothing",
+        ],
+        "Millard2012EquilibriumMuscle" => &[
+            "default_fiber_length",
+            "activation_time_constant",
+            "deactivation_time_constant",
+            "minimum_activation",
+            "maximum_pennation_angle",
+            "fiber_damping",
+            "ActiveForceLengthCurve",
+            "ForceVelocityCurve",
+            "FiberForceLengthCurve",
+            "TendonForceLengthCurve",
+        ],
+        "Thelen2003Muscle" => &[
+            "default_fiber_length",
+            "activation_time_constant",
+            "deactivation_time_constant",
+            "FmaxTendonStrain",
+            "FmaxMuscleStrain",
+            "KshapeActive",
+            "KshapePassive",
+            "Af",
+            "Flen",
+            "fv_linear_extrap_threshold",
+            "maximum_pennation_angle",
+            "minimum_activation",
+        ],
+        "RigidTendonMuscle" => {
+            &["active_force_length_curve", "passive_force_length_curve", "force_velocity_curve"]
+        }
+        _ => &[],
+    }
+}
+
+/// The first property of muscle `node` that its class does not have in
+/// OpenSim 4.6 (a misspelling, another version's property): its name and
+/// text. Never skipped silently.
+fn unknown_property(node: Node<'_, '_>, class: &str) -> Option<(String, String)> {
+    let own = class_properties(class);
+    node.children().filter(Node::is_element).find_map(|c| {
+        let tag = c.tag_name().name();
+        (!COMMON_PROPERTIES.contains(&tag) && !own.contains(&tag)).then(|| {
+            let text = c.text().unwrap_or("").trim();
+            let value = if text.is_empty() { "given".to_owned() } else { text.chars().take(40).collect() };
+            (tag.to_owned(), value)
+        })
+    })
+}
+
 /// A property the crate's component cannot take: its name, its value in words, why.
 fn unsupported_property(property: &str, value: &str, why: &str) -> MuscleModel {
     let fault =
@@ -531,5 +766,5 @@ fn partial_shape(curve: &str, properties: [&str; 3]) -> MuscleModel {
 }
 
 /// The muscle classes the crate reads.
-const MUSCLE_CLASSES: [&str; 3] =
-    ["DeGrooteFregly2016Muscle", "Millard2012EquilibriumMuscle", "Thelen2003Muscle"];
+const MUSCLE_CLASSES: [&str; 4] =
+    ["DeGrooteFregly2016Muscle", "Millard2012EquilibriumMuscle", "Thelen2003Muscle", "RigidTendonMuscle"];

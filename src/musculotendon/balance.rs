@@ -48,6 +48,11 @@ pub(crate) enum VelocityRule<T> {
     /// The muscle length along the tendon changes at v_M with the tendon
     /// force constant: v_f from the pennation model.
     Muscle(T),
+    /// The MTU velocity v_MTU split between tendon and fibre by their
+    /// stiffnesses along the tendon (OpenSim's `Thelen2003Muscle`): the muscle
+    /// length along the tendon changes at k_T/(k_M + k_T) v_MTU, where the
+    /// tendon is taut (else not at all).
+    StiffnessSplit(T),
 }
 
 /// What a unit's balances share over a trial, computed once.
@@ -126,12 +131,51 @@ where
     P: PennationModel<T> + ?Sized,
 {
     #[inline]
-    fn velocity(&self, configuration: &FiberConfiguration<T>) -> T {
+    fn velocity(&self, configuration: &FiberConfiguration<T>, tendon_length: T) -> T {
         match self.rule {
             VelocityRule::Difference { slope, offset } => slope * configuration.fiber_length + offset,
             VelocityRule::Fiber(v) => v,
             VelocityRule::Muscle(v) => self.pennation.fiber_velocity(v, configuration),
+            VelocityRule::StiffnessSplit(v) => self.split_velocity(v, configuration, tendon_length),
         }
+    }
+
+    /// The fibre velocity of [`VelocityRule::StiffnessSplit`]: OpenSim's
+    /// Thelen2003Muscle's `velocityFunc` at its fixed point. The fibre's
+    /// stiffness along the tendon, k_M = d(F_f cos β)/dl_M at the fibre
+    /// velocity held, depends on that velocity (through F̂_v), so the split is
+    /// iterated from the fibre at rest (OpenSim's first estimate, f_v = 1) as
+    /// OpenSim's Newton iterations do; k_M by central differences through the
+    /// pennation model.
+    fn split_velocity(&self, mtu_velocity: T, configuration: &FiberConfiguration<T>, tendon_length: T) -> T {
+        if tendon_length <= self.tendon.slack_length() {
+            return T::zero();
+        }
+        let k_tendon = self.tendon.stiffness(tendon_length);
+        let l = configuration.fiber_length;
+        let h = l * lit(1e-6);
+        let (Some(longer), Some(shorter)) =
+            (self.pennation.configuration(l + h, T::zero()), self.pennation.configuration(l - h, T::zero()))
+        else {
+            return T::zero();
+        };
+        let f_max = self.constants.f_max;
+        let mut velocity = T::zero();
+        for _ in 0..8 {
+            let along = |c: &FiberConfiguration<T>| self.fiber_force(c, velocity) * c.cos_pennation;
+            let k_fiber =
+                f_max * (along(&longer) - along(&shorter)) / (longer.muscle_length - shorter.muscle_length);
+            let sum = k_fiber + k_tendon;
+            if sum.is_nan() || sum.abs() <= T::epsilon() {
+                return T::zero();
+            }
+            let next = self.pennation.fiber_velocity(k_tendon / sum * mtu_velocity, configuration);
+            if (next - velocity).abs() <= T::epsilon() * lit(16.0) * next.abs() {
+                return next;
+            }
+            velocity = next;
+        }
+        velocity
     }
 
     /// F̂_f of a configuration.
@@ -163,7 +207,7 @@ where
         }
         match self.pennation.fiber(self.mtu_length - tendon_length, line_force) {
             Some(configuration) => {
-                let fiber_velocity = self.velocity(&configuration);
+                let fiber_velocity = self.velocity(&configuration, tendon_length);
                 let force = self.fiber_force(&configuration, fiber_velocity);
                 Point {
                     residual: line_force - force * configuration.cos_pennation,
@@ -293,7 +337,7 @@ where
                 value: report(self.mtu_length),
             },
         )?;
-        let fiber_velocity = self.velocity(&configuration);
+        let fiber_velocity = self.velocity(&configuration, tendon_length);
         let force = self.fiber_force(&configuration, fiber_velocity);
         Ok(Balanced {
             line_force: force * configuration.cos_pennation,
@@ -338,7 +382,7 @@ where
         let rest = self.rest_length.max(lower.fiber_length).min(upper.fiber_length);
         let force_at = |length: T| -> Option<(FiberConfiguration<T>, T, T)> {
             let configuration = self.pennation.configuration(length, T::zero())?;
-            let velocity = self.velocity(&configuration);
+            let velocity = self.velocity(&configuration, slack);
             let force = self.fiber_force(&configuration, velocity);
             Some((configuration, velocity, force))
         };

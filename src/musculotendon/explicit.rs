@@ -148,6 +148,7 @@ where
         state: &ExplicitState<T>,
         inputs: &UnitInputs<T>,
     ) -> Result<(ExplicitDerivative<T>, UnitState<T>)> {
+        self.explicit_form_exists()?;
         check_input("activation", state.activation, "finite", |_| true)?;
         check_input("normalized_tendon_force", state.normalized_tendon_force, "finite", |_| true)?;
         check_input("excitation", inputs.excitation, "finite", |_| true)?;
@@ -181,6 +182,7 @@ where
         state: &FiberLengthState<T>,
         inputs: &UnitInputs<T>,
     ) -> Result<(FiberLengthDerivative<T>, UnitState<T>)> {
+        self.explicit_form_exists()?;
         check_input("activation", state.activation, "finite", |_| true)?;
         crate::series::check_body_length("fiber_length", state.fiber_length)?;
         check_input("excitation", inputs.excitation, "finite", |_| true)?;
@@ -264,6 +266,19 @@ where
 
     /// The derivative, the state and the tendon velocity, or `None` where the form is undefined.
     #[inline]
+    /// `Err` where the activation follows the excitation: the explicit forms
+    /// have activation as a state.
+    fn explicit_form_exists(&self) -> Result<()> {
+        match self.activation_mode {
+            super::ActivationMode::Dynamics => Ok(()),
+            super::ActivationMode::FollowsExcitation => Err(Error::InvalidInput {
+                name: "activation_mode",
+                value: f64::NAN,
+                expected: "ActivationMode::Dynamics: the explicit forms and the adaptive integrator have activation as a state (a unit whose activation follows the excitation runs in simulate)",
+            }),
+        }
+    }
+
     fn explicit_unchecked(
         &self,
         state: &ExplicitState<T>,
@@ -332,8 +347,11 @@ where
         settings: &Adaptive<T>,
     ) -> Result<MusculotendonOutput<T>> {
         validate(trial)?;
+        self.explicit_form_exists()?;
         let activation = match trial.start {
-            Start::Equilibrium { activation } | Start::AtRest { activation } => activation,
+            Start::Equilibrium { activation }
+            | Start::AtRest { activation }
+            | Start::Default { activation } => activation,
             Start::Continue(_) => {
                 return Err(Error::InvalidInput {
                     name: "start",

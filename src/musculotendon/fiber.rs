@@ -73,6 +73,15 @@ pub trait UnitActivation<T: Float> {
     type State: ActivationState<T>;
     /// da/dt of element `element` at its activation and excitation, in 1/s.
     fn element_derivative(&self, element: usize, activation: Activation<T>, excitation: Excitation<T>) -> T;
+
+    /// Element `element`'s activation at `excitation` where the dynamics are
+    /// ignored ([`ActivationMode::FollowsExcitation`](super::ActivationMode::FollowsExcitation)):
+    /// the excitation itself, or as the dynamics clamp it
+    /// ([`FirstOrderActivation`]: to [a_min, 1], as OpenSim's Millard muscle).
+    fn activation_without_dynamics(&self, element: usize, excitation: T) -> T {
+        let _ = element;
+        excitation
+    }
 }
 
 macro_rules! single_dynamics {
@@ -93,8 +102,19 @@ macro_rules! single_dynamics {
 }
 single_dynamics!(ZajacActivation);
 single_dynamics!(DeGrooteActivation);
-single_dynamics!(FirstOrderActivation);
 single_dynamics!(MujocoActivation);
+
+impl<T: Float + ActivationState<T>> UnitActivation<T> for FirstOrderActivation<T> {
+    type State = T;
+    #[inline]
+    fn element_derivative(&self, _element: usize, activation: Activation<T>, excitation: Excitation<T>) -> T {
+        self.derivative(activation, excitation)
+    }
+    /// OpenSim's `clampActivation`: the excitation clamped to [a_min, 1].
+    fn activation_without_dynamics(&self, _element: usize, excitation: T) -> T {
+        excitation.max(self.minimum_activation()).min(T::one())
+    }
+}
 
 /// Any [`ActivationDynamics`] as a unit's one activation.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -60,8 +60,10 @@ mod balance;
 mod explicit;
 mod fiber;
 mod opensim_presets;
+mod opensim_unit;
 mod path;
 mod pennation;
+mod rigid_tendon;
 mod set;
 mod trial;
 
@@ -70,10 +72,12 @@ pub use explicit::{
 };
 pub use fiber::{ActivationState, Dynamics, Fascicle, SlowFast, UnitActivation, UnitFiber};
 pub use opensim_presets::{Millard2012Parameters, Millard2012Unit, Thelen2003Parameters, Thelen2003Unit};
+pub use opensim_unit::{OpenSimClass, OpenSimFlags, OpenSimUnit};
 pub use path::{MAX_PATH_COORDINATES, MAX_PATH_DEGREE, PolynomialPath, path_terms};
 pub use pennation::{
     FiberConfiguration, FixedWidth, PennationModel, ThesisPennation, UncoupledPennation, Unpennated,
 };
+pub use rigid_tendon::{RigidTendonParameters, RigidTendonUnit};
 pub use set::UnitSet;
 pub use trial::{Checkpoint, FixedStep, MusculotendonOutput, MusculotendonTrial, Start, StepOrder};
 
@@ -131,8 +135,49 @@ pub struct MusculotendonUnit<T, A, M, Tn, P> {
     pennation: P,
     normalizing_length: NormalizingLength,
     compliance: TendonCompliance,
+    #[cfg_attr(feature = "serde", serde(default))]
+    activation_mode: ActivationMode,
+    #[cfg_attr(feature = "serde", serde(default))]
+    default_start: DefaultStart,
     #[cfg_attr(feature = "serde", serde(skip))]
     _float: core::marker::PhantomData<T>,
+}
+
+/// Whether a unit integrates its activation dynamics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum ActivationMode {
+    /// Activation follows the excitation through the unit's activation dynamics.
+    #[default]
+    Dynamics,
+    /// Activation is the excitation at every sample, through the dynamics'
+    /// [`UnitActivation::activation_without_dynamics`] (OpenSim's
+    /// `ignore_activation_dynamics`: De Groote's takes the excitation as it is,
+    /// the first-order model of Millard's clamps it to [a_min, 1]); a trial's
+    /// start activation is then not read. Only the implicit fixed-step
+    /// integrator ([`MusculotendonUnit::simulate`]) takes it: the explicit
+    /// forms have activation as a state.
+    FollowsExcitation,
+}
+
+/// What [`Start::Default`] means for a unit: how the tool the unit mirrors
+/// initialises it. The presets set it (OpenSim's
+/// `Millard2012EquilibriumMuscle` starts [`AtRest`](DefaultStart::AtRest), its
+/// `Thelen2003Muscle` with the [`StiffnessSplit`](DefaultStart::StiffnessSplit),
+/// its `DeGrooteFregly2016Muscle` and the thesis's units at
+/// [`Equilibrium`](DefaultStart::Equilibrium)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum DefaultStart {
+    /// [`Start::Equilibrium`]: the fibre takes up the MTU velocity.
+    #[default]
+    Equilibrium,
+    /// [`Start::AtRest`]: the fibre at rest.
+    AtRest,
+    /// At equilibrium with the MTU velocity split between tendon and fibre by
+    /// their stiffnesses ([`EquilibriumVelocity::StiffnessSplit`]; OpenSim's
+    /// `Thelen2003Muscle`).
+    StiffnessSplit,
 }
 
 /// The state of a unit at one instant. SI units; shortening negative.
@@ -173,6 +218,11 @@ pub enum EquilibriumVelocity<T> {
     /// force constant (OpenSim's `computeInitialFiberEquilibrium`, which sets
     /// the tendon force's derivative to zero).
     Musculotendon(T),
+    /// The MTU velocity v_MTU (m/s) split between the tendon and the fibre by
+    /// their stiffnesses along the tendon, the muscle length along the tendon
+    /// changing at k_T/(k_M + k_T) v_MTU (OpenSim's `Thelen2003Muscle`
+    /// `computeInitialFiberEquilibrium`; 0 where the tendon is slack).
+    StiffnessSplit(T),
 }
 
 impl<T, A, M, Tn, P> MusculotendonUnit<T, A, M, Tn, P> {
@@ -192,6 +242,8 @@ impl<T, A, M, Tn, P> MusculotendonUnit<T, A, M, Tn, P> {
             pennation,
             normalizing_length,
             compliance: TendonCompliance::Compliant,
+            activation_mode: ActivationMode::Dynamics,
+            default_start: DefaultStart::Equilibrium,
             _float: core::marker::PhantomData,
         }
     }
@@ -199,6 +251,27 @@ impl<T, A, M, Tn, P> MusculotendonUnit<T, A, M, Tn, P> {
     /// The same unit with a rigid (or, again, compliant) tendon.
     pub fn with_tendon_compliance(self, compliance: TendonCompliance) -> Self {
         Self { compliance, ..self }
+    }
+
+    /// The same unit with its activation dynamics integrated, or ignored
+    /// (activation = excitation; OpenSim's `ignore_activation_dynamics`).
+    pub fn with_activation_mode(self, activation_mode: ActivationMode) -> Self {
+        Self { activation_mode, ..self }
+    }
+
+    /// The same unit, [`Start::Default`] meaning `default_start`.
+    pub fn with_default_start(self, default_start: DefaultStart) -> Self {
+        Self { default_start, ..self }
+    }
+
+    /// Whether the activation dynamics are integrated.
+    pub fn activation_mode(&self) -> ActivationMode {
+        self.activation_mode
+    }
+
+    /// What [`Start::Default`] means for this unit.
+    pub fn default_start(&self) -> DefaultStart {
+        self.default_start
     }
 
     /// The activation dynamics.
@@ -331,6 +404,10 @@ where
             EquilibriumVelocity::Musculotendon(v) => {
                 check_input("mtu_velocity", v, "finite", |_| true)?;
                 VelocityRule::Muscle(v)
+            }
+            EquilibriumVelocity::StiffnessSplit(v) => {
+                check_input("mtu_velocity", v, "finite", |_| true)?;
+                VelocityRule::StiffnessSplit(v)
             }
         };
         let rest = self.muscle.parameters().normalizing_length();

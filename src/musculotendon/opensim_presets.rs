@@ -2,7 +2,7 @@
 //! `Millard2012EquilibriumMuscle`, with their parameters named as OpenSim
 //! names them.
 
-use super::{Fascicle, FixedWidth, MusculotendonUnit, NormalizingLength};
+use super::{DefaultStart, Fascicle, FixedWidth, MusculotendonUnit, NormalizingLength};
 use crate::error::Result;
 use crate::force_length::GaussianForceLength;
 use crate::muscle::MuscleParameters;
@@ -56,6 +56,10 @@ pub struct Thelen2003Parameters<T> {
     pub deactivation_time_constant: T,
     /// `minimum_activation` a_min (default 0.01).
     pub minimum_activation: T,
+    /// `maximum_pennation_angle`, in rad (default acos 0.1, 84.26°): OpenSim
+    /// clamps the fibre at l_opt sin β_opt / sin of it, where the crate's unit
+    /// reports an error ([`OpenSimUnit`](super::OpenSimUnit)).
+    pub maximum_pennation_angle: T,
 }
 
 impl<T: Float> Thelen2003Parameters<T> {
@@ -77,6 +81,7 @@ impl<T: Float> Thelen2003Parameters<T> {
             activation_time_constant: lit(0.015),
             deactivation_time_constant: lit(0.05),
             minimum_activation: lit(0.01),
+            maximum_pennation_angle: lit::<T>(0.1).acos(),
         }
     }
 }
@@ -129,7 +134,8 @@ impl<T: Float> Thelen2003Unit<T> {
             p.minimum_activation,
         )?;
         let pennation = FixedWidth::at_optimal(p.optimal_fiber_length, p.pennation_angle_at_optimal)?;
-        Ok(Self::new(activation, Fascicle(fiber), tendon, pennation, NormalizingLength::OptimalFiberLength))
+        Ok(Self::new(activation, Fascicle(fiber), tendon, pennation, NormalizingLength::OptimalFiberLength)
+            .with_default_start(DefaultStart::StiffnessSplit))
     }
 }
 
@@ -166,6 +172,11 @@ pub struct Millard2012Parameters<T> {
     pub force_velocity: MillardForceVelocityParameters<T>,
     /// `TendonForceLengthCurve` (OpenSim's defaults).
     pub tendon_force_length: MillardTendonParameters<T>,
+    /// `maximum_pennation_angle`, in rad (default acos 0.1, 84.26°): OpenSim
+    /// clamps the fibre at the longer of l_opt sin β_opt / sin of it and the
+    /// active curve's `min_norm_active_fiber_length` l_opt, where the crate's
+    /// unit reports an error ([`OpenSimUnit`](super::OpenSimUnit)).
+    pub maximum_pennation_angle: T,
 }
 
 impl<T: Float> Millard2012Parameters<T> {
@@ -185,6 +196,7 @@ impl<T: Float> Millard2012Parameters<T> {
             fiber_force_length: MillardFiberForceLengthParameters::default(),
             force_velocity: MillardForceVelocityParameters::default(),
             tendon_force_length: MillardTendonParameters::default(),
+            maximum_pennation_angle: lit::<T>(0.1).acos(),
         }
     }
 }
@@ -238,6 +250,7 @@ impl<T: Float> Millard2012Unit<T> {
             p.minimum_activation,
         )?;
         let pennation = FixedWidth::at_optimal(p.optimal_fiber_length, p.pennation_angle_at_optimal)?;
-        Ok(Self::new(activation, Fascicle(fiber), tendon, pennation, NormalizingLength::OptimalFiberLength))
+        Ok(Self::new(activation, Fascicle(fiber), tendon, pennation, NormalizingLength::OptimalFiberLength)
+            .with_default_start(DefaultStart::AtRest))
     }
 }

@@ -87,6 +87,18 @@ pub enum Start<T, E = T> {
         /// Activation at the first sample.
         activation: E,
     },
+    /// At equilibrium at the first sample, with this activation, as the tool
+    /// the unit mirrors initialises it ([`DefaultStart`](super::DefaultStart),
+    /// set by the presets): OpenSim's Millard muscle [`AtRest`](Start::AtRest),
+    /// its Thelen muscle with the MTU velocity split by stiffness
+    /// ([`EquilibriumVelocity::StiffnessSplit`](super::EquilibriumVelocity::StiffnessSplit)),
+    /// its De Groote muscle and the thesis's units at
+    /// [`Equilibrium`](Start::Equilibrium); a rigid tendon's fibre moves with
+    /// the MTU. What [`MusculotendonTrial::new`] starts from.
+    Default {
+        /// Activation at the first sample.
+        activation: E,
+    },
     /// Continuing a previous trial ([`MusculotendonOutput::checkpoint`]): the
     /// first sample is the step after the checkpoint's, at the same sample
     /// interval, and the result is the one an unsplit trial gives.
@@ -98,6 +110,7 @@ impl<T: Float, E: ActivationState<T>> PartialEq for Start<T, E> {
         match (self, other) {
             (Start::Equilibrium { activation: a }, Start::Equilibrium { activation: b }) => a == b,
             (Start::AtRest { activation: a }, Start::AtRest { activation: b }) => a == b,
+            (Start::Default { activation: a }, Start::Default { activation: b }) => a == b,
             (Start::Continue(a), Start::Continue(b)) => a == b,
             _ => false,
         }
@@ -116,6 +129,19 @@ pub struct MusculotendonTrial<'a, T, E = T> {
     pub sample_interval: T,
     /// The initial state.
     pub start: Start<T, E>,
+}
+
+impl<'a, T, E> MusculotendonTrial<'a, T, E> {
+    /// A trial from the unit's default start ([`Start::Default`]) at
+    /// activation `initial_activation`: as the tool the unit mirrors starts it.
+    pub fn new(mtu_length: &'a [T], excitation: &'a [E], sample_interval: T, initial_activation: E) -> Self {
+        Self {
+            mtu_length,
+            excitation,
+            sample_interval,
+            start: Start::Default { activation: initial_activation },
+        }
+    }
 }
 
 /// What a trial's last two samples leave to the next step: resume from it with
@@ -357,10 +383,17 @@ impl<T: Float, A, M, Tn, P> MusculotendonUnit<T, A, M, Tn, P> {
     /// fibre moves with the MTU).
     pub(super) fn start_velocity<E>(&self, start: &Start<T, E>, mtu_velocity: T) -> EquilibriumVelocity<T> {
         let rigid = self.compliance == super::TendonCompliance::Rigid;
-        if matches!(start, Start::AtRest { .. }) && !rigid {
-            EquilibriumVelocity::Fiber(T::zero())
-        } else {
-            EquilibriumVelocity::Musculotendon(mtu_velocity)
+        let rule = match start {
+            Start::AtRest { .. } => super::DefaultStart::AtRest,
+            Start::Default { .. } => self.default_start,
+            _ => super::DefaultStart::Equilibrium,
+        };
+        match rule {
+            super::DefaultStart::AtRest if !rigid => EquilibriumVelocity::Fiber(T::zero()),
+            super::DefaultStart::StiffnessSplit if !rigid => {
+                EquilibriumVelocity::StiffnessSplit(mtu_velocity)
+            }
+            _ => EquilibriumVelocity::Musculotendon(mtu_velocity),
         }
     }
 }
@@ -433,7 +466,19 @@ where
         let elements = A::State::COUNT;
         let mut out = MusculotendonOutput::with_capacity(n);
         let (mut history, first) = match trial.start {
-            Start::Equilibrium { activation } | Start::AtRest { activation } => {
+            Start::Equilibrium { activation }
+            | Start::AtRest { activation }
+            | Start::Default { activation } => {
+                let activation = if self.activation_mode == super::ActivationMode::FollowsExcitation {
+                    let u = trial.excitation[0];
+                    let mut a = activation;
+                    for i in 0..elements {
+                        a.set(i, self.activation.activation_without_dynamics(i, u.get(i)));
+                    }
+                    a
+                } else {
+                    activation
+                };
                 for i in 0..elements {
                     check_input("start activation", activation.get(i), "in [0, 1]", |a| {
                         a >= T::zero() && a <= T::one()
@@ -490,6 +535,15 @@ where
                 let second = c2 != T::zero();
                 let u = trial.excitation[k];
                 let mut activation = a1;
+                if self.activation_mode == super::ActivationMode::FollowsExcitation {
+                    for i in 0..elements {
+                        activation.set(i, self.activation.activation_without_dynamics(i, u.get(i)));
+                    }
+                    out.activation.push(activation);
+                    history.activation = [activation, a1];
+                    known = (known + 1).min(2);
+                    continue;
+                }
                 for i in 0..elements {
                     let rest = c1 * a1.get(i) + if second { c2 * a2.get(i) } else { T::zero() };
                     match self.activation_step(

@@ -54,8 +54,10 @@
 //! # Ok::<(), musculotendon::Error>(())
 //! ```
 
+mod function;
 mod millard;
 mod thelen;
+pub use function::{FunctionKind, OpenSimFunction};
 pub use millard::{
     MILLARD_MIN_DAMPING, MillardActiveForceLength, MillardActiveForceLengthParameters, MillardFiber,
     MillardFiberForceLength, MillardFiberForceLengthParameters, MillardForceVelocity,

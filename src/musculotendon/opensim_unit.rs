@@ -1,0 +1,258 @@
+//! One unit type for every OpenSim muscle class the crate models: what a
+//! model's muscles are, so that iterating a model needs no `match` and no
+//! flag of the file can be forgotten.
+
+use super::{
+    ActivationMode, DeGrooteParameters, DeGrooteUnit, FixedStep, Millard2012Parameters, Millard2012Unit,
+    MusculotendonOutput, MusculotendonTrial, RigidTendonParameters, RigidTendonUnit, TendonCompliance,
+    Thelen2003Parameters, Thelen2003Unit,
+};
+use crate::error::{Error, Result, UnsupportedFault};
+use crate::num::{lit, report};
+use num_traits::Float;
+
+/// The flags every OpenSim muscle has (`Muscle`'s properties), as the file gives them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct OpenSimFlags {
+    /// `ignore_tendon_compliance`: the tendon stays at its slack length.
+    pub ignore_tendon_compliance: bool,
+    /// `ignore_activation_dynamics`: activation is the excitation.
+    pub ignore_activation_dynamics: bool,
+}
+
+/// The unit of one of OpenSim 4.6's muscle classes.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum OpenSimClass<T> {
+    /// `DeGrooteFregly2016Muscle`.
+    DeGroote(DeGrooteUnit<T>),
+    /// `Millard2012EquilibriumMuscle`.
+    Millard(Box<Millard2012Unit<T>>),
+    /// `Thelen2003Muscle`.
+    Thelen(Box<Thelen2003Unit<T>>),
+    /// `RigidTendonMuscle`.
+    RigidTendon(Box<RigidTendonUnit<T>>),
+}
+
+/// A unit of any OpenSim muscle class the crate models, built with every flag
+/// and property of its muscle applied: what
+/// [`OsimMuscle::unit`](crate::io::osim::OsimMuscle::unit) gives, and what a
+/// model's muscles are as one collection.
+///
+/// Where the crate departs from OpenSim it says so out loud: OpenSim clamps a
+/// Millard or Thelen fibre at its minimum length (from
+/// `maximum_pennation_angle` and, for Millard, the active curve's
+/// `min_norm_active_fiber_length`), which the crate's units do not; a trial
+/// whose fibre goes below that length is an error naming the sample, never a
+/// silently different force.
+///
+/// # Example
+/// ```
+/// use musculotendon::musculotendon::{FixedStep, MusculotendonTrial};
+/// let model = musculotendon::io::read_osim(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/io/leg.osim"))?;
+/// let mtu = vec![0.39; 200];
+/// let excitation = vec![0.3; 200];
+/// for (name, unit) in model.units()? {
+///     let out = unit.simulate(&MusculotendonTrial::new(&mtu, &excitation, 1e-3, 0.3), &FixedStep::default())?;
+///     assert!(out.tendon_force[199] > 0.0, "{name} ({})", unit.class_name());
+/// }
+/// # Ok::<(), musculotendon::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct OpenSimUnit<T> {
+    class: OpenSimClass<T>,
+    /// OpenSim's least fibre length, where it clamps the fibre (0: none).
+    minimum_fiber_length: T,
+}
+
+fn flag_refused(class: &str, property: &str, why: &str) -> Error {
+    Error::Unsupported {
+        file: String::new(),
+        item: class.to_owned(),
+        fault: UnsupportedFault::Property {
+            property: property.into(),
+            value: "true".into(),
+            why: why.into(),
+        },
+    }
+}
+
+/// OpenSim's `MuscleFixedWidthPennationModel` minimum fibre length: the width
+/// over the sine of the maximum pennation (0.01 l_opt where that angle is 0).
+fn pennation_minimum<T: Float>(optimal_fiber_length: T, pennation_at_optimal: T, maximum_pennation: T) -> T {
+    let width = optimal_fiber_length * pennation_at_optimal.sin();
+    if maximum_pennation > T::epsilon() {
+        width / maximum_pennation.sin()
+    } else {
+        lit::<T>(0.01) * optimal_fiber_length
+    }
+}
+
+fn check_maximum_pennation<T: Float>(angle: T) -> Result<()> {
+    crate::series::check_parameter("maximum_pennation_angle", angle, "in [0, π/2] rad", |a| {
+        a >= T::zero() && a <= crate::num::half_pi()
+    })
+}
+
+impl<T: Float + super::ActivationState<T>> OpenSimUnit<T> {
+    /// A `DeGrooteFregly2016Muscle` ([`MusculotendonUnit::de_groote`](super::MusculotendonUnit::de_groote))
+    /// with the flags applied: a rigid tendon, activation = excitation
+    /// (unclamped, as OpenSim's `getControl`).
+    ///
+    /// # Errors
+    /// As [`MusculotendonUnit::de_groote`](super::MusculotendonUnit::de_groote).
+    pub fn de_groote(p: &DeGrooteParameters<T>, flags: OpenSimFlags) -> Result<Self> {
+        let unit = DeGrooteUnit::de_groote(p)?
+            .with_tendon_compliance(compliance(flags))
+            .with_activation_mode(activation_mode(flags));
+        Ok(Self { class: OpenSimClass::DeGroote(unit), minimum_fiber_length: T::zero() })
+    }
+
+    /// A `Millard2012EquilibriumMuscle` ([`MusculotendonUnit::millard2012`](super::MusculotendonUnit::millard2012))
+    /// with the flags applied (activation = the excitation clamped to
+    /// [a_min, 1] where its dynamics are ignored; OpenSim then clamps at its
+    /// activation model's own a_min, 0.01, whatever `minimum_activation` says:
+    /// the crate clamps at `minimum_activation`).
+    ///
+    /// # Errors
+    /// As [`MusculotendonUnit::millard2012`](super::MusculotendonUnit::millard2012);
+    /// `maximum_pennation_angle` outside [0, π/2].
+    pub fn millard2012(p: &Millard2012Parameters<T>, flags: OpenSimFlags) -> Result<Self> {
+        check_maximum_pennation(p.maximum_pennation_angle)?;
+        let unit = Millard2012Unit::millard2012(p)?
+            .with_tendon_compliance(compliance(flags))
+            .with_activation_mode(activation_mode(flags));
+        let by_pennation = pennation_minimum(
+            p.optimal_fiber_length,
+            p.pennation_angle_at_optimal,
+            p.maximum_pennation_angle,
+        );
+        let by_curve = p.active_force_length.min_norm_active_fiber_length * p.optimal_fiber_length;
+        Ok(Self {
+            class: OpenSimClass::Millard(Box::new(unit)),
+            minimum_fiber_length: by_pennation.max(by_curve),
+        })
+    }
+
+    /// A `Thelen2003Muscle` ([`MusculotendonUnit::thelen2003`](super::MusculotendonUnit::thelen2003)).
+    ///
+    /// # Errors
+    /// As [`MusculotendonUnit::thelen2003`](super::MusculotendonUnit::thelen2003);
+    /// `maximum_pennation_angle` outside [0, π/2]; either flag set
+    /// ([`Error::Unsupported`]: OpenSim 4.6 does not implement them for this
+    /// class either, and throws).
+    pub fn thelen2003(p: &Thelen2003Parameters<T>, flags: OpenSimFlags) -> Result<Self> {
+        check_maximum_pennation(p.maximum_pennation_angle)?;
+        let why = "OpenSim 4.6 does not implement it for Thelen2003Muscle (it throws at initSystem)";
+        if flags.ignore_tendon_compliance {
+            return Err(flag_refused("Thelen2003Muscle", "ignore_tendon_compliance", why));
+        }
+        if flags.ignore_activation_dynamics {
+            return Err(flag_refused("Thelen2003Muscle", "ignore_activation_dynamics", why));
+        }
+        let unit = Thelen2003Unit::thelen2003(p)?;
+        let minimum = pennation_minimum(
+            p.optimal_fiber_length,
+            p.pennation_angle_at_optimal,
+            p.maximum_pennation_angle,
+        );
+        Ok(Self { class: OpenSimClass::Thelen(Box::new(unit)), minimum_fiber_length: minimum })
+    }
+
+    /// A `RigidTendonMuscle` ([`RigidTendonUnit`]; it reads neither flag, as OpenSim's).
+    ///
+    /// # Errors
+    /// As [`RigidTendonUnit::new`].
+    pub fn rigid_tendon(p: RigidTendonParameters<T>) -> Result<Self> {
+        let unit = RigidTendonUnit::new(p)?;
+        Ok(Self { class: OpenSimClass::RigidTendon(Box::new(unit)), minimum_fiber_length: T::zero() })
+    }
+
+    /// The unit, by class.
+    pub fn class(&self) -> &OpenSimClass<T> {
+        &self.class
+    }
+
+    /// OpenSim's name of its class.
+    pub fn class_name(&self) -> &'static str {
+        match self.class {
+            OpenSimClass::DeGroote(_) => "DeGrooteFregly2016Muscle",
+            OpenSimClass::Millard(_) => "Millard2012EquilibriumMuscle",
+            OpenSimClass::Thelen(_) => "Thelen2003Muscle",
+            OpenSimClass::RigidTendon(_) => "RigidTendonMuscle",
+        }
+    }
+
+    /// F_max, in N.
+    pub fn max_isometric_force(&self) -> T {
+        match &self.class {
+            OpenSimClass::DeGroote(u) => u.max_isometric_force(),
+            OpenSimClass::Millard(u) => u.max_isometric_force(),
+            OpenSimClass::Thelen(u) => u.max_isometric_force(),
+            OpenSimClass::RigidTendon(u) => u.max_isometric_force(),
+        }
+    }
+
+    /// The tendon slack length l_s, in m.
+    pub fn tendon_slack_length(&self) -> T {
+        match &self.class {
+            OpenSimClass::DeGroote(u) => u.tendon_slack_length(),
+            OpenSimClass::Millard(u) => u.tendon_slack_length(),
+            OpenSimClass::Thelen(u) => u.tendon_slack_length(),
+            OpenSimClass::RigidTendon(u) => u.tendon_slack_length(),
+        }
+    }
+
+    /// OpenSim's least fibre length for this muscle, in m, below which
+    /// OpenSim clamps the fibre (0 where it never does: De Groote's muscle, a
+    /// rigid-tendon muscle).
+    pub fn minimum_fiber_length(&self) -> T {
+        self.minimum_fiber_length
+    }
+
+    /// A trial by the implicit fixed-step integrator
+    /// ([`MusculotendonUnit::simulate`](super::MusculotendonUnit::simulate);
+    /// for a rigid-tendon muscle [`RigidTendonUnit::simulate`], which has no
+    /// state and reads neither the start nor the settings).
+    ///
+    /// # Errors
+    /// As the unit's `simulate`; [`Error::InfeasibleMusculotendon`] naming the
+    /// first sample whose fibre is shorter than
+    /// [`minimum_fiber_length`](Self::minimum_fiber_length), where OpenSim
+    /// would clamp it and the crate does not.
+    pub fn simulate(
+        &self,
+        trial: &MusculotendonTrial<'_, T>,
+        settings: &FixedStep<T>,
+    ) -> Result<MusculotendonOutput<T>> {
+        let out = match &self.class {
+            OpenSimClass::DeGroote(u) => u.simulate(trial, settings),
+            OpenSimClass::Millard(u) => u.simulate(trial, settings),
+            OpenSimClass::Thelen(u) => u.simulate(trial, settings),
+            OpenSimClass::RigidTendon(u) => u.simulate(trial),
+        }?;
+        let minimum = self.minimum_fiber_length;
+        if let Some(sample) = out.fiber_length.iter().position(|&l| l < minimum) {
+            return Err(Error::InfeasibleMusculotendon {
+                sample,
+                reason: "the fibre is shorter than OpenSim's minimum fibre length (maximum_pennation_angle; Millard's min_norm_active_fiber_length), where OpenSim clamps it and the crate's unit does not; fibre length (m)",
+                value: report(out.fiber_length[sample]),
+            });
+        }
+        Ok(out)
+    }
+}
+
+fn compliance(flags: OpenSimFlags) -> TendonCompliance {
+    if flags.ignore_tendon_compliance { TendonCompliance::Rigid } else { TendonCompliance::Compliant }
+}
+
+fn activation_mode(flags: OpenSimFlags) -> ActivationMode {
+    if flags.ignore_activation_dynamics {
+        ActivationMode::FollowsExcitation
+    } else {
+        ActivationMode::Dynamics
+    }
+}

@@ -1,0 +1,267 @@
+//! `.osim` muscles as units (issue #32): one way from a muscle to its unit,
+//! every flag of the file applied, checked against OpenSim 4.6's own numbers
+//! (`tests/data/generate_osim_unit_references.py` wrote `tests/data/io/opensim_*.csv`).
+#![cfg(feature = "io")]
+
+use approx::assert_relative_eq;
+use musculotendon::io::{self, CsvOptions, TimeBase};
+use musculotendon::musculotendon::{
+    ActivationMode, FixedStep, MusculotendonTrial, MusculotendonUnit, OpenSimClass, OpenSimFlags,
+    OpenSimUnit, Start, TendonCompliance,
+};
+use musculotendon::{Error, UnsupportedFault};
+use std::path::PathBuf;
+
+fn data(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/io").join(name)
+}
+
+fn leg() -> String {
+    std::fs::read_to_string(data("leg.osim")).unwrap()
+}
+
+/// The columns of a reference CSV, by label.
+fn reference(name: &str) -> io::Table {
+    io::read_csv(
+        data(name),
+        &CsvOptions { time: TimeBase::Rate { rate: 1.0, start: 0.0 }, ..Default::default() },
+    )
+    .unwrap()
+}
+
+/// A trial of three samples whose MTU length changes at `speed` (its one-sided
+/// differences give exactly that speed), excitation `u`.
+fn trial_at<'a>(
+    length: &'a mut Vec<f64>,
+    excitation: &'a [f64],
+    speed: f64,
+    dt: f64,
+) -> MusculotendonTrial<'a, f64> {
+    let l0 = length[0];
+    *length = (0..3).map(|i| l0 + speed * dt * i as f64).collect();
+    MusculotendonTrial::new(length, excitation, dt, excitation[0])
+}
+
+#[test]
+fn the_first_sample_of_every_leg_muscle_is_opensims_equilibrium() {
+    // Issue #32: the Millard muscle started at equilibrium with the MTU velocity (247.35 N)
+    // where OpenSim starts it at rest (180.75 N). Start::Default is OpenSim's start.
+    let model = io::read_osim(data("leg.osim")).unwrap();
+    let units = model.units().unwrap();
+    let names: Vec<&str> = units.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(names, ["mg", "lg", "sol", "ta"]);
+    let opensim = reference("opensim_leg_equilibrium.csv");
+    let column = |label: &str| opensim.column(label).unwrap();
+    let excitation = [0.3; 3];
+    for (i, (name, unit)) in units.iter().enumerate() {
+        let mut l = vec![column("mtu_length")[i]];
+        let trial = trial_at(&mut l, &excitation, column("mtu_speed")[i], 1e-4);
+        let out = unit.simulate(&trial, &FixedStep::default()).unwrap();
+        // OpenSim's equilibrium tolerances: 1e-8 F_max (Millard, Thelen), 1e-10 in F/F_max
+        // bisected (De Groote).
+        let f_max = unit.max_isometric_force();
+        assert_relative_eq!(out.tendon_force[0], column("tendon_force")[i], epsilon = 1e-7 * f_max);
+        assert_relative_eq!(out.fiber_length[0], column("fiber_length")[i], epsilon = 1e-9);
+        assert_relative_eq!(out.tendon_length[0], column("tendon_length")[i], epsilon = 1e-9);
+        assert_relative_eq!(out.pennation[0], column("pennation")[i], epsilon = 1e-6);
+        assert_eq!(out.activation[0], 0.3, "{name}");
+    }
+    // Starting the Millard muscle at equilibrium with the MTU velocity is still a choice, and differs.
+    let (_, lg) = &units[1];
+    let mut l = vec![column("mtu_length")[1]];
+    let trial = trial_at(&mut l, &excitation, column("mtu_speed")[1], 1e-4);
+    let OpenSimClass::Millard(unit) = lg.class() else { panic!("lg is a Millard muscle") };
+    let moving = unit
+        .simulate(
+            &MusculotendonTrial { start: Start::Equilibrium { activation: 0.3 }, ..trial },
+            &FixedStep::default(),
+        )
+        .unwrap();
+    assert!(moving.tendon_force[0] - column("tendon_force")[1] > 50.0, "{}", moving.tendon_force[0]);
+}
+
+#[test]
+fn a_rigid_tendon_muscle_gives_opensims_forces() {
+    let model = io::read_osim(data("leg.osim")).unwrap();
+    let unit = model.muscle("ta").unwrap().unit().unwrap();
+    let OpenSimClass::RigidTendon(ta) = unit.class() else { panic!("ta is a RigidTendonMuscle") };
+    let opensim = reference("opensim_rigid_tendon.csv");
+    let column = |label: &str| opensim.column(label).unwrap();
+    for i in 0..opensim.len() {
+        let s = ta.state(column("mtu_length")[i], column("mtu_speed")[i], column("excitation")[i]);
+        // SimmSpline evaluated as OpenSim does: to rounding.
+        assert_relative_eq!(s.fiber_length, column("fiber_length")[i], max_relative = 1e-14);
+        assert_relative_eq!(s.pennation, column("pennation")[i], max_relative = 1e-12);
+        assert_relative_eq!(s.tendon_force, column("tendon_force")[i], epsilon = 1e-9, max_relative = 1e-12);
+        assert_relative_eq!(
+            s.normalized_fiber_force * 900.0,
+            column("fiber_force")[i],
+            epsilon = 1e-9,
+            max_relative = 1e-12
+        );
+    }
+    // At the default curves' knots the spline returns OpenSim's values: F̂_a(1.045) = 0.993333, etc.
+    let p = ta.parameters();
+    assert_relative_eq!(p.active_force_length_curve.value(1.045), 0.993333, epsilon = 1e-15);
+    assert_relative_eq!(p.force_velocity_curve.value(0.0), 1.0, epsilon = 1e-15);
+    assert_relative_eq!(p.passive_force_length_curve.value(1.6), 2.0, epsilon = 1e-15);
+    // A trial: activation is the excitation; the tendon stays at its slack length.
+    let l: Vec<f64> = (0..50).map(|i| 0.3 + 0.001 * i as f64).collect();
+    let u: Vec<f64> = (0..50).map(|i| 0.02 * i as f64).collect();
+    let out = unit.simulate(&MusculotendonTrial::new(&l, &u, 1e-2, 0.0), &FixedStep::default()).unwrap();
+    assert_eq!(out.activation, u);
+    assert!(out.tendon_length.iter().all(|&t| t == 0.22));
+    assert_relative_eq!(out.fiber_velocity[10], 0.1, max_relative = 1e-9); // the path's speed, as OpenSim
+}
+
+#[test]
+fn every_flag_of_the_file_is_applied() {
+    // Issue #32: `ignore_tendon_compliance` was dropped on the way through the per-class presets.
+    let rigid = leg().replace(
+        "<max_isometric_force>1500</max_isometric_force>",
+        "<max_isometric_force>1500</max_isometric_force><ignore_tendon_compliance>true</ignore_tendon_compliance>",
+    );
+    let model = io::osim::parse_osim("rigid.osim", &rigid).unwrap();
+    let mg = model.muscle("mg").unwrap();
+    let unit = mg.unit().unwrap();
+    let OpenSimClass::DeGroote(u) = unit.class() else { panic!("mg is a De Groote muscle") };
+    assert_eq!(u.tendon_compliance(), TendonCompliance::Rigid);
+    let by_hand = MusculotendonUnit::de_groote(mg.de_groote().unwrap())
+        .unwrap()
+        .with_tendon_compliance(TendonCompliance::Rigid);
+    assert_eq!(u, &by_hand);
+    let l: Vec<f64> = (0..100).map(|i| 0.39 + 0.01 * (i as f64 * 0.05).sin()).collect();
+    let e = vec![0.3; 100];
+    let out = unit.simulate(&MusculotendonTrial::new(&l, &e, 1e-3, 0.3), &FixedStep::default()).unwrap();
+    assert!(out.tendon_length.iter().all(|&t| (t - 0.34).abs() < 1e-15));
+
+    // `ignore_activation_dynamics`: De Groote's activation is the excitation; Millard's the
+    // excitation clamped at its minimum activation; OpenSim's Thelen muscle refuses it, so does the crate.
+    let direct = leg().replace(
+        "<min_control>",
+        "<ignore_activation_dynamics>true</ignore_activation_dynamics><min_control>",
+    );
+    let model = io::osim::parse_osim("direct.osim", &direct).unwrap();
+    let u: Vec<f64> = (0..100).map(|i| if i < 50 { 0.0 } else { 0.8 }).collect();
+    let mg = model.muscle("mg").unwrap().unit().unwrap();
+    let OpenSimClass::DeGroote(inner) = mg.class() else { panic!() };
+    assert_eq!(inner.activation_mode(), ActivationMode::FollowsExcitation);
+    let out = mg.simulate(&MusculotendonTrial::new(&l, &u, 1e-3, 0.5), &FixedStep::default()).unwrap();
+    assert_eq!(out.activation, u);
+    let lg = model.muscle("lg").unwrap().unit().unwrap();
+    let out = lg.simulate(&MusculotendonTrial::new(&l, &u, 1e-3, 0.5), &FixedStep::default()).unwrap();
+    assert_eq!(out.activation[10], 0.02); // lg's minimum_activation
+    assert_eq!(out.activation[60], 0.8);
+    let e = model.muscle("sol").unwrap().unit().unwrap_err();
+    match &e {
+        Error::Unsupported { file, item, fault: UnsupportedFault::Property { property, .. } } => {
+            assert_eq!((file.as_str(), &**property), ("direct.osim", "ignore_activation_dynamics"));
+            assert!(item.contains("`sol`"), "{e}");
+        }
+        other => panic!("{other}"),
+    }
+    // The explicit forms have activation as a state: they say so.
+    let adaptive = inner.simulate_adaptive(&MusculotendonTrial::new(&l, &u, 1e-3, 0.5), &Default::default());
+    assert!(matches!(adaptive, Err(Error::InvalidInput { name: "activation_mode", .. })), "{adaptive:?}");
+
+    // A muscle switched off (`appliesForce` false) is left out of the model's units, as OpenSim leaves it out of its forces.
+    let off = leg().replace(
+        "<min_control>0.01</min_control>",
+        "<appliesForce>false</appliesForce><min_control>0.01</min_control>",
+    );
+    let model = io::osim::parse_osim("off.osim", &off).unwrap();
+    let names: Vec<String> = model.units().unwrap().into_iter().map(|(n, _)| n).collect();
+    assert_eq!(names, ["mg", "lg", "ta"]);
+}
+
+#[test]
+fn a_property_the_crate_does_not_know_is_named() {
+    for (class_text, property) in [
+        ("<KshapeActive>0.5</KshapeActive>", "Kshape_active"),
+        ("<minimum_activation>0.02</minimum_activation>", "tendon_model"),
+    ] {
+        let odd = leg().replace(class_text, &format!("{class_text}<{property}>3</{property}>"));
+        let model = io::osim::parse_osim("odd.osim", &odd).unwrap();
+        let errors: Vec<Error> = model.muscles.iter().filter_map(|m| m.unit().err()).collect();
+        assert_eq!(errors.len(), 1, "{errors:?}");
+        match &errors[0] {
+            Error::Unsupported { fault: UnsupportedFault::Property { property: p, value, .. }, .. } => {
+                assert_eq!((&**p, &**value), (property, "3"));
+            }
+            other => panic!("{other}"),
+        }
+        assert!(model.units().is_err());
+    }
+    // A rigid-tendon curve of a Function class the crate does not evaluate is named too;
+    // a PiecewiseLinearFunction is read.
+    let curve = |function: &str| {
+        leg().replace(
+            "<pennation_angle_at_optimal>0.10000000000000001</pennation_angle_at_optimal>",
+            &format!("<pennation_angle_at_optimal>0.1</pennation_angle_at_optimal><force_velocity_curve>{function}</force_velocity_curve>"),
+        )
+    };
+    let model =
+        io::osim::parse_osim("gcv.osim", &curve("<GCVSpline><x>0 1</x><y>0 1</y></GCVSpline>")).unwrap();
+    let e = model.muscle("ta").unwrap().unit().unwrap_err();
+    assert!(e.to_string().contains("force_velocity_curve") && e.to_string().contains("GCVSpline"), "{e}");
+    let linear = curve("<PiecewiseLinearFunction><x>-1 0 1</x><y>0 1 1.5</y></PiecewiseLinearFunction>");
+    let model = io::osim::parse_osim("linear.osim", &linear).unwrap();
+    let p = model.muscle("ta").unwrap().rigid_tendon().unwrap().clone();
+    assert_relative_eq!(p.force_velocity_curve.value(0.5), 1.25, epsilon = 1e-15);
+    let falling = curve("<SimmSpline><x>0 1 1</x><y>0 1 2</y></SimmSpline>");
+    let e = io::osim::parse_osim("falling.osim", &falling).unwrap_err();
+    assert!(matches!(e, Error::Format { line: Some(_), .. }), "{e}");
+}
+
+#[test]
+fn a_fibre_shorter_than_opensims_clamp_is_an_error_not_a_different_force() {
+    // OpenSim clamps a Millard fibre at max(min_norm_active_fiber_length l_opt, h / sin β_max);
+    // the crate does not clamp, and says so where a trial gets there.
+    let model = io::read_osim(data("leg.osim")).unwrap();
+    let lg = model.muscle("lg").unwrap().unit().unwrap();
+    assert_relative_eq!(lg.minimum_fiber_length(), 0.45 * 0.065, max_relative = 1e-15);
+    let sol = model.muscle("sol").unwrap().unit().unwrap();
+    assert_relative_eq!(
+        sol.minimum_fiber_length(),
+        0.04 * 0.4f64.sin() / 0.99f64.sqrt(),
+        max_relative = 1e-12
+    );
+    // A Thelen muscle whose maximum pennation is 0.45 rad clamps at 0.04 sin 0.4 / sin 0.45 m = 0.895 l_opt,
+    // above the soleus's fibre at the committed motion's first frame.
+    let clamped = leg().replace(
+        "<KshapeActive>0.5</KshapeActive>",
+        "<KshapeActive>0.5</KshapeActive><maximum_pennation_angle>0.45</maximum_pennation_angle>",
+    );
+    let model = io::osim::parse_osim("clamped.osim", &clamped).unwrap();
+    let sol = model.muscle("sol").unwrap().unit().unwrap();
+    let minimum = 0.04 * 0.4f64.sin() / 0.45f64.sin();
+    assert_relative_eq!(sol.minimum_fiber_length(), minimum, max_relative = 1e-15);
+    let l = vec![0.3357; 100];
+    let e = vec![0.3; 100];
+    let Err(err) = sol.simulate(&MusculotendonTrial::new(&l, &e, 1e-3, 0.3), &FixedStep::default()) else {
+        panic!("the fibre went below OpenSim's clamp without a word")
+    };
+    match err {
+        Error::InfeasibleMusculotendon { sample, value, .. } => {
+            assert!(value < minimum && sample == 0, "{value} at {sample}");
+        }
+        other => panic!("{other}"),
+    }
+}
+
+#[test]
+fn the_per_class_constructors_take_the_flags_too() {
+    let p = musculotendon::musculotendon::Thelen2003Parameters::new(1000.0, 0.1, 0.2);
+    let flags = OpenSimFlags { ignore_tendon_compliance: true, ..Default::default() };
+    assert!(matches!(OpenSimUnit::thelen2003(&p, flags), Err(Error::Unsupported { .. })));
+    let unit = OpenSimUnit::<f32>::de_groote(
+        &musculotendon::musculotendon::DeGrooteParameters::new(1000.0, 0.1, 0.2),
+        flags,
+    )
+    .unwrap();
+    assert_eq!(unit.class_name(), "DeGrooteFregly2016Muscle");
+    let l = vec![0.3f32; 10];
+    let u = vec![0.5f32; 10];
+    let out = unit.simulate(&MusculotendonTrial::new(&l, &u, 1e-3, 0.5), &FixedStep::default()).unwrap();
+    assert!(out.tendon_length.iter().all(|&t| t == 0.2));
+}
