@@ -111,7 +111,7 @@ macro_rules! conformance {
                 let checks = FascicleForceChecks::<T>::default();
                 let p = MuscleParameters::<T>::from_fascicle_slack_length(1000.0, 0.05).unwrap();
                 check_fascicle_force(&OneElementMuscle::thesis(p), &checks).unwrap();
-                let o = MuscleParameters::<T>::from_optimal_fibre_length(1000.0, 0.1).unwrap();
+                let o = MuscleParameters::<T>::from_optimal_fiber_length(1000.0, 0.1).unwrap();
                 check_fascicle_force(&ThelenFiber::opensim(o), &checks).unwrap();
                 // Millard's damped fibre loses force to damping while shortening: the force
                 // still rises with activation, the property checked.

@@ -891,7 +891,7 @@ fn thelen_and_millard_muscles_match_opensim_at_random_states() {
         ],
     );
     let (f_max, l0, l_s, alpha) = (1000.0, 0.1, 0.2, 0.17);
-    let parameters = MuscleParameters::from_optimal_fibre_length(f_max, l0).unwrap();
+    let parameters = MuscleParameters::from_optimal_fiber_length(f_max, l0).unwrap();
     let thelen = ThelenFiber::opensim(parameters);
     let thelen_tendon = ThelenTendon::opensim(l_s, f_max).unwrap();
     let millard =
@@ -1008,18 +1008,14 @@ fn thelen_and_millard_presets_converge_to_opensim() {
                         ..Thelen2003Parameters::new(p["fmax"], p["lopt"], p["ls"])
                     })
                     .unwrap();
-                    musculotendon_forward::errors_of(&name, refine, from, |t, s| {
-                        unit.simulate(t, s).unwrap()
-                    })
+                    musculotendon_forward::errors_of(&name, refine, from, |t, s| unit.simulate(t, s).unwrap())
                 } else {
                     let mut q = Millard2012Parameters::new(p["fmax"], p["lopt"], p["ls"]);
                     q.pennation_angle_at_optimal = p["alpha_deg"].to_radians();
                     q.fiber_damping = p["damping"];
                     q.tendon_force_length.strain_at_one_norm_force = p["strain"];
                     let unit = MusculotendonUnit::millard2012(&q).unwrap().with_tendon_compliance(compliance);
-                    musculotendon_forward::errors_of(&name, refine, from, |t, s| {
-                        unit.simulate(t, s).unwrap()
-                    })
+                    musculotendon_forward::errors_of(&name, refine, from, |t, s| unit.simulate(t, s).unwrap())
                 }
             })
             .collect();
@@ -1084,7 +1080,7 @@ fn rajagopal_paths_match_opensim() {
             );
         }
         // The unscaled leg's properties are the model's.
-        assert!(relative_eq!(leg.optimal_fibre_length(muscle), properties[k][2], max_relative = 1e-12));
+        assert!(relative_eq!(leg.optimal_fiber_length(muscle), properties[k][2], max_relative = 1e-12));
         assert!(relative_eq!(
             leg.max_isometric_force(muscle, RAJAGOPAL_SPECIFIC_TENSION),
             properties[k][1],

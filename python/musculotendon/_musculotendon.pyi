@@ -87,11 +87,11 @@ def millard_tendon_force_length(
     """OpenSim TendonForceLengthCurve (Millard 2012) at l_T / l_slack; the last three (the
     shape) together or not at all."""
 
-def thelen_active_force_length(normalized_length: npt.ArrayLike, /, *, kshape_active: float = 0.45) -> FloatArray:
+def thelen_active_force_length(normalized_length: npt.ArrayLike, /, *, KshapeActive: float = 0.45) -> FloatArray:
     """OpenSim Thelen2003Muscle active force-length curve (a Gaussian) at l / l_opt."""
 
 def thelen_passive_force_length(
-    normalized_length: npt.ArrayLike, /, *, fmax_muscle_strain: float = 0.6, kshape_passive: float = 5.0
+    normalized_length: npt.ArrayLike, /, *, FmaxMuscleStrain: float = 0.6, KshapePassive: float = 5.0
 ) -> FloatArray:
     """OpenSim Thelen2003Muscle passive force-length curve at l / l_opt."""
 
@@ -100,13 +100,13 @@ def thelen_force_velocity(
     /,
     *,
     activation: npt.ArrayLike,
-    af: float = 0.25,
-    flen: float = 1.4,
+    Af: float = 0.25,
+    Flen: float = 1.4,
     fv_linear_extrap_threshold: float = 0.95,
 ) -> FloatArray:
     """OpenSim Thelen2003Muscle force-velocity multiplier at v / v_max and activation (0-1)."""
 
-def thelen_tendon_force(normalized_tendon_length: npt.ArrayLike, /, *, fmax_tendon_strain: float = 0.04) -> FloatArray:
+def thelen_tendon_force(normalized_tendon_length: npt.ArrayLike, /, *, FmaxTendonStrain: float = 0.04) -> FloatArray:
     """OpenSim Thelen2003Muscle tendon force multiplier at l_T / l_slack."""
 
 def r_squared(*, predicted: npt.ArrayLike, reference: npt.ArrayLike) -> float:
@@ -341,7 +341,7 @@ def isometric_stiffness(
 def two_segment_fit(*, length: npt.ArrayLike, force: npt.ArrayLike, force_threshold: float = 120.0) -> dict[str, object]:
     """The toe + linear fit of AT force against length (Figure 2-6)."""
 
-def pcsa(*, volume: float, optimal_fibre_length: float) -> float:
+def pcsa(*, volume: float, optimal_fiber_length: float) -> float:
     """PCSA (m^2) = volume (m^3) / optimal fibre length (m)."""
 
 def pcsa_fractions(values: TricepsSurae, /) -> TricepsSurae:
@@ -429,6 +429,7 @@ class DeGrooteUnit:
         deactivation_time_constant: float = 0.060,
         activation_dynamics_smoothing: float = 0.1,
         ignore_tendon_compliance: bool = False,
+        ignore_activation_dynamics: bool = False,
     ) -> None: ...
     def simulate(
         self,
@@ -437,21 +438,28 @@ class DeGrooteUnit:
         excitation: npt.ArrayLike,
         sample_interval: float,
         initial_activation: float,
-        start: str = "equilibrium",
+        start: str = "default",
         order: int = 2,
     ) -> dict[str, npt.NDArray[np.float64] | npt.NDArray[np.int64]]:
         """A trial from MTU length (m) and excitation (0-1) every sample_interval s, from
-        initial_activation at start ("equilibrium" or "at_rest"), by the implicit
-        fixed-step integrator of order 1 or 2: activation, fiber_length (m), fiber_velocity
-        (m/s), pennation (rad), muscle_length (m), tendon_length (m), tendon_velocity (m/s),
-        tendon_force (N), fiber_force (N), fiber_power (W), tendon_power (W), residual,
-        evaluations (int)."""
+        initial_activation at start ("default": as OpenSim starts the muscle, "equilibrium"
+        or "at_rest"), by the implicit fixed-step integrator of order 1 or 2: activation,
+        fiber_length (m), fiber_velocity (m/s), pennation (rad), muscle_length (m),
+        tendon_length (m), tendon_velocity (m/s), tendon_force (N), fiber_force (N),
+        fiber_power (W), tendon_power (W), residual, evaluations (int). A fibre shorter
+        than OpenSim's minimum is a ValueError."""
     @property
     def parameters(self) -> dict[str, object]:
-        """The constructor's keyword arguments, every parameter included."""
+        """The constructor's keyword arguments, every parameter and flag included."""
     @property
     def ignore_tendon_compliance(self) -> bool:
         """Whether the tendon is rigid."""
+    @property
+    def ignore_activation_dynamics(self) -> bool:
+        """Whether activation is the excitation."""
+    @property
+    def minimum_fiber_length(self) -> float:
+        """OpenSim's least fibre length (m), where it clamps the fibre (0: never)."""
 
 class Millard2012Unit:
     """OpenSim's Millard2012EquilibriumMuscle as a musculotendon unit; OpenSim's property
@@ -469,11 +477,13 @@ class Millard2012Unit:
         minimum_activation: float = 0.01,
         activation_time_constant: float = 0.01,
         deactivation_time_constant: float = 0.04,
+        maximum_pennation_angle: float = 1.4706289056333368,
         active_force_length: dict[str, float] | None = None,
         fiber_force_length: dict[str, float] | None = None,
         force_velocity: dict[str, float] | None = None,
         tendon_force_length: dict[str, float] | None = None,
         ignore_tendon_compliance: bool = False,
+        ignore_activation_dynamics: bool = False,
     ) -> None: ...
     def simulate(
         self,
@@ -482,25 +492,32 @@ class Millard2012Unit:
         excitation: npt.ArrayLike,
         sample_interval: float,
         initial_activation: float,
-        start: str = "equilibrium",
+        start: str = "default",
         order: int = 2,
     ) -> dict[str, npt.NDArray[np.float64] | npt.NDArray[np.int64]]:
         """A trial from MTU length (m) and excitation (0-1) every sample_interval s, from
-        initial_activation at start ("equilibrium" or "at_rest"), by the implicit
-        fixed-step integrator of order 1 or 2: activation, fiber_length (m), fiber_velocity
-        (m/s), pennation (rad), muscle_length (m), tendon_length (m), tendon_velocity (m/s),
-        tendon_force (N), fiber_force (N), fiber_power (W), tendon_power (W), residual,
-        evaluations (int)."""
+        initial_activation at start ("default": as OpenSim starts the muscle, "equilibrium"
+        or "at_rest"), by the implicit fixed-step integrator of order 1 or 2: activation,
+        fiber_length (m), fiber_velocity (m/s), pennation (rad), muscle_length (m),
+        tendon_length (m), tendon_velocity (m/s), tendon_force (N), fiber_force (N),
+        fiber_power (W), tendon_power (W), residual, evaluations (int). A fibre shorter
+        than OpenSim's minimum is a ValueError."""
     @property
     def parameters(self) -> dict[str, object]:
-        """The constructor's keyword arguments, every parameter included."""
+        """The constructor's keyword arguments, every parameter and flag included."""
     @property
     def ignore_tendon_compliance(self) -> bool:
         """Whether the tendon is rigid."""
+    @property
+    def ignore_activation_dynamics(self) -> bool:
+        """Whether activation is the excitation."""
+    @property
+    def minimum_fiber_length(self) -> float:
+        """OpenSim's least fibre length (m), where it clamps the fibre (0: never)."""
 
 class Thelen2003Unit:
-    """OpenSim's Thelen2003Muscle as a musculotendon unit; OpenSim's property names in snake
-    case, SI."""
+    """OpenSim's Thelen2003Muscle as a musculotendon unit; OpenSim's property names as
+    OpenSim spells them, SI. OpenSim implements neither flag for this class."""
 
     def __init__(
         self,
@@ -510,16 +527,19 @@ class Thelen2003Unit:
         tendon_slack_length: float,
         pennation_angle_at_optimal: float = 0.0,
         max_contraction_velocity: float = 10.0,
-        fmax_tendon_strain: float = 0.04,
-        fmax_muscle_strain: float = 0.6,
-        kshape_active: float = 0.45,
-        kshape_passive: float = 5.0,
-        af: float = 0.25,
-        flen: float = 1.4,
+        FmaxTendonStrain: float = 0.04,
+        FmaxMuscleStrain: float = 0.6,
+        KshapeActive: float = 0.45,
+        KshapePassive: float = 5.0,
+        Af: float = 0.25,
+        Flen: float = 1.4,
         fv_linear_extrap_threshold: float = 0.95,
         activation_time_constant: float = 0.015,
         deactivation_time_constant: float = 0.05,
         minimum_activation: float = 0.01,
+        maximum_pennation_angle: float = 1.4706289056333368,
+        ignore_tendon_compliance: bool = False,
+        ignore_activation_dynamics: bool = False,
     ) -> None: ...
     def simulate(
         self,
@@ -528,21 +548,61 @@ class Thelen2003Unit:
         excitation: npt.ArrayLike,
         sample_interval: float,
         initial_activation: float,
-        start: str = "equilibrium",
+        start: str = "default",
         order: int = 2,
     ) -> dict[str, npt.NDArray[np.float64] | npt.NDArray[np.int64]]:
         """A trial from MTU length (m) and excitation (0-1) every sample_interval s, from
-        initial_activation at start ("equilibrium" or "at_rest"), by the implicit
-        fixed-step integrator of order 1 or 2: activation, fiber_length (m), fiber_velocity
-        (m/s), pennation (rad), muscle_length (m), tendon_length (m), tendon_velocity (m/s),
-        tendon_force (N), fiber_force (N), fiber_power (W), tendon_power (W), residual,
-        evaluations (int)."""
+        initial_activation at start ("default": as OpenSim starts the muscle, "equilibrium"
+        or "at_rest"), by the implicit fixed-step integrator of order 1 or 2: activation,
+        fiber_length (m), fiber_velocity (m/s), pennation (rad), muscle_length (m),
+        tendon_length (m), tendon_velocity (m/s), tendon_force (N), fiber_force (N),
+        fiber_power (W), tendon_power (W), residual, evaluations (int). A fibre shorter
+        than OpenSim's minimum is a ValueError."""
     @property
     def parameters(self) -> dict[str, object]:
-        """The constructor's keyword arguments, every parameter included."""
+        """The constructor's keyword arguments, every parameter and flag included."""
     @property
     def ignore_tendon_compliance(self) -> bool:
         """Whether the tendon is rigid."""
+    @property
+    def ignore_activation_dynamics(self) -> bool:
+        """Whether activation is the excitation."""
+    @property
+    def minimum_fiber_length(self) -> float:
+        """OpenSim's least fibre length (m), where it clamps the fibre (0: never)."""
+
+class RigidTendonUnit:
+    """OpenSim's RigidTendonMuscle: no state, the tendon at its slack length, activation the
+    excitation; its curves dicts ({"function": "SimmSpline", "x": [...], "y": [...]}, a
+    PiecewiseLinearFunction, or {"function": "Constant", "value": v}), OpenSim's defaults
+    where left out."""
+
+    def __init__(
+        self,
+        *,
+        max_isometric_force: float,
+        optimal_fiber_length: float,
+        tendon_slack_length: float,
+        pennation_angle_at_optimal: float = 0.0,
+        max_contraction_velocity: float = 10.0,
+        active_force_length_curve: dict[str, object] | None = None,
+        passive_force_length_curve: dict[str, object] | None = None,
+        force_velocity_curve: dict[str, object] | None = None,
+    ) -> None: ...
+    def simulate(
+        self,
+        *,
+        mtu_length: npt.ArrayLike,
+        excitation: npt.ArrayLike,
+        sample_interval: float,
+        initial_activation: float = 0.0,
+        start: str = "default",
+        order: int = 2,
+    ) -> dict[str, npt.NDArray[np.float64] | npt.NDArray[np.int64]]:
+        """A trial, as the other OpenSim units' simulate (start and order not read: no state)."""
+    @property
+    def parameters(self) -> dict[str, object]:
+        """The constructor's keyword arguments, the curves as dicts."""
 
 class ThesisUnit:
     """The thesis's MG as a musculotendon unit: Eq. 3-1 in series with the Achilles tendon of
@@ -556,10 +616,10 @@ class ThesisUnit:
         excitation: npt.ArrayLike,
         sample_interval: float,
         initial_activation: float,
-        start: str = "equilibrium",
+        start: str = "default",
         order: int = 2,
     ) -> dict[str, npt.NDArray[np.float64] | npt.NDArray[np.int64]]:
-        """A trial, as the OpenSim units' simulate."""
+        """A trial, as the OpenSim units' simulate ("default": at equilibrium)."""
 
 class ThesisTwoElementUnit:
     """The thesis's two-element (slow/fast) MG as a musculotendon unit (Eq. 3-2)."""
@@ -573,7 +633,7 @@ class ThesisTwoElementUnit:
         fast_excitation: npt.ArrayLike,
         sample_interval: float,
         initial_activation: float,
-        start: str = "equilibrium",
+        start: str = "default",
         order: int = 2,
     ) -> dict[str, npt.NDArray[np.float64] | npt.NDArray[np.int64]]:
         """A trial from slow and fast excitations; activation is samples x 2."""

@@ -210,9 +210,9 @@ fn two_segment_fit<'py>(
 
 /// PCSA = V / l_f,opt (m²) from muscle volume (m³) and optimal fibre length (m) (2.2.3).
 #[pyfunction]
-#[pyo3(signature = (*, volume, optimal_fibre_length))]
-fn pcsa(volume: f64, optimal_fibre_length: f64) -> PyResult<f64> {
-    achilles::pcsa(volume, optimal_fibre_length).map_err(to_py)
+#[pyo3(signature = (*, volume, optimal_fiber_length))]
+fn pcsa(volume: f64, optimal_fiber_length: f64) -> PyResult<f64> {
+    achilles::pcsa(volume, optimal_fiber_length).map_err(to_py)
 }
 
 /// Each triceps surae value over their sum (the fractional PCSAs of Eq. 2-2 from PCSAs): a

@@ -303,45 +303,47 @@ fn millard_tendon_force_length<'py>(
 }
 
 /// OpenSim's `Thelen2003Muscle` active force-length curve (a Gaussian of width
-/// `kshape_active`, default 0.45) at l / l_opt.
+/// `KshapeActive`, default 0.45) at l / l_opt.
 #[pyfunction]
-#[pyo3(signature = (normalized_length, *, kshape_active = 0.45))]
+#[allow(non_snake_case)]
+#[pyo3(signature = (normalized_length, *, KshapeActive = 0.45))]
 fn thelen_active_force_length<'py>(
     normalized_length: &Bound<'py, PyAny>,
-    kshape_active: f64,
+    KshapeActive: f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let curve = GaussianForceLength::<f64>::new(kshape_active).map_err(to_py)?;
+    let curve = GaussianForceLength::<f64>::new(KshapeActive).map_err(to_py)?;
     map_array("normalized_length", normalized_length, move |l| curve.force(l))
 }
 
 /// OpenSim's `Thelen2003Muscle` passive force-length curve at l / l_opt, with
-/// `fmax_muscle_strain` (`FmaxMuscleStrain`, default 0.6) and `kshape_passive`
-/// (`KshapePassive`, default 5).
+/// `FmaxMuscleStrain` (default 0.6) and `KshapePassive` (default 5).
 #[pyfunction]
-#[pyo3(signature = (normalized_length, *, fmax_muscle_strain = 0.6, kshape_passive = 5.0))]
+#[allow(non_snake_case)]
+#[pyo3(signature = (normalized_length, *, FmaxMuscleStrain = 0.6, KshapePassive = 5.0))]
 fn thelen_passive_force_length<'py>(
     normalized_length: &Bound<'py, PyAny>,
-    fmax_muscle_strain: f64,
-    kshape_passive: f64,
+    FmaxMuscleStrain: f64,
+    KshapePassive: f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let curve = ThelenPassiveForceLength::<f64>::new(fmax_muscle_strain, kshape_passive).map_err(to_py)?;
+    let curve = ThelenPassiveForceLength::<f64>::new(FmaxMuscleStrain, KshapePassive).map_err(to_py)?;
     map_array("normalized_length", normalized_length, move |l| curve.force(l))
 }
 
 /// OpenSim's `Thelen2003Muscle` force-velocity multiplier at v / v_max (shortening
-/// negative) and activation (0–1, per sample), with `af` (`Af`, 0.25), `flen` (`Flen`, 1.4)
+/// negative) and activation (0–1, per sample), with `Af` (0.25), `Flen` (1.4)
 /// and `fv_linear_extrap_threshold` (0.95); floored at 0 as OpenSim's `calcfvInv` is.
 #[pyfunction]
-#[pyo3(signature = (velocity_over_vmax, *, activation, af = 0.25, flen = 1.4, fv_linear_extrap_threshold = 0.95))]
+#[allow(non_snake_case)]
+#[pyo3(signature = (velocity_over_vmax, *, activation, Af = 0.25, Flen = 1.4, fv_linear_extrap_threshold = 0.95))]
 fn thelen_force_velocity<'py>(
     velocity_over_vmax: &Bound<'py, PyAny>,
     activation: &Bound<'py, PyAny>,
-    af: f64,
-    flen: f64,
+    Af: f64,
+    Flen: f64,
     fv_linear_extrap_threshold: f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     // (v_max only converts l_opt/s to v / v_max, which the curve is given directly.)
-    let curve = ThelenForceVelocity::<f64>::new(af, flen, fv_linear_extrap_threshold, 10.0).map_err(to_py)?;
+    let curve = ThelenForceVelocity::<f64>::new(Af, Flen, fv_linear_extrap_threshold, 10.0).map_err(to_py)?;
     let arrays = [series("velocity_over_vmax", velocity_over_vmax)?, series("activation", activation)?];
     let [x, a] = [0, 1].map(|k| contiguous(&arrays[k]));
     checked(&[("velocity_over_vmax", &x), ("activation", &a)])?;
@@ -360,14 +362,15 @@ fn thelen_force_velocity<'py>(
 }
 
 /// OpenSim's `Thelen2003Muscle` tendon force multiplier at l_T / l_slack, with
-/// `fmax_tendon_strain` (`FmaxTendonStrain`, default 0.04).
+/// `FmaxTendonStrain` (default 0.04).
 #[pyfunction]
-#[pyo3(signature = (normalized_tendon_length, *, fmax_tendon_strain = 0.04))]
+#[allow(non_snake_case)]
+#[pyo3(signature = (normalized_tendon_length, *, FmaxTendonStrain = 0.04))]
 fn thelen_tendon_force<'py>(
     normalized_tendon_length: &Bound<'py, PyAny>,
-    fmax_tendon_strain: f64,
+    FmaxTendonStrain: f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let curve = ThelenTendonCurve::<f64>::new(fmax_tendon_strain).map_err(to_py)?;
+    let curve = ThelenTendonCurve::<f64>::new(FmaxTendonStrain).map_err(to_py)?;
     map_array("normalized_tendon_length", normalized_tendon_length, move |l| curve.normalized_force(l))
 }
 

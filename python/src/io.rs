@@ -3,7 +3,7 @@
 //! units; angles in rad).
 
 use crate::convert::*;
-use crate::units::{DeGrooteUnit, Millard2012Unit, Thelen2003Unit};
+use crate::units::{DeGrooteUnit, Millard2012Unit, RigidTendonUnit, Thelen2003Unit};
 use musculotendon::io::osim::{Coordinate, CoordinateKind, MuscleModel};
 use musculotendon::io::{
     self as lab, Angles, CsvOptions, Markers, MuscleAnalysis, OsimModel, Table, TimeBase,
@@ -183,9 +183,10 @@ fn read_c3d<'py>(py: Python<'py>, path: std::path::PathBuf) -> PyResult<Bound<'p
 
 /// Reads an OpenSim model (`musculotendon::io::read_osim`): a dict of `name`,
 /// `coordinates` (name → {"joint", "kind": "rotational", "translational" or "unknown"}) and
-/// `muscles` (name → {"class", "unit": the crate's unit of its parameters — a
-/// DeGrooteUnit, Millard2012Unit or Thelen2003Unit — or None where the crate does not
-/// model it, "unsupported": why (or None), "ignore_tendon_compliance",
+/// `muscles` (name → {"class", "unit": the crate's unit of it, every flag of the file
+/// applied (`OsimMuscle::unit`) — a DeGrooteUnit, Millard2012Unit, Thelen2003Unit or
+/// RigidTendonUnit — or None where the crate does not model it, "unsupported": why (or
+/// None), "ignore_tendon_compliance",
 /// "ignore_activation_dynamics", "applies_force"}).
 #[pyfunction]
 fn read_osim<'py>(py: Python<'py>, path: std::path::PathBuf) -> PyResult<Bound<'py, PyDict>> {
@@ -204,23 +205,22 @@ fn read_osim<'py>(py: Python<'py>, path: std::path::PathBuf) -> PyResult<Bound<'
     for m in &model.muscles {
         let entry = PyDict::new(py);
         entry.set_item("class", &m.class)?;
-        let rigid = m.ignore_tendon_compliance;
-        let unit: PyResult<Bound<'py, PyAny>> = match &m.model {
-            MuscleModel::DeGroote(p) => {
-                Ok(Bound::new(py, DeGrooteUnit::from_parameters(*p, rigid)?)?.into_any())
+        // The crate's one way from a muscle to its unit decides what is supported.
+        let unit: PyResult<Bound<'py, PyAny>> = match (m.unit(), &m.model) {
+            (Err(e), _) => Err(to_py(e)),
+            (Ok(_), MuscleModel::DeGroote(p)) => {
+                Ok(Bound::new(py, DeGrooteUnit::from_parameters(*p, m.flags())?)?.into_any())
             }
-            MuscleModel::Millard(p) => {
-                Ok(Bound::new(py, Millard2012Unit::from_parameters(**p, rigid)?)?.into_any())
+            (Ok(_), MuscleModel::Millard(p)) => {
+                Ok(Bound::new(py, Millard2012Unit::from_parameters(**p, m.flags())?)?.into_any())
             }
-            MuscleModel::Thelen(_) if rigid => Err(PyValueError::new_err(
-                "a Thelen2003Muscle with ignore_tendon_compliance: the crate's Thelen unit has a compliant tendon, as OpenSim's",
-            )),
-            MuscleModel::Thelen(p) => {
-                Ok(Bound::new(py, Thelen2003Unit::from_parameters(*p, false)?)?.into_any())
+            (Ok(_), MuscleModel::Thelen(p)) => {
+                Ok(Bound::new(py, Thelen2003Unit::from_parameters(*p, m.flags())?)?.into_any())
             }
-            MuscleModel::Unsupported { .. } => {
-                Err(m.supported().err().map(to_py).unwrap_or_else(|| PyValueError::new_err("unsupported")))
+            (Ok(_), MuscleModel::RigidTendon(p)) => {
+                Ok(Bound::new(py, RigidTendonUnit::from_parameters((**p).clone())?)?.into_any())
             }
+            (Ok(_), MuscleModel::Unsupported { .. }) => Err(PyValueError::new_err("unsupported")),
         };
         match unit {
             Ok(unit) => {
@@ -232,7 +232,7 @@ fn read_osim<'py>(py: Python<'py>, path: std::path::PathBuf) -> PyResult<Bound<'
                 entry.set_item("unsupported", e.value(py).str()?)?;
             }
         }
-        entry.set_item("ignore_tendon_compliance", rigid)?;
+        entry.set_item("ignore_tendon_compliance", m.ignore_tendon_compliance)?;
         entry.set_item("ignore_activation_dynamics", m.ignore_activation_dynamics)?;
         entry.set_item("applies_force", m.applies_force)?;
         muscles.set_item(&m.name, entry)?;

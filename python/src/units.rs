@@ -1,27 +1,31 @@
-//! Musculotendon units: OpenSim's De Groote, Millard and Thelen muscles, each an
-//! activation, fibre, pennation model and tendon in series driven by MTU length and
-//! excitation, simulated by the crate's implicit fixed-step integrator.
+//! Musculotendon units: OpenSim's De Groote, Millard, Thelen and rigid-tendon muscles, each
+//! the crate's `OpenSimUnit` (every flag of an `.osim` applied, as `OsimMuscle::unit`), and
+//! the thesis's, driven by MTU length and excitation, simulated by the crate's implicit
+//! fixed-step integrator.
 
 use crate::convert::*;
 use crate::curves::MillardCurves;
-use musculotendon::Tendon;
 use musculotendon::musculotendon::{
-    ActivationState, DeGrooteParameters, FixedStep, FixedWidth, Millard2012Parameters, MusculotendonTrial,
-    MusculotendonUnit, PennationModel, Start, StepOrder, TendonCompliance, Thelen2003Parameters,
-    ThesisTwoElementUnit as TwoElementUnit, ThesisUnit as OneElementUnit, UnitActivation, UnitFiber,
+    ActivationState, DeGrooteParameters, FixedStep, FixedWidth, Millard2012Parameters, MusculotendonOutput,
+    MusculotendonTrial, MusculotendonUnit, OpenSimFlags, OpenSimUnit, RigidTendonParameters, Start,
+    StepOrder, Thelen2003Parameters, ThesisTwoElementUnit as TwoElementUnit, ThesisUnit as OneElementUnit,
 };
+use musculotendon::opensim::{FunctionKind, OpenSimFunction};
 use pyo3::types::PyDict;
 
-/// A trial's start: "equilibrium" (the force balance solved at the first sample, the
-/// MTU velocity given to the fibre) or "at_rest" (the fibre at rest, as OpenSim's
-/// equilibrium muscles start), at activation `activation`.
+/// A trial's start: "default" (as the tool the unit mirrors starts it: OpenSim's Millard
+/// muscle at rest, its Thelen muscle with the MTU velocity split by stiffness, its De
+/// Groote muscle and the thesis's units at equilibrium), "equilibrium" (the force balance
+/// solved at the first sample, the MTU velocity given to the fibre) or "at_rest" (the
+/// fibre at rest), at activation `activation`.
 fn start<E>(kind: &str, activation: E) -> PyResult<Start<f64, E>> {
     match kind {
+        "default" => Ok(Start::Default { activation }),
         "equilibrium" => Ok(Start::Equilibrium { activation }),
         "at_rest" => Ok(Start::AtRest { activation }),
-        other => {
-            Err(PyValueError::new_err(format!("start `{other}`: must be \"equilibrium\" or \"at_rest\"")))
-        }
+        other => Err(PyValueError::new_err(format!(
+            "start `{other}`: must be \"default\", \"equilibrium\" or \"at_rest\""
+        ))),
     }
 }
 
@@ -34,40 +38,35 @@ fn step_order(order: u8) -> PyResult<StepOrder> {
     }
 }
 
-/// OpenSim's `ignore_tendon_compliance`.
-fn compliance(ignore_tendon_compliance: bool) -> TendonCompliance {
-    if ignore_tendon_compliance { TendonCompliance::Rigid } else { TendonCompliance::Compliant }
-}
-
-/// Any unit's trial (`MusculotendonUnit::simulate`) with the GIL released, as a dict of
-/// its output series; `excitation` per sample and element (a float, or [slow, fast]), and
-/// activation returned alike (an array, or samples × 2).
+/// Any unit's trial (`run`: its `simulate`) with the GIL released, as a dict of its output
+/// series; `excitation` per sample and element (a float, or [slow, fast]), and activation
+/// returned alike (an array, or samples × 2).
 #[allow(clippy::too_many_arguments)]
-fn simulate<'py, A, M, Tn, P>(
+fn simulate<'py, E>(
     py: Python<'py>,
-    unit: &MusculotendonUnit<f64, A, M, Tn, P>,
     mtu_length: &Bound<'py, PyAny>,
-    excitation: &[A::State],
+    excitation: &[E],
     sample_interval: f64,
     initial_activation: f64,
     start_kind: &str,
     order: u8,
+    run: impl FnOnce(
+        &MusculotendonTrial<'_, f64, E>,
+        &FixedStep<f64>,
+    ) -> musculotendon::Result<MusculotendonOutput<f64, E>>
+    + Send,
 ) -> PyResult<Bound<'py, PyDict>>
 where
-    A: UnitActivation<f64> + Sync,
-    A::State: Send + Sync,
-    M: UnitFiber<f64, Activation = A::State> + Sync,
-    Tn: Tendon<f64> + Sync,
-    P: PennationModel<f64> + Sync,
+    E: ActivationState<f64> + Send + Sync,
 {
     let settings = FixedStep { order: step_order(order)?, ..FixedStep::default() };
-    let start = start(start_kind, A::State::splat(initial_activation))?;
+    let start = start(start_kind, E::splat(initial_activation))?;
     let l = series("mtu_length", mtu_length)?;
     let l = contiguous(&l);
     let trial = MusculotendonTrial { mtu_length: &l, excitation, sample_interval, start };
-    let out = py.detach(|| unit.simulate(&trial, &settings)).map_err(to_py)?;
+    let out = py.detach(|| run(&trial, &settings)).map_err(to_py)?;
     let d = PyDict::new(py);
-    let count = A::State::COUNT;
+    let count = E::COUNT;
     let flat: Vec<f64> = out.activation.iter().flat_map(|a| (0..count).map(move |i| a.get(i))).collect();
     if count == 1 {
         d.set_item("activation", PyArray1::from_vec(py, flat))?;
@@ -94,27 +93,28 @@ where
     Ok(d)
 }
 
-/// A unit's Python class: the struct (the unit, its parameters, its tendon compliance) and
-/// the methods every unit has — `simulate`, the `parameters` dict, pickling through the
-/// constructor, `repr` — besides its constructor `new`. `keywords(&self, py)` (written per
-/// class) gives the constructor's keyword arguments that rebuild it.
+/// A unit's Python class of OpenSim: the struct (the crate's `OpenSimUnit`, its parameters,
+/// the file's flags) and the methods every such unit has — `simulate`, the `parameters`
+/// dict, the flags, pickling through the constructor, `repr` — besides its constructor
+/// `new`. `keywords(&self, py)` (written per class) gives the constructor's keyword
+/// arguments that rebuild it, flags excluded.
 macro_rules! unit_class {
-    ($(#[$doc:meta])* $class:ident, $unit:ty, $parameters:ty, $build:path, { $($new:tt)* }) => {
+    ($(#[$doc:meta])* $class:ident, $parameters:ty, $build:expr, { $($new:tt)* }) => {
         $(#[$doc])*
         #[pyclass(module = "musculotendon._musculotendon", frozen)]
         pub(crate) struct $class {
-            unit: $unit,
+            unit: OpenSimUnit<f64>,
             parameters: $parameters,
-            ignore_tendon_compliance: bool,
+            flags: OpenSimFlags,
         }
 
         impl $class {
-            /// The unit of `parameters` (the constructor's, and `read_osim`'s, one way in).
-            pub(crate) fn from_parameters(parameters: $parameters, ignore_tendon_compliance: bool) -> PyResult<Self> {
-                let unit = $build(&parameters)
-                    .map_err(to_py)?
-                    .with_tendon_compliance(compliance(ignore_tendon_compliance));
-                Ok(Self { unit, parameters, ignore_tendon_compliance })
+            /// The unit of `parameters` with `flags` (the constructor's, and `read_osim`'s,
+            /// one way in: the crate's `OpenSimUnit`, as `OsimMuscle::unit` builds it).
+            pub(crate) fn from_parameters(parameters: $parameters, flags: OpenSimFlags) -> PyResult<Self> {
+                let build: fn(&$parameters, OpenSimFlags) -> musculotendon::Result<OpenSimUnit<f64>> = $build;
+                let unit = build(&parameters, flags).map_err(to_py)?;
+                Ok(Self { unit, parameters, flags })
             }
         }
 
@@ -123,17 +123,18 @@ macro_rules! unit_class {
             $($new)*
 
             /// A trial from MTU length (m) and excitation (0–1) sampled every
-            /// `sample_interval` s, from `initial_activation` at `start` ("equilibrium":
-            /// the force balance solved at the first sample with the MTU velocity given to
-            /// the fibre; "at_rest": the fibre at rest, as OpenSim's equilibrium muscles
-            /// start), by the crate's implicit fixed-step integrator (the backward
+            /// `sample_interval` s, from `initial_activation` at `start` ("default": as
+            /// OpenSim starts this muscle; "equilibrium": the force balance solved at the
+            /// first sample with the MTU velocity given to the fibre; "at_rest": the fibre
+            /// at rest), by the crate's implicit fixed-step integrator (the backward
             /// difference formula of `order` 1 or 2) at the data's rate, with the GIL
             /// released. A dict of arrays: activation, fiber_length (m), fiber_velocity
             /// (m/s), pennation (rad), muscle_length (m, along the tendon), tendon_length
             /// (m), tendon_velocity (m/s), tendon_force (N), fiber_force (N, along the
             /// fibre), fiber_power and tendon_power (W, positive doing work), residual
-            /// (the force balance's, F_T/F_max) and evaluations (int, per sample).
-            #[pyo3(signature = (*, mtu_length, excitation, sample_interval, initial_activation, start = "equilibrium", order = 2))]
+            /// (the force balance's, F_T/F_max) and evaluations (int, per sample). A fibre
+            /// shorter than OpenSim's minimum (where OpenSim clamps it) is a ValueError.
+            #[pyo3(signature = (*, mtu_length, excitation, sample_interval, initial_activation, start = "default", order = 2))]
             #[allow(clippy::too_many_arguments)]
             fn simulate<'py>(
                 &self,
@@ -147,25 +148,43 @@ macro_rules! unit_class {
             ) -> PyResult<Bound<'py, PyDict>> {
                 let e = series("excitation", excitation)?;
                 let e = contiguous(&e);
-                simulate(py, &self.unit, mtu_length, &e, sample_interval, initial_activation, start, order)
+                let unit = &self.unit;
+                simulate(py, mtu_length, &e, sample_interval, initial_activation, start, order, |t, s| unit.simulate(t, s))
             }
 
             /// The constructor's keyword arguments (OpenSim's property names, SI), every
-            /// parameter included.
+            /// parameter and flag included.
             #[getter]
             fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-                self.keywords(py)
+                let d = self.keywords(py)?;
+                d.set_item("ignore_tendon_compliance", self.flags.ignore_tendon_compliance)?;
+                d.set_item("ignore_activation_dynamics", self.flags.ignore_activation_dynamics)?;
+                Ok(d)
             }
 
             /// Whether the tendon is rigid (OpenSim's `ignore_tendon_compliance`).
             #[getter]
             fn ignore_tendon_compliance(&self) -> bool {
-                self.ignore_tendon_compliance
+                self.flags.ignore_tendon_compliance
+            }
+
+            /// Whether activation is the excitation (OpenSim's `ignore_activation_dynamics`).
+            #[getter]
+            fn ignore_activation_dynamics(&self) -> bool {
+                self.flags.ignore_activation_dynamics
+            }
+
+            /// OpenSim's least fibre length for this muscle (m), where OpenSim clamps the
+            /// fibre and `simulate` raises (0: never).
+            #[getter]
+            fn minimum_fiber_length(&self) -> f64 {
+                self.unit.minimum_fiber_length()
             }
 
             /// Pickling (Dask tasks carry units): rebuilt through the validating constructor.
             fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
-                reduce_with(slf.as_any(), None, slf.get().keywords(slf.py())?)
+                let this = slf.get();
+                reduce_with(slf.as_any(), None, this.parameters(slf.py())?)
             }
 
             fn __repr__(&self) -> String {
@@ -186,9 +205,8 @@ unit_class! {
     /// fixed-width pennation and compliant tendon in series). Parameters are OpenSim's
     /// property names, in SI, as keywords; those left out take OpenSim's defaults.
     DeGrooteUnit,
-    musculotendon::musculotendon::DeGrooteUnit<f64>,
     DeGrooteParameters<f64>,
-    MusculotendonUnit::de_groote,
+    |p, flags| OpenSimUnit::de_groote(p, flags),
     {
     #[new]
     #[pyo3(signature = (
@@ -196,7 +214,7 @@ unit_class! {
         max_contraction_velocity = 10.0, tendon_strain_at_one_norm_force = 0.049,
         passive_fiber_strain_at_one_norm_force = 0.6, active_force_width_scale = 1.0,
         activation_time_constant = 0.015, deactivation_time_constant = 0.060, activation_dynamics_smoothing = 0.1,
-        ignore_tendon_compliance = false,
+        ignore_tendon_compliance = false, ignore_activation_dynamics = false,
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -212,6 +230,7 @@ unit_class! {
         deactivation_time_constant: f64,
         activation_dynamics_smoothing: f64,
         ignore_tendon_compliance: bool,
+        ignore_activation_dynamics: bool,
     ) -> PyResult<Self> {
         let parameters = DeGrooteParameters {
             max_isometric_force,
@@ -226,7 +245,7 @@ unit_class! {
             deactivation_time_constant,
             activation_dynamics_smoothing,
         };
-        Self::from_parameters(parameters, ignore_tendon_compliance)
+        Self::from_parameters(parameters, OpenSimFlags { ignore_tendon_compliance, ignore_activation_dynamics })
     }
     }
 }
@@ -234,7 +253,7 @@ unit_class! {
 impl DeGrooteUnit {
     fn keywords<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let p = &self.parameters;
-        let d = float_dict(
+        float_dict(
             py,
             &[
                 ("max_isometric_force", p.max_isometric_force),
@@ -249,9 +268,7 @@ impl DeGrooteUnit {
                 ("deactivation_time_constant", p.deactivation_time_constant),
                 ("activation_dynamics_smoothing", p.activation_dynamics_smoothing),
             ],
-        )?;
-        d.set_item("ignore_tendon_compliance", self.ignore_tendon_compliance)?;
-        Ok(d)
+        )
     }
 }
 
@@ -264,17 +281,16 @@ unit_class! {
     /// `tendon_force_length`, with the keys of the `millard_*` curve functions); those
     /// left out take OpenSim 4.6's defaults.
     Millard2012Unit,
-    musculotendon::musculotendon::Millard2012Unit<f64>,
     Millard2012Parameters<f64>,
-    MusculotendonUnit::millard2012,
+    |p, flags| OpenSimUnit::millard2012(p, flags),
     {
     #[new]
     #[pyo3(signature = (
         *, max_isometric_force, optimal_fiber_length, tendon_slack_length, pennation_angle_at_optimal = 0.0,
         max_contraction_velocity = 10.0, fiber_damping = 0.1, minimum_activation = 0.01,
-        activation_time_constant = 0.01, deactivation_time_constant = 0.04, active_force_length = None,
-        fiber_force_length = None, force_velocity = None, tendon_force_length = None,
-        ignore_tendon_compliance = false,
+        activation_time_constant = 0.01, deactivation_time_constant = 0.04, maximum_pennation_angle = 1.4706289056333368,
+        active_force_length = None, fiber_force_length = None, force_velocity = None, tendon_force_length = None,
+        ignore_tendon_compliance = false, ignore_activation_dynamics = false,
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -287,11 +303,13 @@ unit_class! {
         minimum_activation: f64,
         activation_time_constant: f64,
         deactivation_time_constant: f64,
+        maximum_pennation_angle: f64,
         active_force_length: Option<Bound<'_, PyDict>>,
         fiber_force_length: Option<Bound<'_, PyDict>>,
         force_velocity: Option<Bound<'_, PyDict>>,
         tendon_force_length: Option<Bound<'_, PyDict>>,
         ignore_tendon_compliance: bool,
+        ignore_activation_dynamics: bool,
     ) -> PyResult<Self> {
         let curves = MillardCurves::read([active_force_length, fiber_force_length, force_velocity, tendon_force_length])?;
         let parameters = Millard2012Parameters {
@@ -308,8 +326,9 @@ unit_class! {
             fiber_force_length: curves.fiber_force_length,
             force_velocity: curves.force_velocity,
             tendon_force_length: curves.tendon_force_length,
+            maximum_pennation_angle,
         };
-        Self::from_parameters(parameters, ignore_tendon_compliance)
+        Self::from_parameters(parameters, OpenSimFlags { ignore_tendon_compliance, ignore_activation_dynamics })
     }
     }
 }
@@ -329,6 +348,7 @@ impl Millard2012Unit {
                 ("minimum_activation", p.minimum_activation),
                 ("activation_time_constant", p.activation_time_constant),
                 ("deactivation_time_constant", p.deactivation_time_constant),
+                ("maximum_pennation_angle", p.maximum_pennation_angle),
             ],
         )?;
         MillardCurves {
@@ -338,7 +358,6 @@ impl Millard2012Unit {
             tendon_force_length: p.tendon_force_length,
         }
         .write(py, &d)?;
-        d.set_item("ignore_tendon_compliance", self.ignore_tendon_compliance)?;
         Ok(d)
     }
 }
@@ -347,37 +366,42 @@ unit_class! {
     /// OpenSim's `Thelen2003Muscle` as a musculotendon unit: Thelen's fibre (Gaussian
     /// active curve, exponential passive curve, activation-dependent force-velocity
     /// relation), tendon, first-order activation and fixed-width pennation. Parameters are
-    /// OpenSim's property names in snake case (`fmax_tendon_strain` is `FmaxTendonStrain`),
-    /// in SI, as keywords; those left out take OpenSim 4.6's defaults.
+    /// OpenSim's property names as OpenSim spells them (`FmaxTendonStrain`, `Af`, …), in
+    /// SI, as keywords; those left out take OpenSim 4.6's defaults. OpenSim 4.6 implements
+    /// neither flag for this class, and neither does the crate (a ValueError).
     Thelen2003Unit,
-    musculotendon::musculotendon::Thelen2003Unit<f64>,
     Thelen2003Parameters<f64>,
-    MusculotendonUnit::thelen2003,
+    |p, flags| OpenSimUnit::thelen2003(p, flags),
     {
     #[new]
     #[pyo3(signature = (
         *, max_isometric_force, optimal_fiber_length, tendon_slack_length, pennation_angle_at_optimal = 0.0,
-        max_contraction_velocity = 10.0, fmax_tendon_strain = 0.04, fmax_muscle_strain = 0.6,
-        kshape_active = 0.45, kshape_passive = 5.0, af = 0.25, flen = 1.4, fv_linear_extrap_threshold = 0.95,
+        max_contraction_velocity = 10.0, FmaxTendonStrain = 0.04, FmaxMuscleStrain = 0.6,
+        KshapeActive = 0.45, KshapePassive = 5.0, Af = 0.25, Flen = 1.4, fv_linear_extrap_threshold = 0.95,
         activation_time_constant = 0.015, deactivation_time_constant = 0.05, minimum_activation = 0.01,
+        maximum_pennation_angle = 1.4706289056333368, ignore_tendon_compliance = false,
+        ignore_activation_dynamics = false,
     ))]
-    #[allow(clippy::too_many_arguments)]
+    #[allow(clippy::too_many_arguments, non_snake_case)]
     fn new(
         max_isometric_force: f64,
         optimal_fiber_length: f64,
         tendon_slack_length: f64,
         pennation_angle_at_optimal: f64,
         max_contraction_velocity: f64,
-        fmax_tendon_strain: f64,
-        fmax_muscle_strain: f64,
-        kshape_active: f64,
-        kshape_passive: f64,
-        af: f64,
-        flen: f64,
+        FmaxTendonStrain: f64,
+        FmaxMuscleStrain: f64,
+        KshapeActive: f64,
+        KshapePassive: f64,
+        Af: f64,
+        Flen: f64,
         fv_linear_extrap_threshold: f64,
         activation_time_constant: f64,
         deactivation_time_constant: f64,
         minimum_activation: f64,
+        maximum_pennation_angle: f64,
+        ignore_tendon_compliance: bool,
+        ignore_activation_dynamics: bool,
     ) -> PyResult<Self> {
         let parameters = Thelen2003Parameters {
             max_isometric_force,
@@ -385,19 +409,19 @@ unit_class! {
             tendon_slack_length,
             pennation_angle_at_optimal,
             max_contraction_velocity,
-            fmax_tendon_strain,
-            fmax_muscle_strain,
-            kshape_active,
-            kshape_passive,
-            af,
-            flen,
+            fmax_tendon_strain: FmaxTendonStrain,
+            fmax_muscle_strain: FmaxMuscleStrain,
+            kshape_active: KshapeActive,
+            kshape_passive: KshapePassive,
+            af: Af,
+            flen: Flen,
             fv_linear_extrap_threshold,
             activation_time_constant,
             deactivation_time_constant,
             minimum_activation,
+            maximum_pennation_angle,
         };
-        // (OpenSim's Thelen2003Muscle has no rigid-tendon mode.)
-        Self::from_parameters(parameters, false)
+        Self::from_parameters(parameters, OpenSimFlags { ignore_tendon_compliance, ignore_activation_dynamics })
     }
     }
 }
@@ -413,17 +437,176 @@ impl Thelen2003Unit {
                 ("tendon_slack_length", p.tendon_slack_length),
                 ("pennation_angle_at_optimal", p.pennation_angle_at_optimal),
                 ("max_contraction_velocity", p.max_contraction_velocity),
-                ("fmax_tendon_strain", p.fmax_tendon_strain),
-                ("fmax_muscle_strain", p.fmax_muscle_strain),
-                ("kshape_active", p.kshape_active),
-                ("kshape_passive", p.kshape_passive),
-                ("af", p.af),
-                ("flen", p.flen),
+                ("FmaxTendonStrain", p.fmax_tendon_strain),
+                ("FmaxMuscleStrain", p.fmax_muscle_strain),
+                ("KshapeActive", p.kshape_active),
+                ("KshapePassive", p.kshape_passive),
+                ("Af", p.af),
+                ("Flen", p.flen),
                 ("fv_linear_extrap_threshold", p.fv_linear_extrap_threshold),
                 ("activation_time_constant", p.activation_time_constant),
                 ("deactivation_time_constant", p.deactivation_time_constant),
                 ("minimum_activation", p.minimum_activation),
+                ("maximum_pennation_angle", p.maximum_pennation_angle),
             ],
+        )
+    }
+}
+
+/// A curve of a rigid-tendon muscle as a dict: {"function": "SimmSpline" or
+/// "PiecewiseLinearFunction", "x": [...], "y": [...]}, or {"function": "Constant", "value": v}.
+fn function_dict<'py>(py: Python<'py>, f: &OpenSimFunction<f64>) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    match f.kind() {
+        FunctionKind::Constant => {
+            d.set_item("function", "Constant")?;
+            d.set_item("value", f.y()[0])?;
+        }
+        kind => {
+            d.set_item(
+                "function",
+                if kind == FunctionKind::SimmSpline { "SimmSpline" } else { "PiecewiseLinearFunction" },
+            )?;
+            d.set_item("x", f.x().to_vec())?;
+            d.set_item("y", f.y().to_vec())?;
+        }
+    }
+    Ok(d)
+}
+
+/// The curve of dict `d` (as `function_dict` writes it), named `what` in errors.
+fn function_from(what: &str, d: &Bound<'_, PyDict>) -> PyResult<OpenSimFunction<f64>> {
+    let function: String = required(d, what, "function")?.extract()?;
+    let known = |k: &str| matches!(k, "function" | "x" | "y" | "value");
+    reject_unknown(d, known, |key| format!("{what} has no key `{key}` (function, x, y, value)"))?;
+    let knots = || -> PyResult<(Vec<f64>, Vec<f64>)> {
+        Ok((required(d, what, "x")?.extract()?, required(d, what, "y")?.extract()?))
+    };
+    match function.as_str() {
+        "SimmSpline" | "NaturalCubicSpline" => {
+            let (x, y) = knots()?;
+            OpenSimFunction::simm_spline(x, y).map_err(to_py)
+        }
+        "PiecewiseLinearFunction" => {
+            let (x, y) = knots()?;
+            OpenSimFunction::piecewise_linear(x, y).map_err(to_py)
+        }
+        "Constant" => OpenSimFunction::constant(required(d, what, "value")?.extract()?).map_err(to_py),
+        other => Err(PyValueError::new_err(format!(
+            "{what}: function `{other}` must be \"SimmSpline\", \"PiecewiseLinearFunction\" or \"Constant\""
+        ))),
+    }
+}
+
+/// OpenSim's `RigidTendonMuscle` as a unit without state: the tendon at its slack length,
+/// activation the excitation, the force from the MTU length and its lengthening speed at
+/// each sample (the fibre given the whole path speed, as OpenSim). Parameters are OpenSim's
+/// property names, in SI; the three curves are dicts ({"function": "SimmSpline", "x": [...],
+/// "y": [...]}, or a PiecewiseLinearFunction, or {"function": "Constant", "value": v}),
+/// OpenSim's default SimmSplines where left out.
+#[pyclass(module = "musculotendon._musculotendon", frozen)]
+pub(crate) struct RigidTendonUnit {
+    unit: OpenSimUnit<f64>,
+    parameters: RigidTendonParameters<f64>,
+}
+
+impl RigidTendonUnit {
+    pub(crate) fn from_parameters(parameters: RigidTendonParameters<f64>) -> PyResult<Self> {
+        let unit = OpenSimUnit::rigid_tendon(parameters.clone()).map_err(to_py)?;
+        Ok(Self { unit, parameters })
+    }
+}
+
+#[pymethods]
+impl RigidTendonUnit {
+    #[new]
+    #[pyo3(signature = (
+        *, max_isometric_force, optimal_fiber_length, tendon_slack_length, pennation_angle_at_optimal = 0.0,
+        max_contraction_velocity = 10.0, active_force_length_curve = None, passive_force_length_curve = None,
+        force_velocity_curve = None,
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        max_isometric_force: f64,
+        optimal_fiber_length: f64,
+        tendon_slack_length: f64,
+        pennation_angle_at_optimal: f64,
+        max_contraction_velocity: f64,
+        active_force_length_curve: Option<Bound<'_, PyDict>>,
+        passive_force_length_curve: Option<Bound<'_, PyDict>>,
+        force_velocity_curve: Option<Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let mut p =
+            RigidTendonParameters::new(max_isometric_force, optimal_fiber_length, tendon_slack_length);
+        p.pennation_angle_at_optimal = pennation_angle_at_optimal;
+        p.max_contraction_velocity = max_contraction_velocity;
+        for (name, given, curve) in [
+            ("active_force_length_curve", active_force_length_curve, &mut p.active_force_length_curve),
+            ("passive_force_length_curve", passive_force_length_curve, &mut p.passive_force_length_curve),
+            ("force_velocity_curve", force_velocity_curve, &mut p.force_velocity_curve),
+        ] {
+            if let Some(d) = given {
+                *curve = function_from(name, &d)?;
+            }
+        }
+        Self::from_parameters(p)
+    }
+
+    /// A trial from MTU length (m) and excitation (0–1), as the other OpenSim units'
+    /// `simulate` (the start and order are not read: the unit has no state; the MTU speed
+    /// is the samples' central differences, one-sided second-order at the ends).
+    #[pyo3(signature = (*, mtu_length, excitation, sample_interval, initial_activation = 0.0, start = "default", order = 2))]
+    #[allow(clippy::too_many_arguments)]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        mtu_length: &Bound<'py, PyAny>,
+        excitation: &Bound<'py, PyAny>,
+        sample_interval: f64,
+        initial_activation: f64,
+        start: &str,
+        order: u8,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let e = series("excitation", excitation)?;
+        let e = contiguous(&e);
+        let unit = &self.unit;
+        simulate(py, mtu_length, &e, sample_interval, initial_activation, start, order, |t, s| {
+            unit.simulate(t, s)
+        })
+    }
+
+    /// The constructor's keyword arguments (OpenSim's property names, SI; the curves as dicts).
+    #[getter]
+    fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let p = &self.parameters;
+        let d = float_dict(
+            py,
+            &[
+                ("max_isometric_force", p.max_isometric_force),
+                ("optimal_fiber_length", p.optimal_fiber_length),
+                ("tendon_slack_length", p.tendon_slack_length),
+                ("pennation_angle_at_optimal", p.pennation_angle_at_optimal),
+                ("max_contraction_velocity", p.max_contraction_velocity),
+            ],
+        )?;
+        d.set_item("active_force_length_curve", function_dict(py, &p.active_force_length_curve)?)?;
+        d.set_item("passive_force_length_curve", function_dict(py, &p.passive_force_length_curve)?)?;
+        d.set_item("force_velocity_curve", function_dict(py, &p.force_velocity_curve)?)?;
+        Ok(d)
+    }
+
+    /// Pickling: rebuilt through the validating constructor.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
+        let this = slf.get();
+        reduce_with(slf.as_any(), None, this.parameters(slf.py())?)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "RigidTendonUnit(max_isometric_force={}, optimal_fiber_length={}, tendon_slack_length={}, ...)",
+            self.parameters.max_isometric_force,
+            self.parameters.optimal_fiber_length,
+            self.parameters.tendon_slack_length,
         )
     }
 }
@@ -489,7 +672,7 @@ impl ThesisUnit {
     }
 
     /// A trial from MTU length (m) and excitation (0–1), as the OpenSim units' `simulate`.
-    #[pyo3(signature = (*, mtu_length, excitation, sample_interval, initial_activation, start = "equilibrium", order = 2))]
+    #[pyo3(signature = (*, mtu_length, excitation, sample_interval, initial_activation, start = "default", order = 2))]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
         &self,
@@ -503,7 +686,10 @@ impl ThesisUnit {
     ) -> PyResult<Bound<'py, PyDict>> {
         let e = series("excitation", excitation)?;
         let e = contiguous(&e);
-        simulate(py, &self.unit, mtu_length, &e, sample_interval, initial_activation, start, order)
+        let unit = &self.unit;
+        simulate(py, mtu_length, &e, sample_interval, initial_activation, start, order, |t, s| {
+            unit.simulate(t, s)
+        })
     }
 
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
@@ -554,7 +740,7 @@ impl ThesisTwoElementUnit {
     /// `initial_activation` in both elements; otherwise as the OpenSim units' `simulate`
     /// (`activation` is samples × 2).
     #[pyo3(signature = (
-        *, mtu_length, slow_excitation, fast_excitation, sample_interval, initial_activation, start = "equilibrium",
+        *, mtu_length, slow_excitation, fast_excitation, sample_interval, initial_activation, start = "default",
         order = 2,
     ))]
     #[allow(clippy::too_many_arguments)]
@@ -580,7 +766,10 @@ impl ThesisTwoElementUnit {
             )));
         }
         let e: Vec<[f64; 2]> = slow.iter().zip(fast.iter()).map(|(&s, &f)| [s, f]).collect();
-        simulate(py, &self.unit, mtu_length, &e, sample_interval, initial_activation, start, order)
+        let unit = &self.unit;
+        simulate(py, mtu_length, &e, sample_interval, initial_activation, start, order, |t, s| {
+            unit.simulate(t, s)
+        })
     }
 
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
@@ -609,6 +798,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<DeGrooteUnit>()?;
     m.add_class::<Millard2012Unit>()?;
     m.add_class::<Thelen2003Unit>()?;
+    m.add_class::<RigidTendonUnit>()?;
     m.add_class::<ThesisUnit>()?;
     m.add_class::<ThesisTwoElementUnit>()?;
     Ok(())

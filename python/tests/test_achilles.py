@@ -69,7 +69,7 @@ def test_stiffness_of_ramps_and_the_two_segment_fit_recover_the_tendon():
 def test_eq_2_2_and_the_force_it_scales():
     fractions = mt.pcsa_fractions(triceps(25.0, 12.0, 63.0))
     assert fractions == pytest.approx(triceps(0.25, 0.12, 0.63))
-    assert mt.pcsa(volume=3e-4, optimal_fibre_length=0.05) == pytest.approx(6e-3)
+    assert mt.pcsa(volume=3e-4, optimal_fiber_length=0.05) == pytest.approx(6e-3)
     e = triceps(0.6, 0.5, 0.3)
     c_e = mt.emg_scale_factor(excitations=e, pcsa_fractions=fractions)
     assert c_e == pytest.approx((0.6 * 0.25 + 0.5 * 0.12 + 0.3 * 0.63) / 0.6, rel=1e-14)

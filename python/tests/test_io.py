@@ -4,6 +4,7 @@ where they do not), and the committed readings of tests/data/io otherwise (the c
 of tests/io.rs)."""
 
 import os
+import pickle
 
 import numpy as np
 import pytest
@@ -139,7 +140,7 @@ def test_a_muscle_analysis_and_the_models_units_give_the_tendon_force():
     assert set(analysis["moment_arms"]) == {"ankle_angle", "knee_angle"}
     model = mt.read_osim(data("leg.osim"))
     units = {n: m["unit"] for n, m in model["muscles"].items() if m["unit"] is not None}
-    assert len(units) == 3 and set(units) <= set(lengths["columns"])
+    assert len(units) == 4 and set(units) <= set(lengths["columns"])
     for name, unit in units.items():
         assert lengths["units"][name] == "m"
         out = unit.simulate(mtu_length=lengths["columns"][name], excitation=np.full(len(lengths["time"]), 0.3),
@@ -204,3 +205,76 @@ def test_written_files_read_back_and_opensim_and_ezc3d_read_them(tmp_path):
     theirs = ezc3d.c3d(str(c3d))
     scale = {"mm": 1e-3, "m": 1.0}[theirs["parameters"]["POINT"]["UNITS"]["value"][0].strip()]
     np.testing.assert_allclose(np.transpose(theirs["data"]["points"][:3], (1, 2, 0)) * scale, positions, rtol=1e-6)
+
+
+def reference(name):
+    """A CSV the reference scripts wrote (`#` lines skipped): its columns by label."""
+    with open(data(name)) as f:
+        lines = [line for line in f if not line.startswith("#")]
+    header = lines[0].strip().split(",")
+    rows = np.array([[float(x) for x in line.split(",")] for line in lines[1:]])
+    return {label: rows[:, k] for k, label in enumerate(header)}
+
+
+def test_every_leg_muscle_starts_at_opensims_equilibrium_as_in_rust():
+    # Issue #32: the same .osim gives the same first-sample forces in Python, Rust and OpenSim
+    # (tests/data/generate_osim_unit_references.py; tests/osim_units.rs checks the same numbers).
+    opensim = reference("opensim_leg_equilibrium.csv")
+    model = mt.read_osim(data("leg.osim"))
+    names = list(model["muscles"])
+    assert names == ["mg", "lg", "sol", "ta"]
+    for i, name in enumerate(names):
+        unit = model["muscles"][name]["unit"]
+        l0, speed, dt = opensim["mtu_length"][i], opensim["mtu_speed"][i], 1e-4
+        out = unit.simulate(mtu_length=l0 + speed * dt * np.arange(3), excitation=np.full(3, 0.3),
+                            sample_interval=dt, initial_activation=0.3)
+        f_max = unit.parameters["max_isometric_force"]
+        assert abs(out["tendon_force"][0] - opensim["tendon_force"][i]) < 1e-7 * f_max, name
+        assert abs(out["fiber_length"][0] - opensim["fiber_length"][i]) < 1e-9, name
+
+
+def test_every_flag_of_an_osim_is_applied(tmp_path):
+    text = open(data("leg.osim")).read()
+    flagged = text.replace("<min_control>", "<ignore_activation_dynamics>true</ignore_activation_dynamics><min_control>")
+    flagged = flagged.replace("<max_isometric_force>1500</max_isometric_force>",
+                              "<max_isometric_force>1500</max_isometric_force>"
+                              "<ignore_tendon_compliance>true</ignore_tendon_compliance>")
+    path = tmp_path / "flagged.osim"
+    path.write_text(flagged)
+    model = mt.read_osim(path)
+    mg = model["muscles"]["mg"]["unit"]
+    assert mg.ignore_tendon_compliance and mg.ignore_activation_dynamics
+    u = np.where(np.arange(100) < 50, 0.0, 0.8)
+    out = mg.simulate(mtu_length=np.full(100, 0.39), excitation=u, sample_interval=1e-3, initial_activation=0.5)
+    np.testing.assert_array_equal(out["activation"], u)
+    np.testing.assert_array_equal(out["tendon_length"], np.full(100, 0.34))
+    lg = model["muscles"]["lg"]["unit"]
+    out = lg.simulate(mtu_length=np.full(100, 0.39), excitation=u, sample_interval=1e-3, initial_activation=0.5)
+    assert out["activation"][10] == 0.02  # clamped at lg's minimum_activation, as OpenSim
+    # OpenSim's Thelen muscle implements neither flag; neither does the crate, and says so.
+    assert model["muscles"]["sol"]["unit"] is None
+    assert "ignore_activation_dynamics" in model["muscles"]["sol"]["unsupported"]
+    # A property OpenSim's class does not have is named, never skipped.
+    odd = tmp_path / "odd.osim"
+    odd.write_text(text.replace("<KshapeActive>0.5</KshapeActive>", "<KshapeActive>0.5</KshapeActive><Kshape>1</Kshape>"))
+    assert "Kshape" in mt.read_osim(odd)["muscles"]["sol"]["unsupported"]
+
+
+def test_a_rigid_tendon_muscle_gives_opensims_forces():
+    opensim = reference("opensim_rigid_tendon.csv")
+    ta = mt.read_osim(data("leg.osim"))["muscles"]["ta"]["unit"]
+    assert isinstance(ta, mt.RigidTendonUnit)
+    for i in range(0, len(opensim["mtu_length"]), 10):
+        l0, speed, dt = opensim["mtu_length"][i], opensim["mtu_speed"][i], 1e-4
+        out = ta.simulate(mtu_length=l0 + speed * dt * np.arange(3), excitation=np.full(3, opensim["excitation"][i]),
+                          sample_interval=dt)
+        np.testing.assert_allclose(out["tendon_force"][0], opensim["tendon_force"][i], rtol=1e-10, atol=1e-9)
+        np.testing.assert_allclose(out["fiber_length"][0], opensim["fiber_length"][i], rtol=1e-12)
+    back = pickle.loads(pickle.dumps(ta))
+    assert back.parameters["active_force_length_curve"] == ta.parameters["active_force_length_curve"]
+    line = mt.RigidTendonUnit(max_isometric_force=900.0, optimal_fiber_length=0.09, tendon_slack_length=0.22,
+                              force_velocity_curve={"function": "Constant", "value": 1.0})
+    assert line.parameters["force_velocity_curve"] == {"function": "Constant", "value": 1.0}
+    with pytest.raises(ValueError, match="increasing"):
+        mt.RigidTendonUnit(max_isometric_force=900.0, optimal_fiber_length=0.09, tendon_slack_length=0.22,
+                           force_velocity_curve={"function": "SimmSpline", "x": [0, 0], "y": [1, 1]})

@@ -20,6 +20,6 @@ def test_the_readme_example_runs():
     for block in blocks:
         run = subprocess.run([sys.executable, "-c", block], cwd=ROOT, capture_output=True, text=True, timeout=120)
         assert run.returncode == 0, run.stderr
-        # The three muscles the crate models, each with a positive peak tendon force.
+        # The four muscles of leg.osim (every class), each with a positive peak tendon force.
         forces = [float(line.split()[-2]) for line in run.stdout.splitlines() if line.endswith(" N")]
-        assert len(forces) == 3 and all(f > 0 for f in forces), run.stdout
+        assert len(forces) == 4 and all(f > 0 for f in forces), run.stdout

@@ -99,19 +99,17 @@ def test_the_millard_and_thelen_units_follow_opensims_forward_simulations(case):
     common = dict(max_isometric_force=p["fmax"], optimal_fiber_length=p["lopt"], tendon_slack_length=p["ls"],
                   pennation_angle_at_optimal=np.radians(p["alpha_deg"]))
     if p["muscle"] == 1.0:
-        unit = mt.Thelen2003Unit(fmax_tendon_strain=p["strain"], **common)
-        start, since = "equilibrium", 0.2
+        unit = mt.Thelen2003Unit(FmaxTendonStrain=p["strain"], **common)
     else:
         unit = mt.Millard2012Unit(fiber_damping=p["damping"], ignore_tendon_compliance=p["rigid"] == 1.0,
                                   tendon_force_length={"strain_at_one_norm_force": p["strain"]}, **common)
-        start, since = "at_rest", 0.0
-    out = unit.simulate(mtu_length=mtu, excitation=excitation, sample_interval=p["dt"], initial_activation=p["a0"],
-                        start=start)
-    scored = t >= since
+    # The default start is OpenSim's (Millard at rest, Thelen with the velocity split by stiffness).
+    start = "default"
+    out = unit.simulate(mtu_length=mtu, excitation=excitation, sample_interval=p["dt"], initial_activation=p["a0"])
+    scored = t >= 0.0
     force_error = np.max(np.abs(out["tendon_force"] - rows[:, header.index("tendon_force")])[scored]) / p["fmax"]
     length_error = np.max(np.abs(out["fiber_length"] - rows[:, header.index("fiber_length")])[scored]) / p["lopt"]
-    # tests/cross_validation.rs: within 3e-4 F_max and 2.5e-5 l_opt at the data's 1 kHz
-    # (Thelen's after 0.2 s, once the two starts' difference has decayed).
+    # tests/cross_validation.rs: within 3e-4 F_max and 2.5e-5 l_opt at the data's 1 kHz, from the first sample.
     assert force_error < 3e-4 and length_error < 2.5e-5, (force_error, length_error)
     # The output's identities: muscle length along the tendon and the tendon power.
     np.testing.assert_allclose(out["muscle_length"] + out["tendon_length"], mtu, atol=1e-12)
@@ -139,7 +137,7 @@ def test_unit_parameters_round_trip_and_reject_unknown_keys():
                            tendon_force_length={"strain": 0.04})
     with pytest.raises(ValueError):
         mt.Thelen2003Unit(max_isometric_force=800.0, optimal_fiber_length=0.05, tendon_slack_length=0.3,
-                          kshape_passive=-1.0)
+                          KshapePassive=-1.0)
     with pytest.raises(ValueError, match="start"):
         mt.Thelen2003Unit(max_isometric_force=800.0, optimal_fiber_length=0.05, tendon_slack_length=0.3).simulate(
             mtu_length=np.full(3, 0.35), excitation=np.full(3, 0.5), sample_interval=1e-3, initial_activation=0.5,

@@ -56,10 +56,10 @@ impl<T: Float> TricepsSurae<T> {
 ///
 /// # Errors
 /// Either argument not finite or ≤ 0.
-pub fn pcsa<T: Float>(volume: T, optimal_fibre_length: T) -> Result<T> {
+pub fn pcsa<T: Float>(volume: T, optimal_fiber_length: T) -> Result<T> {
     check_positive_parameter("volume", volume)?;
-    check_positive_parameter("optimal_fibre_length", optimal_fibre_length)?;
-    crate::series::finite_result("the PCSA (volume / optimal_fibre_length)", volume / optimal_fibre_length)
+    check_positive_parameter("optimal_fiber_length", optimal_fiber_length)?;
+    crate::series::finite_result("the PCSA (volume / optimal_fiber_length)", volume / optimal_fiber_length)
 }
 
 /// The EMG scale factor of Eq. 2-2:

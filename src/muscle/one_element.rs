@@ -356,7 +356,7 @@ fn validate_trial<T: Float>(parameters: &MuscleParameters<T>, trial: &OneElement
 /// use musculotendon::muscle::{MuscleParameters, OneElementTrial, force_series};
 /// use musculotendon::opensim::MillardFiber;
 /// use musculotendon::series::Boundary;
-/// let fiber = MillardFiber::opensim(MuscleParameters::from_optimal_fibre_length(1000.0, 0.1)?, 0.1)?;
+/// let fiber = MillardFiber::opensim(MuscleParameters::from_optimal_fiber_length(1000.0, 0.1)?, 0.1)?;
 /// let trial = OneElementTrial {
 ///     fascicle_length: &[0.1, 0.1, 0.1],
 ///     pennation: &[0.0; 3],

@@ -20,7 +20,7 @@ pub enum NormalizingLength {
     /// The thesis's l_{0,f}: the fascicle length at tendon slack length (3.2.1).
     FascicleSlack,
     /// The optimal fibre length l_f,opt (Eq. 3-3; OpenSim's `optimal_fiber_length`).
-    OptimalFibre,
+    OptimalFiber,
 }
 
 /// The two numbers that scale a normalised Hill model to a particular muscle.
@@ -29,7 +29,7 @@ pub enum NormalizingLength {
 /// - the normalising length l_0 (m) normalises fascicle length and velocity, and is either a
 ///   fascicle slack length (the thesis, 3.2.1) or an optimal fibre length (OpenSim): the
 ///   constructors are named for which ([`from_fascicle_slack_length`](Self::from_fascicle_slack_length),
-///   [`from_optimal_fibre_length`](Self::from_optimal_fibre_length)), and
+///   [`from_optimal_fiber_length`](Self::from_optimal_fiber_length)), and
 ///   [`normalizing_length_kind`](Self::normalizing_length_kind) says which it was.
 ///
 /// # Example
@@ -38,7 +38,7 @@ pub enum NormalizingLength {
 /// // Eq. 3-3: F_max = V / l_opt · σ0; 100 cm³ over 5 cm at 225 kPa = 450 N.
 /// let p = MuscleParameters::from_volume(1e-4, 0.05)?;
 /// assert!((p.max_isometric_force() - 450.0f64).abs() < 1e-9);
-/// assert_eq!(p.normalizing_length_kind(), NormalizingLength::OptimalFibre);
+/// assert_eq!(p.normalizing_length_kind(), NormalizingLength::OptimalFiber);
 /// // Normalise by a fascicle slack length of 52 mm instead, as the thesis does.
 /// let p = p.with_fascicle_slack_length(0.052)?;
 /// assert_eq!(p.normalizing_length(), 0.052);
@@ -82,7 +82,7 @@ impl<T: Float> MuscleParameters<T> {
         crate::series::check_max_isometric_force("max_isometric_force", max_isometric_force)?;
         let name = match kind {
             NormalizingLength::FascicleSlack => "fascicle_slack_length",
-            NormalizingLength::OptimalFibre => "optimal_fibre_length",
+            NormalizingLength::OptimalFiber => "optimal_fiber_length",
         };
         crate::series::check_length_parameter(name, normalizing_length)?;
         Ok(Self { max_isometric_force, normalizing_length, kind })
@@ -102,8 +102,8 @@ impl<T: Float> MuscleParameters<T> {
     ///
     /// # Errors
     /// As [`with_kind`](Self::with_kind).
-    pub fn from_optimal_fibre_length(max_isometric_force: T, optimal_fibre_length: T) -> Result<Self> {
-        Self::with_kind(max_isometric_force, optimal_fibre_length, NormalizingLength::OptimalFibre)
+    pub fn from_optimal_fiber_length(max_isometric_force: T, optimal_fiber_length: T) -> Result<Self> {
+        Self::with_kind(max_isometric_force, optimal_fiber_length, NormalizingLength::OptimalFiber)
     }
 
     /// Eq. 3-3 with the thesis's σ0 = 225 kPa: F_max = (V_m / l_f,opt) σ0, from
@@ -113,22 +113,22 @@ impl<T: Float> MuscleParameters<T> {
     ///
     /// # Errors
     /// Either argument not finite or ≤ 0.
-    pub fn from_volume(volume: T, optimal_fibre_length: T) -> Result<Self> {
-        Self::from_volume_and_stress(volume, optimal_fibre_length, lit(THESIS_SPECIFIC_TENSION))
+    pub fn from_volume(volume: T, optimal_fiber_length: T) -> Result<Self> {
+        Self::from_volume_and_stress(volume, optimal_fiber_length, lit(THESIS_SPECIFIC_TENSION))
     }
 
     /// Eq. 3-3 with a given maximum isometric stress σ0 (Pa).
     ///
     /// # Errors
     /// Any argument not finite or ≤ 0.
-    pub fn from_volume_and_stress(volume: T, optimal_fibre_length: T, specific_tension: T) -> Result<Self> {
-        let f_max = max_isometric_force_from_volume(volume, optimal_fibre_length, specific_tension)?;
+    pub fn from_volume_and_stress(volume: T, optimal_fiber_length: T, specific_tension: T) -> Result<Self> {
+        let f_max = max_isometric_force_from_volume(volume, optimal_fiber_length, specific_tension)?;
         // Name the inputs where the F_max they give is out of range, not F_max as if passed.
         crate::series::check_max_isometric_force(
-            "volume / optimal_fibre_length × specific_tension (the F_max they give)",
+            "volume / optimal_fiber_length × specific_tension (the F_max they give)",
             f_max,
         )?;
-        Self::from_optimal_fibre_length(f_max, optimal_fibre_length)
+        Self::from_optimal_fiber_length(f_max, optimal_fiber_length)
     }
 
     /// The same F_max normalised by a fascicle slack length l_{0,f} (m), as the thesis
@@ -144,8 +144,8 @@ impl<T: Float> MuscleParameters<T> {
     ///
     /// # Errors
     /// As [`with_kind`](Self::with_kind).
-    pub fn with_optimal_fibre_length(self, optimal_fibre_length: T) -> Result<Self> {
-        Self::from_optimal_fibre_length(self.max_isometric_force, optimal_fibre_length)
+    pub fn with_optimal_fiber_length(self, optimal_fiber_length: T) -> Result<Self> {
+        Self::from_optimal_fiber_length(self.max_isometric_force, optimal_fiber_length)
     }
 
     /// Maximum isometric force F_max, in N.
@@ -172,13 +172,13 @@ impl<T: Float> MuscleParameters<T> {
 /// Any argument not finite or ≤ 0.
 pub fn max_isometric_force_from_volume<T: Float>(
     volume: T,
-    optimal_fibre_length: T,
+    optimal_fiber_length: T,
     specific_tension: T,
 ) -> Result<T> {
     check_positive_parameter("volume", volume)?;
-    check_positive_parameter("optimal_fibre_length", optimal_fibre_length)?;
+    check_positive_parameter("optimal_fiber_length", optimal_fiber_length)?;
     check_positive_parameter("specific_tension", specific_tension)?;
-    Ok(volume / optimal_fibre_length * specific_tension)
+    Ok(volume / optimal_fiber_length * specific_tension)
 }
 
 #[cfg(test)]
@@ -207,7 +207,7 @@ mod tests {
             Err(Error::InvalidParameter { name: "max_isometric_force", .. })
         ));
         assert!(matches!(
-            MuscleParameters::from_optimal_fibre_length(-100.0f64, 0.05),
+            MuscleParameters::from_optimal_fiber_length(-100.0f64, 0.05),
             Err(Error::InvalidParameter { name: "max_isometric_force", .. })
         ));
         assert!(matches!(
@@ -216,8 +216,8 @@ mod tests {
         ));
         // F_max and l_0 swapped: 1000 m is no fascicle.
         assert!(matches!(
-            MuscleParameters::from_optimal_fibre_length(0.055f64, 1000.0),
-            Err(Error::InvalidParameter { name: "optimal_fibre_length", .. })
+            MuscleParameters::from_optimal_fiber_length(0.055f64, 1000.0),
+            Err(Error::InvalidParameter { name: "optimal_fiber_length", .. })
         ));
         assert!(matches!(
             MuscleParameters::from_volume_and_stress(1e-4f64, 0.05, -1.0),

@@ -527,7 +527,7 @@ impl<T: Float> DeGrooteUnit<T> {
             |b| b >= T::zero() && b < half_pi(),
         )?;
         let muscle = OneElementMuscle::new(
-            MuscleParameters::from_optimal_fibre_length(p.max_isometric_force, p.optimal_fiber_length)?,
+            MuscleParameters::from_optimal_fiber_length(p.max_isometric_force, p.optimal_fiber_length)?,
             DeGrooteActiveForceLength::new(p.active_force_width_scale)?,
             DeGrootePassiveForceLength::new(p.passive_fiber_strain_at_one_norm_force)?,
             DeGrooteForceVelocity::new(p.max_contraction_velocity)?,

@@ -117,7 +117,7 @@ impl<T: Float> Thelen2003Unit<T> {
     pub fn thelen2003(p: &Thelen2003Parameters<T>) -> Result<Self> {
         check_pennation(p.pennation_angle_at_optimal)?;
         let fiber = ThelenFiber::new(
-            MuscleParameters::from_optimal_fibre_length(p.max_isometric_force, p.optimal_fiber_length)?,
+            MuscleParameters::from_optimal_fiber_length(p.max_isometric_force, p.optimal_fiber_length)?,
             GaussianForceLength::new(p.kshape_active)?,
             ThelenPassiveForceLength::new(p.fmax_muscle_strain, p.kshape_passive)?,
             ThelenForceVelocity::new(p.af, p.flen, p.fv_linear_extrap_threshold, p.max_contraction_velocity)?,
@@ -232,7 +232,7 @@ impl<T: Float> Millard2012Unit<T> {
             ..p.force_velocity
         };
         let fiber = MillardFiber::adjusted(
-            MuscleParameters::from_optimal_fibre_length(p.max_isometric_force, p.optimal_fiber_length)?,
+            MuscleParameters::from_optimal_fiber_length(p.max_isometric_force, p.optimal_fiber_length)?,
             &p.active_force_length,
             &p.fiber_force_length,
             &force_velocity,

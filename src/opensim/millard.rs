@@ -677,7 +677,7 @@ pub const MILLARD_MIN_DAMPING: f64 = 0.001;
 /// ```
 /// use musculotendon::muscle::{FascicleForce, MuscleParameters};
 /// use musculotendon::opensim::MillardFiber;
-/// let fiber = MillardFiber::opensim(MuscleParameters::from_optimal_fibre_length(1000.0f64, 0.1)?, 0.1)?;
+/// let fiber = MillardFiber::opensim(MuscleParameters::from_optimal_fiber_length(1000.0f64, 0.1)?, 0.1)?;
 /// // Isometric at l₀ and full activation: F_max (no passive force at l₀).
 /// assert!((fiber.normalized_fascicle_force(1.0, 0.0, 1.0) - 1.0).abs() < 1e-15);
 /// // Damping adds β v̂/v_max: 0.1 × 0.5 at half of v_max lengthening (a = 0 is clamped to 0.01).

@@ -38,7 +38,7 @@
 //! ```
 //! use musculotendon::prelude::*;
 //! use musculotendon::opensim::{DeGrooteActiveForceLength, DeGrooteForceVelocity, DeGrootePassiveForceLength};
-//! let params = MuscleParameters::from_optimal_fibre_length(1179.0, 0.055)?; // F_max (N), l_opt (m)
+//! let params = MuscleParameters::from_optimal_fiber_length(1179.0, 0.055)?; // F_max (N), l_opt (m)
 //! let muscle = OneElementMuscle::new(
 //!     params,
 //!     DeGrooteActiveForceLength::default(),

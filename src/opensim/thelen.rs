@@ -426,7 +426,7 @@ mod tests {
 /// ```
 /// use musculotendon::muscle::{FascicleForce, MuscleParameters};
 /// use musculotendon::opensim::ThelenFiber;
-/// let fiber = ThelenFiber::opensim(MuscleParameters::from_optimal_fibre_length(1000.0f64, 0.1)?);
+/// let fiber = ThelenFiber::opensim(MuscleParameters::from_optimal_fiber_length(1000.0f64, 0.1)?);
 /// // Isometric at l₀ and full activation: F_max (the passive curve is 0 at l₀).
 /// assert!((fiber.normalized_fascicle_force(1.0, 0.0, 1.0) - 1.0).abs() < 1e-15);
 /// # Ok::<(), musculotendon::Error>(())

@@ -163,19 +163,19 @@ impl ScaledLeg {
     }
 
     /// Optimal fibre length, m (scaled with height).
-    pub fn optimal_fibre_length(&self, muscle: AnkleMuscle) -> f64 {
+    pub fn optimal_fiber_length(&self, muscle: AnkleMuscle) -> f64 {
         rajagopal::PROPERTIES[muscle.index()][1] * self.height / RAJAGOPAL_HEIGHT
     }
 
     /// Maximum isometric force σ V / l_opt (N) at specific tension σ (Pa; the
     /// thesis's is [`THESIS_SPECIFIC_TENSION`]).
     pub fn max_isometric_force(&self, muscle: AnkleMuscle, specific_tension: f64) -> f64 {
-        specific_tension * self.volume(muscle) / self.optimal_fibre_length(muscle)
+        specific_tension * self.volume(muscle) / self.optimal_fiber_length(muscle)
     }
 
     /// PCSAs V / l_opt (m²) of the triceps surae (Eq. 2-2's Â are their fractions).
     pub fn triceps_surae_pcsa(&self) -> TricepsSurae<f64> {
-        let a = |m: AnkleMuscle| self.volume(m) / self.optimal_fibre_length(m);
+        let a = |m: AnkleMuscle| self.volume(m) / self.optimal_fiber_length(m);
         TricepsSurae {
             medial_gastrocnemius: a(AnkleMuscle::MedialGastrocnemius),
             lateral_gastrocnemius: a(AnkleMuscle::LateralGastrocnemius),

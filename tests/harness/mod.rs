@@ -1384,7 +1384,7 @@ pub fn opensim_muscles(data: &[u8]) {
         }
     }
     // The fibres at hostile states: finite where the state is finite.
-    let parameters = MuscleParameters::from_optimal_fibre_length(1000.0, 0.1).unwrap();
+    let parameters = MuscleParameters::from_optimal_fiber_length(1000.0, 0.1).unwrap();
     let (l, v, a) = (input.between(0.3, 2.0), input.between(-12.0, 12.0), input.between(0.0, 1.0));
     let finite_state =
         [l, v, a].iter().all(|s| s.is_finite() && s.abs() < 1e300) && (0.0..=10.0).contains(&l);
