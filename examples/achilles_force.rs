@@ -38,8 +38,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         println!("c_e at {} N m: {:.3}", load.crank_torque, emg_scale_factor(&e, &fractions)?);
     }
     println!();
-    // Figure 2-13's computation, which also writes the figure.
-    let options = figures::Options { out_dir: std::path::PathBuf::from("figures"), quick: false };
+    // Figure 2-13's computation, which also writes the figure (in a folder of its own:
+    // `thesis_figures` writes its own Figure 2-13 to figures/).
+    let options =
+        figures::Options { out_dir: std::path::PathBuf::from("figures/achilles_force"), quick: false };
     std::fs::create_dir_all(&options.out_dir)?;
     let report = figures::chapter1_2::fig_2_13(&options)?;
     for line in &report.lines {

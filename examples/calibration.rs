@@ -29,8 +29,21 @@ use musculotendon::thesis::{CHAPTER_3_CONDITIONS, TABLE_3_1, TABLE_3_4};
 use plot::{BLACK, BLUE, Line, Marker, Panel, RED};
 use std::path::Path;
 
+/// Which fascicle lengths and pennation drive the model: the lab's ultrasound
+/// measurements (what a researcher has), or the lab's truth (what only a
+/// synthetic lab knows).
+#[derive(Clone, Copy)]
+enum Inputs {
+    Measured,
+    True,
+}
+
 /// The one-element force of `trial` with p = [F_max (N), l0 (m), v0 (l0/s), α].
-fn force(p: &[f64], trial: &SyntheticTrial) -> musculotendon::Result<Vec<f64>> {
+fn force(p: &[f64], trial: &SyntheticTrial, inputs: Inputs) -> musculotendon::Result<Vec<f64>> {
+    let (fascicle_length, pennation) = match inputs {
+        Inputs::Measured => (&trial.measured_fascicle_length, &trial.measured_pennation),
+        Inputs::True => (&trial.fascicle_length, &trial.pennation),
+    };
     OneElementMuscle::new(
         MuscleParameters::from_fascicle_slack_length(p[0], p[1])?,
         OttenForceLength::thesis(),
@@ -38,8 +51,8 @@ fn force(p: &[f64], trial: &SyntheticTrial) -> musculotendon::Result<Vec<f64>> {
         HillForceVelocity::new(p[2], p[3])?,
     )
     .force_series(&OneElementTrial {
-        fascicle_length: &trial.measured_fascicle_length,
-        pennation: &trial.measured_pennation,
+        fascicle_length,
+        pennation,
         activation: &trial.activation.total,
         sample_interval: trial.sample_interval,
         boundary: Boundary::Periodic,
@@ -78,12 +91,19 @@ fn main() -> std::result::Result<(), Box<dyn std::error::Error>> {
             Parameter::new("v0 (l0/s)", thesis[2], 1.0, 25.0)?,
             Parameter::new("α", thesis[3], 0.05, 1.0)?,
         ];
-        let predict = |p: &[f64], k: usize, out: &mut [Vec<f64>]| -> musculotendon::Result<()> {
-            out[0] = force(p, &lab[k])?;
-            Ok(())
+        let predict_from = |inputs: Inputs| {
+            let lab = &lab;
+            move |p: &[f64], k: usize, out: &mut [Vec<f64>]| -> musculotendon::Result<()> {
+                out[0] = force(p, &lab[k], inputs)?;
+                Ok(())
+            }
         };
+        let predict = predict_from(Inputs::Measured);
         let settings = CalibrationSettings { starts: 3, ..Default::default() };
         let calibrated = calibrate(&parameters, &[], &trials, &settings, predict)?;
+        // The same calibration from the lab's true fascicle lengths and pennation: what
+        // the measured inputs' errors move.
+        let from_truth = calibrate(&parameters, &[], &trials, &settings, predict_from(Inputs::True))?.fit;
         let at_thesis = score(&thesis, &trials, predict)?;
         let fit = &calibrated.fit;
         println!(
@@ -101,6 +121,19 @@ fn main() -> std::result::Result<(), Box<dyn std::error::Error>> {
                 if fit.at_bound[j] { " (at a bound)" } else { "" }
             );
         }
+        let ratio = |fit: &musculotendon::calibration::Fit| fit.values[0] / thesis[0];
+        println!(
+            "  Why F_max moves: the model is driven by the lab's ultrasound fascicle lengths and pennation, whose\n  \
+             bias, drift and probe-site error put the fascicle elsewhere on the force-length curve than the truth,\n  \
+             and the true muscle is the lab's two-element one: F_max (and v0, {}) absorb both. Calibrated from the\n  \
+             lab's TRUE fascicle lengths and pennation instead, F_max is {:.0} N ({:.0} % of the thesis's) where\n  \
+             the measured inputs give {:.0} N ({:.0} %).",
+            if fit.at_bound[2] { "here at its bound" } else { "within its bounds" },
+            from_truth.values[0],
+            100.0 * ratio(&from_truth),
+            fit.values[0],
+            100.0 * ratio(fit),
+        );
         println!(
             "  {} evaluations, {:?}; condition number {:.1e}{}",
             fit.evaluations,

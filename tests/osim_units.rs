@@ -265,3 +265,47 @@ fn the_per_class_constructors_take_the_flags_too() {
     let out = unit.simulate(&MusculotendonTrial::new(&l, &u, 1e-3, 0.5), &FixedStep::default()).unwrap();
     assert!(out.tendon_length.iter().all(|&t| t == 0.2));
 }
+
+#[test]
+fn an_excitation_above_one_is_refused_unless_clamped_out_loud() {
+    let model = io::read_osim(data("leg.osim")).unwrap();
+    let unit = model.muscle("mg").unwrap().unit().unwrap();
+    let l = vec![0.39; 50];
+    // EMG normalised to a maximum voluntary contraction: above 1 in places.
+    let u: Vec<f64> = (0..50).map(|i| 0.6 + 0.6 * (i as f64 * 0.3).sin()).collect();
+    let e = unit.simulate(&MusculotendonTrial::new(&l, &u, 1e-3, 0.6), &FixedStep::default()).unwrap_err();
+    assert!(matches!(e, Error::OutOfRange { series: "excitation", index: 3, .. }), "{e}");
+    let clamped = musculotendon::musculotendon::clamp_excitation(&u).unwrap();
+    let above = u.iter().filter(|&&x| x > 1.0).count();
+    assert_eq!((clamped.above, clamped.below, clamped.first), (above, 0, Some(3)));
+    assert_relative_eq!(clamped.furthest, u.iter().cloned().fold(0.0, f64::max), max_relative = 1e-15);
+    let out =
+        unit.simulate(&MusculotendonTrial::new(&l, &clamped.excitation, 1e-3, 0.6), &FixedStep::default());
+    assert!(out.is_ok());
+    assert!(musculotendon::musculotendon::clamp_excitation(&[0.1, f64::NAN]).is_err());
+}
+
+#[test]
+fn a_table_of_uneven_times_becomes_a_trial_by_resampling_said_out_loud() {
+    // OpenSim's forward simulations write the integrator's own times; to_trial refuses them,
+    // resample makes them uniform through OpenSim's SimmSpline and reports what it did.
+    let f = |t: f64| 0.3 + 0.01 * t - 0.02 * t * t + 0.005 * t * t * t; // a cubic: SimmSpline reproduces it
+    let times = [0.0, 0.0071, 0.013, 0.0205, 0.031, 0.0402, 0.0496, 0.0612, 0.07, 0.081, 0.09, 0.1];
+    let mut table = io::Table::new(vec!["mtu".into()], vec!["m".into()]).unwrap();
+    for &t in &times {
+        table.push_row(t, &[f(t)]).unwrap();
+    }
+    assert!(table.to_trial(1e-6).is_err());
+    let (trial, report) = table.resample(1000.0).unwrap();
+    assert_eq!((report.rows, report.samples, report.rate), (12, 101, 1000.0));
+    assert_relative_eq!(report.smallest_interval, 0.0059, max_relative = 1e-9);
+    assert_relative_eq!(report.largest_interval, 0.0116, max_relative = 1e-9);
+    let mtu = trial.channel("mtu").unwrap();
+    for (k, &v) in mtu.iter().enumerate() {
+        assert_relative_eq!(v, f(k as f64 * 1e-3), epsilon = 1e-14);
+    }
+    assert_eq!(trial.sample_interval(), 1e-3);
+    // A rate that would make far more samples than the table has rows is refused before allocating.
+    assert!(matches!(table.resample(1e12), Err(Error::InvalidInput { name: "rate", .. })));
+    assert!(table.resample(f64::NAN).is_err());
+}

@@ -48,6 +48,21 @@ fn opensim_units_round_trip_and_compute_the_same() {
     // The parameter sets themselves, as a user stores a model definition.
     let p = Millard2012Parameters::new(700.0f64, 0.065, 0.33);
     assert_eq!(toml_round_trip(&p), p);
+    // A model's units as read from its .osim, every class (the rigid-tendon muscle's
+    // curves are stored as their knots and rebuilt through OpenSimFunction's constructor).
+    #[cfg(feature = "io")]
+    {
+        let model =
+            musculotendon::io::read_osim(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/io/leg.osim"))
+                .unwrap();
+        for (name, unit) in model.units().unwrap() {
+            let back: musculotendon::musculotendon::OpenSimUnit<f64> = json_round_trip(&unit);
+            assert_eq!(back, unit, "{name}");
+        }
+        let bad = r#"{"kind":"SimmSpline","x":[0.0,0.0],"y":[1.0,1.0]}"#;
+        let e = serde_json::from_str::<musculotendon::opensim::OpenSimFunction<f64>>(bad).unwrap_err();
+        assert!(e.to_string().contains("increasing"), "{e}");
+    }
 }
 
 #[test]

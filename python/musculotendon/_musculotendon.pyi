@@ -411,6 +411,10 @@ def geometry_sweep(
 def summed_activation_scale(*, slow: npt.ArrayLike, fast: npt.ArrayLike, total: npt.ArrayLike) -> float:
     """Peak total activation over peak slow + fast of a reference (maximum-effort) trial (3.2.4)."""
 
+def clamp_excitation(excitation: npt.ArrayLike, /) -> dict[str, object]:
+    """The excitation clamped to [0, 1] (as OpenSim and MuJoCo clamp controls; simulate refuses
+    it unclamped): excitation, below, above, first (or None), furthest."""
+
 class DeGrooteUnit:
     """OpenSim's DeGrooteFregly2016Muscle as a musculotendon unit; OpenSim's property names, SI."""
 
@@ -754,6 +758,11 @@ def read_sto(path: str | os.PathLike[str], /, *, angles: list[str] | None = None
     """A .sto/.mot file: name, header, in_degrees, time, columns, units; the angles (the
     labels given, or the model's rotational coordinates; the model a path or read_osim's
     dict) in rad. A file in degrees whose columns nothing classifies is refused."""
+
+def resample(table: dict[str, object], /, *, rate: float) -> dict[str, object]:
+    """A table dict (time, columns, units) resampled at rate (Hz) onto uniform times through
+    OpenSim's SimmSpline of each column; the same dict with `resampling` (rows, samples, rate,
+    smallest_interval, largest_interval)."""
 
 def read_csv(path: str | os.PathLike[str], /, *, delimiter: str = ",", comment: str = "#",
              time_column: str = "time", rate: float | None = None, start: float = 0.0) -> dict[str, object]:

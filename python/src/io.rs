@@ -392,7 +392,46 @@ fn write_c3d(
 }
 
 /// Adds this module's functions and classes to the extension module.
+/// A table dict (`time`, `columns`, `units`, as the readers return it) resampled at `rate`
+/// (Hz) onto a uniform time base through OpenSim's SimmSpline of each column
+/// (`musculotendon::io::Table::resample`): a table of uneven times (an OpenSim forward
+/// simulation's) made a uniform trial out loud. The same dict, with `resampling`: rows,
+/// samples, rate, smallest_interval and largest_interval (s).
+#[pyfunction]
+#[pyo3(signature = (table, *, rate))]
+fn resample<'py>(py: Python<'py>, table: &Bound<'py, PyDict>, rate: f64) -> PyResult<Bound<'py, PyDict>> {
+    reject_unknown(
+        table,
+        |k| matches!(k, "time" | "columns" | "units" | "name" | "header" | "in_degrees"),
+        |k| format!("the table has an entry `{k}` a table does not have"),
+    )?;
+    let columns = required(table, "the table", "columns")?;
+    let columns = columns.cast::<PyDict>().map_err(|_| PyValueError::new_err("`columns` must be a dict"))?;
+    let units = table.get_item("units")?;
+    let units = units
+        .as_ref()
+        .map(|u| u.cast::<PyDict>())
+        .transpose()
+        .map_err(|_| PyValueError::new_err("`units` must be a dict"))?;
+    let source = table_from(&required(table, "the table", "time")?, columns, units)?;
+    let (trial, report) = py.detach(|| source.resample(rate)).map_err(to_py)?;
+    let d = table_dict(py, &Table::from_trial(&trial))?;
+    let r = float_dict(
+        py,
+        &[
+            ("rate", report.rate),
+            ("smallest_interval", report.smallest_interval),
+            ("largest_interval", report.largest_interval),
+        ],
+    )?;
+    r.set_item("rows", report.rows)?;
+    r.set_item("samples", report.samples)?;
+    d.set_item("resampling", r)?;
+    Ok(d)
+}
+
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(resample, m)?)?;
     m.add_function(wrap_pyfunction!(read_sto, m)?)?;
     m.add_function(wrap_pyfunction!(read_csv, m)?)?;
     m.add_function(wrap_pyfunction!(read_trc, m)?)?;

@@ -793,8 +793,27 @@ impl ThesisTwoElementUnit {
     }
 }
 
+/// An excitation series clamped to [0, 1] (`musculotendon::musculotendon::clamp_excitation`),
+/// as OpenSim and MuJoCo clamp controls, where a unit's `simulate` refuses an excitation
+/// outside [0, 1]: a dict of `excitation` (the clamped array), `below` and `above` (how many
+/// samples were), `first` (the first clamped sample, or None) and `furthest` (the value
+/// furthest outside).
+#[pyfunction]
+fn clamp_excitation<'py>(py: Python<'py>, excitation: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+    let e = series("excitation", excitation)?;
+    let clamped = musculotendon::musculotendon::clamp_excitation(&contiguous(&e)).map_err(to_py)?;
+    let d = PyDict::new(py);
+    d.set_item("excitation", PyArray1::from_vec(py, clamped.excitation))?;
+    d.set_item("below", clamped.below)?;
+    d.set_item("above", clamped.above)?;
+    d.set_item("first", clamped.first)?;
+    d.set_item("furthest", clamped.furthest)?;
+    Ok(d)
+}
+
 /// Adds this module's functions and classes to the extension module.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(clamp_excitation, m)?)?;
     m.add_class::<DeGrooteUnit>()?;
     m.add_class::<Millard2012Unit>()?;
     m.add_class::<Thelen2003Unit>()?;

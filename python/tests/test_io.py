@@ -278,3 +278,15 @@ def test_a_rigid_tendon_muscle_gives_opensims_forces():
     with pytest.raises(ValueError, match="increasing"):
         mt.RigidTendonUnit(max_isometric_force=900.0, optimal_fiber_length=0.09, tendon_slack_length=0.22,
                            force_velocity_curve={"function": "SimmSpline", "x": [0, 0], "y": [1, 1]})
+
+
+def test_a_table_of_uneven_times_is_resampled_out_loud():
+    t = np.array([0.0, 0.0071, 0.013, 0.0205, 0.031, 0.0402, 0.0496, 0.0612, 0.07, 0.081, 0.09, 0.1])
+    f = lambda t: 0.3 + 0.01 * t - 0.02 * t**2 + 0.005 * t**3  # a cubic: SimmSpline reproduces it
+    out = mt.resample({"time": t, "columns": {"mtu": f(t)}, "units": {"mtu": "m"}}, rate=1000.0)
+    assert out["resampling"]["rows"] == 12 and out["resampling"]["samples"] == 101
+    np.testing.assert_allclose(out["time"], np.arange(101) * 1e-3, atol=1e-15)
+    np.testing.assert_allclose(out["columns"]["mtu"], f(out["time"]), atol=1e-14)
+    assert out["units"]["mtu"] == "m"
+    with pytest.raises(ValueError, match="rate"):
+        mt.resample({"time": t, "columns": {"mtu": f(t)}}, rate=1e12)

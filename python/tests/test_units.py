@@ -200,3 +200,17 @@ def test_opensims_activation_dynamics_match_its_derivatives(name, cls, keys):
     # A step of full excitation from rest rises towards 1 and stays in [0, 1].
     a = getattr(mt, cls)().activation(np.ones(200), sample_interval=1e-3)
     assert np.all(np.diff(a) > 0) and 0.9 < a[-1] <= 1.0
+
+
+def test_an_excitation_above_one_is_refused_unless_clamped_out_loud():
+    unit = mt.DeGrooteUnit(max_isometric_force=1000.0, optimal_fiber_length=0.1, tendon_slack_length=0.2)
+    u = 0.6 + 0.6 * np.sin(0.3 * np.arange(50))  # EMG normalised to an MVC: above 1 in places
+    with pytest.raises(ValueError, match="excitation"):
+        unit.simulate(mtu_length=np.full(50, 0.3), excitation=u, sample_interval=1e-3, initial_activation=0.6)
+    clamped = mt.clamp_excitation(u)
+    assert clamped["above"] == int(np.sum(u > 1.0)) and clamped["below"] == 0 and clamped["first"] == 3
+    assert clamped["furthest"] == u.max()
+    np.testing.assert_array_equal(clamped["excitation"], np.clip(u, 0.0, 1.0))
+    out = unit.simulate(mtu_length=np.full(50, 0.3), excitation=clamped["excitation"], sample_interval=1e-3,
+                        initial_activation=0.6)
+    assert np.all(np.isfinite(out["tendon_force"]))

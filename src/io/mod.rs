@@ -393,6 +393,64 @@ impl Table {
         Ok(trial)
     }
 
+    /// The table resampled at `rate` (Hz) onto a uniform time base from its
+    /// first time to its last, every column through OpenSim's `SimmSpline` of
+    /// its samples ([`OpenSimFunction`](crate::opensim::OpenSimFunction)): what
+    /// a table of non-uniform times (an OpenSim forward simulation's states,
+    /// which [`to_trial`](Self::to_trial) refuses) becomes a trial by, said out
+    /// loud, with the [`Resampling`] reported.
+    ///
+    /// # Errors
+    /// A rate not finite or ≤ 0, or one that would make more than 64 samples
+    /// per row read (and at least 2 rows; [`Error::InvalidInput`]); a time that
+    /// does not increase or a cell that is not finite ([`Error::Format`] naming
+    /// the file and line).
+    pub fn resample(&self, rate: f64) -> Result<(LabTrial<f64>, Resampling)> {
+        crate::series::check_input("rate", rate, "finite and > 0 Hz", |r| r > 0.0)?;
+        crate::series::check_min_len("time", &self.time, 2)?;
+        if let Some(i) = self.time.iter().position(|t| !t.is_finite()) {
+            return Err(format_error(self.file(), self.line_of(i), FormatFault::Time(TimeFault::NonFinite)));
+        }
+        if let Some(i) = self.time.windows(2).position(|w| w[1] <= w[0]) {
+            return Err(format_error(
+                self.file(),
+                self.line_of(i + 1),
+                FormatFault::Time(TimeFault::NotIncreasing),
+            ));
+        }
+        let (first, last) = (self.time[0], self.time[self.time.len() - 1]);
+        // Bounded by what is there: at most 64 samples per row read.
+        let limit = 64.0 * self.time.len() as f64;
+        let span = (last - first) * rate;
+        if !(span.is_finite() && span + 1.0 <= limit) {
+            return Err(Error::InvalidInput {
+                name: "rate",
+                value: rate,
+                expected: "at most 64 resampled samples per row of the table",
+            });
+        }
+        let samples = (span * (1.0 + 1e-12)).floor() as usize + 1;
+        let mut trial = LabTrial::new(first, rate, samples)?;
+        let dt = 1.0 / rate;
+        for (c, label) in self.labels.iter().enumerate() {
+            let values = &self.columns[c];
+            if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+                return Err(format_error(
+                    self.file(),
+                    self.line_of(i),
+                    FormatFault::NonFinite { item: format!("column `{label}`"), time: Some(self.time[i]) },
+                ));
+            }
+            let spline = crate::opensim::OpenSimFunction::simm_spline(self.time.clone(), values.clone())?;
+            let resampled = (0..samples).map(|k| spline.value(first + dt * k as f64)).collect();
+            trial.add_channel(label, &self.units[c], resampled)?;
+        }
+        let intervals = self.time.windows(2).map(|w| w[1] - w[0]);
+        let smallest_interval = intervals.clone().fold(f64::INFINITY, f64::min);
+        let largest_interval = intervals.fold(0.0, f64::max);
+        Ok((trial, Resampling { rows: self.len(), samples, rate, smallest_interval, largest_interval }))
+    }
+
     /// The uniform time base of the table's times (a trial without channels), as [`to_trial`](Self::to_trial).
     fn time_base(&self, tolerance: f64) -> Result<LabTrial<f64>> {
         LabTrial::from_time(&self.time, tolerance).map_err(|e| match e {
@@ -425,6 +483,23 @@ impl Table {
             self.units[c] = si.to_owned();
         }
     }
+}
+
+/// What [`Table::resample`] did: from how many rows at which intervals to how
+/// many samples at which rate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Resampling {
+    /// Rows of the table.
+    pub rows: usize,
+    /// Samples of the trial.
+    pub samples: usize,
+    /// The trial's rate, in Hz.
+    pub rate: f64,
+    /// The table's shortest interval between rows, in s.
+    pub smallest_interval: f64,
+    /// The table's longest interval between rows, in s.
+    pub largest_interval: f64,
 }
 
 /// A table is stored as its labels, units, times and columns, and read back

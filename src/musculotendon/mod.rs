@@ -79,7 +79,10 @@ pub use pennation::{
 };
 pub use rigid_tendon::{RigidTendonParameters, RigidTendonUnit};
 pub use set::UnitSet;
-pub use trial::{Checkpoint, FixedStep, MusculotendonOutput, MusculotendonTrial, Start, StepOrder};
+pub use trial::{
+    Checkpoint, ClampedExcitation, FixedStep, MusculotendonOutput, MusculotendonTrial, Start, StepOrder,
+    clamp_excitation,
+};
 
 use crate::activation::ZajacActivation;
 use crate::error::Result;

@@ -24,6 +24,13 @@ pub struct OpenSimFlags {
 /// The unit of one of OpenSim 4.6's muscle classes.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(bound(
+        serialize = "T: num_traits::Float + serde::Serialize",
+        deserialize = "T: num_traits::Float + serde::Deserialize<'de>"
+    ))
+)]
 pub enum OpenSimClass<T> {
     /// `DeGrooteFregly2016Muscle`.
     DeGroote(DeGrooteUnit<T>),
@@ -61,6 +68,13 @@ pub enum OpenSimClass<T> {
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(bound(
+        serialize = "T: num_traits::Float + serde::Serialize",
+        deserialize = "T: num_traits::Float + serde::Deserialize<'de>"
+    ))
+)]
 pub struct OpenSimUnit<T> {
     class: OpenSimClass<T>,
     /// OpenSim's least fibre length, where it clamps the fibre (0: none).

@@ -15,6 +15,13 @@ use num_traits::Float;
 /// (its three `SimmSpline` curves among them).
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(bound(
+        serialize = "T: num_traits::Float + serde::Serialize",
+        deserialize = "T: num_traits::Float + serde::Deserialize<'de>"
+    ))
+)]
 pub struct RigidTendonParameters<T> {
     /// `max_isometric_force` F_max, in N.
     pub max_isometric_force: T,
@@ -93,13 +100,18 @@ impl<T: Float> RigidTendonParameters<T> {
 /// gives the fibre the whole path speed, unprojected. The output's
 /// `fiber_velocity` is that speed, as OpenSim's `getFiberVelocity`.
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct RigidTendonUnit<T> {
     parameters: RigidTendonParameters<T>,
     width: T,
 }
 
-impl<T: Float + super::ActivationState<T>> RigidTendonUnit<T> {
+crate::persist::serde_via_constructor!(
+    RigidTendonUnit { parameters: RigidTendonParameters<T> },
+    |s| Record { parameters: s.parameters.clone() },
+    |r| RigidTendonUnit::new(r.parameters),
+);
+
+impl<T: Float> RigidTendonUnit<T> {
     /// The unit of `parameters`.
     ///
     /// # Errors
@@ -134,7 +146,9 @@ impl<T: Float + super::ActivationState<T>> RigidTendonUnit<T> {
     pub fn tendon_slack_length(&self) -> T {
         self.parameters.tendon_slack_length
     }
+}
 
+impl<T: Float + super::ActivationState<T>> RigidTendonUnit<T> {
     /// The state at MTU length `mtu_length` (m), lengthening speed
     /// `mtu_velocity` (m/s) and activation (= excitation) `activation`, as
     /// OpenSim's `calcMuscleLengthInfo`, `calcFiberVelocityInfo` and

@@ -353,6 +353,72 @@ impl<T: Float, E: Copy> MusculotendonOutput<T, E> {
     }
 }
 
+/// An excitation series clamped to [0, 1] by [`clamp_excitation`], and what
+/// the clamp changed.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct ClampedExcitation<T> {
+    /// The excitation, every sample in [0, 1].
+    pub excitation: Vec<T>,
+    /// Samples that were below 0.
+    pub below: usize,
+    /// Samples that were above 1.
+    pub above: usize,
+    /// The first sample that was clamped, if any.
+    pub first: Option<usize>,
+    /// The value furthest outside [0, 1] (0 where none was).
+    pub furthest: T,
+}
+
+/// Clamps an excitation series to [0, 1], as OpenSim's and MuJoCo's controls
+/// are clamped (an EMG normalised to a maximum voluntary contraction exceeds
+/// 1): the explicit choice a trial's validation otherwise refuses
+/// (`OutOfRange` naming the sample). The count and the furthest value are
+/// reported for the caller to look at.
+///
+/// # Errors
+/// A sample not finite ([`Error::NonFinite`] naming it).
+///
+/// # Example
+/// ```
+/// use musculotendon::musculotendon::clamp_excitation;
+/// let clamped = clamp_excitation(&[0.2, 1.3, -0.1, 0.9])?;
+/// assert_eq!(clamped.excitation, [0.2, 1.0, 0.0, 0.9]);
+/// assert_eq!((clamped.above, clamped.below, clamped.first), (1, 1, Some(1)));
+/// assert_eq!(clamped.furthest, 1.3);
+/// # Ok::<(), musculotendon::Error>(())
+/// ```
+pub fn clamp_excitation<T: Float>(excitation: &[T]) -> Result<ClampedExcitation<T>> {
+    crate::series::check_finite("excitation", excitation)?;
+    let mut out = ClampedExcitation {
+        excitation: Vec::with_capacity(excitation.len()),
+        below: 0,
+        above: 0,
+        first: None,
+        furthest: T::zero(),
+    };
+    let mut furthest_by = T::zero();
+    for (i, &u) in excitation.iter().enumerate() {
+        let by = if u < T::zero() {
+            out.below += 1;
+            -u
+        } else if u > T::one() {
+            out.above += 1;
+            u - T::one()
+        } else {
+            out.excitation.push(u);
+            continue;
+        };
+        out.first.get_or_insert(i);
+        if by > furthest_by {
+            furthest_by = by;
+            out.furthest = u;
+        }
+        out.excitation.push(u.max(T::zero()).min(T::one()));
+    }
+    Ok(out)
+}
+
 /// Validates a trial's series (named by series, element and sample) and sample interval.
 pub(super) fn validate<T: Float, E: ActivationState<T>>(trial: &MusculotendonTrial<'_, T, E>) -> Result<()> {
     check_sample_interval(trial.sample_interval)?;

@@ -34,7 +34,6 @@ pub enum FunctionKind {
 /// along the end slopes, as OpenSim's `SimmSpline::calcValue` and
 /// `PiecewiseLinearFunction::calcValue` do.
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct OpenSimFunction<T> {
     kind: FunctionKind,
     x: Vec<T>,
@@ -153,6 +152,23 @@ impl<T: Float> OpenSimFunction<T> {
         self.y[k] + dx * (self.b[k] + dx * (self.c[k] + dx * self.d[k]))
     }
 }
+
+crate::persist::serde_via_constructor!(
+    OpenSimFunction { kind: FunctionKind, x: Vec<T>, y: Vec<T> },
+    |s| Record { kind: s.kind, x: s.x.clone(), y: s.y.clone() },
+    |r| match r.kind {
+        FunctionKind::SimmSpline => OpenSimFunction::simm_spline(r.x, r.y),
+        FunctionKind::PiecewiseLinear => OpenSimFunction::piecewise_linear(r.x, r.y),
+        FunctionKind::Constant => match r.y.as_slice() {
+            [value] => OpenSimFunction::constant(*value),
+            _ => Err(crate::Error::InvalidParameter {
+                name: "y",
+                value: r.y.len() as f64,
+                expected: "one value for a Constant",
+            }),
+        },
+    },
+);
 
 /// The coefficients (b, c, d) of `SimmSpline::calcCoefficients` (OpenSim 4.6,
 /// after Forsythe, Malcolm and Moler's `spline`): on [x_i, x_{i+1}],
