@@ -122,17 +122,24 @@ fn main() -> std::result::Result<(), Box<dyn std::error::Error>> {
             );
         }
         let ratio = |fit: &musculotendon::calibration::Fit| fit.values[0] / thesis[0];
+        let inputs_move = (from_truth.values[0] - fit.values[0]).abs() / fit.values[0];
         println!(
-            "  Why F_max moves: the model is driven by the lab's ultrasound fascicle lengths and pennation, whose\n  \
-             bias, drift and probe-site error put the fascicle elsewhere on the force-length curve than the truth,\n  \
-             and the true muscle is the lab's two-element one: F_max (and v0, {}) absorb both. Calibrated from the\n  \
-             lab's TRUE fascicle lengths and pennation instead, F_max is {:.0} N ({:.0} % of the thesis's) where\n  \
-             the measured inputs give {:.0} N ({:.0} %).",
-            if fit.at_bound[2] { "here at its bound" } else { "within its bounds" },
+            "  Why F_max is {:.0} % of the thesis's (v0 {}): calibrated from the lab's TRUE fascicle lengths and\n  \
+             pennation instead of its ultrasound measurements, F_max is {:.0} N ({:.0} %), so the measured inputs'\n  \
+             errors move it by {:.0} %. {}",
+            100.0 * ratio(fit),
+            if fit.at_bound[2] { "at its bound" } else { "within its bounds" },
             from_truth.values[0],
             100.0 * ratio(&from_truth),
-            fit.values[0],
-            100.0 * ratio(fit),
+            100.0 * inputs_move,
+            if inputs_move < 0.1 {
+                "The rest is the model's structure: the lab's truth is a two-element muscle (Eq. 3-2) with\n  \
+                 force-velocity constants of its own, which the one-element model matches only with a larger\n  \
+                 F_max and a faster v0."
+            } else {
+                "The measured inputs' bias, drift and probe-site error put the fascicle elsewhere on the\n  \
+                 force-length curve than the truth, and F_max absorbs it."
+            },
         );
         println!(
             "  {} evaluations, {:?}; condition number {:.1e}{}",
