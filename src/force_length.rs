@@ -47,11 +47,22 @@ pub trait ForceLength<T: Float> {
         let _ = normalized_length;
         None
     }
+
+    /// The curve's integral ∫ F̂ dl̂ from its least length (where a passive curve
+    /// starts to carry force) to `normalized_length`, in closed form: the
+    /// normalised elastic energy a passive curve stores (OpenSim's
+    /// `calcPassiveForceMultiplierIntegral`); `None`, the default, where the
+    /// curve offers none.
+    fn integral(&self, normalized_length: T) -> Option<T> {
+        let _ = normalized_length;
+        None
+    }
 }
 
 crate::forward::forward_to_pointee!(ForceLength {
     fn force(&self, normalized_length: T) -> T;
     fn local_expansion(&self, normalized_length: T) -> Option<LocalExpansion<T>>;
+    fn integral(&self, normalized_length: T) -> Option<T>;
 });
 
 /// A curve's value and first three derivatives at a point (its third-order

@@ -66,6 +66,14 @@ pub trait Tendon<T: Float> {
         )
         .map_or(T::nan(), |root| root.x)
     }
+
+    /// The elastic energy stored at length `length` (m), in J: ∫ F dl from the
+    /// slack length, in closed form; `None`, the default, where the tendon
+    /// offers none.
+    fn potential_energy(&self, length: T) -> Option<T> {
+        let _ = length;
+        None
+    }
 }
 
 crate::forward::forward_to_pointee!(Tendon {
@@ -73,6 +81,7 @@ crate::forward::forward_to_pointee!(Tendon {
     fn stiffness(&self, length: T) -> T;
     fn slack_length(&self) -> T;
     fn length_at_force(&self, force: T) -> T;
+    fn potential_energy(&self, length: T) -> Option<T>;
 });
 
 /// A normalised tendon force-length curve: F̃ = F_t/F_max at l̃ = l_t/l_s, its slope and its
@@ -110,6 +119,14 @@ pub trait TendonCurve<T: Float> {
     /// The inverse: the l̃ at which the curve gives F̃ = `normalized_force` (1, the slack
     /// length, at 0 where the curve is 0 below slack; NaN where no length gives it).
     fn normalized_length_at_force(&self, normalized_force: T) -> T;
+
+    /// ∫ F̃ dl̃ from the slack length (l̃ = 1) to l̃, in closed form: the normalised
+    /// elastic energy (OpenSim's `calcTendonForceMultiplierIntegral`); `None`, the
+    /// default, where the curve offers none.
+    fn normalized_energy(&self, normalized_length: T) -> Option<T> {
+        let _ = normalized_length;
+        None
+    }
 }
 
 crate::forward::forward_to_pointee!(TendonCurve {
@@ -117,6 +134,7 @@ crate::forward::forward_to_pointee!(TendonCurve {
     fn normalized_stiffness(&self, normalized_length: T) -> T;
     fn normalized_force_and_stiffness(&self, normalized_length: T) -> (T, T);
     fn normalized_length_at_force(&self, normalized_force: T) -> T;
+    fn normalized_energy(&self, normalized_length: T) -> Option<T>;
 });
 
 /// A tendon in SI from a normalised [`TendonCurve`]: F_t = F_max F̃(l_t / l_s). Declares the
@@ -188,6 +206,14 @@ macro_rules! scaled_tendon {
             fn length_at_force(&self, force: T) -> T {
                 use crate::tendon::TendonCurve;
                 self.slack_length * self.curve.normalized_length_at_force(force / self.max_isometric_force)
+            }
+
+            /// The curve's energy in SI: l_s F_max ∫ F̃ dl̃.
+            fn potential_energy(&self, length: T) -> Option<T> {
+                use crate::tendon::TendonCurve;
+                self.curve
+                    .normalized_energy(length / self.slack_length)
+                    .map(|e| e * self.slack_length * self.max_isometric_force)
             }
         }
 

@@ -410,12 +410,23 @@ fn opensim_reads_back_the_sto_the_crate_writes() {
         assert_eq!(row[0], table.time[i]);
         assert_eq!(&row[1..], &[table.columns[0][i], table.columns[1][i]]);
     }
-    // And the crate reads its own file back exactly.
+    // OpenSim keeps the units as the table's `columnUnits` metadata (the CSV's [unit]s).
+    let opensim = io::read_csv(data("opensim_read_back.csv"), &CsvOptions::default()).unwrap();
+    assert_eq!(opensim.units, ["N", "rad"]);
+    // And the crate reads its own file back exactly, units included.
     let mine =
         io::sto::parse_sto("written_by_crate.sto", &io::sto::sto_text("x", &table).unwrap(), Angles::None)
             .unwrap();
     assert_eq!(mine.table.columns, table.columns);
     assert_eq!(mine.table.time, table.time);
+    assert_eq!(mine.table.units, ["N", "rad"]);
+    // An empty unit at an end survives; a units line of the wrong length is the file's error.
+    let mut odd = Table::new(vec!["a".into(), "b".into()], vec!["".into(), "m".into()]).unwrap();
+    odd.push_row(0.0, &[1.0, 2.0]).unwrap();
+    let text = io::sto::sto_text("x", &odd).unwrap();
+    assert_eq!(io::sto::parse_sto("odd.sto", &text, Angles::None).unwrap().table.units, ["", "m"]);
+    let short = text.replace("columnUnits=\tm", "columnUnits=m");
+    assert!(matches!(io::sto::parse_sto("odd.sto", &short, Angles::None), Err(Error::Format { .. })));
 }
 
 #[test]

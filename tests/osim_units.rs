@@ -309,3 +309,106 @@ fn a_table_of_uneven_times_becomes_a_trial_by_resampling_said_out_loud() {
     assert!(matches!(table.resample(1e12), Err(Error::InvalidInput { name: "rate", .. })));
     assert!(table.resample(f64::NAN).is_err());
 }
+
+#[test]
+fn a_de_groote_units_details_are_opensims_getters() {
+    use musculotendon::musculotendon::{DeGrooteParameters, UnitState};
+    let unit = MusculotendonUnit::de_groote(&DeGrooteParameters {
+        pennation_angle_at_optimal: 0.2,
+        ..DeGrooteParameters::new(1000.0, 0.1, 0.2)
+    })
+    .unwrap();
+    let opensim = reference("opensim_degroote_getters.csv");
+    let c = |label: &str, i: usize| opensim.column(label).unwrap()[i];
+    for i in 0..opensim.len() {
+        let state = UnitState {
+            activation: c("activation", i),
+            fiber_length: c("fiber_length", i),
+            fiber_velocity: c("fiber_velocity", i),
+            pennation: c("pennation", i),
+            muscle_length: c("fiber_length", i) * c("pennation", i).cos(),
+            tendon_length: c("tendon_length", i),
+            tendon_force: c("tendon_force", i),
+            normalized_fiber_force: f64::NAN,
+            evaluations: 0,
+            residual: 0.0,
+        };
+        let d = unit.details_at(&state);
+        assert_relative_eq!(d.normalized_fiber_length, c("normalized_fiber_length", i), max_relative = 1e-14);
+        // OpenSim's normalised velocity is also over max_contraction_velocity (10 l_opt/s).
+        assert_relative_eq!(
+            d.normalized_fiber_velocity / 10.0,
+            c("normalized_fiber_velocity", i),
+            epsilon = 1e-14,
+            max_relative = 1e-12
+        );
+        let p = d.parts.expect("De Groote's fibre splits its force");
+        assert_relative_eq!(
+            p.active_force_length_multiplier,
+            c("active_force_length_multiplier", i),
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(
+            p.force_velocity_multiplier,
+            c("force_velocity_multiplier", i),
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(
+            p.passive_force_multiplier,
+            c("passive_force_multiplier", i),
+            epsilon = 1e-14,
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(
+            1000.0 * p.active(),
+            c("active_fiber_force", i),
+            epsilon = 1e-10,
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(
+            1000.0 * p.passive(),
+            c("passive_fiber_force", i),
+            epsilon = 1e-10,
+            max_relative = 1e-12
+        );
+        // Stiffnesses: the fibre's by central differences (about 1e-9 relative), the tendon's closed.
+        let k = |ours: f64, label: &str| {
+            assert_relative_eq!(ours, c(label, i), epsilon = 1e-3, max_relative = 1e-7);
+        };
+        k(d.fiber_stiffness, "fiber_stiffness");
+        k(d.fiber_stiffness_along_tendon, "fiber_stiffness_along_tendon");
+        k(d.muscle_stiffness, "muscle_stiffness");
+        assert_relative_eq!(d.tendon_stiffness, c("tendon_stiffness", i), max_relative = 1e-12);
+        let fiber = d.fiber_potential_energy.expect("De Groote's passive curve integrates");
+        let tendon = d.tendon_potential_energy.expect("De Groote's tendon integrates");
+        assert_relative_eq!(fiber, c("fiber_potential_energy", i), epsilon = 1e-12, max_relative = 1e-9);
+        assert_relative_eq!(tendon, c("tendon_potential_energy", i), epsilon = 1e-12, max_relative = 1e-9);
+        assert_relative_eq!(
+            fiber + tendon,
+            c("muscle_potential_energy", i),
+            epsilon = 1e-12,
+            max_relative = 1e-9
+        );
+    }
+    // Over a trial: one entry per sample, the parts' sum the fibre force.
+    let l: Vec<f64> = (0..200).map(|i| 0.3 + 0.01 * (i as f64 * 0.05).sin()).collect();
+    let e = vec![0.4; 200];
+    let out = unit.simulate(&MusculotendonTrial::new(&l, &e, 1e-3, 0.4), &FixedStep::default()).unwrap();
+    let details = unit.details(&out);
+    assert_eq!(details.muscle_potential_energy.len(), 200);
+    for k in 0..200 {
+        assert_relative_eq!(
+            details.active_fiber_force[k] + details.passive_fiber_force[k],
+            out.fiber_force[k],
+            max_relative = 1e-12
+        );
+    }
+    // The Thelen and Millard fibres split theirs; their curves have no closed-form energy (empty).
+    let model = io::read_osim(data("leg.osim")).unwrap();
+    let sol = model.muscle("sol").unwrap().unit().unwrap();
+    let out = sol
+        .simulate(&MusculotendonTrial::new(&[0.3357; 20], &[0.3; 20], 1e-3, 0.3), &FixedStep::default())
+        .unwrap();
+    let details = sol.details(&out);
+    assert_eq!((details.active_force_length_multiplier.len(), details.fiber_potential_energy.len()), (20, 0));
+}

@@ -9,6 +9,7 @@ use musculotendon::musculotendon::{
     ActivationState, DeGrooteParameters, FixedStep, FixedWidth, Millard2012Parameters, MusculotendonOutput,
     MusculotendonTrial, MusculotendonUnit, OpenSimFlags, OpenSimUnit, RigidTendonParameters, Start,
     StepOrder, Thelen2003Parameters, ThesisTwoElementUnit as TwoElementUnit, ThesisUnit as OneElementUnit,
+    UnitDetails,
 };
 use musculotendon::opensim::{FunctionKind, OpenSimFunction};
 use pyo3::types::PyDict;
@@ -38,8 +39,8 @@ fn step_order(order: u8) -> PyResult<StepOrder> {
     }
 }
 
-/// Any unit's trial (`run`: its `simulate`) with the GIL released, as a dict of its output
-/// series; `excitation` per sample and element (a float, or [slow, fast]), and activation
+/// Any unit's trial (`run`: its `simulate`; `details`: its `details`) with the GIL released,
+/// as a dict of its output series and what OpenSim reports beside them; `excitation` per sample and element (a float, or [slow, fast]), and activation
 /// returned alike (an array, or samples × 2).
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py, E>(
@@ -55,6 +56,7 @@ fn simulate<'py, E>(
         &FixedStep<f64>,
     ) -> musculotendon::Result<MusculotendonOutput<f64, E>>
     + Send,
+    details: impl FnOnce(&MusculotendonOutput<f64, E>) -> UnitDetails<f64> + Send,
 ) -> PyResult<Bound<'py, PyDict>>
 where
     E: ActivationState<f64> + Send + Sync,
@@ -64,7 +66,14 @@ where
     let l = series("mtu_length", mtu_length)?;
     let l = contiguous(&l);
     let trial = MusculotendonTrial { mtu_length: &l, excitation, sample_interval, start };
-    let out = py.detach(|| run(&trial, &settings)).map_err(to_py)?;
+    let (out, more) = py
+        .detach(|| {
+            run(&trial, &settings).map(|out| {
+                let more = details(&out);
+                (out, more)
+            })
+        })
+        .map_err(to_py)?;
     let d = PyDict::new(py);
     let count = E::COUNT;
     let flat: Vec<f64> = out.activation.iter().flat_map(|a| (0..count).map(move |i| a.get(i))).collect();
@@ -90,6 +99,28 @@ where
     }
     let evaluations: Vec<i64> = out.evaluations.iter().map(|&n| n as i64).collect();
     d.set_item("evaluations", PyArray1::from_vec(py, evaluations))?;
+    // What OpenSim reports beside the state (`MusculotendonUnit::details`); a series the
+    // unit's components do not offer is left out.
+    for (name, values) in [
+        ("normalized_fiber_length", more.normalized_fiber_length),
+        ("normalized_fiber_velocity", more.normalized_fiber_velocity),
+        ("active_fiber_force", more.active_fiber_force),
+        ("passive_fiber_force", more.passive_fiber_force),
+        ("active_force_length_multiplier", more.active_force_length_multiplier),
+        ("force_velocity_multiplier", more.force_velocity_multiplier),
+        ("passive_force_multiplier", more.passive_force_multiplier),
+        ("fiber_stiffness", more.fiber_stiffness),
+        ("fiber_stiffness_along_tendon", more.fiber_stiffness_along_tendon),
+        ("tendon_stiffness", more.tendon_stiffness),
+        ("muscle_stiffness", more.muscle_stiffness),
+        ("fiber_potential_energy", more.fiber_potential_energy),
+        ("tendon_potential_energy", more.tendon_potential_energy),
+        ("muscle_potential_energy", more.muscle_potential_energy),
+    ] {
+        if !values.is_empty() {
+            d.set_item(name, PyArray1::from_vec(py, values))?;
+        }
+    }
     Ok(d)
 }
 
@@ -149,7 +180,7 @@ macro_rules! unit_class {
                 let e = series("excitation", excitation)?;
                 let e = contiguous(&e);
                 let unit = &self.unit;
-                simulate(py, mtu_length, &e, sample_interval, initial_activation, start, order, |t, s| unit.simulate(t, s))
+                simulate(py, mtu_length, &e, sample_interval, initial_activation, start, order, |t, s| unit.simulate(t, s), |o| unit.details(o))
             }
 
             /// The constructor's keyword arguments (OpenSim's property names, SI), every
@@ -570,9 +601,17 @@ impl RigidTendonUnit {
         let e = series("excitation", excitation)?;
         let e = contiguous(&e);
         let unit = &self.unit;
-        simulate(py, mtu_length, &e, sample_interval, initial_activation, start, order, |t, s| {
-            unit.simulate(t, s)
-        })
+        simulate(
+            py,
+            mtu_length,
+            &e,
+            sample_interval,
+            initial_activation,
+            start,
+            order,
+            |t, s| unit.simulate(t, s),
+            |o| unit.details(o),
+        )
     }
 
     /// The constructor's keyword arguments (OpenSim's property names, SI; the curves as dicts).
@@ -687,9 +726,17 @@ impl ThesisUnit {
         let e = series("excitation", excitation)?;
         let e = contiguous(&e);
         let unit = &self.unit;
-        simulate(py, mtu_length, &e, sample_interval, initial_activation, start, order, |t, s| {
-            unit.simulate(t, s)
-        })
+        simulate(
+            py,
+            mtu_length,
+            &e,
+            sample_interval,
+            initial_activation,
+            start,
+            order,
+            |t, s| unit.simulate(t, s),
+            |o| unit.details(o),
+        )
     }
 
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
@@ -767,9 +814,17 @@ impl ThesisTwoElementUnit {
         }
         let e: Vec<[f64; 2]> = slow.iter().zip(fast.iter()).map(|(&s, &f)| [s, f]).collect();
         let unit = &self.unit;
-        simulate(py, mtu_length, &e, sample_interval, initial_activation, start, order, |t, s| {
-            unit.simulate(t, s)
-        })
+        simulate(
+            py,
+            mtu_length,
+            &e,
+            sample_interval,
+            initial_activation,
+            start,
+            order,
+            |t, s| unit.simulate(t, s),
+            |o| unit.details(o),
+        )
     }
 
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {

@@ -290,3 +290,30 @@ def test_a_table_of_uneven_times_is_resampled_out_loud():
     assert out["units"]["mtu"] == "m"
     with pytest.raises(ValueError, match="rate"):
         mt.resample({"time": t, "columns": {"mtu": f(t)}}, rate=1e12)
+
+
+def test_a_de_groote_units_outputs_carry_what_opensim_reports():
+    # The same series as MusculotendonUnit::details (checked against OpenSim's getters in
+    # tests/osim_units.rs); the parts add to the fibre force.
+    unit = mt.read_osim(data("leg.osim"))["muscles"]["mg"]["unit"]
+    out = unit.simulate(mtu_length=0.39 + 0.01 * np.sin(0.05 * np.arange(200)), excitation=np.full(200, 0.4),
+                        sample_interval=1e-3, initial_activation=0.4)
+    np.testing.assert_allclose(out["active_fiber_force"] + out["passive_fiber_force"], out["fiber_force"], rtol=1e-12)
+    np.testing.assert_allclose(out["normalized_fiber_length"], out["fiber_length"] / 0.055, rtol=1e-15)
+    assert np.all(out["muscle_stiffness"] < out["tendon_stiffness"])
+    np.testing.assert_allclose(out["muscle_potential_energy"],
+                               out["fiber_potential_energy"] + out["tendon_potential_energy"], rtol=1e-15)
+    sol = mt.read_osim(data("leg.osim"))["muscles"]["sol"]["unit"]
+    out = sol.simulate(mtu_length=np.full(20, 0.3357), excitation=np.full(20, 0.3), sample_interval=1e-3,
+                       initial_activation=0.3)
+    assert "force_velocity_multiplier" in out and "fiber_potential_energy" not in out
+
+
+def test_the_sto_writer_keeps_units(tmp_path):
+    path = tmp_path / "forces.sto"
+    mt.write_sto(path, name="forces", time=np.arange(3) * 0.01, columns={"mg": np.ones(3), "knee": np.zeros(3)},
+                 units={"mg": "N", "knee": "rad"})
+    back = mt.read_sto(path)
+    assert back["units"] == {"mg": "N", "knee": "rad"}
+    osim = pytest.importorskip("opensim", reason="the opensim package does not install on this machine")
+    assert osim.TimeSeriesTable(str(path)).getTableMetaDataAsString("columnUnits") == "N\trad"

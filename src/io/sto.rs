@@ -16,6 +16,9 @@ use super::{OsimModel, Table, format_error, parse_rows};
 use crate::error::{Error, FormatFault, Result, UnsupportedFault};
 use std::path::Path;
 
+/// The header key under which the crate writes and reads the columns' units.
+const UNITS_KEY: &str = "columnUnits";
+
 /// Which columns of a `.sto`/`.mot` are angles (converted from degrees where
 /// the header says `inDegrees=yes`, given the unit "rad" or "rad/s").
 ///
@@ -169,6 +172,31 @@ pub fn parse_sto(file: &str, text: &str, angles: Angles<'_>) -> Result<Storage> 
     };
     count("nRows", table.len())?;
     count("nColumns", table.labels.len() + 1)?;
+    // The units the crate's writer keeps (one per column, tab-separated); a
+    // list of another length is the file's error.
+    // (Read from the raw line: an empty unit at either end is a tab the header's trim would drop.)
+    let units_line =
+        lines[..end].iter().find_map(|l| l.trim_start().strip_prefix(UNITS_KEY)?.strip_prefix('='));
+    if let Some(units) = units_line {
+        let given: Vec<&str> = units.trim_end_matches('\r').split('\t').map(str::trim).collect();
+        if given.len() != table.labels.len() {
+            return Err(format_error(
+                file,
+                None,
+                FormatFault::Count {
+                    field: UNITS_KEY,
+                    declared: given.len().to_string(),
+                    found: table.labels.len(),
+                },
+            ));
+        }
+        for (unit, given) in table.units.iter_mut().zip(given) {
+            given.clone_into(unit);
+        }
+        for c in 0..table.labels.len() {
+            table.convert_to_si(c);
+        }
+    }
     mark_angles(&mut table, angles, in_degrees)?;
     Ok(Storage { name, header, in_degrees, table })
 }
@@ -263,13 +291,18 @@ fn mark_angles(table: &mut Table, angles: Angles<'_>, in_degrees: bool) -> Resul
 }
 
 /// Writes `table` as a `.sto` file named `name` (a Storage header with
-/// `version=1`, `nRows`, `nColumns`, `inDegrees=no`; tab-separated, every
-/// value in shortest round-trip digits), as OpenSim 4.6's STOFileAdapter and
-/// Storage read it. Angles are written as they are in the table, in rad.
+/// `version=1`, `nRows`, `nColumns`, `inDegrees=no` and the columns' units as
+/// `columnUnits=` followed by one unit per column, tab-separated; then
+/// tab-separated rows, every value in shortest round-trip digits), as OpenSim
+/// 4.6's STOFileAdapter and Storage read it (OpenSim keeps `columnUnits` as the
+/// table's metadata, `getTableMetaDataAsString("columnUnits")`; [`read_sto`]
+/// gives the columns their units back). Angles are written as they are in the
+/// table, in rad.
 ///
 /// # Errors
 /// [`Error::Io`] where the file cannot be written; [`Error::InvalidInput`]
-/// for a name or label holding a line break or tab, or a label `time`.
+/// for a name or label holding a line break or tab, or a label `time`, or a
+/// unit holding a line break or tab.
 ///
 /// # Example
 /// ```
@@ -303,12 +336,25 @@ pub fn sto_text(name: &str, table: &Table) -> Result<String> {
             });
         }
     }
+    for u in &table.units {
+        if u.contains(['\n', '\r', '\t']) {
+            return Err(Error::InvalidInput {
+                name: "unit",
+                value: f64::NAN,
+                expected: "a text without tabs or line breaks",
+            });
+        }
+    }
     let mut out = String::with_capacity(64 + table.len() * (table.labels.len() + 1) * 12);
     out.push_str(&format!(
-        "{name}\nversion=1\nnRows={}\nnColumns={}\ninDegrees=no\nendheader\ntime",
+        "{name}\nversion=1\nnRows={}\nnColumns={}\ninDegrees=no\n",
         table.len(),
-        table.labels.len() + 1
+        table.labels.len() + 1,
     ));
+    if table.units.iter().any(|u| !u.is_empty()) {
+        out.push_str(&format!("{UNITS_KEY}={}\n", table.units.join("\t")));
+    }
+    out.push_str("endheader\ntime");
     for l in &table.labels {
         out.push('\t');
         out.push_str(l);

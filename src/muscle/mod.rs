@@ -91,12 +91,64 @@ pub trait FascicleForce<T: Float>: Scaled<T> {
     fn separable_active(&self) -> Option<&dyn SeparableActive<T>> {
         None
     }
+
+    /// The force's parts at a state, as OpenSim reports them
+    /// ([`FiberForceParts`]); `None`, the default, where the model does not
+    /// split its force so.
+    fn force_parts(
+        &self,
+        normalized_length: T,
+        normalized_velocity: T,
+        activation: T,
+    ) -> Option<FiberForceParts<T>> {
+        let _ = (normalized_length, normalized_velocity, activation);
+        None
+    }
+
+    /// The passive curve's integral ∫ F̂_p dl̂ to l̂ ([`ForceLength::integral`](crate::ForceLength::integral)):
+    /// the fibre's normalised elastic energy; `None`, the default, where the
+    /// model offers none.
+    fn passive_integral(&self, normalized_length: T) -> Option<T> {
+        let _ = normalized_length;
+        None
+    }
 }
 
 crate::forward::forward_to_pointee!(FascicleForce {
     fn normalized_fascicle_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T;
     fn separable_active(&self) -> Option<&dyn SeparableActive<T>>;
+    fn force_parts(&self, normalized_length: T, normalized_velocity: T, activation: T) -> Option<FiberForceParts<T>>;
+    fn passive_integral(&self, normalized_length: T) -> Option<T>;
 });
+
+/// A fibre's normalised force split as OpenSim reports it: F̂_f = â F̂_a(l̂)
+/// F̂_v(v̂) + F̂_p(l̂) + d, with OpenSim's names.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct FiberForceParts<T> {
+    /// The activation the curves take (OpenSim's Millard and Thelen fibres clamp it at a_min).
+    pub activation: T,
+    /// F̂_a(l̂), OpenSim's `getActiveForceLengthMultiplier`.
+    pub active_force_length_multiplier: T,
+    /// F̂_v(v̂), OpenSim's `getForceVelocityMultiplier`.
+    pub force_velocity_multiplier: T,
+    /// F̂_p(l̂), OpenSim's `getPassiveForceMultiplier` (elastic).
+    pub passive_force_multiplier: T,
+    /// The normalised damping force d (Millard's fibre damping; 0 elsewhere).
+    pub damping: T,
+}
+
+impl<T: Float> FiberForceParts<T> {
+    /// â F̂_a F̂_v: the active part.
+    pub fn active(&self) -> T {
+        self.activation * self.active_force_length_multiplier * self.force_velocity_multiplier
+    }
+
+    /// F̂_p + d: the passive part (OpenSim's `getPassiveFiberForce` counts the damping in it).
+    pub fn passive(&self) -> T {
+        self.passive_force_multiplier + self.damping
+    }
+}
 
 /// A fascicle force model whose active force-length factor F̂_a(l̂) of Eq. 4-5
 /// can be supplied from outside: the opt-in fast path of the geometry trial.

@@ -136,6 +136,25 @@ where
         active + passive
     }
 
+    fn force_parts(
+        &self,
+        normalized_length: T,
+        normalized_velocity: T,
+        activation: T,
+    ) -> Option<super::FiberForceParts<T>> {
+        Some(super::FiberForceParts {
+            activation,
+            active_force_length_multiplier: self.active_force_length.force(normalized_length),
+            force_velocity_multiplier: self.force_velocity.force(normalized_velocity),
+            passive_force_multiplier: self.passive_force_length.force(normalized_length),
+            damping: T::zero(),
+        })
+    }
+
+    fn passive_integral(&self, normalized_length: T) -> Option<T> {
+        self.passive_force_length.integral(normalized_length)
+    }
+
     #[inline]
     fn separable_active(&self) -> Option<&dyn super::SeparableActive<T>> {
         Some(self)

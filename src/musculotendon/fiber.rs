@@ -171,6 +171,25 @@ pub trait UnitFiber<T: Float>: Scaled<T> {
         normalized_velocity: T,
         activation: Self::Activation,
     ) -> T;
+
+    /// The force's parts as OpenSim reports them ([`FascicleForce::force_parts`]);
+    /// `None`, the default, where the model does not split its force so (the
+    /// two-element muscle, whose pools have a force-velocity curve each).
+    fn force_parts(
+        &self,
+        normalized_length: T,
+        normalized_velocity: T,
+        activation: Self::Activation,
+    ) -> Option<crate::muscle::FiberForceParts<T>> {
+        let _ = (normalized_length, normalized_velocity, activation);
+        None
+    }
+
+    /// ∫ F̂_p dl̂ to l̂ ([`FascicleForce::passive_integral`]); `None`, the default.
+    fn passive_integral(&self, normalized_length: T) -> Option<T> {
+        let _ = normalized_length;
+        None
+    }
 }
 
 impl<T, FL, FP, FV> UnitFiber<T> for OneElementMuscle<T, FL, FP, FV>
@@ -184,6 +203,12 @@ where
     #[inline]
     fn normalized_fiber_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T {
         FascicleForce::normalized_fascicle_force(self, normalized_length, normalized_velocity, activation)
+    }
+    fn force_parts(&self, l: T, v: T, a: T) -> Option<crate::muscle::FiberForceParts<T>> {
+        FascicleForce::force_parts(self, l, v, a)
+    }
+    fn passive_integral(&self, normalized_length: T) -> Option<T> {
+        FascicleForce::passive_integral(self, normalized_length)
     }
 }
 
@@ -224,5 +249,11 @@ impl<T: Float + ActivationState<T>, M: FascicleForce<T>> UnitFiber<T> for Fascic
     #[inline]
     fn normalized_fiber_force(&self, normalized_length: T, normalized_velocity: T, activation: T) -> T {
         self.0.normalized_fascicle_force(normalized_length, normalized_velocity, activation)
+    }
+    fn force_parts(&self, l: T, v: T, a: T) -> Option<crate::muscle::FiberForceParts<T>> {
+        self.0.force_parts(l, v, a)
+    }
+    fn passive_integral(&self, normalized_length: T) -> Option<T> {
+        self.0.passive_integral(normalized_length)
     }
 }

@@ -57,6 +57,7 @@
 //! ```
 
 mod balance;
+mod details;
 mod explicit;
 mod fiber;
 mod opensim_presets;
@@ -67,6 +68,7 @@ mod rigid_tendon;
 mod set;
 mod trial;
 
+pub use details::{SampleDetails, UnitDetails};
 pub use explicit::{
     Adaptive, ExplicitDerivative, ExplicitState, FiberLengthDerivative, FiberLengthState, UnitInputs,
 };

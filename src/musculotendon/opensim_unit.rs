@@ -259,6 +259,20 @@ impl<T: Float + super::ActivationState<T>> OpenSimUnit<T> {
     }
 }
 
+impl<T: Float + super::ActivationState<T>> OpenSimUnit<T> {
+    /// What OpenSim reports of a trial of this unit
+    /// ([`MusculotendonUnit::details`](super::MusculotendonUnit::details),
+    /// [`RigidTendonUnit::details`]).
+    pub fn details(&self, output: &MusculotendonOutput<T>) -> super::UnitDetails<T> {
+        match &self.class {
+            OpenSimClass::DeGroote(u) => u.details(output),
+            OpenSimClass::Millard(u) => u.details(output),
+            OpenSimClass::Thelen(u) => u.details(output),
+            OpenSimClass::RigidTendon(u) => u.details(output),
+        }
+    }
+}
+
 fn compliance(flags: OpenSimFlags) -> TendonCompliance {
     if flags.ignore_tendon_compliance { TendonCompliance::Rigid } else { TendonCompliance::Compliant }
 }

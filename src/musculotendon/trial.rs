@@ -91,7 +91,7 @@ pub enum Start<T, E = T> {
     /// the unit mirrors initialises it ([`DefaultStart`](super::DefaultStart),
     /// set by the presets): OpenSim's Millard muscle [`AtRest`](Start::AtRest),
     /// its Thelen muscle with the MTU velocity split by stiffness
-    /// ([`EquilibriumVelocity::StiffnessSplit`](super::EquilibriumVelocity::StiffnessSplit)),
+    /// ([`EquilibriumVelocity::StiffnessSplit`]),
     /// its De Groote muscle and the thesis's units at
     /// [`Equilibrium`](Start::Equilibrium); a rigid tendon's fibre moves with
     /// the MTU. What [`MusculotendonTrial::new`] starts from.

@@ -851,6 +851,21 @@ impl<T: Float> crate::muscle::FascicleForce<T> for MillardFiber<T> {
             + self.passive_force_length.force(normalized_length)
             + self.damping * normalized_velocity * self.force_velocity.inverse_max_velocity
     }
+
+    fn force_parts(
+        &self,
+        normalized_length: T,
+        normalized_velocity: T,
+        activation: T,
+    ) -> Option<crate::muscle::FiberForceParts<T>> {
+        Some(crate::muscle::FiberForceParts {
+            activation: activation.max(self.minimum_activation).min(T::one()),
+            active_force_length_multiplier: self.active_force_length.force(normalized_length),
+            force_velocity_multiplier: self.force_velocity.force(normalized_velocity),
+            passive_force_multiplier: self.passive_force_length.force(normalized_length),
+            damping: self.damping * normalized_velocity * self.force_velocity.inverse_max_velocity,
+        })
+    }
 }
 
 #[cfg(test)]

@@ -263,6 +263,17 @@ impl<T: Float> ForceLength<T> for DeGrootePassiveForceLength<T> {
         ((k * (normalized_length - T::one()) / self.strain_at_one_norm_force).exp() - self.offset)
             / self.denominator
     }
+
+    /// `calcPassiveForceMultiplierIntegral`: ∫ from OpenSim's least length 0.2
+    /// (where the curve is 0), [(e₀/k)(e^{k(l̂−1)/e₀} − c) − c (l̂ − 0.2)] / (e^k − c)
+    /// with c the curve's offset.
+    fn integral(&self, normalized_length: T) -> Option<T> {
+        let k = lit::<T>(K_PE);
+        let e0 = self.strain_at_one_norm_force;
+        let grown = (k * (normalized_length - T::one()) / e0).exp();
+        let least = lit::<T>(MIN_NORM_FIBER_LENGTH);
+        Some((e0 / k * (grown - self.offset) - self.offset * (normalized_length - least)) / self.denominator)
+    }
 }
 
 /// De Groote et al.'s (2016) force-velocity curve (`calcForceVelocityMultiplier`):
@@ -436,6 +447,14 @@ impl<T: Float> TendonCurve<T> for DeGrooteTendonCurve<T> {
     #[inline]
     fn normalized_length_at_force(&self, normalized_force: T) -> T {
         (T::one() / lit::<T>(C1) * (normalized_force + lit(C3))).ln() / self.k_t + lit(C2)
+    }
+
+    /// `calcTendonForceMultiplierIntegral`: ∫ from the slack length (where the
+    /// curve is 0), (c₁/k_T)(e^{k_T(l̃−c₂)} − 1) − c₃ (l̃ − 1).
+    fn normalized_energy(&self, normalized_length: T) -> Option<T> {
+        let c1 = lit::<T>(C1);
+        let grown = (self.k_t * (normalized_length - lit(C2))).exp() - T::one();
+        Some(c1 / self.k_t * grown - lit::<T>(C3) * (normalized_length - T::one()))
     }
 }
 

@@ -519,6 +519,22 @@ impl<T: Float> crate::muscle::FascicleForce<T> for ThelenFiber<T> {
             * self.force_velocity.force(normalized_velocity, a)
             + self.passive_force_length.force(normalized_length)
     }
+
+    fn force_parts(
+        &self,
+        normalized_length: T,
+        normalized_velocity: T,
+        activation: T,
+    ) -> Option<crate::muscle::FiberForceParts<T>> {
+        let a = activation.max(self.minimum_activation).min(T::one());
+        Some(crate::muscle::FiberForceParts {
+            activation: a,
+            active_force_length_multiplier: self.active_force_length.force(normalized_length),
+            force_velocity_multiplier: self.force_velocity.force(normalized_velocity, a),
+            passive_force_multiplier: self.passive_force_length.force(normalized_length),
+            damping: T::zero(),
+        })
+    }
 }
 
 crate::persist::serde_via_constructor!(

@@ -185,16 +185,25 @@ def opensim_files(osim, np):
     with open(os.path.join(OUT, "markers.trc"), "w") as f:
         f.write("\n".join(lines))
 
+    opensim_read_back(osim)
+
+
+def opensim_read_back(osim):
+    """What OpenSim's STOFileAdapter reads from the crate's `written_by_crate.sto`: its
+    columns, and the units the crate keeps in the `columnUnits` metadata (as `[unit]` in the
+    CSV's header)."""
     crate_file = os.path.join(OUT, "written_by_crate.sto")
     if os.path.exists(crate_file):
         back = osim.TimeSeriesTable(crate_file)
         labels = list(back.getColumnLabels())
+        units = back.getTableMetaDataAsString("columnUnits").split("\t")
         rows = []
         for i in range(back.getNumRows()):
             row = back.getRowAtIndex(i)
             rows.append([back.getIndependentColumn()[i]] + [row[j] for j in range(len(labels))])
-        write_csv("opensim_read_back.csv", ["time"] + labels, rows,
-                  f"OpenSim {osim.__version__}: STOFileAdapter's reading of written_by_crate.sto")
+        write_csv("opensim_read_back.csv", ["time"] + [f"{l} [{u}]" for l, u in zip(labels, units)], rows,
+                  f"OpenSim {osim.__version__}: STOFileAdapter's reading of written_by_crate.sto "
+                  "(units from its columnUnits metadata)")
 
 
 def write_csv(name, header, rows, note):

@@ -12,6 +12,14 @@
   coordinate is its MTU length, at random MTU lengths, lengthening speeds and excitations:
   fibre length, pennation, the three multipliers, tendon force and fibre force.
 
+- `io/opensim_degroote_getters.csv`: a DeGrooteFregly2016Muscle (F_max 1000 N, l_opt 0.1 m,
+  l_s 0.2 m, 0.2 rad at optimal length, OpenSim's other defaults; explicit tendon dynamics)
+  on a slider whose coordinate is its MTU length, at random activations, normalised tendon
+  forces, MTU lengths and speeds: the state (fibre length and velocity, pennation, tendon
+  length and force) and what OpenSim reports of it (normalised fibre length and velocity,
+  the three multipliers, active and passive fibre force, the four stiffnesses and the three
+  potential energies).
+
 Run `python3 tests/data/generate_osim_unit_references.py` (it makes tests/data/.venv with
 opensim 4.6 the first time).
 """
@@ -105,6 +113,54 @@ def rigid_tendon(osim, np, versions):
           SCRIPT)
 
 
+def degroote_getters(osim, np, versions):
+    model, body, joint = slider_model(osim)
+    m = osim.DeGrooteFregly2016Muscle()
+    m.setName("m")
+    m.set_max_isometric_force(1000.0)
+    m.set_optimal_fiber_length(0.1)
+    m.set_tendon_slack_length(0.2)
+    m.set_pennation_angle_at_optimal(0.2)
+    m.addNewPathPoint("p0", model.getGround(), osim.Vec3(0, 0, 0))
+    m.addNewPathPoint("p1", body, osim.Vec3(0, 0, 0))
+    model.addForce(m)
+    state = model.initSystem()
+    coord = joint.getCoordinate()
+    rng = np.random.default_rng(2016)
+    rows = []
+    while len(rows) < 300:
+        a = rng.uniform(0.05, 1.0)
+        force = rng.uniform(0.02, 1.2)
+        lce = rng.uniform(0.6, 1.5) * 0.1
+        width = 0.1 * np.sin(0.2)
+        tendon = 0.2 * (1.0 + np.log((force + 0.2) / 0.2) / (np.log(6.0) / 0.049))
+        length = tendon + np.sqrt(lce**2 - width**2)
+        coord.setValue(state, length)
+        coord.setSpeedValue(state, rng.uniform(-0.5, 0.5))
+        m.setActivation(state, a)
+        m.setNormalizedTendonForce(state, force)
+        model.realizeDynamics(state)
+        if not -1.0 < m.getNormalizedFiberVelocity(state) < 1.0:
+            continue  # beyond the force-velocity curve's domain
+        rows.append((a, m.getLength(state), m.getLengtheningSpeed(state), m.getFiberLength(state),
+                     m.getFiberVelocity(state), m.getPennationAngle(state), m.getTendonLength(state),
+                     m.getTendonForce(state), m.getNormalizedFiberLength(state), m.getNormalizedFiberVelocity(state),
+                     m.getActiveForceLengthMultiplier(state), m.getForceVelocityMultiplier(state),
+                     m.getPassiveForceMultiplier(state), m.getActiveFiberForce(state), m.getPassiveFiberForce(state),
+                     m.getFiberStiffness(state), m.getFiberStiffnessAlongTendon(state), m.getTendonStiffness(state),
+                     m.getMuscleStiffness(state), m.getFiberPotentialEnergy(state), m.getTendonPotentialEnergy(state),
+                     m.getMusclePotentialEnergy(state)))
+    write("io/opensim_degroote_getters.csv",
+          ["activation", "mtu_length", "mtu_speed", "fiber_length", "fiber_velocity", "pennation", "tendon_length",
+           "tendon_force", "normalized_fiber_length", "normalized_fiber_velocity", "active_force_length_multiplier",
+           "force_velocity_multiplier", "passive_force_multiplier", "active_fiber_force", "passive_fiber_force",
+           "fiber_stiffness", "fiber_stiffness_along_tendon", "tendon_stiffness", "muscle_stiffness",
+           "fiber_potential_energy", "tendon_potential_energy", "muscle_potential_energy"],
+          rows, versions,
+          "DeGrooteFregly2016Muscle (F_max 1000 N, l_opt 0.1 m, l_s 0.2 m, 0.2 rad) at random states: OpenSim's getters",
+          SCRIPT)
+
+
 def main():
     import numpy as np
     import opensim as osim
@@ -112,6 +168,7 @@ def main():
     versions = f"opensim {osim.__version__}, numpy {np.__version__}"
     leg_equilibrium(osim, np, versions)
     rigid_tendon(osim, np, versions)
+    degroote_getters(osim, np, versions)
 
 
 if __name__ == "__main__":
