@@ -66,7 +66,7 @@ fn main() -> std::result::Result<(), Box<dyn std::error::Error>> {
         cycle(&out.tendon_force),
         cycle(&out.fiber_length),
         cycle(&out.tendon_length),
-        cycle(&out.muscle_length),
+        cycle(&out.length_along_tendon),
     );
 
     let span = |v: &[f64]| {

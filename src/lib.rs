@@ -52,6 +52,19 @@
 //! - **Strain** in the thesis (Eq. 1-1) is ε = (l − l0)/l, dividing by the
 //!   current length, not the conventional (l − l0)/l0; the crate uses
 //!   normalised lengths l/l0 instead and says which wherever strain appears.
+//! - **Spelling**: identifiers say "fiber", as OpenSim does (`fiber_length`,
+//!   `optimal_fiber_length`, `FiberForceParts`), and OpenSim's properties keep
+//!   OpenSim's names (Rust fields in snake case, the OpenSim name in each
+//!   field's doc; Python keywords as OpenSim spells them, `FmaxTendonStrain`);
+//!   the prose of the docs says "fibre". The thesis's own quantities keep the
+//!   thesis's words (`fascicle_length`, `fascicle_slack_length`).
+//! - **OpenSim's conventions** are followed where the crate mirrors OpenSim
+//!   (names, defaults, a unit's starting state: [`musculotendon::Start::Default`]);
+//!   where it departs, the API says so: a Millard or Thelen fibre below
+//!   OpenSim's clamp is an error ([`musculotendon::OpenSimUnit`]), an
+//!   excitation outside [0, 1] is refused unless clamped out loud
+//!   ([`musculotendon::clamp_excitation`]), uneven times are refused unless
+//!   resampled out loud ([`io::Table::resample`]).
 //!
 //! ## Errors and the hot path
 //!

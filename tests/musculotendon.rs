@@ -102,7 +102,7 @@ fn check_balance(unit: &DeGrooteUnit<f64>, mtu_length: f64, s: &UnitState<f64>, 
         fibre * s.pennation.cos()
     );
     assert_relative_eq!(s.tendon_force / p.max_isometric_force(), tendon, epsilon = tolerance);
-    assert_relative_eq!(s.tendon_length + s.muscle_length, mtu_length, max_relative = 1e-14);
+    assert_relative_eq!(s.tendon_length + s.length_along_tendon, mtu_length, max_relative = 1e-14);
     // Fixed width: l_f sin β = l_opt sin β_opt.
     assert_relative_eq!(s.fiber_length * s.pennation.sin(), unit.pennation().width(), max_relative = 1e-12);
 }
@@ -229,7 +229,7 @@ fn thesis_mg_with_a_slack_tendon() {
             if f == 0.0 { l_t <= 0.1951 } else { f > 0.0 && l_t >= 0.1951 },
             "sample {k}: {f} N at {l_t} m"
         );
-        assert_relative_eq!(out.muscle_length[k] + l_t, length, max_relative = 1e-14);
+        assert_relative_eq!(out.length_along_tendon[k] + l_t, length, max_relative = 1e-14);
         assert!(f.is_finite() && out.fiber_length[k] > 0.0);
     }
 }
@@ -254,7 +254,7 @@ fn thesis_unit_shorter_than_its_tendon() {
         let s = unit.equilibrium(mtu, a, EquilibriumVelocity::Fiber(v), &settings).unwrap();
         assert_eq!(s.tendon_force, 0.0, "{mtu} m, a = {a}");
         assert!(s.tendon_length <= 0.1951 && s.tendon_length > 0.0, "{s:?}");
-        assert_relative_eq!(s.muscle_length + s.tendon_length, mtu, max_relative = 1e-14);
+        assert_relative_eq!(s.length_along_tendon + s.tendon_length, mtu, max_relative = 1e-14);
         // At rest (a = 0, no passive force below l_0) the fibre stays at l_0 where it fits.
         if a == 0.0 && mtu > 0.1951 + 0.055 * 20f64.to_radians().cos() - 0.005 {
             assert!(s.fiber_length <= 0.055 + 1e-12);
@@ -292,7 +292,7 @@ fn thesis_3d_geometry_in_a_unit() {
         let lhs = (l_f / 0.055).powf(0.7) * beta.sin() * (1.0 + 0.06 * f);
         assert_relative_eq!(lhs, reference.sin_pennation(), max_relative = 1e-10);
         let belly = pennation.aponeurosis_length() * (1.0 + 0.06 * f) + l_f * beta.cos();
-        assert_relative_eq!(belly, out.muscle_length[k], max_relative = 1e-12);
+        assert_relative_eq!(belly, out.length_along_tendon[k], max_relative = 1e-12);
     }
     assert!(out.tendon_force.iter().cloned().fold(0.0, f64::max) > 0.2 * f_max);
 }
@@ -620,8 +620,8 @@ proptest! {
         let lhs = (s.fiber_length / 0.055).powf(1.0 - n) * s.pennation.sin() * (1.0 + compliance * f);
         prop_assert!((lhs - reference.sin_pennation()).abs() < 1e-9 * reference.sin_pennation(), "{s:?}");
         let belly = pennation.aponeurosis_length() * (1.0 + compliance * f) + s.fiber_length * s.pennation.cos();
-        prop_assert!((belly - s.muscle_length).abs() < 1e-12, "{s:?}");
-        prop_assert!((s.muscle_length + s.tendon_length - mtu).abs() < 1e-14);
+        prop_assert!((belly - s.length_along_tendon).abs() < 1e-12, "{s:?}");
+        prop_assert!((s.length_along_tendon + s.tendon_length - mtu).abs() < 1e-14);
         // Tendon force equals the fibre force along the tendon, or the tendon is slack and both are nothing.
         let fibre = unit.muscle().normalized_fascicle_force(s.fiber_length / 0.055, s.fiber_velocity / 0.055, a);
         prop_assert!((unit.tendon().force(s.tendon_length) / f_max - f).abs() < 1e-9, "{s:?}");

@@ -326,7 +326,7 @@ fn a_de_groote_units_details_are_opensims_getters() {
             fiber_length: c("fiber_length", i),
             fiber_velocity: c("fiber_velocity", i),
             pennation: c("pennation", i),
-            muscle_length: c("fiber_length", i) * c("pennation", i).cos(),
+            length_along_tendon: c("fiber_length", i) * c("pennation", i).cos(),
             tendon_length: c("tendon_length", i),
             tendon_force: c("tendon_force", i),
             normalized_fiber_force: f64::NAN,
@@ -411,4 +411,19 @@ fn a_de_groote_units_details_are_opensims_getters() {
         .unwrap();
     let details = sol.details(&out);
     assert_eq!((details.active_force_length_multiplier.len(), details.fiber_potential_energy.len()), (20, 0));
+}
+
+#[test]
+fn messages_spell_opensims_names_as_the_api_does() {
+    // Issue #32: the keyword `optimal_fiber_length` was reported as `optimal_fibre_length`.
+    use musculotendon::musculotendon::DeGrooteParameters;
+    let e = OpenSimUnit::de_groote(&DeGrooteParameters::new(1000.0, -0.1, 0.2), OpenSimFlags::default())
+        .unwrap_err();
+    assert!(e.to_string().contains("`optimal_fiber_length`"), "{e}");
+    let p = musculotendon::musculotendon::Thelen2003Parameters {
+        af: -1.0,
+        ..musculotendon::musculotendon::Thelen2003Parameters::new(1000.0, 0.1, 0.2)
+    };
+    let e = OpenSimUnit::thelen2003(&p, OpenSimFlags::default()).unwrap_err();
+    assert!(e.to_string().contains("`Af`"), "{e}");
 }

@@ -448,7 +448,7 @@ class DeGrooteUnit:
         """A trial from MTU length (m) and excitation (0-1) every sample_interval s, from
         initial_activation at start ("default": as OpenSim starts the muscle, "equilibrium"
         or "at_rest"), by the implicit fixed-step integrator of order 1 or 2: activation,
-        fiber_length (m), fiber_velocity (m/s), pennation (rad), muscle_length (m),
+        fiber_length (m), fiber_velocity (m/s), pennation (rad), length_along_tendon (m),
         tendon_length (m), tendon_velocity (m/s), tendon_force (N), fiber_force (N),
         fiber_power (W), tendon_power (W), residual, evaluations (int). A fibre shorter
         than OpenSim's minimum is a ValueError."""
@@ -502,7 +502,7 @@ class Millard2012Unit:
         """A trial from MTU length (m) and excitation (0-1) every sample_interval s, from
         initial_activation at start ("default": as OpenSim starts the muscle, "equilibrium"
         or "at_rest"), by the implicit fixed-step integrator of order 1 or 2: activation,
-        fiber_length (m), fiber_velocity (m/s), pennation (rad), muscle_length (m),
+        fiber_length (m), fiber_velocity (m/s), pennation (rad), length_along_tendon (m),
         tendon_length (m), tendon_velocity (m/s), tendon_force (N), fiber_force (N),
         fiber_power (W), tendon_power (W), residual, evaluations (int). A fibre shorter
         than OpenSim's minimum is a ValueError."""
@@ -558,7 +558,7 @@ class Thelen2003Unit:
         """A trial from MTU length (m) and excitation (0-1) every sample_interval s, from
         initial_activation at start ("default": as OpenSim starts the muscle, "equilibrium"
         or "at_rest"), by the implicit fixed-step integrator of order 1 or 2: activation,
-        fiber_length (m), fiber_velocity (m/s), pennation (rad), muscle_length (m),
+        fiber_length (m), fiber_velocity (m/s), pennation (rad), length_along_tendon (m),
         tendon_length (m), tendon_velocity (m/s), tendon_force (N), fiber_force (N),
         fiber_power (W), tendon_power (W), residual, evaluations (int). A fibre shorter
         than OpenSim's minimum is a ValueError."""

@@ -86,7 +86,7 @@ where
         ("fiber_length", out.fiber_length),
         ("fiber_velocity", out.fiber_velocity),
         ("pennation", out.pennation),
-        ("muscle_length", out.muscle_length),
+        ("length_along_tendon", out.length_along_tendon),
         ("tendon_length", out.tendon_length),
         ("tendon_velocity", out.tendon_velocity),
         ("tendon_force", out.tendon_force),
@@ -160,7 +160,7 @@ macro_rules! unit_class {
             /// at rest), by the crate's implicit fixed-step integrator (the backward
             /// difference formula of `order` 1 or 2) at the data's rate, with the GIL
             /// released. A dict of arrays: activation, fiber_length (m), fiber_velocity
-            /// (m/s), pennation (rad), muscle_length (m, along the tendon), tendon_length
+            /// (m/s), pennation (rad), length_along_tendon (m: OpenSim's getFiberLengthAlongTendon, not its getLength), tendon_length
             /// (m), tendon_velocity (m/s), tendon_force (N), fiber_force (N, along the
             /// fibre), fiber_power and tendon_power (W, positive doing work), residual
             /// (the force balance's, F_T/F_max) and evaluations (int, per sample). A fibre

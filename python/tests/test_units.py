@@ -112,7 +112,7 @@ def test_the_millard_and_thelen_units_follow_opensims_forward_simulations(case):
     # tests/cross_validation.rs: within 3e-4 F_max and 2.5e-5 l_opt at the data's 1 kHz, from the first sample.
     assert force_error < 3e-4 and length_error < 2.5e-5, (force_error, length_error)
     # The output's identities: muscle length along the tendon and the tendon power.
-    np.testing.assert_allclose(out["muscle_length"] + out["tendon_length"], mtu, atol=1e-12)
+    np.testing.assert_allclose(out["length_along_tendon"] + out["tendon_length"], mtu, atol=1e-12)
     np.testing.assert_allclose(out["tendon_power"], -out["tendon_force"] * out["tendon_velocity"], rtol=1e-12)
     assert out["evaluations"].dtype.kind == "i"
     back = pickle.loads(pickle.dumps(unit))
@@ -214,3 +214,10 @@ def test_an_excitation_above_one_is_refused_unless_clamped_out_loud():
     out = unit.simulate(mtu_length=np.full(50, 0.3), excitation=clamped["excitation"], sample_interval=1e-3,
                         initial_activation=0.6)
     assert np.all(np.isfinite(out["tendon_force"]))
+
+
+def test_messages_spell_opensims_names_as_the_keywords_do():
+    with pytest.raises(ValueError, match="`optimal_fiber_length`"):
+        mt.DeGrooteUnit(max_isometric_force=1000.0, optimal_fiber_length=-0.1, tendon_slack_length=0.2)
+    with pytest.raises(ValueError, match="`Af`"):
+        mt.Thelen2003Unit(max_isometric_force=1000.0, optimal_fiber_length=0.1, tendon_slack_length=0.2, Af=-1.0)

@@ -191,7 +191,7 @@ impl<T: Float, E: ActivationState<T>> MusculotendonOutput<T, E> {
             fiber_length: self.fiber_length[k],
             fiber_velocity: self.fiber_velocity[k],
             pennation: self.pennation[k],
-            muscle_length: self.muscle_length[k],
+            length_along_tendon: self.length_along_tendon[k],
             tendon_length: self.tendon_length[k],
             tendon_force: self.tendon_force[k],
             normalized_fiber_force: self.fiber_force[k] / f_max,

@@ -198,9 +198,12 @@ pub struct UnitState<T, E = T> {
     pub fiber_velocity: T,
     /// Pennation β, in rad.
     pub pennation: T,
-    /// Muscle length along the tendon l_M = l_MTU − l_T, in m (the belly for
-    /// the thesis's geometries).
-    pub muscle_length: T,
+    /// The muscle's length along the tendon, l_MTU − l_T, in m: for OpenSim's
+    /// muscles the fibre's projection l_f cos β (OpenSim's
+    /// `getFiberLengthAlongTendon`), for the thesis's geometries the belly
+    /// (aponeurosis included). Not OpenSim's `Muscle.getLength()`, which is the
+    /// whole path (the trial's MTU length).
+    pub length_along_tendon: T,
     /// Tendon length l_T, in m (below the slack length only where the tendon is slack).
     pub tendon_length: T,
     /// Tendon force F_T, in N (= fibre force along the tendon).
@@ -432,7 +435,7 @@ where
             fiber_length: b.configuration.fiber_length,
             fiber_velocity: b.fiber_velocity,
             pennation: pennation_angle(&b.configuration),
-            muscle_length: b.configuration.muscle_length,
+            length_along_tendon: b.configuration.muscle_length,
             tendon_length: b.tendon_length,
             tendon_force: b.line_force * self.max_isometric_force(),
             normalized_fiber_force: b.normalized_fiber_force,

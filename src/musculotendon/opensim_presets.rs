@@ -97,7 +97,9 @@ impl<T: Float> Thelen2003Unit<T> {
     /// activation dynamics ([`FirstOrderActivation`]) and the fixed-width
     /// pennation model, l_0 = l_opt. (OpenSim clamps pennation at its
     /// `maximum_pennation_angle`, acos 0.1; the crate's fixed-width model
-    /// reports the angle as is.)
+    /// reports the angle as is, and [`OpenSimUnit`](super::OpenSimUnit) says
+    /// where a trial goes below OpenSim's clamp.) [`Start::Default`](super::Start::Default)
+    /// splits the MTU velocity by stiffness, as OpenSim's equilibrium.
     ///
     /// # Errors
     /// Any parameter outside its component's domain (see [`ThelenFiber`],
@@ -211,7 +213,10 @@ impl<T: Float> Millard2012Unit<T> {
     /// model ([`MillardFiber::adjusted`]), [`MillardTendon`], the first-order
     /// activation dynamics and the fixed-width pennation model, l_0 = l_opt.
     /// (OpenSim clamps pennation at its `maximum_pennation_angle`; the crate's
-    /// fixed-width model reports the angle as is.)
+    /// fixed-width model reports the angle as is, and
+    /// [`OpenSimUnit`](super::OpenSimUnit) says where a trial goes below
+    /// OpenSim's clamp.) [`Start::Default`](super::Start::Default) starts the
+    /// fibre at rest, as OpenSim's equilibrium.
     ///
     /// # Errors
     /// Any parameter outside its component's domain; β_opt outside [0, π/2).

@@ -174,7 +174,7 @@ impl<T: Float + super::ActivationState<T>> RigidTendonUnit<T> {
             fiber_length,
             fiber_velocity: mtu_velocity,
             pennation: cos.min(T::one()).acos(),
-            muscle_length: fiber_length * cos,
+            length_along_tendon: fiber_length * cos,
             tendon_length: p.tendon_slack_length,
             tendon_force: p.max_isometric_force * normalized_fiber_force * cos,
             normalized_fiber_force,

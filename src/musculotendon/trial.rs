@@ -196,8 +196,10 @@ pub struct MusculotendonOutput<T, E = T> {
     pub fiber_velocity: Vec<T>,
     /// Pennation β, in rad.
     pub pennation: Vec<T>,
-    /// Muscle length along the tendon l_M = l_MTU − l_T, in m.
-    pub muscle_length: Vec<T>,
+    /// The muscle's length along the tendon l_MTU − l_T, in m (OpenSim's
+    /// `getFiberLengthAlongTendon` for its muscles; the belly for the thesis's
+    /// geometries; not OpenSim's `Muscle.getLength()`, the whole path).
+    pub length_along_tendon: Vec<T>,
     /// Tendon length l_T, in m.
     pub tendon_length: Vec<T>,
     /// Tendon velocity v_T (the same backward difference), in m/s.
@@ -226,7 +228,7 @@ impl<T: Float, E: ActivationState<T>> PartialEq for MusculotendonOutput<T, E> {
             && self.fiber_length == other.fiber_length
             && self.fiber_velocity == other.fiber_velocity
             && self.pennation == other.pennation
-            && self.muscle_length == other.muscle_length
+            && self.length_along_tendon == other.length_along_tendon
             && self.tendon_length == other.tendon_length
             && self.tendon_velocity == other.tendon_velocity
             && self.tendon_force == other.tendon_force
@@ -246,7 +248,7 @@ impl<T, E> Default for MusculotendonOutput<T, E> {
             fiber_length: Vec::new(),
             fiber_velocity: Vec::new(),
             pennation: Vec::new(),
-            muscle_length: Vec::new(),
+            length_along_tendon: Vec::new(),
             tendon_length: Vec::new(),
             tendon_velocity: Vec::new(),
             tendon_force: Vec::new(),
@@ -285,7 +287,7 @@ impl<T: Float, E: Copy> MusculotendonOutput<T, E> {
             ("fiber_length", &self.fiber_length),
             ("fiber_velocity", &self.fiber_velocity),
             ("pennation", &self.pennation),
-            ("muscle_length", &self.muscle_length),
+            ("length_along_tendon", &self.length_along_tendon),
             ("tendon_length", &self.tendon_length),
             ("tendon_velocity", &self.tendon_velocity),
             ("tendon_force", &self.tendon_force),
@@ -317,7 +319,7 @@ impl<T: Float, E: Copy> MusculotendonOutput<T, E> {
             fiber_length: v(),
             fiber_velocity: v(),
             pennation: v(),
-            muscle_length: v(),
+            length_along_tendon: v(),
             tendon_length: v(),
             tendon_velocity: v(),
             tendon_force: v(),
@@ -341,7 +343,7 @@ impl<T: Float, E: Copy> MusculotendonOutput<T, E> {
         self.fiber_length.push(s.fiber_length);
         self.fiber_velocity.push(s.fiber_velocity);
         self.pennation.push(s.pennation);
-        self.muscle_length.push(s.muscle_length);
+        self.length_along_tendon.push(s.length_along_tendon);
         self.tendon_length.push(s.tendon_length);
         self.tendon_velocity.push(tendon_velocity);
         self.tendon_force.push(s.tendon_force);

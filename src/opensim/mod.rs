@@ -6,7 +6,9 @@
 //! classic fibre ([`MillardActiveForceLength`], [`MillardFiberForceLength`],
 //! [`MillardForceVelocity`], [`MillardTendon`], [`MillardFiber`]), and
 //! `Thelen2003Muscle`'s curves and fibre ([`ThelenPassiveForceLength`],
-//! [`ThelenTendon`], [`ThelenForceVelocity`], [`ThelenFiber`]). The units that
+//! [`ThelenTendon`], [`ThelenForceVelocity`], [`ThelenFiber`]), and OpenSim's
+//! one-argument `Function`s (`SimmSpline`, `PiecewiseLinearFunction`,
+//! `Constant`: [`OpenSimFunction`], the curves of `RigidTendonMuscle`). The units that
 //! reproduce the three muscles are [`MusculotendonUnit::de_groote`](crate::musculotendon::MusculotendonUnit::de_groote),
 //! [`thelen2003`](crate::musculotendon::MusculotendonUnit::thelen2003) and
 //! [`millard2012`](crate::musculotendon::MusculotendonUnit::millard2012).
@@ -32,7 +34,9 @@
 //! and [`ConstantThickness`](crate::geometry::ConstantThickness) with thickness
 //! t = l₀ sin β₀. OpenSim clamps the angle at its `maximum_pennation_angle`
 //! for fibres shorter than t / sin β_max; this crate reports the angle as is
-//! and rejects a fibre no longer than the thickness.
+//! and rejects a fibre no longer than the thickness, and a unit built from an
+//! `.osim` ([`OpenSimUnit`](crate::musculotendon::OpenSimUnit)) reports a trial
+//! whose fibre goes below OpenSim's clamp as an error.
 //!
 //! # Example
 //! ```
