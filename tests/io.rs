@@ -425,6 +425,18 @@ fn opensim_reads_back_the_sto_the_crate_writes() {
     odd.push_row(0.0, &[1.0, 2.0]).unwrap();
     let text = io::sto::sto_text("x", &odd).unwrap();
     assert_eq!(io::sto::parse_sto("odd.sto", &text, Angles::None).unwrap().table.units, ["", "m"]);
+    // A file in degrees that declares its units is taken at its word, converted once.
+    let declared = "inDegrees=yes\ncolumnUnits=deg\tm\nendheader\ntime\tknee_angle\tslide_tx\n0\t90\t0.5\n";
+    let model = io::read_osim(data("leg.osim")).unwrap();
+    for angles in [Angles::Model(&model), Angles::Columns(&["knee_angle"]), Angles::None] {
+        let read = io::sto::parse_sto("declared.mot", declared, angles).unwrap();
+        assert_relative_eq!(
+            read.table.column("knee_angle").unwrap()[0],
+            std::f64::consts::FRAC_PI_2,
+            max_relative = 1e-15
+        );
+        assert_eq!(read.table.units, ["rad", "m"]);
+    }
     let short = text.replace("columnUnits=\tm", "columnUnits=m");
     assert!(matches!(io::sto::parse_sto("odd.sto", &short, Angles::None), Err(Error::Format { .. })));
 }

@@ -136,7 +136,9 @@ fn every_flag_of_the_file_is_applied() {
     assert!(out.tendon_length.iter().all(|&t| (t - 0.34).abs() < 1e-15));
 
     // `ignore_activation_dynamics`: De Groote's activation is the excitation; Millard's the
-    // excitation clamped at its minimum activation; OpenSim's Thelen muscle refuses it, so does the crate.
+    // excitation clamped at 0.01 (OpenSim 4.6 then ignores the file's minimum_activation,
+    // 0.02 for lg: its getActivation gives 0.01 at a control of 0); OpenSim's Thelen muscle
+    // refuses it, so does the crate.
     let direct = leg().replace(
         "<min_control>",
         "<ignore_activation_dynamics>true</ignore_activation_dynamics><min_control>",
@@ -150,7 +152,7 @@ fn every_flag_of_the_file_is_applied() {
     assert_eq!(out.activation, u);
     let lg = model.muscle("lg").unwrap().unit().unwrap();
     let out = lg.simulate(&MusculotendonTrial::new(&l, &u, 1e-3, 0.5), &FixedStep::default()).unwrap();
-    assert_eq!(out.activation[10], 0.02); // lg's minimum_activation
+    assert_eq!(out.activation[10], 0.01); // OpenSim's, not lg's minimum_activation 0.02
     assert_eq!(out.activation[60], 0.8);
     let e = model.muscle("sol").unwrap().unit().unwrap_err();
     match &e {
@@ -308,6 +310,12 @@ fn a_table_of_uneven_times_becomes_a_trial_by_resampling_said_out_loud() {
     // A rate that would make far more samples than the table has rows is refused before allocating.
     assert!(matches!(table.resample(1e12), Err(Error::InvalidInput { name: "rate", .. })));
     assert!(table.resample(f64::NAN).is_err());
+    // Rows closer than OpenSim's SimmSpline resolves (a repeated frame) are refused, naming the gap.
+    let mut repeated = io::Table::new(vec!["mtu".into()], vec!["m".into()]).unwrap();
+    for &t in &[0.0, 0.01, 0.01 + 1e-9, 0.02] {
+        repeated.push_row(t, &[0.3]).unwrap();
+    }
+    assert!(matches!(repeated.resample(100.0), Err(Error::InvalidInput { name: "time", .. })));
 }
 
 #[test]
@@ -394,7 +402,7 @@ fn a_de_groote_units_details_are_opensims_getters() {
     let l: Vec<f64> = (0..200).map(|i| 0.3 + 0.01 * (i as f64 * 0.05).sin()).collect();
     let e = vec![0.4; 200];
     let out = unit.simulate(&MusculotendonTrial::new(&l, &e, 1e-3, 0.4), &FixedStep::default()).unwrap();
-    let details = unit.details(&out);
+    let details = unit.details(&out).unwrap();
     assert_eq!(details.muscle_potential_energy.len(), 200);
     for k in 0..200 {
         assert_relative_eq!(
@@ -409,7 +417,7 @@ fn a_de_groote_units_details_are_opensims_getters() {
     let out = sol
         .simulate(&MusculotendonTrial::new(&[0.3357; 20], &[0.3; 20], 1e-3, 0.3), &FixedStep::default())
         .unwrap();
-    let details = sol.details(&out);
+    let details = sol.details(&out).unwrap();
     assert_eq!((details.active_force_length_multiplier.len(), details.fiber_potential_energy.len()), (20, 0));
 }
 

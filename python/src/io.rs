@@ -206,19 +206,20 @@ fn read_osim<'py>(py: Python<'py>, path: std::path::PathBuf) -> PyResult<Bound<'
         let entry = PyDict::new(py);
         entry.set_item("class", &m.class)?;
         // The crate's one way from a muscle to its unit decides what is supported.
+        let flags = m.flags();
         let unit: PyResult<Bound<'py, PyAny>> = match (m.unit(), &m.model) {
             (Err(e), _) => Err(to_py(e)),
-            (Ok(_), MuscleModel::DeGroote(p)) => {
-                Ok(Bound::new(py, DeGrooteUnit::from_parameters(*p, m.flags())?)?.into_any())
+            (Ok(u), MuscleModel::DeGroote(p)) => {
+                Ok(Bound::new(py, DeGrooteUnit::with_unit(u, *p, flags))?.into_any())
             }
-            (Ok(_), MuscleModel::Millard(p)) => {
-                Ok(Bound::new(py, Millard2012Unit::from_parameters(**p, m.flags())?)?.into_any())
+            (Ok(u), MuscleModel::Millard(p)) => {
+                Ok(Bound::new(py, Millard2012Unit::with_unit(u, **p, flags))?.into_any())
             }
-            (Ok(_), MuscleModel::Thelen(p)) => {
-                Ok(Bound::new(py, Thelen2003Unit::from_parameters(*p, m.flags())?)?.into_any())
+            (Ok(u), MuscleModel::Thelen(p)) => {
+                Ok(Bound::new(py, Thelen2003Unit::with_unit(u, *p, flags))?.into_any())
             }
-            (Ok(_), MuscleModel::RigidTendon(p)) => {
-                Ok(Bound::new(py, RigidTendonUnit::from_parameters((**p).clone())?)?.into_any())
+            (Ok(u), MuscleModel::RigidTendon(p)) => {
+                Ok(Bound::new(py, RigidTendonUnit::with_unit(u, (**p).clone()))?.into_any())
             }
             (Ok(_), MuscleModel::Unsupported { .. }) => Err(PyValueError::new_err("unsupported")),
         };
@@ -391,11 +392,11 @@ fn write_c3d(
     lab::write_c3d(&path, &markers, analog.as_ref()).map_err(to_py)
 }
 
-/// Adds this module's functions and classes to the extension module.
 /// A table dict (`time`, `columns`, `units`, as the readers return it) resampled at `rate`
 /// (Hz) onto a uniform time base through OpenSim's SimmSpline of each column
 /// (`musculotendon::io::Table::resample`): a table of uneven times (an OpenSim forward
-/// simulation's) made a uniform trial out loud. The same dict, with `resampling`: rows,
+/// simulation's) made a uniform trial out loud. A table dict (`time`, `columns`, `units`;
+/// a `.sto`'s name, header and in_degrees are not carried over) with `resampling`: rows,
 /// samples, rate, smallest_interval and largest_interval (s).
 #[pyfunction]
 #[pyo3(signature = (table, *, rate))]
@@ -430,6 +431,7 @@ fn resample<'py>(py: Python<'py>, table: &Bound<'py, PyDict>, rate: f64) -> PyRe
     Ok(d)
 }
 
+/// Adds this module's functions and classes to the extension module.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(resample, m)?)?;
     m.add_function(wrap_pyfunction!(read_sto, m)?)?;

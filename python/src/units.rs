@@ -56,7 +56,7 @@ fn simulate<'py, E>(
         &FixedStep<f64>,
     ) -> musculotendon::Result<MusculotendonOutput<f64, E>>
     + Send,
-    details: impl FnOnce(&MusculotendonOutput<f64, E>) -> UnitDetails<f64> + Send,
+    details: impl FnOnce(&MusculotendonOutput<f64, E>) -> musculotendon::Result<UnitDetails<f64>> + Send,
 ) -> PyResult<Bound<'py, PyDict>>
 where
     E: ActivationState<f64> + Send + Sync,
@@ -67,12 +67,7 @@ where
     let l = contiguous(&l);
     let trial = MusculotendonTrial { mtu_length: &l, excitation, sample_interval, start };
     let (out, more) = py
-        .detach(|| {
-            run(&trial, &settings).map(|out| {
-                let more = details(&out);
-                (out, more)
-            })
-        })
+        .detach(|| run(&trial, &settings).and_then(|out| details(&out).map(|more| (out, more))))
         .map_err(to_py)?;
     let d = PyDict::new(py);
     let count = E::COUNT;
@@ -145,7 +140,13 @@ macro_rules! unit_class {
             pub(crate) fn from_parameters(parameters: $parameters, flags: OpenSimFlags) -> PyResult<Self> {
                 let build: fn(&$parameters, OpenSimFlags) -> musculotendon::Result<OpenSimUnit<f64>> = $build;
                 let unit = build(&parameters, flags).map_err(to_py)?;
-                Ok(Self { unit, parameters, flags })
+                Ok(Self::with_unit(unit, parameters, flags))
+            }
+
+            /// The class around a unit already built from `parameters` and `flags`
+            /// (`read_osim`'s, by `OsimMuscle::unit`).
+            pub(crate) fn with_unit(unit: OpenSimUnit<f64>, parameters: $parameters, flags: OpenSimFlags) -> Self {
+                Self { unit, parameters, flags }
             }
         }
 
@@ -544,7 +545,12 @@ pub(crate) struct RigidTendonUnit {
 impl RigidTendonUnit {
     pub(crate) fn from_parameters(parameters: RigidTendonParameters<f64>) -> PyResult<Self> {
         let unit = OpenSimUnit::rigid_tendon(parameters.clone()).map_err(to_py)?;
-        Ok(Self { unit, parameters })
+        Ok(Self::with_unit(unit, parameters))
+    }
+
+    /// The class around a unit already built from `parameters` (`read_osim`'s).
+    pub(crate) fn with_unit(unit: OpenSimUnit<f64>, parameters: RigidTendonParameters<f64>) -> Self {
+        Self { unit, parameters }
     }
 }
 
@@ -584,8 +590,9 @@ impl RigidTendonUnit {
     }
 
     /// A trial from MTU length (m) and excitation (0–1), as the other OpenSim units'
-    /// `simulate` (the start and order are not read: the unit has no state; the MTU speed
-    /// is the samples' central differences, one-sided second-order at the ends).
+    /// `simulate` (the start and order are checked but not used: the unit has no state;
+    /// the MTU speed is the samples' central differences, one-sided second-order at the
+    /// ends).
     #[pyo3(signature = (*, mtu_length, excitation, sample_interval, initial_activation = 0.0, start = "default", order = 2))]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(

@@ -250,7 +250,7 @@ def test_every_flag_of_an_osim_is_applied(tmp_path):
     np.testing.assert_array_equal(out["tendon_length"], np.full(100, 0.34))
     lg = model["muscles"]["lg"]["unit"]
     out = lg.simulate(mtu_length=np.full(100, 0.39), excitation=u, sample_interval=1e-3, initial_activation=0.5)
-    assert out["activation"][10] == 0.02  # clamped at lg's minimum_activation, as OpenSim
+    assert out["activation"][10] == 0.01  # OpenSim's floor with the flag, not lg's minimum_activation 0.02
     # OpenSim's Thelen muscle implements neither flag; neither does the crate, and says so.
     assert model["muscles"]["sol"]["unit"] is None
     assert "ignore_activation_dynamics" in model["muscles"]["sol"]["unsupported"]

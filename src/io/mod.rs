@@ -402,9 +402,9 @@ impl Table {
     ///
     /// # Errors
     /// A rate not finite or ≤ 0, or one that would make more than 64 samples
-    /// per row read (and at least 2 rows; [`Error::InvalidInput`]); a time that
-    /// does not increase or a cell that is not finite ([`Error::Format`] naming
-    /// the file and line).
+    /// per row read (and at least 2 rows), or rows closer than 10⁻⁷ s
+    /// ([`Error::InvalidInput`]); a time that does not increase or a cell that
+    /// is not finite ([`Error::Format`] naming the file and line).
     pub fn resample(&self, rate: f64) -> Result<(LabTrial<f64>, Resampling)> {
         crate::series::check_input("rate", rate, "finite and > 0 Hz", |r| r > 0.0)?;
         crate::series::check_min_len("time", &self.time, 2)?;
@@ -417,6 +417,14 @@ impl Table {
                 self.line_of(i + 1),
                 FormatFault::Time(TimeFault::NotIncreasing),
             ));
+        }
+        // OpenSim's SimmSpline widens intervals below 10⁻⁷ s: it would not pass through such rows.
+        if let Some(i) = self.time.windows(2).position(|w| w[1] - w[0] < 1e-7) {
+            return Err(Error::InvalidInput {
+                name: "time",
+                value: self.time[i + 1] - self.time[i],
+                expected: "rows at least 1e-7 s apart (a SimmSpline through closer ones is not exact): drop the repeated row",
+            });
         }
         let (first, last) = (self.time[0], self.time[self.time.len() - 1]);
         // Bounded by what is there: at most 64 samples per row read.

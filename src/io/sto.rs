@@ -197,7 +197,10 @@ pub fn parse_sto(file: &str, text: &str, angles: Angles<'_>) -> Result<Storage> 
             table.convert_to_si(c);
         }
     }
-    mark_angles(&mut table, angles, in_degrees)?;
+    // A column whose unit the file declares is what it says (converted to SI
+    // above): neither classified nor converted again.
+    let declared: Vec<bool> = table.units.iter().map(|u| !u.is_empty()).collect();
+    mark_angles(&mut table, angles, in_degrees, &declared)?;
     Ok(Storage { name, header, in_degrees, table })
 }
 
@@ -234,8 +237,9 @@ fn classify<'c>(coordinates: &'c [Coordinate], label: &str) -> Column<'c> {
 
 /// Gives the angle columns the unit rad (rad/s for a states file's speeds),
 /// converting them from degrees where the file is in degrees; in a file in
-/// degrees, refuses any column it cannot tell is an angle or not.
-fn mark_angles(table: &mut Table, angles: Angles<'_>, in_degrees: bool) -> Result<()> {
+/// degrees, refuses any column it cannot tell is an angle or not. Columns
+/// whose unit the file declares (`declared`) are left as they are.
+fn mark_angles(table: &mut Table, angles: Angles<'_>, in_degrees: bool, declared: &[bool]) -> Result<()> {
     let refuse = |table: &Table, item: String, fault: UnsupportedFault| Error::Unsupported {
         file: table.file().to_owned(),
         item,
@@ -243,8 +247,14 @@ fn mark_angles(table: &mut Table, angles: Angles<'_>, in_degrees: bool) -> Resul
     };
     let mut units: Vec<Option<&'static str>> = vec![None; table.labels.len()];
     match angles {
-        Angles::None if in_degrees => {
-            let columns = table.labels.iter().map(|l| Box::from(l.as_str())).collect();
+        Angles::None if in_degrees && declared.contains(&false) => {
+            let columns = table
+                .labels
+                .iter()
+                .zip(declared)
+                .filter(|(_, d)| !**d)
+                .map(|(l, _)| Box::from(l.as_str()))
+                .collect();
             return Err(refuse(
                 table,
                 "the columns".into(),
@@ -258,7 +268,7 @@ fn mark_angles(table: &mut Table, angles: Angles<'_>, in_degrees: bool) -> Resul
             }
         }
         Angles::Model(model) => {
-            return mark_angles(table, Angles::Coordinates(&model.coordinates), in_degrees);
+            return mark_angles(table, Angles::Coordinates(&model.coordinates), in_degrees, declared);
         }
         Angles::Coordinates(coordinates) => {
             let mut unclassified = Vec::new();
@@ -281,7 +291,7 @@ fn mark_angles(table: &mut Table, angles: Angles<'_>, in_degrees: bool) -> Resul
         }
     }
     for (c, unit) in units.into_iter().enumerate() {
-        if let Some(unit) = unit {
+        if let (Some(unit), false) = (unit, declared[c]) {
             table.units[c] =
                 if in_degrees { if unit == "rad" { "deg" } else { "deg/s" } } else { unit }.to_owned();
             table.convert_to_si(c);

@@ -153,18 +153,18 @@ where
         }
         let k_tendon = self.tendon.stiffness(tendon_length);
         let l = configuration.fiber_length;
-        let h = l * lit(1e-6);
-        let (Some(longer), Some(shorter)) =
-            (self.pennation.configuration(l + h, T::zero()), self.pennation.configuration(l - h, T::zero()))
-        else {
-            return T::zero();
-        };
-        let f_max = self.constants.f_max;
+        let (f_max, inv_l0) = (self.constants.f_max, self.constants.inv_l0);
+        let l0 = T::one() / inv_l0;
         let mut velocity = T::zero();
         for _ in 0..8 {
-            let along = |c: &FiberConfiguration<T>| self.fiber_force(c, velocity) * c.cos_pennation;
-            let k_fiber =
-                f_max * (along(&longer) - along(&shorter)) / (longer.muscle_length - shorter.muscle_length);
+            let force = |length: T| {
+                self.muscle.normalized_fiber_force(length * inv_l0, velocity * inv_l0, self.activation)
+            };
+            let Some(k) = super::details::stiffness_along_tendon(self.pennation, force, l, T::zero(), l0)
+            else {
+                return T::zero();
+            };
+            let k_fiber = f_max * k;
             let sum = k_fiber + k_tendon;
             if sum.is_nan() || sum.abs() <= T::epsilon() {
                 return T::zero();

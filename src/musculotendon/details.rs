@@ -127,9 +127,9 @@ where
 {
     /// What OpenSim reports of `state` (a sample of a trial, or a state of
     /// one's own): its fibre force's parts, the stiffnesses (the fibre's by
-    /// central differences of its force at the velocity held, 10⁻⁶ l_0 apart:
-    /// within about 10⁻⁹ of OpenSim's closed forms; along the tendon through
-    /// the pennation model) and the energies where the curves integrate in
+    /// central differences of its force at the velocity held, at ± 10⁻⁶ l_0
+    /// (ε^⅓ l_0 in f32): within about 10⁻⁹ of OpenSim's closed forms in f64;
+    /// along the tendon through the pennation model) and the energies where the curves integrate in
     /// closed form (De Groote's). Unchecked: a state the unit did not give
     /// may give NaN.
     pub fn details_at(&self, state: &UnitState<T, A::State>) -> SampleDetails<T> {
@@ -173,14 +173,49 @@ where
     }
 
     /// [`details_at`](Self::details_at) at every sample of `output` (a trial of this unit).
-    pub fn details(&self, output: &MusculotendonOutput<T, A::State>) -> UnitDetails<T> {
+    ///
+    /// # Errors
+    /// [`Error::LengthMismatch`](crate::Error::LengthMismatch) where the
+    /// output's series are not all as long (an output edited, or stored and
+    /// read back).
+    pub fn details(&self, output: &MusculotendonOutput<T, A::State>) -> crate::Result<UnitDetails<T>> {
+        output.check_lengths()?;
         let f_max = self.muscle.parameters().max_isometric_force();
         let mut details = UnitDetails::default();
         for k in 0..output.len() {
             details.push(&self.details_at(&output.state(k, f_max)), f_max);
         }
-        details
+        Ok(details)
     }
+}
+
+/// The step of the central differences of a fibre's force in its length: 10⁻⁶
+/// l_0, or ε^⅓ l_0 where coarser (f32), the step whose truncation and rounding
+/// errors balance.
+fn difference_step<T: Float>(l0: T) -> T {
+    lit::<T>(1e-6).max(T::epsilon().cbrt()) * l0
+}
+
+/// The fibre's stiffness along the tendon, d(F̂_f cos β)/dl_M at the fibre
+/// velocity held (per m, normalised force: times F_max in N/m), by central
+/// differences of `force` (F̂_f at a fibre length) through the pennation
+/// model's configurations at line force `line_force`; `None` where a
+/// configuration does not exist. What OpenSim's `getFiberStiffnessAlongTendon`
+/// and Thelen's velocity split (`calcDFmATDlce` × cos β) compute in closed form.
+pub(super) fn stiffness_along_tendon<T: Float, P: PennationModel<T> + ?Sized>(
+    pennation: &P,
+    force: impl Fn(T) -> T,
+    fiber_length: T,
+    line_force: T,
+    l0: T,
+) -> Option<T> {
+    let h = difference_step(l0);
+    let longer = pennation.configuration(fiber_length + h, line_force)?;
+    let shorter = pennation.configuration(fiber_length - h, line_force)?;
+    Some(
+        (force(fiber_length + h) * longer.cos_pennation - force(fiber_length - h) * shorter.cos_pennation)
+            / (longer.muscle_length - shorter.muscle_length),
+    )
 }
 
 impl<T: Float, E: ActivationState<T>> MusculotendonOutput<T, E> {
@@ -207,7 +242,11 @@ impl<T: Float + ActivationState<T>> super::RigidTendonUnit<T> {
     /// fibre force's parts and multipliers (F̂_p clamped to [0, 10], as
     /// OpenSim). OpenSim reports no stiffness and no energy for the class:
     /// those series are empty.
-    pub fn details(&self, output: &MusculotendonOutput<T>) -> UnitDetails<T> {
+    ///
+    /// # Errors
+    /// As [`MusculotendonUnit::details`].
+    pub fn details(&self, output: &MusculotendonOutput<T>) -> crate::Result<UnitDetails<T>> {
+        output.check_lengths()?;
         let p = self.parameters();
         let mut details = UnitDetails::default();
         for k in 0..output.len() {
@@ -232,6 +271,6 @@ impl<T: Float + ActivationState<T>> super::RigidTendonUnit<T> {
             details.force_velocity_multiplier.push(parts.force_velocity_multiplier);
             details.passive_force_multiplier.push(parts.passive_force_multiplier);
         }
-        details
+        Ok(details)
     }
 }

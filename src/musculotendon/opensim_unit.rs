@@ -125,17 +125,21 @@ impl<T: Float + super::ActivationState<T>> OpenSimUnit<T> {
     }
 
     /// A `Millard2012EquilibriumMuscle` ([`MusculotendonUnit::millard2012`](super::MusculotendonUnit::millard2012))
-    /// with the flags applied (activation = the excitation clamped to
-    /// [a_min, 1] where its dynamics are ignored; OpenSim then clamps at its
-    /// activation model's own a_min, 0.01, whatever `minimum_activation` says:
-    /// the crate clamps at `minimum_activation`).
+    /// with the flags applied. Where its activation dynamics are ignored,
+    /// activation is the excitation clamped to [0.01, 1], as OpenSim 4.6 does:
+    /// its muscle then stops handing `minimum_activation` to its activation
+    /// model, which clamps at its own default, 0.01, whatever the file's
+    /// `minimum_activation` says (checked against OpenSim: 0.01 where the file
+    /// says 0.02).
     ///
     /// # Errors
     /// As [`MusculotendonUnit::millard2012`](super::MusculotendonUnit::millard2012);
     /// `maximum_pennation_angle` outside [0, π/2].
     pub fn millard2012(p: &Millard2012Parameters<T>, flags: OpenSimFlags) -> Result<Self> {
         check_maximum_pennation(p.maximum_pennation_angle)?;
-        let unit = Millard2012Unit::millard2012(p)?
+        let opensim_floor = Millard2012Parameters { minimum_activation: lit(0.01), ..*p };
+        let built = if flags.ignore_activation_dynamics { &opensim_floor } else { p };
+        let unit = Millard2012Unit::millard2012(built)?
             .with_tendon_compliance(compliance(flags))
             .with_activation_mode(activation_mode(flags));
         let by_pennation = pennation_minimum(
@@ -263,7 +267,10 @@ impl<T: Float + super::ActivationState<T>> OpenSimUnit<T> {
     /// What OpenSim reports of a trial of this unit
     /// ([`MusculotendonUnit::details`](super::MusculotendonUnit::details),
     /// [`RigidTendonUnit::details`]).
-    pub fn details(&self, output: &MusculotendonOutput<T>) -> super::UnitDetails<T> {
+    ///
+    /// # Errors
+    /// As [`MusculotendonUnit::details`](super::MusculotendonUnit::details).
+    pub fn details(&self, output: &MusculotendonOutput<T>) -> Result<super::UnitDetails<T>> {
         match &self.class {
             OpenSimClass::DeGroote(u) => u.details(output),
             OpenSimClass::Millard(u) => u.details(output),

@@ -96,7 +96,8 @@ impl<T: Float> RigidTendonParameters<T> {
 /// F_T = F_max (a F̂_a(l_f/l_opt) F̂_v(v/(v_max l_opt)) + clamp(F̂_p(l_f/l_opt), 0, 10)) cos β,
 ///
 /// with v the MTU's lengthening speed (the trial's central differences, its
-/// second-order one-sided differences at the ends), **not** the fibre's: OpenSim
+/// second-order one-sided differences at the ends; a first-order difference
+/// for a trial of two samples, 0 for one), **not** the fibre's: OpenSim
 /// gives the fibre the whole path speed, unprojected. The output's
 /// `fiber_velocity` is that speed, as OpenSim's `getFiberVelocity`.
 #[derive(Debug, Clone, PartialEq)]

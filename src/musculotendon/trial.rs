@@ -279,6 +279,33 @@ impl<T: Float, E: Copy> MusculotendonOutput<T, E> {
         self.checkpoint
     }
 
+    /// `Err` naming the first series that is not as long as `fiber_length`
+    /// (an output edited or stored and read back).
+    pub(super) fn check_lengths(&self) -> Result<()> {
+        let n = self.fiber_length.len();
+        let lengths: [(&'static str, usize); 13] = [
+            ("activation", self.activation.len()),
+            ("fiber_velocity", self.fiber_velocity.len()),
+            ("pennation", self.pennation.len()),
+            ("length_along_tendon", self.length_along_tendon.len()),
+            ("tendon_length", self.tendon_length.len()),
+            ("tendon_velocity", self.tendon_velocity.len()),
+            ("tendon_force", self.tendon_force.len()),
+            ("fiber_force", self.fiber_force.len()),
+            ("fiber_power", self.fiber_power.len()),
+            ("tendon_power", self.tendon_power.len()),
+            ("evaluations", self.evaluations.len()),
+            ("residual", self.residual.len()),
+            ("fiber_length", n),
+        ];
+        match lengths.iter().find(|(_, len)| *len != n) {
+            None => Ok(()),
+            Some(&(series, found)) => {
+                Err(Error::LengthMismatch { series, reference: "fiber_length", expected: n, found })
+            }
+        }
+    }
+
     /// The guard after a trial's loop (which does not check): every output
     /// finite, else the first sample where one is not (a velocity or power
     /// that overflowed: lengths changing too fast for the sample interval).
