@@ -242,6 +242,16 @@ fn unsupported_properties_are_named() {
         "{e}"
     );
     assert!(e.to_string().contains("fiber_damping"), "{e}");
+    // OpenSim prints an optional property without a value as an empty element (opensim-models'
+    // Tug_of_War_Millard.osim): read as absent, as OpenSim reads it.
+    let empty = text.replace(
+        "<strain_at_one_norm_force>0.65000000000000002</strain_at_one_norm_force>",
+        "<strain_at_one_norm_force>0.65000000000000002</strain_at_one_norm_force><stiffness_at_low_force></stiffness_at_low_force><stiffness_at_one_norm_force></stiffness_at_one_norm_force><curviness></curviness>",
+    );
+    let model = io::osim::parse_osim("empty.osim", &empty).unwrap();
+    let lg = model.muscle("lg").unwrap().millard().unwrap();
+    assert_eq!(lg.fiber_force_length.shape, None);
+    assert_eq!(lg.fiber_force_length.strain_at_one_norm_force, 0.65);
     let bad = text.replace(
         "<max_isometric_force>3500</max_isometric_force>",
         "<max_isometric_force>lots</max_isometric_force>",

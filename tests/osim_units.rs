@@ -435,3 +435,42 @@ fn messages_spell_opensims_names_as_the_api_does() {
     let e = OpenSimUnit::thelen2003(&p, OpenSimFlags::default()).unwrap_err();
     assert!(e.to_string().contains("`Af`"), "{e}");
 }
+
+#[test]
+fn opensim_models_gait_and_arm_models_build_every_unit() {
+    // Models OpenSim distributes (tests/data/opensim-models/README.md; not in the crates.io package).
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/opensim-models");
+    if !dir.exists() {
+        eprintln!("tests/data/opensim-models is not in this checkout: skipped");
+        return;
+    }
+    for (file, muscles, class) in [
+        ("gait10dof18musc.osim", 18, "Millard2012EquilibriumMuscle"),
+        ("arm26.osim", 6, "Thelen2003Muscle"),
+        ("Tug_of_War_Millard.osim", 2, "Millard2012EquilibriumMuscle"),
+    ] {
+        let model = io::read_osim(dir.join(file)).unwrap();
+        let units = model.units().unwrap_or_else(|e| panic!("{file}: {e}"));
+        assert_eq!(units.len(), muscles, "{file}");
+        assert!(units.iter().all(|(_, u)| u.class_name() == class), "{file}");
+        // Each muscle at its slack-length-plus-optimal MTU length, half active, gives a finite force.
+        for (name, unit) in &units {
+            let p = model.muscle(name).unwrap();
+            let (l_s, l_opt) = match p.class.as_str() {
+                "Millard2012EquilibriumMuscle" => {
+                    let m = p.millard().unwrap();
+                    (m.tendon_slack_length, m.optimal_fiber_length)
+                }
+                _ => {
+                    let m = p.thelen().unwrap();
+                    (m.tendon_slack_length, m.optimal_fiber_length)
+                }
+            };
+            let l = vec![l_s + l_opt; 20];
+            let out =
+                unit.simulate(&MusculotendonTrial::new(&l, &[0.5; 20], 1e-3, 0.5), &FixedStep::default());
+            let out = out.unwrap_or_else(|e| panic!("{file}, {name}: {e}"));
+            assert!(out.tendon_force.iter().all(|f| f.is_finite() && *f > 0.0), "{file}, {name}");
+        }
+    }
+}

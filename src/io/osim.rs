@@ -398,9 +398,15 @@ impl Context<'_> {
         Ok(self.optional(node, tag)?.unwrap_or(default))
     }
 
+    /// Property `tag` of `node` as a number; `None` where absent or empty (OpenSim
+    /// prints an optional property it holds no value of as an empty element:
+    /// `<stiffness_at_one_norm_force></stiffness_at_one_norm_force>`).
     fn optional(&self, node: Node<'_, '_>, tag: &str) -> Result<Option<f64>> {
         let Some(child) = node.children().find(|n| n.has_tag_name(tag)) else { return Ok(None) };
         let text = child.text().unwrap_or("").trim();
+        if text.is_empty() {
+            return Ok(None);
+        }
         text.parse::<f64>().map(Some).map_err(|_| {
             let fault = FormatFault::NotANumber { field: format!("<{tag}>"), text: text.to_owned() };
             format_error(self.file, Some((self.line)(child)), fault)
