@@ -60,8 +60,8 @@
 //!   thesis's words (`fascicle_length`, `fascicle_slack_length`).
 //! - **OpenSim's conventions** are followed where the crate mirrors OpenSim
 //!   (names, defaults, a unit's starting state: [`musculotendon::Start::Default`]);
-//!   where it departs, the API says so: a Millard or Thelen fibre below
-//!   OpenSim's clamp is an error ([`musculotendon::OpenSimUnit`]), an
+//!   (a Millard or Thelen fibre clamped at OpenSim's least length:
+//!   [`musculotendon::OpenSimUnit`]); where it departs, the API says so: an
 //!   excitation outside [0, 1] is refused unless clamped out loud
 //!   ([`musculotendon::clamp_excitation`]), uneven times are refused unless
 //!   resampled out loud ([`io::Table::resample`]).

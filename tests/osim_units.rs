@@ -216,9 +216,10 @@ fn a_property_the_crate_does_not_know_is_named() {
 }
 
 #[test]
-fn a_fibre_shorter_than_opensims_clamp_is_an_error_not_a_different_force() {
-    // OpenSim clamps a Millard fibre at max(min_norm_active_fiber_length l_opt, h / sin β_max);
-    // the crate does not clamp, and says so where a trial gets there.
+fn a_fibre_shorter_than_opensims_clamp_is_held_there_as_opensim_holds_it() {
+    // OpenSim clamps a Millard fibre at max(min_norm_active_fiber_length l_opt, h / sin β_max)
+    // and a Thelen fibre at h / sin β_max; so do the units built from an .osim. (Issue #32: the
+    // crate's fibre went below, giving a force OpenSim does not.)
     let model = io::read_osim(data("leg.osim")).unwrap();
     let lg = model.muscle("lg").unwrap().unit().unwrap();
     assert_relative_eq!(lg.minimum_fiber_length(), 0.45 * 0.065, max_relative = 1e-15);
@@ -229,7 +230,8 @@ fn a_fibre_shorter_than_opensims_clamp_is_an_error_not_a_different_force() {
         max_relative = 1e-12
     );
     // A Thelen muscle whose maximum pennation is 0.45 rad clamps at 0.04 sin 0.4 / sin 0.45 m = 0.895 l_opt,
-    // above the soleus's fibre at the committed motion's first frame.
+    // above the soleus's fibre at the committed motion's first frame: held there, at rest,
+    // without force, the tendon taking the rest of the MTU length.
     let clamped = leg().replace(
         "<KshapeActive>0.5</KshapeActive>",
         "<KshapeActive>0.5</KshapeActive><maximum_pennation_angle>0.45</maximum_pennation_angle>",
@@ -240,15 +242,21 @@ fn a_fibre_shorter_than_opensims_clamp_is_an_error_not_a_different_force() {
     assert_relative_eq!(sol.minimum_fiber_length(), minimum, max_relative = 1e-15);
     let l = vec![0.3357; 100];
     let e = vec![0.3; 100];
-    let Err(err) = sol.simulate(&MusculotendonTrial::new(&l, &e, 1e-3, 0.3), &FixedStep::default()) else {
-        panic!("the fibre went below OpenSim's clamp without a word")
-    };
-    match err {
-        Error::InfeasibleMusculotendon { sample, value, .. } => {
-            assert!(value < minimum && sample == 0, "{value} at {sample}");
-        }
-        other => panic!("{other}"),
+    let out = sol.simulate(&MusculotendonTrial::new(&l, &e, 1e-3, 0.3), &FixedStep::default()).unwrap();
+    let OpenSimClass::Thelen(unit) = sol.class() else { panic!("sol is a Thelen muscle") };
+    use musculotendon::Tendon;
+    for k in [0, 50, 99] {
+        assert_eq!((out.fiber_length[k], out.fiber_velocity[k], out.fiber_force[k]), (minimum, 0.0, 0.0));
+        let along = minimum * (1.0 - (0.04 * 0.4f64.sin() / minimum).powi(2)).sqrt();
+        assert_relative_eq!(out.length_along_tendon[k], along, max_relative = 1e-12);
+        assert_relative_eq!(out.tendon_force[k], unit.tendon().force(0.3357 - along), max_relative = 1e-12);
     }
+    // The explicit forms do not clamp, and say so.
+    let p = musculotendon::musculotendon::DeGrooteParameters::new(1000.0, 0.1, 0.2);
+    let de_groote = MusculotendonUnit::de_groote(&p).unwrap().with_minimum_fiber_length(Some(0.05));
+    let e = de_groote
+        .simulate_adaptive(&MusculotendonTrial::new(&l, &[0.3; 100], 1e-3, 0.3), &Default::default());
+    assert!(matches!(e, Err(Error::InvalidInput { name: "minimum_fiber_length", .. })), "{e:?}");
 }
 
 #[test]
@@ -471,6 +479,65 @@ fn opensim_models_gait_and_arm_models_build_every_unit() {
                 unit.simulate(&MusculotendonTrial::new(&l, &[0.5; 20], 1e-3, 0.5), &FixedStep::default());
             let out = out.unwrap_or_else(|e| panic!("{file}, {name}: {e}"));
             assert!(out.tendon_force.iter().all(|f| f.is_finite() && *f > 0.0), "{file}, {name}");
+        }
+    }
+}
+
+#[test]
+fn a_fibre_at_opensims_clamp_follows_opensims_forward_simulation() {
+    use musculotendon::musculotendon::{Millard2012Parameters, Thelen2003Parameters};
+    // OpenSim 4.6's Thelen (0) and Millard (1) muscles, β_opt 0.5 rad and maximum pennation
+    // 0.6 rad, driven so that their fibre spends about 44 % of the second at the clamp.
+    let opensim = reference("opensim_clamped_forward.csv");
+    let column = |label: &str| opensim.column(label).unwrap();
+    let least = 0.1 * 0.5f64.sin() / 0.6f64.sin();
+    for kind in [0.0, 1.0] {
+        let rows: Vec<usize> = (0..opensim.len()).filter(|&i| column("muscle")[i] == kind).collect();
+        let unit = if kind == 0.0 {
+            let p = Thelen2003Parameters {
+                pennation_angle_at_optimal: 0.5,
+                maximum_pennation_angle: 0.6,
+                ..Thelen2003Parameters::new(1000.0, 0.1, 0.2)
+            };
+            OpenSimUnit::thelen2003(&p, OpenSimFlags::default()).unwrap()
+        } else {
+            let p = Millard2012Parameters {
+                pennation_angle_at_optimal: 0.5,
+                maximum_pennation_angle: 0.6,
+                ..Millard2012Parameters::new(1000.0, 0.1, 0.2)
+            };
+            OpenSimUnit::millard2012(&p, OpenSimFlags::default()).unwrap()
+        };
+        assert_relative_eq!(unit.minimum_fiber_length(), least, max_relative = 1e-15);
+        for refine in [1usize, 4] {
+            let n = (rows.len() - 1) * refine + 1;
+            let dt = 1e-3 / refine as f64;
+            let mtu: Vec<f64> =
+                (0..n).map(|k| 0.28 + 0.03 * (4.0 * std::f64::consts::PI * k as f64 * dt).sin()).collect();
+            let u = vec![0.6; mtu.len()];
+            let out =
+                unit.simulate(&MusculotendonTrial::new(&mtu, &u, dt, 0.6), &FixedStep::default()).unwrap();
+            let (mut force, mut clamped_both, mut clamped_one) = (0.0f64, 0, 0);
+            for (k, &i) in rows.iter().enumerate() {
+                let k = k * refine;
+                force = force.max((out.tendon_force[k] - column("tendon_force")[i]).abs() / 1000.0);
+                let ours = out.fiber_length[k] <= least;
+                let theirs = column("fiber_length")[i] <= least + 1e-12;
+                if ours && theirs {
+                    clamped_both += 1;
+                } else if ours != theirs {
+                    clamped_one += 1;
+                }
+            }
+            println!(
+                "muscle {kind} refine {refine}: worst tendon force {force:e} F_max, clamped in both {clamped_both}, in one {clamped_one}"
+            );
+            // Clamped at the same samples as OpenSim (measured 440 and 436 of 1001); the force
+            // within 4.7e-3 F_max at 1 kHz (measured: the steps that leave the clamp), and
+            // converging to OpenSim's as the step is refined (3.3e-4 at 4 kHz).
+            assert_eq!(clamped_one, 0, "muscle {kind}");
+            assert!(clamped_both > 400, "muscle {kind}: {clamped_both}");
+            assert!(force < if refine == 1 { 6e-3 } else { 5e-4 }, "muscle {kind} at {refine}: {force}");
         }
     }
 }

@@ -450,8 +450,8 @@ class DeGrooteUnit:
         or "at_rest"), by the implicit fixed-step integrator of order 1 or 2: activation,
         fiber_length (m), fiber_velocity (m/s), pennation (rad), length_along_tendon (m),
         tendon_length (m), tendon_velocity (m/s), tendon_force (N), fiber_force (N),
-        fiber_power (W), tendon_power (W), residual, evaluations (int). A fibre shorter
-        than OpenSim's minimum is a ValueError."""
+        fiber_power (W), tendon_power (W), residual, evaluations (int). The fibre is clamped
+        at OpenSim's minimum fibre length, as OpenSim clamps it."""
     @property
     def parameters(self) -> dict[str, object]:
         """The constructor's keyword arguments, every parameter and flag included."""
@@ -463,7 +463,7 @@ class DeGrooteUnit:
         """Whether activation is the excitation."""
     @property
     def minimum_fiber_length(self) -> float:
-        """OpenSim's least fibre length (m), where it clamps the fibre (0: never)."""
+        """OpenSim's least fibre length (m), where it and the unit clamp the fibre (0: never)."""
 
 class Millard2012Unit:
     """OpenSim's Millard2012EquilibriumMuscle as a musculotendon unit; OpenSim's property
@@ -504,8 +504,8 @@ class Millard2012Unit:
         or "at_rest"), by the implicit fixed-step integrator of order 1 or 2: activation,
         fiber_length (m), fiber_velocity (m/s), pennation (rad), length_along_tendon (m),
         tendon_length (m), tendon_velocity (m/s), tendon_force (N), fiber_force (N),
-        fiber_power (W), tendon_power (W), residual, evaluations (int). A fibre shorter
-        than OpenSim's minimum is a ValueError."""
+        fiber_power (W), tendon_power (W), residual, evaluations (int). The fibre is clamped
+        at OpenSim's minimum fibre length, as OpenSim clamps it."""
     @property
     def parameters(self) -> dict[str, object]:
         """The constructor's keyword arguments, every parameter and flag included."""
@@ -517,7 +517,7 @@ class Millard2012Unit:
         """Whether activation is the excitation."""
     @property
     def minimum_fiber_length(self) -> float:
-        """OpenSim's least fibre length (m), where it clamps the fibre (0: never)."""
+        """OpenSim's least fibre length (m), where it and the unit clamp the fibre (0: never)."""
 
 class Thelen2003Unit:
     """OpenSim's Thelen2003Muscle as a musculotendon unit; OpenSim's property names as
@@ -560,8 +560,8 @@ class Thelen2003Unit:
         or "at_rest"), by the implicit fixed-step integrator of order 1 or 2: activation,
         fiber_length (m), fiber_velocity (m/s), pennation (rad), length_along_tendon (m),
         tendon_length (m), tendon_velocity (m/s), tendon_force (N), fiber_force (N),
-        fiber_power (W), tendon_power (W), residual, evaluations (int). A fibre shorter
-        than OpenSim's minimum is a ValueError."""
+        fiber_power (W), tendon_power (W), residual, evaluations (int). The fibre is clamped
+        at OpenSim's minimum fibre length, as OpenSim clamps it."""
     @property
     def parameters(self) -> dict[str, object]:
         """The constructor's keyword arguments, every parameter and flag included."""
@@ -573,7 +573,7 @@ class Thelen2003Unit:
         """Whether activation is the excitation."""
     @property
     def minimum_fiber_length(self) -> float:
-        """OpenSim's least fibre length (m), where it clamps the fibre (0: never)."""
+        """OpenSim's least fibre length (m), where it and the unit clamp the fibre (0: never)."""
 
 class RigidTendonUnit:
     """OpenSim's RigidTendonMuscle: no state, the tendon at its slack length, activation the

@@ -165,7 +165,7 @@ macro_rules! unit_class {
             /// (m), tendon_velocity (m/s), tendon_force (N), fiber_force (N, along the
             /// fibre), fiber_power and tendon_power (W, positive doing work), residual
             /// (the force balance's, F_T/F_max) and evaluations (int, per sample). A fibre
-            /// shorter than OpenSim's minimum (where OpenSim clamps it) is a ValueError.
+            /// is clamped at OpenSim's minimum fibre length, as OpenSim clamps it.
             #[pyo3(signature = (*, mtu_length, excitation, sample_interval, initial_activation, start = "default", order = 2))]
             #[allow(clippy::too_many_arguments)]
             fn simulate<'py>(
@@ -206,8 +206,8 @@ macro_rules! unit_class {
                 self.flags.ignore_activation_dynamics
             }
 
-            /// OpenSim's least fibre length for this muscle (m), where OpenSim clamps the
-            /// fibre and `simulate` raises (0: never).
+            /// OpenSim's least fibre length for this muscle (m), where OpenSim and the unit
+            /// clamp the fibre (0: never).
             #[getter]
             fn minimum_fiber_length(&self) -> f64 {
                 self.unit.minimum_fiber_length()

@@ -221,3 +221,18 @@ def test_messages_spell_opensims_names_as_the_keywords_do():
         mt.DeGrooteUnit(max_isometric_force=1000.0, optimal_fiber_length=-0.1, tendon_slack_length=0.2)
     with pytest.raises(ValueError, match="`Af`"):
         mt.Thelen2003Unit(max_isometric_force=1000.0, optimal_fiber_length=0.1, tendon_slack_length=0.2, Af=-1.0)
+
+
+def test_a_fibre_is_held_at_opensims_clamp():
+    # The soleus of leg.osim with a maximum pennation of 0.45 rad: OpenSim clamps its fibre at
+    # 0.04 sin 0.4 / sin 0.45 m, above where the balance puts it at this MTU length.
+    unit = mt.Thelen2003Unit(max_isometric_force=3500.0, optimal_fiber_length=0.04, tendon_slack_length=0.3,
+                             pennation_angle_at_optimal=0.4, FmaxTendonStrain=0.05, FmaxMuscleStrain=0.5,
+                             KshapeActive=0.5, KshapePassive=4.0, Af=0.3, Flen=1.5, maximum_pennation_angle=0.45)
+    least = 0.04 * np.sin(0.4) / np.sin(0.45)
+    assert unit.minimum_fiber_length == pytest.approx(least, rel=1e-15)
+    out = unit.simulate(mtu_length=np.full(50, 0.3357), excitation=np.full(50, 0.3), sample_interval=1e-3,
+                        initial_activation=0.3)
+    np.testing.assert_array_equal(out["fiber_length"], np.full(50, least))
+    np.testing.assert_array_equal(out["fiber_force"], np.zeros(50))
+    assert np.all(out["tendon_force"] > 0.0)

@@ -269,6 +269,13 @@ where
     /// `Err` where the activation follows the excitation: the explicit forms
     /// have activation as a state.
     fn explicit_form_exists(&self) -> Result<()> {
+        if let Some(least) = self.minimum_fiber_length {
+            return Err(Error::InvalidInput {
+                name: "minimum_fiber_length",
+                value: report(least),
+                expected: "none: the explicit forms and the adaptive integrator do not clamp the fibre (a unit with OpenSim's clamp runs in simulate)",
+            });
+        }
         match self.activation_mode {
             super::ActivationMode::Dynamics => Ok(()),
             super::ActivationMode::FollowsExcitation => Err(Error::InvalidInput {

@@ -144,6 +144,8 @@ pub struct MusculotendonUnit<T, A, M, Tn, P> {
     activation_mode: ActivationMode,
     #[cfg_attr(feature = "serde", serde(default))]
     default_start: DefaultStart,
+    #[cfg_attr(feature = "serde", serde(default))]
+    minimum_fiber_length: Option<T>,
     #[cfg_attr(feature = "serde", serde(skip))]
     _float: core::marker::PhantomData<T>,
 }
@@ -252,6 +254,7 @@ impl<T, A, M, Tn, P> MusculotendonUnit<T, A, M, Tn, P> {
             compliance: TendonCompliance::Compliant,
             activation_mode: ActivationMode::Dynamics,
             default_start: DefaultStart::Equilibrium,
+            minimum_fiber_length: None,
             _float: core::marker::PhantomData,
         }
     }
@@ -270,6 +273,25 @@ impl<T, A, M, Tn, P> MusculotendonUnit<T, A, M, Tn, P> {
     /// The same unit, [`Start::Default`] meaning `default_start`.
     pub fn with_default_start(self, default_start: DefaultStart) -> Self {
         Self { default_start, ..self }
+    }
+
+    /// The same unit with OpenSim's clamp of the fibre at `minimum_fiber_length`
+    /// (m; `None`: none, the default): where the force balance would put the
+    /// fibre shorter, it is held there at rest and carries no force, and the
+    /// tendon takes the rest of the MTU length with the force its curve gives
+    /// (the state is then out of balance, as OpenSim's: `residual` says by how
+    /// much). OpenSim's `Millard2012EquilibriumMuscle` and `Thelen2003Muscle`
+    /// clamp so (`isFiberStateClamped`); [`OpenSimUnit`] sets their lengths.
+    pub fn with_minimum_fiber_length(self, minimum_fiber_length: Option<T>) -> Self {
+        Self { minimum_fiber_length, ..self }
+    }
+
+    /// The length the fibre is clamped at, if any ([`with_minimum_fiber_length`](Self::with_minimum_fiber_length)).
+    pub fn minimum_fiber_length(&self) -> Option<T>
+    where
+        T: Copy,
+    {
+        self.minimum_fiber_length
     }
 
     /// Whether the activation dynamics are integrated.
@@ -426,7 +448,43 @@ where
             T::zero(),
             settings,
         )?;
-        Ok(self.state(activation, &balanced))
+        let state = self.state(activation, &balanced);
+        Ok(self.clamped(mtu_length, &state).map_or(state, |(clamped, _)| clamped))
+    }
+
+    /// The state clamped at the minimum fibre length, and its line force, where
+    /// `state`'s fibre is shorter ([`with_minimum_fiber_length`](Self::with_minimum_fiber_length));
+    /// `None` where it is not (or the unit has no clamp).
+    pub(super) fn clamped(
+        &self,
+        mtu_length: T,
+        state: &UnitState<T, A::State>,
+    ) -> Option<(UnitState<T, A::State>, T)> {
+        let least = self.minimum_fiber_length?;
+        if state.fiber_length >= least {
+            return None;
+        }
+        let configuration = self.pennation.configuration(least, T::zero())?;
+        let f_max = self.max_isometric_force();
+        let (tendon_length, tendon_force) = if self.compliance == TendonCompliance::Rigid {
+            (self.tendon.slack_length(), T::zero())
+        } else {
+            let length = mtu_length - configuration.muscle_length;
+            (length, self.tendon.force(length))
+        };
+        let clamped = UnitState {
+            activation: state.activation,
+            fiber_length: least,
+            fiber_velocity: T::zero(),
+            pennation: pennation_angle(&configuration),
+            length_along_tendon: configuration.muscle_length,
+            tendon_length,
+            tendon_force,
+            normalized_fiber_force: T::zero(),
+            evaluations: state.evaluations,
+            residual: (tendon_force / f_max).abs(),
+        };
+        Some((clamped, tendon_force / f_max))
     }
 
     fn state(&self, activation: A::State, b: &balance::Balanced<T>) -> UnitState<T, A::State> {

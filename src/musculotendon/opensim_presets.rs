@@ -57,8 +57,8 @@ pub struct Thelen2003Parameters<T> {
     /// `minimum_activation` a_min (default 0.01).
     pub minimum_activation: T,
     /// `maximum_pennation_angle`, in rad (default acos 0.1, 84.26°): OpenSim
-    /// clamps the fibre at l_opt sin β_opt / sin of it, where the crate's unit
-    /// reports an error ([`OpenSimUnit`](super::OpenSimUnit)).
+    /// clamps the fibre at l_opt sin β_opt / sin of it, and so does the unit
+    /// [`OpenSimUnit`](super::OpenSimUnit) builds.
     pub maximum_pennation_angle: T,
 }
 
@@ -97,8 +97,8 @@ impl<T: Float> Thelen2003Unit<T> {
     /// activation dynamics ([`FirstOrderActivation`]) and the fixed-width
     /// pennation model, l_0 = l_opt. (OpenSim clamps pennation at its
     /// `maximum_pennation_angle`, acos 0.1; the crate's fixed-width model
-    /// reports the angle as is, and [`OpenSimUnit`](super::OpenSimUnit) says
-    /// where a trial goes below OpenSim's clamp.) [`Start::Default`](super::Start::Default)
+    /// reports the angle as is; the unit [`OpenSimUnit`](super::OpenSimUnit)
+    /// builds clamps the fibre as OpenSim does.) [`Start::Default`](super::Start::Default)
     /// splits the MTU velocity by stiffness, as OpenSim's equilibrium.
     ///
     /// # Errors
@@ -176,8 +176,8 @@ pub struct Millard2012Parameters<T> {
     pub tendon_force_length: MillardTendonParameters<T>,
     /// `maximum_pennation_angle`, in rad (default acos 0.1, 84.26°): OpenSim
     /// clamps the fibre at the longer of l_opt sin β_opt / sin of it and the
-    /// active curve's `min_norm_active_fiber_length` l_opt, where the crate's
-    /// unit reports an error ([`OpenSimUnit`](super::OpenSimUnit)).
+    /// active curve's `min_norm_active_fiber_length` l_opt, and so does the
+    /// unit [`OpenSimUnit`](super::OpenSimUnit) builds.
     pub maximum_pennation_angle: T,
 }
 
@@ -213,9 +213,9 @@ impl<T: Float> Millard2012Unit<T> {
     /// model ([`MillardFiber::adjusted`]), [`MillardTendon`], the first-order
     /// activation dynamics and the fixed-width pennation model, l_0 = l_opt.
     /// (OpenSim clamps pennation at its `maximum_pennation_angle`; the crate's
-    /// fixed-width model reports the angle as is, and
-    /// [`OpenSimUnit`](super::OpenSimUnit) says where a trial goes below
-    /// OpenSim's clamp.) [`Start::Default`](super::Start::Default) starts the
+    /// fixed-width model reports the angle as is; the unit
+    /// [`OpenSimUnit`](super::OpenSimUnit) builds clamps the fibre as OpenSim
+    /// does.) [`Start::Default`](super::Start::Default) starts the
     /// fibre at rest, as OpenSim's equilibrium.
     ///
     /// # Errors

@@ -8,7 +8,7 @@ use super::{
     Thelen2003Parameters, Thelen2003Unit,
 };
 use crate::error::{Error, Result, UnsupportedFault};
-use crate::num::{lit, report};
+use crate::num::lit;
 use num_traits::Float;
 
 /// The flags every OpenSim muscle has (`Muscle`'s properties), as the file gives them.
@@ -47,12 +47,12 @@ pub enum OpenSimClass<T> {
 /// [`OsimMuscle::unit`](crate::io::osim::OsimMuscle::unit) gives, and what a
 /// model's muscles are as one collection.
 ///
-/// Where the crate departs from OpenSim it says so out loud: OpenSim clamps a
-/// Millard or Thelen fibre at its minimum length (from
+/// OpenSim clamps a Millard or Thelen fibre at its minimum length (from
 /// `maximum_pennation_angle` and, for Millard, the active curve's
-/// `min_norm_active_fiber_length`), which the crate's units do not; a trial
-/// whose fibre goes below that length is an error naming the sample, never a
-/// silently different force.
+/// `min_norm_active_fiber_length`), and so do these units
+/// ([`MusculotendonUnit::with_minimum_fiber_length`](super::MusculotendonUnit::with_minimum_fiber_length)):
+/// the fibre held there at rest, carrying no force, the tendon taking the
+/// rest of the MTU length.
 ///
 /// # Example
 /// ```
@@ -148,10 +148,9 @@ impl<T: Float + super::ActivationState<T>> OpenSimUnit<T> {
             p.maximum_pennation_angle,
         );
         let by_curve = p.active_force_length.min_norm_active_fiber_length * p.optimal_fiber_length;
-        Ok(Self {
-            class: OpenSimClass::Millard(Box::new(unit)),
-            minimum_fiber_length: by_pennation.max(by_curve),
-        })
+        let least = by_pennation.max(by_curve);
+        let unit = unit.with_minimum_fiber_length(Some(least));
+        Ok(Self { class: OpenSimClass::Millard(Box::new(unit)), minimum_fiber_length: least })
     }
 
     /// A `Thelen2003Muscle` ([`MusculotendonUnit::thelen2003`](super::MusculotendonUnit::thelen2003)).
@@ -170,12 +169,13 @@ impl<T: Float + super::ActivationState<T>> OpenSimUnit<T> {
         if flags.ignore_activation_dynamics {
             return Err(flag_refused("Thelen2003Muscle", "ignore_activation_dynamics", why));
         }
-        let unit = Thelen2003Unit::thelen2003(p)?;
         let minimum = pennation_minimum(
             p.optimal_fiber_length,
             p.pennation_angle_at_optimal,
             p.maximum_pennation_angle,
         );
+        let clamp = (minimum > T::zero()).then_some(minimum);
+        let unit = Thelen2003Unit::thelen2003(p)?.with_minimum_fiber_length(clamp);
         Ok(Self { class: OpenSimClass::Thelen(Box::new(unit)), minimum_fiber_length: minimum })
     }
 
@@ -223,9 +223,9 @@ impl<T: Float + super::ActivationState<T>> OpenSimUnit<T> {
         }
     }
 
-    /// OpenSim's least fibre length for this muscle, in m, below which
-    /// OpenSim clamps the fibre (0 where it never does: De Groote's muscle, a
-    /// rigid-tendon muscle).
+    /// OpenSim's least fibre length for this muscle, in m, where OpenSim and the
+    /// unit clamp the fibre (0 where they never do: De Groote's muscle, a
+    /// rigid-tendon muscle, a Thelen muscle without pennation).
     pub fn minimum_fiber_length(&self) -> T {
         self.minimum_fiber_length
     }
@@ -236,30 +236,18 @@ impl<T: Float + super::ActivationState<T>> OpenSimUnit<T> {
     /// state and reads neither the start nor the settings).
     ///
     /// # Errors
-    /// As the unit's `simulate`; [`Error::InfeasibleMusculotendon`] naming the
-    /// first sample whose fibre is shorter than
-    /// [`minimum_fiber_length`](Self::minimum_fiber_length), where OpenSim
-    /// would clamp it and the crate does not.
+    /// As the unit's `simulate`.
     pub fn simulate(
         &self,
         trial: &MusculotendonTrial<'_, T>,
         settings: &FixedStep<T>,
     ) -> Result<MusculotendonOutput<T>> {
-        let out = match &self.class {
+        match &self.class {
             OpenSimClass::DeGroote(u) => u.simulate(trial, settings),
             OpenSimClass::Millard(u) => u.simulate(trial, settings),
             OpenSimClass::Thelen(u) => u.simulate(trial, settings),
             OpenSimClass::RigidTendon(u) => u.simulate(trial),
-        }?;
-        let minimum = self.minimum_fiber_length;
-        if let Some(sample) = out.fiber_length.iter().position(|&l| l < minimum) {
-            return Err(Error::InfeasibleMusculotendon {
-                sample,
-                reason: "the fibre is shorter than OpenSim's minimum fibre length (maximum_pennation_angle; Millard's min_norm_active_fiber_length), where OpenSim clamps it and the crate's unit does not; fibre length (m)",
-                value: report(out.fiber_length[sample]),
-            });
         }
-        Ok(out)
     }
 }
 

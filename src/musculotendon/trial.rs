@@ -695,9 +695,12 @@ where
                 )
                 .solve(k, start, step, usable(history.slope), &settings.solver)?;
             let state = self.state(activation, &balanced);
+            // OpenSim's clamp of the fibre at its least length, where the unit has one.
+            let (state, line_force) =
+                self.clamped(trial.mtu_length[k], &state).unwrap_or((state, balanced.line_force));
             let tendon_velocity = (c0 * state.tendon_length + c1 * t1 + c2 * t2) * inv_dt;
             out.push_balanced(&state, tendon_velocity, f_max);
-            history.warm.update(balanced.line_force);
+            history.warm.update(line_force);
             if balanced.slope.is_finite() {
                 history.slope = [balanced.slope, history.slope[0]];
             }

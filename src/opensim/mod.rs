@@ -35,8 +35,8 @@
 //! t = l₀ sin β₀. OpenSim clamps the angle at its `maximum_pennation_angle`
 //! for fibres shorter than t / sin β_max; this crate reports the angle as is
 //! and rejects a fibre no longer than the thickness, and a unit built from an
-//! `.osim` ([`OpenSimUnit`](crate::musculotendon::OpenSimUnit)) reports a trial
-//! whose fibre goes below OpenSim's clamp as an error.
+//! `.osim` ([`OpenSimUnit`](crate::musculotendon::OpenSimUnit)) clamps its
+//! fibre at OpenSim's minimum fibre length, as OpenSim does.
 //!
 //! # Example
 //! ```

@@ -20,6 +20,13 @@
   the three multipliers, active and passive fibre force, the four stiffnesses and the three
   potential energies).
 
+- `io/opensim_clamped_forward.csv`: forward simulations of a Thelen2003Muscle (0) and a
+  Millard2012EquilibriumMuscle (1) whose fibre reaches OpenSim's clamp (F_max 1000 N, l_opt
+  0.1 m, l_s 0.2 m, 0.5 rad at optimal length, maximum_pennation_angle 0.6 rad: the least
+  fibre length 0.1 sin 0.5 / sin 0.6 m), the MTU length 0.28 + 0.03 sin(4π t) m prescribed,
+  excitation 0.6, from equilibrateMuscles, integrator accuracy 1e-9, output every 1 ms for
+  1 s: time, MTU length, fibre length, fibre velocity, tendon length and tendon force.
+
 Run `python3 tests/data/generate_osim_unit_references.py` (it makes tests/data/.venv with
 opensim 4.6 the first time).
 """
@@ -161,6 +168,50 @@ def degroote_getters(osim, np, versions):
           SCRIPT)
 
 
+def clamped_forward(osim, np, versions):
+    import math
+    rows = []
+    for kind in range(2):
+        model, body, joint = slider_model(osim)
+        coord = joint.updCoordinate()
+        coord.setRangeMin(0.0)
+        coord.setRangeMax(1.0)
+        coord.setPrescribedFunction(osim.Sine(0.03, 4.0 * math.pi, 0.0, 0.28))
+        coord.setDefaultIsPrescribed(True)
+        coord.setDefaultValue(0.28)
+        if kind == 0:
+            m = osim.Thelen2003Muscle("m", 1000.0, 0.1, 0.2, 0.5)
+        else:
+            m = osim.Millard2012EquilibriumMuscle("m", 1000.0, 0.1, 0.2, 0.5)
+        m.set_maximum_pennation_angle(0.6)
+        m.set_default_activation(0.6)
+        m.addNewPathPoint("p0", model.getGround(), osim.Vec3(0, 0, 0))
+        m.addNewPathPoint("p1", body, osim.Vec3(0, 0, 0))
+        model.addForce(m)
+        controller = osim.PrescribedController()
+        controller.addActuator(m)
+        controller.prescribeControlForActuator("m", osim.Constant(0.6))
+        model.addController(controller)
+        state = model.initSystem()
+        model.equilibrateMuscles(state)
+        manager = osim.Manager(model)
+        manager.setIntegratorAccuracy(1e-9)
+        manager.initialize(state)
+        for k in range(1001):
+            if k > 0:
+                state = manager.integrate(k * 1e-3)
+            model.realizeDynamics(state)
+            rows.append((kind, state.getTime(), m.getLength(state), m.getFiberLength(state), m.getFiberVelocity(state),
+                         m.getTendonLength(state), m.getTendonForce(state), m.getActivation(state)))
+    write("io/opensim_clamped_forward.csv",
+          ["muscle", "time", "mtu_length", "fiber_length", "fiber_velocity", "tendon_length", "tendon_force",
+           "activation"],
+          rows, versions,
+          "Thelen2003Muscle (0) and Millard2012EquilibriumMuscle (1) reaching OpenSim's fibre clamp: "
+          "1000 N, 0.1 m, 0.2 m, 0.5 rad, maximum_pennation_angle 0.6, MTU 0.28 + 0.03 sin(4 pi t), u 0.6",
+          SCRIPT)
+
+
 def main():
     import numpy as np
     import opensim as osim
@@ -169,6 +220,7 @@ def main():
     leg_equilibrium(osim, np, versions)
     rigid_tendon(osim, np, versions)
     degroote_getters(osim, np, versions)
+    clamped_forward(osim, np, versions)
 
 
 if __name__ == "__main__":
