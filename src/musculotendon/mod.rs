@@ -144,10 +144,16 @@ pub struct MusculotendonUnit<T, A, M, Tn, P> {
     activation_mode: ActivationMode,
     #[cfg_attr(feature = "serde", serde(default))]
     default_start: DefaultStart,
-    #[cfg_attr(feature = "serde", serde(default))]
+    #[cfg_attr(feature = "serde", serde(default = "no_clamp"))]
     minimum_fiber_length: Option<T>,
     #[cfg_attr(feature = "serde", serde(skip))]
     _float: core::marker::PhantomData<T>,
+}
+
+/// No clamp of the fibre (a stored unit that names none; without `T: Default`).
+#[cfg(feature = "serde")]
+fn no_clamp<T>() -> Option<T> {
+    None
 }
 
 /// Whether a unit integrates its activation dynamics.
