@@ -252,17 +252,7 @@ impl<T: Float + ActivationState<T>> super::RigidTendonUnit<T> {
         for k in 0..output.len() {
             let l_hat = output.fiber_length[k] / p.optimal_fiber_length;
             let v_hat = output.fiber_velocity[k] / p.optimal_fiber_length;
-            let parts = FiberForceParts {
-                activation: output.activation[k],
-                active_force_length_multiplier: p.active_force_length_curve.value(l_hat),
-                force_velocity_multiplier: p.force_velocity_curve.value(v_hat / p.max_contraction_velocity),
-                passive_force_multiplier: p
-                    .passive_force_length_curve
-                    .value(l_hat)
-                    .max(T::zero())
-                    .min(lit(10.0)),
-                damping: T::zero(),
-            };
+            let parts = self.parts(output.fiber_length[k], output.fiber_velocity[k], output.activation[k]);
             details.normalized_fiber_length.push(l_hat);
             details.normalized_fiber_velocity.push(v_hat);
             details.active_fiber_force.push(p.max_isometric_force * parts.active());

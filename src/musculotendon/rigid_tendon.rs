@@ -150,6 +150,32 @@ impl<T: Float> RigidTendonUnit<T> {
 }
 
 impl<T: Float + super::ActivationState<T>> RigidTendonUnit<T> {
+    /// The fibre force's parts at fibre length `fiber_length` (m), MTU
+    /// lengthening speed `mtu_velocity` (m/s) and activation `activation`:
+    /// OpenSim's three curves, the passive one clamped to [0, 10] as OpenSim does.
+    pub(super) fn parts(
+        &self,
+        fiber_length: T,
+        mtu_velocity: T,
+        activation: T,
+    ) -> crate::muscle::FiberForceParts<T> {
+        let p = &self.parameters;
+        let normalized_length = fiber_length / p.optimal_fiber_length;
+        crate::muscle::FiberForceParts {
+            activation,
+            active_force_length_multiplier: p.active_force_length_curve.value(normalized_length),
+            force_velocity_multiplier: p
+                .force_velocity_curve
+                .value(mtu_velocity / (p.optimal_fiber_length * p.max_contraction_velocity)),
+            passive_force_multiplier: p
+                .passive_force_length_curve
+                .value(normalized_length)
+                .max(T::zero())
+                .min(lit(10.0)),
+            damping: T::zero(),
+        }
+    }
+
     /// The state at MTU length `mtu_length` (m), lengthening speed
     /// `mtu_velocity` (m/s) and activation (= excitation) `activation`, as
     /// OpenSim's `calcMuscleLengthInfo`, `calcFiberVelocityInfo` and
@@ -163,13 +189,8 @@ impl<T: Float + super::ActivationState<T>> RigidTendonUnit<T> {
         } else {
             (z, T::one())
         };
-        let normalized_length = fiber_length / p.optimal_fiber_length;
-        let active = p.active_force_length_curve.value(normalized_length);
-        let passive = p.passive_force_length_curve.value(normalized_length).max(T::zero()).min(lit(10.0));
-        let velocity = p
-            .force_velocity_curve
-            .value(mtu_velocity / (p.optimal_fiber_length * p.max_contraction_velocity));
-        let normalized_fiber_force = activation * active * velocity + passive;
+        let parts = self.parts(fiber_length, mtu_velocity, activation);
+        let normalized_fiber_force = parts.active() + parts.passive();
         UnitState {
             activation,
             fiber_length,
