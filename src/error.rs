@@ -400,6 +400,18 @@ pub enum Error {
         fault: UnsupportedFault,
     },
 
+    /// A writer was given what its format cannot hold so that it reads back
+    /// unchanged ([`io`](crate::io)): nothing is written.
+    #[error("{format}: {item} cannot be written: {fault}")]
+    Unwritable {
+        /// The format ("CSV", "STO", "C3D").
+        format: &'static str,
+        /// What cannot be written: a column, a label, a marker, the table.
+        item: String,
+        /// Why, as a cause a caller can match.
+        fault: WriteFault,
+    },
+
     /// An iterative procedure did not reach its tolerance within its iteration limit.
     #[error("{procedure} did not converge in {iterations} iterations (residual {residual_})", residual_ = compact(.residual))]
     NoConvergence {
@@ -424,6 +436,14 @@ pub enum IoFault {
         /// Its message.
         message: String,
     },
+    /// The path is not a regular file: a FIFO, a device, a socket or a
+    /// directory, which a reader refuses before it reads (a FIFO would block, a
+    /// device never end).
+    #[error("{kind}, not a regular file: the readers read regular files only")]
+    NotRegularFile {
+        /// What it is, in words ("a FIFO (named pipe)", "a character device", "a directory").
+        kind: &'static str,
+    },
     /// The file is larger than a reader reads ([`io::MAX_FILE_BYTES`](crate::io), 1 GiB).
     #[error("{bytes} bytes, more than the {limit} a reader reads")]
     TooLarge {
@@ -438,6 +458,58 @@ impl From<std::io::Error> for IoFault {
     fn from(e: std::io::Error) -> Self {
         Self::System { kind: e.kind(), message: e.to_string() }
     }
+}
+
+/// Why a writer refuses what it was given ([`Error::Unwritable`]): what the
+/// format cannot hold, or would read back otherwise.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum WriteFault {
+    /// A text (a label, a unit, a name) the format's reader would read back otherwise.
+    #[error("`{text}` {why}")]
+    Text {
+        /// The text.
+        text: String,
+        /// What the reader would make of it, and what the format needs.
+        why: &'static str,
+    },
+    /// A unit the readers convert to SI: the values would come back scaled.
+    #[error("the unit `{unit}` is read back as `{si}` (values × {factor}): convert the column to SI first")]
+    NotSi {
+        /// The unit given.
+        unit: String,
+        /// The SI unit a reader gives.
+        si: &'static str,
+        /// The factor a reader applies.
+        factor: f64,
+    },
+    /// A value the format does not hold (an infinity; beyond f32 in a C3D; a
+    /// marker with some coordinates missing and others not).
+    #[error("sample {sample} ({value}) does not fit the format")]
+    Value {
+        /// The sample (row, frame), from 0.
+        sample: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// More of something than the format holds.
+    #[error("{found} {what}, more than the format's {limit}")]
+    TooMany {
+        /// What ("markers", "analog channels", "frames", "bytes of parameters").
+        what: &'static str,
+        /// How many were given.
+        found: usize,
+        /// The most the format holds.
+        limit: usize,
+    },
+    /// A time base the format does not hold.
+    #[error("{value} {why}")]
+    TimeBase {
+        /// The rate (Hz) or time (s) at fault.
+        value: f64,
+        /// What the format needs.
+        why: &'static str,
+    },
 }
 
 /// What is wrong with a file's contents ([`Error::Format`]); the line, where there is

@@ -18,6 +18,7 @@ use crate::error::{ChannelFault, Error, Result};
 use crate::num::lit;
 use crate::series::{CubicSpline, check_finite, check_min_len};
 use num_traits::Float;
+use std::collections::HashMap;
 
 /// One named series of a trial.
 #[derive(Debug, Clone, PartialEq)]
@@ -43,12 +44,35 @@ pub enum Interpolation {
 }
 
 /// Named channels on one uniform time base.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Clone)]
 pub struct LabTrial<T> {
     start_time: T,
     sampling_rate: T,
     samples: usize,
     channels: Vec<Channel<T>>,
+    /// Each channel's index by name (a name is found, and a duplicate refused, in constant time).
+    index: HashMap<String, usize>,
+}
+
+impl<T: core::fmt::Debug> core::fmt::Debug for LabTrial<T> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("LabTrial")
+            .field("start_time", &self.start_time)
+            .field("sampling_rate", &self.sampling_rate)
+            .field("samples", &self.samples)
+            .field("channels", &self.channels)
+            .finish()
+    }
+}
+
+/// Trials are equal where their time bases and channels are.
+impl<T: PartialEq> PartialEq for LabTrial<T> {
+    fn eq(&self, other: &Self) -> bool {
+        self.start_time == other.start_time
+            && self.sampling_rate == other.sampling_rate
+            && self.samples == other.samples
+            && self.channels == other.channels
+    }
 }
 
 fn channel_error(name: &str, fault: ChannelFault) -> Error {
@@ -65,7 +89,7 @@ impl<T: Float> LabTrial<T> {
         crate::series::check_positive_parameter("sampling_rate", sampling_rate)?;
         crate::series::check_input("start_time", start_time, "finite (s)", |_| true)?;
         crate::series::check_count("samples", samples, 0, "at most MAX_SAMPLES (2^28)")?;
-        Ok(Self { start_time, sampling_rate, samples, channels: Vec::new() })
+        Ok(Self { start_time, sampling_rate, samples, channels: Vec::new(), index: HashMap::new() })
     }
 
     /// The time base of a time column (s): its first time and mean interval,
@@ -102,7 +126,7 @@ impl<T: Float> LabTrial<T> {
     /// [`Error::Channel`]: a name already used, a length other than the
     /// trial's, a non-finite sample (named).
     pub fn add_channel(&mut self, name: &str, unit: &str, values: Vec<T>) -> Result<()> {
-        if self.channels.iter().any(|c| c.name == name) {
+        if self.index.contains_key(name) {
             return Err(channel_error(name, ChannelFault::Duplicate));
         }
         if values.len() != self.samples {
@@ -114,6 +138,7 @@ impl<T: Float> LabTrial<T> {
         if let Some(i) = values.iter().position(|v| !v.is_finite()) {
             return Err(channel_error(name, ChannelFault::NonFinite { sample: i }));
         }
+        self.index.insert(name.to_owned(), self.channels.len());
         self.channels.push(Channel { name: name.to_owned(), unit: unit.to_owned(), values });
         Ok(())
     }
@@ -135,7 +160,7 @@ impl<T: Float> LabTrial<T> {
     }
 
     fn find(&self, name: &str) -> Result<&Channel<T>> {
-        self.channels.iter().find(|c| c.name == name).ok_or_else(|| {
+        self.index.get(name).map(|&i| &self.channels[i]).ok_or_else(|| {
             let available = self.channels.iter().map(|c| c.name.clone()).collect();
             channel_error(name, ChannelFault::Missing { kind: "channel", available })
         })
@@ -198,11 +223,7 @@ impl<T: Float> LabTrial<T> {
         let last = (last as usize).min(self.samples - 1);
         let mut out = Self::new(self.time_at(first), self.sampling_rate, last - first + 1)?;
         for c in &self.channels {
-            out.channels.push(Channel {
-                name: c.name.clone(),
-                unit: c.unit.clone(),
-                values: c.values[first..=last].to_vec(),
-            });
+            out.add_channel(&c.name, &c.unit, c.values[first..=last].to_vec())?;
         }
         Ok(out)
     }

@@ -153,6 +153,7 @@ pub mod validation;
 pub use activation::{Activation, ActivationDynamics, Excitation};
 pub use error::{
     ChannelFault, Error, FitFault, FormatFault, IoFault, Result, TimeFault, TrialFault, UnsupportedFault,
+    WriteFault,
 };
 pub use force_length::ForceLength;
 pub use force_velocity::ForceVelocity;

@@ -27,7 +27,7 @@ fn reference_rows(name: &str) -> Vec<Vec<f64>> {
         &CsvOptions { time: io::TimeBase::Rate { rate: 1.0, start: 0.0 }, ..Default::default() },
     )
     .unwrap();
-    (0..table.len()).map(|i| table.columns.iter().map(|c| c[i]).collect()).collect()
+    (0..table.len()).map(|i| table.columns().iter().map(|c| c[i]).collect()).collect()
 }
 
 #[test]
@@ -38,7 +38,7 @@ fn a_mot_in_degrees_reads_its_angles_in_radians_by_the_models_coordinates() {
     assert_eq!(motion.name, None); // an OpenSim 4 header
     let table = &motion.table;
     assert_eq!(table.len(), 101);
-    for (i, &t) in table.time.iter().enumerate() {
+    for (i, &t) in table.time().iter().enumerate() {
         let phase = 2.0 * std::f64::consts::PI * t;
         // The generator's motion (tests/data/generate_io_files.py), in degrees there.
         assert_relative_eq!(
@@ -60,7 +60,7 @@ fn a_mot_in_degrees_reads_its_angles_in_radians_by_the_models_coordinates() {
 
     // Naming the columns does the same; a column the file lacks is named in the error.
     let named = io::read_sto(data("motion.mot"), Angles::Columns(&["knee_angle", "ankle_angle"])).unwrap();
-    assert_eq!(named.table.columns, table.columns);
+    assert_eq!(named.table.columns(), table.columns());
     let missing = io::read_sto(data("motion.mot"), Angles::Columns(&["hip_angle"])).unwrap_err();
     assert!(matches!(missing, Error::Channel { ref channel, .. } if channel == "hip_angle"), "{missing}");
 }
@@ -277,10 +277,10 @@ fn muscle_analysis_moments_sum_as_opensims() {
                 .unwrap()
                 .table;
         let by_muscle: Vec<(&str, &[f64])> =
-            forces.labels.iter().map(|m| (m.as_str(), forces.column(m).unwrap())).collect();
+            forces.labels().iter().map(|m| (m.as_str(), forces.column(m).unwrap())).collect();
         let moment = analysis.joint_moment(coordinate, &by_muscle).unwrap();
         for (i, m) in moment.iter().enumerate() {
-            let expected: f64 = opensim.columns.iter().map(|c| c[i]).sum();
+            let expected: f64 = opensim.columns().iter().map(|c| c[i]).sum();
             // The files print 8 decimals: moment arms to 5e-9 m, at forces up to 750 N.
             assert_relative_eq!(*m, expected, epsilon = 1e-5);
         }
@@ -417,24 +417,24 @@ fn opensim_reads_back_the_sto_the_crate_writes() {
     let back = reference_rows("opensim_read_back.csv");
     assert_eq!(back.len(), table.len());
     for (i, row) in back.iter().enumerate() {
-        assert_eq!(row[0], table.time[i]);
-        assert_eq!(&row[1..], &[table.columns[0][i], table.columns[1][i]]);
+        assert_eq!(row[0], table.time()[i]);
+        assert_eq!(&row[1..], &[table.columns()[0][i], table.columns()[1][i]]);
     }
     // OpenSim keeps the units as the table's `columnUnits` metadata (the CSV's [unit]s).
     let opensim = io::read_csv(data("opensim_read_back.csv"), &CsvOptions::default()).unwrap();
-    assert_eq!(opensim.units, ["N", "rad"]);
+    assert_eq!(opensim.units(), ["N", "rad"]);
     // And the crate reads its own file back exactly, units included.
     let mine =
         io::sto::parse_sto("written_by_crate.sto", &io::sto::sto_text("x", &table).unwrap(), Angles::None)
             .unwrap();
-    assert_eq!(mine.table.columns, table.columns);
-    assert_eq!(mine.table.time, table.time);
-    assert_eq!(mine.table.units, ["N", "rad"]);
+    assert_eq!(mine.table.columns(), table.columns());
+    assert_eq!(mine.table.time(), table.time());
+    assert_eq!(mine.table.units(), ["N", "rad"]);
     // An empty unit at an end survives; a units line of the wrong length is the file's error.
     let mut odd = Table::new(vec!["a".into(), "b".into()], vec!["".into(), "m".into()]).unwrap();
     odd.push_row(0.0, &[1.0, 2.0]).unwrap();
     let text = io::sto::sto_text("x", &odd).unwrap();
-    assert_eq!(io::sto::parse_sto("odd.sto", &text, Angles::None).unwrap().table.units, ["", "m"]);
+    assert_eq!(io::sto::parse_sto("odd.sto", &text, Angles::None).unwrap().table.units(), ["", "m"]);
     // A file in degrees that declares its units is taken at its word, converted once.
     let declared = "inDegrees=yes\ncolumnUnits=deg\tm\nendheader\ntime\tknee_angle\tslide_tx\n0\t90\t0.5\n";
     let model = io::read_osim(data("leg.osim")).unwrap();
@@ -445,7 +445,7 @@ fn opensim_reads_back_the_sto_the_crate_writes() {
             std::f64::consts::FRAC_PI_2,
             max_relative = 1e-15
         );
-        assert_eq!(read.table.units, ["rad", "m"]);
+        assert_eq!(read.table.units(), ["rad", "m"]);
     }
     let short = text.replace("columnUnits=\tm", "columnUnits=m");
     assert!(matches!(io::sto::parse_sto("odd.sto", &short, Angles::None), Err(Error::Format { .. })));
@@ -489,10 +489,10 @@ fn csv_round_trips_and_converts_units() {
     let table = Table::from_trial(&example_trial());
     let bytes = io::csv::csv_bytes(&table).unwrap();
     let back = io::csv::parse_csv("t.csv", &bytes, &CsvOptions::default()).unwrap();
-    assert_eq!(back.labels, table.labels);
-    assert_eq!(back.units, ["N", "rad"]);
-    assert_eq!(back.columns, table.columns);
-    assert_eq!(back.time, table.time);
+    assert_eq!(back.labels(), table.labels());
+    assert_eq!(back.units(), ["N", "rad"]);
+    assert_eq!(back.columns(), table.columns());
+    assert_eq!(back.time(), table.time());
     let trial = back.to_trial(1e-9).unwrap();
     assert_relative_eq!(trial.sampling_rate(), 200.0, max_relative = 1e-12);
 
@@ -504,7 +504,7 @@ fn csv_round_trips_and_converts_units() {
         ..Default::default()
     };
     let table = io::csv::parse_csv("us.csv", export.as_bytes(), &options).unwrap();
-    assert_eq!(table.time, [1.0, 1.02, 1.04]);
+    assert_eq!(table.time(), [1.0, 1.02, 1.04]);
     assert!(table.column("fascicle").unwrap()[1].is_nan());
     assert_relative_eq!(table.column("pennation").unwrap()[2], 22f64.to_radians(), max_relative = 1e-15);
     let e = table.to_trial(1e-6).unwrap_err();

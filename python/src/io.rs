@@ -13,9 +13,9 @@ use pyo3::types::PyDict;
 /// A table as a dict: `time` (s), `columns` (label → array, SI) and `units` (label → unit).
 fn table_dict<'py>(py: Python<'py>, table: &Table) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("time", PyArray1::from_slice(py, &table.time))?;
+    d.set_item("time", PyArray1::from_slice(py, table.time()))?;
     let (columns, units) = (PyDict::new(py), PyDict::new(py));
-    for ((label, unit), values) in table.labels.iter().zip(&table.units).zip(&table.columns) {
+    for ((label, unit), values) in table.labels().iter().zip(table.units()).zip(table.columns()) {
         columns.set_item(label, PyArray1::from_slice(py, values))?;
         units.set_item(label, unit)?;
     }
@@ -276,13 +276,6 @@ fn table_from(
     for (label, column) in columns.iter() {
         let label: String = label.extract()?;
         let column = contiguous(&series(&label, &column)?).into_owned();
-        if column.len() != time.len() {
-            return Err(PyValueError::new_err(format!(
-                "column `{label}` has {} samples but `time` has {}",
-                column.len(),
-                time.len()
-            )));
-        }
         labels.push(label);
         values.push(column);
     }
@@ -302,15 +295,7 @@ fn table_from(
             }
         })
         .collect::<PyResult<_>>()?;
-    let mut table = Table::new(labels, units).map_err(to_py)?;
-    let mut row = vec![0.0; values.len()];
-    for (i, &t) in time.iter().enumerate() {
-        for (r, column) in row.iter_mut().zip(&values) {
-            *r = column[i];
-        }
-        table.push_row(t, &row).map_err(to_py)?;
-    }
-    Ok(table)
+    Table::from_columns(labels, units, time, values).map_err(to_py)
 }
 
 /// Writes a `.sto` that OpenSim reads (`musculotendon::io::write_sto`, an OpenSim 4

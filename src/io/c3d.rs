@@ -22,9 +22,20 @@
 //! size and reports such a file as an [`Error::Format`].
 
 use super::{Markers, format_error};
-use crate::error::{Error, FormatFault, Result};
+use crate::error::{Error, FormatFault, Result, WriteFault};
 use crate::lab::LabTrial;
+use std::collections::{HashMap, HashSet};
 use std::path::Path;
+
+/// The most markers, or analog channels, a C3D file is read with (65 535,
+/// what the header's 16-bit words hold): a `USED` of more is an
+/// [`Error::Format`] before anything is allocated.
+pub const MAX_C3D_CHANNELS: usize = 65_535;
+
+/// The most bytes of data a parameter [`write_c3d`] writes holds (its entry
+/// is found through a signed 16-bit offset): a text parameter of more, such
+/// as 255 labels of 255 characters, is refused.
+const MAX_PARAMETER_DATA: usize = 32_000;
 
 /// The value of a C3D parameter.
 #[derive(Debug, Clone, PartialEq)]
@@ -184,7 +195,12 @@ pub fn parse_c3d(file: &str, bytes: &[u8]) -> Result<C3d> {
     };
     let r = Reader { file, bytes, processor };
     let parameters = read_parameters(&r, parameter_start, usize::from(section[2]).max(1) * 512)?;
-    let find = |group: &str, name: &str| parameters.iter().find(|p| p.group == group && p.name == name);
+    // Each parameter by group and name (the first of a name, as a linear search finds it).
+    let mut by_name: HashMap<(&str, &str), &Parameter> = HashMap::with_capacity(parameters.len());
+    for p in &parameters {
+        by_name.entry((p.group.as_str(), p.name.as_str())).or_insert(p);
+    }
+    let find = |group: &str, name: &str| by_name.get(&(group, name)).copied();
     let number = |group: &str, name: &str| {
         find(group, name).and_then(Parameter::numbers).and_then(|v| v.first().copied())
     };
@@ -197,7 +213,16 @@ pub fn parse_c3d(file: &str, bytes: &[u8]) -> Result<C3d> {
     // Counts stored as 16-bit words are unsigned (files of more than 32767 frames).
     let unsigned = |v: f64| if v < 0.0 { v + 65536.0 } else { v };
 
-    let points = unsigned(number("POINT", "USED").unwrap_or(f64::from(header_word(1)))) as usize;
+    // A count is a whole number of at most MAX_C3D_CHANNELS, checked before anything is allocated.
+    let count = |field: &str, v: f64| -> Result<usize> {
+        let v = unsigned(v);
+        if v.is_finite() && v >= 0.0 && v <= MAX_C3D_CHANNELS as f64 && v.fract() == 0.0 {
+            Ok(v as usize)
+        } else {
+            Err(invalid(field.into(), v.to_string(), "must be a whole number from 0 to 65535"))
+        }
+    };
+    let points = count("POINT:USED", number("POINT", "USED").unwrap_or(f64::from(header_word(1))))?;
     let scale = number("POINT", "SCALE").unwrap_or(f64::from(header_float(6)));
     let rate = number("POINT", "RATE").unwrap_or(f64::from(header_float(10)));
     let first_frame = unsigned(f64::from(header_word(3))) as usize;
@@ -209,7 +234,7 @@ pub fn parse_c3d(file: &str, bytes: &[u8]) -> Result<C3d> {
     if !(rate.is_finite() && rate > 0.0) {
         return Err(invalid("POINT:RATE".into(), rate.to_string(), "must be positive (Hz)"));
     }
-    let analog_used = number("ANALOG", "USED").map_or(0, |v| unsigned(v) as usize);
+    let analog_used = number("ANALOG", "USED").map_or(Ok(0), |v| count("ANALOG:USED", v))?;
     let total = unsigned(f64::from(header_word(2))) as usize;
     let analog_per_frame = match (total.checked_div(analog_used), number("ANALOG", "RATE").map(|a| a / rate))
     {
@@ -230,7 +255,7 @@ pub fn parse_c3d(file: &str, bytes: &[u8]) -> Result<C3d> {
     let data_start = data_start_block.max(1).saturating_sub(1).saturating_mul(512);
     let frame_bytes = analog_used
         .checked_mul(analog_per_frame)
-        .and_then(|a| a.checked_add(4 * points))
+        .and_then(|a| a.checked_add(points.checked_mul(4)?))
         .and_then(|n| n.checked_mul(word))
         .filter(|&n| n <= super::MAX_FILE_BYTES as usize)
         .ok_or_else(|| {
@@ -316,6 +341,7 @@ pub fn parse_c3d(file: &str, bytes: &[u8]) -> Result<C3d> {
         let units = text("ANALOG", "UNITS");
         let names = labels("ANALOG", "channel", analog_used);
         let mut trial = LabTrial::new(start_time, rate * analog_per_frame as f64, frames * analog_per_frame)?;
+        let mut unique = UniqueNames::default();
         for (c, raw) in analog_raw.into_iter().enumerate() {
             let s = scales.get(c).copied().unwrap_or(1.0);
             // A signed file's offset is taken as its magnitude, as ezc3d does (a negative
@@ -333,7 +359,7 @@ pub fn parse_c3d(file: &str, bytes: &[u8]) -> Result<C3d> {
                     (v - o) * s * general * to_si
                 })
                 .collect();
-            let name = unique(&names[c], trial.channels().iter().map(|ch| ch.name.as_str()));
+            let name = unique.name(&names[c]);
             trial.add_channel(&name, &unit, values).map_err(|e| fail(super::contents(e)))?;
         }
         Some(trial)
@@ -341,20 +367,37 @@ pub fn parse_c3d(file: &str, bytes: &[u8]) -> Result<C3d> {
     Ok(C3d { markers, analog, parameters })
 }
 
-/// `name`, or `name_2`, `name_3`, … where a channel of that name exists (C3D labels need not be unique).
-fn unique<'a>(name: &str, existing: impl Iterator<Item = &'a str> + Clone) -> String {
-    let taken = |n: &str| existing.clone().any(|e| e == n);
-    if !taken(name) {
-        return name.to_owned();
+/// Channel names made unique: `name`, or `name_2`, `name_3`, … where one of
+/// that name is taken already (C3D labels need not be unique). Hashed, with
+/// the next suffix kept per name: linear in the channels, however many share a label.
+#[derive(Default)]
+struct UniqueNames {
+    taken: HashSet<String>,
+    next_suffix: HashMap<String, usize>,
+}
+
+impl UniqueNames {
+    fn name(&mut self, name: &str) -> String {
+        if self.taken.insert(name.to_owned()) {
+            return name.to_owned();
+        }
+        let k = self.next_suffix.entry(name.to_owned()).or_insert(2);
+        loop {
+            let candidate = format!("{name}_{k}");
+            *k += 1;
+            if self.taken.insert(candidate.clone()) {
+                return candidate;
+            }
+        }
     }
-    (2..).map(|k| format!("{name}_{k}")).find(|n| !taken(n)).unwrap_or_default()
 }
 
 /// Reads the parameter section at `start` (`length` bytes as its header says).
 fn read_parameters(r: &Reader<'_>, start: usize, length: usize) -> Result<Vec<Parameter>> {
     let end = start.saturating_add(length).min(r.bytes.len());
-    let mut groups: Vec<(i8, String)> = Vec::new();
-    let mut pending: Vec<(i8, String, Vec<usize>, ParameterValue)> = Vec::new();
+    // Group ids as i16: a group's id byte is −id, and −(−128) does not fit an i8.
+    let mut groups: HashMap<i16, String> = HashMap::new();
+    let mut pending: Vec<(i16, String, Vec<usize>, ParameterValue)> = Vec::new();
     let mut at = start + 4;
     // Each entry takes at least 5 bytes: the count bounds the loop whatever the offsets say.
     for _ in 0..length / 5 + 1 {
@@ -365,14 +408,15 @@ fn read_parameters(r: &Reader<'_>, start: usize, length: usize) -> Result<Vec<Pa
         if name_length == 0 {
             break;
         }
-        let id = r.bytes[at + 1] as i8;
+        let id = i16::from(r.bytes[at + 1] as i8);
         let name_bytes = r.bytes_at(at + 2, name_length, "a parameter name")?;
         let name = String::from_utf8_lossy(name_bytes).trim().to_ascii_uppercase();
         let offset_at = at + 2 + name_length;
         let offset = r.i16(r.bytes_at(offset_at, 2, "a parameter offset")?);
         let body = offset_at + 2;
         if id < 0 {
-            groups.push((-id, name));
+            // (The first group of an id names it, as a search in file order found it.)
+            groups.entry(-id).or_insert(name);
         } else if id > 0 {
             let head = r.bytes_at(body, 2, "a parameter's type")?;
             let kind = head[0] as i8;
@@ -430,10 +474,7 @@ fn read_parameters(r: &Reader<'_>, start: usize, length: usize) -> Result<Vec<Pa
     Ok(pending
         .into_iter()
         .map(|(id, name, dimensions, value)| {
-            let group = groups
-                .iter()
-                .find(|(g, _)| *g == id)
-                .map_or_else(|| format!("GROUP{id}"), |(_, n)| n.clone());
+            let group = groups.get(&id).map_or_else(|| format!("GROUP{id}"), Clone::clone);
             Parameter { group, name, dimensions, value }
         })
         .collect())
@@ -441,16 +482,29 @@ fn read_parameters(r: &Reader<'_>, start: usize, length: usize) -> Result<Vec<Pa
 
 /// Writes `markers` (and `analog`, if given) as a C3D file: Intel processor,
 /// float format, markers in mm (`POINT:UNITS` "mm"), analog channels with
-/// scale 1, offset 0 and their units, as ezc3d and OpenSim read them.
+/// scale 1, offset 0 and their units, the start time as the header's first
+/// frame, as ezc3d and OpenSim read them.
+///
+/// [`read_c3d`] reads the file back to the same markers and channels: labels,
+/// units and missing samples exactly, positions and analog values as the
+/// nearest f32 (positions in mm), the rates as the nearest f32 and the start
+/// time as its whole number of frames over that rate.
 ///
 /// # Errors
-/// [`Error::Io`] where the file cannot be written; [`Error::InvalidInput`]:
-/// more than 255 markers or analog channels, or 65535 frames; a label longer
-/// than 255 bytes or not ASCII; an analog rate that is not a whole multiple
-/// of the marker rate, or an analog trial of another length than
-/// frames × that multiple; a rate that is not a positive normal f32;
-/// [`Error::Channel`] for a value beyond f32's range (named by marker and
-/// frame, or channel and sample).
+/// [`Error::Io`] where the file cannot be written; [`Error::Unwritable`]
+/// naming what a C3D cannot hold: more than 255 markers or analog channels, a
+/// last frame past 65 535 or more than 65 535 analog samples per frame; a
+/// label that is empty, not printable ASCII, longer than 255 bytes or with
+/// blanks around it (or a unit so); a text parameter of more than 32 000 bytes
+/// (the widest label × the labels) or parameters of more than 255 blocks; a
+/// unit the reader converts to SI (`mV`: convert the channel first); a
+/// value beyond f32, or a marker sample with some coordinates missing and
+/// others not; a rate that is not a positive normal f32, a start time that is
+/// not a whole number of frames from 0, or analog channels that start at
+/// another time than the markers; [`Error::InvalidInput`] for an analog rate
+/// that is not a whole multiple of the marker rate or an analog trial of
+/// another length than frames × that multiple; [`Error::LengthMismatch`] or
+/// [`Error::Channel`] for trajectories that are not one per label, all of one length.
 ///
 /// # Example
 /// ```
@@ -478,15 +532,55 @@ fn invalid(name: &'static str, value: f64, expected: &'static str) -> Error {
 /// # Errors
 /// As [`write_c3d`], less the I/O.
 pub fn c3d_bytes(markers: &Markers, analog: Option<&LabTrial<f64>>) -> Result<Vec<u8>> {
-    crate::series::check_positive_parameter("rate", markers.rate)?;
+    let refuse = |item: String, fault: WriteFault| Err(super::unwritable("C3D", item, fault));
+    let time_base = |value: f64, why| refuse("the time base".into(), WriteFault::TimeBase { value, why });
+    if !(markers.rate.is_finite() && markers.rate > 0.0 && (markers.rate as f32).is_normal()) {
+        return time_base(markers.rate, "Hz is not a marker rate a C3D holds (a positive normal f32)");
+    }
     let frames = markers.frames();
-    if markers.positions.iter().any(|p| p.len() != frames) || markers.labels.len() != markers.positions.len()
+    if markers.labels.len() != markers.positions.len() {
+        return Err(Error::LengthMismatch {
+            series: "positions",
+            reference: "labels",
+            expected: markers.labels.len(),
+            found: markers.positions.len(),
+        });
+    }
+    if let Some(m) = markers.positions.iter().position(|p| p.len() != frames) {
+        return Err(Error::Channel {
+            channel: markers.labels[m].clone(),
+            fault: crate::error::ChannelFault::Length { found: markers.positions[m].len(), expected: frames },
+        });
+    }
+    // The start time as a first frame (a 16-bit word, from 1): a whole number of frames from 0.
+    let start_frames = markers.start_time * markers.rate;
+    let first_frame = start_frames.round() + 1.0;
+    if !(start_frames.is_finite()
+        && (start_frames - start_frames.round()).abs() <= 1e-6
+        && first_frame >= 1.0)
     {
-        return Err(invalid(
-            "positions",
-            frames as f64,
-            "one trajectory per label, all of the same number of frames",
-        ));
+        return time_base(
+            markers.start_time,
+            "s is not a start time a C3D holds (a whole number of frames from 0, not negative)",
+        );
+    }
+    let first_frame = first_frame as usize;
+    let last_frame = first_frame + frames.max(1) - 1;
+    if markers.labels.len() > 255 {
+        return refuse(
+            "the markers".into(),
+            WriteFault::TooMany { what: "markers", found: markers.labels.len(), limit: 255 },
+        );
+    }
+    if last_frame > 65_535 {
+        return refuse(
+            "the markers".into(),
+            WriteFault::TooMany {
+                what: "as last frame (start frame + frames)",
+                found: last_frame,
+                limit: 65_535,
+            },
+        );
     }
     let channels = analog.map_or(&[][..], LabTrial::channels);
     let per_frame = match analog {
@@ -500,42 +594,72 @@ pub fn c3d_bytes(markers: &Markers, analog: Option<&LabTrial<f64>>) -> Result<Ve
                     "a trial at a whole multiple k of the marker rate, of frames × k samples",
                 ));
             }
+            let start = a.time_at(0);
+            if (start - markers.start_time).abs() > 1e-9 * markers.start_time.abs().max(1.0) {
+                return time_base(
+                    start,
+                    "s starts the analog channels, not the markers' start time: a C3D holds one",
+                );
+            }
             k.round() as usize
         }
     };
-    if markers.labels.len() > 255 || channels.len() > 255 || frames > 65535 {
-        return Err(invalid(
-            "markers",
-            frames as f64,
-            "at most 255 markers, 255 analog channels and 65535 frames",
-        ));
+    if channels.len() > 255 {
+        return refuse(
+            "the analog channels".into(),
+            WriteFault::TooMany { what: "analog channels", found: channels.len(), limit: 255 },
+        );
     }
-    let mut texts = markers.labels.iter().chain(channels.iter().flat_map(|c| [&c.name, &c.unit]));
-    if texts.any(|l| l.len() > 255 || !l.is_ascii()) {
-        return Err(invalid("labels", f64::NAN, "ASCII labels and units of at most 255 bytes"));
+    if channels.len() * per_frame > 65_535 {
+        return refuse(
+            "the analog channels".into(),
+            WriteFault::TooMany {
+                what: "analog samples per frame",
+                found: channels.len() * per_frame,
+                limit: 65_535,
+            },
+        );
     }
-    // The file holds f32: every value must be one.
+    // Texts the reader reads back as they are: printable ASCII, at most 255 bytes, no blanks
+    // around them (the reader trims), labels not empty (the reader names an empty one).
+    let text_ok =
+        |t: &str| t.len() <= 255 && t.bytes().all(|b| b == b' ' || b.is_ascii_graphic()) && t.trim() == t;
+    let text_fault = |t: &str, why| WriteFault::Text { text: t.to_owned(), why };
+    const LABEL: &str = "must be 1 to 255 bytes of printable ASCII without blanks around it";
+    const UNIT: &str = "as a unit must be at most 255 bytes of printable ASCII without blanks around it";
+    for l in &markers.labels {
+        if l.is_empty() || !text_ok(l) {
+            return refuse(format!("marker `{l}`"), text_fault(l, LABEL));
+        }
+    }
+    for c in channels {
+        if c.name.is_empty() || !text_ok(&c.name) {
+            return refuse(format!("analog channel `{}`", c.name), text_fault(&c.name, LABEL));
+        }
+        if !text_ok(&c.unit) {
+            return refuse(format!("analog channel `{}`", c.name), text_fault(&c.unit, UNIT));
+        }
+        super::check_si_unit("C3D", &c.name, &c.unit)?;
+    }
+    // The file holds f32: every value must be one (markers in mm), and a marker
+    // sample is present (all three coordinates) or missing (all three NaN).
     let fits = |v: f64| v.is_nan() || (v.abs() as f32).is_finite();
-    if !(markers.rate as f32).is_normal() {
-        return Err(invalid("rate", markers.rate, "a marker rate that is a positive normal f32"));
-    }
-    if let Some((m, f)) = markers
-        .positions
-        .iter()
-        .enumerate()
-        .find_map(|(m, p)| p.iter().position(|xyz| xyz.iter().any(|&v| !fits(v * 1e3))).map(|f| (m, f)))
-    {
-        return Err(Error::Channel {
-            channel: markers.labels[m].clone(),
-            fault: crate::error::ChannelFault::NotRepresentable { sample: f },
+    for (label, p) in markers.labels.iter().zip(&markers.positions) {
+        let bad = p.iter().position(|xyz| {
+            let missing = xyz.iter().filter(|v| v.is_nan()).count();
+            (missing != 0 && missing != 3) || xyz.iter().any(|&v| !fits(v * 1e3))
         });
+        if let Some(f) = bad {
+            let value = p[f].iter().copied().find(|v| !fits(*v * 1e3) || v.is_finite()).unwrap_or(f64::NAN);
+            return refuse(format!("marker `{label}`"), WriteFault::Value { sample: f, value });
+        }
     }
     for c in channels {
         if let Some(i) = c.values.iter().position(|&v| !fits(v)) {
-            return Err(Error::Channel {
-                channel: c.name.clone(),
-                fault: crate::error::ChannelFault::NotRepresentable { sample: i },
-            });
+            return refuse(
+                format!("analog channel `{}`", c.name),
+                WriteFault::Value { sample: i, value: c.values[i] },
+            );
         }
     }
     let mut params = Vec::new();
@@ -556,9 +680,14 @@ pub fn c3d_bytes(markers: &Markers, analog: Option<&LabTrial<f64>>) -> Result<Ve
         out.extend(data);
         out.push(0);
     };
-    let strings = |out: &mut Vec<u8>, id: u8, name: &str, values: &[&str]| {
+    // A parameter's entry is found through a 16-bit offset: its data must fit in one.
+    let mut oversized: Option<(String, usize)> = None;
+    let mut strings = |out: &mut Vec<u8>, id: u8, name: &str, values: &[&str]| {
         let width = values.iter().map(|v| v.len()).max().unwrap_or(0).max(1);
         let data: Vec<u8> = values.iter().flat_map(|v| format!("{v:<width$}").into_bytes()).collect();
+        if data.len() > MAX_PARAMETER_DATA && oversized.is_none() {
+            oversized = Some((name.to_owned(), data.len()));
+        }
         parameter(out, id, name, -1, &[width, values.len()], &data);
     };
     group(&mut params, 1, "POINT");
@@ -582,7 +711,23 @@ pub fn c3d_bytes(markers: &Markers, analog: Option<&LabTrial<f64>>) -> Result<Ve
     strings(&mut params, 2, "DESCRIPTIONS", &vec![""; channels.len()]);
     strings(&mut params, 2, "FORMAT", &["SIGNED"]);
     parameter(&mut params, 2, "BITS", 2, &[], &i16s(&[16]));
+    if let Some((name, bytes)) = oversized {
+        return refuse(
+            format!("parameter {name}"),
+            WriteFault::TooMany {
+                what: "bytes (the widest text × their count)",
+                found: bytes,
+                limit: MAX_PARAMETER_DATA,
+            },
+        );
+    }
     let blocks = (4 + params.len()).div_ceil(512);
+    if blocks > 255 {
+        return refuse(
+            "the parameters".into(),
+            WriteFault::TooMany { what: "bytes of parameters", found: 4 + params.len(), limit: 255 * 512 },
+        );
+    }
     let data_start = 2 + blocks;
     // DATA_START's value is the entry's last three bytes but the description length.
     let value_at = data_start_at + 2 + "DATA_START".len() + 2 + 2;
@@ -592,9 +737,9 @@ pub fn c3d_bytes(markers: &Markers, analog: Option<&LabTrial<f64>>) -> Result<Ve
     out[0] = 2;
     out[1] = 0x50;
     out[2..4].copy_from_slice(&(markers.labels.len() as i16).to_le_bytes());
-    out[4..6].copy_from_slice(&((channels.len() * per_frame) as i16).to_le_bytes());
-    out[6..8].copy_from_slice(&1i16.to_le_bytes());
-    out[8..10].copy_from_slice(&(frames.max(1) as u16).to_le_bytes());
+    out[4..6].copy_from_slice(&((channels.len() * per_frame) as u16).to_le_bytes());
+    out[6..8].copy_from_slice(&(first_frame as u16).to_le_bytes());
+    out[8..10].copy_from_slice(&(last_frame as u16).to_le_bytes());
     out[12..16].copy_from_slice(&(-0.1f32).to_le_bytes());
     out[16..18].copy_from_slice(&(data_start as i16).to_le_bytes());
     out[18..20].copy_from_slice(&(per_frame as i16).to_le_bytes());

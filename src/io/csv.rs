@@ -9,7 +9,7 @@
 //! (which [`Table::to_trial`] then names by line and column).
 
 use super::{Table, format_error};
-use crate::error::{Error, FormatFault, Result};
+use crate::error::{Error, FormatFault, Result, TimeFault, WriteFault};
 use std::path::Path;
 
 /// Where a CSV's times come from.
@@ -103,6 +103,7 @@ pub fn parse_csv(file: &str, bytes: &[u8], options: &CsvOptions) -> Result<Table
         .ok_or_else(|| format_error(file, None, FormatFault::Missing { part: "a header row".into() }))?
         .map_err(csv_error)?;
     let header_line = header.position().map_or(1, |p| p.line() as usize);
+    super::check_columns(file, header_line, header.len())?;
     let cells: Vec<(String, String)> = header.iter().map(label_and_unit).collect();
     let time_index = match &options.time {
         TimeBase::Column(name) => {
@@ -142,48 +143,39 @@ pub fn parse_csv(file: &str, bytes: &[u8], options: &CsvOptions) -> Result<Table
         cells.iter().enumerate().filter(|(i, _)| Some(*i) != time_index).map(|(_, c)| c.clone()).unzip();
     let mut table =
         Table::new(labels, units).map_err(|e| format_error(file, Some(header_line), super::contents(e)))?;
+    // Row i at start + i / rate where there is no time column.
+    let rate_start = match options.time {
+        TimeBase::Rate { rate, start } => (start, rate),
+        TimeBase::Column(_) => (0.0, 1.0),
+    };
     let mut row = vec![0.0; table.labels.len()];
-    let mut lines = Vec::new();
+    let mut rows = 0usize;
     for record in records {
         let record = record.map_err(csv_error)?;
         let line = record.position().map_or(0, |p| p.line() as usize);
+        let at = |fault| format_error(file, Some(line), fault);
         if record.iter().all(|c| c.trim().is_empty()) {
             continue;
         }
         if record.len() != cells.len() {
-            return Err(format_error(
-                file,
-                Some(line),
-                FormatFault::RowLength { found: record.len(), expected: cells.len() },
-            ));
+            return Err(at(FormatFault::RowLength { found: record.len(), expected: cells.len() }));
         }
-        let mut time = 0.0;
-        let mut k = 0;
-        for (i, text) in record.iter().enumerate() {
-            let value = super::parse_cell(text, true).ok_or_else(|| {
-                format_error(
-                    file,
-                    Some(line),
-                    FormatFault::NotANumber {
-                        field: format!("column `{}`", cells[i].0),
-                        text: text.trim().to_owned(),
-                    },
-                )
-            })?;
-            if Some(i) == time_index {
-                time = value * time_scale;
-            } else {
-                row[k] = value;
-                k += 1;
-            }
+        let time = match time_index {
+            Some(i) => super::time_cell(&record[i]).map_err(at)? * time_scale,
+            None => rate_start.0 + rows as f64 / rate_start.1,
+        };
+        if !time.is_finite() {
+            return Err(at(FormatFault::Time(TimeFault::NonFinite)));
         }
-        if let TimeBase::Rate { rate, start } = options.time {
-            time = start + lines.len() as f64 / rate;
+        let values = record.iter().enumerate().filter(|(i, _)| Some(*i) != time_index);
+        for (slot, (i, text)) in row.iter_mut().zip(values) {
+            let field = || format!("column `{}`", cells[i].0);
+            *slot = super::number_cell(text, true, field, Some(time)).map_err(at)?;
         }
-        table.push_row(time, &row).map_err(|e| format_error(file, Some(line), super::contents(e)))?;
-        lines.push(line);
+        table.push_row_at(time, &row, line).map_err(|e| at(super::contents(e)))?;
+        rows += 1;
     }
-    let mut table = table.with_source(file, lines);
+    table.source.file = file.to_owned();
     for c in 0..table.labels.len() {
         table.convert_to_si(c);
     }
@@ -191,11 +183,17 @@ pub fn parse_csv(file: &str, bytes: &[u8], options: &CsvOptions) -> Result<Table
 }
 
 /// Writes `table` as CSV: a header row `time [s],label [unit],…` (a label
-/// alone where it has no unit), then one row per time in shortest round-trip
-/// digits. [`read_csv`] reads it back to the same table.
+/// alone where it has no unit, or `label []` where the label alone would read
+/// as a label and a unit, as `force (left)` would), then one row per time in
+/// shortest round-trip digits. [`read_csv`] (with the default options) reads it
+/// back to the same table, bit for bit: NaN as NaN, −0 as −0.
 ///
 /// # Errors
-/// [`Error::Io`] where the file cannot be written.
+/// [`Error::Io`] where the file cannot be written; [`Error::Unwritable`]
+/// where the table holds what would not read back: a label with blanks
+/// around it, a unit with blanks around it or holding `[` or `]`, a unit the
+/// reader converts to SI (`mm`, `deg`: convert the column first), an
+/// infinite value, a time that is not finite.
 ///
 /// # Example
 /// ```
@@ -206,31 +204,58 @@ pub fn parse_csv(file: &str, bytes: &[u8], options: &CsvOptions) -> Result<Table
 /// let table = Table::from_trial(&trial);
 /// let path = std::env::temp_dir().join("musculotendon_doc_force.csv");
 /// io::write_csv(&path, &table)?;
-/// assert_eq!(io::read_csv(&path, &CsvOptions::default())?.column("force")?, table.column("force")?);
+/// assert_eq!(io::read_csv(&path, &CsvOptions::default())?, table);
 /// # Ok::<(), musculotendon::Error>(())
 /// ```
 pub fn write_csv(path: impl AsRef<Path>, table: &Table) -> Result<()> {
     super::write_bytes(path.as_ref(), &csv_bytes(table)?)
 }
 
+/// The header cell of `label` with `unit`, as [`label_and_unit`] reads it back.
+fn header_cell(label: &str, unit: &str) -> Result<String> {
+    let refuse = |text: &str, why| {
+        Err(super::unwritable(
+            "CSV",
+            format!("column `{label}`"),
+            WriteFault::Text { text: text.to_owned(), why },
+        ))
+    };
+    if label.trim() != label {
+        return refuse(label, "has blanks around it, which the reader trims");
+    }
+    if unit.trim() != unit || unit.contains(['[', ']']) {
+        return refuse(unit, "as a unit has blanks around it or holds `[` or `]`: it would not read back");
+    }
+    let cell = if !unit.is_empty() {
+        format!("{label} [{unit}]")
+    } else if label_and_unit(label).1.is_empty() {
+        label.to_owned()
+    } else {
+        // `force (left)` alone would read as `force` in `left`: an empty unit says there is none.
+        format!("{label} []")
+    };
+    if label_and_unit(&cell) != (label.to_owned(), unit.to_owned()) {
+        return refuse(&cell, "would read back as another label and unit");
+    }
+    Ok(cell)
+}
+
 /// The bytes [`write_csv`] writes.
 ///
 /// # Errors
-/// None in practice (the writer is in memory); a `csv` error is reported as [`Error::Io`].
+/// As [`write_csv`], less the I/O.
 pub fn csv_bytes(table: &Table) -> Result<Vec<u8>> {
+    super::check_text_table("CSV", table)?;
     let io = |e: ::csv::Error| Error::Io {
         file: "(csv in memory)".to_owned(),
         fault: std::io::Error::from(e).into(),
     };
+    let mut header = vec!["time [s]".to_owned()];
+    for (l, u) in table.labels.iter().zip(&table.units) {
+        header.push(header_cell(l, u)?);
+    }
     let mut writer = ::csv::Writer::from_writer(Vec::new());
-    let header = core::iter::once("time [s]".to_owned()).chain(
-        table
-            .labels
-            .iter()
-            .zip(&table.units)
-            .map(|(l, u)| if u.is_empty() { l.clone() } else { format!("{l} [{u}]") }),
-    );
-    writer.write_record(header).map_err(io)?;
+    writer.write_record(&header).map_err(io)?;
     for (i, t) in table.time.iter().enumerate() {
         let row =
             core::iter::once(super::decimal(*t)).chain(table.columns.iter().map(|c| super::decimal(c[i])));

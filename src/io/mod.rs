@@ -50,24 +50,74 @@ pub use osim::{OsimModel, OsimMuscle, read_osim};
 pub use sto::{Angles, Storage, read_sto, write_sto};
 pub use trc::read_trc;
 
-use crate::error::{Error, FormatFault, IoFault, Result, TimeFault};
+use crate::error::{Error, FormatFault, IoFault, Result, TimeFault, WriteFault};
 use crate::lab::LabTrial;
 use num_traits::Float;
+use std::collections::HashMap;
 use std::path::Path;
 
 /// The largest file a reader reads (1 GiB): larger is an [`Error::Io`], not
 /// an allocation that fails.
 pub const MAX_FILE_BYTES: u64 = 1 << 30;
 
-/// The bytes of file `path`, at most [`MAX_FILE_BYTES`].
+/// The bytes of file `path`, at most [`MAX_FILE_BYTES`]: a regular file only
+/// (a FIFO, a device such as `/dev/zero`, a socket or a directory is an
+/// [`IoFault::NotRegularFile`], checked before the file is opened, so that a
+/// FIFO without a writer cannot block the call, and again on the opened
+/// handle), and the limit applied to the bytes actually read, whatever the
+/// metadata said.
 pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>> {
+    use std::io::Read;
     let file = path.display().to_string();
     let io = |e: std::io::Error| Error::Io { file: file.clone(), fault: e.into() };
-    let size = std::fs::metadata(path).map_err(io)?.len();
-    if size > MAX_FILE_BYTES {
-        return Err(Error::Io { file, fault: IoFault::TooLarge { bytes: size, limit: MAX_FILE_BYTES } });
+    let regular = |metadata: &std::fs::Metadata| -> Result<()> {
+        let kind = metadata.file_type();
+        if kind.is_file() {
+            return Ok(());
+        }
+        let kind = if kind.is_dir() { "a directory" } else { special_kind(&kind) };
+        Err(Error::Io { file: file.clone(), fault: IoFault::NotRegularFile { kind } })
+    };
+    regular(&std::fs::metadata(path).map_err(io)?)?;
+    let handle = std::fs::File::open(path).map_err(io)?;
+    let metadata = handle.metadata().map_err(io)?;
+    regular(&metadata)?;
+    let too_large = |bytes: u64| Error::Io {
+        file: file.clone(),
+        fault: IoFault::TooLarge { bytes, limit: MAX_FILE_BYTES },
+    };
+    if metadata.len() > MAX_FILE_BYTES {
+        return Err(too_large(metadata.len()));
     }
-    std::fs::read(path).map_err(io)
+    // The size the metadata gave as a capacity hint only (a file may grow while read).
+    let mut bytes = Vec::with_capacity(metadata.len() as usize);
+    handle.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes).map_err(io)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(too_large(bytes.len() as u64));
+    }
+    Ok(bytes)
+}
+
+/// What a file that is neither regular nor a directory is, in words.
+fn special_kind(kind: &std::fs::FileType) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if kind.is_fifo() {
+            return "a FIFO (named pipe)";
+        }
+        if kind.is_char_device() {
+            return "a character device";
+        }
+        if kind.is_block_device() {
+            return "a block device";
+        }
+        if kind.is_socket() {
+            return "a socket";
+        }
+    }
+    let _ = kind;
+    "not a regular file"
 }
 
 /// The text of file `path` (UTF-8; a byte that is not is an [`Error::Format`] naming its line).
@@ -100,8 +150,11 @@ pub(crate) fn contents(e: Error) -> FormatFault {
     FormatFault::Contents(Box::new(e))
 }
 
-/// A cell of a text table as a number: a decimal or exponent float, `nan`,
-/// `inf` (any case), or an empty cell where the format allows one (as NaN).
+/// A cell of a text table as a number: a decimal or exponent float, `nan`
+/// (any case, and the spellings OpenSim and MSVC print), or an empty cell
+/// where the format allows one (as NaN). An infinity (`inf`, or a decimal
+/// beyond the float's range such as `1e999`) is parsed as one: [`number_cell`]
+/// refuses it.
 pub(crate) fn parse_cell(text: &str, empty_is_nan: bool) -> Option<f64> {
     let t = text.trim();
     if t.is_empty() {
@@ -121,6 +174,53 @@ pub(crate) fn parse_cell(text: &str, empty_is_nan: bool) -> Option<f64> {
         return Some(f64::NAN);
     }
     None
+}
+
+/// A value cell of a text table, as every text reader reads one: a finite
+/// number, or NaN (a missing sample: `nan`, or an empty cell where
+/// `empty_is_nan`); an infinity is [`FormatFault::NonFinite`] and any other
+/// text [`FormatFault::NotANumber`], both naming `field` (and the row's `time`).
+pub(crate) fn number_cell(
+    text: &str,
+    empty_is_nan: bool,
+    field: impl FnOnce() -> String,
+    time: Option<f64>,
+) -> core::result::Result<f64, FormatFault> {
+    match parse_cell(text, empty_is_nan) {
+        Some(v) if v.is_infinite() => Err(FormatFault::NonFinite { item: field(), time }),
+        Some(v) => Ok(v),
+        None => Err(FormatFault::NotANumber { field: field(), text: text.trim().to_owned() }),
+    }
+}
+
+/// A time cell of a text table: a finite number ([`FormatFault::Time`] for a
+/// NaN or an infinity, [`FormatFault::NotANumber`] for other text).
+pub(crate) fn time_cell(text: &str) -> core::result::Result<f64, FormatFault> {
+    match parse_cell(text, false) {
+        Some(t) if t.is_finite() => Ok(t),
+        Some(_) => Err(FormatFault::Time(TimeFault::NonFinite)),
+        None => Err(FormatFault::NotANumber { field: "the time".into(), text: text.trim().to_owned() }),
+    }
+}
+
+/// The most columns a text reader reads (2²⁰): a header of more is an
+/// [`Error::Format`] before a label is stored.
+pub const MAX_COLUMNS: usize = 1 << 20;
+
+/// The most `key=value` lines a `.sto` header keeps (2¹⁶): more is an
+/// [`Error::Format`] (OpenSim's headers hold a few dozen).
+pub const MAX_HEADER_ENTRIES: usize = 1 << 16;
+
+/// Refuses a header of more than [`MAX_COLUMNS`] cells (`cells` counted before they are stored).
+pub(crate) fn check_columns(file: &str, line: usize, cells: usize) -> Result<()> {
+    if cells > MAX_COLUMNS {
+        return Err(format_error(
+            file,
+            Some(line),
+            FormatFault::Oversized { what: format!("a header of {cells} columns (at most {MAX_COLUMNS})") },
+        ));
+    }
+    Ok(())
 }
 
 /// A unit label as SI: the SI label and the factor that converts a value in
@@ -167,66 +267,62 @@ pub(crate) fn cells(line: &str) -> Vec<&str> {
     }
 }
 
-/// The rows of a text table from line index `start` of `lines` (0-based
-/// index; lines are named from 1 in errors): blank lines skipped, column
-/// `time_cell` the time, the `width` cells after it the values (cells past
-/// them must be empty; an empty value is NaN where `empty_is_nan`).
-pub(crate) fn parse_rows(
+/// How many cells [`cells`] splits `line` into, counted without storing them.
+pub(crate) fn cell_count(line: &str) -> usize {
+    let line = line.strip_suffix('\r').unwrap_or(line);
+    if line.contains('\t') { line.split('\t').count() } else { line.split_whitespace().count() }
+}
+
+/// The lines of `text`, each with its number (from 1), one at a time (a
+/// reader never holds a list of every line).
+pub(crate) fn numbered_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    text.lines().enumerate().map(|(k, l)| (k + 1, l))
+}
+
+/// The rows of a text table from `lines` (numbered from 1, as errors name
+/// them): blank lines skipped, column `time_column` the time, the `width` cells
+/// after it the values (cells past them must be empty; an empty value is NaN
+/// where `empty_is_nan`). Every cell as [`number_cell`] reads it.
+pub(crate) fn parse_rows<'t>(
     file: &str,
-    lines: &[&str],
-    start: usize,
-    time_cell: usize,
+    lines: impl Iterator<Item = (usize, &'t str)>,
+    time_column: usize,
     table: Table,
     empty_is_nan: bool,
 ) -> Result<Table> {
     let mut table = table;
     let width = table.labels.len();
     let mut row = vec![0.0; width];
-    let mut line_numbers = Vec::new();
-    for (k, line) in lines.iter().enumerate().skip(start) {
-        let line_no = k + 1;
+    for (line_no, line) in lines {
+        let at = |fault| format_error(file, Some(line_no), fault);
         let c = cells(line);
         if c.iter().all(|c| c.is_empty()) {
             continue;
         }
-        let values = c.get(time_cell + 1..).unwrap_or(&[]);
+        let values = c.get(time_column + 1..).unwrap_or(&[]);
         // The cells up to the last non-empty one (a trailing tab leaves an empty cell).
         let found = values.iter().rposition(|v| !v.is_empty()).map_or(0, |i| i + 1);
-        if c.len() <= time_cell || found > width || (!empty_is_nan && found < width) {
-            return Err(format_error(file, Some(line_no), FormatFault::RowLength { found, expected: width }));
+        if c.len() <= time_column || found > width || (!empty_is_nan && found < width) {
+            return Err(at(FormatFault::RowLength { found, expected: width }));
         }
-        let time = parse_cell(c[time_cell], false).ok_or_else(|| {
-            format_error(
-                file,
-                Some(line_no),
-                FormatFault::NotANumber { field: "the time".into(), text: c[time_cell].to_owned() },
-            )
-        })?;
+        let time = time_cell(c[time_column]).map_err(at)?;
         for (j, slot) in row.iter_mut().enumerate() {
             let text = values.get(j).copied().unwrap_or("");
-            *slot = parse_cell(text, empty_is_nan).ok_or_else(|| {
-                format_error(
-                    file,
-                    Some(line_no),
-                    FormatFault::NotANumber {
-                        field: format!("column `{}`", table.labels[j]),
-                        text: text.to_owned(),
-                    },
-                )
-            })?;
+            let field = || format!("column `{}`", table.labels[j]);
+            *slot = number_cell(text, empty_is_nan, field, Some(time)).map_err(at)?;
         }
-        table.push_row(time, &row).map_err(|e| format_error(file, Some(line_no), contents(e)))?;
-        line_numbers.push(line_no);
+        table.push_row_at(time, &row, line_no).map_err(|e| at(contents(e)))?;
     }
-    Ok(table.with_source(file, line_numbers))
+    table.source.file = file.to_owned();
+    Ok(table)
 }
 
 /// Where a table's rows came from, so a bad row is named by its line.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 struct Source {
     file: String,
-    /// The line (from 1) of each row.
-    lines: Vec<usize>,
+    /// The line (from 1) of each row (u32: a file a reader reads has fewer than 2³² lines).
+    lines: Vec<u32>,
 }
 
 /// A table of samples as a file gives them: a time column (s) and labelled
@@ -234,17 +330,20 @@ struct Source {
 ///
 /// The times need not be uniform (OpenSim's forward simulations write
 /// adaptive steps); [`to_trial`](Self::to_trial) checks that they are before
-/// it hands out a [`LabTrial`].
+/// it hands out a [`LabTrial`]. A table is consistent by construction: its
+/// labels are unique, there is one unit per label and every column holds one
+/// value per time ([`new`](Self::new) and [`push_row`](Self::push_row), or
+/// [`from_columns`](Self::from_columns), check it; the fields are read
+/// through [`labels`](Self::labels), [`units`](Self::units),
+/// [`time`](Self::time) and [`columns`](Self::columns)).
 #[derive(Debug, Clone)]
 pub struct Table {
-    /// The column labels, the time column excluded.
-    pub labels: Vec<String>,
-    /// The columns' units, SI where the reader converted them ("" where the file gives none).
-    pub units: Vec<String>,
-    /// The times, in s.
-    pub time: Vec<f64>,
-    /// The columns, one per label, one value per time (NaN where a file leaves a cell empty).
-    pub columns: Vec<Vec<f64>>,
+    labels: Vec<String>,
+    units: Vec<String>,
+    time: Vec<f64>,
+    columns: Vec<Vec<f64>>,
+    /// Each label's column.
+    index: HashMap<String, usize>,
     source: Source,
 }
 
@@ -262,7 +361,8 @@ impl Table {
     /// A table of `labels` with `units`; rows are added with [`push_row`](Self::push_row).
     ///
     /// # Errors
-    /// Labels and units of different lengths; a label used twice.
+    /// Labels and units of different lengths; a label used twice (found by
+    /// hashing: linear in the labels).
     pub fn new(labels: Vec<String>, units: Vec<String>) -> Result<Self> {
         if units.len() != labels.len() {
             return Err(Error::LengthMismatch {
@@ -272,20 +372,64 @@ impl Table {
                 found: units.len(),
             });
         }
-        if let Some(i) = (1..labels.len()).find(|&i| labels[..i].contains(&labels[i])) {
-            return Err(Error::Channel {
-                channel: labels[i].clone(),
-                fault: crate::error::ChannelFault::Duplicate,
-            });
+        let mut index = HashMap::with_capacity(labels.len());
+        for (i, label) in labels.iter().enumerate() {
+            if index.insert(label.clone(), i).is_some() {
+                return Err(Error::Channel {
+                    channel: label.clone(),
+                    fault: crate::error::ChannelFault::Duplicate,
+                });
+            }
         }
         let columns = vec![Vec::new(); labels.len()];
-        Ok(Self {
-            labels,
-            units,
-            time: Vec::new(),
-            columns,
-            source: Source { file: String::new(), lines: Vec::new() },
-        })
+        Ok(Self { labels, units, time: Vec::new(), columns, index, source: Source::default() })
+    }
+
+    /// A table of whole columns: `labels` with `units`, the times (s) and one
+    /// column per label of one value per time.
+    ///
+    /// # Errors
+    /// As [`new`](Self::new); a column count other than the labels'
+    /// ([`Error::LengthMismatch`]); a column of another length than the
+    /// times ([`Error::Channel`] naming it); more than
+    /// [`MAX_SAMPLES`](crate::series::MAX_SAMPLES) rows.
+    ///
+    /// # Example
+    /// ```
+    /// use musculotendon::io::Table;
+    /// let table = Table::from_columns(
+    ///     vec!["mg".into()], vec!["N".into()], vec![0.0, 0.01], vec![vec![10.0, 12.0]],
+    /// )?;
+    /// assert_eq!(table.column("mg")?, &[10.0, 12.0]);
+    /// assert!(Table::from_columns(vec!["mg".into()], vec!["N".into()], vec![0.0], vec![vec![]]).is_err());
+    /// # Ok::<(), musculotendon::Error>(())
+    /// ```
+    pub fn from_columns(
+        labels: Vec<String>,
+        units: Vec<String>,
+        time: Vec<f64>,
+        columns: Vec<Vec<f64>>,
+    ) -> Result<Self> {
+        let mut table = Self::new(labels, units)?;
+        if columns.len() != table.labels.len() {
+            return Err(Error::LengthMismatch {
+                series: "columns",
+                reference: "labels",
+                expected: table.labels.len(),
+                found: columns.len(),
+            });
+        }
+        if let Some(c) = columns.iter().position(|c| c.len() != time.len()) {
+            return Err(Error::Channel {
+                channel: table.labels[c].clone(),
+                fault: crate::error::ChannelFault::Length { found: columns[c].len(), expected: time.len() },
+            });
+        }
+        crate::series::check_count("rows", time.len(), 0, "at most MAX_SAMPLES (2^28)")?;
+        table.source.lines = (1..=time.len() as u32).collect();
+        table.time = time;
+        table.columns = columns;
+        Ok(table)
     }
 
     /// Appends a row: its time (s) and one value per column.
@@ -294,6 +438,12 @@ impl Table {
     /// A row of another width than the labels; more than
     /// [`MAX_SAMPLES`](crate::series::MAX_SAMPLES) rows.
     pub fn push_row(&mut self, time: f64, values: &[f64]) -> Result<()> {
+        let line = self.source.lines.last().map_or(1, |&l| l as usize + 1);
+        self.push_row_at(time, values, line)
+    }
+
+    /// [`push_row`](Self::push_row) from file line `line`.
+    fn push_row_at(&mut self, time: f64, values: &[f64], line: usize) -> Result<()> {
         if values.len() != self.labels.len() {
             return Err(Error::LengthMismatch {
                 series: "values",
@@ -307,23 +457,25 @@ impl Table {
         for (c, &v) in self.columns.iter_mut().zip(values) {
             c.push(v);
         }
-        let line = self.source.lines.last().map_or(1, |l| l + 1);
-        self.source.lines.push(line);
+        self.source.lines.push(u32::try_from(line).unwrap_or(u32::MAX));
         Ok(())
     }
 
     /// The table of every channel of `trial`, with their units.
     pub fn from_trial<T: Float>(trial: &LabTrial<T>) -> Self {
         let channels = trial.channels();
+        let labels: Vec<String> = channels.iter().map(|c| c.name.clone()).collect();
+        let index = labels.iter().enumerate().map(|(i, l)| (l.clone(), i)).collect();
         Self {
-            labels: channels.iter().map(|c| c.name.clone()).collect(),
+            labels,
             units: channels.iter().map(|c| c.unit.clone()).collect(),
             time: (0..trial.len()).map(|i| crate::num::report(trial.time_at(i))).collect(),
             columns: channels
                 .iter()
                 .map(|c| c.values.iter().map(|&v| crate::num::report(v)).collect())
                 .collect(),
-            source: Source { file: String::new(), lines: (1..=trial.len()).collect() },
+            index,
+            source: Source { file: String::new(), lines: (1..=trial.len() as u32).collect() },
         }
     }
 
@@ -337,12 +489,47 @@ impl Table {
         self.time.is_empty()
     }
 
+    /// The column labels (the time column excluded), in order.
+    pub fn labels(&self) -> &[String] {
+        &self.labels
+    }
+
+    /// The columns' units, one per label: SI where the reader converted them
+    /// ("" where the file gives none).
+    pub fn units(&self) -> &[String] {
+        &self.units
+    }
+
+    /// The times, in s, one per row.
+    pub fn time(&self) -> &[f64] {
+        &self.time
+    }
+
+    /// The columns, one per label, one value per time (NaN where a file leaves a cell empty).
+    pub fn columns(&self) -> &[Vec<f64>] {
+        &self.columns
+    }
+
+    /// The table's parts: labels, units, times and columns.
+    pub fn into_parts(self) -> (Vec<String>, Vec<String>, Vec<f64>, Vec<Vec<f64>>) {
+        (self.labels, self.units, self.time, self.columns)
+    }
+
     /// The column labelled `label`.
     ///
     /// # Errors
     /// [`Error::Channel`] where there is none (the error lists those there are).
     pub fn column(&self, label: &str) -> Result<&[f64]> {
         self.index(label).map(|i| self.columns[i].as_slice())
+    }
+
+    /// The values of column `label`, to change in place (the table keeps its shape).
+    ///
+    /// # Errors
+    /// As [`column`](Self::column).
+    pub fn column_mut(&mut self, label: &str) -> Result<&mut [f64]> {
+        let i = self.index(label)?;
+        Ok(self.columns[i].as_mut_slice())
     }
 
     /// The unit of column `label`.
@@ -353,8 +540,18 @@ impl Table {
         self.index(label).map(|i| self.units[i].as_str())
     }
 
+    /// Sets the unit of column `label` (its values are left as they are).
+    ///
+    /// # Errors
+    /// As [`column`](Self::column).
+    pub fn set_unit(&mut self, label: &str, unit: &str) -> Result<()> {
+        let i = self.index(label)?;
+        unit.clone_into(&mut self.units[i]);
+        Ok(())
+    }
+
     fn index(&self, label: &str) -> Result<usize> {
-        self.labels.iter().position(|l| l == label).ok_or_else(|| Error::Channel {
+        self.index.get(label).copied().ok_or_else(|| Error::Channel {
             channel: label.to_owned(),
             fault: crate::error::ChannelFault::Missing { kind: "column", available: self.labels.clone() },
         })
@@ -362,7 +559,7 @@ impl Table {
 
     /// The file line of row `row` (from 1), for errors.
     fn line_of(&self, row: usize) -> Option<usize> {
-        self.source.lines.get(row).copied()
+        self.source.lines.get(row).map(|&l| l as usize)
     }
 
     fn file(&self) -> &str {
@@ -477,11 +674,6 @@ impl Table {
         })
     }
 
-    fn with_source(mut self, file: &str, lines: Vec<usize>) -> Self {
-        self.source = Source { file: file.to_owned(), lines };
-        self
-    }
-
     /// Converts the column at `c` from `unit` to SI where [`to_si`] knows it.
     fn convert_to_si(&mut self, c: usize) {
         if let Some((si, factor)) = to_si(&self.units[c]) {
@@ -511,8 +703,7 @@ pub struct Resampling {
 }
 
 /// A table is stored as its labels, units, times and columns, and read back
-/// through [`Table::new`] and [`Table::push_row`] (labels unique, every column
-/// as long as the times).
+/// through [`Table::from_columns`] (labels unique, every column as long as the times).
 #[cfg(feature = "serde")]
 impl serde::Serialize for Table {
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> core::result::Result<S::Ok, S::Error> {
@@ -538,34 +729,7 @@ impl<'de> serde::Deserialize<'de> for Table {
             columns: Vec<Vec<f64>>,
         }
         let r = Record::deserialize(deserializer)?;
-        let build = move || -> Result<Table> {
-            let mut table = Table::new(r.labels, r.units)?;
-            if r.columns.len() != table.labels.len() {
-                return Err(Error::LengthMismatch {
-                    series: "columns",
-                    reference: "labels",
-                    expected: table.labels.len(),
-                    found: r.columns.len(),
-                });
-            }
-            if let Some(c) = r.columns.iter().position(|c| c.len() != r.time.len()) {
-                return Err(Error::Channel {
-                    channel: table.labels[c].clone(),
-                    fault: crate::error::ChannelFault::Length {
-                        found: r.columns[c].len(),
-                        expected: r.time.len(),
-                    },
-                });
-            }
-            let mut row = vec![0.0; table.labels.len()];
-            for (i, &t) in r.time.iter().enumerate() {
-                for (slot, c) in row.iter_mut().zip(&r.columns) {
-                    *slot = c[i];
-                }
-                table.push_row(t, &row)?;
-            }
-            Ok(table)
-        };
+        let build = move || Table::from_columns(r.labels, r.units, r.time, r.columns);
         build().map_err(serde::de::Error::custom)
     }
 }
@@ -667,6 +831,49 @@ fn fill_gaps(values: &mut [f64], gaps: Gaps) -> core::result::Result<(), usize> 
         let span = (i - start + 1) as f64;
         for (k, v) in values[start..i].iter_mut().enumerate() {
             *v = a + (b - a) * ((k + 1) as f64 / span);
+        }
+    }
+    Ok(())
+}
+
+/// An [`Error::Unwritable`] of `format` about `item`.
+pub(crate) fn unwritable(format: &'static str, item: impl Into<String>, fault: WriteFault) -> Error {
+    Error::Unwritable { format, item: item.into(), fault }
+}
+
+/// Refuses a unit the readers would convert on reading (a non-SI unit
+/// [`to_si`] knows, such as `mm` or `deg`, or an SI unit in another spelling,
+/// such as `Nm`): the writers write what reads back unchanged.
+pub(crate) fn check_si_unit(format: &'static str, label: &str, unit: &str) -> Result<()> {
+    match to_si(unit) {
+        Some((si, factor)) if si != unit || factor != 1.0 => Err(unwritable(
+            format,
+            format!("column `{label}`"),
+            WriteFault::NotSi { unit: unit.to_owned(), si, factor },
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// Refuses what a text writer cannot write so that it reads back: a unit a
+/// reader converts, an infinite value (NaN, a missing sample, is written as
+/// such) or a time that is not finite.
+pub(crate) fn check_text_table(format: &'static str, table: &Table) -> Result<()> {
+    for (label, unit) in table.labels.iter().zip(&table.units) {
+        check_si_unit(format, label, unit)?;
+    }
+    if let Some(i) = table.time.iter().position(|t| !t.is_finite()) {
+        let why = "s is not a finite time (the readers refuse it)";
+        return Err(unwritable(
+            format,
+            format!("row {i}"),
+            WriteFault::TimeBase { value: table.time[i], why },
+        ));
+    }
+    for (label, column) in table.labels.iter().zip(&table.columns) {
+        if let Some(i) = column.iter().position(|v| v.is_infinite()) {
+            let fault = WriteFault::Value { sample: i, value: column[i] };
+            return Err(unwritable(format, format!("column `{label}`"), fault));
         }
     }
     Ok(())

@@ -13,7 +13,7 @@
 
 use super::osim::{Coordinate, CoordinateKind};
 use super::{OsimModel, Table, format_error, parse_rows};
-use crate::error::{Error, FormatFault, Result, UnsupportedFault};
+use crate::error::{Error, FormatFault, Result, UnsupportedFault, WriteFault};
 use std::path::Path;
 
 /// The header key under which the crate writes and reads the columns' units.
@@ -104,26 +104,44 @@ pub fn read_sto(path: impl AsRef<Path>, angles: Angles<'_>) -> Result<Storage> {
 /// # Errors
 /// As [`read_sto`].
 pub fn parse_sto(file: &str, text: &str, angles: Angles<'_>) -> Result<Storage> {
-    let lines: Vec<&str> = text.lines().collect();
-    let end = lines.iter().position(|l| l.trim() == "endheader").ok_or_else(|| {
+    // One pass over the lines, none of them stored: the header's `key=value`
+    // entries (at most MAX_HEADER_ENTRIES), then the labels, then the rows.
+    let mut lines = super::numbered_lines(text);
+    let mut name = None;
+    let mut header = Vec::new();
+    let mut units_line = None;
+    let mut end = None;
+    for (line_no, raw) in lines.by_ref() {
+        let line = raw.trim();
+        if line == "endheader" {
+            end = Some(line_no);
+            break;
+        }
+        // The units the crate's writer keeps, read from the raw line: an empty
+        // unit at either end is a tab the header's trim would drop.
+        if units_line.is_none() {
+            units_line = raw.trim_start().strip_prefix(UNITS_KEY).and_then(|r| r.strip_prefix('='));
+        }
+        match line.split_once('=') {
+            Some((key, value)) if !key.trim().is_empty() && !value.trim().is_empty() => {
+                if header.len() == super::MAX_HEADER_ENTRIES {
+                    let what =
+                        format!("a header of more than {} `key=value` lines", super::MAX_HEADER_ENTRIES);
+                    return Err(format_error(file, Some(line_no), FormatFault::Oversized { what }));
+                }
+                header.push((key.trim().to_owned(), value.trim().to_owned()))
+            }
+            _ if line_no == 1 && !line.is_empty() => name = Some(line.to_owned()),
+            _ => {}
+        }
+    }
+    let end = end.ok_or_else(|| {
         format_error(
             file,
             None,
             FormatFault::Missing { part: "the `endheader` line that ends the header".into() },
         )
     })?;
-    let mut name = None;
-    let mut header = Vec::new();
-    for (k, line) in lines[..end].iter().enumerate() {
-        let line = line.trim();
-        match line.split_once('=') {
-            Some((key, value)) if !key.trim().is_empty() && !value.trim().is_empty() => {
-                header.push((key.trim().to_owned(), value.trim().to_owned()))
-            }
-            _ if k == 0 && !line.is_empty() => name = Some(line.to_owned()),
-            _ => {}
-        }
-    }
     let value = |key: &str| header_value(&header, key);
     let in_degrees = match value("inDegrees").map(|v| v.to_ascii_lowercase()) {
         None => false,
@@ -135,19 +153,20 @@ pub fn parse_sto(file: &str, text: &str, angles: Angles<'_>) -> Result<Storage> 
             return Err(format_error(file, None, fault));
         }
     };
-    let labels_at = (end + 1..lines.len()).find(|&k| !lines[k].trim().is_empty()).ok_or_else(|| {
+    let (labels_line, labels_text) = lines.by_ref().find(|(_, l)| !l.trim().is_empty()).ok_or_else(|| {
         format_error(
             file,
             Some(end + 1),
             FormatFault::Missing { part: "column labels after `endheader`".into() },
         )
     })?;
+    super::check_columns(file, labels_line, super::cell_count(labels_text))?;
     let mut labels: Vec<String> =
-        super::cells(lines[labels_at]).into_iter().filter(|c| !c.is_empty()).map(str::to_owned).collect();
+        super::cells(labels_text).into_iter().filter(|c| !c.is_empty()).map(str::to_owned).collect();
     if !labels.first().is_some_and(|l| l.eq_ignore_ascii_case("time")) {
         return Err(format_error(
             file,
-            Some(labels_at + 1),
+            Some(labels_line),
             FormatFault::Invalid {
                 field: "the first column".into(),
                 value: labels.first().cloned().unwrap_or_default(),
@@ -158,8 +177,8 @@ pub fn parse_sto(file: &str, text: &str, angles: Angles<'_>) -> Result<Storage> 
     labels.remove(0);
     let units = vec![String::new(); labels.len()];
     let table =
-        Table::new(labels, units).map_err(|e| format_error(file, Some(labels_at + 1), super::contents(e)))?;
-    let mut table = parse_rows(file, &lines, labels_at + 1, 0, table, false)?;
+        Table::new(labels, units).map_err(|e| format_error(file, Some(labels_line), super::contents(e)))?;
+    let mut table = parse_rows(file, lines, 0, table, false)?;
     let count = |key: &'static str, found: usize| -> Result<()> {
         match value(key) {
             Some(v) if v.parse::<usize>().ok() != Some(found) => Err(format_error(
@@ -174,9 +193,6 @@ pub fn parse_sto(file: &str, text: &str, angles: Angles<'_>) -> Result<Storage> 
     count("nColumns", table.labels.len() + 1)?;
     // The units the crate's writer keeps (one per column, tab-separated); a
     // list of another length is the file's error.
-    // (Read from the raw line: an empty unit at either end is a tab the header's trim would drop.)
-    let units_line =
-        lines[..end].iter().find_map(|l| l.trim_start().strip_prefix(UNITS_KEY)?.strip_prefix('='));
     if let Some(units) = units_line {
         let given: Vec<&str> = units.trim_end_matches('\r').split('\t').map(str::trim).collect();
         if given.len() != table.labels.len() {
@@ -309,10 +325,16 @@ fn mark_angles(table: &mut Table, angles: Angles<'_>, in_degrees: bool, declared
 /// gives the columns their units back). Angles are written as they are in the
 /// table, in rad.
 ///
+/// [`read_sto`] reads the file back to the same table, bit for bit (NaN as
+/// NaN, −0 as −0), with its units.
+///
 /// # Errors
-/// [`Error::Io`] where the file cannot be written; [`Error::InvalidInput`]
-/// for a name or label holding a line break or tab, or a label `time`, or a
-/// unit holding a line break or tab.
+/// [`Error::Io`] where the file cannot be written; [`Error::Unwritable`]
+/// where the table holds what would not read back: a name or label that is
+/// empty, holds a tab or line break or has blanks around it, a name holding
+/// `=` or `endheader`, a label `time`, a unit holding a tab or line break or
+/// with blanks around it, a unit the reader converts to SI (`mm`, `deg`:
+/// convert the column first), an infinite value, a time that is not finite.
 ///
 /// # Example
 /// ```
@@ -335,26 +357,38 @@ pub fn write_sto(path: impl AsRef<Path>, name: &str, table: &Table) -> Result<()
 /// # Errors
 /// As [`write_sto`], less the I/O.
 pub fn sto_text(name: &str, table: &Table) -> Result<String> {
-    check_label("name", name)?;
+    let refuse = |item: String, text: &str, why| {
+        Err(super::unwritable("STO", item, WriteFault::Text { text: text.to_owned(), why }))
+    };
+    if !plain_text(name) || name.contains('=') || name == "endheader" {
+        return refuse(
+            "the name".into(),
+            name,
+            "must be a non-empty text without tabs, line breaks, `=` or surrounding blanks, not `endheader` (the reader would take it for a header line)",
+        );
+    }
     for l in &table.labels {
-        check_label("label", l)?;
+        if !plain_text(l) {
+            return refuse(
+                format!("column `{l}`"),
+                l,
+                "must be a non-empty text without tabs, line breaks or surrounding blanks",
+            );
+        }
         if l.eq_ignore_ascii_case("time") {
-            return Err(Error::InvalidInput {
-                name: "label",
-                value: f64::NAN,
-                expected: "not `time` (the time column is written first)",
-            });
+            return refuse(format!("column `{l}`"), l, "is the time column's label, written first");
         }
     }
-    for u in &table.units {
-        if u.contains(['\n', '\r', '\t']) {
-            return Err(Error::InvalidInput {
-                name: "unit",
-                value: f64::NAN,
-                expected: "a text without tabs or line breaks",
-            });
+    for (l, u) in table.labels.iter().zip(&table.units) {
+        if u.contains(['\n', '\r', '\t']) || u.trim() != u {
+            return refuse(
+                format!("column `{l}`"),
+                u,
+                "as a unit holds a tab or line break, or blanks around it, which the reader trims",
+            );
         }
     }
+    super::check_text_table("STO", table)?;
     let mut out = String::with_capacity(64 + table.len() * (table.labels.len() + 1) * 12);
     out.push_str(&format!(
         "{name}\nversion=1\nnRows={}\nnColumns={}\ninDegrees=no\n",
@@ -381,15 +415,9 @@ pub fn sto_text(name: &str, table: &Table) -> Result<String> {
     Ok(out)
 }
 
-fn check_label(what: &'static str, text: &str) -> Result<()> {
-    if text.is_empty() || text.contains(['\n', '\r', '\t']) || text.trim() != text {
-        return Err(Error::InvalidInput {
-            name: what,
-            value: f64::NAN,
-            expected: "a non-empty text without tabs, line breaks or surrounding blanks",
-        });
-    }
-    Ok(())
+/// Whether `text` reads back as itself in a tab-separated line: not empty, no tab or line break, no blanks around it.
+fn plain_text(text: &str) -> bool {
+    !text.is_empty() && !text.contains(['\n', '\r', '\t']) && text.trim() == text
 }
 
 #[cfg(test)]

@@ -42,16 +42,20 @@ pub fn read_trc(path: impl AsRef<Path>) -> Result<Markers> {
 /// # Errors
 /// As [`read_trc`].
 pub fn parse_trc(file: &str, text: &str) -> Result<Markers> {
-    let lines: Vec<&str> = text.lines().collect();
-    if lines.len() < 5 {
+    let mut lines = super::numbered_lines(text);
+    let header: Vec<&str> = lines.by_ref().take(5).map(|(_, l)| l).collect();
+    if header.len() < 5 {
         return Err(format_error(
             file,
             None,
             FormatFault::Missing { part: "header lines: a TRC file has five".into() },
         ));
     }
-    let keys = super::cells(lines[1]);
-    let values = super::cells(lines[2]);
+    for (k, line) in header.iter().enumerate().skip(1).take(3) {
+        super::check_columns(file, k + 1, super::cell_count(line))?;
+    }
+    let keys = super::cells(header[1]);
+    let values = super::cells(header[2]);
     let value = |key: &str| keys.iter().position(|k| *k == key).and_then(|i| values.get(i).copied());
     let number = |key: &str| -> Result<f64> {
         let missing =
@@ -83,7 +87,7 @@ pub fn parse_trc(file: &str, text: &str) -> Result<Markers> {
         }
     };
     let labels: Vec<String> =
-        super::cells(lines[3]).into_iter().skip(2).filter(|c| !c.is_empty()).map(str::to_owned).collect();
+        super::cells(header[3]).into_iter().skip(2).filter(|c| !c.is_empty()).map(str::to_owned).collect();
     if labels.len() as f64 != count {
         return Err(format_error(
             file,
@@ -95,7 +99,7 @@ pub fn parse_trc(file: &str, text: &str) -> Result<Markers> {
         labels.iter().flat_map(|l| ["x", "y", "z"].map(|a| format!("{l}.{a}"))).collect();
     let units = vec!["m".to_owned(); columns.len()];
     let table = Table::new(columns, units).map_err(|e| format_error(file, Some(4), super::contents(e)))?;
-    let table = parse_rows(file, &lines, 5, 1, table, true)?;
+    let table = parse_rows(file, lines, 1, table, true)?;
     if let Some(frames) =
         value("NumFrames").and_then(|v| v.parse::<usize>().ok()).filter(|&f| f != table.len())
     {
@@ -114,18 +118,6 @@ pub fn parse_trc(file: &str, text: &str) -> Result<Markers> {
                 FormatFault::Time(TimeFault::Rate { declared: rate, stepped }),
             ));
         }
-    }
-    if let Some((c, i)) = (0..table.columns.len())
-        .find_map(|c| table.columns[c].iter().position(|v| v.is_infinite()).map(|i| (c, i)))
-    {
-        return Err(format_error(
-            file,
-            table.line_of(i),
-            FormatFault::NonFinite {
-                item: format!("column `{}`", table.labels[c]),
-                time: Some(table.time[i]),
-            },
-        ));
     }
     let positions = (0..labels.len())
         .map(|m| (0..table.len()).map(|i| [0, 1, 2].map(|a| table.columns[3 * m + a][i] * scale)).collect())

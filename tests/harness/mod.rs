@@ -1599,9 +1599,9 @@ pub fn mutate(original: &[u8], input: &mut Input<'_>) -> Vec<u8> {
 pub fn parse_lab_file(name: &str, bytes: &[u8]) {
     use musculotendon::io::{self, Angles, CsvOptions, Gaps, Table};
     let table_ok = |t: &Table| {
-        assert_eq!(t.columns.len(), t.labels.len());
-        assert_eq!(t.units.len(), t.labels.len());
-        assert!(t.columns.iter().all(|c| c.len() == t.time.len()));
+        assert_eq!(t.columns().len(), t.labels().len());
+        assert_eq!(t.units().len(), t.labels().len());
+        assert!(t.columns().iter().all(|c| c.len() == t.time().len()));
         if let Ok(trial) = t.to_trial(1e-3) {
             assert_eq!(trial.len(), t.len());
         }
