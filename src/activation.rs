@@ -352,7 +352,8 @@ pub fn periodic_activation<T: Float, A: ActivationDynamics<T> + ?Sized>(
 /// # Errors
 /// Empty or unequal-length series, samples that are negative or not finite
 /// (named by index), and a reference whose total or summed slow + fast peak is
-/// zero ([`Error::NonPositivePeak`](crate::Error::NonPositivePeak)).
+/// zero ([`Error::NonPositivePeak`](crate::Error::NonPositivePeak)); a factor
+/// beyond the float's range ([`Error::NotRepresentable`](crate::Error::NotRepresentable)).
 ///
 /// # Example
 /// ```
@@ -379,15 +380,19 @@ pub fn summed_activation_scale<T: Float>(
     ] {
         check_each(name, series, "[0, ∞)", |a| a >= T::zero())?;
     }
-    let summed_peak = reference_slow.iter().zip(reference_fast).map(|(&s, &f)| s + f).fold(T::zero(), T::max);
+    // Halves throughout: (s + f)/2 cannot overflow where s + f would (1e308 + 1e308).
+    let half = lit::<T>(0.5);
+    let summed_half_peak =
+        reference_slow.iter().zip(reference_fast).map(|(&s, &f)| s * half + f * half).fold(T::zero(), T::max);
     let total_peak = reference_total.iter().copied().fold(T::zero(), T::max);
-    for (series, peak) in [("reference_slow + reference_fast", summed_peak), ("reference_total", total_peak)]
+    for (series, peak) in
+        [("reference_slow + reference_fast", summed_half_peak), ("reference_total", total_peak)]
     {
         if peak <= T::zero() {
             return Err(crate::Error::NonPositivePeak { series, value: crate::num::report(peak) });
         }
     }
-    Ok(total_peak / summed_peak)
+    crate::series::finite_result("the activation scale", total_peak * half / summed_half_peak)
 }
 
 /// The unchecked loop behind the series functions.

@@ -38,8 +38,20 @@ use core::cell::RefCell;
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
 use nalgebra034::{DMatrix, DVector, Dyn, Owned};
 
-/// A parameter to fit: its name, starting value and bounds (lower < upper;
-/// the start within them).
+/// The most parameters [`least_squares`] and [`calibrate`] fit (512): each
+/// Jacobian costs a model evaluation per parameter and a decomposition of
+/// O(m n²).
+pub const MAX_PARAMETERS: usize = 512;
+
+/// The most entries (residuals, priors included, × parameters) of the
+/// Jacobian a fit forms (2²⁴, 128 MiB of f64; the fit keeps a few copies).
+pub const MAX_JACOBIAN_ENTRIES: usize = 1 << 24;
+
+/// The most starts [`calibrate`] runs (4096): each is a whole fit.
+pub const MAX_STARTS: usize = 4096;
+
+/// A parameter to fit: its name, starting value and bounds (lower < upper,
+/// upper − lower finite; the start within them).
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Parameter {
@@ -57,7 +69,8 @@ impl Parameter {
     /// A parameter `name` starting at `start` within [`lower`, `upper`].
     ///
     /// # Errors
-    /// A bound not finite, lower ≥ upper, or the start outside the bounds.
+    /// A bound not finite, lower ≥ upper, bounds so far apart that upper −
+    /// lower overflows, or the start outside the bounds.
     pub fn new(name: &str, start: f64, lower: f64, upper: f64) -> Result<Self> {
         let p = Self { name: name.to_owned(), start, lower, upper };
         p.check()?;
@@ -71,6 +84,10 @@ impl Parameter {
         };
         if !(self.lower.is_finite() && self.upper.is_finite() && self.lower < self.upper) {
             return Err(bad("bounds must be finite with lower < upper", self.lower));
+        }
+        // (The parameter is mapped through upper − lower: a width that overflows would be NaN.)
+        if !(self.upper - self.lower).is_finite() {
+            return Err(bad("bounds must be less than f64::MAX apart (upper − lower finite)", self.upper));
         }
         if !(self.start >= self.lower && self.start <= self.upper) {
             return Err(bad("the start is outside the bounds", self.start));
@@ -177,7 +194,8 @@ pub struct Fit {
 ///
 /// # Errors
 /// [`Error::Fit`]: a parameter's bounds or start (named); no parameters or no
-/// residuals; a prior of an unknown index or non-positive sigma; settings out
+/// residuals; more than [`MAX_PARAMETERS`] parameters or a Jacobian of more
+/// than [`MAX_JACOBIAN_ENTRIES`] entries ([`FitFault::TooLarge`]); a prior of an unknown index or non-positive sigma; settings out
 /// of range; the model failing (its error is passed on with the parameter
 /// values) or writing a non-finite residual (the values that produced it).
 pub fn least_squares(
@@ -198,6 +216,7 @@ pub fn least_squares(
     if n == 0 || m == 0 {
         return Err(fail(FitFault::Size { parameters: n, residuals: m }, &[]));
     }
+    check_size(n, m, priors.len())?;
     if let Some((k, _)) =
         parameters.iter().enumerate().find(|(k, p)| parameters[..*k].iter().any(|q| q.name == p.name))
     {
@@ -257,6 +276,28 @@ pub fn least_squares(
     let statistics = statistics(parameters, &values, m, settings, &mut model, &mut evaluations)
         .map_err(|failure| fail(FitFault::Statistics(Box::new(failure.fault())), &values))?;
     Ok(Fit { evaluations, termination, ..statistics })
+}
+
+/// Refuses a fit of more than [`MAX_PARAMETERS`] parameters or a Jacobian of
+/// more than [`MAX_JACOBIAN_ENTRIES`] entries, before anything is allocated.
+fn check_size(parameters: usize, residuals: usize, priors: usize) -> Result<()> {
+    let too_large = |what, found, limit| Error::Fit {
+        fault: FitFault::TooLarge { what, found, limit },
+        parameters: Vec::new(),
+    };
+    if parameters > MAX_PARAMETERS {
+        return Err(too_large("parameters", parameters, MAX_PARAMETERS));
+    }
+    let entries =
+        residuals.checked_add(priors).and_then(|rows| rows.checked_mul(parameters)).unwrap_or(usize::MAX);
+    if entries > MAX_JACOBIAN_ENTRIES {
+        return Err(too_large(
+            "Jacobian entries ((residuals + priors) × parameters)",
+            entries,
+            MAX_JACOBIAN_ENTRIES,
+        ));
+    }
+    Ok(())
 }
 
 /// Why the model's residuals could not be had.
@@ -628,7 +669,9 @@ where
 /// [`Error::Fit`]: no trials, a trial without series, an empty or non-finite
 /// series, a weight or scale ≤ 0, a prediction of another length than its
 /// measurement; as [`least_squares`] for the parameters, priors, settings and
-/// a failing model; `starts` of 0.
+/// a failing model; `starts` of 0 or more than [`MAX_STARTS`]
+/// ([`FitFault::TooLarge`], as for more than [`MAX_PARAMETERS`] parameters or
+/// a Jacobian of more than [`MAX_JACOBIAN_ENTRIES`] entries).
 pub fn calibrate<P>(
     parameters: &[Parameter],
     priors: &[Prior],
@@ -643,6 +686,11 @@ where
     if settings.starts == 0 {
         return Err(Error::Fit { fault: FitFault::NoStart, parameters: Vec::new() });
     }
+    if settings.starts > MAX_STARTS {
+        let fault = FitFault::TooLarge { what: "starts", found: settings.starts, limit: MAX_STARTS };
+        return Err(Error::Fit { fault, parameters: Vec::new() });
+    }
+    check_size(parameters.len(), m, priors.len())?;
     let residuals = |p: &[f64], r: &mut [f64]| -> Result<()> {
         let predicted = predictions(p, trials, &predict)?;
         let mut at = 0;

@@ -784,6 +784,18 @@ pub enum FitFault {
         /// Residuals given.
         residuals: usize,
     },
+    /// A fit larger than the crate runs ([`calibration::MAX_PARAMETERS`](crate::calibration::MAX_PARAMETERS),
+    /// [`MAX_JACOBIAN_ENTRIES`](crate::calibration::MAX_JACOBIAN_ENTRIES),
+    /// [`MAX_STARTS`](crate::calibration::MAX_STARTS)): refused before anything is allocated.
+    #[error("{found} {what}, more than the limit of {limit}")]
+    TooLarge {
+        /// What is counted ("parameters", "Jacobian entries (residuals × parameters)", "starts").
+        what: &'static str,
+        /// How many were asked for.
+        found: usize,
+        /// The limit.
+        limit: usize,
+    },
     /// A prior names no parameter, or has a value that is not finite or a sigma that is not
     /// positive.
     #[error(

@@ -9,15 +9,18 @@
 //! |---|---|---|---|
 //! | [`FastMath::fast_exp`] | [−708, 709] (clamped outside) | ≤ 4e-16 relative | ≤ 3e-7 relative |
 //! | [`FastMath::fast_ln`] | normal positive numbers (0 → a large negative) | ≤ 4e-16 absolute for x near 1, ≤ 2e-16 relative otherwise | ≤ 2e-7 |
-//! | [`FastMath::fast_cos`] | [0, π/2] (pennation) | ≤ 4e-16 absolute | ≤ 2e-7 absolute |
+//! | [`FastMath::fast_cos`] | [0, π/2] (pennation) | ≤ 4e-16 relative | ≤ 3e-7 relative |
 //!
 //! Method: exp by x = k ln 2 + r, |r| ≤ ln 2 / 2, a polynomial in r (degree 11
 //! in f64, 6 in f32) and 2^k built in the exponent bits, k found with the
 //! 1.5·2^52 rounding trick; ln by x = 2^e m, m ∈ [√½, √2),
 //! ln m = 2 artanh s, s = (m − 1)/(m + 1), as 2s (1 + s² P(s²)) with P of
-//! degree 6 (f64) or 2 (f32); cos as a polynomial in x² on [0, π/2] (degree 8
-//! in f64, 5 in f32); Horner evaluation. Every polynomial is a least-squares
-//! fit on Chebyshev nodes in 40- to 50-digit arithmetic (near-minimax), of the
+//! degree 6 (f64) or 2 (f32); cos x as sin y, y = π/2 − x with π/2 in two
+//! parts (so y keeps its digits near π/2, where cos x → 0 and only a relative
+//! bound means anything), y times the Taylor polynomial of sin y / y in y²
+//! (degree 10 in f64, 6 in f32, truncated below the float's rounding);
+//! Horner evaluation. The exp and ln polynomials are least-squares fits on
+//! Chebyshev nodes in 40- to 50-digit arithmetic (near-minimax), of the
 //! lowest degree whose error stays below the float's rounding: the f64 errors
 //! in the table are rounding errors.
 
@@ -170,23 +173,30 @@ pub(crate) fn ln64<const FMA: bool>(x: f64) -> f64 {
     madd64::<FMA>(e, LN2_HI, madd64::<FMA>(e, LN2_LO, ln_m))
 }
 
-/// cos x (f64, x in [0, π/2]).
+/// cos x (f64, x in [0, π/2]), as sin(π/2 − x): relatively accurate up to π/2,
+/// where cos x → 0 (a polynomial in x² is accurate there only absolutely).
 #[inline(always)]
 pub(crate) fn cos64<const FMA: bool>(x: f64) -> f64 {
-    // cos x = Q(x²) on [0, π/2]: Q of degree 8, a least-squares (near-minimax) fit in
-    // 50-digit arithmetic on Chebyshev nodes of x² (error 3.9e-18).
-    poly64::<FMA, 9>(
-        x * x,
+    // π/2 in two parts: y = π/2 − x is exact for x in [π/4, π/2] (Sterbenz),
+    // within an ulp of π/2 below, and carries π/2's next 53 bits near π/2.
+    const HALF_PI_HI: f64 = core::f64::consts::FRAC_PI_2;
+    const HALF_PI_LO: f64 = 6.123_233_995_736_766e-17;
+    let y = (HALF_PI_HI - x) + HALF_PI_LO;
+    // sin y = y Σ (−1)^k y^{2k} / (2k+1)!, k ≤ 10: the next term is below 2e-18 of sin y on [0, π/2].
+    y * poly64::<FMA, 11>(
+        y * y,
         [
-            0.999_999_999_999_999_996_083_45,
-            -0.499_999_999_999_999_742_756_44,
-            0.041_666_666_666_663_885_153_797,
-            -0.001_388_888_888_877_308_111_011_6,
-            0.000_024_801_587_277_429_442_760_931,
-            -2.755_731_639_228_085_162_422_6e-7,
-            2.087_656_190_004_231_657_539_6e-9,
-            -1.146_290_340_077_085_223_928_6e-11,
-            4.608_992_189_914_223_379_054_7e-14,
+            1.0,
+            -0.166_666_666_666_666_66,
+            0.008_333_333_333_333_333,
+            -0.000_198_412_698_412_698_4,
+            2.755_731_922_398_589_3e-6,
+            -2.505_210_838_544_172e-8,
+            1.605_904_383_682_161_3e-10,
+            -7.647_163_731_819_816e-13,
+            2.811_457_254_345_520_6e-15,
+            -8.220_635_246_624_33e-18,
+            1.957_294_106_339_126_3e-20,
         ],
     )
 }
@@ -240,20 +250,16 @@ pub(crate) fn ln32<const FMA: bool>(x: f32) -> f32 {
     madd32::<FMA>(e, LN2_HI, madd32::<FMA>(e, LN2_LO, ln_m))
 }
 
-/// cos x (f32, x in [0, π/2]).
+/// cos x (f32, x in [0, π/2]), as [`cos64`]: sin(π/2 − x).
 #[inline(always)]
 pub(crate) fn cos32<const FMA: bool>(x: f32) -> f32 {
-    // As cos64, Q of degree 5 (error 2.2e-10).
-    poly32::<FMA, 6>(
-        x * x,
-        [
-            0.999_999_999_779_904_1,
-            -0.499_999_993_569_564_64,
-            0.041_666_636_208_930_149,
-            -0.001_388_836_084_255_496_1,
-            0.000_024_760_135_517_200_617,
-            -2.605_107_635_334_788_1e-7,
-        ],
+    const HALF_PI_HI: f32 = core::f32::consts::FRAC_PI_2;
+    const HALF_PI_LO: f32 = -4.371_139e-8;
+    let y = (HALF_PI_HI - x) + HALF_PI_LO;
+    // k ≤ 6: the next term is below 1e-9 of sin y on [0, π/2].
+    y * poly32::<FMA, 7>(
+        y * y,
+        [1.0, -0.166_666_67, 0.008_333_333, -0.000_198_412_7, 2.755_732e-6, -2.505_210_8e-8, 1.605_904_4e-10],
     )
 }
 
@@ -303,7 +309,7 @@ mod tests {
             let ln_err = (y.fast_ln() - y.ln()).abs() / y.ln().abs().max(1.0);
             worst[1] = worst[1].max(ln_err);
             let c = std::f64::consts::FRAC_PI_2 * i as f64 / 200_000.0;
-            worst[2] = worst[2].max((c.fast_cos() - c.cos()).abs());
+            worst[2] = worst[2].max(rel(c.fast_cos(), c.cos()));
         }
         // Near 1, where ln is small, the error is absolute.
         for i in 0..100_001 {
@@ -312,6 +318,12 @@ mod tests {
         }
         assert!(worst[0] < 4e-16, "exp {}", worst[0]);
         assert!(worst[1] < 4e-16, "ln {}", worst[1]);
+        // Within ulps of π/2, where cos → 0, relatively too.
+        let half_pi = std::f64::consts::FRAC_PI_2;
+        for k in 0..2000u64 {
+            let c = f64::from_bits(half_pi.to_bits() - k * k);
+            worst[2] = worst[2].max(rel(c.fast_cos(), c.cos()));
+        }
         assert!(worst[2] < 4e-16, "cos {}", worst[2]);
         assert!((0.0f64).fast_exp() == 1.0 && (1.0f64).fast_ln() == 0.0);
         assert!((-1e6f64).fast_exp() < 1e-300 && (0.0f64).fast_ln() < -700.0);
@@ -327,11 +339,15 @@ mod tests {
             worst[1] =
                 worst[1].max((y.fast_ln() as f64 - (y as f64).ln()).abs() / (y as f64).ln().abs().max(1.0));
             let c = std::f32::consts::FRAC_PI_2 * i as f32 / 100_000.0;
-            worst[2] = worst[2].max((c.fast_cos() as f64 - (c as f64).cos()).abs());
+            worst[2] = worst[2].max(rel(c.fast_cos() as f64, (c as f64).cos()));
+        }
+        for k in 0..2000u32 {
+            let c = f32::from_bits(std::f32::consts::FRAC_PI_2.to_bits() - k * k);
+            worst[2] = worst[2].max(rel(c.fast_cos() as f64, (c as f64).cos()));
         }
         assert!(worst[0] < 3e-7, "exp {}", worst[0]);
         assert!(worst[1] < 2e-7, "ln {}", worst[1]);
-        assert!(worst[2] < 2e-7, "cos {}", worst[2]);
+        assert!(worst[2] < 3e-7, "cos {}", worst[2]);
     }
 
     #[test]

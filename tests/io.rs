@@ -616,3 +616,104 @@ fn a_trial_read_in_f64_drives_an_f32_model() {
         .unwrap();
     assert!(out.tendon_force.iter().all(|f| f.is_finite() && *f >= 0.0));
 }
+
+/// Each writer reproduces what it is given or refuses it, named (#33): the
+/// cases the random round trips found, by hand.
+#[test]
+fn writers_reproduce_or_refuse_by_name() {
+    use musculotendon::WriteFault;
+    let table = |labels: &[&str], units: &[&str], column: Vec<f64>| {
+        Table::from_columns(
+            labels.iter().map(|l| (*l).to_owned()).collect(),
+            units.iter().map(|u| (*u).to_owned()).collect(),
+            (0..column.len()).map(|i| i as f64 * 0.01).collect(),
+            labels.iter().map(|_| column.clone()).collect(),
+        )
+        .unwrap()
+    };
+    // A label the CSV reader would split (`force (left)` is `force` in `left`) is written `force (left) []`.
+    let t = table(&["force (left)", "x"], &["", "N"], vec![-0.0, 5e-324, f64::MAX, f64::NAN]);
+    let csv = io::csv::csv_bytes(&t).unwrap();
+    assert!(String::from_utf8_lossy(&csv).starts_with("time [s],force (left) [],x [N]\n"));
+    let back = io::csv::parse_csv("t.csv", &csv, &CsvOptions::default()).unwrap();
+    assert_eq!(back.labels(), t.labels());
+    assert_eq!(back.column("x").unwrap()[0].to_bits(), (-0.0f64).to_bits());
+    assert_eq!(back.column("x").unwrap()[2], f64::MAX);
+    assert!(back.column("x").unwrap()[3].is_nan());
+    // The STO keeps the units, and reads back bit for bit.
+    let text = io::sto::sto_text("forces", &t).unwrap();
+    let back = io::sto::parse_sto("t.sto", &text, Angles::None).unwrap().table;
+    assert_eq!((back.labels(), back.units()), (t.labels(), t.units()));
+    assert_eq!(back.column("x").unwrap()[1], 5e-324);
+    // A unit the readers convert (mm → m × 10⁻³) would come back scaled: refused, in every writer.
+    let mm = table(&["length"], &["mm"], vec![55.0]);
+    for e in [io::csv::csv_bytes(&mm).unwrap_err(), io::sto::sto_text("l", &mm).unwrap_err()] {
+        assert!(
+            matches!(&e, Error::Unwritable { fault: WriteFault::NotSi { si: "m", factor, .. }, .. } if *factor == 1e-3),
+            "{e}"
+        );
+    }
+    // An infinity (which every reader refuses) is not written.
+    let inf = table(&["a"], &[""], vec![1.0, f64::INFINITY]);
+    let e = io::csv::csv_bytes(&inf).unwrap_err();
+    assert!(matches!(e, Error::Unwritable { fault: WriteFault::Value { sample: 1, .. }, .. }), "{e}");
+    // An STO name the reader would take for a header line.
+    let e = io::sto::sto_text("nRows=3", &t).unwrap_err();
+    assert!(matches!(e, Error::Unwritable { format: "STO", fault: WriteFault::Text { .. }, .. }), "{e}");
+    // C3D: the start time is the first frame (0.5 s at 100 Hz: frame 51), and reads back.
+    let markers = Markers {
+        labels: vec!["HEEL".into(), "TOE".into()],
+        rate: 100.0,
+        start_time: 0.5,
+        positions: vec![vec![[0.1, 0.2, 0.3], [f64::NAN; 3]], vec![[-0.0, 1e-3, 2.0], [0.5, 0.5, 0.5]]],
+    };
+    let bytes = io::c3d::c3d_bytes(&markers, None).unwrap();
+    assert_eq!(u16::from_le_bytes([bytes[6], bytes[7]]), 51);
+    let back = io::c3d::parse_c3d("t.c3d", &bytes).unwrap().markers;
+    assert_eq!((back.start_time, back.rate), (0.5, 100.0));
+    assert!(back.positions[0][1].iter().all(|v| v.is_nan()));
+    assert_relative_eq!(back.positions[1][0][1], 1e-3, max_relative = 6e-8);
+    // A start between frames, a partly missing sample, 255 labels of 255 characters: refused, named.
+    let off_grid = Markers { start_time: 0.505, ..markers.clone() };
+    let e = io::c3d::c3d_bytes(&off_grid, None).unwrap_err();
+    assert!(matches!(e, Error::Unwritable { fault: WriteFault::TimeBase { .. }, .. }), "{e}");
+    let mut partial = markers.clone();
+    partial.positions[1][1][2] = f64::NAN;
+    let e = io::c3d::c3d_bytes(&partial, None).unwrap_err();
+    assert!(
+        matches!(&e, Error::Unwritable { item, fault: WriteFault::Value { sample: 1, .. }, .. } if item == "marker `TOE`"),
+        "{e}"
+    );
+    let wide = Markers {
+        labels: (0..255).map(|i| format!("{i:0>255}")).collect(),
+        rate: 100.0,
+        start_time: 0.0,
+        positions: vec![vec![[0.0; 3]]; 255],
+    };
+    let e = io::c3d::c3d_bytes(&wide, None).unwrap_err();
+    assert!(matches!(e, Error::Unwritable { fault: WriteFault::TooMany { limit: 32_000, .. }, .. }), "{e}");
+    let blank = Markers { labels: vec![" HEEL".into(), "TOE".into()], ..markers };
+    assert!(matches!(
+        io::c3d::c3d_bytes(&blank, None),
+        Err(Error::Unwritable { fault: WriteFault::Text { .. }, .. })
+    ));
+}
+
+/// A table cannot be built inconsistent: its fields are read through accessors, its
+/// constructors check the shape.
+#[test]
+fn tables_are_consistent_by_construction() {
+    let e =
+        Table::from_columns(vec!["a".into()], vec!["".into()], vec![0.0, 1.0], vec![vec![1.0]]).unwrap_err();
+    assert!(matches!(&e, Error::Channel { channel, .. } if channel == "a"), "{e}");
+    assert!(
+        Table::from_columns(vec!["a".into(), "a".into()], vec!["".into(); 2], vec![], vec![vec![]; 2])
+            .is_err()
+    );
+    let mut t = Table::from_columns(vec!["a".into()], vec!["N".into()], vec![0.0], vec![vec![1.0]]).unwrap();
+    t.column_mut("a").unwrap()[0] = 2.0;
+    t.set_unit("a", "kN").unwrap();
+    assert_eq!((t.column("a").unwrap(), t.unit("a").unwrap()), (&[2.0][..], "kN"));
+    let (labels, units, time, columns) = t.into_parts();
+    assert_eq!((labels.len(), units.len(), time.len(), columns.len()), (1, 1, 1, 1));
+}

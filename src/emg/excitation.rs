@@ -30,7 +30,9 @@ pub fn reference_peak<T: Float>(reference_intensity: &[T]) -> Result<T> {
 /// reference peak, I / I_ref,max.
 ///
 /// # Errors
-/// Empty series; negative or non-finite samples (by index); `reference_peak` not finite or ≤ 0.
+/// Empty series; negative or non-finite samples (by index); `reference_peak`
+/// not finite or ≤ 0; a sample whose ratio to the reference overflows
+/// ([`Error::OutOfRange`] naming it).
 pub fn normalized_intensity<T: Float>(intensity: &[T], reference_peak: T) -> Result<Vec<T>> {
     check_nonempty("intensity", intensity)?;
     check_each("intensity", intensity, "[0, ∞)", |v| v >= T::zero())?;
@@ -40,7 +42,17 @@ pub fn normalized_intensity<T: Float>(intensity: &[T], reference_peak: T) -> Res
         crate::series::POSITIVE_NORMAL,
         crate::series::positive_normal,
     )?;
-    Ok(intensity.iter().map(|&i| i / reference_peak).collect())
+    let normalized: Vec<T> = intensity.iter().map(|&i| i / reference_peak).collect();
+    // An intensity far above a tiny reference overflows: said, not returned as ∞.
+    if let Some(i) = normalized.iter().position(|v| v.is_infinite()) {
+        return Err(Error::OutOfRange {
+            series: "intensity",
+            index: i,
+            value: report(intensity[i]),
+            expected: "an intensity whose ratio to reference_peak is finite",
+        });
+    }
+    Ok(normalized)
 }
 
 /// Excitation ê = sqrt(I / I_ref,max) per sample. Values above 1 (a trial more

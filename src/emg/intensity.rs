@@ -304,7 +304,9 @@ fn gaussian_transfer<T: Float>(len: usize, bin_width: T, time_resolution: T) -> 
 /// response. Ends are mirrored, as in [`IntensityAnalysis::analyze`].
 ///
 /// # Errors
-/// Fewer than 2 samples; non-finite samples; a rate or resolution not finite or ≤ 0.
+/// Fewer than 2 samples; non-finite samples; a rate or resolution not finite
+/// or ≤ 0; a smoothed value beyond the float's range (samples within a few
+/// ulps of its largest, [`Error::NotRepresentable`]).
 ///
 /// # Example
 /// ```
@@ -328,16 +330,27 @@ pub fn gaussian_smooth<T: Float + FftNum>(
     let n = series.len();
     let pad = (lit::<T>(PADDING_SECONDS) * sampling_rate).to_usize().unwrap_or(0).min(n - 1);
     let len = n + 2 * pad;
+    // The filter is linear: run it on the series over its largest magnitude (so the
+    // transform's sums cannot overflow, nor subnormals lose their digits) and scale back.
+    let magnitude = series.iter().fold(T::zero(), |m, x| m.max(x.abs()));
+    if magnitude == T::zero() {
+        return Ok(vec![T::zero(); n]);
+    }
     let mut planner = FftPlanner::new();
     let (fft, ifft) = (planner.plan_fft_forward(len), planner.plan_fft_inverse(len));
-    let mut work: Vec<Complex<T>> = mirrored(series, pad).map(|x| Complex::new(x, T::zero())).collect();
+    let mut work: Vec<Complex<T>> =
+        mirrored(series, pad).map(|x| Complex::new(x / magnitude, T::zero())).collect();
     fft.process(&mut work);
     let inv_len = T::one() / lit(len as f64);
     for (z, g) in work.iter_mut().zip(gaussian_transfer(len, sampling_rate * inv_len, time_resolution)) {
         *z = *z * (g * inv_len);
     }
     ifft.process(&mut work);
-    Ok(work[pad..pad + n].iter().map(|z| z.re).collect())
+    let smooth: Vec<T> = work[pad..pad + n].iter().map(|z| z.re * magnitude).collect();
+    if smooth.iter().any(|v| !v.is_finite()) {
+        return Err(Error::NotRepresentable { quantity: "the smoothed series", value: f64::INFINITY });
+    }
+    Ok(smooth)
 }
 
 /// The signal with `pad` samples mirrored (without repeating the end sample) at each end.

@@ -30,10 +30,17 @@ impl<T: Float> Wavelet<T> {
     /// A wavelet with centre frequency f_c (Hz) and scale s.
     ///
     /// # Errors
-    /// Either parameter not finite or ≤ 0.
+    /// Either parameter not finite or ≤ 0; a mode f_c s (the exponent of Eq.
+    /// 3-9) beyond the float's range.
     pub fn new(centre_frequency: T, scale: T) -> Result<Self> {
         check_positive_parameter("centre_frequency", centre_frequency)?;
         check_positive_parameter("scale", scale)?;
+        crate::series::check_parameter(
+            "scale",
+            scale,
+            "a scale whose product with the centre frequency (the mode f_c s) is finite",
+            |s| (centre_frequency * s).is_finite(),
+        )?;
         Ok(Self { centre_frequency, scale })
     }
 
@@ -47,13 +54,17 @@ impl<T: Float> Wavelet<T> {
         self.scale
     }
 
-    /// ψ(f), Eq. 3-9, for f ≥ 0 Hz (0 for f ≤ 0).
+    /// ψ(f), Eq. 3-9, for f ≥ 0 Hz: in [0, 1], 1 at f = f_c; 0 for f ≤ 0 and
+    /// where f / f_c overflows (the limit as f → ∞); NaN for a NaN frequency.
     #[inline]
     pub fn response(&self, frequency: T) -> T {
         if frequency <= T::zero() {
             return T::zero();
         }
         let ratio = frequency / self.centre_frequency;
+        if ratio.is_infinite() {
+            return T::zero();
+        }
         let mode = self.centre_frequency * self.scale;
         // ln ψ = m (ln r + 1 − r) ≤ 0, written in logs so high modes do not overflow.
         (mode * (ratio.ln() + T::one() - ratio)).exp()

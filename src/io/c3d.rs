@@ -261,6 +261,8 @@ pub fn parse_c3d(file: &str, bytes: &[u8]) -> Result<C3d> {
         .ok_or_else(|| {
             fail(FormatFault::Oversized { what: format!("{analog_per_frame} analog samples per frame") })
         })?;
+    // Without markers or analog channels a frame holds nothing: nothing is read or kept per frame.
+    let frames = if frame_bytes == 0 { 0 } else { frames };
     let needed = frames.checked_mul(frame_bytes).filter(|&n| n <= super::MAX_FILE_BYTES as usize);
     let needed = needed.ok_or_else(|| {
         fail(FormatFault::Oversized { what: format!("{frames} frames of {frame_bytes} bytes") })
@@ -557,11 +559,11 @@ pub fn c3d_bytes(markers: &Markers, analog: Option<&LabTrial<f64>>) -> Result<Ve
     let first_frame = start_frames.round() + 1.0;
     if !(start_frames.is_finite()
         && (start_frames - start_frames.round()).abs() <= 1e-6
-        && first_frame >= 1.0)
+        && (1.0..=65_535.0).contains(&first_frame))
     {
         return time_base(
             markers.start_time,
-            "s is not a start time a C3D holds (a whole number of frames from 0, not negative)",
+            "s is not a start time a C3D holds (a whole number of frames from 0 to 65534)",
         );
     }
     let first_frame = first_frame as usize;

@@ -75,7 +75,7 @@ pub use explicit::{
 pub use fiber::{ActivationState, Dynamics, Fascicle, SlowFast, UnitActivation, UnitFiber};
 pub use opensim_presets::{Millard2012Parameters, Millard2012Unit, Thelen2003Parameters, Thelen2003Unit};
 pub use opensim_unit::{OpenSimClass, OpenSimFlags, OpenSimUnit};
-pub use path::{MAX_PATH_COORDINATES, MAX_PATH_DEGREE, PolynomialPath, path_terms};
+pub use path::{MAX_PATH_COORDINATES, MAX_PATH_DEGREE, MAX_PATH_FIT_WORK, PolynomialPath, path_terms};
 pub use pennation::{
     FiberConfiguration, FixedWidth, PennationModel, ThesisPennation, UncoupledPennation, Unpennated,
 };

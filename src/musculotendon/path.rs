@@ -23,6 +23,13 @@ use num_traits::Float;
 
 /// The highest total degree a [`PolynomialPath`] may have.
 pub const MAX_PATH_DEGREE: usize = 8;
+/// The most work [`PolynomialPath::fit`] takes on, as samples × terms² (2³³,
+/// about 8.6 × 10⁹; the design's decomposition costs a small multiple of it
+/// in floating-point operations, seconds on one core): 924 terms (6
+/// coordinates, degree 6) fit from up to 10 000 samples; the largest shape,
+/// 3003 terms, is refused at any sample count that determines it.
+pub const MAX_PATH_FIT_WORK: f64 = 8_589_934_592.0;
+
 /// The most coordinates a [`PolynomialPath`] may depend on.
 pub const MAX_PATH_COORDINATES: usize = 6;
 
@@ -181,7 +188,8 @@ impl<T: Float, const N: usize> PolynomialPath<T, N> {
     /// As [`new`](Self::new) for `N` and `degree`; empty or mismatched
     /// series; a non-finite sample (named); fewer samples than coefficients;
     /// a coordinate that does not vary, or samples that do not determine every
-    /// coefficient (a rank-deficient design); lengths outside (0, 10] m.
+    /// coefficient (a rank-deficient design); lengths outside (0, 10] m;
+    /// samples × terms² above [`MAX_PATH_FIT_WORK`].
     pub fn fit(degree: usize, coordinates: &[[T; N]], lengths: &[T]) -> Result<Self> {
         Self::check_shape(degree)?;
         check_nonempty("coordinates", coordinates)?;
@@ -193,6 +201,15 @@ impl<T: Float, const N: usize> PolynomialPath<T, N> {
         let exponents = monomials::<N>(degree);
         let terms = exponents.len();
         crate::series::check_min_len("coordinates", coordinates, terms)?;
+        // The decomposition costs O(samples × terms²): bounded before the design is built.
+        let work = (coordinates.len() as f64) * (terms as f64) * (terms as f64);
+        if work > MAX_PATH_FIT_WORK {
+            return Err(Error::InvalidInput {
+                name: "coordinates",
+                value: work,
+                expected: "samples × terms² at most MAX_PATH_FIT_WORK (2^33): fewer samples, or a lower degree",
+            });
+        }
         // Centre and scale each coordinate to [−1, 1].
         let mut bounds = [[T::zero(); 2]; N];
         let mut centre = [0.0f64; N];

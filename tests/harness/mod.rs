@@ -842,7 +842,7 @@ pub fn f32_trials(data: &[u8]) {
 /// A family's harness function.
 pub type Family = fn(&[u8]);
 
-pub const FAMILIES: [(&str, Family); 29] = [
+pub const FAMILIES: [(&str, Family); 31] = [
     ("peers", peers),
     ("two_element_and_batch", two_element_and_batch),
     ("geometry", geometry),
@@ -872,6 +872,8 @@ pub const FAMILIES: [(&str, Family); 29] = [
     ("lab_files", lab_files),
     ("emg_driven", emg_driven),
     ("calibration", calibration),
+    ("c3d_headers", c3d_headers),
+    ("writers", writers),
 ];
 
 /// Force-velocity curves at the velocities that used to overflow or cancel.
@@ -1623,6 +1625,7 @@ pub fn parse_lab_file(name: &str, bytes: &[u8]) {
             }
             if let Ok(s) = io::sto::parse_sto(name, &text(), Angles::None) {
                 table_ok(&s.table);
+                text_round_trips(&s.table);
             }
         }
         Some("trc") => {
@@ -1642,12 +1645,8 @@ pub fn parse_lab_file(name: &str, bytes: &[u8]) {
                             .all(|ch| ch.values.len() == a.len() && ch.values.iter().all(|v| v.is_finite()))
                     );
                 }
-                // What the crate writes of what it read, it reads back.
-                if let Ok(out) = io::c3d::c3d_bytes(&c.markers, c.analog.as_ref()) {
-                    let back =
-                        io::c3d::parse_c3d("rewritten.c3d", &out).expect("the crate reads the C3D it wrote");
-                    assert_eq!(back.markers.frames(), c.markers.frames());
-                }
+                // What the crate writes of what it read, it reads back (or refuses).
+                c3d_round_trips(&c.markers, c.analog.as_ref());
             }
         }
         Some("osim") => {
@@ -1673,9 +1672,8 @@ pub fn parse_lab_file(name: &str, bytes: &[u8]) {
             if let Ok(t) = io::csv::parse_csv(name, bytes, &options) {
                 reached("lab_files");
                 table_ok(&t);
-                let back = io::csv::parse_csv("rewritten.csv", &io::csv::csv_bytes(&t).unwrap(), &options)
-                    .expect("the crate reads the CSV it wrote");
-                assert_eq!(back.len(), t.len());
+                // What the crate writes of what it read, it reads back the same (or refuses).
+                text_round_trips(&t);
             }
         }
     }
@@ -1777,4 +1775,367 @@ pub fn calibration(data: &[u8]) {
         assert!(fit.rms.is_finite(), "rms {}", fit.rms);
         assert!(fit.standard_errors.iter().all(|s| s.is_nan() || *s >= 0.0));
     }
+}
+
+// ---------------------------------------------------------------------------
+// Files from other labs: any C3D header, and every writer's round trip.
+// ---------------------------------------------------------------------------
+
+/// A C3D parameter value as a header attack writes it: a 16-bit integer, a
+/// 32-bit float (a `USED` of 1.3e8 fits only there), or no parameter.
+#[derive(Debug, Clone, Copy)]
+pub enum Word {
+    Int(i16),
+    Float(f32),
+    Absent,
+}
+
+/// A C3D file with any header: what the header-attack tests and the
+/// `c3d_headers` family build (an Intel float file, one parameter block per
+/// 512 bytes of parameters, then `data`).
+#[derive(Debug, Clone)]
+pub struct C3dHeader {
+    /// `POINT:USED`.
+    pub points: Word,
+    /// `POINT:FRAMES`.
+    pub frames: Word,
+    /// `ANALOG:USED`.
+    pub analog: Word,
+    /// `POINT:RATE` and `ANALOG:RATE`, Hz.
+    pub rate: f32,
+    pub analog_rate: f32,
+    /// `POINT:SCALE` (negative: float data).
+    pub scale: f32,
+    /// The POINT group's id (its id byte is −id: 128 writes 0x80).
+    pub point_group: u8,
+    /// `POINT:LABELS` and `ANALOG:LABELS` (each at most 255 bytes wide, 65 025 of them).
+    pub labels: Vec<String>,
+    pub analog_labels: Vec<String>,
+    /// Header words 2 (points), 3 (analog samples per frame), 4 and 5 (first and last frame).
+    pub words: [u16; 4],
+    /// The data section.
+    pub data: Vec<u8>,
+}
+
+impl Default for C3dHeader {
+    fn default() -> Self {
+        Self {
+            points: Word::Int(1),
+            frames: Word::Int(2),
+            analog: Word::Int(0),
+            rate: 100.0,
+            analog_rate: 1000.0,
+            scale: -0.1,
+            point_group: 1,
+            labels: vec!["HEEL".into()],
+            analog_labels: Vec::new(),
+            words: [1, 0, 1, 2],
+            data: vec![0; 2 * 16],
+        }
+    }
+}
+
+impl C3dHeader {
+    /// The file's bytes.
+    pub fn bytes(&self) -> Vec<u8> {
+        let mut params = Vec::new();
+        let group = |out: &mut Vec<u8>, id: u8, name: &str| {
+            out.extend([name.len() as u8, id.wrapping_neg()]);
+            out.extend(name.as_bytes());
+            out.extend(3i16.to_le_bytes());
+            out.push(0);
+        };
+        let parameter = |out: &mut Vec<u8>, id: u8, name: &str, kind: i8, dims: &[u8], data: &[u8]| {
+            out.extend([name.len() as u8, id]);
+            out.extend(name.as_bytes());
+            // (An entry past a 16-bit offset can only be the last: offset 0 ends the section.)
+            let offset = i16::try_from(5 + dims.len() + data.len()).unwrap_or(0);
+            out.extend(offset.to_le_bytes());
+            out.extend([kind as u8, dims.len() as u8]);
+            out.extend(dims);
+            out.extend(data);
+            out.push(0);
+        };
+        let word = |out: &mut Vec<u8>, id: u8, name: &str, w: Word| match w {
+            Word::Int(v) => parameter(out, id, name, 2, &[], &v.to_le_bytes()),
+            Word::Float(v) => parameter(out, id, name, 4, &[], &v.to_le_bytes()),
+            Word::Absent => {}
+        };
+        // More than 255 texts take a third dimension (255 × pages), as many as 65 025.
+        let strings = |out: &mut Vec<u8>, id: u8, name: &str, values: &[String]| {
+            let width = values.iter().map(String::len).max().unwrap_or(0).clamp(1, 255);
+            let (rows, pages) = if values.len() <= 255 {
+                (values.len(), 1)
+            } else {
+                (255, values.len().div_ceil(255).min(255))
+            };
+            let data: Vec<u8> = values
+                .iter()
+                .take(rows * pages)
+                .flat_map(|v| {
+                    let mut b = v.as_bytes()[..v.len().min(width)].to_vec();
+                    b.resize(width, b' ');
+                    b
+                })
+                .chain(core::iter::repeat(b' '))
+                .take(width * rows * pages)
+                .collect();
+            let dims: &[u8] =
+                if pages == 1 { &[width as u8, rows as u8] } else { &[width as u8, rows as u8, pages as u8] };
+            parameter(out, id, name, -1, dims, &data);
+        };
+        let p = self.point_group;
+        let a = if p == 2 { 3 } else { 2 };
+        group(&mut params, p, "POINT");
+        word(&mut params, p, "USED", self.points);
+        parameter(&mut params, p, "SCALE", 4, &[], &self.scale.to_le_bytes());
+        parameter(&mut params, p, "RATE", 4, &[], &self.rate.to_le_bytes());
+        word(&mut params, p, "FRAMES", self.frames);
+        strings(&mut params, p, "LABELS", &self.labels);
+        group(&mut params, a, "ANALOG");
+        word(&mut params, a, "USED", self.analog);
+        parameter(&mut params, a, "RATE", 4, &[], &self.analog_rate.to_le_bytes());
+        strings(&mut params, a, "LABELS", &self.analog_labels);
+        let blocks = (4 + params.len()).div_ceil(512).min(255);
+        let mut out = vec![0u8; 512];
+        out[0] = 2;
+        out[1] = 0x50;
+        for (k, w) in self.words.iter().enumerate() {
+            out[2 + 2 * k..4 + 2 * k].copy_from_slice(&w.to_le_bytes());
+        }
+        out[12..16].copy_from_slice(&self.scale.to_le_bytes());
+        out[16..18].copy_from_slice(&((2 + blocks) as u16).to_le_bytes());
+        out[20..24].copy_from_slice(&self.rate.to_le_bytes());
+        out.extend([1, 0x50, blocks as u8, 84]);
+        out.extend(&params);
+        out.resize(512 * (1 + blocks), 0);
+        out.extend(&self.data);
+        out
+    }
+}
+
+/// The C3D reader on headers that lie: counts as integers or floats at the
+/// extremes (0, 65535, 1.3e8, 2^62, 1e30, negative), group ids up to 0x80,
+/// labels all alike, rates at the float's limits, data shorter or longer
+/// than the header says. An `Ok` keeps its shape, and no count read from the
+/// header allocates beyond what the file holds (checked in `tests/hostile.rs`).
+pub fn c3d_headers(data: &[u8]) {
+    let mut input = Input::new(data);
+    let word = |input: &mut Input<'_>| match input.byte() % 8 {
+        0 => Word::Absent,
+        1 => Word::Int(input.byte() as i8 as i16),
+        2 => Word::Int(i16::from_le_bytes([input.byte(), input.byte()])),
+        3 => Word::Float(
+            [1.3e8, 2e7, 1e30, 4.611_686e18, 1e5, 65535.0, 65536.0, -1.0][usize::from(input.byte() % 8)],
+        ),
+        4 => Word::Float(input.f32()),
+        _ => Word::Int(i16::from(input.byte() % 8)),
+    };
+    let mut h = C3dHeader {
+        points: word(&mut input),
+        frames: word(&mut input),
+        analog: word(&mut input),
+        ..C3dHeader::default()
+    };
+    if input.byte() > 200 {
+        h.rate = input.f32();
+        h.analog_rate = input.f32();
+    }
+    if input.byte() > 200 {
+        h.scale = input.f32();
+    }
+    h.point_group = [1, 2, 127, 128, 0, 255][usize::from(input.byte() % 6)];
+    let labels = usize::from(input.byte());
+    let alike = input.byte() > 128;
+    let label = |i: usize| if alike { "A".to_owned() } else { format!("M{i}") };
+    h.labels = (0..labels).map(label).collect();
+    h.analog_labels = (0..usize::from(input.byte())).map(label).collect();
+    for w in &mut h.words {
+        if input.byte() > 192 {
+            *w = [0, 1, 0x7fff, 0x8000, 0xffff][usize::from(input.byte() % 5)];
+        }
+    }
+    let data_len = usize::from(input.byte()) * 64;
+    h.data = if input.byte() > 100 {
+        // Plausible samples (1.0: present markers, finite analog values), so a header that fits is read.
+        (0..data_len / 4).flat_map(|_| 1.0f32.to_le_bytes()).collect()
+    } else {
+        (0..data_len).map(|_| input.byte()).collect()
+    };
+    let bytes = h.bytes();
+    if musculotendon::io::c3d::parse_c3d("header.c3d", &bytes).is_ok() {
+        reached("c3d_headers");
+    }
+    parse_lab_file("header.c3d", &bytes);
+}
+
+/// Whether two tables are the same, bit for bit (NaN as NaN, −0 as −0).
+pub fn same_table(a: &musculotendon::io::Table, b: &musculotendon::io::Table) -> bool {
+    let same = |x: &[f64], y: &[f64]| {
+        x.len() == y.len()
+            && x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits() || (p.is_nan() && q.is_nan()))
+    };
+    a.labels() == b.labels()
+        && a.units() == b.units()
+        && same(a.time(), b.time())
+        && a.columns().len() == b.columns().len()
+        && a.columns().iter().zip(b.columns()).all(|(x, y)| same(x, y))
+}
+
+/// Every text writer's promise on `table`: what it writes reads back the same
+/// table bit for bit, or it refuses with [`Error::Unwritable`] (never another
+/// error, never a file it cannot read).
+pub fn text_round_trips(table: &musculotendon::io::Table) {
+    use musculotendon::Error;
+    use musculotendon::io::{self, Angles, CsvOptions};
+    match io::sto::sto_text("trial", table) {
+        Ok(text) => {
+            let back = io::sto::parse_sto("back.sto", &text, Angles::None)
+                .unwrap_or_else(|e| panic!("the STO written does not read: {e}\n{text}"));
+            assert!(same_table(&back.table, table), "STO round trip changed {table:?} into {:?}", back.table);
+        }
+        Err(Error::Unwritable { format: "STO", .. }) => {}
+        Err(e) => panic!("write_sto failed otherwise than Unwritable: {e}"),
+    }
+    match io::csv::csv_bytes(table) {
+        Ok(bytes) => {
+            let back = io::csv::parse_csv("back.csv", &bytes, &CsvOptions::default()).unwrap_or_else(|e| {
+                panic!("the CSV written does not read: {e}\n{}", String::from_utf8_lossy(&bytes))
+            });
+            assert!(same_table(&back, table), "CSV round trip changed {table:?} into {back:?}");
+        }
+        Err(Error::Unwritable { format: "CSV", .. }) => {}
+        Err(e) => panic!("write_csv failed otherwise than Unwritable: {e}"),
+    }
+}
+
+/// The C3D writer's promise: what it writes reads back with the same labels,
+/// units, missing samples, start frame and rates, values as the nearest f32;
+/// or it refuses with [`Error::Unwritable`] (or names an inconsistent input).
+pub fn c3d_round_trips(
+    markers: &musculotendon::io::Markers,
+    analog: Option<&musculotendon::lab::LabTrial<f64>>,
+) {
+    use musculotendon::Error;
+    use musculotendon::io::c3d;
+    let bytes = match c3d::c3d_bytes(markers, analog) {
+        Ok(b) => b,
+        Err(Error::Unwritable { format: "C3D", .. } | Error::InvalidInput { name: "analog", .. }) => return,
+        Err(Error::LengthMismatch { .. } | Error::Channel { .. }) => return,
+        Err(e) => panic!("write_c3d failed otherwise than Unwritable: {e}"),
+    };
+    let back =
+        c3d::parse_c3d("back.c3d", &bytes).unwrap_or_else(|e| panic!("the C3D written does not read: {e}"));
+    let m = &back.markers;
+    assert_eq!(m.labels, markers.labels);
+    assert_eq!(m.rate, f64::from(markers.rate as f32));
+    let frames = (markers.start_time * markers.rate).round();
+    assert_eq!(m.start_time, frames / f64::from(markers.rate as f32), "start time {}", markers.start_time);
+    let near = |got: f64, want: f64, to_mm: f64| {
+        let expected = f64::from((want * to_mm) as f32) / to_mm;
+        got.to_bits() == expected.to_bits()
+            || (got - expected).abs() <= 1e-15 * expected.abs().max(f64::MIN_POSITIVE)
+            || (got.is_nan() && want.is_nan())
+    };
+    for (p, q) in m.positions.iter().zip(&markers.positions) {
+        assert_eq!(p.len(), q.len());
+        for (a, b) in p.iter().zip(q) {
+            assert!((0..3).all(|k| near(a[k], b[k], 1e3)), "marker sample {a:?} read back for {b:?}");
+        }
+    }
+    match (analog, &back.analog) {
+        (None, None) => {}
+        (Some(a), None) if a.channels().is_empty() => {}
+        (Some(a), Some(b)) => {
+            assert_eq!(b.len(), a.len());
+            for (x, y) in a.channels().iter().zip(b.channels()) {
+                assert_eq!((&x.name, &x.unit), (&y.name, &y.unit));
+                assert!(x.values.iter().zip(&y.values).all(|(v, w)| near(*w, *v, 1.0)), "channel {}", x.name);
+            }
+        }
+        (a, b) => panic!("the analog channels came back otherwise: {a:?} → {b:?}"),
+    }
+}
+
+/// Text from hostile characters: the delimiters and brackets the writers must
+/// keep or refuse, blanks, line breaks, `=`, `#`, quotes, non-ASCII.
+pub fn hostile_text(input: &mut Input<'_>) -> String {
+    const PIECES: [&str; 24] = [
+        "a",
+        "mg",
+        "force",
+        " ",
+        "\t",
+        "\n",
+        "\r",
+        "[",
+        "]",
+        "(",
+        ")",
+        "=",
+        "#",
+        "\"",
+        ",",
+        ";",
+        "time",
+        "endheader",
+        "é",
+        "µV",
+        "N·m",
+        "\0",
+        "x [m]",
+        "nan",
+    ];
+    (0..input.byte() % 5).map(|_| PIECES[usize::from(input.byte()) % PIECES.len()]).collect()
+}
+
+/// Every writer on a table, markers and analog channels decoded from the
+/// input: hostile labels and units, values at the float's limits (±0,
+/// subnormals, ±MAX, NaN, ±∞), hostile times and rates.
+pub fn writers(data: &[u8]) {
+    use musculotendon::io::{Markers, Table};
+    let mut input = Input::new(data);
+    let columns = usize::from(input.byte() % 6);
+    let rows = usize::from(input.byte() % 12);
+    let labels: Vec<String> = (0..columns).map(|_| hostile_text(&mut input)).collect();
+    const UNITS: [&str; 10] = ["", "m", "N", "rad", "mm", "deg", " m", "[x]", "N·m", "Nm"];
+    let units: Vec<String> =
+        (0..columns).map(|_| UNITS[usize::from(input.byte()) % UNITS.len()].to_owned()).collect();
+    let time: Vec<f64> = if input.byte() > 64 {
+        let dt = input.between(1e-4, 0.1);
+        (0..rows).map(|i| i as f64 * dt).collect()
+    } else {
+        (0..rows).map(|_| input.f64()).collect()
+    };
+    let values: Vec<Vec<f64>> = (0..columns).map(|_| (0..rows).map(|_| input.f64()).collect()).collect();
+    if let Ok(table) = Table::from_columns(labels.clone(), units.clone(), time, values.clone()) {
+        reached("writers");
+        text_round_trips(&table);
+    }
+    let rate = if input.byte() > 64 {
+        [100.0, 120.0, 148.5, 1e-3][usize::from(input.byte() % 4)]
+    } else {
+        input.f64()
+    };
+    let start_time = if input.byte() > 64 { f64::from(input.byte() % 4) / rate } else { input.f64() };
+    let positions = values
+        .iter()
+        .map(|v| {
+            v.iter().map(|&x| if input.byte() > 32 { [x, x * 0.5, -x] } else { [x, f64::NAN, x] }).collect()
+        })
+        .collect();
+    let markers = Markers { labels, rate, start_time, positions };
+    let analog = if input.byte() > 128 {
+        let k = usize::from(input.byte() % 4) + 1;
+        musculotendon::lab::LabTrial::new(start_time, rate * k as f64, rows * k).ok().map(|mut t| {
+            for (c, unit) in units.iter().enumerate() {
+                let v: Vec<f64> = (0..rows * k).map(|_| input.between(-10.0, 10.0)).collect();
+                let _ = t.add_channel(&format!("A{c}"), unit, v);
+            }
+            t
+        })
+    } else {
+        None
+    };
+    c3d_round_trips(&markers, analog.as_ref());
 }
