@@ -10,11 +10,18 @@
 //! base is uniform; markers come as [`Markers`].
 //!
 //! Every reader has a twin that parses bytes or text already in memory
-//! (`parse_*`), and no reader panics on any input: a truncated or corrupt
-//! file, a wrong header, a non-numeric cell, a missing column, an unsupported
+//! (`parse_*`), and no reader panics, hangs or takes memory beyond its bound on
+//! any input: a truncated or corrupt file, a header that lies about its
+//! counts, a non-numeric or infinite cell, a missing column, an unsupported
 //! muscle type is an [`Error::Format`] or [`Error::Unsupported`] naming the
-//! file and, for text, the line (fuzzed in `tests/io_fuzz.rs`). What each
-//! reader supports and rejects is in `docs/lab-data.md`.
+//! file and, for text, the line (fuzzed in `tests/io_fuzz.rs` and
+//! `tests/hostile.rs`). Readers read regular files only, at most
+//! [`MAX_FILE_BYTES`]; a text reader at most [`MAX_COLUMNS`] columns; peak
+//! memory is at most 8 × the file's size + 16 MiB beyond the file's bytes.
+//! Every writer writes what its reader reads back unchanged, or refuses
+//! with [`Error::Unwritable`] naming what the format cannot hold. What each
+//! reader supports and rejects is in `docs/lab-data.md`, the limits in
+//! `docs/reliability.md`.
 //!
 //! | format | read | write | module |
 //! |---|---|---|---|
