@@ -63,15 +63,17 @@ fn label_and_unit(cell: &str) -> (String, String) {
 /// # Errors
 /// [`Error::Io`] where the file cannot be read; [`Error::Format`] naming the
 /// line: no header row, a row of another width than the header, a cell that
-/// is not a number, no time column of that label, a time column whose unit
-/// is not a time, a sampling rate that is not a positive normal float.
+/// is not a number or is infinite, no time column of that label, a time
+/// column whose unit is not a time, a time that is not finite (also one
+/// computed from a rate), a sampling rate that is not a positive normal
+/// float, more than [`MAX_COLUMNS`](super::MAX_COLUMNS) columns.
 ///
 /// # Example
 /// ```
 /// use musculotendon::io::{self, CsvOptions};
 /// let csv = "time [ms],fascicle length [mm],pennation [deg]\n0,55.0,20\n10,55.5,20.5\n";
 /// let table = io::csv::parse_csv("us.csv", csv.as_bytes(), &CsvOptions::default())?;
-/// assert_eq!(table.time, [0.0, 0.01]);
+/// assert_eq!(table.time(), [0.0, 0.01]);
 /// assert!((table.column("fascicle length")?[1] - 0.0555).abs() < 1e-15);
 /// assert_eq!(table.unit("pennation")?, "rad");
 /// # Ok::<(), musculotendon::Error>(())

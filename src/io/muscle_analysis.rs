@@ -32,7 +32,7 @@ impl MuscleAnalysis {
     /// ```
     /// use musculotendon::io::MuscleAnalysis;
     /// let analysis = MuscleAnalysis::read(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/io"), "leg")?;
-    /// assert_eq!(analysis.lengths.labels, ["mg", "lg", "sol", "ta"]);
+    /// assert_eq!(analysis.lengths.labels(), ["mg", "lg", "sol", "ta"]);
     /// assert_eq!(analysis.lengths.unit("mg")?, "m");
     /// let ankle = analysis.moment_arms("ankle_angle")?;
     /// assert!(ankle.column("sol")?[0] < 0.0); // a plantar flexor

@@ -78,7 +78,10 @@ fn header_value<'h>(header: &'h [(String, String)], key: &str) -> Option<&'h str
 /// # Errors
 /// [`Error::Io`] where the file cannot be read; [`Error::Format`] naming the
 /// line: no `endheader`, no `time` column first, a row of the wrong width, a
-/// cell that is not a number, `nRows`/`nColumns` that do not match the file,
+/// cell that is not a number or is infinite, a time that is not finite,
+/// `nRows`/`nColumns` that do not match the file, more than
+/// [`MAX_COLUMNS`](super::MAX_COLUMNS) columns or
+/// [`MAX_HEADER_ENTRIES`](super::MAX_HEADER_ENTRIES) header entries,
 /// an `inDegrees` that is neither `yes` nor `no`; [`Error::Channel`] for an
 /// angle column of [`Angles::Columns`] the file does not have.
 ///

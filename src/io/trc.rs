@@ -19,7 +19,8 @@ use std::path::Path;
 /// [`Error::Format`](crate::Error::Format) naming the line: a header of fewer
 /// than five lines, no `DataRate`, `NumMarkers` or `Units` (or a unit other
 /// than mm, cm, m), marker labels that do not match `NumMarkers`, a row of
-/// the wrong width, a cell that is not a number, times that are not uniform
+/// the wrong width, a cell that is not a number or is infinite, more than
+/// [`MAX_COLUMNS`](super::MAX_COLUMNS) cells in a header line, times that are not uniform
 /// or do not match `DataRate`, `NumFrames` other than the rows read.
 ///
 /// # Example
