@@ -784,18 +784,30 @@ def write_sto(
     path: str | os.PathLike[str], /, *, name: str, time: npt.ArrayLike, columns: dict[str, npt.ArrayLike],
     units: dict[str, str] | None = None
 ) -> None:
-    """A .sto that OpenSim reads: time (s) and the columns, in order, with their units."""
+    """A .sto that OpenSim reads: time (s) and the columns, in order, with their units.
+
+    read_sto reads it back bit for bit; what would not read back (a unit the reader
+    converts such as "mm", an infinite value, a label with tabs or blanks around it, a
+    name holding "=") raises ValueError naming it, and nothing is written."""
 
 def write_csv(
     path: str | os.PathLike[str], /, *, time: npt.ArrayLike, columns: dict[str, npt.ArrayLike],
     units: dict[str, str] | None = None
 ) -> None:
-    """A CSV with ``time [s]`` and ``label [unit]`` headers, as read_csv reads it back."""
+    """A CSV with ``time [s]`` and ``label [unit]`` headers, as read_csv reads it back.
+
+    Bit for bit; what would not read back (a unit the reader converts, an infinite
+    value, a label or unit with blanks around it) raises ValueError naming it."""
 
 def write_c3d(
     path: str | os.PathLike[str], /, *, markers: dict[str, object], analog: dict[str, object] | None = None
 ) -> None:
-    """A C3D of markers (as read_c3d returns them, m) and optionally analog channels (a table)."""
+    """A C3D of markers (as read_c3d returns them, m) and optionally analog channels (a table).
+
+    read_c3d reads back the labels, units, missing samples and start time (as the first
+    frame), the values as the nearest float32; what a C3D cannot hold (more than 255
+    markers or channels, a start time off the frame grid, a marker sample partly missing,
+    a unit the reader converts) raises ValueError naming it."""
 
 Bounded = tuple[str, float, float, float]
 """A parameter to fit: (name, start, lower, upper)."""

@@ -192,7 +192,7 @@ def test_written_files_read_back_and_opensim_and_ezc3d_read_them(tmp_path):
     read = mt.read_c3d(c3d)
     np.testing.assert_allclose(read["markers"]["positions"], positions, rtol=1e-7)  # f32 in the file
     np.testing.assert_allclose(read["analog"]["columns"]["EMG_MG"], analog["columns"]["EMG_MG"], rtol=1e-6)
-    with pytest.raises(ValueError, match="column `mg` has 4 samples"):
+    with pytest.raises(ValueError, match="channel `mg`: 4 samples, where 5 are needed"):
         mt.write_sto(sto, name="x", time=time, columns={"mg": np.zeros(4)})
     with pytest.raises(ValueError, match="`units` names `ms`"):
         mt.write_csv(csv_path, time=time, columns=columns, units={"ms": "N"})
@@ -317,3 +317,22 @@ def test_the_sto_writer_keeps_units(tmp_path):
     assert back["units"] == {"mg": "N", "knee": "rad"}
     osim = pytest.importorskip("opensim", reason="the opensim package does not install on this machine")
     assert osim.TimeSeriesTable(str(path)).getTableMetaDataAsString("columnUnits") == "N\trad"
+
+
+def test_writers_reproduce_or_refuse(tmp_path):
+    # The start time is the C3D's first frame (it was always 0).
+    markers = {"labels": ["HEEL"], "rate": 100.0, "start_time": 0.5,
+               "positions": np.array([[[0.1, 0.2, 0.3], [0.11, 0.2, 0.3]]])}
+    mt.write_c3d(tmp_path / "t.c3d", markers=markers)
+    assert mt.read_c3d(tmp_path / "t.c3d")["markers"]["start_time"] == 0.5
+    with pytest.raises(ValueError, match="not a start time a C3D holds"):
+        mt.write_c3d(tmp_path / "u.c3d", markers={**markers, "start_time": 0.505})
+    # A unit the reader converts would read back scaled: refused, nothing written.
+    with pytest.raises(ValueError, match="unit `mm` is read back as `m`"):
+        mt.write_csv(tmp_path / "t.csv", time=[0.0, 0.01], columns={"length": [55.0, 56.0]}, units={"length": "mm"})
+    assert not (tmp_path / "t.csv").exists()
+    # -0, subnormals and the largest float come back bit for bit.
+    values = np.array([-0.0, 5e-324, np.finfo(float).max])
+    mt.write_sto(tmp_path / "t.sto", name="t", time=[0.0, 0.01, 0.02], columns={"a": values}, units={"a": "N"})
+    back = mt.read_sto(tmp_path / "t.sto")
+    assert back["columns"]["a"].tobytes() == values.tobytes() and back["units"]["a"] == "N"
