@@ -64,8 +64,8 @@ fn every_family_keeps_its_promise_on_hostile_input() {
         let count = match family {
             "emg_intensity" | "opensim_muscles" | "signal" => cases() / 10,
             "adaptive_units" => cases() / 50,
-            // (A header that lies about 65 535 markers builds them all: milliseconds a case.)
-            "c3d_headers" => cases() / 100,
+            // (A header that lies about 65 535 markers builds them all: a millisecond a case.)
+            "c3d_headers" => cases() / 40,
             "synthetic" => cases() / 1000,
             _ => cases(),
         };

@@ -1921,7 +1921,8 @@ impl C3dHeader {
 /// header allocates beyond what the file holds (checked in `tests/hostile.rs`).
 pub fn c3d_headers(data: &[u8]) {
     let mut input = Input::new(data);
-    let word = |input: &mut Input<'_>| match input.byte() % 8 {
+    // (Mostly plausible counts, so that the reader gets past them; a lie one time in eight.)
+    let word = |input: &mut Input<'_>| match input.byte() % 16 {
         0 => Word::Absent,
         1 => Word::Int(input.byte() as i8 as i16),
         2 => Word::Int(i16::from_le_bytes([input.byte(), input.byte()])),
@@ -1963,10 +1964,25 @@ pub fn c3d_headers(data: &[u8]) {
         (0..data_len).map(|_| input.byte()).collect()
     };
     let bytes = h.bytes();
-    if musculotendon::io::c3d::parse_c3d("header.c3d", &bytes).is_ok() {
+    if let Ok(c) = musculotendon::io::c3d::parse_c3d("header.c3d", &bytes) {
         reached("c3d_headers");
+        let m = &c.markers;
+        assert_eq!(m.positions.len(), m.labels.len());
+        assert!(m.positions.iter().all(|p| p.len() == m.frames()));
+        assert!(m.positions.iter().flatten().flatten().all(|v| v.is_finite() || v.is_nan()));
+        if let Some(a) = &c.analog {
+            assert!(
+                a.channels()
+                    .iter()
+                    .all(|ch| ch.values.len() == a.len() && ch.values.iter().all(|v| v.is_finite()))
+            );
+        }
+        // (The marker trial and the round trip of a few hundred markers at most: a header
+        // claiming 65 535 is refused by the writer, and its trial would take milliseconds.)
+        if m.labels.len() <= 300 {
+            parse_lab_file("header.c3d", &bytes);
+        }
     }
-    parse_lab_file("header.c3d", &bytes);
 }
 
 /// Whether two tables are the same, bit for bit (NaN as NaN, −0 as −0).
