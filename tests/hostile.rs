@@ -363,6 +363,7 @@ fn hostile_files_and_counts_return_within_memory_and_time() {
         "child_special_files_are_refused",
         "child_tables_wide_long_and_infinite",
         "child_counts_beyond_the_limits",
+        "child_osim_nested_deeply",
     ] {
         in_child_within(name, Duration::from_secs(60), Some(FOUR_GIB));
     }
@@ -667,4 +668,27 @@ fn child_readers_memory() {
     let (r, peak) = peak_of(|| io::osim::parse_osim("gait.osim", &osim));
     assert!(r.is_ok());
     check(".osim", osim.len(), peak);
+}
+
+#[test]
+#[ignore = "run in a child process by hostile_files_and_counts_return_within_memory_and_time"]
+fn child_osim_nested_deeply() {
+    // Joints nested 16 000 deep (each joint's coordinates were gathered again for every joint
+    // around it: 128 M coordinates from 1.4 MB, 53 s): each element read once.
+    let depth = 16_000;
+    let open =
+        "<objects><PinJoint name=\"j\"><coordinates><Coordinate name=\"q\"/></coordinates>".repeat(depth);
+    let close = "</PinJoint></objects>".repeat(depth);
+    let text = format!(
+        "<OpenSimDocument><Model name=\"m\"><JointSet>{open}{close}</JointSet></Model></OpenSimDocument>"
+    );
+    let (model, peak) = peak_of(|| musculotendon::io::osim::parse_osim("nested.osim", &text).unwrap());
+    assert!(model.coordinates.len() <= depth, "{} coordinates", model.coordinates.len());
+    assert!(peak <= READER_MEMORY_FACTOR * text.len() + (16 << 20), "{peak} bytes");
+    // A DTD (entities that expand a billion times) is refused, not expanded.
+    let laughs = "<?xml version=\"1.0\"?><!DOCTYPE l [<!ENTITY a \"aaaaaaaaaa\"><!ENTITY b \"&a;&a;&a;&a;&a;&a;&a;&a;&a;&a;\">]><OpenSimDocument><Model name=\"&b;\"/></OpenSimDocument>";
+    assert!(matches!(
+        musculotendon::io::osim::parse_osim("laughs.osim", laughs),
+        Err(Error::Format { fault: musculotendon::FormatFault::NotXml { .. }, .. })
+    ));
 }

@@ -38,6 +38,7 @@ use crate::musculotendon::{
 };
 use crate::opensim::{MillardPassiveShape, MillardTendonShape, OpenSimFunction};
 use roxmltree::Node;
+use std::collections::HashMap;
 use std::path::Path;
 
 /// What kind of motion a coordinate describes.
@@ -289,9 +290,11 @@ pub fn parse_osim(file: &str, text: &str) -> Result<OsimModel> {
     let line = |n: Node<'_, '_>| doc.text_pos_at(n.range().start).row as usize;
     let ctx = Context { file, line: &line };
     let mut coordinates = Vec::new();
+    // The joints are the elements of the JointSet's `objects` (as OpenSim lists
+    // them): each node is visited once, however deeply a file nests elements.
     for set in model.children().filter(|n| n.has_tag_name("JointSet")) {
         for joint in set
-            .descendants()
+            .children()
             .filter(|n| n.is_element() && n.has_tag_name("objects"))
             .flat_map(|o| o.children().filter(Node::is_element))
         {
@@ -333,6 +336,18 @@ fn joint_coordinates(joint: Node<'_, '_>) -> Vec<Coordinate> {
         })
         .collect();
     let class = joint.tag_name().name();
+    // A CustomJoint's transform axes by their first coordinate (the first axis of each), found once.
+    let mut axes: HashMap<&str, &str> = HashMap::new();
+    if class == "CustomJoint" {
+        for axis in joint.descendants().filter(|n| n.has_tag_name("TransformAxis")) {
+            if let (Some(first), Some(axis_name)) = (
+                child_text(axis, "coordinates").and_then(|c| c.split_whitespace().next()),
+                axis.attribute("name"),
+            ) {
+                axes.entry(first).or_insert(axis_name);
+            }
+        }
+    }
     let by_type = |i: usize| -> CoordinateKind {
         use CoordinateKind::{Rotational, Translational, Unknown};
         match class {
@@ -346,18 +361,11 @@ fn joint_coordinates(joint: Node<'_, '_>) -> Vec<Coordinate> {
                     Translational
                 }
             }
-            "CustomJoint" => {
-                let name = &names[i].0;
-                let axis = joint.descendants().filter(|n| n.has_tag_name("TransformAxis")).find(|a| {
-                    child_text(*a, "coordinates")
-                        .is_some_and(|c| c.split_whitespace().next() == Some(name.as_str()))
-                });
-                match axis.and_then(|a| a.attribute("name")) {
-                    Some(a) if a.starts_with("rotation") => Rotational,
-                    Some(a) if a.starts_with("translation") => Translational,
-                    _ => Unknown,
-                }
-            }
+            "CustomJoint" => match axes.get(names[i].0.as_str()).copied() {
+                Some(a) if a.starts_with("rotation") => Rotational,
+                Some(a) if a.starts_with("translation") => Translational,
+                _ => Unknown,
+            },
             _ => Unknown,
         }
     };
