@@ -661,12 +661,21 @@ fn child_readers_memory() {
     let (r, peak) = peak_of(|| io::c3d::parse_c3d("t.c3d", &c3d));
     assert_eq!(r.unwrap().analog.unwrap().len(), frames * 10);
     check("integer C3D", c3d.len(), peak);
-    let osim =
-        std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/opensim-models/gait10dof18musc.osim"))
-            .unwrap();
-    let osim = String::from_utf8(osim).unwrap();
-    let (r, peak) = peak_of(|| io::osim::parse_osim("gait.osim", &osim));
-    assert!(r.is_ok());
+    // A model of 4000 muscles, each its properties and nothing else (in the package: no file read).
+    let muscles: String = (0..4000)
+        .map(|i| {
+            format!(
+                "<Thelen2003Muscle name=\"m{i}\"><max_isometric_force>1000</max_isometric_force>\
+                 <optimal_fiber_length>0.1</optimal_fiber_length><tendon_slack_length>0.2</tendon_slack_length>\
+                 </Thelen2003Muscle>"
+            )
+        })
+        .collect();
+    let osim = format!(
+        "<OpenSimDocument Version=\"40000\"><Model name=\"m\"><ForceSet><objects>{muscles}</objects></ForceSet></Model></OpenSimDocument>"
+    );
+    let (r, peak) = peak_of(|| io::osim::parse_osim("many.osim", &osim));
+    assert_eq!(r.unwrap().muscles.len(), 4000);
     check(".osim", osim.len(), peak);
 }
 

@@ -652,7 +652,13 @@ pub fn c3d_bytes(markers: &Markers, analog: Option<&LabTrial<f64>>) -> Result<Ve
             (missing != 0 && missing != 3) || xyz.iter().any(|&v| !fits(v * 1e3))
         });
         if let Some(f) = bad {
-            let value = p[f].iter().copied().find(|v| !fits(*v * 1e3) || v.is_finite()).unwrap_or(f64::NAN);
+            // The coordinate beyond f32, else (a partial sample) the one present.
+            let value = p[f]
+                .iter()
+                .copied()
+                .find(|v| !fits(*v * 1e3))
+                .or_else(|| p[f].iter().copied().find(|v| v.is_finite()))
+                .unwrap_or(f64::NAN);
             return refuse(format!("marker `{label}`"), WriteFault::Value { sample: f, value });
         }
     }
