@@ -264,7 +264,7 @@ pub(crate) fn cos32<const FMA: bool>(x: f32) -> f32 {
 }
 
 /// Vectorisable transcendental functions (implemented for `f64` and `f32`, the
-/// [`BatchFloat`](crate::batch::BatchFloat) types).
+/// batch kernels' float types).
 pub trait FastMath: Copy {
     /// e^x.
     fn fast_exp(self) -> Self;
@@ -274,20 +274,35 @@ pub trait FastMath: Copy {
     fn fast_cos(self) -> Self;
 }
 
-/// For the float types the batch kernels are built for, from their kernel
-/// functions (the portable build, without fused multiply-adds).
-impl<T: crate::batch::BatchFloat> FastMath for T {
+/// For f64 and f32 (the batch kernels' float types), from the kernel functions
+/// above (the portable build, without fused multiply-adds).
+impl FastMath for f64 {
     #[inline(always)]
-    fn fast_exp(self) -> T {
-        T::vexp::<false>(self)
+    fn fast_exp(self) -> f64 {
+        exp64::<false>(self)
     }
     #[inline(always)]
-    fn fast_ln(self) -> T {
-        T::vln::<false>(self)
+    fn fast_ln(self) -> f64 {
+        ln64::<false>(self)
     }
     #[inline(always)]
-    fn fast_cos(self) -> T {
-        T::vcos::<false>(self)
+    fn fast_cos(self) -> f64 {
+        cos64::<false>(self)
+    }
+}
+
+impl FastMath for f32 {
+    #[inline(always)]
+    fn fast_exp(self) -> f32 {
+        exp32::<false>(self)
+    }
+    #[inline(always)]
+    fn fast_ln(self) -> f32 {
+        ln32::<false>(self)
+    }
+    #[inline(always)]
+    fn fast_cos(self) -> f32 {
+        cos32::<false>(self)
     }
 }
 

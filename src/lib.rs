@@ -109,10 +109,9 @@
 //! `docs/equations.md` in the repository maps every thesis equation to the item
 //! that implements it.
 
-// `unsafe` is denied everywhere but in `batch`, which calls its AVX2+FMA and AVX-512 builds after checking
-// the CPU has those features, and issues prefetch hints (each carries its SAFETY argument).
-#![deny(unsafe_code)]
-#![warn(missing_docs)]
+// The lint policy is the workspace's (`Cargo.toml`, `[workspace.lints]`): `unsafe` is denied everywhere
+// but in `batch`, which calls its AVX2+FMA and AVX-512 builds after checking the CPU has those features,
+// and issues prefetch hints (each carries its SAFETY argument); every public item is documented.
 
 pub mod achilles;
 pub mod activation;

@@ -416,19 +416,23 @@ pub(crate) fn check_time_constant<T: Float>(name: &'static str, value: T) -> Res
     })
 }
 
+/// The largest F_max a muscle may have, in N (10⁶: several times any muscle's).
+pub const MAX_ISOMETRIC_FORCE: f64 = 1e6;
+
+/// The range of a normalising length l_0, in m: 0.1 mm to 10 m.
+pub const NORMALIZING_LENGTH_RANGE: [f64; 2] = [1e-4, 10.0];
+
 /// A muscle's or tendon's characteristic length (l_0, a tendon slack length)
-/// within [`NORMALIZING_LENGTH_RANGE`](crate::muscle::NORMALIZING_LENGTH_RANGE):
-/// 0.1 mm to 10 m, so that a length typed in mm is caught.
+/// within [`NORMALIZING_LENGTH_RANGE`]: 0.1 mm to 10 m, so that a length typed
+/// in mm is caught.
 pub(crate) fn check_length_parameter<T: Float>(name: &'static str, value: T) -> Result<()> {
-    let [lo, hi] = crate::muscle::NORMALIZING_LENGTH_RANGE;
+    let [lo, hi] = NORMALIZING_LENGTH_RANGE;
     check_parameter(name, value, "in [1e-4, 10] m (a length in mm?)", |l| l >= lit(lo) && l <= lit(hi))
 }
 
-/// An F_max (N) in (0, [`MAX_ISOMETRIC_FORCE`](crate::muscle::MAX_ISOMETRIC_FORCE)].
+/// An F_max (N) in (0, [`MAX_ISOMETRIC_FORCE`]].
 pub(crate) fn check_max_isometric_force<T: Float>(name: &'static str, value: T) -> Result<()> {
-    check_parameter(name, value, "in (0, 1e6] N", |f| {
-        positive_normal(f) && f <= lit(crate::muscle::MAX_ISOMETRIC_FORCE)
-    })
+    check_parameter(name, value, "in (0, 1e6] N", |f| positive_normal(f) && f <= lit(MAX_ISOMETRIC_FORCE))
 }
 
 /// A parameter that must be strictly positive: [`positive_normal`].

@@ -309,6 +309,8 @@ fn grow(bytes: isize) {
 }
 
 // SAFETY: every call is passed to the system allocator unchanged; the counting only reads sizes.
+// (The workspace denies `unsafe`: a global allocator is one by definition.)
+#[allow(unsafe_code)]
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         let p = unsafe { System.alloc(layout) };

@@ -1,7 +1,8 @@
 //! The activation-dynamics kernel (Eq. 3-10, exact step) and its batch API.
 
+use super::BatchFloat;
 use super::curves::activation_ok;
-use super::float::{BatchFloat, KernelFloat};
+use super::float::KernelFloat;
 use super::{FeatureKernel, run_kernel};
 use crate::activation::ZajacActivation;
 use crate::error::Result;

@@ -3,7 +3,7 @@
 //! block.
 
 use super::float::KernelFloat;
-use super::table::{SIDE, TableView};
+use super::table::{SIDE, TableFloat, TableView};
 use crate::error::Result;
 use crate::force_length::{OttenForceLength, QuadraticPassiveForceLength};
 use crate::force_velocity::HillForceVelocity;
@@ -23,7 +23,7 @@ pub(super) struct ForceLengthKernel<T> {
     pub(super) max_length: T,
 }
 
-impl<T: KernelFloat> ForceLengthKernel<T> {
+impl<T: TableFloat> ForceLengthKernel<T> {
     pub(super) fn new(fl: &OttenForceLength<T>, fp: &QuadraticPassiveForceLength<T>, l0: T) -> Self {
         let (c2, c1, c0) = fp.coefficients();
         Self {
@@ -146,7 +146,7 @@ pub(super) struct ForceVelocityKernel<T> {
     inv_alpha: T,
 }
 
-impl<T: KernelFloat> ForceVelocityKernel<T> {
+impl<T: TableFloat> ForceVelocityKernel<T> {
     pub(super) fn new(fv: &HillForceVelocity<T>) -> Self {
         Self { inv_v0: T::one() / fv.max_velocity(), inv_alpha: T::one() / fv.curvature() }
     }

@@ -40,7 +40,16 @@ mod one_element;
 pub(crate) mod table;
 mod two_element;
 
-pub use float::BatchFloat;
+/// A float type the batch kernels are compiled for: `f64` and `f32`.
+///
+/// The batch API (`force_batch_into`, `batch_kernel`, `activation_batch_into`)
+/// is implemented for every `BatchFloat`. The trait is sealed: its methods are
+/// the kernels' own (the float's transcendental functions and layout,
+/// `float.rs`; its table's pieces, `table.rs`) and not part of the crate's API.
+pub trait BatchFloat: float::KernelFloat + table::TableFloat {}
+
+impl BatchFloat for f64 {}
+impl BatchFloat for f32 {}
 pub use one_element::OneElementKernel;
 pub use two_element::TwoElementKernel;
 

@@ -1,7 +1,8 @@
 //! The one-element force kernel (Eq. 3-1) and its batch API.
 
+use super::BatchFloat;
 use super::curves::{ForceLengthKernel, ForceVelocityKernel, activation_ok};
-use super::float::{BatchFloat, KernelFloat};
+use super::table::TableFloat;
 use super::table::TableView;
 use super::{
     BLOCK, FeatureKernel, OneElementBatch, PreparedKernel, prefetch_next, run_kernel, validate_shapes,
@@ -135,7 +136,7 @@ impl<T: BatchFloat> OneElementKernel<T> {
 /// What the one-element loop reads: the curves' constants, the table, the
 /// scales and the input series (cut to the output's length).
 #[derive(Clone, Copy)]
-struct OneElementPass<'a, T: KernelFloat> {
+struct OneElementPass<'a, T: TableFloat> {
     fl: ForceLengthKernel<T>,
     table: Option<TableView<'a, T>>,
     fv: ForceVelocityKernel<T>,
@@ -147,12 +148,12 @@ struct OneElementPass<'a, T: KernelFloat> {
 /// The one-element force loop over one batch, into `out`. With `CHECK`, each
 /// block's ranges are checked after its force pass, and the loop returns
 /// `false` (the output unfinished) at the first block with a bad sample.
-struct OneElementLoop<'a, 'o, T: KernelFloat, const CHECK: bool> {
+struct OneElementLoop<'a, 'o, T: TableFloat, const CHECK: bool> {
     pass: OneElementPass<'a, T>,
     out: &'o mut [T],
 }
 
-impl<T: KernelFloat, const CHECK: bool> FeatureKernel for OneElementLoop<'_, '_, T, CHECK> {
+impl<T: TableFloat, const CHECK: bool> FeatureKernel for OneElementLoop<'_, '_, T, CHECK> {
     type Output = bool;
 
     #[inline(always)]

@@ -32,6 +32,78 @@ const PIECES_PER_OCTAVE: usize = 1 << PIECE_BITS;
 pub(crate) const SIDE: usize = 4096;
 
 use super::float::KernelFloat;
+use crate::fastmath::{poly32, poly64};
+
+/// What the table needs of its float type beyond [`KernelFloat`]: the piece
+/// width, the bit layout a piece is found by, and the tolerance it is built to.
+/// `pub` in the crate-private module: the sealed `BatchFloat` names it.
+pub trait TableFloat: KernelFloat {
+    /// One piece of Otten's table: the coefficients of its polynomial,
+    /// ascending (degree 5 in f64, 3 in f32).
+    type Piece: Copy + core::fmt::Debug + Send + Sync;
+    /// A piece's polynomial at its local coordinate `x`, by Horner's rule.
+    fn piece_value<const FMA: bool>(x: Self, piece: &Self::Piece) -> Self;
+    /// Slot (before the side offset) and local coordinate x ∈ [−½, ½) of
+    /// t ≥ t_min, from the bits of t: its exponent and the top
+    /// `PIECE_BITS` bits of its mantissa.
+    fn slot(t: Self, offset: usize) -> (usize, Self);
+    /// Otten's curve (b, s, a) tabulated to this type's tolerance, or
+    /// `None` where it does not tabulate.
+    fn tabulate(skewness: Self, width: Self, roundness: Self) -> Option<OttenTable<Self>>;
+    /// A table's coefficients as pieces, `None` if they are not
+    /// 2 · [`SIDE`] pieces of this type's width.
+    fn pieces(coefficients: &[Self]) -> Option<&[Self::Piece; 2 * SIDE]>;
+}
+
+impl TableFloat for f64 {
+    type Piece = [f64; 6];
+    #[inline(always)]
+    fn piece_value<const FMA: bool>(x: f64, piece: &[f64; 6]) -> f64 {
+        poly64::<FMA, 6>(x, *piece)
+    }
+    #[inline(always)]
+    fn slot(t: f64, offset: usize) -> (usize, f64) {
+        const SHIFT: u32 = 52 - PIECE_BITS;
+        let bits = t.to_bits();
+        let slot = ((bits >> SHIFT) as usize).wrapping_sub(offset) & (SIDE - 1);
+        // The mantissa bits below the piece's, as the fraction of 1.0 + f ∈ [1, 2).
+        let within = f64::from_bits(0x3FF0_0000_0000_0000 | ((bits & ((1 << SHIFT) - 1)) << PIECE_BITS));
+        (slot, within - 1.5)
+    }
+    fn tabulate(skewness: f64, width: f64, roundness: f64) -> Option<OttenTable<f64>> {
+        // Degree 5, checked to 2e-13 relative: the kernels' results then agree
+        // with the formula's to 1e-12.
+        OttenTable::new::<6>(skewness, width, roundness, 2e-13)
+    }
+    fn pieces(coefficients: &[f64]) -> Option<&[[f64; 6]; 2 * SIDE]> {
+        let (pieces, rest) = coefficients.as_chunks::<6>();
+        if rest.is_empty() { pieces.try_into().ok() } else { None }
+    }
+}
+
+impl TableFloat for f32 {
+    type Piece = [f32; 4];
+    #[inline(always)]
+    fn piece_value<const FMA: bool>(x: f32, piece: &[f32; 4]) -> f32 {
+        poly32::<FMA, 4>(x, *piece)
+    }
+    #[inline(always)]
+    fn slot(t: f32, offset: usize) -> (usize, f32) {
+        const SHIFT: u32 = 23 - PIECE_BITS;
+        let bits = t.to_bits();
+        let slot = ((bits >> SHIFT) as usize).wrapping_sub(offset) & (SIDE - 1);
+        let within = f32::from_bits(0x3F80_0000 | ((bits & ((1 << SHIFT) - 1)) << PIECE_BITS));
+        (slot, within - 1.5)
+    }
+    fn tabulate(skewness: f32, width: f32, roundness: f32) -> Option<OttenTable<f32>> {
+        // Degree 3, checked to 1e-6 relative (f32 rounding is 6e-8).
+        OttenTable::new::<4>(skewness.into(), width.into(), roundness.into(), 1e-6)
+    }
+    fn pieces(coefficients: &[f32]) -> Option<&[[f32; 4]; 2 * SIDE]> {
+        let (pieces, rest) = coefficients.as_chunks::<4>();
+        if rest.is_empty() { pieces.try_into().ok() } else { None }
+    }
+}
 
 /// The curve's exact value in f64, from its three parameters.
 fn otten(l_hat: f64, skewness: f64, width: f64, roundness: f64) -> f64 {
@@ -82,7 +154,7 @@ fn interpolate<const C: usize>(f: impl Fn(f64) -> f64) -> [f64; C] {
 /// The table for one curve, in the kernel's float type `T`: `C` coefficients
 /// per piece, C = 6 for f64 and 4 for f32.
 #[derive(Debug, Clone)]
-// `pub` in a private module: the sealed `KernelFloat` names it, and nothing outside the crate can.
+// `pub` in a crate-private module: the sealed `TableFloat` names it, and nothing outside the crate can.
 pub struct OttenTable<T> {
     /// Pieces' coefficients, `C` per slot; the long side in slots [0, SIDE),
     /// the short side in [SIDE, 2 SIDE).
@@ -101,7 +173,7 @@ pub struct OttenTable<T> {
 
 /// A table as the kernels read it: statically sized, so a masked slot needs no bounds check.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct TableView<'a, T: KernelFloat> {
+pub(crate) struct TableView<'a, T: TableFloat> {
     pub(crate) pieces: &'a [T::Piece; 2 * SIDE],
     pub(crate) lower: T,
     pub(crate) upper: T,
@@ -116,7 +188,7 @@ impl<T: Copy> OttenTable<T> {
     }
 }
 
-impl<T: KernelFloat> OttenTable<T> {
+impl<T: TableFloat> OttenTable<T> {
     /// The curve's table to its float's tolerance: degree 5 in f64, 3 in f32
     /// (as the batch kernels use them).
     pub(crate) fn for_curve(skewness: T, width: T, roundness: T) -> Option<Self> {

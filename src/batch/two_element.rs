@@ -1,7 +1,8 @@
 //! The two-element force kernel (Eq. 3-2) and its batch API.
 
+use super::BatchFloat;
 use super::curves::{ForceLengthKernel, ForceVelocityKernel, activation_ok};
-use super::float::{BatchFloat, KernelFloat};
+use super::table::TableFloat;
 use super::table::TableView;
 use super::{
     BLOCK, FeatureKernel, PreparedKernel, TwoElementBatch, prefetch_next, run_kernel, validate_shapes,
@@ -93,7 +94,7 @@ impl<T: BatchFloat> TwoElementKernel<T> {
 /// What the two-element loop reads, as [`OneElementPass`](super::one_element)
 /// with the slow and fast curves and the fast element's scale c₁.
 #[derive(Clone, Copy)]
-struct TwoElementPass<'a, T: KernelFloat> {
+struct TwoElementPass<'a, T: TableFloat> {
     fl: ForceLengthKernel<T>,
     table: Option<TableView<'a, T>>,
     slow: ForceVelocityKernel<T>,
@@ -106,12 +107,12 @@ struct TwoElementPass<'a, T: KernelFloat> {
 
 /// The two-element force loop over one batch, into `out`; `CHECK` as in the
 /// one-element loop.
-struct TwoElementLoop<'a, 'o, T: KernelFloat, const CHECK: bool> {
+struct TwoElementLoop<'a, 'o, T: TableFloat, const CHECK: bool> {
     pass: TwoElementPass<'a, T>,
     out: &'o mut [T],
 }
 
-impl<T: KernelFloat, const CHECK: bool> FeatureKernel for TwoElementLoop<'_, '_, T, CHECK> {
+impl<T: TableFloat, const CHECK: bool> FeatureKernel for TwoElementLoop<'_, '_, T, CHECK> {
     type Output = bool;
 
     #[inline(always)]

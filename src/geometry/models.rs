@@ -2,8 +2,8 @@
 
 use super::solver::solve_eq_4_12;
 use super::{Geometry, InitialState, StepProblem, StepSolution};
-use crate::error::{Error, Result};
-use crate::num::{lit, report};
+use crate::error::Result;
+use crate::num::lit;
 use crate::series::{check_input, check_parameter};
 use num_traits::Float;
 
@@ -15,21 +15,6 @@ pub const MIN_SHAPE_FACTOR: f64 = -1.0;
 /// thickness constant). Above 1 the thickness would shrink as the fascicle
 /// shortens, and Eq. 4-12 may have no root or two.
 pub const MAX_SHAPE_FACTOR: f64 = 1.0;
-
-/// The belly-minus-aponeurosis span l_b − l_apo, which must be positive
-/// (`aponeurosis` is the unloaded aponeurosis length).
-pub(super) fn span<T: Float>(problem: &StepProblem<'_, T>, aponeurosis: T) -> Result<T> {
-    let d = problem.belly_length - aponeurosis;
-    if d > T::zero() && problem.belly_length.is_finite() {
-        Ok(d)
-    } else {
-        Err(Error::InfeasibleGeometry {
-            sample: problem.sample,
-            reason: "belly length is not longer than the initial aponeurosis length (pennation would reach π/2)",
-            value: report(problem.belly_length),
-        })
-    }
-}
 
 /// 1D model, constant thickness (Eq. 4-3): l_f sin β = l_f,i sin β_i, aponeurosis
 /// length fixed at l_apo,i. The traditional Hill-model geometry (Zajac 1989;
@@ -45,7 +30,7 @@ pub struct ConstantThickness;
 impl<T: Float> Geometry<T> for ConstantThickness {
     #[inline]
     fn solve(&self, problem: &StepProblem<'_, T>) -> Result<StepSolution<T>> {
-        let d = span(problem, problem.initial.aponeurosis_length())?;
+        let d = super::solver::span(problem, problem.initial.aponeurosis_length())?;
         let t = problem.initial.thickness();
         // d > 0 (checked) and both are lengths of centimetres: no overflow, so the
         // plain forms are exact enough and cheaper than hypot/atan2 (the angle
@@ -176,7 +161,7 @@ pub struct FixedPennation;
 impl<T: Float> Geometry<T> for FixedPennation {
     #[inline]
     fn solve(&self, problem: &StepProblem<'_, T>) -> Result<StepSolution<T>> {
-        let d = span(problem, problem.initial.aponeurosis_length())?;
+        let d = super::solver::span(problem, problem.initial.aponeurosis_length())?;
         let initial: &InitialState<T> = problem.initial;
         Ok(StepSolution {
             fascicle_length: d / initial.cos_pennation(),
@@ -197,6 +182,7 @@ fn check_compliance<T: Float>(compliance: T) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Error;
     use crate::geometry::SolverSettings;
     use approx::assert_relative_eq;
 

@@ -35,6 +35,21 @@ use crate::num::{lit, report};
 use crate::roots::{RootFailure, Termination, find_root};
 use num_traits::Float;
 
+/// The belly-minus-aponeurosis span l_b − l_apo, which must be positive
+/// (`aponeurosis` is the unloaded aponeurosis length).
+pub(super) fn span<T: Float>(problem: &StepProblem<'_, T>, aponeurosis: T) -> Result<T> {
+    let d = problem.belly_length - aponeurosis;
+    if d > T::zero() && problem.belly_length.is_finite() {
+        Ok(d)
+    } else {
+        Err(Error::InfeasibleGeometry {
+            sample: problem.sample,
+            reason: "belly length is not longer than the initial aponeurosis length (pennation would reach π/2)",
+            value: report(problem.belly_length),
+        })
+    }
+}
+
 /// One evaluation of Eq. 4-12: length, R (NaN where R is continued, or the
 /// force not finite), cos β and F̂.
 #[derive(Clone, Copy)]
@@ -205,7 +220,7 @@ pub(super) fn solve_eq_4_12<T: Float>(
     let initial_stretch =
         T::one() + compliance * initial.normalized_fascicle_force() * initial.cos_pennation();
     let unloaded_aponeurosis = initial.aponeurosis_length() / initial_stretch;
-    let span = super::models::span(problem, unloaded_aponeurosis)?;
+    let span = span(problem, unloaded_aponeurosis)?;
     let residual = Residual {
         recent: core::cell::Cell::new(
             [Evaluation { length: T::nan(), residual: T::nan(), cos: T::nan(), force: T::nan() }; 3],

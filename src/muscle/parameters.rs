@@ -58,11 +58,8 @@ pub struct MuscleParameters<T> {
     kind: NormalizingLength,
 }
 
-/// The largest F_max a muscle may have, in N (10⁶: several times any muscle's).
-pub const MAX_ISOMETRIC_FORCE: f64 = 1e6;
-
-/// The range of a normalising length l_0, in m: 0.1 mm to 10 m.
-pub const NORMALIZING_LENGTH_RANGE: [f64; 2] = [1e-4, 10.0];
+// (The domain limits live with the validators that apply them, below the models.)
+pub use crate::series::{MAX_ISOMETRIC_FORCE, NORMALIZING_LENGTH_RANGE};
 
 /// The longest normalised fascicle length the muscles' trial and state APIs
 /// accept: 5 l_0. No fascicle stretches to five times its optimum (the curves'

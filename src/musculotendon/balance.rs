@@ -160,8 +160,7 @@ where
             let force = |length: T| {
                 self.muscle.normalized_fiber_force(length * inv_l0, velocity * inv_l0, self.activation)
             };
-            let Some(k) = super::details::stiffness_along_tendon(self.pennation, force, l, T::zero(), l0)
-            else {
+            let Some(k) = stiffness_along_tendon(self.pennation, force, l, T::zero(), l0) else {
                 return T::zero();
             };
             let k_fiber = f_max * k;
@@ -460,4 +459,33 @@ fn no_balance<T: Float>(sample: usize, last_tried: T) -> Error {
         reason: "no tendon force balances the fibre force along the tendon in the searched range; last normalised tendon force tried",
         value: report(last_tried),
     }
+}
+
+/// The step of the central differences of a fibre's force in its length: 10⁻⁶
+/// l_0, or ε^⅓ l_0 where coarser (f32), the step whose truncation and rounding
+/// errors balance.
+fn difference_step<T: Float>(l0: T) -> T {
+    lit::<T>(1e-6).max(T::epsilon().cbrt()) * l0
+}
+
+/// The fibre's stiffness along the tendon, d(F̂_f cos β)/dl_M at the fibre
+/// velocity held (per m, normalised force: times F_max in N/m), by central
+/// differences of `force` (F̂_f at a fibre length) through the pennation
+/// model's configurations at line force `line_force`; `None` where a
+/// configuration does not exist. What OpenSim's `getFiberStiffnessAlongTendon`
+/// and Thelen's velocity split (`calcDFmATDlce` × cos β) compute in closed form.
+pub(super) fn stiffness_along_tendon<T: Float, P: PennationModel<T> + ?Sized>(
+    pennation: &P,
+    force: impl Fn(T) -> T,
+    fiber_length: T,
+    line_force: T,
+    l0: T,
+) -> Option<T> {
+    let h = difference_step(l0);
+    let longer = pennation.configuration(fiber_length + h, line_force)?;
+    let shorter = pennation.configuration(fiber_length - h, line_force)?;
+    Some(
+        (force(fiber_length + h) * longer.cos_pennation - force(fiber_length - h) * shorter.cos_pennation)
+            / (longer.muscle_length - shorter.muscle_length),
+    )
 }

@@ -189,35 +189,6 @@ where
     }
 }
 
-/// The step of the central differences of a fibre's force in its length: 10⁻⁶
-/// l_0, or ε^⅓ l_0 where coarser (f32), the step whose truncation and rounding
-/// errors balance.
-fn difference_step<T: Float>(l0: T) -> T {
-    lit::<T>(1e-6).max(T::epsilon().cbrt()) * l0
-}
-
-/// The fibre's stiffness along the tendon, d(F̂_f cos β)/dl_M at the fibre
-/// velocity held (per m, normalised force: times F_max in N/m), by central
-/// differences of `force` (F̂_f at a fibre length) through the pennation
-/// model's configurations at line force `line_force`; `None` where a
-/// configuration does not exist. What OpenSim's `getFiberStiffnessAlongTendon`
-/// and Thelen's velocity split (`calcDFmATDlce` × cos β) compute in closed form.
-pub(super) fn stiffness_along_tendon<T: Float, P: PennationModel<T> + ?Sized>(
-    pennation: &P,
-    force: impl Fn(T) -> T,
-    fiber_length: T,
-    line_force: T,
-    l0: T,
-) -> Option<T> {
-    let h = difference_step(l0);
-    let longer = pennation.configuration(fiber_length + h, line_force)?;
-    let shorter = pennation.configuration(fiber_length - h, line_force)?;
-    Some(
-        (force(fiber_length + h) * longer.cos_pennation - force(fiber_length - h) * shorter.cos_pennation)
-            / (longer.muscle_length - shorter.muscle_length),
-    )
-}
-
 impl<T: Float, E: ActivationState<T>> MusculotendonOutput<T, E> {
     /// The state at sample `k` (< `len()`) of a unit of maximum isometric force `f_max`.
     fn state(&self, k: usize, f_max: T) -> UnitState<T, E> {
