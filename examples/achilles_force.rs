@@ -3,7 +3,7 @@
 //! and ultrasound data → AT length → slack length at 310° → AT force with and without
 //! the EMG scale factor c_e and with subject vs group stiffness → AT moments compared
 //! with a synthetic inverse-dynamics moment, printed as the Figure 2-13 table with
-//! Fisher's exact tests (the same computation `thesis_figures` draws as Figure 2-13).
+//! Fisher's exact tests (the same computation `thesis_figures`, `cargo run -p thesis-figures`, draws as Figure 2-13).
 //!
 //! Run with `cargo run --release --example achilles_force`.
 //!

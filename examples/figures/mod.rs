@@ -1,6 +1,6 @@
 //! The thesis's figures and tables, reproduced (exactly where the equations and
 //! published tables determine them, on the synthetic lab otherwise). Shared by
-//! the `thesis_figures` example and the `figures` integration test.
+//! the `thesis_figures` binary (the `thesis-figures` workspace member), the examples that draw, and the `figures` integration test.
 
 #![allow(dead_code)]
 

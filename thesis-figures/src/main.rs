@@ -2,12 +2,16 @@
 //! numbers behind it. Exact where the equations and published tables determine
 //! the result; driven by the crate's synthetic lab (and labelled so) otherwise.
 //!
-//! Run all: `cargo run --release --example thesis_figures` (into `figures/`).
-//! Another folder: `cargo run --release --example thesis_figures -- --out my_dir`.
-//! Some only: `cargo run --release --example thesis_figures -- fig_2_14 table_4_1`.
+//! Run all: `cargo run --release -p thesis-figures` (into `figures/`).
+//! Another folder: `cargo run --release -p thesis-figures -- --out my_dir`.
+//! Some only: `cargo run --release -p thesis-figures -- fig_2_14 table_4_1`.
 //! Small sizes: `--quick`.
+//!
+//! A workspace member of its own, so that the README's first command builds the library
+//! and this binary only (no test or bench dependency). The figure code is the crate's
+//! `examples/figures/`, shared with the examples and `tests/figures.rs`.
 
-#[path = "figures/mod.rs"]
+#[path = "../../examples/figures/mod.rs"]
 mod figures;
 
 use std::path::PathBuf;
