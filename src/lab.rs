@@ -138,9 +138,14 @@ impl<T: Float> LabTrial<T> {
         if let Some(i) = values.iter().position(|v| !v.is_finite()) {
             return Err(channel_error(name, ChannelFault::NonFinite { sample: i }));
         }
-        self.index.insert(name.to_owned(), self.channels.len());
-        self.channels.push(Channel { name: name.to_owned(), unit: unit.to_owned(), values });
+        self.push_checked(Channel { name: name.to_owned(), unit: unit.to_owned(), values });
         Ok(())
+    }
+
+    /// Appends a channel already checked (a unique name, the trial's length, finite samples).
+    fn push_checked(&mut self, channel: Channel<T>) {
+        self.index.insert(channel.name.clone(), self.channels.len());
+        self.channels.push(channel);
     }
 
     /// The samples of channel `name`.
@@ -223,7 +228,12 @@ impl<T: Float> LabTrial<T> {
         let last = (last as usize).min(self.samples - 1);
         let mut out = Self::new(self.time_at(first), self.sampling_rate, last - first + 1)?;
         for c in &self.channels {
-            out.add_channel(&c.name, &c.unit, c.values[first..=last].to_vec())?;
+            // (The samples were checked when the channel was added: the slice is kept as it is.)
+            out.push_checked(Channel {
+                name: c.name.clone(),
+                unit: c.unit.clone(),
+                values: c.values[first..=last].to_vec(),
+            });
         }
         Ok(out)
     }
